@@ -1,0 +1,46 @@
+cmake_minimum_required(VERSION 3.25)
+project(mitori VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "A DDS service mesh for a robot that learns assembly by watching")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(MITORI_BUILD_TESTS "Build the test suite" ON)
+option(MITORI_BUILD_BENCH "Build the benchmarks" ON)
+option(MITORI_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(GNUInstallDirs)
+include(MitoriWarnings)
+include(MitoriIdl)
+
+find_package(CycloneDDS 0.10 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+
+# Installed binaries find their QoS and deployment files relative to themselves, so an installed
+# prefix can be copied to another lab machine; the build tree falls back to the source files.
+set(MITORI_DATA_INSTALL_DIR "${CMAKE_INSTALL_DATADIR}/mitori")
+
+add_subdirectory(idl)
+add_subdirectory(qos)
+add_subdirectory(libs)
+add_subdirectory(services)
+add_subdirectory(tools)
+add_subdirectory(deploy)
+
+if(MITORI_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(MITORI_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

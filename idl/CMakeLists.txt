@@ -1,0 +1,14 @@
+# The mitori data model: one IDL file per domain, compiled once into mitori::idl.
+mitori_idl_library(mitori_idl ALIAS mitori::idl FILES
+  common.idl
+  sensing.idl
+  perception.idl
+  task.idl
+  skill.idl
+  control.idl
+  system.idl
+  bench.idl)
+
+target_include_directories(mitori_idl PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include")
+install(FILES common.idl sensing.idl perception.idl task.idl skill.idl control.idl system.idl
+        DESTINATION ${MITORI_DATA_INSTALL_DIR}/idl)

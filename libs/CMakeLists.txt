@@ -1,0 +1,2 @@
+add_subdirectory(qos)
+add_subdirectory(mesh)

@@ -1,0 +1,93 @@
+// Runs data handlers and status events on one thread of its own, off Cyclone's listener and
+// receive threads: a slow handler delays only other handlers, never the network.
+#pragma once
+
+#include <atomic>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include "mitori/mesh/entity.hpp"
+#include "mitori/mesh/participant.hpp"
+#include "mitori/mesh/reader.hpp"
+#include "mitori/mesh/status.hpp"
+
+namespace mitori::mesh {
+
+class Dispatcher {
+ public:
+  using StatusHandler = std::function<void(const StatusEvent&)>;
+
+  explicit Dispatcher(const Participant& participant);
+  Dispatcher(const Dispatcher&) = delete;
+  Dispatcher& operator=(const Dispatcher&) = delete;
+  // Stops the thread. Readers and writers registered here must outlive the dispatcher
+  // (declare the dispatcher after them).
+  ~Dispatcher();
+
+  // Calls `handler` for every valid sample the reader receives (taken, in arrival order).
+  // Register before start().
+  template <class T>
+  void on_data(Reader<T>& reader, std::function<void(const T&, const SampleInfo&)> handler) {
+    on_samples<T>(reader, [h = std::move(handler)](Samples<T>& batch) {
+      for (auto s : batch) {
+        if (s.valid()) h(s.data, s.info);
+      }
+    });
+  }
+
+  // Calls `handler` with each batch taken, invalid samples (dispose, unregister) included.
+  template <class T>
+  void on_samples(Reader<T>& reader, std::function<void(Samples<T>&)> handler) {
+    Reader<T>* r = &reader;
+    add_data(reader.handle(), [r, h = std::move(handler)] {
+      for (;;) {
+        auto batch = r->take();
+        if (batch.empty()) return;
+        h(batch);
+      }
+    });
+  }
+
+  // Calls `handler` with the status events of a reader or writer.
+  template <class T>
+  void on_status(const Reader<T>& reader, StatusHandler handler) {
+    add_status(reader.handle(), Side::kReader, std::move(handler));
+  }
+  template <class T>
+  void on_status(const Writer<T>& writer, StatusHandler handler) {
+    add_status(writer.handle(), Side::kWriter, std::move(handler));
+  }
+
+  void start();
+  void stop();
+  bool running() const { return thread_.joinable(); }
+
+  // Handler exceptions are caught so one bad sample cannot stop the thread; they are counted
+  // and the last message kept for the health report.
+  uint64_t handler_errors() const { return handler_errors_.load(); }
+  std::string last_handler_error() const;
+
+ private:
+  struct Entry {
+    std::function<void()> on_trigger;
+  };
+
+  void add_data(dds_entity_t reader, std::function<void()> drain);
+  void add_status(dds_entity_t entity, Side side, StatusHandler handler);
+  void run();
+  dds_attach_t attach(dds_entity_t condition, std::function<void()> on_trigger);
+
+  Entity waitset_;
+  Entity stop_guard_;
+  std::map<dds_attach_t, Entry> entries_;
+  dds_attach_t next_key_ = 1;
+  std::thread thread_;
+  std::atomic<uint64_t> handler_errors_{0};
+  mutable std::mutex error_mutex_;
+  std::string last_error_;
+};
+
+}  // namespace mitori::mesh

@@ -1,0 +1,182 @@
+// A typed reader for one catalogue topic: take or read with a timeout, samples on loan.
+#pragma once
+
+#include <array>
+#include <chrono>
+#include <cstddef>
+#include <string>
+#include <type_traits>
+
+#include "mitori/idl/traits.hpp"
+#include "mitori/mesh/participant.hpp"
+#include "mitori/mesh/qos.hpp"
+#include "mitori/mesh/status.hpp"
+#include "mitori/mesh/wait.hpp"
+#include "mitori/mesh/writer.hpp"
+
+namespace mitori::mesh {
+
+using SampleInfo = dds_sample_info_t;
+
+// Samples on loan from a reader; the loan goes back when this is destroyed. Invalid samples
+// (an instance disposed or unregistered, info.valid_data false) are included: they carry only
+// the key, so callers must check valid() before reading the data.
+template <class T>
+class Samples {
+ public:
+  static constexpr size_t kMaxBatch = 64;
+
+  struct Sample {
+    const T& data;
+    const SampleInfo& info;
+    bool valid() const { return info.valid_data; }
+  };
+
+  class Iterator {
+   public:
+    Iterator(const Samples* s, size_t i) : s_(s), i_(i) {}
+    Sample operator*() const { return {*static_cast<const T*>(s_->ptrs_[i_]), s_->infos_[i_]}; }
+    Iterator& operator++() {
+      ++i_;
+      return *this;
+    }
+    bool operator==(const Iterator& o) const { return i_ == o.i_; }
+
+   private:
+    const Samples* s_;
+    size_t i_;
+  };
+
+  Samples() = default;
+  Samples(const Samples&) = delete;
+  Samples& operator=(const Samples&) = delete;
+  Samples(Samples&& o) noexcept : reader_(o.reader_), count_(o.count_), ptrs_(o.ptrs_), infos_(o.infos_) {
+    o.count_ = 0;
+  }
+  Samples& operator=(Samples&&) = delete;
+  ~Samples() {
+    // The loan must go back even for zero valid samples, or the next take corrupts memory.
+    if (count_ > 0) static_cast<void>(dds_return_loan(reader_, ptrs_.data(), static_cast<int32_t>(count_)));
+  }
+
+  size_t size() const { return count_; }
+  bool empty() const { return count_ == 0; }
+  Iterator begin() const { return {this, 0}; }
+  Iterator end() const { return {this, count_}; }
+  Sample operator[](size_t i) const { return *Iterator(this, i); }
+
+ private:
+  template <idl::TopicData U>
+  friend class Reader;
+
+  dds_entity_t reader_ = 0;
+  size_t count_ = 0;
+  std::array<void*, kMaxBatch> ptrs_{};
+  std::array<SampleInfo, kMaxBatch> infos_{};
+};
+
+template <idl::TopicData T>
+class Reader {
+ public:
+  Reader(const Participant& participant, const std::string& topic,
+         const EndpointOptions& options = {})
+      : topic_name_(topic) {
+    const auto& entry = participant.topic_entry(topic, idl::TopicType<T>::type_name());
+    profile_ = options.profile.empty() ? entry.profile : options.profile;
+    const auto& policies =
+        participant.qos_config().profiles.resolve(profile_, qos::Role::kReader);
+    topic_ = Entity(MITORI_DDS(dds_create_topic(participant.handle(),
+                                                &idl::TopicType<T>::descriptor(),
+                                                topic.c_str(), nullptr, nullptr)));
+    const Qos q = make_qos(policies, qos::Role::kReader);
+    reader_ = Entity(
+        MITORI_DDS(dds_create_reader(participant.handle(), topic_.get(), q.get(), nullptr)));
+    MITORI_DDS(dds_set_status_mask(reader_.get(), kReaderStatusMask));
+    // The read condition and waitset are for take/read with a timeout; they are children of
+    // the reader and the participant and go with them.
+    data_condition_ = MITORI_DDS(dds_create_readcondition(reader_.get(), DDS_ANY_STATE));
+    waitset_ = Entity(MITORI_DDS(dds_create_waitset(participant.handle())));
+    MITORI_DDS(dds_waitset_attach(waitset_.get(), data_condition_, 0));
+  }
+
+  // Takes up to `max` samples, waiting up to `timeout` for the first. Empty on timeout.
+  Samples<T> take(std::chrono::nanoseconds timeout = std::chrono::nanoseconds(0),
+                  size_t max = Samples<T>::kMaxBatch) {
+    return fetch(true, timeout, max);
+  }
+  // As take, but leaves the samples in the reader (marked read).
+  Samples<T> read(std::chrono::nanoseconds timeout = std::chrono::nanoseconds(0),
+                  size_t max = Samples<T>::kMaxBatch) {
+    return fetch(false, timeout, max);
+  }
+
+  // Takes the newest valid sample into caller memory without allocating, for fixed-size types
+  // in real-time loops (the control types are fixed-size for this). Returns false when none.
+  bool take_latest_into(T& out, SampleInfo& info)
+    requires std::is_trivially_copyable_v<T>
+  {
+    if ((idl::TopicType<T>::descriptor().m_flagset & DDS_TOPIC_FIXED_SIZE) == 0)
+      throw SetupError("take_latest_into needs a fixed-size type; " +
+                       std::string(idl::TopicType<T>::type_name()) + " has sequences or strings");
+    std::array<T, 8> buf;
+    std::array<void*, 8> ptrs;
+    std::array<SampleInfo, 8> infos;
+    for (size_t i = 0; i < buf.size(); ++i) ptrs[i] = &buf[i];
+    bool got = false;
+    for (;;) {
+      const dds_return_t n = dds_take(reader_.get(), ptrs.data(), infos.data(), buf.size(),
+                                      static_cast<uint32_t>(buf.size()));
+      if (n <= 0) break;
+      for (int32_t i = 0; i < n; ++i) {
+        if (infos[static_cast<size_t>(i)].valid_data) {
+          out = buf[static_cast<size_t>(i)];
+          info = infos[static_cast<size_t>(i)];
+          got = true;
+        }
+      }
+      if (static_cast<size_t>(n) < buf.size()) break;
+    }
+    return got;
+  }
+
+  // Counted without touching the matched status, so a Dispatcher still sees every change.
+  uint32_t matched_writers() const {
+    return static_cast<uint32_t>(
+        MITORI_DDS(dds_get_matched_publications(reader_.get(), nullptr, 0)));
+  }
+  bool wait_for_writers(uint32_t count, std::chrono::nanoseconds timeout) const {
+    return wait_until([&] { return matched_writers() >= count; }, timeout);
+  }
+
+  dds_entity_t handle() const { return reader_.get(); }
+  const std::string& topic_name() const { return topic_name_; }
+  const std::string& profile() const { return profile_; }
+
+ private:
+  Samples<T> fetch(bool take, std::chrono::nanoseconds timeout, size_t max) {
+    Samples<T> s;
+    s.reader_ = reader_.get();
+    if (timeout.count() > 0) {
+      const dds_return_t ready = dds_waitset_wait(waitset_.get(), nullptr, 0, timeout.count());
+      if (ready < 0) throw DdsError("dds_waitset_wait", ready);
+      if (ready == 0) return s;
+    }
+    const size_t n_max = std::min(max, Samples<T>::kMaxBatch);
+    s.ptrs_[0] = nullptr;  // null first pointer: Cyclone lends its own memory
+    const dds_return_t n =
+        take ? dds_take(reader_.get(), s.ptrs_.data(), s.infos_.data(), n_max, static_cast<uint32_t>(n_max))
+             : dds_read(reader_.get(), s.ptrs_.data(), s.infos_.data(), n_max, static_cast<uint32_t>(n_max));
+    if (n < 0) throw DdsError(take ? "dds_take" : "dds_read", n);
+    s.count_ = static_cast<size_t>(n);
+    return s;
+  }
+
+  std::string topic_name_;
+  std::string profile_;
+  Entity topic_;   // destroyed after the reader
+  Entity reader_;
+  dds_entity_t data_condition_ = 0;  // owned by reader_
+  Entity waitset_;
+};
+
+}  // namespace mitori::mesh

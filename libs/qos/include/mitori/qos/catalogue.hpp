@@ -1,0 +1,54 @@
+// The one place that gives every topic of the mesh its name, type and QoS profile
+// (qos/topics.yaml). Code asks for a topic by name; the profile follows from here.
+#pragma once
+
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "mitori/qos/profiles.hpp"
+
+namespace mitori::qos {
+
+struct TopicEntry {
+  std::string name;          // the DDS topic name
+  std::string type_name;     // the IDL type, e.g. "mitori::sensing::DepthFrame"
+  std::string profile;       // a profile of the ProfileSet
+  std::string description;
+};
+
+class Catalogue {
+ public:
+  // Loads the topics file and checks every profile exists in `profiles`; throws ConfigError.
+  static Catalogue load(const std::filesystem::path& file, const ProfileSet& profiles);
+  static Catalogue parse(const std::string& yaml_text, const std::string& source_name,
+                         const ProfileSet& profiles);
+
+  // Throws ConfigError naming the topic when it is not in the catalogue.
+  const TopicEntry& topic(const std::string& name) const;
+  const TopicEntry* find(const std::string& name) const;
+  const std::map<std::string, TopicEntry>& topics() const { return topics_; }
+
+ private:
+  std::map<std::string, TopicEntry> topics_;
+  std::string source_;
+};
+
+// Where QoS files are found: $MITORI_QOS_DIR, else <exe>/../share/mitori/qos of an installed
+// tree, else the source tree the binary was built from.
+std::filesystem::path default_qos_dir();
+
+// The profiles (with an optional override file) and the catalogue of one process.
+struct QosConfig {
+  ProfileSet profiles;
+  Catalogue catalogue;
+
+  static QosConfig load(const std::filesystem::path& qos_dir,
+                        const std::filesystem::path& overrides = {});
+  static QosConfig load_default(const std::filesystem::path& overrides = {}) {
+    return load(default_qos_dir(), overrides);
+  }
+};
+
+}  // namespace mitori::qos

@@ -1,0 +1,60 @@
+# Every topic of the mesh: its DDS name, its IDL type and its QoS profile (qos/profiles.yaml).
+# Services and tools ask for a topic by name; nothing else decides its QoS.
+version: 1
+topics:
+  depth_frames:
+    type: mitori::sensing::DepthFrame
+    profile: sensor_stream
+    description: depth images from the depth camera service
+  object_poses:
+    type: mitori::perception::ObjectPose
+    profile: state_stream
+    description: per-frame pose of each object, from perception
+  contact_state:
+    type: mitori::task::ContactState
+    profile: state_stream
+    description: the contact relation when it changes, from task recognition
+  task_model:
+    type: mitori::task::TaskModel
+    profile: latched_state
+    description: the learned task at the end of a demonstration
+  skill_command:
+    type: mitori::skill::SubSkillCommand
+    profile: command_event
+    description: sub-skill commands from the planner to the skill executor
+  skill_status:
+    type: mitori::skill::SubSkillStatus
+    profile: command_event
+    description: sub-skill status from the skill executor
+  arm_setpoint:
+    type: mitori::control::ArmSetpoint
+    profile: control_command
+    description: setpoints for the arm service; one commander at a time
+  arm_state:
+    type: mitori::control::ArmState
+    profile: control_stream
+    description: joint and TCP state of the arm, every cycle
+  hand_setpoint:
+    type: mitori::control::HandSetpoint
+    profile: control_command
+    description: setpoints for the hand service; one commander at a time
+  hand_state:
+    type: mitori::control::HandState
+    profile: control_stream
+    description: finger state and fingertip wrenches, every cycle
+  health:
+    type: mitori::system::Health
+    profile: health
+    description: heartbeat and state of every service
+  bench_ping:
+    type: mitori::bench::Payload
+    profile: bench_roundtrip
+    description: round-trip benchmark, ping direction
+  bench_pong:
+    type: mitori::bench::Payload
+    profile: bench_roundtrip
+    description: round-trip benchmark, pong direction
+  bench_stream:
+    type: mitori::bench::Payload
+    profile: bench_throughput
+    description: throughput benchmark
