@@ -58,3 +58,7 @@ topics:
     type: mitori::bench::Payload
     profile: bench_throughput
     description: throughput benchmark
+  stream_stats:
+    type: mitori::system::StreamStats
+    profile: state_stream
+    description: rate, loss and latency of a stream as one service receives it

@@ -1,1 +1,3 @@
-# placeholder
+add_subdirectory(runtime)
+add_subdirectory(frame_source)
+add_subdirectory(frame_monitor)

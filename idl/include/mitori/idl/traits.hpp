@@ -3,6 +3,7 @@
 // be used with the typed API (a compile error, not a runtime surprise).
 #pragma once
 
+#include <algorithm>
 #include <span>
 #include <string_view>
 #include <type_traits>
@@ -38,6 +39,7 @@ MITORI_TOPIC_TYPE(mitori_control_ArmState);
 MITORI_TOPIC_TYPE(mitori_control_HandSetpoint);
 MITORI_TOPIC_TYPE(mitori_control_HandState);
 MITORI_TOPIC_TYPE(mitori_system_Health);
+MITORI_TOPIC_TYPE(mitori_system_StreamStats);
 MITORI_TOPIC_TYPE(mitori_bench_Payload);
 
 #undef MITORI_TOPIC_TYPE
@@ -52,7 +54,8 @@ inline constexpr const dds_topic_descriptor_t* kAllTopicDescriptors[] = {
     &mitori_skill_SubSkillCommand_desc, &mitori_skill_SubSkillStatus_desc,
     &mitori_control_ArmSetpoint_desc,   &mitori_control_ArmState_desc,
     &mitori_control_HandSetpoint_desc,  &mitori_control_HandState_desc,
-    &mitori_system_Health_desc,         &mitori_bench_Payload_desc,
+    &mitori_system_Health_desc,         &mitori_system_StreamStats_desc,
+    &mitori_bench_Payload_desc,
 };
 
 inline const dds_topic_descriptor_t* find_descriptor(std::string_view type_name) {
@@ -70,6 +73,16 @@ void borrow_sequence(Seq& seq, std::span<Elem> data) {
   seq._length = static_cast<uint32_t>(data.size());
   seq._maximum = static_cast<uint32_t>(data.size());
   seq._release = false;
+}
+
+// Copies text into a bounded IDL string (a char array), truncating to fit; returns false if
+// it had to truncate.
+template <size_t N>
+bool copy_bounded(char (&dst)[N], std::string_view src) {
+  const size_t n = std::min(src.size(), N - 1);
+  src.copy(dst, n);
+  dst[n] = '\0';
+  return n == src.size();
 }
 
 }  // namespace mitori::idl

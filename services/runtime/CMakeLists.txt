@@ -1,0 +1,12 @@
+# mitori::runtime: the lifecycle, flags, logging and health every service shares.
+add_library(mitori_runtime STATIC
+  src/config.cpp
+  src/logging.cpp
+  src/health.cpp
+  src/runner.cpp)
+add_library(mitori::runtime ALIAS mitori_runtime)
+target_include_directories(mitori_runtime PUBLIC include)
+target_link_libraries(mitori_runtime
+  PUBLIC mitori::mesh spdlog::spdlog
+  PRIVATE yaml-cpp CLI11::CLI11)
+mitori_target_defaults(mitori_runtime)

@@ -1,0 +1,16 @@
+#pragma once
+
+#include <spdlog/logger.h>
+
+#include <memory>
+#include <string>
+
+namespace mitori::runtime {
+
+// A logger named after the service that writes to stderr and, when `file` is not empty, to
+// that file too. `level` is an spdlog level name (trace, debug, info, warn, error, critical,
+// off); throws std::invalid_argument on an unknown one.
+std::shared_ptr<spdlog::logger> make_logger(const std::string& service, const std::string& level,
+                                            const std::string& file);
+
+}  // namespace mitori::runtime

@@ -1,0 +1,26 @@
+// The one lifecycle owner of a service process: common flags, logging, the participant,
+// health publication and clean shutdown on SIGINT/SIGTERM. A service main is a call to run().
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "mitori/runtime/config.hpp"
+#include "mitori/runtime/service.hpp"
+
+namespace mitori::runtime {
+
+struct ServiceInfo {
+  std::string default_name;   // the --name when none is given
+  std::string description;    // the first line of --help
+};
+
+// Builds the service from its parsed config file. Throws ConfigError on a bad config.
+using ServiceFactory = std::function<std::unique_ptr<Service>(ConfigMap& config)>;
+
+// Parses the flags, runs the service until SIGINT/SIGTERM or a fatal error, returns the
+// process exit code: 0 after a clean stop, 1 on a runtime failure, 2 on a usage or setup error.
+int run(int argc, char** argv, const ServiceInfo& info, const ServiceFactory& make_service);
+
+}  // namespace mitori::runtime

@@ -1,0 +1,204 @@
+#include "mitori/runtime/runner.hpp"
+
+#include <CLI/CLI.hpp>
+#include <unistd.h>
+
+#include <csignal>
+#include <cstdlib>
+#include <ctime>
+#include <filesystem>
+
+#include "health.hpp"
+#include "mitori/mesh/error.hpp"
+#include "mitori/qos/catalogue.hpp"
+#include "mitori/runtime/logging.hpp"
+
+namespace mitori::runtime {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr auto kHealthPeriod = std::chrono::milliseconds(250);
+
+struct CommonOptions {
+  std::string config;
+  int domain = 0;
+  std::string log_level = "info";
+  std::string log_file;
+  std::string name;
+  std::string qos_overrides;
+  std::string dds_config;
+};
+
+int default_domain() {
+  const char* env = std::getenv("MITORI_DOMAIN");
+  if (env == nullptr || *env == '\0') return 0;
+  char* end = nullptr;
+  const long v = std::strtol(env, &end, 10);
+  return (*end == '\0' && v >= 0 && v <= 232) ? static_cast<int>(v) : 0;
+}
+
+std::string hostname() {
+  char buf[256] = {};
+  if (gethostname(buf, sizeof buf - 1) != 0) return "unknown";
+  return buf;
+}
+
+sigset_t stop_signals() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  return set;
+}
+
+timespec to_timespec(Clock::duration d) {
+  if (d < Clock::duration::zero()) d = Clock::duration::zero();
+  const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(d).count();
+  return {static_cast<time_t>(ns / 1'000'000'000), static_cast<long>(ns % 1'000'000'000)};
+}
+
+ServiceHealth current_health(const Service& service, const mesh::Dispatcher& dispatcher) {
+  ServiceHealth h = service.health();
+  if (const uint64_t errors = dispatcher.handler_errors(); errors > 0) {
+    h.degraded = true;
+    h.detail += (h.detail.empty() ? "" : "; ") + std::to_string(errors) +
+                " handler errors, last: " + dispatcher.last_handler_error();
+  }
+  return h;
+}
+
+// Runs the service's lifecycle with the participant up. Returns the exit code.
+int run_lifecycle(const CommonOptions& opt, spdlog::logger& log, Service& service) {
+  const auto qos_config = qos::QosConfig::load_default(opt.qos_overrides);
+  mesh::ParticipantOptions popt;
+  if (!opt.dds_config.empty())
+    popt.cyclone_config = "file://" + std::filesystem::absolute(opt.dds_config).string();
+  const mesh::Participant participant(static_cast<dds_domainid_t>(opt.domain), qos_config, popt);
+  const std::string host = hostname();
+  HealthReporter health(participant, opt.name, host);
+  mesh::Dispatcher dispatcher(participant);
+  Context ctx{participant, dispatcher, log, opt.name, host};
+
+  auto report = [&](mitori_system_ServiceState state, const std::string& detail) {
+    if (auto st = health.publish(state, detail); !st)
+      log.warn("health write failed: {}", st.message());
+  };
+
+  log.info("starting on domain {} (host {}, pid {})", opt.domain, host, getpid());
+  report(mitori_system_SERVICE_STARTING, "configuring");
+  try {
+    service.configure(ctx);
+    dispatcher.start();
+    service.activate();
+  } catch (const std::exception& e) {
+    dispatcher.stop();
+    log.error("start-up failed: {}", e.what());
+    report(mitori_system_SERVICE_FAILED, std::string("start-up failed: ") + e.what());
+    return 2;
+  }
+  report(mitori_system_SERVICE_RUNNING, service.health().detail);
+  log.info("running");
+
+  const sigset_t signals = stop_signals();
+  const auto period = service.tick_period();
+  auto next_tick = Clock::now();
+  auto next_health = next_tick + kHealthPeriod;
+  int exit_code = 0;
+  try {
+    for (;;) {
+      auto now = Clock::now();
+      if (now >= next_tick) {
+        service.tick(now);
+        next_tick += period;
+        if (next_tick < now) next_tick = now + period;  // fell behind: skip, do not burst
+      }
+      if (now >= next_health) {
+        const ServiceHealth h = current_health(service, dispatcher);
+        report(h.degraded ? mitori_system_SERVICE_DEGRADED : mitori_system_SERVICE_RUNNING,
+               h.detail);
+        next_health += kHealthPeriod;
+        if (next_health < now) next_health = now + kHealthPeriod;
+      }
+      const timespec wait = to_timespec(std::min(next_tick, next_health) - Clock::now());
+      const int sig = sigtimedwait(&signals, nullptr, &wait);
+      if (sig == SIGINT || sig == SIGTERM) {
+        log.info("{} received, stopping", sig == SIGINT ? "SIGINT" : "SIGTERM");
+        break;
+      }
+    }
+  } catch (const std::exception& e) {
+    log.error("failed: {}", e.what());
+    report(mitori_system_SERVICE_FAILED, e.what());
+    exit_code = 1;
+  }
+  if (exit_code == 0) report(mitori_system_SERVICE_STOPPING, "stopping");
+  service.deactivate();
+  dispatcher.stop();  // before the service's readers go away
+  log.info("stopped");
+  return exit_code;
+}
+
+}  // namespace
+
+int run(int argc, char** argv, const ServiceInfo& info, const ServiceFactory& make_service) {
+  // Block the stop signals before Cyclone starts its threads, so they are only ever taken
+  // by the runner's sigtimedwait and never interrupt a DDS thread.
+  const sigset_t signals = stop_signals();
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+
+  CommonOptions opt;
+  opt.domain = default_domain();
+  opt.name = info.default_name;
+  CLI::App app{info.description, info.default_name};
+  app.add_option("--config", opt.config, "Service config file (YAML)")->check(CLI::ExistingFile);
+  app.add_option("--domain", opt.domain, "DDS domain id (default: $MITORI_DOMAIN or 0)")
+      ->check(CLI::Range(0, 232));
+  app.add_option("--log-level", opt.log_level,
+                 "trace, debug, info, warn, error, critical or off")
+      ->capture_default_str();
+  app.add_option("--log-file", opt.log_file, "Also write the log to this file");
+  app.add_option("--name", opt.name, "Service name on the health topic (unique in a mesh)")
+      ->capture_default_str();
+  app.add_option("--qos-overrides", opt.qos_overrides,
+                 "A QoS profile file layered over the shipped profiles")
+      ->check(CLI::ExistingFile);
+  app.add_option("--dds-config", opt.dds_config,
+                 "Cyclone DDS XML config (default: $CYCLONEDDS_URI)")
+      ->check(CLI::ExistingFile);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  if (opt.name.empty() || opt.name.size() > 48) {
+    std::fprintf(stderr, "--name: must be 1 to 48 characters\n");
+    return 2;
+  }
+
+  std::shared_ptr<spdlog::logger> log;
+  try {
+    log = make_logger(opt.name, opt.log_level, opt.log_file);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return 2;
+  }
+
+  try {
+    ConfigMap config = ConfigMap::load(opt.config);
+    std::unique_ptr<Service> service = make_service(config);
+    config.finish();
+    return run_lifecycle(opt, *log, *service);
+  } catch (const ConfigError& e) {
+    log->error("{}", e.what());
+    return 2;
+  } catch (const qos::ConfigError& e) {
+    log->error("{}", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    log->error("{}", e.what());
+    return 1;
+  }
+}
+
+}  // namespace mitori::runtime
