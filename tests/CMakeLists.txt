@@ -1,1 +1,51 @@
-# placeholder
+# Every test executable runs as one CTest test on a DDS domain of its own, with the loopback
+# Cyclone config, so `ctest -j2` never lets two tests see each other and nothing leaves lo.
+find_package(GTest REQUIRED)
+
+set(MITORI_TEST_CYCLONE_CONFIG "${PROJECT_SOURCE_DIR}/deploy/cyclone/loopback.xml")
+set(MITORI_NEXT_TEST_DOMAIN 11 CACHE INTERNAL "")
+
+add_library(mitori_test_support STATIC support/process_group.cpp)
+target_include_directories(mitori_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(mitori_test_support PUBLIC GTest::gtest GTest::gmock mitori::mesh)
+mitori_target_defaults(mitori_test_support)
+
+# mitori_add_test(<name> LABEL <unit|integration|system> SOURCES ... LIBS ...)
+function(mitori_add_test name)
+  cmake_parse_arguments(ARG "" "LABEL;TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE mitori_test_support GTest::gtest_main ${ARG_LIBS})
+  mitori_target_defaults(${name})
+  add_test(NAME ${name} COMMAND ${name} --gtest_color=no)
+  set(domain ${MITORI_NEXT_TEST_DOMAIN})
+  math(EXPR next "${domain} + 1")
+  set(MITORI_NEXT_TEST_DOMAIN ${next} CACHE INTERNAL "")
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 120)
+  endif()
+  set_tests_properties(${name} PROPERTIES
+    LABELS ${ARG_LABEL}
+    TIMEOUT ${ARG_TIMEOUT}
+    ENVIRONMENT "MITORI_TEST_DOMAIN=${domain};CYCLONEDDS_URI=file://${MITORI_TEST_CYCLONE_CONFIG};MITORI_QOS_DIR=${PROJECT_SOURCE_DIR}/qos")
+endfunction()
+
+mitori_add_test(qos_unit_test LABEL unit
+  SOURCES unit/qos_profiles_test.cpp unit/catalogue_test.cpp
+  LIBS mitori::qos mitori::idl)
+mitori_add_test(runtime_unit_test LABEL unit
+  SOURCES unit/config_map_test.cpp unit/stream_meter_test.cpp unit/synthetic_scene_test.cpp
+  LIBS mitori::runtime mitori::frame_monitor_core mitori::frame_source_core)
+mitori_add_test(mesh_integration_test LABEL integration
+  SOURCES integration/qos_readback_test.cpp integration/status_events_test.cpp
+  LIBS mitori::mesh)
+mitori_add_test(types_integration_test LABEL integration
+  SOURCES integration/types_roundtrip_test.cpp
+  LIBS mitori::mesh)
+mitori_add_test(service_system_test LABEL system TIMEOUT 180
+  SOURCES system/service_mesh_test.cpp
+  LIBS mitori::mesh)
+target_compile_definitions(service_system_test PRIVATE
+  MITORI_FRAME_SOURCE_BIN="$<TARGET_FILE:mitori-frame-source>"
+  MITORI_FRAME_MONITOR_BIN="$<TARGET_FILE:mitori-frame-monitor>"
+  MITORI_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/system-logs")
+add_dependencies(service_system_test mitori-frame-source mitori-frame-monitor)

@@ -1,0 +1,191 @@
+// DDS statuses reach C++ handlers as events, on the dispatcher's thread.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "mitori/mesh/mesh.hpp"
+#include "support/event_log.hpp"
+#include "support/test_env.hpp"
+
+namespace mitori {
+namespace {
+
+using namespace std::chrono_literals;
+using testing::EventLog;
+using testing::shipped_qos;
+using testing::test_domain;
+
+TEST(StatusEvents, IncompatibleWriterAndReaderRaiseIncompatibleQosOnBothSides) {
+  const mesh::Participant a(test_domain(), shipped_qos());
+  const mesh::Participant b(test_domain(), shipped_qos());
+  // A best-effort writer cannot serve a reader that asks for reliability.
+  mesh::Writer<mitori_bench_Payload> w(a, "bench_stream", {"sensor_stream"});
+  mesh::Reader<mitori_bench_Payload> r(b, "bench_stream", {"state_stream"});
+  EventLog writer_events;
+  EventLog reader_events;
+  mesh::Dispatcher da(a);
+  mesh::Dispatcher db(b);
+  da.on_status(w, writer_events.handler());
+  db.on_status(r, reader_events.handler());
+  da.start();
+  db.start();
+
+  const auto on_writer = writer_events.wait_for<mesh::IncompatibleQosEvent>(5s);
+  const auto on_reader = reader_events.wait_for<mesh::IncompatibleQosEvent>(5s);
+  ASSERT_TRUE(on_writer.has_value());
+  ASSERT_TRUE(on_reader.has_value());
+  EXPECT_EQ(on_writer->side, mesh::Side::kWriter);
+  EXPECT_EQ(on_reader->side, mesh::Side::kReader);
+  EXPECT_EQ(on_reader->policy, "reliability");
+  EXPECT_GE(on_reader->total, 1u);
+  EXPECT_EQ(w.matched_readers(), 0u);
+}
+
+TEST(StatusEvents, SilenceAfterSamplesRaisesDeadlineMissedOnBothSides) {
+  const mesh::Participant a(test_domain(), shipped_qos());
+  const mesh::Participant b(test_domain(), shipped_qos());
+  mesh::Writer<mitori_control_ArmState> w(a, "arm_state");  // control_stream: 4 ms / 6 ms
+  mesh::Reader<mitori_control_ArmState> r(b, "arm_state");
+  EventLog writer_events;
+  EventLog reader_events;
+  mesh::Dispatcher da(a);
+  mesh::Dispatcher db(b);
+  da.on_status(w, writer_events.handler());
+  db.on_status(r, reader_events.handler());
+  da.start();
+  db.start();
+  ASSERT_TRUE(w.wait_for_readers(1, 5s));
+
+  mitori_control_ArmState sample{};
+  sample.arm_id = 0;
+  for (uint64_t i = 1; i <= 3; ++i) {
+    sample.stamp.seq = i;
+    ASSERT_TRUE(w.write(sample));
+  }
+  // Then silence: within a few periods both sides report the missed deadline.
+  const auto missed_r = reader_events.wait_for<mesh::DeadlineMissedEvent>(2s);
+  const auto missed_w = writer_events.wait_for<mesh::DeadlineMissedEvent>(2s);
+  ASSERT_TRUE(missed_r.has_value());
+  ASSERT_TRUE(missed_w.has_value());
+  EXPECT_EQ(missed_r->side, mesh::Side::kReader);
+  EXPECT_EQ(missed_w->side, mesh::Side::kWriter);
+  EXPECT_GE(missed_r->total, 1u);
+
+  // control_stream liveliness is asserted by writing (manual_by_topic, 20 ms lease): the
+  // silent writer is reported as not alive, and the writer learns it lost its liveliness.
+  const auto not_alive = reader_events.wait_for<mesh::LivelinessChangedEvent>(
+      2s, [](const auto& e) { return e.not_alive_change > 0; });
+  ASSERT_TRUE(not_alive.has_value());
+  EXPECT_TRUE(writer_events.wait_for<mesh::LivelinessLostEvent>(2s).has_value());
+}
+
+TEST(StatusEvents, MatchAndWriterDeletionAreReported) {
+  const mesh::Participant a(test_domain(), shipped_qos());
+  const mesh::Participant b(test_domain(), shipped_qos());
+  mesh::Reader<mitori_system_Health> r(b, "health");
+  EventLog reader_events;
+  mesh::Dispatcher db(b);
+  db.on_status(r, reader_events.handler());
+  db.start();
+  {
+    mesh::Writer<mitori_system_Health> w(a, "health");
+    const auto matched = reader_events.wait_for<mesh::MatchedEvent>(
+        5s, [](const auto& e) { return e.current == 1; });
+    ASSERT_TRUE(matched.has_value());
+    EXPECT_EQ(matched->current_change, 1);
+    const auto alive = reader_events.wait_for<mesh::LivelinessChangedEvent>(
+        5s, [](const auto& e) { return e.alive == 1; });
+    ASSERT_TRUE(alive.has_value());
+  }
+  const auto unmatched = reader_events.wait_for<mesh::MatchedEvent>(
+      5s, [](const auto& e) { return e.current == 0 && e.current_change == -1; });
+  EXPECT_TRUE(unmatched.has_value());
+}
+
+TEST(Dispatcher, RunsDataHandlersOnItsOwnThreadInOrder) {
+  const mesh::Participant a(test_domain(), shipped_qos());
+  const mesh::Participant b(test_domain(), shipped_qos());
+  mesh::Writer<mitori_skill_SubSkillCommand> w(a, "skill_command");
+  mesh::Reader<mitori_skill_SubSkillCommand> r(b, "skill_command");
+  std::mutex m;
+  std::condition_variable cv;
+  std::vector<uint64_t> ids;
+  std::thread::id handler_thread;
+  mesh::Dispatcher db(b);
+  db.on_data<mitori_skill_SubSkillCommand>(r, [&](const auto& cmd, const mesh::SampleInfo& info) {
+    std::lock_guard lock(m);
+    EXPECT_TRUE(info.valid_data);
+    ids.push_back(cmd.command_id);
+    handler_thread = std::this_thread::get_id();
+    cv.notify_all();
+  });
+  db.start();
+  ASSERT_TRUE(w.wait_for_readers(1, 5s));
+  mitori_skill_SubSkillCommand cmd{};
+  for (uint64_t id = 1; id <= 50; ++id) {
+    cmd.command_id = id;
+    ASSERT_TRUE(w.write(cmd));
+  }
+  std::unique_lock lock(m);
+  ASSERT_TRUE(cv.wait_for(lock, 5s, [&] { return ids.size() == 50; })) << ids.size();
+  for (uint64_t i = 0; i < 50; ++i) EXPECT_EQ(ids[i], i + 1);
+  EXPECT_NE(handler_thread, std::this_thread::get_id());
+}
+
+TEST(Dispatcher, AHandlerThatThrowsIsCountedAndDoesNotStopIt) {
+  const mesh::Participant pp(test_domain(), shipped_qos());
+  mesh::Writer<mitori_skill_SubSkillStatus> w(pp, "skill_status");
+  mesh::Reader<mitori_skill_SubSkillStatus> r(pp, "skill_status");
+  std::atomic<int> calls{0};
+  mesh::Dispatcher d(pp);
+  d.on_data<mitori_skill_SubSkillStatus>(r, [&](const auto& s, const auto&) {
+    ++calls;
+    if (s.command_id == 1) throw std::runtime_error("bad sample");
+  });
+  d.start();
+  ASSERT_TRUE(w.wait_for_readers(1, 5s));
+  mitori_skill_SubSkillStatus s{};
+  s.command_id = 1;
+  ASSERT_TRUE(w.write(s));
+  ASSERT_TRUE(mesh::wait_until([&] { return d.handler_errors() == 1; }, 5s));
+  s.command_id = 2;
+  ASSERT_TRUE(w.write(s));
+  EXPECT_TRUE(mesh::wait_until([&] { return calls == 2; }, 5s));
+  EXPECT_EQ(d.last_handler_error(), "bad sample");
+}
+
+TEST(Reader, TakeWaitsUpToTheTimeoutAndReturnsTheLoan) {
+  const mesh::Participant pp(test_domain(), shipped_qos());
+  mesh::Reader<mitori_task_TaskModel> r(pp, "task_model");
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_TRUE(r.take(50ms).empty());
+  EXPECT_GE(std::chrono::steady_clock::now() - t0, 45ms);
+  // Many takes in a row: a loan that was not returned would make Cyclone fail here.
+  for (int i = 0; i < 1000; ++i) EXPECT_TRUE(r.take().empty());
+}
+
+TEST(Errors, FailedCallsThrowWithTheCallAndTheDdsText) {
+  try {
+    const mesh::Participant pp(100000, shipped_qos());
+    FAIL() << "domain 100000 must be refused";
+  } catch (const mesh::DdsError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("dds_create_participant"));
+    EXPECT_LT(e.code(), 0);
+  }
+}
+
+TEST(Errors, TopicsOutsideTheCatalogueOrOfTheWrongTypeAreRefused) {
+  const mesh::Participant pp(test_domain(), shipped_qos());
+  EXPECT_THROW(mesh::Writer<mitori_bench_Payload>(pp, "no_such_topic"), mesh::SetupError);
+  EXPECT_THROW(mesh::Writer<mitori_bench_Payload>(pp, "depth_frames"), mesh::SetupError);
+  EXPECT_THROW(mesh::Reader<mitori_bench_Payload>(pp, "bench_stream", {"no_such_profile"}),
+               qos::ConfigError);
+}
+
+}  // namespace
+}  // namespace mitori
