@@ -1,1 +1,4 @@
-# placeholder
+# Benchmarks print figures; they are never part of the test pass/fail.
+add_executable(mitori-bench-transport transport_bench.cpp)
+target_link_libraries(mitori-bench-transport PRIVATE mitori::mesh CLI11::CLI11)
+mitori_target_defaults(mitori-bench-transport)

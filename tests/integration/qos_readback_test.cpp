@@ -32,7 +32,7 @@ TEST_P(QosReadback, EntityQosEqualsProfile) {
 
 INSTANTIATE_TEST_SUITE_P(EveryProfile, QosReadback,
                          ::testing::ValuesIn(shipped_qos().profiles.names()),
-                         [](const auto& info) { return info.param; });
+                         [](const auto& p) { return p.param; });
 
 TEST(QosReadbackCatalogue, EveryCatalogueTopicGetsItsProfile) {
   const mesh::Participant pp(test_domain(), shipped_qos());

@@ -4,6 +4,10 @@
 #include <array>
 #include <chrono>
 #include <cstddef>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <utility>
 #include <string>
 #include <type_traits>
 
@@ -18,9 +22,13 @@ namespace mitori::mesh {
 
 using SampleInfo = dds_sample_info_t;
 
-// Samples on loan from a reader; the loan goes back when this is destroyed. Invalid samples
-// (an instance disposed or unregistered, info.valid_data false) are included: they carry only
-// the key, so callers must check valid() before reading the data.
+// Samples taken from a reader, held in the reader's own sample buffers. Cyclone deserializes
+// into those buffers and reuses their sequence and string memory from take to take, so a
+// steady stream of 600 KB frames costs no allocation (a loan would free and reallocate every
+// frame's buffer). The samples are valid while this object lives; a reader hands out one
+// Samples at a time, and taking again while one is alive is a bug that aborts.
+// Invalid samples (an instance disposed or unregistered, info.valid_data false) are included:
+// they carry only the key, so callers check valid() before reading the data.
 template <class T>
 class Samples {
  public:
@@ -32,10 +40,28 @@ class Samples {
     bool valid() const { return info.valid_data; }
   };
 
+  // The reader's buffers: kMaxBatch samples, their pointers and infos.
+  struct Buffers {
+    std::array<T, kMaxBatch> samples{};
+    std::array<void*, kMaxBatch> ptrs{};
+    std::array<SampleInfo, kMaxBatch> infos{};
+    bool out = false;
+
+    Buffers() {
+      for (size_t i = 0; i < kMaxBatch; ++i) ptrs[i] = &samples[i];
+    }
+    Buffers(const Buffers&) = delete;
+    Buffers& operator=(const Buffers&) = delete;
+    ~Buffers() {
+      for (auto& s : samples)
+        dds_sample_free(&s, &idl::TopicType<T>::descriptor(), DDS_FREE_CONTENTS);
+    }
+  };
+
   class Iterator {
    public:
     Iterator(const Samples* s, size_t i) : s_(s), i_(i) {}
-    Sample operator*() const { return {*static_cast<const T*>(s_->ptrs_[i_]), s_->infos_[i_]}; }
+    Sample operator*() const { return {s_->buffers_->samples[i_], s_->buffers_->infos[i_]}; }
     Iterator& operator++() {
       ++i_;
       return *this;
@@ -47,16 +73,12 @@ class Samples {
     size_t i_;
   };
 
-  Samples() = default;
   Samples(const Samples&) = delete;
   Samples& operator=(const Samples&) = delete;
-  Samples(Samples&& o) noexcept : reader_(o.reader_), count_(o.count_), ptrs_(o.ptrs_), infos_(o.infos_) {
-    o.count_ = 0;
-  }
+  Samples(Samples&& o) noexcept : buffers_(std::exchange(o.buffers_, nullptr)), count_(o.count_) {}
   Samples& operator=(Samples&&) = delete;
   ~Samples() {
-    // The loan must go back even for zero valid samples, or the next take corrupts memory.
-    if (count_ > 0) static_cast<void>(dds_return_loan(reader_, ptrs_.data(), static_cast<int32_t>(count_)));
+    if (buffers_ != nullptr) buffers_->out = false;
   }
 
   size_t size() const { return count_; }
@@ -68,11 +90,10 @@ class Samples {
  private:
   template <idl::TopicData U>
   friend class Reader;
+  Samples(Buffers* b, size_t n) : buffers_(b), count_(n) { b->out = true; }
 
-  dds_entity_t reader_ = 0;
-  size_t count_ = 0;
-  std::array<void*, kMaxBatch> ptrs_{};
-  std::array<SampleInfo, kMaxBatch> infos_{};
+  Buffers* buffers_;
+  size_t count_;
 };
 
 template <idl::TopicData T>
@@ -154,21 +175,25 @@ class Reader {
 
  private:
   Samples<T> fetch(bool take, std::chrono::nanoseconds timeout, size_t max) {
-    Samples<T> s;
-    s.reader_ = reader_.get();
+    auto& b = *buffers_;
+    if (b.out) {
+      // Cyclone would overwrite samples the caller still holds.
+      std::fprintf(stderr, "mitori::mesh::Reader(%s): take/read while an earlier Samples is alive\n",
+                   topic_name_.c_str());
+      std::abort();
+    }
     if (timeout.count() > 0) {
       const dds_return_t ready = dds_waitset_wait(waitset_.get(), nullptr, 0, timeout.count());
       if (ready < 0) throw DdsError("dds_waitset_wait", ready);
-      if (ready == 0) return s;
+      if (ready == 0) return Samples<T>(&b, 0);
     }
     const size_t n_max = std::min(max, Samples<T>::kMaxBatch);
-    s.ptrs_[0] = nullptr;  // null first pointer: Cyclone lends its own memory
+    const auto n_max32 = static_cast<uint32_t>(n_max);
     const dds_return_t n =
-        take ? dds_take(reader_.get(), s.ptrs_.data(), s.infos_.data(), n_max, static_cast<uint32_t>(n_max))
-             : dds_read(reader_.get(), s.ptrs_.data(), s.infos_.data(), n_max, static_cast<uint32_t>(n_max));
+        take ? dds_take(reader_.get(), b.ptrs.data(), b.infos.data(), n_max, n_max32)
+             : dds_read(reader_.get(), b.ptrs.data(), b.infos.data(), n_max, n_max32);
     if (n < 0) throw DdsError(take ? "dds_take" : "dds_read", n);
-    s.count_ = static_cast<size_t>(n);
-    return s;
+    return Samples<T>(&b, static_cast<size_t>(n));
   }
 
   std::string topic_name_;
@@ -177,6 +202,9 @@ class Reader {
   Entity reader_;
   dds_entity_t data_condition_ = 0;  // owned by reader_
   Entity waitset_;
+  // unique_ptr: the buffers are large and must not move when the Reader does.
+  std::unique_ptr<typename Samples<T>::Buffers> buffers_ =
+      std::make_unique<typename Samples<T>::Buffers>();
 };
 
 }  // namespace mitori::mesh
