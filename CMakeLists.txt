@@ -37,6 +37,23 @@ add_subdirectory(services)
 add_subdirectory(tools)
 add_subdirectory(deploy)
 
+# The libraries as a CMake package, so lab code outside this tree can use the mesh layer:
+#   find_package(mitori) + target_link_libraries(app PRIVATE mitori::mesh)
+foreach(lib idl qos mesh runtime)
+  set_target_properties(mitori_${lib} PROPERTIES EXPORT_NAME ${lib})
+endforeach()
+install(TARGETS mitori_idl mitori_qos mitori_mesh mitori_runtime EXPORT mitoriTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(EXPORT mitoriTargets NAMESPACE mitori:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mitori)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/mitoriConfig.cmake.in
+  "${CMAKE_CURRENT_BINARY_DIR}/mitoriConfig.cmake" INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mitori)
+write_basic_package_version_file("${CMAKE_CURRENT_BINARY_DIR}/mitoriConfigVersion.cmake"
+  COMPATIBILITY SameMinorVersion)
+install(FILES "${CMAKE_CURRENT_BINARY_DIR}/mitoriConfig.cmake"
+              "${CMAKE_CURRENT_BINARY_DIR}/mitoriConfigVersion.cmake"
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mitori)
+
 if(MITORI_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

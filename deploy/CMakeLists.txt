@@ -1,1 +1,3 @@
-# placeholder
+install(FILES cyclone/loopback.xml DESTINATION ${MITORI_DATA_INSTALL_DIR}/deploy/cyclone)
+install(FILES config/frame_source.yaml config/frame_monitor.yaml
+        DESTINATION ${MITORI_DATA_INSTALL_DIR}/deploy/config)

@@ -9,6 +9,9 @@ mitori_idl_library(mitori_idl ALIAS mitori::idl FILES
   system.idl
   bench.idl)
 
-target_include_directories(mitori_idl PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include")
+target_include_directories(mitori_idl PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 install(FILES common.idl sensing.idl perception.idl task.idl skill.idl control.idl system.idl
         DESTINATION ${MITORI_DATA_INSTALL_DIR}/idl)
+install(DIRECTORY include/ ${CMAKE_CURRENT_BINARY_DIR}/include/
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h" PATTERN "*.hpp")

@@ -49,3 +49,12 @@ target_compile_definitions(service_system_test PRIVATE
   MITORI_FRAME_MONITOR_BIN="$<TARGET_FILE:mitori-frame-monitor>"
   MITORI_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/system-logs")
 add_dependencies(service_system_test mitori-frame-source mitori-frame-monitor)
+
+# The installed tree, moved elsewhere, still works (and the CMake package builds a consumer).
+set(relocation_domain ${MITORI_NEXT_TEST_DOMAIN})
+math(EXPR next "${relocation_domain} + 1")
+set(MITORI_NEXT_TEST_DOMAIN ${next} CACHE INTERNAL "")
+add_test(NAME install_relocation_test
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/install_relocation_test.sh ${PROJECT_BINARY_DIR} ${relocation_domain})
+set_tests_properties(install_relocation_test PROPERTIES LABELS system TIMEOUT 300
+  ENVIRONMENT "CYCLONEDDS_URI=file://${MITORI_TEST_CYCLONE_CONFIG}")
