@@ -17,7 +17,7 @@ option(MITORI_SANITIZE "Build with address and undefined-behaviour sanitizers" O
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(GNUInstallDirs)
-include(MitoriWarnings)
+include(MitoriTargets)
 include(MitoriIdl)
 
 find_package(CycloneDDS 0.10 REQUIRED)

@@ -1,7 +1,5 @@
-add_library(mitori_frame_source_core STATIC src/synthetic_scene.cpp)
-add_library(mitori::frame_source_core ALIAS mitori_frame_source_core)
-target_include_directories(mitori_frame_source_core PUBLIC include)
-mitori_target_defaults(mitori_frame_source_core)
+# The pure core (no DDS), then the service binary around it.
+mitori_library(mitori_frame_source_core ALIAS mitori::frame_source_core SOURCES src/synthetic_scene.cpp)
 
 add_executable(mitori-frame-source src/main.cpp src/frame_source_node.cpp)
 target_link_libraries(mitori-frame-source PRIVATE mitori::frame_source_core mitori::runtime)

@@ -20,20 +20,34 @@ using testing::EventLog;
 using testing::shipped_qos;
 using testing::test_domain;
 
-TEST(StatusEvents, IncompatibleWriterAndReaderRaiseIncompatibleQosOnBothSides) {
-  const mesh::Participant a(test_domain(), shipped_qos());
-  const mesh::Participant b(test_domain(), shipped_qos());
-  // A best-effort writer cannot serve a reader that asks for reliability.
-  mesh::Writer<mitori_bench_Payload> w(a, "bench_stream", {"sensor_stream"});
-  mesh::Reader<mitori_bench_Payload> r(b, "bench_stream", {"state_stream"});
+// A writer and a reader of one topic in two participants, their status events collected.
+template <class T>
+struct WatchedPair {
+  WatchedPair(const std::string& topic, const std::string& writer_profile = "",
+              const std::string& reader_profile = "")
+      : w(a, topic, {writer_profile}), r(b, topic, {reader_profile}) {
+    da.on_status(w, writer_events.handler());
+    db.on_status(r, reader_events.handler());
+    da.start();
+    db.start();
+  }
+
+  mesh::Participant a{test_domain(), shipped_qos()};
+  mesh::Participant b{test_domain(), shipped_qos()};
+  mesh::Writer<T> w;
+  mesh::Reader<T> r;
   EventLog writer_events;
   EventLog reader_events;
-  mesh::Dispatcher da(a);
-  mesh::Dispatcher db(b);
-  da.on_status(w, writer_events.handler());
-  db.on_status(r, reader_events.handler());
-  da.start();
-  db.start();
+  mesh::Dispatcher da{a};  // after the endpoints: stopped before they go
+  mesh::Dispatcher db{b};
+};
+
+TEST(StatusEvents, IncompatibleWriterAndReaderRaiseIncompatibleQosOnBothSides) {
+  // A best-effort writer cannot serve a reader that asks for reliability.
+  WatchedPair<mitori_bench_Payload> p("bench_stream", "sensor_stream", "state_stream");
+  EventLog& writer_events = p.writer_events;
+  EventLog& reader_events = p.reader_events;
+  auto& w = p.w;
 
   const auto on_writer = writer_events.wait_for<mesh::IncompatibleQosEvent>(5s);
   const auto on_reader = reader_events.wait_for<mesh::IncompatibleQosEvent>(5s);
@@ -47,18 +61,10 @@ TEST(StatusEvents, IncompatibleWriterAndReaderRaiseIncompatibleQosOnBothSides) {
 }
 
 TEST(StatusEvents, SilenceAfterSamplesRaisesDeadlineMissedOnBothSides) {
-  const mesh::Participant a(test_domain(), shipped_qos());
-  const mesh::Participant b(test_domain(), shipped_qos());
-  mesh::Writer<mitori_control_ArmState> w(a, "arm_state");  // control_stream: 4 ms / 6 ms
-  mesh::Reader<mitori_control_ArmState> r(b, "arm_state");
-  EventLog writer_events;
-  EventLog reader_events;
-  mesh::Dispatcher da(a);
-  mesh::Dispatcher db(b);
-  da.on_status(w, writer_events.handler());
-  db.on_status(r, reader_events.handler());
-  da.start();
-  db.start();
+  WatchedPair<mitori_control_ArmState> p("arm_state");  // control_stream: 4 ms / 6 ms deadline
+  EventLog& writer_events = p.writer_events;
+  EventLog& reader_events = p.reader_events;
+  auto& w = p.w;
   ASSERT_TRUE(w.wait_for_readers(1, 5s));
 
   mitori_control_ArmState sample{};

@@ -21,4 +21,18 @@ const qos::TopicEntry& Participant::topic_entry(const std::string& topic,
   return *e;
 }
 
+Participant::TopicBinding Participant::bind_topic(const std::string& topic,
+                                                  const dds_topic_descriptor_t& type,
+                                                  qos::Role role,
+                                                  const std::string& profile_override) const {
+  const auto& entry = topic_entry(topic, type.m_typename);
+  TopicBinding b;
+  b.profile = profile_override.empty() ? entry.profile : profile_override;
+  b.qos = make_qos(config_.profiles.resolve(b.profile, role), role);
+  // The topic gets no QoS of its own: Cyclone refuses a second creation of a topic with a
+  // different QoS, and the writers and readers carry the policies that matter.
+  b.topic = Entity(MITORI_DDS(dds_create_topic(participant_.get(), &type, topic.c_str(), nullptr, nullptr)));
+  return b;
+}
+
 }  // namespace mitori::mesh

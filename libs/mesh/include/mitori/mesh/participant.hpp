@@ -7,6 +7,7 @@
 
 #include "mitori/mesh/entity.hpp"
 #include "mitori/mesh/error.hpp"
+#include "mitori/mesh/qos.hpp"
 #include "mitori/qos/catalogue.hpp"
 
 namespace mitori::mesh {
@@ -29,6 +30,16 @@ class Participant {
 
   // The catalogue entry of a topic, checked against the C type's IDL name. Throws SetupError.
   const qos::TopicEntry& topic_entry(const std::string& topic, std::string_view type_name) const;
+
+  // What a writer or reader is built from: its topic entity, the profile that applies (the
+  // catalogue's unless `profile_override` names another) and that profile's QoS for `role`.
+  struct TopicBinding {
+    Entity topic;
+    std::string profile;
+    Qos qos;
+  };
+  TopicBinding bind_topic(const std::string& topic, const dds_topic_descriptor_t& type,
+                          qos::Role role, const std::string& profile_override) const;
 
  private:
   dds_domainid_t domain_id_;

@@ -102,16 +102,12 @@ class Reader {
   Reader(const Participant& participant, const std::string& topic,
          const EndpointOptions& options = {})
       : topic_name_(topic) {
-    const auto& entry = participant.topic_entry(topic, idl::TopicType<T>::type_name());
-    profile_ = options.profile.empty() ? entry.profile : options.profile;
-    const auto& policies =
-        participant.qos_config().profiles.resolve(profile_, qos::Role::kReader);
-    topic_ = Entity(MITORI_DDS(dds_create_topic(participant.handle(),
-                                                &idl::TopicType<T>::descriptor(),
-                                                topic.c_str(), nullptr, nullptr)));
-    const Qos q = make_qos(policies, qos::Role::kReader);
-    reader_ = Entity(
-        MITORI_DDS(dds_create_reader(participant.handle(), topic_.get(), q.get(), nullptr)));
+    auto b = participant.bind_topic(topic, idl::TopicType<T>::descriptor(), qos::Role::kReader,
+                                    options.profile);
+    profile_ = std::move(b.profile);
+    topic_ = std::move(b.topic);
+    reader_ = Entity(MITORI_DDS(
+        dds_create_reader(participant.handle(), topic_.get(), b.qos.get(), nullptr)));
     MITORI_DDS(dds_set_status_mask(reader_.get(), kReaderStatusMask));
     // The read condition and waitset are for take/read with a timeout; they are children of
     // the reader and the participant and go with them.
@@ -147,7 +143,8 @@ class Reader {
     for (;;) {
       const dds_return_t n = dds_take(reader_.get(), ptrs.data(), infos.data(), buf.size(),
                                       static_cast<uint32_t>(buf.size()));
-      if (n <= 0) break;
+      if (n < 0) throw DdsError("dds_take", n);  // only when the reader itself is gone
+      if (n == 0) break;
       for (int32_t i = 0; i < n; ++i) {
         if (infos[static_cast<size_t>(i)].valid_data) {
           out = buf[static_cast<size_t>(i)];

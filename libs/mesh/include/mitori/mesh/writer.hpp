@@ -24,16 +24,12 @@ class Writer {
   Writer(const Participant& participant, const std::string& topic,
          const EndpointOptions& options = {})
       : topic_name_(topic) {
-    const auto& entry = participant.topic_entry(topic, idl::TopicType<T>::type_name());
-    profile_ = options.profile.empty() ? entry.profile : options.profile;
-    const auto& policies =
-        participant.qos_config().profiles.resolve(profile_, qos::Role::kWriter);
-    topic_ = Entity(MITORI_DDS(dds_create_topic(participant.handle(),
-                                                &idl::TopicType<T>::descriptor(),
-                                                topic.c_str(), nullptr, nullptr)));
-    const Qos q = make_qos(policies, qos::Role::kWriter);
-    writer_ = Entity(
-        MITORI_DDS(dds_create_writer(participant.handle(), topic_.get(), q.get(), nullptr)));
+    auto b = participant.bind_topic(topic, idl::TopicType<T>::descriptor(), qos::Role::kWriter,
+                                    options.profile);
+    profile_ = std::move(b.profile);
+    topic_ = std::move(b.topic);
+    writer_ = Entity(MITORI_DDS(
+        dds_create_writer(participant.handle(), topic_.get(), b.qos.get(), nullptr)));
     MITORI_DDS(dds_set_status_mask(writer_.get(), kWriterStatusMask));
   }
 
