@@ -90,6 +90,38 @@ TEST(StatusEvents, SilenceAfterSamplesRaisesDeadlineMissedOnBothSides) {
   EXPECT_TRUE(writer_events.wait_for<mesh::LivelinessLostEvent>(2s).has_value());
 }
 
+TEST(StatusEvents, AFullReaderRejectsSamplesAndSaysWhy) {
+  // A reliable keep-all reader that holds at most 2 samples and is never read.
+  auto config = qos::QosConfig::load_default();
+  config.profiles.apply_overrides_text(R"(
+profiles:
+  tiny_reader:
+    reliability: {kind: reliable, max_blocking_time: 10ms}
+    history: keep_all
+    resource_limits: {max_samples: 2, max_instances: unlimited, max_samples_per_instance: 2}
+)",
+                                       "test-overrides.yaml");
+  const mesh::Participant a(test_domain(), config);
+  const mesh::Participant b(test_domain(), config);
+  mesh::Writer<mitori_bench_Payload> w(a, "bench_stream", {"tiny_reader"});
+  mesh::Reader<mitori_bench_Payload> r(b, "bench_stream", {"tiny_reader"});
+  EventLog reader_events;
+  mesh::Dispatcher db(b);
+  db.on_status(r, reader_events.handler());
+  db.start();
+  ASSERT_TRUE(w.wait_for_readers(1, 5s));
+  mitori_bench_Payload sample{};
+  for (uint64_t i = 1; i <= 5; ++i) {
+    sample.seq = i;
+    static_cast<void>(w.write(sample));  // may time out once the reader is full: expected
+  }
+  const auto rejected = reader_events.wait_for<mesh::SampleRejectedEvent>(5s);
+  ASSERT_TRUE(rejected.has_value());
+  EXPECT_GE(rejected->total, 1u);
+  // Both limits are 2 and every sample is the same instance: either may be the one hit.
+  EXPECT_THAT(rejected->reason, ::testing::AnyOf("samples limit", "samples per instance limit"));
+}
+
 TEST(StatusEvents, MatchAndWriterDeletionAreReported) {
   const mesh::Participant a(test_domain(), shipped_qos());
   const mesh::Participant b(test_domain(), shipped_qos());
