@@ -36,17 +36,22 @@ profiles:
     deadline: infinite
     # 0 keeps dds_write synchronous: the frame leaves in the camera's own thread.
     latency_budget: 0
+    # Infinite: shared memory needs automatic liveliness with no lease, and a dead camera
+    # shows on the health topic anyway.
     liveliness: {kind: automatic, lease_duration: infinite}
 
   # Object poses and per-frame contact relations: small, 15-30 Hz, keyed per object.
   state_stream:
     description: every sample wanted, bounded memory
     # Recognition uses every frame's pose (the transition filter looks at sequences).
+    # 50 ms: perception must not stall behind a slow reader for longer than about a frame.
     reliability: {kind: reliable, max_blocking_time: 50ms}
     # Two seconds of history at 30 Hz per object bounds memory while a slow reader catches up;
     # beyond that the oldest goes (a stalled consumer must not stall perception).
     history: {kind: keep_last, depth: 64}
+    # Poses are per frame: a late joiner starts with the next frame.
     durability: volatile
+    # 0: synchronous writes, no extra sendq hop (see control_stream).
     latency_budget: 0
     # 1 s: a crashed perception service is noticed within a second by task recognition.
     liveliness: {kind: automatic, lease_duration: 1s}
@@ -54,13 +59,17 @@ profiles:
   # Task model, current plan, service descriptions: written rarely, read by late joiners.
   latched_state:
     description: late joiners get the last value
+    # The last value must arrive; 1 s of blocking is harmless for something written rarely.
     reliability: {kind: reliable, max_blocking_time: 1s}
+    # Only the newest value per instance matters (a new task model replaces the old one).
     history: {kind: keep_last, depth: 1}
+    # Kept by the writer for readers that join later (a planner started after recognition).
     durability: transient_local
     # Cyclone serves late joiners from the durability service history, not the writer's
     # history (it defaults to keep_last 1; stated here so it is not a surprise).
     durability_service:
       history: {kind: keep_last, depth: 1}
+    # 0: synchronous writes (see control_stream).
     latency_budget: 0
 
   # Sub-skill commands and statuses: events, none may be lost.
@@ -77,7 +86,9 @@ profiles:
     durability: volatile
     # Statuses and commands carry the planner's time; readers order by it.
     destination_order: by_source_timestamp
+    # 0: synchronous writes (see control_stream).
     latency_budget: 0
+    # 1 s: the planner learns within a second that the executor is gone.
     liveliness: {kind: automatic, lease_duration: 1s}
     writer:
       # A command not taken within 2 s is stale: the executor's view of the world moved on.
@@ -89,7 +100,9 @@ profiles:
     # A retransmitted setpoint arrives after its successor would have; the next sample
     # comes within one period T anyway.
     reliability: best_effort
+    # One slot: only the newest setpoint or state is ever used.
     history: {kind: keep_last, depth: 1}
+    # A restarted arm must not act on a setpoint from before its restart.
     durability: volatile
     # Monitors only (the arm service owns the safety watchdog): readers complain after 3 T
     # without a sample, writers promise 2 T.
@@ -125,12 +138,16 @@ profiles:
   # Service heartbeats: who is alive on which host.
   health:
     description: latched heartbeat per service, liveliness with a short lease
+    # State changes (RUNNING -> STOPPING) must arrive; 100 ms of blocking at most, so a
+    # stuck tool cannot hold up a service's main loop.
     reliability: {kind: reliable, max_blocking_time: 100ms}
+    # The newest state per service is all that matters.
     history: {kind: keep_last, depth: 1}
     # A tool started later sees every service's last state at once.
     durability: transient_local
     durability_service:
       history: {kind: keep_last, depth: 1}
+    # 0: synchronous writes (see control_stream).
     latency_budget: 0
     # Automatic liveliness is kept by the participant, so it proves the process is alive;
     # 1 s: a kill -9'd service is reported within a second, while a loaded 2-core machine
