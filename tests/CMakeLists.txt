@@ -58,3 +58,6 @@ add_test(NAME install_relocation_test
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/install_relocation_test.sh ${PROJECT_BINARY_DIR} ${relocation_domain})
 set_tests_properties(install_relocation_test PROPERTIES LABELS system TIMEOUT 300
   ENVIRONMENT "CYCLONEDDS_URI=file://${MITORI_TEST_CYCLONE_CONFIG}")
+
+add_test(NAME layering_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lint/layering_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(layering_test PROPERTIES LABELS unit TIMEOUT 30)

@@ -1,5 +1,5 @@
-# The pure core (no DDS), then the service binary around it.
-mitori_library(mitori_frame_source_core ALIAS mitori::frame_source_core SOURCES src/synthetic_scene.cpp)
+# The pure core (core/ and include/: no DDS), then the service binary around it (src/).
+mitori_library(mitori_frame_source_core ALIAS mitori::frame_source_core SOURCES core/synthetic_scene.cpp)
 
 add_executable(mitori-frame-source src/main.cpp src/frame_source_node.cpp)
 target_link_libraries(mitori-frame-source PRIVATE mitori::frame_source_core mitori::runtime)

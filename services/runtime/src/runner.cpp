@@ -133,7 +133,12 @@ int run_lifecycle(const CommonOptions& opt, spdlog::logger& log, Service& servic
     exit_code = 1;
   }
   if (exit_code == 0) report(mitori_system_SERVICE_STOPPING, "stopping");
-  service.deactivate();
+  try {
+    service.deactivate();
+  } catch (const std::exception& e) {
+    log.error("stopping failed: {}", e.what());
+    exit_code = 1;
+  }
   dispatcher.stop();  // before the service's readers go away
   log.info("stopped");
   return exit_code;
@@ -189,15 +194,11 @@ int run(int argc, char** argv, const ServiceInfo& info, const ServiceFactory& ma
     std::unique_ptr<Service> service = make_service(config);
     config.finish();
     return run_lifecycle(opt, *log, *service);
-  } catch (const ConfigError& e) {
-    log->error("{}", e.what());
-    return 2;
-  } catch (const qos::ConfigError& e) {
-    log->error("{}", e.what());
-    return 2;
   } catch (const std::exception& e) {
+    // Everything that escapes the lifecycle happened while setting up (a config or QoS file,
+    // the Cyclone config, the participant): the running loop reports its own failures.
     log->error("{}", e.what());
-    return 1;
+    return 2;
   }
 }
 

@@ -20,7 +20,8 @@ struct ServiceInfo {
 using ServiceFactory = std::function<std::unique_ptr<Service>(ConfigMap& config)>;
 
 // Parses the flags, runs the service until SIGINT/SIGTERM or a fatal error, returns the
-// process exit code: 0 after a clean stop, 1 on a runtime failure, 2 on a usage or setup error.
+// process exit code: 0 after a clean stop, 1 on a failure while running, 2 on a usage or
+// setup error (flags, config or QoS files, Cyclone configuration, start-up of the service).
 int run(int argc, char** argv, const ServiceInfo& info, const ServiceFactory& make_service);
 
 }  // namespace mitori::runtime

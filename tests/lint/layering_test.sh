@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# The house rules that a compiler does not check:
+#  - QoS policies are set in one place only (libs/mesh/src/qos.cpp); everything else names a
+#    profile;
+#  - pure libraries (libs/qos, the service cores in services/*/core and services/*/include)
+#    never include Cyclone headers or the mesh layer.
+#   layering_test.sh <source dir>
+set -uo pipefail
+cd "$1"
+status=0
+inline=$(grep -rnE --include='*.cpp' --include='*.hpp' --include='*.h' 'dds_qset_[a-z_]+ *\(' \
+           libs services tools tests bench | grep -v '^libs/mesh/src/qos.cpp:')
+if [ -n "$inline" ]; then
+  echo "QoS set inline outside libs/mesh/src/qos.cpp:"; echo "$inline"; status=1
+fi
+# A service keeps its pure core in core/ and include/; src/ holds the DDS node and main.
+pure_dirs=(libs/qos)
+for d in services/*/core services/*/include; do
+  case "$d" in services/runtime/*) ;; *) [ -d "$d" ] && pure_dirs+=("$d") ;; esac
+done
+dds=$(grep -rnE '#include *[<"](dds/|mitori/mesh/|mitori/idl/)' "${pure_dirs[@]}")
+if [ -n "$dds" ]; then
+  echo "a pure library includes DDS or the mesh layer:"; echo "$dds"; status=1
+fi
+[ $status -eq 0 ] && echo "layering rules hold (checked: ${pure_dirs[*]})"
+exit $status
