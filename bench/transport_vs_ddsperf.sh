@@ -2,7 +2,7 @@
 # Round-trip latency and 600 KiB throughput through libs/mesh, next to Cyclone's ddsperf run
 # the same way in the same invocation on the same machine, with the ratio mesh/ddsperf.
 #
-#   bench/transport_vs_ddsperf.sh [--build DIR] [--duration SECONDS] [--domain ID]
+#   bench/transport_vs_ddsperf.sh [--build DIR] [--duration SECONDS] [--rounds N] [--domain ID]
 #
 # Both sides: separate ping and pong (pub and sub) processes, waitset-triggered takes, the
 # loopback Cyclone config of deploy/cyclone, reliable QoS (keep-last 1 for ping/pong, keep-all
@@ -14,12 +14,14 @@ here=$(cd "$(dirname "$0")/.." && pwd)
 build="$here/build"
 duration=10
 domain=77
+rounds=3
 while [ $# -gt 0 ]; do
   case "$1" in
     --build) build=$2; shift 2 ;;
     --duration) duration=$2; shift 2 ;;
     --domain) domain=$2; shift 2 ;;
-    -h|--help) sed -n '2,12p' "$0"; exit 0 ;;
+    --rounds) rounds=$2; shift 2 ;;
+    -h|--help) sed -n '2,13p' "$0"; exit 0 ;;
     *) echo "unknown argument: $1" >&2; exit 2 ;;
   esac
 done
@@ -87,24 +89,37 @@ for size in 64 1024 65536 614400; do
 done
 
 echo
+# Throughput on this machine swings by tens of percent from one run to the next (2 cores
+# shared with everything else), so the two are run alternately, `rounds` times each, and the
+# median of the rounds is compared.
 size=614400
-d=$((domain)); domain=$((domain + 1))
-"$bench" sub --domain "$d" --size $size --duration "$duration" > "$tmp/msub.txt" 2>&1 & sub=$!; pids+=("$sub")
-"$bench" pub --domain "$d" --size $size --duration "$duration" --warmup 1 > "$tmp/mpub.txt" 2>&1 || true
-wait "$sub" || true
-mesh_rate=$(awk '/mesh-sub/ { for (i = 1; i <= NF; i++) if ($i == "rate") print $(i+1) }' "$tmp/msub.txt")
-mesh_lost=$(awk '/mesh-sub/ { for (i = 1; i <= NF; i++) if ($i == "lost") print $(i+1) }' "$tmp/msub.txt")
-d=$((domain)); domain=$((domain + 1))
-ddsperf -i "$d" -D $((run_s + 2)) sub waitset > "$tmp/dsub.txt" 2>&1 & sub=$!; pids+=("$sub")
-ddsperf -i "$d" -D "$run_s" -k all pub size $size > "$tmp/dpub.txt" 2>&1 || true
-wait "$sub" || true
-# ddsperf sub: "... delta N lost M rate R kS/s ..." once a second; median of the windows with data.
-dds_rate=$(awk '/size [0-9]+ total/ { for (i = 1; i <= NF; i++) if ($i == "rate") { r[n++] = $(i+1) * 1000 } }
-  END { if (n < 3) { print 0; exit } m = 0; for (i = 1; i < n - 1; i++) b[m++] = r[i];
-        for (i = 0; i < m; i++) for (j = i + 1; j < m; j++) if (b[j] < b[i]) { t = b[i]; b[i] = b[j]; b[j] = t }
-        print b[int(m / 2)] }' "$tmp/dsub.txt")
-dds_lost=$(awk '/size [0-9]+ total/ { for (i = 1; i <= NF; i++) if ($i == "lost") { l = $(i+1); break } } END { print l + 0 }' "$tmp/dsub.txt")
-printf "throughput %d B: mesh %.0f samples/s (%.0f Mb/s, lost %s), ddsperf %.0f samples/s (%.0f Mb/s, lost %s), ratio %s\n" \
-  $size "$mesh_rate" "$(awk -v r="$mesh_rate" -v s=$size 'BEGIN{print r*s*8/1e6}')" "${mesh_lost:-?}" \
-  "$dds_rate" "$(awk -v r="$dds_rate" -v s=$size 'BEGIN{print r*s*8/1e6}')" "$dds_lost" \
+mesh_rates=()
+dds_rates=()
+mesh_lost_total=0
+dds_lost_total=0
+for round in $(seq "$rounds"); do
+  d=$((domain)); domain=$((domain + 1))
+  "$bench" sub --domain "$d" --size $size --duration "$duration" > "$tmp/msub.txt" 2>&1 & sub=$!; pids+=("$sub")
+  "$bench" pub --domain "$d" --size $size --duration "$duration" --warmup 1 > "$tmp/mpub.txt" 2>&1 || true
+  wait "$sub" || true
+  mesh_rates+=("$(awk '/mesh-sub/ { for (i = 1; i <= NF; i++) if ($i == "rate") print $(i+1) }' "$tmp/msub.txt")")
+  mesh_lost_total=$((mesh_lost_total + $(awk '/mesh-sub/ { for (i = 1; i <= NF; i++) if ($i == "lost") print $(i+1) }' "$tmp/msub.txt")))
+  d=$((domain)); domain=$((domain + 1))
+  ddsperf -i "$d" -D $((run_s + 2)) sub waitset > "$tmp/dsub.txt" 2>&1 & sub=$!; pids+=("$sub")
+  ddsperf -i "$d" -D "$run_s" -k all pub size $size > "$tmp/dpub.txt" 2>&1 || true
+  wait "$sub" || true
+  # ddsperf sub: "... lost M rate R kS/s ..." once a second; median of the windows with data.
+  dds_rates+=("$(awk '/size [0-9]+ total/ { for (i = 1; i <= NF; i++) if ($i == "rate") { r[n++] = $(i+1) * 1000 } }
+    END { if (n < 3) { print 0; exit } m = 0; for (i = 1; i < n - 1; i++) b[m++] = r[i];
+          for (i = 0; i < m; i++) for (j = i + 1; j < m; j++) if (b[j] < b[i]) { t = b[i]; b[i] = b[j]; b[j] = t }
+          print b[int(m / 2)] }' "$tmp/dsub.txt")")
+  dds_lost_total=$((dds_lost_total + $(awk '/size [0-9]+ total/ { for (i = 1; i <= NF; i++) if ($i == "lost") { l = $(i+1); break } } END { print l + 0 }' "$tmp/dsub.txt")))
+  echo "  round $round: mesh ${mesh_rates[-1]} samples/s, ddsperf ${dds_rates[-1]} samples/s"
+done
+median() { printf '%s\n' "$@" | sort -g | awk '{ v[NR] = $1 } END { print v[int((NR + 1) / 2)] }'; }
+mesh_rate=$(median "${mesh_rates[@]}")
+dds_rate=$(median "${dds_rates[@]}")
+printf "throughput %d B, median of %d rounds: mesh %.0f samples/s (%.0f Mb/s, lost %s), ddsperf %.0f samples/s (%.0f Mb/s, lost %s), ratio %s\n" \
+  $size "$rounds" "$mesh_rate" "$(awk -v r="$mesh_rate" -v s=$size 'BEGIN{print r*s*8/1e6}')" "$mesh_lost_total" \
+  "$dds_rate" "$(awk -v r="$dds_rate" -v s=$size 'BEGIN{print r*s*8/1e6}')" "$dds_lost_total" \
   "$(ratio "$mesh_rate" "$dds_rate")"
