@@ -1,2 +1,3 @@
 add_subdirectory(qos)
+add_subdirectory(contact)
 add_subdirectory(mesh)
