@@ -36,8 +36,8 @@ mitori_add_test(runtime_unit_test LABEL unit
   SOURCES unit/config_map_test.cpp unit/stream_meter_test.cpp unit/synthetic_scene_test.cpp
   LIBS mitori::runtime mitori::frame_monitor_core mitori::frame_source_core)
 mitori_add_test(contact_unit_test LABEL unit
-  SOURCES unit/contact_tables_test.cpp unit/cone_test.cpp
-  LIBS mitori::contact)
+  SOURCES unit/contact_tables_test.cpp unit/cone_test.cpp unit/analyze_cli_test.cpp
+  LIBS mitori::contact mitori_cli)
 mitori_add_test(mesh_integration_test LABEL integration
   SOURCES integration/qos_readback_test.cpp integration/status_events_test.cpp
   LIBS mitori::mesh)
