@@ -2,3 +2,7 @@
 add_executable(mitori-bench-transport transport_bench.cpp)
 target_link_libraries(mitori-bench-transport PRIVATE mitori::mesh CLI11::CLI11)
 mitori_target_defaults(mitori-bench-transport)
+
+add_executable(mitori-bench-contact contact_bench.cpp)
+target_link_libraries(mitori-bench-contact PRIVATE mitori::contact)
+mitori_target_defaults(mitori-bench-contact)

@@ -13,8 +13,15 @@ namespace {
 
 using V = Eigen::Vector3d;
 
-ContactElement vf(const V& p, const V& n) { return {ContactType::kVertexFace, p, n.normalized(), {}, {}}; }
-ContactElement fv(const V& p, const V& n) { return {ContactType::kFaceVertex, p, n.normalized(), {}, {}}; }
+ContactElement element(ContactType type, const V& p, const V& n) {
+  ContactElement e;  // edges stay zero (aggregate {} would leave Eigen storage uninitialised)
+  e.type = type;
+  e.point = p;
+  e.normal = n.normalized();
+  return e;
+}
+ContactElement vf(const V& p, const V& n) { return element(ContactType::kVertexFace, p, n); }
+ContactElement fv(const V& p, const V& n) { return element(ContactType::kFaceVertex, p, n); }
 
 DofCounts dofs(int m, int d, int c) { return {m, d, c}; }
 
