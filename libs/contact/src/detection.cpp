@@ -68,6 +68,9 @@ class Detector {
 
  private:
   void add(ContactType type, const V& p, const V& n, int gf, int ef, int group) {
+    // A vertex on the flat seam of a split face meets both pieces: one element.
+    for (const auto& c : out_.contacts)
+      if (c.element.type == type && c.grasped_feature == gf && c.environment_feature == ef) return;
     out_.contacts.push_back({make(type, p, n), gf, ef, group});
   }
 
@@ -79,7 +82,11 @@ class Detector {
       const V& v = a.vertices[vi];
       const int va = static_cast<int>(vi);
       const bool v_convex = a.model.convex_vertex[vi];
-      auto feature = [&](int bf) { return a_is_grasped ? std::pair{va, bf} : std::pair{bf, va}; };
+      // Face features are reported as their patch (coplanar pieces count as one face).
+      auto feature = [&](int bf) {
+        const int patch = b.model.face_patch[static_cast<size_t>(bf)];
+        return a_is_grasped ? std::pair{va, patch} : std::pair{patch, va};
+      };
       // Vertex on vertex: the elements of the vertex against every face around the other.
       // Both convex: a singular contact (2.16). A concave grasped vertex on a convex
       // environment vertex is written from the other side (face-vertex), in the second pass.
@@ -113,11 +120,8 @@ class Detector {
         const bool singular = v_convex && edge.kind == EdgeKind::kConvex;
         const int group = singular ? next_group_++ : -1;
         for (int f : {edge.face_left, edge.face_right}) {
-          const int other = f == edge.face_left ? edge.face_right : edge.face_left;
-          // A vertex that is not convex touches only the faces its own solid stays outside of
-          // (its edges do not enter the face's half-space, except along the other face).
-          if (!singular && edge.kind == EdgeKind::kConvex &&
-              !stays_outside(a, va, b.normals[static_cast<size_t>(f)], b.normals[static_cast<size_t>(other)]))
+          // A vertex that is not convex touches only the faces its solid lies against.
+          if (!singular && edge.kind == EdgeKind::kConvex && !adjacent(a, b, f, v, (p1 - p0).normalized()))
             continue;
           const auto [gf, ef] = feature(f);
           add(type, v, b.normals[static_cast<size_t>(f)], gf, ef, group);
@@ -134,15 +138,41 @@ class Detector {
     }
   }
 
-  // Do the edges of `w`'s vertex `v` stay on the outer side of a face with normal n (those
-  // lying in the plane of the neighbouring face with normal m count as on the surface)?
-  bool stays_outside(const WorldModel& w, int v, const V& n, const V& m) const {
-    for (const auto& e : w.model.edges) {
-      if (e.a != v && e.b != v) continue;
-      const V d = (w.vertices[static_cast<size_t>(e.a == v ? e.b : e.a)] - w.vertices[static_cast<size_t>(v)]).normalized();
-      if (n.dot(d) < -1e-9 && std::abs(m.dot(d)) > 1e-9) return false;
+  // Is the solid of `owner` (the vertex's model) adjacent to face f of `other` near x: do
+  // points just outside f, a little way into f from the edge, lie inside `owner`? Three
+  // directions within the face are tried, so a contact that covers only part of the face's
+  // corner is still found.
+  bool adjacent(const WorldModel& owner, const WorldModel& other, int f, const V& x,
+                const V& edge_dir) const {
+    const V& n = other.normals[static_cast<size_t>(f)];
+    V u = n.cross(edge_dir).normalized();
+    const auto& idx = other.model.faces[static_cast<size_t>(f)].vertices;
+    V centroid = V::Zero();
+    for (int i : idx) centroid += other.vertices[static_cast<size_t>(i)];
+    centroid /= static_cast<double>(idx.size());
+    if (u.dot(centroid - x) < 0) u = -u;
+    const double step = 20 * tol_;
+    for (double angle : {0.0, 0.7853981633974483, -0.7853981633974483}) {
+      const V dir = Eigen::AngleAxisd(angle, n) * u;
+      const V on_face = x + step * dir;
+      if (!inside_face(other, f, on_face, 0)) continue;
+      if (inside_solid(owner, on_face + 0.5 * tol_ * n)) return true;
     }
-    return true;
+    return false;
+  }
+
+  // Point in polyhedron by ray parity, along a direction no model edge is likely to share.
+  static bool inside_solid(const WorldModel& w, const V& q) {
+    const V ray = V(0.5773, 0.5775, 0.5771).normalized();
+    int crossings = 0;
+    for (size_t f = 0; f < w.model.faces.size(); ++f) {
+      const double denom = w.normals[f].dot(ray);
+      if (std::abs(denom) < 1e-12) continue;
+      const double t = (w.offsets[f] - w.normals[f].dot(q)) / denom;
+      if (t <= 0) continue;
+      if (inside_face(w, static_cast<int>(f), q + t * ray, 0)) ++crossings;
+    }
+    return crossings % 2 == 1;
   }
 
   void edges() {

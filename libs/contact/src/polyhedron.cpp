@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -120,6 +121,21 @@ Polyhedron Polyhedron::from_faces(std::string name, std::vector<Eigen::Vector3d>
     for (int v : p.faces[f].vertices) p.vertex_faces[static_cast<size_t>(v)].push_back(static_cast<int>(f));
   for (size_t v = 0; v < p.vertices.size(); ++v)
     if (p.vertex_faces[v].empty()) fail(src, "vertex " + std::to_string(v) + " belongs to no face");
+  // Patches: union of faces across flat edges, labelled by their lowest face index.
+  p.face_patch.resize(p.faces.size());
+  for (size_t f = 0; f < p.faces.size(); ++f) p.face_patch[f] = static_cast<int>(f);
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (const auto& e : p.edges) {
+      if (e.kind != EdgeKind::kFlat) continue;
+      int& l = p.face_patch[static_cast<size_t>(e.face_left)];
+      int& r = p.face_patch[static_cast<size_t>(e.face_right)];
+      if (l != r) {
+        l = r = std::min(l, r);
+        changed = true;
+      }
+    }
+  }
   return p;
 }
 

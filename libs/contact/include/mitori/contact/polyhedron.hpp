@@ -49,6 +49,10 @@ struct Polyhedron {
   std::vector<Edge> edges;
   std::vector<bool> convex_vertex;   // no concave edge meets the vertex
   std::vector<std::vector<int>> vertex_faces;  // faces around each vertex
+  // Coplanar faces joined by flat edges form one surface ("patch"); a contact's face feature
+  // is its patch (the lowest face index in it), so a face split into convex pieces is still
+  // one face to the contact analysis.
+  std::vector<int> face_patch;
 
   // Parses OFF text; throws ModelError naming the source, line and what is wrong.
   static Polyhedron parse_off(const std::string& text, const std::string& source);
