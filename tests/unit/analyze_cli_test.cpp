@@ -77,13 +77,53 @@ TEST(AnalyzeCli, MalformedInputNamesTheField) {
                 "$.contacts[0].point[1]: expected a number"},
            Case{R"({"contacts": [{"type": "edge-edge", "point": [0,0,0], "edge1": [1,0,0],
                 "edge2": [2,0,0], "normal": [0,0,1]}]})", "parallel"},
-           Case{R"({"states": []})", "$.states: not supported yet"},
+           Case{R"({"states": []})", "$.states: expected a non-empty array"},
+           Case{R"({"states": [{"poses": {}}]})", "needs \"models\""},
+           Case{R"({"models": {"grasped": "/nonexistent.off", "environment": "x.off"}, "poses": {}})",
+                "$.models.grasped: /nonexistent.off: cannot open"},
+           Case{R"({"nothing": 1})", "expected \"contacts\", \"states\""},
        }) {
     const auto r = run(c.json);
     EXPECT_EQ(r.code, 1) << c.json;
     EXPECT_THAT(r.err, HasSubstr(c.message)) << c.json;
     EXPECT_TRUE(r.out.empty()) << "nothing is printed for bad input: " << r.out;
   }
+}
+
+TEST(AnalyzeCli, StatesGiveEachAnalysisAndEachTransition) {
+  const auto r = run(R"({"states": [
+    {"contacts": []},
+    {"contacts": [{"type": "vertex-face", "point": [0, 0, 0], "normal": [0, 0, 1]}]}]})");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr(R"("possible": true)"));
+  EXPECT_THAT(r.out, HasSubstr(R"("sub_skill": "make-contact in translation")"));
+}
+
+TEST(AnalyzeCli, ModelsAndPosesAreDetectedFirst) {
+  const std::string models = std::string(R"("models": {"grasped": ")") + MITORI_MODELS_DIR +
+                             R"(/peg.off", "environment": ")" + MITORI_MODELS_DIR + R"(/holed_block.off"})";
+  const auto one = run("{" + models + R"(, "poses": {
+      "grasped": {"position": [0, 0, 0.02], "orientation": [1, 0, 0, 0]},
+      "environment": {"position": [0, 0, 0], "orientation": [1, 0, 0, 0]}}})");
+  ASSERT_EQ(one.code, 0) << one.err;
+  EXPECT_THAT(one.out, HasSubstr(R"("contacts": [)"));
+  EXPECT_THAT(one.out, HasSubstr(R"("translation": {
+    "constraining": 2,
+    "detaching": 1,
+    "maintaining": 0
+  })"));
+  const auto seq = run("{" + models + R"(, "states": [
+      {"poses": {"grasped": {"position": [0, 0, 0.04], "orientation": [1, 0, 0, 0]},
+                 "environment": {"position": [0, 0, 0], "orientation": [1, 0, 0, 0]}}},
+      {"poses": {"grasped": {"position": [0, 0, 0.02], "orientation": [1, 0, 0, 0]},
+                 "environment": {"position": [0, 0, 0], "orientation": [1, 0, 0, 0]}}}]})");
+  ASSERT_EQ(seq.code, 0) << seq.err;
+  EXPECT_THAT(seq.out, HasSubstr(R"("sub_skill": "make-contact in translation")"));
+  const auto bad_pose = run("{" + models + R"(, "poses": {
+      "grasped": {"position": [0, 0, 0.02], "orientation": [2, 0, 0, 0]},
+      "environment": {"position": [0, 0, 0], "orientation": [1, 0, 0, 0]}}})");
+  EXPECT_EQ(bad_pose.code, 1);
+  EXPECT_THAT(bad_pose.err, HasSubstr("$.poses.grasped.orientation: not a unit quaternion"));
 }
 
 TEST(AnalyzeCli, AMissingFileIsAnError) {

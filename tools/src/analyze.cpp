@@ -11,6 +11,7 @@
 
 #include "mitori/contact/detection.hpp"
 #include "mitori/contact/motion_dofs.hpp"
+#include "mitori/contact/transitions.hpp"
 
 namespace mitori::tools {
 
@@ -124,24 +125,62 @@ const char* type_name(contact::ContactType t) {
 
 json vec_json(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
 
-// {"models": {"grasped": FILE, "environment": FILE}, "poses": {"grasped": POSE, ...},
-//  "tolerance_m": 1e-4}: detect the contacts first, then analyse them.
-json analyze_models(const json& input, const std::string& base_dir) {
-  const auto& models = field(input, "models", "$");
-  const auto& poses = field(input, "poses", "$");
-  const auto grasped = model(field(models, "grasped", "$.models"), "$.models.grasped", base_dir);
-  const auto environment = model(field(models, "environment", "$.models"), "$.models.environment", base_dir);
-  const auto world_T_grasped = pose(field(poses, "grasped", "$.poses"), "$.poses.grasped");
-  const auto world_T_environment = pose(field(poses, "environment", "$.poses"), "$.poses.environment");
-  double tolerance = 1e-4;
-  if (input.contains("tolerance_m")) {
-    const auto& t = input["tolerance_m"];
-    if (!t.is_number() || t.get<double>() <= 0 || t.get<double>() > 0.01)
-      throw InputError("$.tolerance_m: expected a number in (0, 0.01] metres");
-    tolerance = t.get<double>();
+struct Models {
+  std::optional<contact::Polyhedron> grasped;
+  std::optional<contact::Polyhedron> environment;
+};
+
+Models load_models(const json& input, const std::string& path, const std::string& base_dir) {
+  Models m;
+  if (!input.contains("models")) return m;
+  const auto& models = input["models"];
+  m.grasped = model(field(models, "grasped", path + ".models"), path + ".models.grasped", base_dir);
+  m.environment = model(field(models, "environment", path + ".models"), path + ".models.environment", base_dir);
+  return m;
+}
+
+double tolerance(const json& input) {
+  if (!input.contains("tolerance_m")) return 1e-4;
+  const auto& t = input["tolerance_m"];
+  if (!t.is_number() || t.get<double>() <= 0 || t.get<double>() > 0.01)
+    throw InputError("$.tolerance_m: expected a number in (0, 0.01] metres");
+  return t.get<double>();
+}
+
+// One contact state: given as contact elements, or as poses of the models (detected).
+struct State {
+  contact::ContactRelation relation;
+  contact::RelationAnalysis analysis;
+  std::optional<Eigen::Vector3d> grasped_position;
+};
+
+State read_state(const json& s, const std::string& path, const Models& models, double tol) {
+  State st;
+  if (s.contains("poses")) {
+    if (!models.grasped || !models.environment)
+      throw InputError(path + ".poses: needs \"models\" (at the top level)");
+    const auto& poses = s["poses"];
+    const auto world_T_grasped = pose(field(poses, "grasped", path + ".poses"), path + ".poses.grasped");
+    const auto world_T_environment =
+        pose(field(poses, "environment", path + ".poses"), path + ".poses.environment");
+    st.relation = contact::detect_contacts(*models.grasped, world_T_grasped, *models.environment,
+                                           world_T_environment, tol);
+    st.grasped_position = world_T_grasped.translation();
+  } else {
+    const auto& contacts = field(s, "contacts", path);
+    if (!contacts.is_array()) throw InputError(path + ".contacts: expected an array");
+    for (size_t i = 0; i < contacts.size(); ++i) {
+      contact::DetectedContact c;
+      c.element = element(contacts[i], path + ".contacts[" + std::to_string(i) + "]");
+      st.relation.contacts.push_back(c);
+    }
   }
-  const auto relation = contact::detect_contacts(grasped, world_T_grasped, environment, world_T_environment, tolerance);
-  const auto a = contact::analyze_relation(relation);
+  st.analysis = contact::analyze_relation(st.relation);
+  return st;
+}
+
+json state_json(const State& st, bool with_contacts) {
+  const auto& a = st.analysis;
   json out = analysis_json(a.dofs);
   out["singular"] = a.singular;
   if (a.singular) {
@@ -149,8 +188,9 @@ json analyze_models(const json& input, const std::string& base_dir) {
     out["true_singular_maintaining"] = {{"translation", a.true_singular_maintaining_translation},
                                         {"motion", a.true_singular_maintaining_motion}};
   }
+  if (!with_contacts) return out;
   json contacts = json::array();
-  for (const auto& c : relation.contacts) {
+  for (const auto& c : st.relation.contacts) {
     json e = {{"type", type_name(c.element.type)}, {"point", vec_json(c.element.point)},
               {"normal", vec_json(c.element.normal)}, {"grasped_feature", c.grasped_feature},
               {"environment_feature", c.environment_feature}};
@@ -165,13 +205,42 @@ json analyze_models(const json& input, const std::string& base_dir) {
   return out;
 }
 
-json analyze_relation(const json& relation, const std::string& path) {
-  const auto& contacts = field(relation, "contacts", path);
-  if (!contacts.is_array()) throw InputError(path + ".contacts: expected an array");
-  std::vector<contact::ContactElement> elements;
-  for (size_t i = 0; i < contacts.size(); ++i)
-    elements.push_back(element(contacts[i], path + ".contacts[" + std::to_string(i) + "]"));
-  return analysis_json(contact::analyze_motion(elements));
+json changes_json(const std::vector<contact::DofChange>& changes) {
+  json out = json::array();
+  for (const auto& c : changes)
+    out.push_back({{"from", contact::to_string(c.from)}, {"to", contact::to_string(c.to)}, {"count", c.count}});
+  return out;
+}
+
+json analyze_states(const json& input, const std::string& base_dir) {
+  const auto& states = input["states"];
+  if (!states.is_array() || states.empty()) throw InputError("$.states: expected a non-empty array");
+  const Models models = load_models(input, "$", base_dir);
+  const double tol = tolerance(input);
+  std::vector<State> read;
+  json out_states = json::array();
+  for (size_t i = 0; i < states.size(); ++i) {
+    read.push_back(read_state(states[i], "$.states[" + std::to_string(i) + "]", models, tol));
+    out_states.push_back(state_json(read.back(), false));
+  }
+  json transitions = json::array();
+  for (size_t i = 0; i + 1 < read.size(); ++i) {
+    std::optional<Eigen::Vector3d> displacement;
+    if (read[i].grasped_position && read[i + 1].grasped_position)
+      displacement = *read[i + 1].grasped_position - *read[i].grasped_position;
+    const auto plan = contact::plan_transition(read[i].relation, read[i].analysis, read[i + 1].relation,
+                                               read[i + 1].analysis, displacement);
+    transitions.push_back({{"from", i},
+                           {"to", i + 1},
+                           {"possible", plan.possible},
+                           {"sub_skill", contact::to_string(plan.sub_skill)},
+                           {"translation_sub_skill", contact::to_string(plan.translation_skill)},
+                           {"rotation_sub_skill", contact::to_string(plan.rotation_skill)},
+                           {"translation_changes", changes_json(plan.translation_changes)},
+                           {"rotation_changes", changes_json(plan.rotation_changes)},
+                           {"direction", vec_json(plan.direction)}});
+  }
+  return {{"states", out_states}, {"transitions", transitions}};
 }
 
 }  // namespace
@@ -191,13 +260,20 @@ int analyze(const std::string& path, std::ostream& out, std::ostream& err) {
   }
   try {
     if (!input.is_object()) throw InputError("$: expected an object with \"contacts\"");
-    if (input.contains("states"))
-      throw InputError("$.states: not supported yet (one relation: {\"contacts\": [...]} or "
-                       "{\"models\": ..., \"poses\": ...})");
-    const std::string base_dir = std::filesystem::path(path).parent_path().string();
-    const json result = input.contains("models") || input.contains("poses")
-                            ? analyze_models(input, base_dir.empty() ? "." : base_dir)
-                            : analyze_relation(input, "$");
+    std::string base_dir = std::filesystem::path(path).parent_path().string();
+    if (base_dir.empty()) base_dir = ".";
+    json result;
+    if (input.contains("states")) {
+      result = analyze_states(input, base_dir);
+    } else if (input.contains("contacts")) {
+      result = state_json(read_state(input, "$", {}, 1e-4), false);
+    } else if (input.contains("models") || input.contains("poses")) {
+      const Models models = load_models(input, "$", base_dir);
+      if (!input.contains("poses")) throw InputError("$.poses: missing");
+      result = state_json(read_state(input, "$", models, tolerance(input)), true);
+    } else {
+      throw InputError("$: expected \"contacts\", \"states\" or \"models\" with \"poses\"");
+    }
     out << result.dump(2) << "\n";
     return 0;
   } catch (const InputError& e) {
