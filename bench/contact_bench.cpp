@@ -1,5 +1,7 @@
-// mitori-bench-contact: time of one motion-DOF analysis (libs/contact) for relations of 1, 4,
-// 12 and 24 contacts; prints median and p99 per size. Goal: <= 20 us median at 12 contacts.
+// mitori-bench-contact [MODELS_DIR]: time of one motion-DOF analysis (libs/contact) for
+// relations of 1, 4, 12 and 24 contacts, and of contact detection between the shipped peg and
+// holed block; prints median and p99. Goals: <= 20 us median at 12 contacts; detection well
+// inside a 33 ms frame.
 #include <Eigen/Geometry>
 
 #include <algorithm>
@@ -7,6 +9,7 @@
 #include <cstdio>
 #include <vector>
 
+#include "mitori/contact/detection.hpp"
 #include "mitori/contact/motion_dofs.hpp"
 
 namespace {
@@ -60,7 +63,38 @@ std::vector<Case> cases() {
 
 }  // namespace
 
-int main() {
+// Contact detection between the shipped peg and holed block, in the thesis's states.
+void detection(const char* models_dir) {
+  using mitori::contact::Polyhedron;
+  const auto peg = Polyhedron::load(std::string(models_dir) + "/peg.off");
+  const auto block = Polyhedron::load(std::string(models_dir) + "/holed_block.off");
+  std::printf("\n%-36s %9s %10s %10s %8s\n", "detection: peg and holed block", "contacts", "p50 (us)",
+              "p99 (us)", "runs");
+  const std::pair<const char*, V> states[] = {{"free", V(0.032, 0, 0.12)},
+                                              {"on the top face", V(0.032, 0, 0.06)},
+                                              {"slid to the rim (singular)", V(0.025, 0, 0.06)},
+                                              {"entering the hole", V(0, 0, 0.04)},
+                                              {"at the bottom", V(0, 0, 0.02)}};
+  for (const auto& [name, position] : states) {
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.translation() = position;
+    constexpr int kRuns = 5000;
+    std::vector<double> us;
+    size_t contacts = 0;
+    for (int i = 0; i < kRuns; ++i) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const auto r = mitori::contact::detect_contacts(peg, pose, block, Eigen::Isometry3d::Identity(), 1e-4);
+      const auto t1 = std::chrono::steady_clock::now();
+      contacts = r.contacts.size();
+      us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+    }
+    std::sort(us.begin(), us.end());
+    std::printf("%-36s %9zu %10.2f %10.2f %8d\n", name, contacts, us[us.size() / 2],
+                us[us.size() * 99 / 100], kRuns);
+  }
+}
+
+int main(int argc, char** argv) {
   std::printf("%-36s %9s %10s %10s %8s\n", "relation", "contacts", "p50 (us)", "p99 (us)", "runs");
   for (const auto& c : cases()) {
     constexpr int kRuns = 20000;
@@ -79,4 +113,5 @@ int main() {
                 us[us.size() * 99 / 100], kRuns);
     if (sink < 0) std::puts("");  // keeps the calls from being optimised away
   }
+  detection(argc > 1 ? argv[1] : MITORI_MODELS_DIR);
 }
