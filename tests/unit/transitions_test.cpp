@@ -99,13 +99,13 @@ TEST(PegInHoleTask, TheDemonstrationYieldsTheThesisSubSkills) {
   };
   std::vector<ContactRelation> relations;
   std::vector<RelationAnalysis> analyses;
-  std::vector<V> positions;
+  std::vector<Eigen::Isometry3d> poses;
   for (const auto& s : states) {
     Eigen::Isometry3d block_T_peg = Eigen::Isometry3d::Identity();
     block_T_peg.translation() = s.peg_position;
     relations.push_back(detect_contacts(peg, world_T_block * block_T_peg, block, world_T_block, 1e-4));
     analyses.push_back(analyze_relation(relations.back()));
-    positions.push_back(world_T_block * s.peg_position);
+    poses.push_back(world_T_block * block_T_peg);
   }
   EXPECT_TRUE(analyses[2].singular) << "a convex corner on the convex rim";
   for (size_t i : {0u, 1u, 3u, 4u}) EXPECT_FALSE(analyses[i].singular) << states[i].name;
@@ -124,13 +124,45 @@ TEST(PegInHoleTask, TheDemonstrationYieldsTheThesisSubSkills) {
   };
   for (size_t i = 0; i + 1 < relations.size(); ++i) {
     const auto plan = plan_transition(relations[i], analyses[i], relations[i + 1], analyses[i + 1],
-                                      positions[i + 1] - positions[i]);
+                                      DemonstratedMotion{poses[i], poses[i + 1]});
     SCOPED_TRACE(std::string(states[i].name) + " -> " + states[i + 1].name);
     EXPECT_EQ(plan.possible, expected[i].possible);
     EXPECT_EQ(plan.sub_skill, expected[i].skill) << to_string(plan.sub_skill);
     const V want = world_T_block.linear() * expected[i].direction_in_block;
     EXPECT_NEAR((plan.direction - want).norm(), 0.0, 1e-9) << plan.direction.transpose();
   }
+}
+
+TEST(RotationSubSkills, TheAxisComesFromTheDemonstrationOrTheContacts) {
+  // A bar on a table with one end against a wall, turned about the vertical axis through its
+  // contact point until its side meets the wall: make-contact in rotation.
+  auto vf = [](const V& p, const V& n) {
+    DetectedContact c;
+    c.element.point = p;
+    c.element.normal = n;
+    c.element.type = ContactType::kVertexFace;
+    return c;
+  };
+  ContactRelation before;  // one vertex on the table
+  before.contacts = {vf(V(0.1, 0.2, 0), V::UnitZ())};
+  ContactRelation after = before;  // and one more vertex on the table
+  after.contacts.push_back(vf(V(0.3, 0.2, 0), V::UnitZ()));
+  const auto a = analyze_relation(before);
+  const auto b = analyze_relation(after);
+  const auto no_poses = plan_transition(before, a, after, b);
+  EXPECT_EQ(no_poses.rotation_skill, SubSkill::kMakeContactRotation);
+  // With one contact every axis turns both ways: the contacts alone do not fix one.
+  EXPECT_TRUE(no_poses.rotation_axis.isZero());
+  // The demonstration turned the bar by 0.3 rad about the line x = 0.1, y = 0.2 along y.
+  Eigen::Isometry3d start = Eigen::Isometry3d::Identity();
+  start.translation() = V(0.5, 0.5, 0.5);
+  Eigen::Isometry3d turn = Eigen::Isometry3d::Identity();
+  turn.translate(V(0.1, 0.2, 0)).rotate(Eigen::AngleAxisd(0.3, V::UnitY())).translate(-V(0.1, 0.2, 0));
+  const auto with_poses = plan_transition(before, a, after, b, DemonstratedMotion{start, turn * start});
+  EXPECT_NEAR(std::abs(with_poses.rotation_axis.dot(V::UnitY())), 1.0, 1e-9);
+  // The point found is on the demonstrated axis.
+  const V offset = with_poses.axis_point_m - V(0.1, 0.2, 0);
+  EXPECT_NEAR((offset - offset.dot(V::UnitY()) * V::UnitY()).norm(), 0.0, 1e-9);
 }
 
 }  // namespace

@@ -151,7 +151,7 @@ double tolerance(const json& input) {
 struct State {
   contact::ContactRelation relation;
   contact::RelationAnalysis analysis;
-  std::optional<Eigen::Vector3d> grasped_position;
+  std::optional<Eigen::Isometry3d> world_T_grasped;
 };
 
 State read_state(const json& s, const std::string& path, const Models& models, double tol) {
@@ -165,7 +165,7 @@ State read_state(const json& s, const std::string& path, const Models& models, d
         pose(field(poses, "environment", path + ".poses"), path + ".poses.environment");
     st.relation = contact::detect_contacts(*models.grasped, world_T_grasped, *models.environment,
                                            world_T_environment, tol);
-    st.grasped_position = world_T_grasped.translation();
+    st.world_T_grasped = world_T_grasped;
   } else {
     const auto& contacts = field(s, "contacts", path);
     if (!contacts.is_array()) throw InputError(path + ".contacts: expected an array");
@@ -225,11 +225,11 @@ json analyze_states(const json& input, const std::string& base_dir) {
   }
   json transitions = json::array();
   for (size_t i = 0; i + 1 < read.size(); ++i) {
-    std::optional<Eigen::Vector3d> displacement;
-    if (read[i].grasped_position && read[i + 1].grasped_position)
-      displacement = *read[i + 1].grasped_position - *read[i].grasped_position;
+    std::optional<contact::DemonstratedMotion> motion;
+    if (read[i].world_T_grasped && read[i + 1].world_T_grasped)
+      motion = contact::DemonstratedMotion{*read[i].world_T_grasped, *read[i + 1].world_T_grasped};
     const auto plan = contact::plan_transition(read[i].relation, read[i].analysis, read[i + 1].relation,
-                                               read[i + 1].analysis, displacement);
+                                               read[i + 1].analysis, motion);
     transitions.push_back({{"from", i},
                            {"to", i + 1},
                            {"possible", plan.possible},
@@ -238,7 +238,9 @@ json analyze_states(const json& input, const std::string& base_dir) {
                            {"rotation_sub_skill", contact::to_string(plan.rotation_skill)},
                            {"translation_changes", changes_json(plan.translation_changes)},
                            {"rotation_changes", changes_json(plan.rotation_changes)},
-                           {"direction", vec_json(plan.direction)}});
+                           {"direction", vec_json(plan.direction)},
+                           {"rotation_axis", vec_json(plan.rotation_axis)},
+                           {"axis_point", vec_json(plan.axis_point_m)}});
   }
   return {{"states", out_states}, {"transitions", transitions}};
 }

@@ -75,6 +75,26 @@ Eigen::MatrixXd normalized_rows(const std::vector<ContactElement>& contacts) {
   return rows;
 }
 
+namespace {
+
+// The span of the H-representation of the rotation projection (see axis_types).
+Eigen::MatrixXd rotation_constraints(const Eigen::MatrixXd& rows) {
+  const Eigen::MatrixXd a0 = rows.leftCols(3);
+  const Eigen::MatrixXd a1 = rows.rightCols(3);
+  const auto s = implicit_equalities(a1);
+  const Eigen::MatrixXd a1_s = select_rows(a1, s);
+  if (a1_s.rows() == 0) return Eigen::MatrixXd::Zero(3, 0);
+  return select_rows(a0, s).transpose() * null_space(a1_s.transpose());
+}
+
+}  // namespace
+
+Eigen::MatrixXd both_way_axes(const std::vector<ContactElement>& contacts) {
+  const Eigen::MatrixXd g = rotation_constraints(normalized_rows(contacts));
+  if (g.cols() == 0) return Eigen::MatrixXd::Identity(3, 3);
+  return null_space(g.transpose());
+}
+
 AxisTypes axis_types(const Eigen::MatrixXd& rows) {
   // The possible rotations are the projection P of the motion cone onto T0 (thesis 2.5.2,
   // eq. 2.13-2.14). Its H-representation comes from the combinations y >= 0 that cancel the
@@ -89,12 +109,8 @@ AxisTypes axis_types(const Eigen::MatrixXd& rows) {
     t.type1 = 3;
     return t;
   }
-  const Eigen::MatrixXd a0 = rows.leftCols(3);
-  const Eigen::MatrixXd a1 = rows.rightCols(3);
-  const auto s = implicit_equalities(a1);
-  const Eigen::MatrixXd a1_s = select_rows(a1, s);
-  const Eigen::MatrixXd a0_s = select_rows(a0, s);
-  const int rank_h = a1_s.rows() == 0 ? 0 : numerical_rank(a0_s.transpose() * null_space(a1_s.transpose()));
+  const Eigen::MatrixXd g = rotation_constraints(rows);
+  const int rank_h = g.cols() == 0 ? 0 : numerical_rank(g);
   const Eigen::MatrixXd b = select_rows(rows, implicit_equalities(rows));
   const Eigen::MatrixXd span_c = null_space(b);
   const int dim_p = numerical_rank(span_c.topRows(3));

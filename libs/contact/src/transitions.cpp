@@ -1,6 +1,7 @@
 #include "mitori/contact/transitions.hpp"
 
 #include <Eigen/Geometry>
+#include <Eigen/QR>
 #include <Eigen/SVD>
 
 #include <algorithm>
@@ -156,6 +157,34 @@ Eigen::Vector3d free_part(const std::vector<Eigen::Vector3d>& normals, const Eig
   return basis * (basis.transpose() * v);
 }
 
+void rotation_axis(const ContactRelation& before, const std::optional<DemonstratedMotion>& motion,
+                   TransitionPlan& p) {
+  if (motion) {
+    // The relative motion x -> R x + t of the demonstration: its axis, and the point on the
+    // axis closest to the origin, (I - R) c = t projected off the axis (least squares).
+    const Eigen::Isometry3d rel = motion->world_T_after * motion->world_T_before.inverse();
+    const Eigen::AngleAxisd aa(rel.linear());
+    if (std::abs(aa.angle()) > 1e-9) {
+      p.rotation_axis = aa.axis();
+      const Eigen::Matrix3d m = Eigen::Matrix3d::Identity() - rel.linear();
+      const Eigen::Vector3d t = rel.translation() - aa.axis().dot(rel.translation()) * aa.axis();
+      p.axis_point_m = m.completeOrthogonalDecomposition().solve(t);
+      return;
+    }
+  }
+  std::vector<ContactElement> regular;
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const auto& c : before.contacts) {
+    if (c.singular_group >= 0) continue;
+    regular.push_back(c.element);
+    centroid += c.element.point;
+  }
+  const Eigen::MatrixXd axes = both_way_axes(regular);
+  if (axes.cols() != 1) return;  // no single axis: the contacts alone do not decide it
+  p.rotation_axis = axes.col(0).normalized();
+  p.axis_point_m = regular.empty() ? centroid : Eigen::Vector3d(centroid / static_cast<double>(regular.size()));
+}
+
 }  // namespace
 
 StateDofs state_dofs(const RelationAnalysis& a) {
@@ -212,8 +241,10 @@ bool transition_possible(const ContactRelation& a_rel, const ContactRelation& b_
 
 TransitionPlan plan_transition(const ContactRelation& before, const RelationAnalysis& before_dofs,
                                const ContactRelation& after, const RelationAnalysis& after_dofs,
-                               const std::optional<Eigen::Vector3d>& displacement_m) {
+                               const std::optional<DemonstratedMotion>& motion) {
   TransitionPlan p;
+  std::optional<Eigen::Vector3d> displacement_m;
+  if (motion) displacement_m = motion->world_T_after.translation() - motion->world_T_before.translation();
   p.possible = transition_possible(before, after);
   const StateDofs b = state_dofs(before_dofs);
   const StateDofs a = state_dofs(after_dofs);
@@ -256,6 +287,9 @@ TransitionPlan plan_transition(const ContactRelation& before, const RelationAnal
       }
     }
   }
+  const bool rotation_skill = p.rotation_skill == SubSkill::kMakeContactRotation ||
+                             p.rotation_skill == SubSkill::kSlideRotation;
+  if (rotation_skill) rotation_axis(before, motion, p);
   return p;
 }
 

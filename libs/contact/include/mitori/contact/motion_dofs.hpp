@@ -75,4 +75,9 @@ Eigen::MatrixXd normalized_rows(const std::vector<ContactElement>& contacts);
 // Rotation axis types of the motion cone {T : A T >= 0}, A = [A0 | A1] (N x 6).
 AxisTypes axis_types(const Eigen::MatrixXd& rows);
 
+// Unit axis directions about which the grasped object can turn both ways (the type 1 axes;
+// thesis 5.4.2 takes the rotation sub-skill's axis from them), as the columns of a 3 x k
+// matrix, k = axis_types(...).type1.
+Eigen::MatrixXd both_way_axes(const std::vector<ContactElement>& contacts);
+
 }  // namespace mitori::contact

@@ -93,12 +93,22 @@ struct TransitionPlan {
   // only takes its sign from it); without it, the formula's direction points into the new
   // contacts.
   Eigen::Vector3d direction = Eigen::Vector3d::Zero();
+  // For a rotation sub-skill (5.4): the rotation axis (unit) and a point on it, or zero.
+  // From the demonstrated rotation when the poses are known, else the single both-ways axis
+  // of the current contacts through their centroid (the contact point for one contact, 5.4.1).
+  Eigen::Vector3d rotation_axis = Eigen::Vector3d::Zero();
+  Eigen::Vector3d axis_point_m = Eigen::Vector3d::Zero();
 };
 
-// Plans the transition from `before` to `after`. `displacement_m` is the grasped object's
-// motion between the two states in the demonstration, when known.
+// The grasped object's poses in the two states of a demonstration.
+struct DemonstratedMotion {
+  Eigen::Isometry3d world_T_before;
+  Eigen::Isometry3d world_T_after;
+};
+
+// Plans the transition from `before` to `after`, using the demonstrated motion when known.
 TransitionPlan plan_transition(const ContactRelation& before, const RelationAnalysis& before_dofs,
                                const ContactRelation& after, const RelationAnalysis& after_dofs,
-                               const std::optional<Eigen::Vector3d>& displacement_m = std::nullopt);
+                               const std::optional<DemonstratedMotion>& motion = std::nullopt);
 
 }  // namespace mitori::contact
