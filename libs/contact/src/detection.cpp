@@ -99,8 +99,12 @@ class Detector {
         if (a_is_grasped && !v_convex && w_convex) continue;
         if (!a_is_grasped && environment_vertices_done_.contains(env_vertex)) continue;
         environment_vertices_done_.insert(env_vertex);
-        const int group = v_convex && w_convex ? next_group_++ : -1;
+        const bool singular = v_convex && w_convex;
+        const int group = singular ? next_group_++ : -1;
         for (int f : b.model.vertex_faces[wi]) {
+          // In a corner every face around it holds the vertex; at a saddle (a hole's rim)
+          // only the faces the vertex's solid lies against.
+          if (!singular && !adjacent(a, b, f, v, V::Zero())) continue;
           const auto [gf, ef] = feature(f);
           add(type, v, b.normals[static_cast<size_t>(f)], gf, ef, group);
         }
@@ -139,17 +143,20 @@ class Detector {
   }
 
   // Is the solid of `owner` (the vertex's model) adjacent to face f of `other` near x: do
-  // points just outside f, a little way into f from the edge, lie inside `owner`? Three
-  // directions within the face are tried, so a contact that covers only part of the face's
-  // corner is still found.
+  // points just outside f, a little way into f from the edge (or vertex) at x, lie inside
+  // `owner`? Three directions within the face are tried, so a contact that covers only part of
+  // the face's corner is still found.
   bool adjacent(const WorldModel& owner, const WorldModel& other, int f, const V& x,
                 const V& edge_dir) const {
     const V& n = other.normals[static_cast<size_t>(f)];
-    V u = n.cross(edge_dir).normalized();
     const auto& idx = other.model.faces[static_cast<size_t>(f)].vertices;
     V centroid = V::Zero();
     for (int i : idx) centroid += other.vertices[static_cast<size_t>(i)];
     centroid /= static_cast<double>(idx.size());
+    // From an edge: across it into the face; from a vertex (no edge): toward the centroid.
+    V u = edge_dir.isZero() ? V(centroid - x - n.dot(centroid - x) * n) : V(n.cross(edge_dir));
+    if (u.norm() < 1e-12) return false;
+    u.normalize();
     if (u.dot(centroid - x) < 0) u = -u;
     const double step = 20 * tol_;
     for (double angle : {0.0, 0.7853981633974483, -0.7853981633974483}) {
