@@ -77,8 +77,10 @@ profiles:
     description: reliable, none lost, ordered by the writer
     # max_blocking_time 1 s: a full reader makes the planner wait rather than drop a command.
     reliability: {kind: reliable, max_blocking_time: 1s}
-    # keep_all with a cap: nothing is overwritten, yet a dead reader cannot grow memory
-    # without bound (the writer blocks, then fails with a timeout it can report).
+    # keep_all: nothing is overwritten. The cap bounds the reader's memory (Cyclone applies
+    # resource limits in the reader history only); a writer whose reader is full or gone keeps
+    # its unacknowledged samples up to the WhcHigh watermark (500 kB), then dds_write blocks up
+    # to max_blocking_time and fails with a timeout the planner reports.
     history: keep_all
     resource_limits: {max_samples: 256, max_instances: unlimited, max_samples_per_instance: 256}
     # Volatile: a restarted executor must not replay old commands (the same reason ROS 2

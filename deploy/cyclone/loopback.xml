@@ -24,6 +24,9 @@
       <SynchronousDeliveryPriorityThreshold>1</SynchronousDeliveryPriorityThreshold>
       <!-- Room for a few 600 KB depth frames in flight (the OS default is ~208 KB). -->
       <SocketReceiveBufferSize min="default" max="4MB"/>
+      <!-- A deleted reliable writer waits this long for acknowledgements of what it wrote
+           last (default 1 s); a stopping service must be gone within 1 s. -->
+      <WriterLingerDuration>200 ms</WriterLingerDuration>
     </Internal>
   </Domain>
 </CycloneDDS>

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <future>
 #include <condition_variable>
 #include <mutex>
 #include <thread>
@@ -195,6 +196,99 @@ TEST(Dispatcher, AHandlerThatThrowsIsCountedAndDoesNotStopIt) {
   ASSERT_TRUE(w.write(s));
   EXPECT_TRUE(mesh::wait_until([&] { return calls == 2; }, 5s));
   EXPECT_EQ(d.last_handler_error(), "bad sample");
+}
+
+TEST(Dispatcher, ABatchIsDeliveredWhole) {
+  // Three samples arrive in one batch; the first handler call throws, the others still run.
+  const mesh::Participant pp(test_domain(), shipped_qos());
+  mesh::Writer<mitori_skill_SubSkillCommand> w(pp, "skill_command");
+  mesh::Reader<mitori_skill_SubSkillCommand> r(pp, "skill_command");
+  ASSERT_TRUE(w.wait_for_readers(1, 5s));
+  mitori_skill_SubSkillCommand cmd{};
+  for (uint64_t id = 1; id <= 3; ++id) {
+    cmd.command_id = id;
+    ASSERT_TRUE(w.write(cmd));
+  }
+  size_t seen = 0;  // all three are in the reader before the dispatcher starts
+  ASSERT_TRUE(mesh::wait_until([&] { return (seen += r.read().size()) == 3; }, 5s));
+  std::atomic<int> calls{0};
+  mesh::Dispatcher d(pp);
+  d.on_data<mitori_skill_SubSkillCommand>(r, [&](const auto& c, const auto&) {
+    ++calls;
+    if (c.command_id == 1) throw std::runtime_error("first");
+  });
+  d.start();
+  EXPECT_TRUE(mesh::wait_until([&] { return calls == 3; }, 5s)) << calls;
+  EXPECT_EQ(d.handler_errors(), 1u);
+}
+
+TEST(Dispatcher, StopsWhileAReaderIsFlooded) {
+  const mesh::Participant pp(test_domain(), shipped_qos());
+  mesh::Writer<mitori_bench_Payload> w(pp, "bench_stream", {"state_stream"});
+  mesh::Reader<mitori_bench_Payload> r(pp, "bench_stream", {"state_stream"});
+  auto d = std::make_unique<mesh::Dispatcher>(pp);
+  std::atomic<int> calls{0};
+  d->on_data<mitori_bench_Payload>(r, [&](const auto&, const auto&) {
+    ++calls;
+    std::this_thread::sleep_for(200us);  // slower than the writer
+  });
+  d->start();
+  ASSERT_TRUE(w.wait_for_readers(1, 5s));
+  std::atomic<bool> flooding{true};
+  std::thread writer([&] {
+    mitori_bench_Payload p{};
+    while (flooding) {
+      ++p.seq;
+      static_cast<void>(w.write(p));
+    }
+  });
+  ASSERT_TRUE(mesh::wait_until([&] { return calls > 100; }, 5s));
+  auto stopped = std::async(std::launch::async, [&] { d->stop(); });
+  const bool in_time = stopped.wait_for(5s) == std::future_status::ready;
+  flooding = false;
+  writer.join();
+  EXPECT_TRUE(in_time) << "stop() did not return while data kept arriving";
+  stopped.wait();
+}
+
+TEST(Reader, ReadWaitsForSamplesNotReadBefore) {
+  const mesh::Participant pp(test_domain(), shipped_qos());
+  mesh::Writer<mitori_task_TaskModel> w(pp, "task_model");
+  mesh::Reader<mitori_task_TaskModel> r(pp, "task_model");
+  ASSERT_TRUE(w.wait_for_readers(1, 5s));
+  mitori_task_TaskModel m{};
+  idl::copy_bounded(m.task_id, "t");
+  ASSERT_TRUE(w.write(m));
+  EXPECT_EQ(r.read(5s).size(), 1u);
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_TRUE(r.read(100ms).empty());  // the sample is still there, but already read
+  EXPECT_GE(std::chrono::steady_clock::now() - t0, 90ms);
+  EXPECT_EQ(r.take().size(), 1u);       // and take still gets it
+}
+
+TEST(Reader, TakeLatestIntoCanTakeOneInstance) {
+  const mesh::Participant pp(test_domain(), shipped_qos());
+  mesh::Writer<mitori_control_HandState> w(pp, "hand_state");
+  mesh::Reader<mitori_control_HandState> r(pp, "hand_state");
+  ASSERT_TRUE(w.wait_for_readers(1, 5s));
+  mitori_control_HandState right{};
+  right.hand_id = 0;
+  right.stamp.seq = 10;
+  mitori_control_HandState left{};
+  left.hand_id = 1;
+  left.stamp.seq = 20;
+  ASSERT_TRUE(w.write(right));
+  ASSERT_TRUE(w.write(left));
+  size_t seen = 0;
+  ASSERT_TRUE(mesh::wait_until([&] { return (seen += r.read().size()) == 2; }, 5s));
+  mitori_control_HandState out{};
+  mesh::SampleInfo info{};
+  ASSERT_TRUE(r.take_latest_into(out, info, &left));
+  EXPECT_EQ(out.hand_id, 1u);
+  EXPECT_EQ(out.stamp.seq, 20u);
+  ASSERT_TRUE(r.take_latest_into(out, info, &right));  // the other hand's state was kept
+  EXPECT_EQ(out.stamp.seq, 10u);
+  EXPECT_FALSE(r.take_latest_into(out, info));
 }
 
 TEST(Reader, TakeWaitsUpToTheTimeoutAndReturnsTheLoan) {

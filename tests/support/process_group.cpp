@@ -52,6 +52,9 @@ pid_t ProcessGroup::spawn(const std::string& name, const std::vector<std::string
     ::sigprocmask(SIG_SETMASK, &none, nullptr);
     ::dup2(log_fd, STDOUT_FILENO);
     ::dup2(log_fd, STDERR_FILENO);
+    // Cyclone's sockets are not close-on-exec: without this the child would hold the test's
+    // DDS ports open.
+    ::close_range(3, ~0U, 0);
     ::execv(args[0], args.data());
     ::_exit(127);
   }

@@ -1,7 +1,8 @@
 // Starts real service processes for system tests and always reaps them: on destruction
 // (test passed or failed) every child still running gets SIGTERM, then SIGKILL; and every
 // child is started with PR_SET_PDEATHSIG, so it dies with the test process even when CTest
-// kills that on a timeout.
+// kills that on a timeout. Spawn from the main thread: PR_SET_PDEATHSIG fires when the thread
+// that forked exits, not only the process.
 #pragma once
 
 #include <sys/types.h>

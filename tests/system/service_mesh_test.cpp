@@ -208,6 +208,15 @@ TEST_F(ServiceMesh, UsageAndConfigErrorsExitWithTwoAndSayWhy) {
   const pid_t flag = processes_.spawn("monitor", {MITORI_FRAME_MONITOR_BIN, "--domian", "3"});
   EXPECT_EQ(processes_.wait_exit(flag, 5000ms), 2);
 
+  // A Cyclone config for another domain would be ignored by Cyclone: refused instead.
+  const std::string other_domain = (logs_ / "other-domain.xml").string();
+  std::ofstream(other_domain) << "<CycloneDDS><Domain id=\"231\"></Domain></CycloneDDS>\n";
+  const pid_t wrong = processes_.spawn(
+      "source", {MITORI_FRAME_SOURCE_BIN, "--domain", std::to_string(test_domain()), "--dds-config",
+                 other_domain});
+  EXPECT_EQ(processes_.wait_exit(wrong, 5000ms), 2);
+  EXPECT_THAT(processes_.log_of("source"), ::testing::HasSubstr("would ignore this file"));
+
   const pid_t help = processes_.spawn("help", {MITORI_FRAME_MONITOR_BIN, "--help"});
   EXPECT_EQ(processes_.wait_exit(help, 5000ms), 0);
   EXPECT_THAT(processes_.log_of("help"), ::testing::HasSubstr("--domain"));

@@ -131,6 +131,41 @@ profiles:
   EXPECT_TRUE(set.contains("extra"));
 }
 
+TEST(QosProfiles, AnOverrideOfOneLimitKeepsTheOthers) {
+  ProfileSet set = parse(R"(
+profiles:
+  p:
+    history: keep_all
+    resource_limits: {max_samples: 256, max_instances: 8, max_samples_per_instance: 64}
+    durability_service: {history: {kind: keep_last, depth: 3}, resource_limits: {max_samples: 30}}
+)");
+  set.apply_overrides_text(
+      "profiles:\n  p:\n    resource_limits: {max_samples: 512}\n"
+      "    durability_service: {service_cleanup_delay: 1s}\n",
+      "site.yaml");
+  const Policies& w = set.resolve("p", Role::kWriter);
+  EXPECT_EQ(w.resource_limits, (ResourceLimits{512, 8, 64}));
+  EXPECT_EQ(w.durability_service.history.depth, 3);
+  EXPECT_EQ(w.durability_service.resource_limits.max_samples, 30);
+  EXPECT_EQ(w.durability_service.service_cleanup_delay, 1s);
+}
+
+TEST(QosProfiles, DurabilityServiceIsAWriterPolicy) {
+  const ProfileSet set = parse(
+      "profiles:\n  p:\n    durability: transient_local\n"
+      "    durability_service: {history: {kind: keep_last, depth: 4}}\n");
+  EXPECT_EQ(set.resolve("p", Role::kWriter).durability_service.history.depth, 4);
+  EXPECT_EQ(set.resolve("p", Role::kReader).durability_service, default_policies(Role::kReader).durability_service);
+  expect_config_error([] { parse("profiles:\n  p:\n    reader: {durability_service: {}}\n"); },
+                      {"reader.durability_service", "writer policy"});
+  expect_config_error(
+      [] {
+        parse("profiles:\n  p:\n    durability_service: {history: {kind: keep_last, depth: 9},"
+              " resource_limits: {max_samples_per_instance: 2}}\n");
+      },
+      {"durability_service.history.depth 9", "max_samples_per_instance 2"});
+}
+
 TEST(QosProfiles, UnknownProfileIsAnErrorNamingKnownOnes) {
   const ProfileSet set = parse("profiles:\n  known: {}\n");
   expect_config_error([&] { set.resolve("nope", Role::kWriter); }, {"nope", "known"});

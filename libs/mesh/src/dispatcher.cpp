@@ -1,6 +1,7 @@
 #include "mitori/mesh/dispatcher.hpp"
 
 #include <array>
+#include <vector>
 
 namespace mitori::mesh {
 
@@ -29,18 +30,35 @@ void Dispatcher::add_data(dds_entity_t reader, std::function<void()> drain) {
 
 void Dispatcher::add_status(dds_entity_t entity, Side side, StatusHandler handler) {
   // An entity attached to a waitset triggers when a status in its mask changes; the mask was
-  // set when the reader or writer was created.
-  attach(entity, [entity, side, h = std::move(handler)] { take_status_events(entity, side, h); });
+  // set when the reader or writer was created. Every event is delivered even if the handler
+  // throws on an earlier one (taking the status resets all its bits at once).
+  attach(entity, [this, entity, side, h = std::move(handler)] {
+    std::vector<StatusEvent> events;
+    take_status_events(entity, side, [&](const StatusEvent& e) { events.push_back(e); });
+    for (const auto& e : events) guarded([&] { h(e); });
+  });
+}
+
+void Dispatcher::guarded(const std::function<void()>& fn) {
+  try {
+    fn();
+  } catch (const std::exception& e) {
+    ++handler_errors_;
+    std::lock_guard lock(error_mutex_);
+    last_error_ = e.what();
+  }
 }
 
 void Dispatcher::start() {
   if (running()) return;
+  stopping_ = false;
   MITORI_DDS(dds_set_guardcondition(stop_guard_.get(), false));
   thread_ = std::thread([this] { run(); });
 }
 
 void Dispatcher::stop() {
   if (!running()) return;
+  stopping_ = true;
   static_cast<void>(dds_set_guardcondition(stop_guard_.get(), true));
   thread_.join();
 }
@@ -52,22 +70,16 @@ std::string Dispatcher::last_handler_error() const {
 
 void Dispatcher::run() {
   std::array<dds_attach_t, 32> triggered{};
-  for (;;) {
+  while (!stopping_) {
     const dds_return_t n =
         dds_waitset_wait(waitset_.get(), triggered.data(), triggered.size(), DDS_INFINITY);
     if (n < 0) return;  // the waitset is gone: the participant was deleted under us
-    for (int32_t i = 0; i < n && static_cast<size_t>(i) < triggered.size(); ++i) {
+    for (int32_t i = 0; i < n && static_cast<size_t>(i) < triggered.size() && !stopping_; ++i) {
       const dds_attach_t key = triggered[static_cast<size_t>(i)];
       if (key == 0) return;  // the stop guard
       auto it = entries_.find(key);
       if (it == entries_.end()) continue;
-      try {
-        it->second.on_trigger();
-      } catch (const std::exception& e) {
-        ++handler_errors_;
-        std::lock_guard lock(error_mutex_);
-        last_error_ = e.what();
-      }
+      guarded(it->second.on_trigger);
     }
   }
 }

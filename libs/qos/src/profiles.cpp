@@ -13,6 +13,30 @@ namespace mitori::qos {
 using detail::Context;
 using detail::fail;
 
+void ResourceLimitsPatch::merge(const ResourceLimitsPatch& later) {
+  if (later.max_samples) max_samples = later.max_samples;
+  if (later.max_instances) max_instances = later.max_instances;
+  if (later.max_samples_per_instance) max_samples_per_instance = later.max_samples_per_instance;
+}
+
+void ResourceLimitsPatch::apply_to(ResourceLimits& r) const {
+  if (max_samples) r.max_samples = *max_samples;
+  if (max_instances) r.max_instances = *max_instances;
+  if (max_samples_per_instance) r.max_samples_per_instance = *max_samples_per_instance;
+}
+
+void DurabilityServicePatch::merge(const DurabilityServicePatch& later) {
+  if (later.service_cleanup_delay) service_cleanup_delay = later.service_cleanup_delay;
+  if (later.history) history = later.history;
+  resource_limits.merge(later.resource_limits);
+}
+
+void DurabilityServicePatch::apply_to(DurabilityService& d) const {
+  if (service_cleanup_delay) d.service_cleanup_delay = *service_cleanup_delay;
+  if (history) d.history = *history;
+  resource_limits.apply_to(d.resource_limits);
+}
+
 void PolicyPatch::merge(const PolicyPatch& later) {
   auto take = [](auto& mine, const auto& theirs) {
     if (theirs) mine = theirs;
@@ -21,7 +45,7 @@ void PolicyPatch::merge(const PolicyPatch& later) {
   take(max_blocking_time, later.max_blocking_time);
   take(history, later.history);
   take(durability, later.durability);
-  take(durability_service, later.durability_service);
+  durability_service.merge(later.durability_service);
   take(deadline, later.deadline);
   take(latency_budget, later.latency_budget);
   take(lifespan, later.lifespan);
@@ -29,7 +53,7 @@ void PolicyPatch::merge(const PolicyPatch& later) {
   take(lease_duration, later.lease_duration);
   take(ownership, later.ownership);
   take(ownership_strength, later.ownership_strength);
-  take(resource_limits, later.resource_limits);
+  resource_limits.merge(later.resource_limits);
   take(transport_priority, later.transport_priority);
   take(destination_order, later.destination_order);
   take(autodispose_unregistered_instances, later.autodispose_unregistered_instances);
@@ -43,7 +67,7 @@ void PolicyPatch::apply_to(Policies& p) const {
   put(p.max_blocking_time, max_blocking_time);
   put(p.history, history);
   put(p.durability, durability);
-  put(p.durability_service, durability_service);
+  durability_service.apply_to(p.durability_service);
   put(p.deadline, deadline);
   put(p.latency_budget, latency_budget);
   put(p.lifespan, lifespan);
@@ -51,7 +75,7 @@ void PolicyPatch::apply_to(Policies& p) const {
   put(p.lease_duration, lease_duration);
   put(p.ownership, ownership);
   put(p.ownership_strength, ownership_strength);
-  put(p.resource_limits, resource_limits);
+  resource_limits.apply_to(p.resource_limits);
   put(p.transport_priority, transport_priority);
   put(p.destination_order, destination_order);
   put(p.autodispose_unregistered_instances, autodispose_unregistered_instances);
@@ -170,8 +194,8 @@ History parse_history(const Context& c, const YAML::Node& n) {
   return h;
 }
 
-ResourceLimits parse_resource_limits(const Context& c, const YAML::Node& n) {
-  ResourceLimits r;
+ResourceLimitsPatch parse_resource_limits(const Context& c, const YAML::Node& n) {
+  ResourceLimitsPatch r;
   for_each_field(c, n, {"max_samples", "max_instances", "max_samples_per_instance"},
                  [&](const std::string& key, const YAML::Node& v) {
                    const int32_t value = parse_limit(c.child(key), v);
@@ -182,8 +206,10 @@ ResourceLimits parse_resource_limits(const Context& c, const YAML::Node& n) {
   return r;
 }
 
+// Policies Cyclone applies to writers only (durability_service is not in its reader QoS mask).
 const std::set<std::string> kWriterOnly = {"lifespan", "ownership_strength", "transport_priority",
-                                           "autodispose_unregistered_instances"};
+                                           "autodispose_unregistered_instances",
+                                           "durability_service"};
 
 const std::set<std::string> kPolicyFields = {
     "reliability",        "history",         "durability",
@@ -214,16 +240,15 @@ void parse_policy(const Context& c, const std::string& key, const YAML::Node& v,
     p.durability = parse_enum<Durability>(
         c, v, {{"volatile", Durability::kVolatile}, {"transient_local", Durability::kTransientLocal}});
   } else if (key == "durability_service") {
-    DurabilityService ds;
+    DurabilityServicePatch& ds = p.durability_service;
     for_each_field(c, v, {"service_cleanup_delay", "history", "resource_limits"},
                    [&](const std::string& k, const YAML::Node& x) {
                      if (k == "service_cleanup_delay")
                        ds.service_cleanup_delay = parse_duration(c.child(k), x);
                      if (k == "history") ds.history = parse_history(c.child(k), x);
                      if (k == "resource_limits")
-                       ds.resource_limits = parse_resource_limits(c.child(k), x);
+                       ds.resource_limits.merge(parse_resource_limits(c.child(k), x));
                    });
-    p.durability_service = ds;
   } else if (key == "deadline") {
     p.deadline = parse_duration(c, v);
   } else if (key == "latency_budget") {
@@ -245,7 +270,7 @@ void parse_policy(const Context& c, const std::string& key, const YAML::Node& v,
   } else if (key == "ownership_strength") {
     p.ownership_strength = parse_int(c, v, INT32_MIN, INT32_MAX);
   } else if (key == "resource_limits") {
-    p.resource_limits = parse_resource_limits(c, v);
+    p.resource_limits.merge(parse_resource_limits(c, v));
   } else if (key == "transport_priority") {
     p.transport_priority = parse_int(c, v, INT32_MIN, INT32_MAX);
   } else if (key == "destination_order") {
@@ -316,6 +341,13 @@ void check_consistent(const ProfileSpec& spec, Role role, const Policies& p) {
     throw ConfigError(where + "resource_limits.max_samples " + std::to_string(rl.max_samples) +
                       " is below max_samples_per_instance " +
                       std::to_string(rl.max_samples_per_instance));
+  const auto& ds = p.durability_service;
+  if (role == Role::kWriter && ds.history.kind == HistoryKind::kKeepLast &&
+      ds.resource_limits.max_samples_per_instance != kUnlimited &&
+      ds.history.depth > ds.resource_limits.max_samples_per_instance)
+    throw ConfigError(where + "durability_service.history.depth " + std::to_string(ds.history.depth) +
+                      " exceeds durability_service.resource_limits.max_samples_per_instance " +
+                      std::to_string(ds.resource_limits.max_samples_per_instance));
   if (p.liveliness != Liveliness::kAutomatic && p.lease_duration == kInfinite)
     throw ConfigError(where + "liveliness " + to_string(p.liveliness) +
                       " with an infinite lease_duration is never checked; give a lease");
@@ -412,6 +444,7 @@ void ProfileSet::resolve_all() {
         p.ownership_strength = defaults.ownership_strength;
         p.transport_priority = defaults.transport_priority;
         p.autodispose_unregistered_instances = defaults.autodispose_unregistered_instances;
+        p.durability_service = defaults.durability_service;
       }
       check_consistent(spec, role, p);
       (role == Role::kWriter ? writer : reader)[name] = p;

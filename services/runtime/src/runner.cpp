@@ -7,6 +7,9 @@
 #include <cstdlib>
 #include <ctime>
 #include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
 
 #include "health.hpp"
 #include "mitori/mesh/error.hpp"
@@ -68,12 +71,43 @@ ServiceHealth current_health(const Service& service, const mesh::Dispatcher& dis
   return h;
 }
 
-// Runs the service's lifecycle with the participant up. Returns the exit code.
-int run_lifecycle(const CommonOptions& opt, spdlog::logger& log, Service& service) {
+// After the first stop signal: a second one ends the process at once, and if the clean stop
+// hangs anyway (a handler that does not return), SIGALRM ends it after a grace period.
+void arm_forced_exit() {
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  const sigset_t signals = stop_signals();
+  pthread_sigmask(SIG_UNBLOCK, &signals, nullptr);
+  alarm(3);
+}
+
+// A Cyclone config whose <Domain id="..."> names another domain is silently ignored by
+// Cyclone (defaults are used instead); refuse it at start-up.
+void check_domain_of(const std::string& file, int domain) {
+  std::ifstream in(file);
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  const std::string text = buffer.str();
+  static const std::regex domain_re(R"re(<Domain\s+[Ii]d\s*=\s*"([^"]*)")re");
+  for (std::sregex_iterator it(text.begin(), text.end(), domain_re), end; it != end; ++it) {
+    const std::string id = (*it)[1].str();
+    if (id == "any" || id == std::to_string(domain)) return;
+  }
+  if (std::regex_search(text, domain_re))
+    throw ConfigError(file + ": no <Domain id=\"any\"> or id=\"" + std::to_string(domain) +
+                      "\": Cyclone would ignore this file for domain " + std::to_string(domain));
+}
+
+// Runs the service's lifecycle with the participant up and destroys the service before the
+// participant, so its readers and writers go first. Returns the exit code.
+int run_lifecycle(const CommonOptions& opt, spdlog::logger& log, std::unique_ptr<Service> owned) {
+  Service& service = *owned;
   const auto qos_config = qos::QosConfig::load_default(opt.qos_overrides);
   mesh::ParticipantOptions popt;
-  if (!opt.dds_config.empty())
+  if (!opt.dds_config.empty()) {
+    check_domain_of(opt.dds_config, opt.domain);
     popt.cyclone_config = "file://" + std::filesystem::absolute(opt.dds_config).string();
+  }
   const mesh::Participant participant(static_cast<dds_domainid_t>(opt.domain), qos_config, popt);
   const std::string host = hostname();
   HealthReporter health(participant, opt.name, host);
@@ -93,6 +127,7 @@ int run_lifecycle(const CommonOptions& opt, spdlog::logger& log, Service& servic
     service.activate();
   } catch (const std::exception& e) {
     dispatcher.stop();
+    owned.reset();
     log.error("start-up failed: {}", e.what());
     report(mitori_system_SERVICE_FAILED, std::string("start-up failed: ") + e.what());
     return 2;
@@ -124,6 +159,7 @@ int run_lifecycle(const CommonOptions& opt, spdlog::logger& log, Service& servic
       const int sig = sigtimedwait(&signals, nullptr, &wait);
       if (sig == SIGINT || sig == SIGTERM) {
         log.info("{} received, stopping", sig == SIGINT ? "SIGINT" : "SIGTERM");
+        arm_forced_exit();
         break;
       }
     }
@@ -140,6 +176,7 @@ int run_lifecycle(const CommonOptions& opt, spdlog::logger& log, Service& servic
     exit_code = 1;
   }
   dispatcher.stop();  // before the service's readers go away
+  owned.reset();       // and they go before the participant
   log.info("stopped");
   return exit_code;
 }
@@ -147,8 +184,10 @@ int run_lifecycle(const CommonOptions& opt, spdlog::logger& log, Service& servic
 }  // namespace
 
 int run(int argc, char** argv, const ServiceInfo& info, const ServiceFactory& make_service) {
-  // Block the stop signals before Cyclone starts its threads, so they are only ever taken
-  // by the runner's sigtimedwait and never interrupt a DDS thread.
+  // Block the stop signals before any thread starts (the dispatcher's, spdlog's, the
+  // service's; Cyclone blocks signals in its own threads), so they are only ever taken by the
+  // runner's sigtimedwait. Child processes a service starts inherit the mask: unblock
+  // SIGINT/SIGTERM in them before exec.
   const sigset_t signals = stop_signals();
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
 
@@ -193,7 +232,7 @@ int run(int argc, char** argv, const ServiceInfo& info, const ServiceFactory& ma
     ConfigMap config = ConfigMap::load(opt.config);
     std::unique_ptr<Service> service = make_service(config);
     config.finish();
-    return run_lifecycle(opt, *log, *service);
+    return run_lifecycle(opt, *log, std::move(service));
   } catch (const std::exception& e) {
     // Everything that escapes the lifecycle happened while setting up (a config or QoS file,
     // the Cyclone config, the participant): the running loop reports its own failures.

@@ -27,27 +27,27 @@ class Dispatcher {
   // (declare the dispatcher after them).
   ~Dispatcher();
 
-  // Calls `handler` for every valid sample the reader receives (taken, in arrival order).
-  // Register before start().
+  // Calls `handler` for every valid sample the reader receives (taken in the reader's order:
+  // per instance, oldest first). A handler that throws is counted and the rest of the batch
+  // still delivered. Register before start(); the reader is then the dispatcher's alone.
   template <class T>
   void on_data(Reader<T>& reader, std::function<void(const T&, const SampleInfo&)> handler) {
-    on_samples<T>(reader, [h = std::move(handler)](Samples<T>& batch) {
+    on_samples<T>(reader, [this, h = std::move(handler)](Samples<T>& batch) {
       for (auto s : batch) {
-        if (s.valid()) h(s.data, s.info);
+        if (s.valid()) guarded([&] { h(s.data, s.info); });
       }
     });
   }
 
   // Calls `handler` with each batch taken, invalid samples (dispose, unregister) included.
+  // One batch per wake-up: the read condition stays triggered while data remains, so a busy
+  // reader cannot starve the others or keep stop() from being seen.
   template <class T>
   void on_samples(Reader<T>& reader, std::function<void(Samples<T>&)> handler) {
     Reader<T>* r = &reader;
     add_data(reader.handle(), [r, h = std::move(handler)] {
-      for (;;) {
-        auto batch = r->take();
-        if (batch.empty()) return;
-        h(batch);
-      }
+      auto batch = r->take();
+      if (!batch.empty()) h(batch);
     });
   }
 
@@ -76,6 +76,8 @@ class Dispatcher {
   };
 
   void add_data(dds_entity_t reader, std::function<void()> drain);
+  // Runs fn, counting and keeping the message of anything it throws.
+  void guarded(const std::function<void()>& fn);
   void add_status(dds_entity_t entity, Side side, StatusHandler handler);
   void run();
   dds_attach_t attach(dds_entity_t condition, std::function<void()> on_trigger);
@@ -85,6 +87,7 @@ class Dispatcher {
   std::map<dds_attach_t, Entry> entries_;
   dds_attach_t next_key_ = 1;
   std::thread thread_;
+  std::atomic<bool> stopping_{false};
   std::atomic<uint64_t> handler_errors_{0};
   mutable std::mutex error_mutex_;
   std::string last_error_;

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cstddef>
 #include <cstdio>
@@ -45,7 +46,7 @@ class Samples {
     std::array<T, kMaxBatch> samples{};
     std::array<void*, kMaxBatch> ptrs{};
     std::array<SampleInfo, kMaxBatch> infos{};
-    bool out = false;
+    std::atomic<bool> out{false};  // a Samples is alive: the buffers are lent out
 
     Buffers() {
       for (size_t i = 0; i < kMaxBatch; ++i) ptrs[i] = &samples[i];
@@ -75,10 +76,12 @@ class Samples {
 
   Samples(const Samples&) = delete;
   Samples& operator=(const Samples&) = delete;
-  Samples(Samples&& o) noexcept : buffers_(std::exchange(o.buffers_, nullptr)), count_(o.count_) {}
+  Samples(Samples&& o) noexcept
+      : buffers_(std::exchange(o.buffers_, nullptr)), count_(std::exchange(o.count_, 0)) {}
   Samples& operator=(Samples&&) = delete;
+  // Must not outlive the Reader it came from.
   ~Samples() {
-    if (buffers_ != nullptr) buffers_->out = false;
+    if (buffers_ != nullptr) buffers_->out.store(false, std::memory_order_release);
   }
 
   size_t size() const { return count_; }
@@ -90,12 +93,15 @@ class Samples {
  private:
   template <idl::TopicData U>
   friend class Reader;
-  Samples(Buffers* b, size_t n) : buffers_(b), count_(n) { b->out = true; }
+  // The caller has already marked the buffers as lent out.
+  Samples(Buffers* b, size_t n) : buffers_(b), count_(n) {}
 
   Buffers* buffers_;
   size_t count_;
 };
 
+// One consumer at a time: a reader handed to a Dispatcher belongs to its thread. The Reader
+// must stay where it is while registered (it is neither copyable nor movable).
 template <idl::TopicData T>
 class Reader {
  public:
@@ -111,25 +117,37 @@ class Reader {
     MITORI_DDS(dds_set_status_mask(reader_.get(), kReaderStatusMask));
     // The read condition and waitset are for take/read with a timeout; they are children of
     // the reader and the participant and go with them.
-    data_condition_ = MITORI_DDS(dds_create_readcondition(reader_.get(), DDS_ANY_STATE));
-    waitset_ = Entity(MITORI_DDS(dds_create_waitset(participant.handle())));
-    MITORI_DDS(dds_waitset_attach(waitset_.get(), data_condition_, 0));
+    // take() waits for any sample; read() for samples not read yet (read leaves samples in
+    // the reader, so "any" would stay triggered for ever).
+    const dds_entity_t any = MITORI_DDS(dds_create_readcondition(reader_.get(), DDS_ANY_STATE));
+    const dds_entity_t unread = MITORI_DDS(dds_create_readcondition(
+        reader_.get(), DDS_NOT_READ_SAMPLE_STATE | DDS_ANY_VIEW_STATE | DDS_ANY_INSTANCE_STATE));
+    take_waitset_ = Entity(MITORI_DDS(dds_create_waitset(participant.handle())));
+    read_waitset_ = Entity(MITORI_DDS(dds_create_waitset(participant.handle())));
+    MITORI_DDS(dds_waitset_attach(take_waitset_.get(), any, 0));
+    MITORI_DDS(dds_waitset_attach(read_waitset_.get(), unread, 0));
   }
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
+  Reader(Reader&&) = delete;
+  Reader& operator=(Reader&&) = delete;
 
   // Takes up to `max` samples, waiting up to `timeout` for the first. Empty on timeout.
   Samples<T> take(std::chrono::nanoseconds timeout = std::chrono::nanoseconds(0),
                   size_t max = Samples<T>::kMaxBatch) {
     return fetch(true, timeout, max);
   }
-  // As take, but leaves the samples in the reader (marked read).
+  // As take, but only samples not read before, and leaves them in the reader (marked read).
   Samples<T> read(std::chrono::nanoseconds timeout = std::chrono::nanoseconds(0),
                   size_t max = Samples<T>::kMaxBatch) {
     return fetch(false, timeout, max);
   }
 
-  // Takes the newest valid sample into caller memory without allocating, for fixed-size types
-  // in real-time loops (the control types are fixed-size for this). Returns false when none.
-  bool take_latest_into(T& out, SampleInfo& info)
+  // Takes everything waiting and copies the newest valid sample (by source timestamp) into
+  // caller memory without allocating: for fixed-size types in real-time loops (the control
+  // types are fixed-size for this). With `key`, only that instance is taken (the others stay,
+  // e.g. the other hand's state). Returns false when there was none.
+  bool take_latest_into(T& out, SampleInfo& info, const T* key = nullptr)
     requires std::is_trivially_copyable_v<T>
   {
     if ((idl::TopicType<T>::descriptor().m_flagset & DDS_TOPIC_FIXED_SIZE) == 0)
@@ -139,16 +157,24 @@ class Reader {
     std::array<void*, 8> ptrs;
     std::array<SampleInfo, 8> infos;
     for (size_t i = 0; i < buf.size(); ++i) ptrs[i] = &buf[i];
+    dds_instance_handle_t instance = DDS_HANDLE_NIL;
+    if (key != nullptr) {
+      instance = dds_lookup_instance(reader_.get(), key);
+      if (instance == DDS_HANDLE_NIL) return false;  // nothing ever received for that key
+    }
     bool got = false;
     for (;;) {
-      const dds_return_t n = dds_take(reader_.get(), ptrs.data(), infos.data(), buf.size(),
-                                      static_cast<uint32_t>(buf.size()));
-      if (n < 0) throw DdsError("dds_take", n);  // only when the reader itself is gone
+      const auto cap = static_cast<uint32_t>(buf.size());
+      const dds_return_t n =
+          key != nullptr ? dds_take_instance(reader_.get(), ptrs.data(), infos.data(), buf.size(), cap, instance)
+                         : dds_take(reader_.get(), ptrs.data(), infos.data(), buf.size(), cap);
+      if (n < 0) throw DdsError(key != nullptr ? "dds_take_instance" : "dds_take", n);
       if (n == 0) break;
       for (int32_t i = 0; i < n; ++i) {
-        if (infos[static_cast<size_t>(i)].valid_data) {
+        const auto& in = infos[static_cast<size_t>(i)];
+        if (in.valid_data && (!got || in.source_timestamp >= info.source_timestamp)) {
           out = buf[static_cast<size_t>(i)];
-          info = infos[static_cast<size_t>(i)];
+          info = in;
           got = true;
         }
       }
@@ -173,32 +199,36 @@ class Reader {
  private:
   Samples<T> fetch(bool take, std::chrono::nanoseconds timeout, size_t max) {
     auto& b = *buffers_;
-    if (b.out) {
+    if (b.out.exchange(true, std::memory_order_acquire)) {
       // Cyclone would overwrite samples the caller still holds.
       std::fprintf(stderr, "mitori::mesh::Reader(%s): take/read while an earlier Samples is alive\n",
                    topic_name_.c_str());
       std::abort();
     }
+    Samples<T> lent(&b, 0);  // gives the buffers back if anything below throws
     if (timeout.count() > 0) {
-      const dds_return_t ready = dds_waitset_wait(waitset_.get(), nullptr, 0, timeout.count());
+      const auto& ws = take ? take_waitset_ : read_waitset_;
+      const dds_return_t ready = dds_waitset_wait(ws.get(), nullptr, 0, timeout.count());
       if (ready < 0) throw DdsError("dds_waitset_wait", ready);
-      if (ready == 0) return Samples<T>(&b, 0);
+      if (ready == 0) return lent;
     }
     const size_t n_max = std::min(max, Samples<T>::kMaxBatch);
     const auto n_max32 = static_cast<uint32_t>(n_max);
     const dds_return_t n =
         take ? dds_take(reader_.get(), b.ptrs.data(), b.infos.data(), n_max, n_max32)
-             : dds_read(reader_.get(), b.ptrs.data(), b.infos.data(), n_max, n_max32);
-    if (n < 0) throw DdsError(take ? "dds_take" : "dds_read", n);
-    return Samples<T>(&b, static_cast<size_t>(n));
+             : dds_read_mask(reader_.get(), b.ptrs.data(), b.infos.data(), n_max, n_max32,
+                             DDS_NOT_READ_SAMPLE_STATE | DDS_ANY_VIEW_STATE | DDS_ANY_INSTANCE_STATE);
+    if (n < 0) throw DdsError(take ? "dds_take" : "dds_read_mask", n);
+    lent.count_ = static_cast<size_t>(n);
+    return lent;
   }
 
   std::string topic_name_;
   std::string profile_;
   Entity topic_;   // destroyed after the reader
   Entity reader_;
-  dds_entity_t data_condition_ = 0;  // owned by reader_
-  Entity waitset_;
+  Entity take_waitset_;
+  Entity read_waitset_;
   // unique_ptr: the buffers are large and must not move when the Reader does.
   std::unique_ptr<typename Samples<T>::Buffers> buffers_ =
       std::make_unique<typename Samples<T>::Buffers>();

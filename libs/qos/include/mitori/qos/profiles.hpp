@@ -19,13 +19,31 @@ class ConfigError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The limits a profile section sets, field by field: an override of one limit keeps the
+// others.
+struct ResourceLimitsPatch {
+  std::optional<int32_t> max_samples;
+  std::optional<int32_t> max_instances;
+  std::optional<int32_t> max_samples_per_instance;
+  void merge(const ResourceLimitsPatch& later);
+  void apply_to(ResourceLimits& r) const;
+};
+
+struct DurabilityServicePatch {
+  std::optional<Duration> service_cleanup_delay;
+  std::optional<History> history;
+  ResourceLimitsPatch resource_limits;
+  void merge(const DurabilityServicePatch& later);
+  void apply_to(DurabilityService& d) const;
+};
+
 // The policies a profile section sets; unset fields inherit.
 struct PolicyPatch {
   std::optional<Reliability> reliability;
   std::optional<Duration> max_blocking_time;
   std::optional<History> history;
   std::optional<Durability> durability;
-  std::optional<DurabilityService> durability_service;
+  DurabilityServicePatch durability_service;
   std::optional<Duration> deadline;
   std::optional<Duration> latency_budget;
   std::optional<Duration> lifespan;
@@ -33,7 +51,7 @@ struct PolicyPatch {
   std::optional<Duration> lease_duration;
   std::optional<Ownership> ownership;
   std::optional<int32_t> ownership_strength;
-  std::optional<ResourceLimits> resource_limits;
+  ResourceLimitsPatch resource_limits;
   std::optional<int32_t> transport_priority;
   std::optional<DestinationOrder> destination_order;
   std::optional<bool> autodispose_unregistered_instances;
