@@ -7,8 +7,9 @@
 # Both sides: separate ping and pong (pub and sub) processes, waitset-triggered takes, the
 # loopback Cyclone config of deploy/cyclone, reliable QoS (keep-last 1 for ping/pong, keep-all
 # for throughput, as ddsperf). Latency is one-way (RTT/2, ddsperf's convention), in us. Each
-# process reports per-second windows; a figure is the median over the windows (max: the max),
-# the first second being warm-up.
+# process reports per-second windows; a run's figure is the median over its windows (max: the
+# max), the first second being warm-up; mesh and ddsperf runs alternate, `--rounds` times
+# (default 3), and the medians over the rounds are compared.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 build="$here/build"
@@ -72,19 +73,30 @@ echo "mitori mesh vs ddsperf on $(hostname), $(nproc) cores, Cyclone $(dpkg-quer
 echo
 printf "%-8s | %-31s | %-31s | %s\n" "size" "mesh p50/p90/p99/max (us)" "ddsperf p50/p90/p99/max (us)" "ratio p50 p90 p99"
 run_s=$((duration + 1))
+# Latency too is run alternately, `rounds` times per size, and each column is the median over
+# the rounds of the per-run figures (max: the largest).
+med() { printf '%s\n' "$@" | sort -g | awk '{ v[NR] = $1 } END { print v[int((NR + 1) / 2)] }'; }
+maxof() { printf '%s\n' "$@" | sort -g | tail -1; }
 for size in 64 1024 65536 614400; do
-  d=$((domain)); domain=$((domain + 1))
-  latency_pair "$size" mesh "$tmp/mesh.txt" \
-    "$bench pong --domain $d --duration $run_s" \
-    "$bench ping --domain $d --size $size --duration $duration --warmup 1"
-  d=$((domain)); domain=$((domain + 1))
-  latency_pair "$size" ddsperf "$tmp/dds.txt" \
-    "ddsperf -i $d pong waitset" \
-    "ddsperf -i $d -D $run_s ping size $size waitset"
-  read -r m50 m90 m99 mmax mn < <(summarise "$tmp/mesh.txt")
-  read -r d50 d90 d99 dmax dn < <(summarise "$tmp/dds.txt")
+  m50s=(); m90s=(); m99s=(); mmaxs=(); mns=0; d50s=(); d90s=(); d99s=(); dmaxs=(); dns=0
+  for round in $(seq "$rounds"); do
+    d=$((domain)); domain=$((domain + 1))
+    latency_pair "$size" mesh "$tmp/mesh.txt" \
+      "$bench pong --domain $d --duration $run_s" \
+      "$bench ping --domain $d --size $size --duration $duration --warmup 1"
+    d=$((domain)); domain=$((domain + 1))
+    latency_pair "$size" ddsperf "$tmp/dds.txt" \
+      "ddsperf -i $d pong waitset" \
+      "ddsperf -i $d -D $run_s ping size $size waitset"
+    read -r m50 m90 m99 mmax mn < <(summarise "$tmp/mesh.txt")
+    read -r d50 d90 d99 dmax dn < <(summarise "$tmp/dds.txt")
+    m50s+=("$m50"); m90s+=("$m90"); m99s+=("$m99"); mmaxs+=("$mmax"); mns=$((mns + mn))
+    d50s+=("$d50"); d90s+=("$d90"); d99s+=("$d99"); dmaxs+=("$dmax"); dns=$((dns + dn))
+  done
+  m50=$(med "${m50s[@]}"); m90=$(med "${m90s[@]}"); m99=$(med "${m99s[@]}"); mmax=$(maxof "${mmaxs[@]}")
+  d50=$(med "${d50s[@]}"); d90=$(med "${d90s[@]}"); d99=$(med "${d99s[@]}"); dmax=$(maxof "${dmaxs[@]}")
   printf "%-8s | %6s %6s %6s %8s (n=%-6s) | %6s %6s %6s %8s (n=%-6s) | %s %s %s\n" "$size" \
-    "$m50" "$m90" "$m99" "$mmax" "$mn" "$d50" "$d90" "$d99" "$dmax" "$dn" \
+    "$m50" "$m90" "$m99" "$mmax" "$mns" "$d50" "$d90" "$d99" "$dmax" "$dns" \
     "$(ratio "$m50" "$d50")" "$(ratio "$m90" "$d90")" "$(ratio "$m99" "$d99")"
 done
 
@@ -116,9 +128,8 @@ for round in $(seq "$rounds"); do
   dds_lost_total=$((dds_lost_total + $(awk '/size [0-9]+ total/ { for (i = 1; i <= NF; i++) if ($i == "lost") { l = $(i+1); break } } END { print l + 0 }' "$tmp/dsub.txt")))
   echo "  round $round: mesh ${mesh_rates[-1]} samples/s, ddsperf ${dds_rates[-1]} samples/s"
 done
-median() { printf '%s\n' "$@" | sort -g | awk '{ v[NR] = $1 } END { print v[int((NR + 1) / 2)] }'; }
-mesh_rate=$(median "${mesh_rates[@]}")
-dds_rate=$(median "${dds_rates[@]}")
+mesh_rate=$(med "${mesh_rates[@]}")
+dds_rate=$(med "${dds_rates[@]}")
 printf "throughput %d B, median of %d rounds: mesh %.0f samples/s (%.0f Mb/s, lost %s), ddsperf %.0f samples/s (%.0f Mb/s, lost %s), ratio %s\n" \
   $size "$rounds" "$mesh_rate" "$(awk -v r="$mesh_rate" -v s=$size 'BEGIN{print r*s*8/1e6}')" "$mesh_lost_total" \
   "$dds_rate" "$(awk -v r="$dds_rate" -v s=$size 'BEGIN{print r*s*8/1e6}')" "$dds_lost_total" \
