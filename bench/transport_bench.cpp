@@ -26,6 +26,7 @@ struct Options {
   size_t size = 1024;        // bytes on the wire, as ddsperf's "size"
   double duration_s = 10;
   double warmup_s = 1;
+  size_t batch = 64;         // samples per take (sub)
 };
 
 // The payload bytes after key, seq, stamp and the sequence length, so `size` compares with
@@ -140,10 +141,13 @@ int run_sub(const mesh::Participant& pp, const Options& o) {
   uint64_t window_count = 0;
   bool started = false;
   const auto deadline = Clock::now() + std::chrono::duration<double>(o.duration_s + o.warmup_s + 30);
+  bool wait = true;  // as ddsperf: take until nothing is left, wait only then
   while (!g_stop && Clock::now() < deadline) {
-    auto got = r.take(200ms);
+    auto got = r.take(wait ? std::chrono::nanoseconds(200ms) : std::chrono::nanoseconds(0), o.batch);
     const auto now = Clock::now();
-    if (got.empty() && started && now - window_start > 1s) break;  // the publisher stopped
+    const bool was_waiting = wait;
+    wait = got.empty();
+    if (got.empty() && was_waiting && started && now - window_start > 1s) break;  // the publisher stopped
     for (auto s : got) {
       if (!s.valid()) continue;
       if (!started) {
@@ -183,6 +187,7 @@ int main(int argc, char** argv) {
   app.add_option("--size", o.size, "sample size in bytes (as ddsperf's size)")->capture_default_str();
   app.add_option("--duration", o.duration_s, "measured seconds")->capture_default_str();
   app.add_option("--warmup", o.warmup_s, "seconds before measuring")->capture_default_str();
+  app.add_option("--batch", o.batch, "samples per take (sub)")->check(CLI::Range(1, 64))->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
