@@ -103,7 +103,8 @@ done
 echo
 # Throughput on this machine swings by tens of percent from one run to the next (2 cores
 # shared with everything else), so the two are run alternately, `rounds` times each, and the
-# median of the rounds is compared.
+# median of the rounds is compared. ddsperf always enables write batching; the mesh publisher
+# gets the same Cyclone setting (bench/write-batch.xml).
 size=614400
 mesh_rates=()
 dds_rates=()
@@ -112,7 +113,8 @@ dds_lost_total=0
 for round in $(seq "$rounds"); do
   d=$((domain)); domain=$((domain + 1))
   "$bench" sub --domain "$d" --size $size --duration "$duration" > "$tmp/msub.txt" 2>&1 & sub=$!; pids+=("$sub")
-  "$bench" pub --domain "$d" --size $size --duration "$duration" --warmup 1 > "$tmp/mpub.txt" 2>&1 || true
+  CYCLONEDDS_URI="$CYCLONEDDS_URI,file://$here/bench/write-batch.xml" \
+    "$bench" pub --domain "$d" --size $size --duration "$duration" --warmup 1 > "$tmp/mpub.txt" 2>&1 || true
   wait "$sub" || true
   mesh_rates+=("$(awk '/mesh-sub/ { for (i = 1; i <= NF; i++) if ($i == "rate") print $(i+1) }' "$tmp/msub.txt")")
   mesh_lost_total=$((mesh_lost_total + $(awk '/mesh-sub/ { for (i = 1; i <= NF; i++) if ($i == "lost") print $(i+1) }' "$tmp/msub.txt")))
