@@ -133,6 +133,43 @@ TEST(PegInHoleTask, TheDemonstrationYieldsTheThesisSubSkills) {
   }
 }
 
+DetectedContact vertex_face(int vertex, int face, const V& p, const V& n) {
+  DetectedContact c;
+  c.element.point = p;
+  c.element.normal = n;
+  c.grasped_feature = vertex;
+  c.environment_feature = face;
+  return c;
+}
+
+TEST(TranslationDirection, DetachMovesAwayFromTheContactThatEnds) {
+  // A block on the floor (face 0) with one corner against a wall (face 1, normal +x), pulled
+  // away from the wall along the floor.
+  ContactRelation before;
+  before.contacts = {vertex_face(0, 0, V(0.1, 0, 0), V::UnitZ()), vertex_face(1, 0, V(0.1, 0.2, 0), V::UnitZ()),
+                     vertex_face(0, 1, V(0.1, 0, 0), V::UnitX())};
+  ContactRelation after;
+  after.contacts = {before.contacts[0], before.contacts[1]};
+  const auto plan = plan_transition(before, analyze_relation(before), after, analyze_relation(after));
+  EXPECT_TRUE(plan.possible);
+  EXPECT_EQ(plan.sub_skill, SubSkill::kDetach);
+  EXPECT_NEAR((plan.direction - V::UnitX()).norm(), 0.0, 1e-9) << plan.direction.transpose();
+}
+
+TEST(TranslationDirection, WithoutADemonstrationALineIsFollowedTowardTheNewContact) {
+  // Sliding in a groove (floor and a wall, the line along y) until the block meets an end
+  // wall whose normal is -y: the direction is +y, into the new contact.
+  ContactRelation before;
+  before.contacts = {vertex_face(0, 0, V(0, 0, 0), V::UnitZ()), vertex_face(1, 0, V(0.1, 0, 0), V::UnitZ()),
+                     vertex_face(2, 0, V(0, 0.1, 0), V::UnitZ()), vertex_face(0, 1, V(0, 0, 0), V::UnitX()),
+                     vertex_face(2, 1, V(0, 0.1, 0), V::UnitX())};
+  ContactRelation after = before;
+  after.contacts.push_back(vertex_face(2, 2, V(0, 0.1, 0), -V::UnitY()));
+  const auto plan = plan_transition(before, analyze_relation(before), after, analyze_relation(after));
+  EXPECT_EQ(plan.sub_skill, SubSkill::kMakeContactTranslation);
+  EXPECT_NEAR((plan.direction - V::UnitY()).norm(), 0.0, 1e-9) << plan.direction.transpose();
+}
+
 TEST(RotationSubSkills, TheAxisComesFromTheDemonstrationOrTheContacts) {
   // A bar on a table with one end against a wall, turned about the vertical axis through its
   // contact point until its side meets the wall: make-contact in rotation.

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace mitori::contact {
 
@@ -26,7 +27,7 @@ namespace {
 double simplex(Eigen::MatrixXd g, Eigen::VectorXd h, const Eigen::VectorXd& c, Eigen::VectorXd* y) {
   const Eigen::Index m = g.rows();
   const Eigen::Index n = g.cols();
-  constexpr double kPivot = 1e-12;
+  constexpr double kPivot = 1e-10;  // rows are unit scale: smaller pivots are noise
   // Tableau columns: n structural, m slack, 1 right-hand side. Row m is the objective.
   Eigen::MatrixXd t = Eigen::MatrixXd::Zero(m + 1, n + m + 1);
   t.topLeftCorner(m, n) = g;
@@ -61,7 +62,12 @@ double simplex(Eigen::MatrixXd g, Eigen::VectorXd h, const Eigen::VectorXd& c, E
     for (Eigen::Index i = 0; i <= m; ++i) {
       if (i != leave && t(i, enter) != 0.0) t.row(i) -= t(i, enter) * t.row(leave);
     }
+    // Keep the degenerate right-hand sides at exactly zero: a rounding residue of -1e-15
+    // would otherwise win a later ratio test.
+    for (Eigen::Index i = 0; i < m; ++i)
+      if (std::abs(t(i, n + m)) < 1e-13) t(i, n + m) = 0.0;
     basis[static_cast<size_t>(leave)] = enter;
+    if (iteration == 9999) throw std::runtime_error("contact: simplex did not converge");
   }
   if (y != nullptr) {
     y->setZero(n);

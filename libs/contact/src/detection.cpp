@@ -101,10 +101,11 @@ class Detector {
         environment_vertices_done_.insert(env_vertex);
         const bool singular = v_convex && w_convex;
         const int group = singular ? next_group_++ : -1;
+        // In a corner (no convex edge at w) every face around it holds the vertex; at a
+        // saddle (a hole's rim corner) only the faces the vertex's solid lies against.
+        const bool saddle = !singular && has_convex_edge(b, static_cast<int>(wi));
         for (int f : b.model.vertex_faces[wi]) {
-          // In a corner every face around it holds the vertex; at a saddle (a hole's rim)
-          // only the faces the vertex's solid lies against.
-          if (!singular && !adjacent(a, b, f, v, V::Zero())) continue;
+          if (saddle && !adjacent(a, b, f, v, V::Zero())) continue;
           const auto [gf, ef] = feature(f);
           add(type, v, b.normals[static_cast<size_t>(f)], gf, ef, group);
         }
@@ -118,8 +119,7 @@ class Detector {
         const V& p0 = b.vertices[static_cast<size_t>(edge.a)];
         const V& p1 = b.vertices[static_cast<size_t>(edge.b)];
         if (segment_distance(v, p0, p1, &t) > tol_) continue;
-        const double margin = tol_ / (p1 - p0).norm();
-        if (t <= margin || t >= 1 - margin) continue;  // at an end: a vertex case
+        if ((v - p0).norm() <= tol_ || (v - p1).norm() <= tol_) continue;  // at an end: a vertex case
         done = true;
         const bool singular = v_convex && edge.kind == EdgeKind::kConvex;
         const int group = singular ? next_group_++ : -1;
@@ -158,28 +158,44 @@ class Detector {
     if (u.norm() < 1e-12) return false;
     u.normalize();
     if (u.dot(centroid - x) < 0) u = -u;
-    const double step = 20 * tol_;
-    for (double angle : {0.0, 0.7853981633974483, -0.7853981633974483}) {
+    // Off the face by more than the contact tolerance, so a gap the detection accepts is
+    // still bridged; into the face by less than half the way to its centroid.
+    const double step = std::min(20 * tol_, 0.5 * (centroid - x).norm());
+    for (double angle : {0.0, 0.4, -0.4, 0.8, -0.8, 1.2, -1.2}) {
       const V dir = Eigen::AngleAxisd(angle, n) * u;
       const V on_face = x + step * dir;
       if (!inside_face(other, f, on_face, 0)) continue;
-      if (inside_solid(owner, on_face + 0.5 * tol_ * n)) return true;
+      if (inside_solid(owner, on_face + 2 * tol_ * n)) return true;
     }
     return false;
   }
 
   // Point in polyhedron by ray parity, along a direction no model edge is likely to share.
+  // Point in polyhedron by ray parity, voted over three rays in directions away from the
+  // axes and diagonals, so one ray grazing an edge or a seam cannot decide it.
   static bool inside_solid(const WorldModel& w, const V& q) {
-    const V ray = V(0.5773, 0.5775, 0.5771).normalized();
-    int crossings = 0;
-    for (size_t f = 0; f < w.model.faces.size(); ++f) {
-      const double denom = w.normals[f].dot(ray);
-      if (std::abs(denom) < 1e-12) continue;
-      const double t = (w.offsets[f] - w.normals[f].dot(q)) / denom;
-      if (t <= 0) continue;
-      if (inside_face(w, static_cast<int>(f), q + t * ray, 0)) ++crossings;
+    static const V rays[] = {V(0.2113, 0.5774, 0.7887).normalized(),
+                             V(-0.6871, 0.1423, 0.7125).normalized(),
+                             V(0.3342, -0.8817, 0.3330).normalized()};
+    int inside_votes = 0;
+    for (const V& ray : rays) {
+      int crossings = 0;
+      for (size_t f = 0; f < w.model.faces.size(); ++f) {
+        const double denom = w.normals[f].dot(ray);
+        if (std::abs(denom) < 1e-12) continue;
+        const double t = (w.offsets[f] - w.normals[f].dot(q)) / denom;
+        if (t <= 0) continue;
+        if (inside_face(w, static_cast<int>(f), q + t * ray, 0)) ++crossings;
+      }
+      inside_votes += crossings % 2;
     }
-    return crossings % 2 == 1;
+    return inside_votes >= 2;
+  }
+
+  static bool has_convex_edge(const WorldModel& w, int v) {
+    for (const auto& e : w.model.edges)
+      if ((e.a == v || e.b == v) && e.kind == EdgeKind::kConvex) return true;
+    return false;
   }
 
   void edges() {

@@ -122,10 +122,14 @@ Eigen::Vector3d translation_direction(const std::vector<Eigen::Vector3d>& curren
   const int r = rank_of(current);
   if (r >= 3) return Eigen::Vector3d::Zero();
   if (r == 2) {
+    Eigen::Vector3d into = Eigen::Vector3d::Zero();
+    for (const auto& n : added) into += n;
     for (size_t i = 0; i < current.size(); ++i)
       for (size_t j = i + 1; j < current.size(); ++j) {
         const Eigen::Vector3d c = current[i].cross(current[j]);
-        if (c.norm() > 1e-6) return c.normalized();
+        if (c.norm() <= 1e-6) continue;
+        // Along the line, toward the new contacts (against their constraint normals).
+        return c.dot(into) > 0 ? Eigen::Vector3d(-c.normalized()) : Eigen::Vector3d(c.normalized());
       }
     return Eigen::Vector3d::Zero();
   }
@@ -273,7 +277,23 @@ TransitionPlan plan_transition(const ContactRelation& before, const RelationAnal
     for (const auto& c : after.contacts) current.push_back(constraint_normal(c.element));
     added.clear();
   }
-  if (p.translation_skill != SubSkill::kNone) {
+  if (p.translation_skill == SubSkill::kDetach) {
+    // Away from the contacts that end, keeping the ones that stay: the removed constraint
+    // normals (or the demonstrated displacement) within the directions the kept ones leave.
+    const auto after_keys = keys(after);
+    std::vector<Eigen::Vector3d> kept;
+    Eigen::Vector3d away = Eigen::Vector3d::Zero();
+    for (const auto& c : before.contacts) {
+      const Key k{c.element.type, c.grasped_feature, c.environment_feature, c.element.point, c.element.normal};
+      if (contains(after_keys, k)) {
+        kept.push_back(constraint_normal(c.element));
+      } else {
+        away += constraint_normal(c.element);
+      }
+    }
+    const Eigen::Vector3d d = free_part(kept, displacement_m ? *displacement_m : away);
+    if (d.norm() > 1e-9) p.direction = d.normalized();
+  } else if (p.translation_skill != SubSkill::kNone) {
     p.direction = translation_direction(current, added);
     if (displacement_m) {
       // The demonstration shows the way: its displacement, within the directions the
