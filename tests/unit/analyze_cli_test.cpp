@@ -48,6 +48,20 @@ TEST(AnalyzeCli, PrintsTheAnalysisOfABlockOnATable) {
   EXPECT_THAT(r.out, HasSubstr(R"("singular": false)"));
 }
 
+TEST(AnalyzeCli, SingularGroupsMakeASingularAnalysis) {
+  // A convex corner on a convex edge: two vertex-face elements, one of which must hold.
+  const auto r = run(R"({"contacts": [
+    {"type": "vertex-face", "point": [0, 0, 0], "normal": [0, 0, 1], "singular_group": 0},
+    {"type": "vertex-face", "point": [0, 0, 0], "normal": [1, 0, 0], "singular_group": 0}]})");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr(R"("singular": true)"));
+  EXPECT_THAT(r.out, HasSubstr(R"("true_singular_maintaining")"));
+  const auto bad = run(R"({"contacts": [
+    {"type": "vertex-face", "point": [0, 0, 0], "normal": [0, 0, 1], "singular_group": -1}]})");
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_THAT(bad.err, HasSubstr("$.contacts[0].singular_group: expected a non-negative integer"));
+}
+
 TEST(AnalyzeCli, EdgeEdgeNeedsBothEdges) {
   const auto ok = run(R"({"contacts": [{"type": "edge-edge", "point": [0, 0, 0],
       "edge1": [1, 0, 0], "edge2": [0, 1, 0], "normal": [0, 0, 1]}]})");

@@ -147,6 +147,14 @@ double tolerance(const json& input) {
   return t.get<double>();
 }
 
+int optional_index(const json& c, const char* key, const std::string& path) {
+  if (!c.contains(key)) return -1;
+  const auto& v = c[key];
+  if (!v.is_number_integer() || v.get<long long>() < 0 || v.get<long long>() > 1'000'000)
+    throw InputError(path + "." + key + ": expected a non-negative integer");
+  return static_cast<int>(v.get<long long>());
+}
+
 // One contact state: given as contact elements, or as poses of the models (detected).
 struct State {
   contact::ContactRelation relation;
@@ -170,8 +178,14 @@ State read_state(const json& s, const std::string& path, const Models& models, d
     const auto& contacts = field(s, "contacts", path);
     if (!contacts.is_array()) throw InputError(path + ".contacts: expected an array");
     for (size_t i = 0; i < contacts.size(); ++i) {
+      const std::string at = path + ".contacts[" + std::to_string(i) + "]";
       contact::DetectedContact c;
-      c.element = element(contacts[i], path + ".contacts[" + std::to_string(i) + "]");
+      c.element = element(contacts[i], at);
+      // Optional: feature ids (contacts are the same across states when these match) and a
+      // singular group (the elements of one singular contact, of which one must hold).
+      c.grasped_feature = optional_index(contacts[i], "grasped_feature", at);
+      c.environment_feature = optional_index(contacts[i], "environment_feature", at);
+      c.singular_group = optional_index(contacts[i], "singular_group", at);
       st.relation.contacts.push_back(c);
     }
   }
