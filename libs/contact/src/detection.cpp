@@ -219,12 +219,14 @@ class Detector {
         const double den = aa * cc - bb * bb;
         const double s = (bb * ee2 - cc * dd) / den;
         const double t = (aa * ee2 - bb * dd) / den;
-        const double ms = tol_ / d1.norm();
-        const double mt = tol_ / d2.norm();
-        if (s <= ms || s >= 1 - ms || t <= mt || t >= 1 - mt) continue;  // ends: vertex cases
+        if (s <= 0 || s >= 1 || t <= 0 || t >= 1) continue;
         const V pa = a0 + s * d1;
         const V pb = b0 + t * d2;
         if ((pa - pb).norm() > tol_) continue;
+        // Within the tolerance of an end, the vertex cases describe the contact.
+        if ((pa - a0).norm() <= tol_ || (pa - a1).norm() <= tol_ || (pb - b0).norm() <= tol_ ||
+            (pb - b1).norm() <= tol_)
+          continue;
         // The normal points toward the grasped object: out of the environment's edge.
         const V outward = e_.normals[static_cast<size_t>(ee.face_left)] + e_.normals[static_cast<size_t>(ee.face_right)];
         V n = cross.normalized();
