@@ -91,10 +91,14 @@ struct Key {
   }
 };
 
+Key key_of(const DetectedContact& c) {
+  return {c.element.type, c.grasped_feature, c.environment_feature, c.element.point, c.element.normal};
+}
+
 std::vector<Key> keys(const ContactRelation& r) {
   std::vector<Key> out;
   for (const auto& c : r.contacts) {
-    const Key k{c.element.type, c.grasped_feature, c.environment_feature, c.element.point, c.element.normal};
+    const Key k = key_of(c);
     if (std::none_of(out.begin(), out.end(), [&](const Key& x) { return x.same(k); })) out.push_back(k);
   }
   return out;
@@ -269,7 +273,7 @@ TransitionPlan plan_transition(const ContactRelation& before, const RelationAnal
   for (const auto& c : before.contacts)
     if (c.singular_group < 0) current.push_back(constraint_normal(c.element));
   for (const auto& c : after.contacts) {
-    const Key k{c.element.type, c.grasped_feature, c.environment_feature, c.element.point, c.element.normal};
+    const Key k = key_of(c);
     if (!contains(before_keys, k)) added.push_back(constraint_normal(c.element));
   }
   if (class2) {
@@ -284,7 +288,7 @@ TransitionPlan plan_transition(const ContactRelation& before, const RelationAnal
     std::vector<Eigen::Vector3d> kept;
     Eigen::Vector3d away = Eigen::Vector3d::Zero();
     for (const auto& c : before.contacts) {
-      const Key k{c.element.type, c.grasped_feature, c.environment_feature, c.element.point, c.element.normal};
+      const Key k = key_of(c);
       if (contains(after_keys, k)) {
         kept.push_back(constraint_normal(c.element));
       } else {

@@ -59,17 +59,29 @@ void ConfigMap::fail(const std::string& key, const std::string& why) const {
   throw ConfigError(where + ": field '" + key + "', value '" + value + "': " + why);
 }
 
+namespace {
+
+// Parses the whole of `text` with `parse` (std::stod or std::stoll style); false if it is not
+// a complete number.
+template <class T, class Parse>
+bool parse_all(const std::string& text, Parse parse, T& out) {
+  try {
+    size_t used = 0;
+    out = parse(text, &used);
+    return used == text.size();
+  } catch (const std::logic_error&) {
+    return false;
+  }
+}
+
+}  // namespace
+
 double ConfigMap::number(const std::string& key, double fallback, double min, double max) {
   const auto n = find(key);
   if (!n) return fallback;
   double v = 0;
-  try {
-    size_t used = 0;
-    v = std::stod((*n), &used);
-    if (used != (*n).size()) fail(key, "expected a number");
-  } catch (const std::logic_error&) {
+  if (!parse_all(*n, [](const std::string& t, size_t* used) { return std::stod(t, used); }, v))
     fail(key, "expected a number");
-  }
   if (!std::isfinite(v) || v < min || v > max) {
     std::ostringstream os;
     os << "must be between " << min << " and " << max;
@@ -82,13 +94,8 @@ int64_t ConfigMap::integer(const std::string& key, int64_t fallback, int64_t min
   const auto n = find(key);
   if (!n) return fallback;
   int64_t v = 0;
-  try {
-    size_t used = 0;
-    v = std::stoll((*n), &used);
-    if (used != (*n).size()) fail(key, "expected an integer");
-  } catch (const std::logic_error&) {
+  if (!parse_all(*n, [](const std::string& t, size_t* used) { return std::stoll(t, used); }, v))
     fail(key, "expected an integer");
-  }
   if (v < min || v > max)
     fail(key, "must be between " + std::to_string(min) + " and " + std::to_string(max));
   return v;
