@@ -1,3 +1,5 @@
 add_subdirectory(qos)
 add_subdirectory(contact)
 add_subdirectory(mesh)
+add_subdirectory(mcap)
+add_subdirectory(dyntype)

@@ -62,3 +62,11 @@ topics:
     type: mitori::system::StreamStats
     profile: state_stream
     description: rate, loss and latency of a stream as one service receives it
+  play_control:
+    type: mitori::playback::PlaybackControl
+    profile: command_event
+    description: pause, resume, step and stop commands for mitori play
+  play_ack:
+    type: mitori::playback::PlaybackAck
+    profile: state_stream
+    description: samples processed per subscriber, for mitori play --lockstep

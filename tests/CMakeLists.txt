@@ -40,6 +40,13 @@ mitori_add_test(contact_unit_test LABEL unit
           unit/polyhedron_detection_test.cpp unit/transitions_test.cpp
   LIBS mitori::contact mitori_cli)
 target_compile_definitions(contact_unit_test PRIVATE MITORI_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+mitori_add_test(mcap_unit_test LABEL unit
+  SOURCES unit/mcap_roundtrip_test.cpp unit/mcap_damage_test.cpp unit/mcap_bag_cli_test.cpp
+  LIBS mitori::mcap mitori_cli)
+mitori_add_test(dyntype_unit_test LABEL unit
+  SOURCES unit/dyntype_model_test.cpp unit/dyntype_idl_test.cpp unit/dyntype_decode_test.cpp
+          unit/dyntype_encode_test.cpp unit/dyntype_robustness_test.cpp
+  LIBS mitori::dyntype)
 mitori_add_test(mesh_integration_test LABEL integration
   SOURCES integration/qos_readback_test.cpp integration/status_events_test.cpp
   LIBS mitori::mesh)

@@ -1,8 +1,13 @@
 # The `mitori` command-line tool: verbs in a library (tested directly), a thin main.
 find_package(nlohmann_json 3 REQUIRED)
-add_library(mitori_cli STATIC src/analyze.cpp)
+add_library(mitori_cli STATIC
+  src/analyze.cpp
+  src/live.cpp src/introspect.cpp src/echo.cpp src/rate_window.cpp src/rate.cpp src/pub.cpp
+  src/recorded_qos.cpp src/record.cpp src/play.cpp
+  src/bag_info.cpp src/bag_recover.cpp src/bag_cat.cpp)
 target_include_directories(mitori_cli PUBLIC src)
-target_link_libraries(mitori_cli PUBLIC mitori::contact PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(mitori_cli PUBLIC mitori::contact mitori::mesh mitori::mcap mitori::dyntype
+                      CLI11::CLI11 PRIVATE nlohmann_json::nlohmann_json)
 mitori_target_defaults(mitori_cli)
 
 add_executable(mitori src/main.cpp)

@@ -184,3 +184,36 @@ const char* policy_name(dds_qos_policy_id_t id) {
 }
 
 }  // namespace mitori::mesh
+
+namespace mitori::mesh {
+
+void set_partitions(Qos& q, const std::vector<std::string>& partitions) {
+  if (partitions.empty()) return;
+  std::vector<const char*> names;
+  names.reserve(partitions.size());
+  for (const auto& p : partitions) names.push_back(p.c_str());
+  dds_qset_partition(q.get(), static_cast<uint32_t>(names.size()), names.data());
+}
+
+std::vector<std::string> read_partitions(const dds_qos_t* q) {
+  uint32_t n = 0;
+  char** ps = nullptr;
+  std::vector<std::string> out;
+  if (q == nullptr || !dds_qget_partition(q, &n, &ps)) return out;
+  for (uint32_t i = 0; i < n; ++i) {
+    out.emplace_back(ps[i]);
+    dds_free(ps[i]);
+  }
+  dds_free(ps);
+  return out;
+}
+
+std::optional<std::string> read_property(const dds_qos_t* q, const char* name) {
+  char* value = nullptr;
+  if (q == nullptr || !dds_qget_prop(q, name, &value)) return std::nullopt;
+  std::string out(value != nullptr ? value : "");
+  dds_free(value);
+  return out;
+}
+
+}  // namespace mitori::mesh

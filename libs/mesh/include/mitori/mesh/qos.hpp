@@ -2,6 +2,10 @@
 // where dds_qset_* is called.
 #pragma once
 
+#include <optional>
+#include <string>
+#include <vector>
+
 #include "mitori/mesh/entity.hpp"
 #include "mitori/qos/policies.hpp"
 
@@ -15,6 +19,12 @@ qos::Policies read_policies(const dds_qos_t* q, qos::Role role);
 
 // The policies of a live writer or reader, read back with dds_get_qos.
 qos::Policies entity_policies(dds_entity_t entity, qos::Role role);
+
+// Partitions are not profile policies: tools mirror the partitions of the writers they find.
+void set_partitions(Qos& q, const std::vector<std::string>& partitions);
+std::vector<std::string> read_partitions(const dds_qos_t* q);
+// A property (e.g. Cyclone's "__Hostname" on discovered participants), if present.
+std::optional<std::string> read_property(const dds_qos_t* q, const char* name);
 
 // Name of a DDS QoS policy id (as carried by the incompatible-QoS statuses).
 const char* policy_name(dds_qos_policy_id_t id);

@@ -1,0 +1,52 @@
+// Writes an indexed MCAP file: chunked messages (zstd, lz4 frame, or none), MessageIndex records
+// after each chunk, and a summary (schemas, channels, statistics, chunk and metadata indexes,
+// summary offsets) at close. CRCs are computed for chunks, the data section and the summary.
+//
+// Failure model: a failed write (ENOSPC, EIO, ...) is returned as an IoStatus, the file is cut
+// back to the end of the last complete record, and the writer stays failed: later writes return
+// the same error. close() still tries to append the summary after the last complete chunk, so
+// a full disk usually leaves an indexed file holding everything up to the failed chunk.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "mitori/mcap/types.hpp"
+
+namespace mitori::mcap {
+
+class Writer {  // move-only, not thread-safe (one writer thread owns it)
+ public:
+  // Throws std::runtime_error naming the path and strerror if the file cannot be created.
+  Writer(const std::filesystem::path& path, WriterOptions options);
+  ~Writer();  // closes if not closed (errors are logged to stderr only)
+  Writer(Writer&&) noexcept;
+  Writer& operator=(Writer&&) noexcept;
+
+  // Ids start at 1. Throws std::invalid_argument for an unknown schema id (0 = no schema).
+  std::uint16_t add_schema(std::string name, std::string encoding, std::string data);
+  std::uint16_t add_channel(std::uint16_t schema_id, std::string topic,
+                            std::string message_encoding,
+                            std::map<std::string, std::string> metadata);
+  // Buffers into the open chunk; closes and writes the chunk when it reaches chunk_size.
+  // Throws std::invalid_argument for an unknown channel id (a programming error).
+  IoStatus write(const Message& m);
+  // A Metadata record in the data section now, and a MetadataIndex in the summary.
+  IoStatus add_metadata(std::string name, std::map<std::string, std::string> values);
+  // Closes the open chunk now (so a kill -9 loses at most what came after).
+  IoStatus flush_chunk();
+  // Last chunk, DataEnd, summary, summary offsets, footer, magic. Idempotent.
+  IoStatus close();
+
+  std::uint64_t bytes_written() const;  // bytes on disk so far (for --split-size)
+  std::uint64_t message_count() const;  // messages on disk or in the open chunk
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace mitori::mcap

@@ -1,0 +1,116 @@
+// Topics whose types this process was not built with: the type is resolved from what remote
+// endpoints advertise (XTypes TypeInformation, TypeObjects through type lookup), samples are
+// taken and written as serialized CDR and never decoded here. What tools (echo, record, play)
+// build on; services use the typed Reader/Writer.
+#pragma once
+
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "mitori/dyntype/type.hpp"
+#include "mitori/mesh/entity.hpp"
+#include "mitori/mesh/error.hpp"
+#include "mitori/mesh/participant.hpp"
+#include "mitori/mesh/status.hpp"
+
+namespace mitori::mesh {
+
+// A type as XTypes serializes it: the TypeInformation and TypeMapping blobs (XCDR2) are what a
+// recording keeps so the topic can be created again, with its type, where no peer knows it.
+struct TypeBlobs {
+  std::string type_name;
+  std::vector<std::byte> type_information;
+  std::vector<std::byte> type_mapping;
+  bool keyed = false;
+};
+
+// A resolved topic type: its blobs and its structure (member names and all, from the COMPLETE
+// TypeObjects). Cyclone 0.10.2 cannot build a serializer for every type (its type builder
+// refuses bounded-string keys, for one), so samples are carried as raw CDR and only this
+// structure is used to decode them.
+class DynamicType {
+ public:
+  const TypeBlobs& blobs() const { return blobs_; }
+  const dyn::TypeRef& type() const { return type_; }
+  const std::string& name() const { return blobs_.type_name; }
+
+  // Resolves the type that `type_info` (from a discovered endpoint, see Discovery) names,
+  // sending type-lookup requests as needed and retrying until `timeout`. Throws SetupError
+  // saying why when the type cannot be resolved (no type information, unsupported kinds such
+  // as unions, timeout).
+  static std::shared_ptr<const DynamicType> resolve(const Participant& participant,
+                                                    const dds_typeinfo_t* type_info,
+                                                    std::chrono::nanoseconds timeout);
+  // The same for a type this participant already knows from its blobs (registered by a
+  // RawWriter).
+  static std::shared_ptr<const DynamicType> from_blobs(const Participant& participant,
+                                                       const TypeBlobs& blobs,
+                                                       std::chrono::nanoseconds timeout);
+  // The blobs a generated descriptor carries (idlc emits them unless run with -t).
+  static TypeBlobs blobs_of(const dds_topic_descriptor_t& descriptor);
+
+ private:
+  TypeBlobs blobs_;
+  dyn::TypeRef type_;
+};
+
+struct RawSampleInfo {
+  int64_t source_timestamp_ns;
+  dds_instance_handle_t publication_handle;
+  dds_instance_handle_t instance_handle;
+  bool valid_data;
+};
+
+// Takes serialized samples (dds_takecdr): the bytes handed to the callback are the sample's
+// CDR with its 4-byte encapsulation header, valid only during the call.
+class RawReader {
+ public:
+  // Matches writers by type name: the reader advertises no type information, so it also
+  // records writers built without any (idlc -t).
+  RawReader(const Participant& participant, const std::string& type_name, bool keyed,
+            const std::string& topic, const Qos& qos);
+  RawReader(const RawReader&) = delete;
+  RawReader& operator=(const RawReader&) = delete;
+
+  dds_entity_t handle() const { return reader_.get(); }
+  const std::string& topic() const { return topic_name_; }
+  // Takes up to `max` samples without waiting; returns how many (invalid ones included).
+  size_t take(const std::function<void(std::span<const std::byte>, const RawSampleInfo&)>& fn,
+              size_t max = 64);
+
+ private:
+  std::string topic_name_;
+  Entity topic_;
+  Entity reader_;
+};
+
+// Writes serialized samples of a type known only by its blobs: the topic advertises the
+// recorded type (so XTypes peers and `mitori echo` see it), and readers compute keys from
+// the bytes themselves.
+class RawWriter {
+ public:
+  RawWriter(const Participant& participant, const TypeBlobs& type, const std::string& topic,
+            const Qos& qos);
+  ~RawWriter();
+  RawWriter(const RawWriter&) = delete;
+  RawWriter& operator=(const RawWriter&) = delete;
+
+  dds_entity_t handle() const { return writer_.get(); }
+  // `cdr` includes the encapsulation header. With `source_timestamp_ns` >= 0 the sample keeps
+  // that source time (dds_forwardcdr); otherwise it is stamped now.
+  Status write(std::span<const std::byte> cdr, int64_t source_timestamp_ns = -1);
+  uint32_t matched_readers() const;
+
+ private:
+  struct ddsi_sertype* sertype_ = nullptr;  // owned by the topic once created
+  Entity topic_;
+  Entity writer_;
+};
+
+}  // namespace mitori::mesh

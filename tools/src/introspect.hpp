@@ -1,0 +1,26 @@
+// `mitori topics` and `mitori info TOPIC`: what is on the domain, from discovery alone.
+#pragma once
+
+#include <ostream>
+#include <string>
+
+#include "live.hpp"
+
+namespace mitori::tools {
+
+struct TopicsOptions {
+  LiveOptions live;
+  double settle_s = 1.0;  // discovery of a running domain takes a few hundred ms
+  bool json = false;
+  bool verbose = false;   // list every endpoint's process
+};
+int topics(const TopicsOptions& options, std::ostream& out, std::ostream& err);
+
+struct InfoOptions {
+  LiveOptions live;
+  std::string topic;
+  double settle_s = 1.0;
+};
+int info(const InfoOptions& options, std::ostream& out, std::ostream& err);
+
+}  // namespace mitori::tools

@@ -1,0 +1,71 @@
+#include "pub.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <thread>
+
+#include "mitori/dyntype/cdr.hpp"
+#include "mitori/idl/traits.hpp"
+#include "mitori/mesh/qos.hpp"
+#include "mitori/mesh/wait.hpp"
+
+namespace mitori::tools {
+
+int pub(const PubOptions& options, std::ostream& out, std::ostream& err) {
+  return run_tool(err, [&] {
+    install_stop_handlers();
+    Session session(options.live);
+    const auto* entry = session.qos_config().catalogue.find(options.topic);
+    if (entry == nullptr) {
+      std::string known;
+      for (const auto& [name, e] : session.qos_config().catalogue.topics()) known += " " + name;
+      throw ToolError("'" + options.topic + "' is not a topic of the mesh; mitori pub knows:" + known);
+    }
+    const auto* desc = idl::find_descriptor(entry->type_name);
+    if (desc == nullptr) throw ToolError("type " + entry->type_name + " is not built into this mitori");
+    nlohmann::json value;
+    try {
+      value = nlohmann::json::parse(options.json);
+    } catch (const nlohmann::json::parse_error& e) {
+      throw ToolError(std::string("the sample is not valid JSON: ") + e.what());
+    }
+    const auto blobs = mesh::DynamicType::blobs_of(*desc);
+    const auto policies = session.qos_config().profiles.resolve(entry->profile, qos::Role::kWriter);
+    mesh::RawWriter writer(session.participant(), blobs, options.topic,
+                           mesh::make_qos(policies, qos::Role::kWriter));
+    const auto type = mesh::DynamicType::from_blobs(session.participant(), blobs, std::chrono::seconds(2));
+    const auto& t = *type->type();
+    auto encoded = dyn::encode(t, value, t.extensibility == dyn::Extensibility::Final
+                                             ? dyn::Encoding::Xcdr1 : dyn::Encoding::Xcdr2);
+    if (!encoded.error.empty()) throw ToolError("the sample does not fit " + entry->type_name + ": " + encoded.error);
+
+    mesh::wait_until([&] { return writer.matched_readers() > 0 || stop_requested(); },
+                     std::chrono::duration_cast<std::chrono::nanoseconds>(
+                         std::chrono::duration<double>(options.wait_matched_s)));
+    if (!options.quiet)
+      err << "publishing " << entry->type_name << " on " << options.topic << " (profile "
+          << entry->profile << ", " << writer.matched_readers() << " reader(s) matched)\n";
+    using Clock = std::chrono::steady_clock;
+    auto next = Clock::now();
+    const auto period = options.rate_hz > 0
+        ? std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / options.rate_hz))
+        : Clock::duration::zero();
+    uint64_t sent = 0;
+    while (!stop_requested() && (options.count == 0 || sent < options.count)) {
+      const auto st = writer.write(encoded.bytes);
+      if (!st) throw ToolError("write failed: " + st.message());
+      ++sent;
+      if (period.count() > 0) {
+        // Absolute schedule: the rate does not drift with the time a write takes.
+        next += period;
+        std::this_thread::sleep_until(next);
+      }
+    }
+    // Reliable samples still in flight would be dropped with the writer: give them time.
+    dds_wait_for_acks(writer.handle(), DDS_SECS(2));
+    if (!options.quiet) out << "published " << sent << " sample(s)\n";
+    return 0;
+  });
+}
+
+}  // namespace mitori::tools

@@ -1,0 +1,104 @@
+#include "rate.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+
+#include "mitori/mesh/status.hpp"
+#include "rate_window.hpp"
+
+namespace mitori::tools {
+namespace {
+
+std::string human_bytes(double b) {
+  const char* units[] = {"B", "KiB", "MiB", "GiB"};
+  int u = 0;
+  while (b >= 1024.0 && u < 3) {
+    b /= 1024.0;
+    ++u;
+  }
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.2f %s", b, units[u]);
+  return buf;
+}
+
+std::string line(RateMode mode, const RateStats& s, uint64_t total, uint64_t lost) {
+  char buf[256];
+  if (mode == RateMode::kHz) {
+    std::snprintf(buf, sizeof buf,
+                  "rate %.3f Hz  period min %.3f ms max %.3f ms std %.3f ms  window %zu  total %llu  lost %llu",
+                  s.rate_hz, s.period_min_s * 1e3, s.period_max_s * 1e3, s.period_std_s * 1e3,
+                  s.samples, static_cast<unsigned long long>(total), static_cast<unsigned long long>(lost));
+  } else {
+    std::snprintf(buf, sizeof buf, "%s/s  size mean %s min %s max %s  window %zu  total %llu  lost %llu",
+                  human_bytes(s.bytes_per_s).c_str(), human_bytes(s.size_mean).c_str(),
+                  human_bytes(static_cast<double>(s.size_min)).c_str(),
+                  human_bytes(static_cast<double>(s.size_max)).c_str(), s.samples,
+                  static_cast<unsigned long long>(total), static_cast<unsigned long long>(lost));
+  }
+  return buf;
+}
+
+}  // namespace
+
+int rate(RateMode mode, const RateOptions& options, std::ostream& out, std::ostream& err) {
+  return run_tool(err, [&] {
+    install_stop_handlers();
+    Session session(options.live);
+    const auto writers = session.find_writers(options.topic);
+    const auto matching = mesh::reader_qos_matching(writers);
+    print_downgrades(matching, err);
+    // Nothing is decoded, so no type is needed: writers without type information count too.
+    mesh::RawReader reader(session.participant(), writers.front().type_name, true, options.topic,
+                           matching.qos);
+    DataWait wait(session.participant());
+    wait.add(reader);
+
+    RateWindow window(options.window);
+    uint64_t lost = 0;
+    using Clock = std::chrono::steady_clock;
+    const auto start = Clock::now();
+    auto next_report = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.report_s));
+    const auto on_sample = [&](std::span<const std::byte> cdr, const mesh::RawSampleInfo& info) {
+      if (!info.valid_data) return;
+      const int64_t t = options.reception_time ? dds_time() : info.source_timestamp_ns;
+      window.add(t, cdr.size());
+    };
+    auto report = [&] {
+      const auto s = window.stats();
+      if (options.json) {
+        out << nlohmann::json{{"rate_hz", s.rate_hz}, {"period_min_s", s.period_min_s},
+                              {"period_max_s", s.period_max_s}, {"period_std_s", s.period_std_s},
+                              {"bytes_per_s", s.bytes_per_s}, {"size_mean", s.size_mean},
+                              {"window", s.samples}, {"total", window.total()}, {"lost", lost}}
+                   .dump()
+            << "\n";
+      } else if (s.samples < 2) {
+        out << "waiting for samples (" << window.total() << " so far)\n";
+      } else {
+        out << line(mode, s, window.total(), lost) << "\n";
+      }
+      out << std::flush;
+    };
+    while (!stop_requested()) {
+      const auto now = Clock::now();
+      if (options.duration_s > 0 && now - start >= std::chrono::duration<double>(options.duration_s)) break;
+      const auto until = std::min(next_report - now, std::chrono::duration_cast<Clock::duration>(std::chrono::milliseconds(100)));
+      wait.wait(std::max<std::chrono::nanoseconds>(until, std::chrono::nanoseconds(0)));
+      while (reader.take(on_sample, 64) > 0) {
+      }
+      mesh::take_status_events(reader.handle(), mesh::Side::kReader, [&](const mesh::StatusEvent& e) {
+        if (const auto* l = std::get_if<mesh::SampleLostEvent>(&e)) lost += static_cast<uint64_t>(l->change);
+        if (const auto* r = std::get_if<mesh::SampleRejectedEvent>(&e)) lost += static_cast<uint64_t>(r->change);
+      });
+      if (Clock::now() >= next_report) {
+        report();
+        next_report += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.report_s));
+      }
+    }
+    report();
+    return 0;
+  });
+}
+
+}  // namespace mitori::tools

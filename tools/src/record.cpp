@@ -1,0 +1,343 @@
+#include "record.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <map>
+#include <optional>
+#include <regex>
+#include <unistd.h>
+
+#include "mitori/dyntype/cdr.hpp"
+#include "mitori/dyntype/idl.hpp"
+#include "mitori/mcap/writer.hpp"
+#include "mitori/mesh/status.hpp"
+#include "recorded_qos.hpp"
+
+namespace mitori::tools {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// One recorded topic: its reader, its type and what it has seen.
+struct Track {
+  std::string topic;
+  std::shared_ptr<const mesh::DynamicType> type;  // null when the writers advertise none
+  std::string type_name;
+  std::unique_ptr<mesh::RawReader> reader;
+  std::map<std::string, std::string> metadata;
+  std::string schema;
+  bool has_seq = false;
+  uint16_t channel = 0;        // in the current file
+  uint64_t received = 0;
+  uint64_t bytes = 0;
+  uint64_t lost_status = 0;    // SAMPLE_LOST + SAMPLE_REJECTED
+  uint64_t seq_gaps = 0;       // samples missing between sequence numbers
+  uint32_t sequence = 0;       // the MCAP sequence of the channel
+  std::map<dds_instance_handle_t, uint64_t> last_seq;  // per writer
+  uint64_t lost() const { return lost_status + seq_gaps; }
+};
+
+std::string human(double bytes) {
+  char buf[32];
+  if (bytes >= 1024.0 * 1024 * 1024) std::snprintf(buf, sizeof buf, "%.2f GiB", bytes / (1024.0 * 1024 * 1024));
+  else std::snprintf(buf, sizeof buf, "%.1f MiB", bytes / (1024.0 * 1024));
+  return buf;
+}
+
+// Does the type carry a header.seq we can check for gaps?
+bool has_header_seq(const dyn::Type& t) {
+  const auto* h = dyn::find_member(t, "header");
+  if (h == nullptr || h->type->kind != dyn::Kind::Struct) return false;
+  const auto* s = dyn::find_member(*h->type, "seq");
+  return s != nullptr && (s->type->kind == dyn::Kind::UInt32 || s->type->kind == dyn::Kind::UInt64);
+}
+
+class Recorder {
+ public:
+  Recorder(const RecordOptions& options, std::ostream& out, std::ostream& err)
+      : options_(options), out_(out), err_(err), session_(options.live), wait_(session_.participant()) {
+    if (!options.regex.empty()) include_ = std::regex(options.regex);
+    if (!options.exclude.empty()) exclude_ = std::regex(options.exclude);
+    mcap_options_.compression = options.compression;
+    mcap_options_.compression_level = options.compression_level;
+    mcap_options_.chunk_size = options.chunk_size;
+    mcap_options_.library = "mitori record";
+  }
+
+  int run() {
+    install_stop_handlers();
+    open_file();
+    const auto start = Clock::now();
+    started_ = start;
+    auto next_status = start + std::chrono::seconds(1);
+    auto next_discovery = start;
+    auto next_flush = start + seconds(options_.flush_s);
+    const auto topic_deadline = start + seconds(options_.live.wait_s);
+    bool checked_topics = false;
+    int rc = 0;
+    while (!stop_requested()) {
+      const auto now = Clock::now();
+      if (options_.duration_s > 0 && now - start >= seconds(options_.duration_s)) break;
+      if (now >= next_discovery) {
+        discover();
+        next_discovery = now + std::chrono::milliseconds(100);
+      }
+      if (!checked_topics && options_.live.wait_s > 0 && now >= topic_deadline) {
+        checked_topics = true;
+        if (auto missing = missing_topics(); !missing.empty()) {
+          err_ << "\nmitori record: no writer on " << missing << " after " << options_.live.wait_s
+               << " s (--wait 0 waits for ever)\n";
+          rc = 1;
+          break;
+        }
+      }
+      wait_.wait(std::chrono::milliseconds(20));
+      if (!drain()) {
+        rc = 1;
+        break;
+      }
+      if (options_.flush_s > 0 && Clock::now() >= next_flush) {
+        if (!check(writer_->flush_chunk())) {
+          rc = 1;
+          break;
+        }
+        next_flush = Clock::now() + seconds(options_.flush_s);
+      }
+      if (!maybe_split()) {
+        rc = 1;
+        break;
+      }
+      if (Clock::now() >= next_status) {
+        status_line(false);
+        next_status += std::chrono::seconds(1);
+      }
+    }
+    if (rc == 0 && !drain()) rc = 1;
+    const bool closed = close_file();
+    status_line(true);
+    if (!closed) rc = 1;
+    const uint64_t lost = total_lost();
+    if (lost > 0) {
+      err_ << "mitori record: LOST " << lost << " sample(s):";
+      for (const auto& t : tracks_)
+        if (t->lost() > 0)
+          err_ << " " << t->topic << " " << t->lost() << " (" << t->lost_status << " by DDS status, "
+               << t->seq_gaps << " by sequence gaps)";
+      err_ << "\n";
+      if (options_.fail_on_loss && rc == 0) rc = 3;
+    }
+    return rc;
+  }
+
+ private:
+  static Clock::duration seconds(double s) {
+    return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
+  }
+
+  bool selected(const std::string& topic) const {
+    if (exclude_ && std::regex_search(topic, *exclude_)) return false;
+    if (options_.all) return true;
+    if (include_ && std::regex_search(topic, *include_)) return true;
+    return std::find(options_.topics.begin(), options_.topics.end(), topic) != options_.topics.end();
+  }
+
+  std::string missing_topics() const {
+    std::string missing;
+    for (const auto& t : options_.topics) {
+      const bool have = std::any_of(tracks_.begin(), tracks_.end(), [&](const auto& tr) { return tr->topic == t; });
+      if (!have && failed_.count(t) == 0) missing += (missing.empty() ? "" : ", ") + t;
+    }
+    return missing;
+  }
+
+  void discover() {
+    session_.discovery().update();
+    for (const auto& topic : session_.discovery().topics()) {
+      if (!selected(topic) || failed_.count(topic) != 0) continue;
+      if (std::any_of(tracks_.begin(), tracks_.end(), [&](const auto& t) { return t->topic == topic; })) continue;
+      const auto writers = session_.discovery().writers(topic);
+      if (writers.empty()) continue;
+      try {
+        add_track(topic, writers);
+      } catch (const std::exception& e) {
+        // One topic whose type cannot be had must not stop the others being recorded.
+        err_ << "\nmitori record: not recording '" << topic << "': " << e.what() << "\n";
+        failed_.insert(topic);
+      }
+    }
+  }
+
+  void add_track(const std::string& topic, const std::vector<mesh::EndpointInfo>& writers) {
+    auto t = std::make_unique<Track>();
+    t->topic = topic;
+    mesh::TypeBlobs blobs;
+    blobs.type_name = writers.front().type_name;
+    blobs.keyed = true;
+    try {
+      t->type = session_.resolve_type(writers);
+      blobs = t->type->blobs();
+      t->schema = dyn::to_omgidl(*t->type->type());
+      t->has_seq = has_header_seq(*t->type->type());
+    } catch (const ToolError& e) {
+      // Still worth keeping: the bytes replay by type name; only decoding needs the schema.
+      err_ << "\nnote: " << topic << ": recording without a schema: " << e.what() << "\n";
+    }
+    const auto matching = mesh::reader_qos_matching(writers);
+    for (const auto& d : matching.downgrades) err_ << "\nnote: " << topic << ": " << d << "\n";
+    t->reader = std::make_unique<mesh::RawReader>(session_.participant(), blobs.type_name, blobs.keyed,
+                                                  topic, matching.qos);
+    t->type_name = blobs.type_name;
+    t->metadata = channel_metadata(writers.front().policies, writers.front().partitions, blobs);
+    wait_.add(*t->reader);
+    add_channel(*t);
+    if (!options_.quiet)
+      err_ << "\nrecording " << topic << " [" << t->type_name << "] from " << writers.size() << " writer(s)\n";
+    tracks_.push_back(std::move(t));
+  }
+
+  void add_channel(Track& t) {
+    const uint16_t schema = t.schema.empty() ? 0 : writer_->add_schema(t.type_name, "omgidl", t.schema);
+    t.channel = writer_->add_channel(schema, t.topic, "cdr", t.metadata);
+  }
+
+  bool check(const mcap::IoStatus& s) {
+    if (s) return true;
+    err_ << "\nmitori record: " << s.error << "\n";
+    io_failed_ = true;
+    return false;
+  }
+
+  bool drain() {
+    for (auto& t : tracks_) {
+      bool ok = true;
+      Track& track = *t;
+      while (ok && track.reader->take([&](std::span<const std::byte> cdr, const mesh::RawSampleInfo& info) {
+        if (!info.valid_data || !ok) return;
+        const auto log_time = static_cast<uint64_t>(dds_time());
+        ++track.received;
+        track.bytes += cdr.size();
+        if (track.has_seq) {
+          if (auto seq = dyn::read_unsigned_field(*track.type->type(), cdr, "header.seq")) {
+            auto [it, fresh] = track.last_seq.try_emplace(info.publication_handle, *seq);
+            if (!fresh) {
+              if (*seq > it->second + 1) track.seq_gaps += *seq - it->second - 1;
+              it->second = *seq;
+            }
+          }
+        }
+        mcap::Message m{track.channel, track.sequence++, log_time,
+                        static_cast<uint64_t>(info.source_timestamp_ns), cdr};
+        ok = check(writer_->write(m));
+      }) > 0) {
+      }
+      if (!ok) return false;
+      mesh::take_status_events(track.reader->handle(), mesh::Side::kReader, [&](const mesh::StatusEvent& e) {
+        if (const auto* l = std::get_if<mesh::SampleLostEvent>(&e)) track.lost_status += static_cast<uint64_t>(l->change);
+        if (const auto* r = std::get_if<mesh::SampleRejectedEvent>(&e)) track.lost_status += static_cast<uint64_t>(r->change);
+        if (std::holds_alternative<mesh::IncompatibleQosEvent>(e))
+          err_ << "\nmitori record: " << track.topic << ": " << mesh::describe(e) << "\n";
+      });
+    }
+    return true;
+  }
+
+  std::filesystem::path file_name(int index) const {
+    if (options_.split_size == 0 && options_.split_duration_s <= 0) return options_.output;
+    auto p = options_.output;
+    const auto stem = p.stem().string();
+    char suffix[16];
+    std::snprintf(suffix, sizeof suffix, "_%04d", index);
+    return p.replace_filename(stem + suffix + p.extension().string());
+  }
+
+  void open_file() {
+    current_path_ = file_name(file_index_);
+    writer_ = std::make_unique<mcap::Writer>(current_path_, mcap_options_);
+    file_opened_ = Clock::now();
+    for (auto& t : tracks_) {
+      add_channel(*t);
+      t->sequence = 0;
+    }
+  }
+
+  bool close_file() {
+    if (!writer_) return true;
+    std::map<std::string, std::string> loss;
+    for (const auto& t : tracks_) {
+      loss[t->topic + ".received"] = std::to_string(t->received);
+      loss[t->topic + ".lost"] = std::to_string(t->lost());
+      loss[t->topic + ".lost_dds_status"] = std::to_string(t->lost_status);
+      loss[t->topic + ".lost_sequence_gaps"] = std::to_string(t->seq_gaps);
+    }
+    bool ok = true;
+    if (!io_failed_) ok = check(writer_->add_metadata("mitori.loss", loss));
+    ok = check(writer_->close()) && ok;
+    if (!options_.quiet)
+      err_ << "\nwrote " << current_path_.string() << (ok ? "" : " (incomplete: run `mitori bag recover` on it)") << "\n";
+    writer_.reset();
+    return ok;
+  }
+
+  bool maybe_split() {
+    const bool by_size = options_.split_size > 0 && writer_->bytes_written() >= options_.split_size;
+    const bool by_time = options_.split_duration_s > 0 && Clock::now() - file_opened_ >= seconds(options_.split_duration_s);
+    if (!by_size && !by_time) return true;
+    if (!close_file()) return false;
+    ++file_index_;
+    open_file();
+    return true;
+  }
+
+  uint64_t total_lost() const {
+    uint64_t n = 0;
+    for (const auto& t : tracks_) n += t->lost();
+    return n;
+  }
+
+  void status_line(bool final_line) {
+    if (options_.quiet && !final_line) return;
+    uint64_t msgs = 0, bytes = 0;
+    for (const auto& t : tracks_) {
+      msgs += t->received;
+      bytes += t->bytes;
+    }
+    const double elapsed = std::chrono::duration<double>(Clock::now() - started_).count();
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "[record] %.1f s  %zu topic(s)  %llu msgs  %s  (%s/s)  lost %llu  file %s",
+                  elapsed, tracks_.size(), static_cast<unsigned long long>(msgs), human(static_cast<double>(bytes)).c_str(),
+                  human(elapsed > 0 ? static_cast<double>(bytes) / elapsed : 0).c_str(),
+                  static_cast<unsigned long long>(total_lost()), current_path_.filename().string().c_str());
+    // On a terminal the line rewrites itself; in a log each status is a line of its own.
+    if (isatty(STDERR_FILENO) && !final_line) err_ << "\r" << buf << "\033[K" << std::flush;
+    else err_ << buf << "\n" << std::flush;
+    (void)out_;
+  }
+
+  const RecordOptions& options_;
+  std::ostream& out_;
+  std::ostream& err_;
+  Session session_;
+  DataWait wait_;
+  std::optional<std::regex> include_, exclude_;
+  mcap::WriterOptions mcap_options_;
+  std::unique_ptr<mcap::Writer> writer_;
+  std::filesystem::path current_path_;
+  int file_index_ = 0;
+  Clock::time_point started_, file_opened_;
+  std::vector<std::unique_ptr<Track>> tracks_;
+  std::set<std::string> failed_;
+  bool io_failed_ = false;
+};
+
+}  // namespace
+
+int record(const RecordOptions& options, std::ostream& out, std::ostream& err) {
+  return run_tool(err, [&] {
+    if (options.topics.empty() && options.regex.empty() && !options.all)
+      throw ToolError("say what to record: topic names, --regex RE or --all");
+    Recorder recorder(options, out, err);
+    return recorder.run();
+  });
+}
+
+}  // namespace mitori::tools
