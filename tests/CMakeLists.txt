@@ -1,6 +1,7 @@
 # Every test executable runs as one CTest test on a DDS domain of its own, with the loopback
 # Cyclone config, so `ctest -j2` never lets two tests see each other and nothing leaves lo.
 find_package(GTest REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 
 set(MITORI_TEST_CYCLONE_CONFIG "${PROJECT_SOURCE_DIR}/deploy/cyclone/loopback.xml")
 set(MITORI_NEXT_TEST_DOMAIN 11 CACHE INTERNAL "")
@@ -73,3 +74,12 @@ set_tests_properties(install_relocation_test PROPERTIES LABELS system TIMEOUT 30
 
 add_test(NAME layering_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lint/layering_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(layering_test PROPERTIES LABELS unit TIMEOUT 30)
+
+mitori_add_test(tools_system_test LABEL system TIMEOUT 240
+  SOURCES system/tools_test.cpp
+  LIBS mitori::mesh mitori::mcap nlohmann_json::nlohmann_json)
+target_compile_definitions(tools_system_test PRIVATE
+  MITORI_CLI_BIN="$<TARGET_FILE:mitori>"
+  MITORI_FRAME_SOURCE_BIN="$<TARGET_FILE:mitori-frame-source>"
+  MITORI_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/system-logs")
+add_dependencies(tools_system_test mitori mitori-frame-source)

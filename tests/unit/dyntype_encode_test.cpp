@@ -10,7 +10,7 @@
 namespace mitori::dyn {
 namespace {
 
-using nlohmann::json;
+using json = nlohmann::ordered_json;
 
 std::vector<std::byte> hex(const std::string& text) {
   std::vector<std::byte> out;

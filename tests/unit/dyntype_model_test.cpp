@@ -55,7 +55,7 @@ TEST(DyntypeModel, EqualIsStructural) {
 }
 
 TEST(DyntypeSelect, DottedAndBracketedPaths) {
-  const auto v = nlohmann::json::parse(R"({"a": {"b": [10, {"c": 3}], "n": null},
+  const auto v = nlohmann::ordered_json::parse(R"({"a": {"b": [10, {"c": 3}], "n": null},
       "s": {"length": 100, "head": [1, 2, 3]}})");
   EXPECT_EQ(select_field(v, "a.b.0"), 10);
   EXPECT_EQ(select_field(v, "a.b[1].c"), 3);

@@ -13,7 +13,7 @@
 namespace mitori::dyn {
 namespace {
 
-using nlohmann::json;
+using json = nlohmann::ordered_json;
 
 std::vector<TypeRef> sample_types() {
   auto e = enum_type("m::E", {{"A", 0}, {"B", 7}}, 16);

@@ -36,7 +36,7 @@ int echo(const EchoOptions& options, std::ostream& out, std::ostream& err) {
         err << "mitori echo: sample " << (printed + rejected) << " rejected: " << r.error << "\n";
         return;
       }
-      nlohmann::json value = options.field.empty() ? std::move(r.value)
+      nlohmann::ordered_json value = options.field.empty() ? std::move(r.value)
                                                    : dyn::select_field(r.value, options.field);
       if (options.with_info)
         value = {{"source_timestamp_ns", info.source_timestamp_ns}, {"bytes", cdr.size()}, {"data", value}};

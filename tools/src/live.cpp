@@ -138,8 +138,9 @@ int run_tool(std::ostream& err, const std::function<int()>& fn) {
     err << "mitori: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {
+    // Bad files, I/O: the user's input, not the configuration.
     err << "mitori: " << e.what() << "\n";
-    return 2;
+    return 1;
   }
 }
 

@@ -168,7 +168,7 @@ int main(int argc, char** argv) {
   if (*bag_cat) return tools::bag_cat(cat_o, out, err);
   if (*bag_recover) {
     std::filesystem::path in = bag_file;
-    std::filesystem::path o = recover_out.empty() ? std::filesystem::path(bag_file + ".recovered.mcap") : std::filesystem::path(recover_out);
+    const std::filesystem::path o = recover_out.empty() ? tools::default_recover_output(in) : std::filesystem::path(recover_out);
     return tools::bag_recover(in, o, out, err);
   }
   return 2;

@@ -23,10 +23,10 @@ int pub(const PubOptions& options, std::ostream& out, std::ostream& err) {
     }
     const auto* desc = idl::find_descriptor(entry->type_name);
     if (desc == nullptr) throw ToolError("type " + entry->type_name + " is not built into this mitori");
-    nlohmann::json value;
+    nlohmann::ordered_json value;
     try {
-      value = nlohmann::json::parse(options.json);
-    } catch (const nlohmann::json::parse_error& e) {
+      value = nlohmann::ordered_json::parse(options.json);
+    } catch (const nlohmann::ordered_json::parse_error& e) {
       throw ToolError(std::string("the sample is not valid JSON: ") + e.what());
     }
     const auto blobs = mesh::DynamicType::blobs_of(*desc);

@@ -12,6 +12,7 @@
 #include "mitori/mcap/writer.hpp"
 #include "mitori/mesh/status.hpp"
 #include "recorded_qos.hpp"
+#include "seq_tracker.hpp"
 
 namespace mitori::tools {
 namespace {
@@ -26,15 +27,24 @@ struct Track {
   std::unique_ptr<mesh::RawReader> reader;
   std::map<std::string, std::string> metadata;
   std::string schema;
-  bool has_seq = false;
   uint16_t channel = 0;        // in the current file
   uint64_t received = 0;
   uint64_t bytes = 0;
   uint64_t lost_status = 0;    // SAMPLE_LOST + SAMPLE_REJECTED
   uint64_t seq_gaps = 0;       // samples missing between sequence numbers
   uint32_t sequence = 0;       // the MCAP sequence of the channel
-  std::map<dds_instance_handle_t, uint64_t> last_seq;  // per writer
+  uint64_t duplicates = 0;    // dropped: the same writer's sequence number seen before
+  std::map<dds_instance_handle_t, SeqTracker> seqs;  // per writer
+  std::optional<dyn::FieldPath> seq_path;
   uint64_t lost() const { return lost_status + seq_gaps; }
+  void update_gaps() {
+    seq_gaps = 0;
+    duplicates = 0;
+    for (const auto& [w, t] : seqs) {
+      seq_gaps += t.missing();
+      duplicates += t.duplicates();
+    }
+  }
 };
 
 std::string human(double bytes) {
@@ -177,7 +187,7 @@ class Recorder {
       t->type = session_.resolve_type(writers);
       blobs = t->type->blobs();
       t->schema = dyn::to_omgidl(*t->type->type());
-      t->has_seq = has_header_seq(*t->type->type());
+      if (has_header_seq(*t->type->type())) t->seq_path = dyn::FieldPath::compile(*t->type->type(), "header.seq");
     } catch (const ToolError& e) {
       // Still worth keeping: the bytes replay by type name; only decoding needs the schema.
       err_ << "\nnote: " << topic << ": recording without a schema: " << e.what() << "\n";
@@ -214,17 +224,16 @@ class Recorder {
       while (ok && track.reader->take([&](std::span<const std::byte> cdr, const mesh::RawSampleInfo& info) {
         if (!info.valid_data || !ok) return;
         const auto log_time = static_cast<uint64_t>(dds_time());
-        ++track.received;
-        track.bytes += cdr.size();
-        if (track.has_seq) {
-          if (auto seq = dyn::read_unsigned_field(*track.type->type(), cdr, "header.seq")) {
-            auto [it, fresh] = track.last_seq.try_emplace(info.publication_handle, *seq);
-            if (!fresh) {
-              if (*seq > it->second + 1) track.seq_gaps += *seq - it->second - 1;
-              it->second = *seq;
-            }
+        if (track.seq_path) {
+          if (auto seq = track.seq_path->read(cdr)) {
+            const auto verdict = track.seqs[info.publication_handle].add(*seq);
+            track.update_gaps();
+            // A sample the recording already has would replay twice: drop it, and count it.
+            if (verdict == SeqTracker::Verdict::kDuplicate) return;
           }
         }
+        ++track.received;
+        track.bytes += cdr.size();
         mcap::Message m{track.channel, track.sequence++, log_time,
                         static_cast<uint64_t>(info.source_timestamp_ns), cdr};
         ok = check(writer_->write(m));
@@ -268,6 +277,7 @@ class Recorder {
       loss[t->topic + ".lost"] = std::to_string(t->lost());
       loss[t->topic + ".lost_dds_status"] = std::to_string(t->lost_status);
       loss[t->topic + ".lost_sequence_gaps"] = std::to_string(t->seq_gaps);
+      loss[t->topic + ".duplicates_dropped"] = std::to_string(t->duplicates);
     }
     bool ok = true;
     if (!io_failed_) ok = check(writer_->add_metadata("mitori.loss", loss));

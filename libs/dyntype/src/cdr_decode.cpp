@@ -13,7 +13,7 @@
 namespace mitori::dyn {
 namespace {
 
-using nlohmann::json;
+using json = nlohmann::ordered_json;
 
 constexpr std::size_t kHeadCount = 8;
 // Elements that take no bytes (empty structs) cannot be checked against the bytes left, so
@@ -950,7 +950,7 @@ DecodeResult decode(const Type& type, std::span<const std::byte> payload, const 
   return r;
 }
 
-nlohmann::json default_value(const Type& type, const DecodeOptions& options) {
+nlohmann::ordered_json default_value(const Type& type, const DecodeOptions& options) {
   Reader reader(nullptr, 0, true, false, options);
   json v;
   if (!reader.make_default(type, v, 0)) return nullptr;

@@ -8,7 +8,7 @@
 namespace mitori::dyn {
 namespace {
 
-using nlohmann::json;
+using json = nlohmann::ordered_json;
 
 std::string json_kind(const json& j) {
   if (j.is_number_float()) return "a floating-point number";
@@ -428,7 +428,7 @@ Encoding default_encoding(const Type& type) {
   return type.kind == Kind::Struct && type.extensibility != Extensibility::Final ? Encoding::Xcdr2 : Encoding::Xcdr1;
 }
 
-EncodeResult encode(const Type& type, const nlohmann::json& value, Encoding encoding) {
+EncodeResult encode(const Type& type, const nlohmann::ordered_json& value, Encoding encoding) {
   EncodeResult r;
   const bool v2 = encoding == Encoding::Xcdr2;
   Writer w(v2);

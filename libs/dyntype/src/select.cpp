@@ -13,7 +13,7 @@ bool parse_index(std::string_view s, std::size_t& out) {
   return ec == std::errc() && p == end;
 }
 
-const nlohmann::json* step(const nlohmann::json* v, std::string_view key) {
+const nlohmann::ordered_json* step(const nlohmann::ordered_json* v, std::string_view key) {
   if (v->is_object()) {
     if (auto it = v->find(std::string(key)); it != v->end()) return &*it;
     // A decoded summary keeps the first elements in "head".
@@ -31,8 +31,8 @@ const nlohmann::json* step(const nlohmann::json* v, std::string_view key) {
 
 }  // namespace
 
-const nlohmann::json* find_field(const nlohmann::json& value, std::string_view path) {
-  const nlohmann::json* v = &value;
+const nlohmann::ordered_json* find_field(const nlohmann::ordered_json& value, std::string_view path) {
+  const nlohmann::ordered_json* v = &value;
   std::size_t i = 0;
   if (path.empty()) return v;
   while (i <= path.size()) {
@@ -60,9 +60,9 @@ const nlohmann::json* find_field(const nlohmann::json& value, std::string_view p
   return v;
 }
 
-nlohmann::json select_field(const nlohmann::json& value, std::string_view path) {
-  const nlohmann::json* v = find_field(value, path);
-  return v ? *v : nlohmann::json();
+nlohmann::ordered_json select_field(const nlohmann::ordered_json& value, std::string_view path) {
+  const nlohmann::ordered_json* v = find_field(value, path);
+  return v ? *v : nlohmann::ordered_json();
 }
 
 }  // namespace mitori::dyn

@@ -29,7 +29,7 @@ struct DecodeOptions {
 };
 
 struct DecodeResult {
-  nlohmann::json value;   // null when decoding failed
+  nlohmann::ordered_json value;   // null when decoding failed
   std::string error;      // "field.path: what, at offset N"; empty on success
   std::size_t bytes_used = 0;  // including the 4-byte header
   bool ok() const { return error.empty(); }
@@ -81,10 +81,10 @@ struct EncodeResult {
 // unknown keys, wrong JSON types, out-of-range numbers, over-long bounded strings and
 // sequences and wrong array lengths are errors naming the path. Enums take the name or the
 // number, char a one-character string or a number, floats also "nan", "inf", "-inf".
-EncodeResult encode(const Type& type, const nlohmann::json& value, Encoding encoding);
+EncodeResult encode(const Type& type, const nlohmann::ordered_json& value, Encoding encoding);
 
 // The zero value decode gives a member that was not sent (arrays as long as their dims, but
 // summarised beyond the threshold as decode would).
-nlohmann::json default_value(const Type& type, const DecodeOptions& options = {});
+nlohmann::ordered_json default_value(const Type& type, const DecodeOptions& options = {});
 
 }  // namespace mitori::dyn

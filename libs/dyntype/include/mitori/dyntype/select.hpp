@@ -10,9 +10,9 @@ namespace mitori::dyn {
 // `dotted_path` is "a.b.c"; array elements are "a.3.b" or "a[3].b". An index into a decoded
 // summary ({"length", "head", ...}) finds the element when it is in "head".
 // nullptr when any step is absent (a missing key, an index out of range, a malformed path).
-const nlohmann::json* find_field(const nlohmann::json& value, std::string_view dotted_path);
+const nlohmann::ordered_json* find_field(const nlohmann::ordered_json& value, std::string_view dotted_path);
 
 // The field's value, or null when absent.
-nlohmann::json select_field(const nlohmann::json& value, std::string_view dotted_path);
+nlohmann::ordered_json select_field(const nlohmann::ordered_json& value, std::string_view dotted_path);
 
 }  // namespace mitori::dyn

@@ -1,0 +1,363 @@
+// The `mitori` live tools and recorder as a user runs them: separate processes on an isolated
+// domain, checked against what this test process publishes and receives itself.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "mitori/mcap/reader.hpp"
+#include "mitori/mesh/discovery.hpp"
+#include "mitori/mesh/dynamic.hpp"
+#include "mitori/mesh/mesh.hpp"
+#include "support/process_group.hpp"
+#include "support/test_env.hpp"
+
+namespace mitori {
+namespace {
+
+using namespace std::chrono_literals;
+using ::testing::HasSubstr;
+using testing::ProcessGroup;
+using testing::shipped_qos;
+using testing::test_domain;
+
+using Bytes = std::vector<std::byte>;
+
+// Collects the raw bytes of every sample on a topic, in arrival order.
+class RawCollector {
+ public:
+  RawCollector(const mesh::Participant& p, const std::string& topic)
+      : reader_(p, "mitori::perception::ObjectPose", true, topic, reliable_keep_all()) {}
+  static mesh::Qos reliable_keep_all() {
+    qos::Policies policies = qos::default_policies(qos::Role::kReader);
+    policies.reliability = qos::Reliability::kReliable;
+    policies.history = {qos::HistoryKind::kKeepAll, 1};
+    return mesh::make_qos(policies, qos::Role::kReader);
+  }
+  size_t poll() {
+    while (reader_.take([&](std::span<const std::byte> b, const mesh::RawSampleInfo& info) {
+      if (info.valid_data) samples_.emplace_back(b.begin(), b.end());
+    }) > 0) {
+    }
+    return samples_.size();
+  }
+  bool wait_for(size_t n, std::chrono::milliseconds timeout) {
+    return mesh::wait_until([&] { return poll() >= n; }, timeout);
+  }
+  const std::vector<Bytes>& samples() const { return samples_; }
+
+ private:
+  mesh::RawReader reader_;
+  std::vector<Bytes> samples_;
+};
+
+mitori_perception_ObjectPose pose(uint32_t i) {
+  mitori_perception_ObjectPose p{};
+  std::snprintf(p.object_id, sizeof p.object_id, "%s", i % 2 == 0 ? "peg" : "holed_block");
+  p.header.seq = i;
+  p.header.stamp_ns = 1000 + static_cast<int64_t>(i);
+  std::snprintf(p.header.frame_id, sizeof p.header.frame_id, "world");
+  p.role = i % 2 == 0 ? mitori_perception_ROLE_GRASPED : mitori_perception_ROLE_ENVIRONMENT;
+  p.world_T_object.position_m.x = 0.001 * i;
+  p.world_T_object.orientation.w = 1.0;
+  p.fit_error_m = 1e-4 * i;
+  p.inlier_count = 100 + i;
+  return p;
+}
+
+class Tools : public ::testing::Test {
+ protected:
+  Tools()
+      : logs_(std::filesystem::path(MITORI_TEST_OUTPUT_DIR) /
+              ::testing::UnitTest::GetInstance()->current_test_info()->name()),
+        participant_(test_domain(), shipped_qos()),
+        processes_(logs_) {
+    std::filesystem::create_directories(logs_);
+  }
+
+  std::vector<std::string> cli(std::vector<std::string> args) {
+    args.insert(args.begin(), MITORI_CLI_BIN);
+    if (args.size() > 1 && args[1] != "bag") {
+      // Every live verb takes the domain; bag verbs never touch DDS.
+      args.insert(args.begin() + 2, {"--domain", std::to_string(test_domain())});
+    }
+    return args;
+  }
+  pid_t start(const std::string& name, std::vector<std::string> args) {
+    return processes_.spawn(name, cli(std::move(args)));
+  }
+  // Runs to the end; the exit code and everything it printed.
+  std::pair<int, std::string> run(const std::string& name, std::vector<std::string> args,
+                                  std::chrono::milliseconds timeout = 30s) {
+    const pid_t pid = start(name, std::move(args));
+    const auto rc = processes_.wait_exit(pid, timeout);
+    if (!rc) processes_.signal(pid, SIGKILL);
+    return {rc.value_or(-1), processes_.log_of(name)};
+  }
+  static std::vector<nlohmann::json> json_lines(const std::string& text) {
+    std::vector<nlohmann::json> out;
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);)
+      if (!line.empty() && line[0] == '{') out.push_back(nlohmann::json::parse(line));
+    return out;
+  }
+  std::string file(const std::string& name) const { return (logs_ / name).string(); }
+
+  // Records `n` poses published by this process; returns the bytes the recorder was sent.
+  std::vector<Bytes> record_poses(const std::string& out, uint32_t n) {
+    RawCollector original(participant_, "object_poses");
+    mesh::Writer<mitori_perception_ObjectPose> writer(participant_, "object_poses");
+    const pid_t rec = start("record", {"record", "-o", out, "object_poses", "--compression", "lz4"});
+    // As a user would: start publishing once the recorder says it records the topic.
+    EXPECT_TRUE(mesh::wait_until([&] {
+      return processes_.log_of("record").find("recording object_poses") != std::string::npos;
+    }, 10s)) << processes_.log_of("record");
+    EXPECT_TRUE(writer.wait_for_readers(2, 10s)) << processes_.log_of("record");
+    std::this_thread::sleep_for(300ms);
+    for (uint32_t i = 0; i < n; ++i) EXPECT_TRUE(writer.write(pose(i)));
+    EXPECT_TRUE(original.wait_for(n, 10s));
+    std::this_thread::sleep_for(300ms);  // the recorder takes what is in flight
+    processes_.signal(rec, SIGINT);
+    EXPECT_EQ(processes_.wait_exit(rec, 10s), 0) << processes_.log_of("record");
+    return original.samples();
+  }
+
+  void TearDown() override {
+    if (HasFailure()) {
+      for (const auto& entry : std::filesystem::directory_iterator(logs_))
+        if (entry.path().extension() == ".log")
+          std::cerr << "---- " << entry.path().filename() << " ----\n"
+                    << processes_.log_of(entry.path().stem().string()) << "\n";
+    }
+  }
+
+  std::filesystem::path logs_;
+  mesh::Participant participant_;
+  ProcessGroup processes_;
+};
+
+TEST_F(Tools, TopicsInfoEchoAndHzSeeAServiceWhoseTypesTheyAreNotGiven) {
+  const pid_t source = processes_.spawn(
+      "source", {MITORI_FRAME_SOURCE_BIN, "--domain", std::to_string(test_domain()), "--name", "source"});
+  // A reader whose QoS cannot match the best-effort frames, for `info` to flag.
+  mesh::Reader<mitori_sensing_DepthFrame> picky(participant_, "depth_frames", {"command_event"});
+
+  auto [topics_rc, topics] = run("topics", {"topics", "--settle", "1.5"});
+  EXPECT_EQ(topics_rc, 0) << topics;
+  EXPECT_THAT(topics, HasSubstr("depth_frames  [mitori::sensing::DepthFrame]  1 writer(s), 1 reader(s)"));
+  EXPECT_THAT(topics, HasSubstr("mitori-frame-source"));
+
+  auto [info_rc, info] = run("info", {"info", "depth_frames"});
+  EXPECT_EQ(info_rc, 0) << info;
+  EXPECT_THAT(info, HasSubstr("incompatible reliability: the writer offers best_effort, the reader requests reliable"));
+
+  auto [echo_rc, echo] = run("echo", {"echo", "depth_frames", "-n", "2"});
+  EXPECT_EQ(echo_rc, 0) << echo;
+  const auto samples = json_lines(echo);
+  ASSERT_EQ(samples.size(), 2u) << echo;
+  EXPECT_EQ(samples[0]["width"], 280);
+  EXPECT_EQ(samples[0]["camera_id"], "camera0");
+  EXPECT_EQ(samples[0]["depth"]["length"], 280 * 200);  // summarised, not 56000 numbers
+  EXPECT_EQ(samples[1]["header"]["seq"].get<uint64_t>(), samples[0]["header"]["seq"].get<uint64_t>() + 1);
+
+  auto [field_rc, field] = run("echo_field", {"echo", "depth_frames", "--once", "--field", "header.frame_id"});
+  EXPECT_EQ(field_rc, 0);
+  EXPECT_THAT(field, HasSubstr("\"camera0_optical\""));
+
+  auto [hz_rc, hz] = run("hz", {"hz", "depth_frames", "--duration", "2.5", "--json"});
+  EXPECT_EQ(hz_rc, 0) << hz;
+  const auto reports = json_lines(hz);
+  ASSERT_FALSE(reports.empty());
+  EXPECT_GT(reports.back()["total"].get<uint64_t>(), 10u);
+  EXPECT_NEAR(reports.back()["rate_hz"].get<double>(), 15.0, 3.0);  // a 15 Hz source, not a timing claim
+  EXPECT_EQ(reports.back()["lost"], 0);
+
+  auto [bw_rc, bw] = run("bw", {"bw", "depth_frames", "--duration", "1.5", "--json"});
+  EXPECT_EQ(bw_rc, 0) << bw;
+  EXPECT_GT(json_lines(bw).back()["size_mean"].get<double>(), 280 * 200 * 2);
+
+  processes_.signal(source, SIGINT);
+  EXPECT_EQ(processes_.wait_exit(source, 10s), 0);
+}
+
+TEST_F(Tools, PubPublishesJsonThatATypedReaderReceives) {
+  mesh::Reader<mitori_perception_ObjectPose> reader(participant_, "object_poses");
+  auto [rc, out] = run("pub", {"pub", "object_poses",
+                               R"({"object_id": "peg", "role": "ROLE_GRASPED", "header": {"seq": 7},
+                                   "world_T_object": {"position_m": {"x": 0.25}, "orientation": {"w": 1}},
+                                   "inlier_count": 42})",
+                               "--count", "3", "--rate", "50"});
+  ASSERT_EQ(rc, 0) << out;
+  std::vector<mitori_perception_ObjectPose> got;
+  mesh::wait_until([&] {
+    for (auto s : reader.take())
+      if (s.valid()) got.push_back(s.data);
+    return got.size() >= 3;
+  }, 5s);
+  ASSERT_EQ(got.size(), 3u);
+  EXPECT_STREQ(got[0].object_id, "peg");
+  EXPECT_EQ(got[0].header.seq, 7u);
+  EXPECT_EQ(got[0].role, mitori_perception_ROLE_GRASPED);
+  EXPECT_DOUBLE_EQ(got[0].world_T_object.position_m.x, 0.25);
+  EXPECT_EQ(got[0].inlier_count, 42u);
+
+  auto [bad_rc, bad] = run("pub_bad", {"pub", "object_poses", R"({"inlier_cuont": 1})"});
+  EXPECT_EQ(bad_rc, 1);
+  EXPECT_THAT(bad, HasSubstr("inlier_cuont"));
+}
+
+TEST_F(Tools, ARecordingReplaysByteIdenticalSamplesInOrder) {
+  const std::string bag = file("poses.mcap");
+  const auto original = record_poses(bag, 300);
+  ASSERT_EQ(original.size(), 300u);
+
+  auto [info_rc, info] = run("bag_info", {"bag", "info", bag, "--json"});
+  ASSERT_EQ(info_rc, 0) << info;
+  auto [cat_rc, cat] = run("bag_cat", {"bag", "cat", bag, "--json"});
+  ASSERT_EQ(cat_rc, 0) << cat;
+  const auto lines = json_lines(cat);
+  ASSERT_EQ(lines.size(), 300u);
+  EXPECT_EQ(lines[5]["data"]["inlier_count"], 105);
+  EXPECT_EQ(lines[5]["data"]["object_id"], "holed_block");
+
+  RawCollector replayed(participant_, "poses_replay");
+  auto [play_rc, play] = run("play", {"play", bag, "--remap", "object_poses:=poses_replay",
+                                      "--wait-subscribers", "1", "--no-keyboard"});
+  ASSERT_EQ(play_rc, 0) << play;
+  ASSERT_TRUE(replayed.wait_for(300, 10s));
+  EXPECT_TRUE(replayed.samples() == original) << "replayed bytes or order differ";
+
+  // A typed subscriber of the original topic gets them as two instances: Cyclone computes the
+  // keys from the replayed bytes. Its keep-last history may drop some of a burst, so the check
+  // is the order within each instance and that each ends with its last recorded sample.
+  mesh::Reader<mitori_perception_ObjectPose> typed(participant_, "object_poses");
+  auto [play2_rc, play2] = run("play2", {"play", bag, "--wait-subscribers", "1", "--no-keyboard"});
+  ASSERT_EQ(play2_rc, 0) << play2;
+  std::map<std::string, std::vector<uint64_t>> by_object;
+  mesh::wait_until([&] {
+    for (auto s : typed.take())
+      if (s.valid()) by_object[s.data.object_id].push_back(s.data.header.seq);
+    return by_object["peg"].size() > 0 && by_object["peg"].back() == 298 &&
+           by_object["holed_block"].size() > 0 && by_object["holed_block"].back() == 299;
+  }, 10s);
+  ASSERT_EQ(by_object.size(), 2u);
+  for (const auto& [object, seqs] : by_object) {
+    EXPECT_TRUE(std::is_sorted(seqs.begin(), seqs.end())) << object;
+    EXPECT_EQ(seqs.back(), object == "peg" ? 298u : 299u) << object;
+  }
+}
+
+TEST_F(Tools, PlaybackIsDrivenFromTheControlTopicAndLockstepWaitsForEveryAck) {
+  const std::string bag = file("poses.mcap");
+  ASSERT_EQ(record_poses(bag, 20).size(), 20u);
+
+  // Lockstep: sample k+1 only once "probe" has acknowledged k.
+  RawCollector got(participant_, "object_poses");
+  mesh::Writer<mitori_playback_PlaybackAck> ack(participant_, "play_ack");
+  const pid_t player = start("lockstep", {"play", bag, "--lockstep", "probe", "--no-keyboard"});
+  ASSERT_TRUE(got.wait_for(1, 10s)) << processes_.log_of("lockstep");
+  std::this_thread::sleep_for(500ms);
+  EXPECT_EQ(got.poll(), 1u) << "the player went on without an acknowledgement";
+  for (uint64_t k = 1; k <= 20; ++k) {
+    ASSERT_TRUE(got.wait_for(k, 5s)) << "sample " << k;
+    mitori_playback_PlaybackAck a{};
+    std::snprintf(a.subscriber, sizeof a.subscriber, "probe");
+    a.processed = k;
+    ASSERT_TRUE(ack.write(a));
+  }
+  EXPECT_EQ(processes_.wait_exit(player, 10s), 0) << processes_.log_of("lockstep");
+  EXPECT_EQ(got.poll(), 20u);
+
+  // Paused at start, stepped once, then resumed, all over play_control.
+  RawCollector second(participant_, "poses2");
+  mesh::Writer<mitori_playback_PlaybackControl> control(participant_, "play_control");
+  const pid_t paused = start("paused", {"play", bag, "--start-paused", "--name", "p1", "--remap",
+                                        "object_poses:=poses2", "--no-keyboard"});
+  ASSERT_TRUE(control.wait_for_readers(1, 10s));
+  std::this_thread::sleep_for(700ms);
+  EXPECT_EQ(second.poll(), 0u) << "a paused player published";
+  auto command = [&](mitori_playback_PlaybackCommand c, const char* who) {
+    mitori_playback_PlaybackControl m{};
+    std::snprintf(m.player, sizeof m.player, "%s", who);
+    m.command = c;
+    ASSERT_TRUE(control.write(m));
+  };
+  command(mitori_playback_PLAYBACK_STEP, "p1");
+  ASSERT_TRUE(second.wait_for(1, 5s));
+  command(mitori_playback_PLAYBACK_RESUME, "another-player");  // not for p1: ignored
+  std::this_thread::sleep_for(500ms);
+  EXPECT_EQ(second.poll(), 1u);
+  command(mitori_playback_PLAYBACK_RESUME, "p1");
+  EXPECT_TRUE(second.wait_for(20, 10s));
+  EXPECT_EQ(processes_.wait_exit(paused, 10s), 0) << processes_.log_of("paused");
+}
+
+TEST_F(Tools, AKilledRecordingIsRecoveredChunkByChunk) {
+  const pid_t source = processes_.spawn(
+      "source", {MITORI_FRAME_SOURCE_BIN, "--domain", std::to_string(test_domain()), "--name", "source"});
+  const std::string bag = file("killed.mcap");
+  const pid_t rec = start("record", {"record", "-o", bag, "depth_frames", "--flush", "0.2"});
+  std::this_thread::sleep_for(2500ms);
+  processes_.signal(rec, SIGKILL);
+  processes_.wait_exit(rec, 5s);
+  processes_.signal(source, SIGINT);
+  processes_.wait_exit(source, 10s);
+
+  auto [info_rc, info] = run("info_killed", {"bag", "info", bag});
+  EXPECT_THAT(info, HasSubstr("recover"));
+  const std::string fixed = file("fixed.mcap");
+  auto [rec_rc, report] = run("recover", {"bag", "recover", bag, "-o", fixed});
+  ASSERT_EQ(rec_rc, 0) << report;
+  mcap::Reader reader(fixed);
+  EXPECT_TRUE(reader.indexed());
+  ASSERT_TRUE(reader.statistics());
+  // 2.5 s at 15 Hz with a chunk closed every 0.2 s: all but the last fraction of a second.
+  EXPECT_GT(reader.statistics()->message_count, 15u);
+  uint64_t decoded = 0;
+  reader.read_messages({}, [&](const mcap::MessageView&) { return ++decoded, true; });
+  EXPECT_EQ(decoded, reader.statistics()->message_count);
+}
+
+TEST_F(Tools, BadInputGivesAClearMessageAndANonZeroExit) {
+  auto [echo_rc, echo] = run("echo_unknown", {"echo", "no_such_topic", "--wait", "1"});
+  EXPECT_EQ(echo_rc, 1);
+  EXPECT_THAT(echo, HasSubstr("no writer on topic 'no_such_topic'"));
+
+  auto [pub_rc, pub] = run("pub_unknown", {"pub", "no_such_topic", "{}"});
+  EXPECT_EQ(pub_rc, 1);
+  EXPECT_THAT(pub, HasSubstr("is not a topic of the mesh"));
+
+  const std::string bag = file("good.mcap");
+  ASSERT_EQ(record_poses(bag, 50).size(), 50u);
+  const auto size = std::filesystem::file_size(bag);
+  const std::string cut = file("cut.mcap");
+  std::filesystem::copy_file(bag, cut, std::filesystem::copy_options::overwrite_existing);
+  std::filesystem::resize_file(cut, size / 2);
+  auto [cut_rc, cut_out] = run("cat_cut", {"bag", "info", cut});
+  EXPECT_NE(cut_rc, 0);
+  EXPECT_THAT(cut_out, HasSubstr("recover"));
+
+  const std::string garbage = file("garbage.mcap");
+  std::ofstream(garbage) << "this is not an mcap file at all, just text\n";
+  auto [g_rc, g_out] = run("play_garbage", {"play", garbage, "--no-keyboard"});
+  EXPECT_EQ(g_rc, 1) << g_out;
+  EXPECT_THAT(g_out, HasSubstr("garbage.mcap"));
+
+  // A full disk: the recorder says so and exits non-zero.
+  mesh::Writer<mitori_perception_ObjectPose> writer(participant_, "object_poses");
+  const pid_t rec = start("record_full", {"record", "-o", "/dev/full", "object_poses", "--flush", "0.1"});
+  ASSERT_TRUE(writer.wait_for_readers(1, 10s));
+  for (uint32_t i = 0; i < 20; ++i) EXPECT_TRUE(writer.write(pose(i)));
+  const auto rc = processes_.wait_exit(rec, 10s);
+  EXPECT_EQ(rc, 1);
+  EXPECT_THAT(processes_.log_of("record_full"), HasSubstr("No space left on device"));
+}
+
+}  // namespace
+}  // namespace mitori

@@ -1,0 +1,41 @@
+#include "seq_tracker.hpp"
+
+namespace mitori::tools {
+
+void SeqTracker::mark(std::uint64_t seq, bool on) {
+  auto& word = bits_[(seq % kWindow) / 64];
+  const std::uint64_t bit = std::uint64_t{1} << (seq % 64);
+  word = on ? (word | bit) : (word & ~bit);
+}
+
+SeqTracker::Verdict SeqTracker::add(std::uint64_t seq) {
+  if (!started_) {
+    started_ = true;
+    max_ = seq;
+    mark(seq, true);
+    return Verdict::kNew;
+  }
+  if (seq > max_) {
+    // Slots leaving the window are cleared as the window moves on.
+    const std::uint64_t step = seq - max_;
+    if (step >= kWindow) {
+      std::fill(bits_.begin(), bits_.end(), 0);
+    } else {
+      for (std::uint64_t s = max_ + 1; s < seq; ++s) mark(s, false);
+    }
+    missing_ += step - 1;
+    max_ = seq;
+    mark(seq, true);
+    return Verdict::kNew;
+  }
+  if (max_ - seq >= kWindow) return Verdict::kTooOld;
+  if (seen(seq)) {
+    ++duplicates_;
+    return Verdict::kDuplicate;
+  }
+  mark(seq, true);
+  if (missing_ > 0) --missing_;  // a late sample fills its gap
+  return Verdict::kNew;
+}
+
+}  // namespace mitori::tools
