@@ -83,3 +83,6 @@ target_compile_definitions(tools_system_test PRIVATE
   MITORI_FRAME_SOURCE_BIN="$<TARGET_FILE:mitori-frame-source>"
   MITORI_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/system-logs")
 add_dependencies(tools_system_test mitori mitori-frame-source)
+mitori_add_test(tools_unit_test LABEL unit
+  SOURCES unit/tools_unit_test.cpp
+  LIBS mitori_cli)

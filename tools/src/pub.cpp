@@ -5,6 +5,7 @@
 #include <thread>
 
 #include "mitori/dyntype/cdr.hpp"
+#include "mitori/dyntype/type.hpp"
 #include "mitori/idl/traits.hpp"
 #include "mitori/mesh/qos.hpp"
 #include "mitori/mesh/wait.hpp"
@@ -35,9 +36,24 @@ int pub(const PubOptions& options, std::ostream& out, std::ostream& err) {
                            mesh::make_qos(policies, qos::Role::kWriter));
     const auto type = mesh::DynamicType::from_blobs(session.participant(), blobs, std::chrono::seconds(2));
     const auto& t = *type->type();
-    auto encoded = dyn::encode(t, value, t.extensibility == dyn::Extensibility::Final
-                                             ? dyn::Encoding::Xcdr1 : dyn::Encoding::Xcdr2);
-    if (!encoded.error.empty()) throw ToolError("the sample does not fit " + entry->type_name + ": " + encoded.error);
+    // Samples are numbered and stamped like a service's (header or stamp: seq from 1, source
+    // time now) unless the JSON sets them, so recorders see a sequence, not one sample repeated.
+    std::string stamp_member;
+    for (const char* m : {"header", "stamp"}) {
+      const auto* member = dyn::find_member(t, m);
+      if (member != nullptr && member->type->kind == dyn::Kind::Struct && dyn::find_member(*member->type, "seq") != nullptr)
+        stamp_member = m;
+    }
+    const bool auto_seq = !stamp_member.empty() && !(value.contains(stamp_member) && value[stamp_member].contains("seq"));
+    const bool auto_time = !stamp_member.empty() && !(value.contains(stamp_member) && value[stamp_member].contains("stamp_ns"));
+    auto encode_sample = [&](uint64_t index) {
+      if (auto_seq) value[stamp_member]["seq"] = index + 1;
+      if (auto_time) value[stamp_member]["stamp_ns"] = dds_time();
+      auto encoded = dyn::encode(t, value, dyn::default_encoding(t));
+      if (!encoded.error.empty()) throw ToolError("the sample does not fit " + entry->type_name + ": " + encoded.error);
+      return encoded.bytes;
+    };
+    auto bytes = encode_sample(0);
 
     mesh::wait_until([&] { return writer.matched_readers() > 0 || stop_requested(); },
                      std::chrono::duration_cast<std::chrono::nanoseconds>(
@@ -52,7 +68,8 @@ int pub(const PubOptions& options, std::ostream& out, std::ostream& err) {
         : Clock::duration::zero();
     uint64_t sent = 0;
     while (!stop_requested() && (options.count == 0 || sent < options.count)) {
-      const auto st = writer.write(encoded.bytes);
+      if (sent > 0 && (auto_seq || auto_time)) bytes = encode_sample(sent);
+      const auto st = writer.write(bytes);
       if (!st) throw ToolError("write failed: " + st.message());
       ++sent;
       if (period.count() > 0) {

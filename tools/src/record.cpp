@@ -54,12 +54,17 @@ std::string human(double bytes) {
   return buf;
 }
 
-// Does the type carry a header.seq we can check for gaps?
-bool has_header_seq(const dyn::Type& t) {
-  const auto* h = dyn::find_member(t, "header");
-  if (h == nullptr || h->type->kind != dyn::Kind::Struct) return false;
-  const auto* s = dyn::find_member(*h->type, "seq");
-  return s != nullptr && (s->type->kind == dyn::Kind::UInt32 || s->type->kind == dyn::Kind::UInt64);
+// The writer's own sequence number, if the type carries one (mitori's Header and Stamp do).
+std::optional<dyn::FieldPath> sequence_path(const dyn::Type& t) {
+  for (const char* path : {"header.seq", "stamp.seq"}) {
+    const auto dot = std::string_view(path).find('.');
+    const auto* outer = dyn::find_member(t, std::string_view(path).substr(0, dot));
+    if (outer == nullptr || outer->type->kind != dyn::Kind::Struct) continue;
+    const auto* s = dyn::find_member(*outer->type, "seq");
+    if (s != nullptr && (s->type->kind == dyn::Kind::UInt32 || s->type->kind == dyn::Kind::UInt64))
+      return dyn::FieldPath::compile(t, path);
+  }
+  return std::nullopt;
 }
 
 class Recorder {
@@ -187,7 +192,7 @@ class Recorder {
       t->type = session_.resolve_type(writers);
       blobs = t->type->blobs();
       t->schema = dyn::to_omgidl(*t->type->type());
-      if (has_header_seq(*t->type->type())) t->seq_path = dyn::FieldPath::compile(*t->type->type(), "header.seq");
+      t->seq_path = sequence_path(*t->type->type());
     } catch (const ToolError& e) {
       // Still worth keeping: the bytes replay by type name; only decoding needs the schema.
       err_ << "\nnote: " << topic << ": recording without a schema: " << e.what() << "\n";

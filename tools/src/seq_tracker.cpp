@@ -1,5 +1,7 @@
 #include "seq_tracker.hpp"
 
+#include <algorithm>
+
 namespace mitori::tools {
 
 void SeqTracker::mark(std::uint64_t seq, bool on) {
@@ -9,6 +11,18 @@ void SeqTracker::mark(std::uint64_t seq, bool on) {
 }
 
 SeqTracker::Verdict SeqTracker::add(std::uint64_t seq) {
+  const auto verdict = judge(seq);
+  last_ = seq;
+  return verdict;
+}
+
+SeqTracker::Verdict SeqTracker::judge(std::uint64_t seq) {
+  if (unsequenced_) return Verdict::kUnsequenced;
+  if (started_ && seq == last_) {
+    unsequenced_ = true;
+    missing_ = 0;
+    return Verdict::kUnsequenced;
+  }
   if (!started_) {
     started_ = true;
     max_ = seq;
