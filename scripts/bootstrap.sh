@@ -32,6 +32,12 @@ for p in "${packages[@]}"; do
     missing+=("$p")
   fi
 done
+# The MCAP interoperability test reads recordings with the reference JavaScript reader. Node and
+# npm go by command, not package: a NodeSource nodejs already brings its own npm and conflicts
+# with Debian's npm package.
+if [ "$mode" = test ] && { ! command -v node >/dev/null || ! command -v npm >/dev/null; }; then
+  missing+=(nodejs npm)
+fi
 if [ ${#missing[@]} -gt 0 ]; then
   echo "== installing ${#missing[@]} Debian packages: ${missing[*]}"
   if [ "$(id -u)" -eq 0 ]; then

@@ -86,3 +86,13 @@ add_dependencies(tools_system_test mitori mitori-frame-source)
 mitori_add_test(tools_unit_test LABEL unit
   SOURCES unit/tools_unit_test.cpp
   LIBS mitori_cli)
+
+# Files mitori records are read by the MCAP reference reader for JavaScript (@mcap/core from
+# the npm registry) with CRCs checked, and Foxglove decodes exactly what was published.
+set(mcap_js_domain ${MITORI_NEXT_TEST_DOMAIN})
+math(EXPR next "${mcap_js_domain} + 1")
+set(MITORI_NEXT_TEST_DOMAIN ${next} CACHE INTERNAL "")
+add_test(NAME mcap_js_interop_test
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/interop/mcap_js_test.sh ${PROJECT_BINARY_DIR} ${mcap_js_domain})
+set_tests_properties(mcap_js_interop_test PROPERTIES LABELS "system;interop" TIMEOUT 300
+  ENVIRONMENT "CYCLONEDDS_URI=file://${MITORI_TEST_CYCLONE_CONFIG};MITORI_QOS_DIR=${PROJECT_SOURCE_DIR}/qos")

@@ -62,7 +62,8 @@ int pub(const PubOptions& options, std::ostream& out, std::ostream& err) {
       err << "publishing " << entry->type_name << " on " << options.topic << " (profile "
           << entry->profile << ", " << writer.matched_readers() << " reader(s) matched)\n";
     using Clock = std::chrono::steady_clock;
-    auto next = Clock::now();
+    const auto started = Clock::now();
+    auto next = started;
     const auto period = options.rate_hz > 0
         ? std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / options.rate_hz))
         : Clock::duration::zero();
@@ -78,9 +79,13 @@ int pub(const PubOptions& options, std::ostream& out, std::ostream& err) {
         std::this_thread::sleep_until(next);
       }
     }
+    // With a rate, every sample is followed by its period, so sent / elapsed is the true rate.
+    const double elapsed = std::chrono::duration<double>(Clock::now() - started).count();
     // Reliable samples still in flight would be dropped with the writer: give them time.
     dds_wait_for_acks(writer.handle(), DDS_SECS(2));
-    if (!options.quiet) out << "published " << sent << " sample(s)\n";
+    if (!options.quiet)
+      out << "published " << sent << " sample(s) in " << elapsed << " s ("
+          << (elapsed > 0 ? static_cast<double>(sent) / elapsed : 0.0) << " Hz)\n";
     return 0;
   });
 }

@@ -2,6 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <malloc.h>
+
 #include <map>
 #include <optional>
 #include <regex>
@@ -347,6 +349,10 @@ class Recorder {
 }  // namespace
 
 int record(const RecordOptions& options, std::ostream& out, std::ostream& err) {
+  // Samples of hundreds of KB would each be a fresh mmap (and its page faults) under glibc's
+  // default threshold; keeping them in the heap lets their memory be reused warm.
+  mallopt(M_MMAP_THRESHOLD, 64 * 1024 * 1024);
+  mallopt(M_TRIM_THRESHOLD, 256 * 1024 * 1024);
   return run_tool(err, [&] {
     if (options.topics.empty() && options.regex.empty() && !options.all)
       throw ToolError("say what to record: topic names, --regex RE or --all");

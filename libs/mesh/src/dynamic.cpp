@@ -187,9 +187,23 @@ struct RawSertype {
   std::vector<std::byte> type_mapping;
 };
 
+// The bytes are left uninitialised when allocated: a 600 KB frame is written once, by the
+// copy from the receive buffers, not zeroed first.
+struct RawBytes {
+  std::unique_ptr<std::byte[]> data;
+  size_t length = 0;
+  void resize(size_t n) {
+    if (n > length || !data) data.reset(new std::byte[std::max<size_t>(n, 1)]);
+    length = n;
+  }
+  size_t size() const { return length; }
+  std::byte* begin() { return data.get(); }
+  const std::byte* begin() const { return data.get(); }
+};
+
 struct RawSerdata {
   ddsi_serdata c;
-  std::vector<std::byte> bytes;
+  RawBytes bytes;
 };
 
 // What dds_write/dds_take would see for this sertype; mitori never uses them that way, but
@@ -235,7 +249,7 @@ ddsi_serdata* raw_from_ser(const ddsi_sertype* type, ddsi_serdata_kind kind,
     if (fragchain->maxp1 <= off) continue;
     const unsigned char* payload = NN_RMSG_PAYLOADOFF(fragchain->rmsg, NN_RDATA_PAYLOAD_OFF(fragchain));
     const uint32_t end = std::min<uint32_t>(fragchain->maxp1, static_cast<uint32_t>(size));
-    if (end > off) std::memcpy(d->bytes.data() + off, payload + (off - fragchain->min), end - off);
+    if (end > off) std::memcpy(d->bytes.begin() + off, payload + (off - fragchain->min), end - off);
     off = std::max(off, end);
   }
   d->bytes.resize(off);
@@ -248,7 +262,7 @@ ddsi_serdata* raw_from_ser_iov(const ddsi_sertype* type, ddsi_serdata_kind kind,
   size_t at = 0;
   for (ddsrt_msg_iovlen_t i = 0; i < niov && at < size; ++i) {
     const size_t n = std::min(static_cast<size_t>(iov[i].iov_len), size - at);
-    std::memcpy(d->bytes.data() + at, iov[i].iov_base, n);
+    std::memcpy(d->bytes.begin() + at, iov[i].iov_base, n);
     at += n;
   }
   return &d->c;
@@ -260,14 +274,14 @@ ddsi_serdata* raw_from_sample(const ddsi_sertype* type, ddsi_serdata_kind kind, 
   const auto* s = static_cast<const RawSample*>(sample);
   auto* d = new_serdata(type, kind);
   d->bytes.resize(s->size);
-  if (s->size > 0) std::memcpy(d->bytes.data(), s->data, s->size);
+  if (s->size > 0) std::memcpy(d->bytes.begin(), s->data, s->size);
   return &d->c;
 }
 void raw_to_ser(const ddsi_serdata* d, size_t off, size_t sz, void* buf) {
-  std::memcpy(buf, raw_data(d)->bytes.data() + off, sz);
+  std::memcpy(buf, raw_data(d)->bytes.begin() + off, sz);
 }
 ddsi_serdata* raw_to_ser_ref(const ddsi_serdata* d, size_t off, size_t sz, ddsrt_iovec_t* ref) {
-  ref->iov_base = const_cast<std::byte*>(raw_data(d)->bytes.data() + off);
+  ref->iov_base = const_cast<std::byte*>(raw_data(d)->bytes.begin() + off);
   ref->iov_len = static_cast<ddsrt_iov_len_t>(sz);
   return ddsi_serdata_ref(d);
 }
@@ -276,7 +290,7 @@ bool raw_to_sample(const ddsi_serdata* d, void* sample, void**, void*) {
   auto* s = static_cast<RawSample*>(sample);
   const auto& b = raw_data(d)->bytes;
   void* copy = dds_realloc(s->data, std::max<size_t>(b.size(), 1));
-  std::memcpy(copy, b.data(), b.size());
+  std::memcpy(copy, b.begin(), b.size());
   s->data = copy;
   s->size = static_cast<uint32_t>(b.size());
   return true;

@@ -1,0 +1,192 @@
+#!/usr/bin/env bash
+# The live tools and the recorder measured, each beside ddsperf in the same run:
+#   1. record throughput of 600 KiB samples (ddsperf's publisher, reliable keep-all) into an
+#      MCAP file on tmpfs, as a ratio of ddsperf's own subscriber on the same publisher;
+#   2. a mixed load held for --mixed seconds, recorded with zstd: depth 640x480 at 30 Hz,
+#      arm_state at 1 kHz, object_poses at 30 Hz; loss per topic;
+#   3. replay timing: published vs recorded inter-sample time at 1x, p50/p99/max;
+#   4. `mitori hz` error at 1 kHz and 10 kHz against the publisher's true rate, with ddsperf's
+#      subscriber reading the same ddsperf stream.
+# Everything runs on loopback (deploy/cyclone/loopback.xml), on domains of its own.
+#   bench/tools_vs_ddsperf.sh [--build DIR] [--duration S] [--mixed S] [--domain N] [--tmp DIR]
+set -euo pipefail
+here=$(cd "$(dirname "$0")/.." && pwd)
+build="$here/build"
+duration=10
+mixed=60
+domain=150
+tmpbase=/dev/shm
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --build) build=$2; shift 2 ;;
+    --duration) duration=$2; shift 2 ;;
+    --mixed) mixed=$2; shift 2 ;;
+    --domain) domain=$2; shift 2 ;;
+    --tmp) tmpbase=$2; shift 2 ;;
+    -h|--help) sed -n '2,13p' "$0"; exit 0 ;;
+    *) echo "unknown argument: $1" >&2; exit 2 ;;
+  esac
+done
+mitori="$build/tools/mitori"
+source_bin="$build/services/frame_source/mitori-frame-source"
+for b in "$mitori" "$source_bin"; do [ -x "$b" ] || { echo "no $b: build first" >&2; exit 2; }; done
+command -v ddsperf >/dev/null || { echo "ddsperf not found (Debian package cyclonedds-tools)" >&2; exit 2; }
+command -v python3 >/dev/null || { echo "python3 is needed for the statistics" >&2; exit 2; }
+export CYCLONEDDS_URI="file://$here/deploy/cyclone/loopback.xml"
+export MITORI_QOS_DIR="$here/qos"
+tmp=$(mktemp -d "$tmpbase/mitori-bench.XXXXXX")
+pids=()
+cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; wait 2>/dev/null || true; rm -rf "$tmp"; }
+trap cleanup EXIT
+next_domain() { domain=$((domain + 1)); }
+
+# Median of ddsperf's per-second subscriber rates (kS/s -> S/s), first and last second dropped.
+ddsperf_rate() {
+  awk '/size [0-9]+ total/ { for (i = 1; i <= NF; i++) if ($i == "rate") r[n++] = $(i+1) * 1000 }
+    END { if (n < 3) { print 0; exit } m = 0; for (i = 1; i < n - 1; i++) b[m++] = r[i];
+          for (i = 0; i < m; i++) for (j = i + 1; j < m; j++) if (b[j] < b[i]) { t = b[i]; b[i] = b[j]; b[j] = t }
+          print b[int(m / 2)] }' "$1"
+}
+ddsperf_lost() { awk '/size [0-9]+ total/ { for (i = 1; i <= NF; i++) if ($i == "lost") l = $(i+1) } END { print l + 0 }' "$1"; }
+bag_json() { "$mitori" bag info "$1" --json; }
+
+echo "mitori tools vs ddsperf on $(hostname), $(nproc) cores, Cyclone $(dpkg-query -W -f='${Version}' cyclonedds-tools 2>/dev/null || echo '?'), files in $tmpbase"
+
+# --- 1. record throughput ---------------------------------------------------------------------
+echo
+echo "1. record throughput, 600 KiB samples, ${duration}s, reliable keep-all publisher (ddsperf pub)"
+size=614400
+next_domain
+ddsperf -i "$domain" -D $((duration + 2)) sub waitset > "$tmp/dsub.txt" 2>&1 & sub=$!; pids+=("$sub")
+ddsperf -i "$domain" -D "$duration" -k all pub size $size > "$tmp/dpub.txt" 2>&1 || true
+wait "$sub" || true
+dds_rate=$(ddsperf_rate "$tmp/dsub.txt")
+next_domain
+"$mitori" record --domain "$domain" -o "$tmp/rec.mcap" DDSPerfRDataKS --compression none --wait 0 \
+  --duration $((duration + 4)) -q > "$tmp/rec.txt" 2>&1 & rec=$!; pids+=("$rec")
+sleep 1
+ddsperf -i "$domain" -D "$duration" -k all pub size $size > "$tmp/dpub2.txt" 2>&1 || true
+wait "$rec" || true
+read -r rec_rate rec_count rec_lost < <(bag_json "$tmp/rec.mcap" | python3 -c '
+import json, sys
+j = json.load(sys.stdin)
+ch = [c for c in j["channels"] if c["topic"] == "DDSPerfRDataKS"][0]
+print(ch["rate_hz"], ch["count"], ch.get("lost", 0))')
+printf "   ddsperf sub: %.0f samples/s (%.2f GB/s)\n" "$dds_rate" "$(python3 -c "print($dds_rate*$size/1e9)")"
+printf "   mitori record: %.0f samples/s (%.2f GB/s) to %s, %s samples, lost %s\n" "$rec_rate" \
+  "$(python3 -c "print($rec_rate*$size/1e9)")" "$tmpbase" "$rec_count" "$rec_lost"
+printf "   ratio record/ddsperf: %s\n" "$(python3 -c "print(f'{$rec_rate/$dds_rate:.2f}' if $dds_rate > 0 else 'n/a')")"
+rm -f "$tmp/rec.mcap"
+
+# --- 2. mixed load ----------------------------------------------------------------------------
+echo
+echo "2. mixed load for ${mixed}s, recorded with zstd: depth 640x480@30Hz, arm_state@1kHz, object_poses@30Hz"
+next_domain
+cat > "$tmp/source.yaml" <<EOF
+rate_hz: 30
+width: 640
+height: 480
+EOF
+"$mitori" record --domain "$domain" -o "$tmp/mixed.mcap" depth_frames arm_state object_poses \
+  --compression zstd --wait 0 -q > "$tmp/mixed-rec.txt" 2>&1 & rec=$!; pids+=("$rec")
+sleep 1
+"$source_bin" --domain "$domain" --config "$tmp/source.yaml" --name bench_source > "$tmp/source.txt" 2>&1 & src=$!; pids+=("$src")
+"$mitori" pub --domain "$domain" arm_state '{"arm_id": 0}' --rate 1000 --count $((mixed * 1000)) --wait-matched 5 > "$tmp/arm.txt" 2>&1 & arm=$!; pids+=("$arm")
+"$mitori" pub --domain "$domain" object_poses '{"object_id": "peg"}' --rate 30 --count $((mixed * 30)) --wait-matched 5 > "$tmp/poses.txt" 2>&1 & poses=$!; pids+=("$poses")
+wait "$arm" || true
+wait "$poses" || true
+kill -INT "$src"; wait "$src" || true
+sleep 1
+kill -INT "$rec"; wait "$rec" || true
+arm_sent=$(awk '/published/ { print $2 }' "$tmp/arm.txt")
+poses_sent=$(awk '/published/ { print $2 }' "$tmp/poses.txt")
+bag_json "$tmp/mixed.mcap" | ARM="$arm_sent" POSES="$poses_sent" python3 -c '
+import json, os, sys
+j = json.load(sys.stdin)
+sent = {"arm_state": int(os.environ["ARM"] or 0), "object_poses": int(os.environ["POSES"] or 0)}
+meta = {}
+for m in j.get("metadata", []):
+    if m["name"] == "mitori.loss": meta = m["values"]
+for c in j["channels"]:
+    t = c["topic"]
+    extra = f"published {sent[t]}" if t in sent else "publisher-side count: header.seq"
+    print(f"   {t:13s} recorded {c[\"count\"]:7d}  ({extra})  lost {meta.get(t + \".lost\", \"?\")}"
+          f" (dds status {meta.get(t + \".lost_dds_status\", \"?\")}, sequence gaps {meta.get(t + \".lost_sequence_gaps\", \"?\")})")
+print(f"   file {j[\"size_bytes\"] / 1e6:.1f} MB for {j[\"duration_s\"]:.1f} s, compression {list(j.get(\"compression\", {}).keys())}")
+' || echo "   (could not read $tmp/mixed.mcap)"
+cp "$tmp/mixed.mcap" "$tmp/replay-src.mcap" 2>/dev/null || true
+rm -f "$tmp/mixed.mcap"
+
+# --- 3. replay timing -------------------------------------------------------------------------
+echo
+echo "3. replay timing at 1x: a 10 s recording of arm_state at 1 kHz and depth frames at 30 Hz"
+next_domain
+"$mitori" record --domain "$domain" -o "$tmp/timing.mcap" arm_state depth_frames --compression lz4 --wait 0 -q > /dev/null 2>&1 & rec=$!; pids+=("$rec")
+sleep 1
+"$source_bin" --domain "$domain" --config "$tmp/source.yaml" --name timing_source > /dev/null 2>&1 & src=$!; pids+=("$src")
+"$mitori" pub --domain "$domain" arm_state '{"arm_id": 0}' --rate 1000 --count 10000 --wait-matched 5 -q > /dev/null 2>&1 || true
+kill -INT "$src"; wait "$src" || true
+sleep 0.5
+kill -INT "$rec"; wait "$rec" || true
+next_domain
+# The replayed samples carry the time they were written (dds_writecdr stamps now); the echo
+# prints that source timestamp, so the schedule is checked where the player wrote, not where
+# a subscriber happened to be scheduled.
+"$mitori" echo --domain "$domain" arm_state --info --field stamp.seq --wait 20 > "$tmp/echo-arm.txt" 2>/dev/null & e1=$!; pids+=("$e1")
+"$mitori" echo --domain "$domain" depth_frames --info --field header.seq --wait 20 > "$tmp/echo-depth.txt" 2>/dev/null & e2=$!; pids+=("$e2")
+sleep 1
+"$mitori" play --domain "$domain" "$tmp/timing.mcap" --wait-subscribers 1 --no-keyboard -q > /dev/null 2>&1 || true
+sleep 1
+kill -INT "$e1" "$e2" 2>/dev/null || true; wait "$e1" "$e2" 2>/dev/null || true
+"$mitori" bag cat "$tmp/timing.mcap" > "$tmp/recorded.jsonl"
+python3 - "$tmp/recorded.jsonl" "$tmp/echo-arm.txt" "$tmp/echo-depth.txt" <<'EOF'
+import json, sys
+recorded = {}
+for line in open(sys.argv[1]):
+    m = json.loads(line)
+    seq = m["data"].get("stamp", m["data"].get("header"))["seq"]
+    recorded[(m["topic"], seq)] = m["log_time"]
+played = {}
+for topic, path in (("arm_state", sys.argv[2]), ("depth_frames", sys.argv[3])):
+    for line in open(path):
+        if line.startswith("{"):
+            j = json.loads(line)
+            played[(topic, j["data"])] = j["source_timestamp_ns"]
+keys = sorted((k for k in played if k in recorded), key=lambda k: recorded[k])
+if len(keys) < 10:
+    print(f"   too few samples matched ({len(keys)})"); sys.exit(0)
+r0, p0 = recorded[keys[0]], played[keys[0]]
+errors = sorted(abs((played[k] - p0) - (recorded[k] - r0)) / 1e6 for k in keys)
+gaps = []
+for a, b in zip(keys, keys[1:]):
+    gaps.append(abs((played[b] - played[a]) - (recorded[b] - recorded[a])) / 1e6)
+gaps.sort()
+q = lambda v, p: v[min(len(v) - 1, int(p * len(v)))]
+print(f"   {len(keys)} samples replayed of {len(recorded)} recorded")
+print(f"   inter-sample error (ms): p50 {q(gaps, .5):.3f}  p99 {q(gaps, .99):.3f}  max {gaps[-1]:.3f}")
+print(f"   drift from the schedule (ms): p50 {q(errors, .5):.3f}  p99 {q(errors, .99):.3f}  max {errors[-1]:.3f}")
+EOF
+echo "   (ddsperf has no replay; there is nothing of it to set beside this figure)"
+
+# --- 4. hz accuracy ---------------------------------------------------------------------------
+echo
+echo "4. mitori hz against the true rate, and ddsperf's subscriber on the same ddsperf stream"
+for rate in 1000 10000; do
+  next_domain
+  "$mitori" hz --domain "$domain" arm_state --duration $((duration + 1)) --window 1000000 --json --wait 10 > "$tmp/hz.txt" 2>&1 & hz=$!; pids+=("$hz")
+  "$mitori" pub --domain "$domain" arm_state '{"arm_id": 0}' --rate "$rate" --count $((duration * rate)) --wait-matched 5 > "$tmp/hzpub.txt" 2>&1 || true
+  wait "$hz" || true
+  true_rate=$(awk '/published/ { gsub(/[(]/, "", $7); print $7 }' "$tmp/hzpub.txt")
+  hz_rate=$(grep '^{' "$tmp/hz.txt" | tail -1 | python3 -c 'import json,sys; print(json.load(sys.stdin)["rate_hz"])')
+  next_domain
+  ddsperf -i "$domain" -D $((duration + 1)) sub waitset > "$tmp/hzsub.txt" 2>&1 & dsub=$!; pids+=("$dsub")
+  "$mitori" hz --domain "$domain" DDSPerfRDataKS --duration "$duration" --window 1000000 --json --wait 10 > "$tmp/hz2.txt" 2>&1 & hz2=$!; pids+=("$hz2")
+  ddsperf -i "$domain" -D "$duration" pub "${rate}Hz" size 64 > /dev/null 2>&1 || true
+  wait "$dsub" "$hz2" || true
+  dds_sub=$(ddsperf_rate "$tmp/hzsub.txt")
+  hz2_rate=$(grep '^{' "$tmp/hz2.txt" | tail -1 | python3 -c 'import json,sys; print(json.load(sys.stdin)["rate_hz"])' 2>/dev/null || echo 0)
+  python3 -c "
+t, h, d, h2 = $true_rate, $hz_rate, $dds_sub, $hz2_rate
+print(f'   {$rate:>5} Hz: mitori pub true rate {t:.2f}, mitori hz {h:.2f} (error {abs(h - t) / t * 100:.3f}%)')
+print(f'            ddsperf pub {$rate} Hz: ddsperf sub {d:.0f}/s, mitori hz {h2:.2f}')"
+done
