@@ -3,7 +3,7 @@ find_package(nlohmann_json 3 REQUIRED)
 add_library(mitori_cli STATIC
   src/analyze.cpp
   src/live.cpp src/introspect.cpp src/echo.cpp src/rate_window.cpp src/rate.cpp src/pub.cpp
-  src/recorded_qos.cpp src/seq_tracker.cpp src/record.cpp src/play.cpp
+  src/recorded_qos.cpp src/seq_tracker.cpp src/record_sink.cpp src/record.cpp src/play.cpp
   src/bag_info.cpp src/bag_recover.cpp src/bag_cat.cpp)
 target_include_directories(mitori_cli PUBLIC src)
 target_link_libraries(mitori_cli PUBLIC mitori::contact mitori::mesh mitori::mcap mitori::dyntype

@@ -114,6 +114,7 @@ int main(int argc, char** argv) {
   play->add_option("--name", play_o.name, "this player's name on the play_control topic")->capture_default_str();
   play->add_option("--lockstep", play_o.lockstep, "subscriber names that must acknowledge (play_ack) each sample");
   play->add_option("--wait-subscribers", play_o.wait_subscribers, "wait (up to --wait s) for N readers per topic");
+  play->add_option("--settle", play_o.settle_s, "seconds to wait after the readers matched")->capture_default_str();
   play->add_flag("--keep-timestamps", play_o.keep_timestamps, "publish with the recorded source timestamps");
   play->add_flag("--no-keyboard", no_keyboard, "ignore the terminal");
   play->add_flag("-q,--quiet", play_o.quiet, "no progress output");

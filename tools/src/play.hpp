@@ -22,6 +22,7 @@ struct PlayOptions {
   std::string name = "mitori-play";  // addressed by play_control commands
   std::vector<std::string> lockstep; // subscriber names whose acks gate each sample
   unsigned wait_subscribers = 0;     // wait (up to --wait) for this many readers per topic
+  double settle_s = 0.5;             // then this long, for the readers to match the writers too
   bool keep_timestamps = false;      // send the recorded source timestamps
   bool keyboard = true;              // space/s/q on a terminal
   bool quiet = false;

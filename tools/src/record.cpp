@@ -4,16 +4,18 @@
 
 #include <malloc.h>
 
+#include <atomic>
 #include <map>
+#include <mutex>
 #include <optional>
 #include <regex>
 #include <unistd.h>
 
 #include "mitori/dyntype/cdr.hpp"
 #include "mitori/dyntype/idl.hpp"
-#include "mitori/mcap/writer.hpp"
 #include "mitori/mesh/status.hpp"
 #include "recorded_qos.hpp"
+#include "record_sink.hpp"
 #include "seq_tracker.hpp"
 
 namespace mitori::tools {
@@ -29,23 +31,24 @@ struct Track {
   std::unique_ptr<mesh::RawReader> reader;
   std::map<std::string, std::string> metadata;
   std::string schema;
-  uint16_t channel = 0;        // in the current file
-  uint64_t received = 0;
-  uint64_t bytes = 0;
-  uint64_t lost_status = 0;    // SAMPLE_LOST + SAMPLE_REJECTED
-  uint64_t seq_gaps = 0;       // samples missing between sequence numbers
-  uint32_t sequence = 0;       // the MCAP sequence of the channel
-  uint64_t duplicates = 0;    // dropped: the same writer's sequence number seen before
+  std::size_t channel = 0;     // in the sink
+  // Read by the sink thread when it closes a file, so atomics.
+  std::atomic<uint64_t> received{0};
+  std::atomic<uint64_t> bytes{0};
+  std::atomic<uint64_t> lost_status{0};  // SAMPLE_LOST + SAMPLE_REJECTED
+  std::atomic<uint64_t> seq_gaps{0};     // samples missing between sequence numbers
+  std::atomic<uint64_t> duplicates{0};   // dropped: the same writer's sequence number seen before
   std::map<dds_instance_handle_t, SeqTracker> seqs;  // per writer
   std::optional<dyn::FieldPath> seq_path;
   uint64_t lost() const { return lost_status + seq_gaps; }
   void update_gaps() {
-    seq_gaps = 0;
-    duplicates = 0;
+    uint64_t gaps = 0, dups = 0;
     for (const auto& [w, t] : seqs) {
-      seq_gaps += t.missing();
-      duplicates += t.duplicates();
+      gaps += t.missing();
+      dups += t.duplicates();
     }
+    seq_gaps = gaps;
+    duplicates = dups;
   }
 };
 
@@ -75,20 +78,31 @@ class Recorder {
       : options_(options), out_(out), err_(err), session_(options.live), wait_(session_.participant()) {
     if (!options.regex.empty()) include_ = std::regex(options.regex);
     if (!options.exclude.empty()) exclude_ = std::regex(options.exclude);
-    mcap_options_.compression = options.compression;
-    mcap_options_.compression_level = options.compression_level;
-    mcap_options_.chunk_size = options.chunk_size;
-    mcap_options_.library = "mitori record";
+    RecordSink::Options so;
+    so.output = options.output;
+    so.mcap.compression = options.compression;
+    so.mcap.compression_level = options.compression_level;
+    so.mcap.chunk_size = options.chunk_size;
+    so.mcap.library = "mitori record";
+    so.split_size = options.split_size;
+    so.split_duration_s = options.split_duration_s;
+    so.flush_s = options.flush_s;
+    so.queue_bytes = options.queue_bytes;
+    sink_ = std::make_unique<RecordSink>(
+        so, [this] { return loss_metadata(); },
+        [this](const std::filesystem::path& path, bool ok) {
+          std::lock_guard lock(print_mutex_);
+          if (!options_.quiet || !ok)
+            err_ << "\nwrote " << path.string() << (ok ? "" : " (incomplete: run `mitori bag recover` on it)") << "\n";
+        });
   }
 
   int run() {
     install_stop_handlers();
-    open_file();
     const auto start = Clock::now();
     started_ = start;
     auto next_status = start + std::chrono::seconds(1);
     auto next_discovery = start;
-    auto next_flush = start + seconds(options_.flush_s);
     const auto topic_deadline = start + seconds(options_.live.wait_s);
     bool checked_topics = false;
     int rc = 0;
@@ -109,18 +123,7 @@ class Recorder {
         }
       }
       wait_.wait(std::chrono::milliseconds(20));
-      if (!drain()) {
-        rc = 1;
-        break;
-      }
-      if (options_.flush_s > 0 && Clock::now() >= next_flush) {
-        if (!check(writer_->flush_chunk())) {
-          rc = 1;
-          break;
-        }
-        next_flush = Clock::now() + seconds(options_.flush_s);
-      }
-      if (!maybe_split()) {
+      if (!drain() || sink_->failed()) {
         rc = 1;
         break;
       }
@@ -130,7 +133,11 @@ class Recorder {
       }
     }
     if (rc == 0 && !drain()) rc = 1;
-    const bool closed = close_file();
+    const bool closed = sink_->finish();
+    if (!closed) {
+      std::lock_guard lock(print_mutex_);
+      err_ << "\nmitori record: " << sink_->error() << "\n";
+    }
     status_line(true);
     if (!closed) rc = 1;
     const uint64_t lost = total_lost();
@@ -209,27 +216,19 @@ class Recorder {
     add_channel(*t);
     if (!options_.quiet)
       err_ << "\nrecording " << topic << " [" << t->type_name << "] from " << writers.size() << " writer(s)\n";
+    std::lock_guard lock(tracks_mutex_);
     tracks_.push_back(std::move(t));
   }
 
-  void add_channel(Track& t) {
-    const uint16_t schema = t.schema.empty() ? 0 : writer_->add_schema(t.type_name, "omgidl", t.schema);
-    t.channel = writer_->add_channel(schema, t.topic, "cdr", t.metadata);
-  }
-
-  bool check(const mcap::IoStatus& s) {
-    if (s) return true;
-    err_ << "\nmitori record: " << s.error << "\n";
-    io_failed_ = true;
-    return false;
-  }
+  void add_channel(Track& t) { t.channel = sink_->add_channel(t.type_name, t.schema, t.topic, t.metadata); }
 
   bool drain() {
     for (auto& t : tracks_) {
       bool ok = true;
       Track& track = *t;
-      while (ok && track.reader->take([&](std::span<const std::byte> cdr, const mesh::RawSampleInfo& info) {
+      while (ok && track.reader->take_samples([&](mesh::RawSample&& sample, const mesh::RawSampleInfo& info) {
         if (!info.valid_data || !ok) return;
+        const auto cdr = sample.bytes();
         const auto log_time = static_cast<uint64_t>(dds_time());
         if (track.seq_path) {
           if (auto seq = track.seq_path->read(cdr)) {
@@ -241,9 +240,7 @@ class Recorder {
         }
         ++track.received;
         track.bytes += cdr.size();
-        mcap::Message m{track.channel, track.sequence++, log_time,
-                        static_cast<uint64_t>(info.source_timestamp_ns), cdr};
-        ok = check(writer_->write(m));
+        ok = sink_->push(track.channel, log_time, static_cast<uint64_t>(info.source_timestamp_ns), std::move(sample));
       }) > 0) {
       }
       if (!ok) return false;
@@ -257,27 +254,8 @@ class Recorder {
     return true;
   }
 
-  std::filesystem::path file_name(int index) const {
-    if (options_.split_size == 0 && options_.split_duration_s <= 0) return options_.output;
-    auto p = options_.output;
-    const auto stem = p.stem().string();
-    char suffix[16];
-    std::snprintf(suffix, sizeof suffix, "_%04d", index);
-    return p.replace_filename(stem + suffix + p.extension().string());
-  }
-
-  void open_file() {
-    current_path_ = file_name(file_index_);
-    writer_ = std::make_unique<mcap::Writer>(current_path_, mcap_options_);
-    file_opened_ = Clock::now();
-    for (auto& t : tracks_) {
-      add_channel(*t);
-      t->sequence = 0;
-    }
-  }
-
-  bool close_file() {
-    if (!writer_) return true;
+  std::map<std::string, std::string> loss_metadata() {
+    std::lock_guard lock(tracks_mutex_);
     std::map<std::string, std::string> loss;
     for (const auto& t : tracks_) {
       loss[t->topic + ".received"] = std::to_string(t->received);
@@ -286,23 +264,7 @@ class Recorder {
       loss[t->topic + ".lost_sequence_gaps"] = std::to_string(t->seq_gaps);
       loss[t->topic + ".duplicates_dropped"] = std::to_string(t->duplicates);
     }
-    bool ok = true;
-    if (!io_failed_) ok = check(writer_->add_metadata("mitori.loss", loss));
-    ok = check(writer_->close()) && ok;
-    if (!options_.quiet)
-      err_ << "\nwrote " << current_path_.string() << (ok ? "" : " (incomplete: run `mitori bag recover` on it)") << "\n";
-    writer_.reset();
-    return ok;
-  }
-
-  bool maybe_split() {
-    const bool by_size = options_.split_size > 0 && writer_->bytes_written() >= options_.split_size;
-    const bool by_time = options_.split_duration_s > 0 && Clock::now() - file_opened_ >= seconds(options_.split_duration_s);
-    if (!by_size && !by_time) return true;
-    if (!close_file()) return false;
-    ++file_index_;
-    open_file();
-    return true;
+    return loss;
   }
 
   uint64_t total_lost() const {
@@ -323,7 +285,8 @@ class Recorder {
     std::snprintf(buf, sizeof buf, "[record] %.1f s  %zu topic(s)  %llu msgs  %s  (%s/s)  lost %llu  file %s",
                   elapsed, tracks_.size(), static_cast<unsigned long long>(msgs), human(static_cast<double>(bytes)).c_str(),
                   human(elapsed > 0 ? static_cast<double>(bytes) / elapsed : 0).c_str(),
-                  static_cast<unsigned long long>(total_lost()), current_path_.filename().string().c_str());
+                  static_cast<unsigned long long>(total_lost()), sink_->current_file().filename().string().c_str());
+    std::lock_guard lock(print_mutex_);
     // On a terminal the line rewrites itself; in a log each status is a line of its own.
     if (isatty(STDERR_FILENO) && !final_line) err_ << "\r" << buf << "\033[K" << std::flush;
     else err_ << buf << "\n" << std::flush;
@@ -336,14 +299,12 @@ class Recorder {
   Session session_;
   DataWait wait_;
   std::optional<std::regex> include_, exclude_;
-  mcap::WriterOptions mcap_options_;
-  std::unique_ptr<mcap::Writer> writer_;
-  std::filesystem::path current_path_;
-  int file_index_ = 0;
-  Clock::time_point started_, file_opened_;
+  Clock::time_point started_;
+  std::mutex tracks_mutex_;  // the sink thread reads the counters when it closes a file
   std::vector<std::unique_ptr<Track>> tracks_;
   std::set<std::string> failed_;
-  bool io_failed_ = false;
+  std::mutex print_mutex_;
+  std::unique_ptr<RecordSink> sink_;  // last: its thread stops before the tracks go
 };
 
 }  // namespace

@@ -27,6 +27,7 @@ struct RecordOptions {
   double duration_s = 0;            // 0 = until Ctrl-C
   bool fail_on_loss = false;
   double flush_s = 1.0;             // a chunk is closed at least this often (what kill -9 can lose)
+  std::size_t queue_bytes = 1u << 30;  // samples waiting for the disk; DDS takes wait beyond this
   bool quiet = false;
 };
 // Exit codes: 0 ok, 1 error (the file so far stays readable or recoverable), 3 loss with

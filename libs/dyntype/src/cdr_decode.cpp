@@ -673,7 +673,15 @@ class Reader {
   bool structure(const Type& t, json* out, int depth) {
     if (out) *out = json::object();
     if (t.extensibility == Extensibility::Mutable) {
-      return v2_ ? mutable2(t, out, depth, kSaturated, nullptr) : param_list(t, out, depth, kSaturated, nullptr);
+      const bool ok = v2_ ? mutable2(t, out, depth, kSaturated, nullptr) : param_list(t, out, depth, kSaturated, nullptr);
+      // Members come in the writer's order; people read them in the declared order.
+      if (ok && out) {
+        json ordered = json::object();
+        for (const auto& m : t.members)
+          if (auto it = out->find(m.name); it != out->end()) ordered[m.name] = std::move(*it);
+        *out = std::move(ordered);
+      }
+      return ok;
     }
     const bool delimited = v2_ && t.extensibility == Extensibility::Appendable;
     const std::size_t saved_end = end_;

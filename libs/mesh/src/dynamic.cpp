@@ -22,6 +22,7 @@
 #include <cstring>
 #include <map>
 #include <thread>
+#include <utility>
 
 namespace mitori::mesh {
 namespace {
@@ -208,7 +209,7 @@ struct RawSerdata {
 
 // What dds_write/dds_take would see for this sertype; mitori never uses them that way, but
 // Cyclone may allocate samples through the ops, so they are well-defined.
-struct RawSample {
+struct RawCdrSample {
   void* data;
   uint32_t size;
 };
@@ -271,7 +272,7 @@ ddsi_serdata* raw_from_keyhash(const ddsi_sertype* type, const ddsi_keyhash*) {
   return &new_serdata(type, SDK_KEY)->c;
 }
 ddsi_serdata* raw_from_sample(const ddsi_sertype* type, ddsi_serdata_kind kind, const void* sample) {
-  const auto* s = static_cast<const RawSample*>(sample);
+  const auto* s = static_cast<const RawCdrSample*>(sample);
   auto* d = new_serdata(type, kind);
   d->bytes.resize(s->size);
   if (s->size > 0) std::memcpy(d->bytes.begin(), s->data, s->size);
@@ -287,7 +288,7 @@ ddsi_serdata* raw_to_ser_ref(const ddsi_serdata* d, size_t off, size_t sz, ddsrt
 }
 void raw_to_ser_unref(ddsi_serdata* d, const ddsrt_iovec_t*) { ddsi_serdata_unref(d); }
 bool raw_to_sample(const ddsi_serdata* d, void* sample, void**, void*) {
-  auto* s = static_cast<RawSample*>(sample);
+  auto* s = static_cast<RawCdrSample*>(sample);
   const auto& b = raw_data(d)->bytes;
   void* copy = dds_realloc(s->data, std::max<size_t>(b.size(), 1));
   std::memcpy(copy, b.begin(), b.size());
@@ -301,7 +302,7 @@ ddsi_serdata* raw_to_untyped(const ddsi_serdata* d) {
   return &u->c;
 }
 bool raw_untyped_to_sample(const ddsi_sertype*, const ddsi_serdata*, void* sample, void**, void*) {
-  auto* s = static_cast<RawSample*>(sample);
+  auto* s = static_cast<RawCdrSample*>(sample);
   s->size = 0;
   return true;
 }
@@ -328,18 +329,18 @@ void raw_type_free(ddsi_sertype* t) {
   delete reinterpret_cast<RawSertype*>(t);
 }
 void raw_zero_samples(const ddsi_sertype*, void* samples, size_t count) {
-  std::memset(samples, 0, sizeof(RawSample) * count);
+  std::memset(samples, 0, sizeof(RawCdrSample) * count);
 }
 void raw_realloc_samples(void** ptrs, const ddsi_sertype*, void* old, size_t oldcount, size_t count) {
-  auto* fresh = static_cast<RawSample*>(dds_realloc(old, sizeof(RawSample) * count));
-  if (count > oldcount) std::memset(fresh + oldcount, 0, sizeof(RawSample) * (count - oldcount));
+  auto* fresh = static_cast<RawCdrSample*>(dds_realloc(old, sizeof(RawCdrSample) * count));
+  if (count > oldcount) std::memset(fresh + oldcount, 0, sizeof(RawCdrSample) * (count - oldcount));
   for (size_t i = 0; i < count; ++i) ptrs[i] = &fresh[i];
 }
 void raw_free_samples(const ddsi_sertype*, void** ptrs, size_t count, dds_free_op_t op) {
   if (count == 0) return;
-  auto* first = static_cast<RawSample*>(ptrs[0]);
+  auto* first = static_cast<RawCdrSample*>(ptrs[0]);
   for (size_t i = 0; i < count; ++i) {
-    auto* s = static_cast<RawSample*>(ptrs[i]);
+    auto* s = static_cast<RawCdrSample*>(ptrs[i]);
     dds_free(s->data);
     s->data = nullptr;
   }
@@ -517,6 +518,34 @@ RawReader::RawReader(const Participant& participant, const std::string& type_nam
 
 size_t RawReader::take(
     const std::function<void(std::span<const std::byte>, const RawSampleInfo&)>& fn, size_t max) {
+  return take_samples([&](RawSample&& s, const RawSampleInfo& info) { fn(s.bytes(), info); }, max);
+}
+
+RawSample::RawSample(RawSample&& o) noexcept
+    : held_(std::exchange(o.held_, nullptr)), bytes_(o.bytes_), iov_base_(o.iov_base_), iov_len_(o.iov_len_) {}
+
+RawSample& RawSample::operator=(RawSample&& o) noexcept {
+  if (this != &o) {
+    this->~RawSample();
+    held_ = std::exchange(o.held_, nullptr);
+    bytes_ = o.bytes_;
+    iov_base_ = o.iov_base_;
+    iov_len_ = o.iov_len_;
+  }
+  return *this;
+}
+
+RawSample::~RawSample() {
+  if (held_ == nullptr) return;
+  ddsrt_iovec_t ref;
+  ref.iov_base = iov_base_;
+  ref.iov_len = static_cast<ddsrt_iov_len_t>(iov_len_);
+  ddsi_serdata_to_ser_unref(held_, &ref);
+  held_ = nullptr;
+}
+
+size_t RawReader::take_samples(const std::function<void(RawSample&&, const RawSampleInfo&)>& fn,
+                               size_t max) {
   constexpr size_t kBatch = 64;
   std::array<ddsi_serdata*, kBatch> sd{};
   std::array<dds_sample_info_t, kBatch> si{};
@@ -524,25 +553,25 @@ size_t RawReader::take(
                              si.data(), DDS_ANY_STATE);
   if (n <= 0) return 0;
   const auto count = static_cast<size_t>(n);
-  for (size_t i = 0; i < count; ++i) {
-    RawSampleInfo info{si[i].source_timestamp, si[i].publication_handle, si[i].instance_handle,
-                       si[i].valid_data};
-    if (si[i].valid_data) {
-      const uint32_t size = ddsi_serdata_size(sd[i]);
-      ddsrt_iovec_t ref;
-      ddsi_serdata* held = ddsi_serdata_to_ser_ref(sd[i], 0, size, &ref);
-      try {
-        fn(std::span(static_cast<const std::byte*>(ref.iov_base), ref.iov_len), info);
-      } catch (...) {
-        ddsi_serdata_to_ser_unref(held, &ref);
-        for (size_t j = i; j < count; ++j) ddsi_serdata_unref(sd[j]);
-        throw;
+  size_t i = 0;
+  try {
+    for (; i < count; ++i) {
+      RawSampleInfo info{si[i].source_timestamp, si[i].publication_handle, si[i].instance_handle,
+                         si[i].valid_data};
+      RawSample sample;
+      if (si[i].valid_data) {
+        ddsrt_iovec_t ref;
+        sample.held_ = ddsi_serdata_to_ser_ref(sd[i], 0, ddsi_serdata_size(sd[i]), &ref);
+        sample.iov_base_ = ref.iov_base;
+        sample.iov_len_ = ref.iov_len;
+        sample.bytes_ = std::span(static_cast<const std::byte*>(ref.iov_base), ref.iov_len);
       }
-      ddsi_serdata_to_ser_unref(held, &ref);
-    } else {
-      fn({}, info);
+      ddsi_serdata_unref(sd[i]);  // the sample keeps its own reference
+      fn(std::move(sample), info);
     }
-    ddsi_serdata_unref(sd[i]);
+  } catch (...) {
+    for (size_t j = i + 1; j < count; ++j) ddsi_serdata_unref(sd[j]);
+    throw;
   }
   return count;
 }

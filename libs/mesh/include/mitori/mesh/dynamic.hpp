@@ -67,6 +67,26 @@ struct RawSampleInfo {
   bool valid_data;
 };
 
+// A taken serialized sample kept without copying: it holds Cyclone's reference to the received
+// bytes until destroyed (a recorder hands it to its writer thread as is).
+class RawSample {
+ public:
+  RawSample() = default;
+  RawSample(RawSample&& o) noexcept;
+  RawSample& operator=(RawSample&& o) noexcept;
+  RawSample(const RawSample&) = delete;
+  RawSample& operator=(const RawSample&) = delete;
+  ~RawSample();
+  std::span<const std::byte> bytes() const { return bytes_; }
+
+ private:
+  friend class RawReader;
+  struct ddsi_serdata* held_ = nullptr;
+  std::span<const std::byte> bytes_;
+  void* iov_base_ = nullptr;
+  size_t iov_len_ = 0;
+};
+
 // Takes serialized samples (dds_takecdr): the bytes handed to the callback are the sample's
 // CDR with its 4-byte encapsulation header, valid only during the call.
 class RawReader {
@@ -83,6 +103,8 @@ class RawReader {
   // Takes up to `max` samples without waiting; returns how many (invalid ones included).
   size_t take(const std::function<void(std::span<const std::byte>, const RawSampleInfo&)>& fn,
               size_t max = 64);
+  // The same, handing over each valid sample without a copy.
+  size_t take_samples(const std::function<void(RawSample&&, const RawSampleInfo&)>& fn, size_t max = 64);
 
  private:
   std::string topic_name_;

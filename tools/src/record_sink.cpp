@@ -1,0 +1,200 @@
+#include "record_sink.hpp"
+
+#include <chrono>
+#include <cstdio>
+
+#include "mitori/mcap/writer.hpp"
+
+namespace mitori::tools {
+namespace {
+using Clock = std::chrono::steady_clock;
+Clock::duration seconds(double s) {
+  return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
+}
+}  // namespace
+
+struct RecordSink::WriterState {
+  std::unique_ptr<mcap::Writer> file;
+  std::vector<std::uint16_t> ids;  // channel index -> id in the open file (0: not added yet)
+  int index = 0;
+  Clock::time_point opened, last_flush;
+};
+
+RecordSink::RecordSink(Options options, LossSnapshot loss, FileClosed closed)
+    : options_(std::move(options)), loss_(std::move(loss)), closed_(std::move(closed)),
+      writer_(std::make_unique<WriterState>()) {
+  open_file();
+  thread_ = std::thread([this] { run(); });
+}
+
+RecordSink::~RecordSink() { finish(); }
+
+std::filesystem::path RecordSink::file_name(int index) const {
+  if (options_.split_size == 0 && options_.split_duration_s <= 0) return options_.output;
+  auto p = options_.output;
+  char suffix[16];
+  std::snprintf(suffix, sizeof suffix, "_%04d", index);
+  return p.replace_filename(p.stem().string() + suffix + p.extension().string());
+}
+
+void RecordSink::open_file() {
+  const auto path = file_name(writer_->index);
+  writer_->file = std::make_unique<mcap::Writer>(path, options_.mcap);
+  writer_->opened = writer_->last_flush = Clock::now();
+  std::lock_guard lock(mutex_);
+  writer_->ids.assign(channels_.size(), 0);
+  current_ = path;
+}
+
+std::size_t RecordSink::add_channel(std::string schema_name, std::string schema_text,
+                                    std::string topic, std::map<std::string, std::string> metadata) {
+  std::size_t index;
+  {
+    std::lock_guard lock(mutex_);
+    index = channels_.size();
+    channels_.push_back({std::move(schema_name), std::move(schema_text), std::move(topic), std::move(metadata), 0});
+    Item item;
+    item.is_channel = true;
+    item.channel = index;
+    queue_.push_back(std::move(item));
+  }
+  has_items_.notify_one();
+  return index;
+}
+
+bool RecordSink::push(std::size_t channel, std::uint64_t log_time, std::uint64_t publish_time,
+                      mesh::RawSample sample) {
+  Item item;
+  item.channel = channel;
+  item.log_time = log_time;
+  item.publish_time = publish_time;
+  item.sample = std::move(sample);
+  const auto size = item.sample.bytes().size();
+  {
+    std::unique_lock lock(mutex_);
+    has_room_.wait(lock, [&] { return failed_ || queued_bytes_ < options_.queue_bytes; });
+    if (failed_) return false;
+    queued_bytes_ += size;
+    queue_.push_back(std::move(item));
+  }
+  has_items_.notify_one();
+  return true;
+}
+
+void RecordSink::fail(const std::string& message) {
+  {
+    std::lock_guard lock(mutex_);
+    if (!failed_) error_ = message;
+    failed_ = true;
+  }
+  has_room_.notify_all();
+}
+
+bool RecordSink::write_item(Item& item) {
+  auto& w = *writer_;
+  ChannelSpec* spec;
+  {
+    std::lock_guard lock(mutex_);
+    if (w.ids.size() < channels_.size()) w.ids.resize(channels_.size(), 0);
+    spec = &channels_[item.channel];
+  }
+  if (w.ids[item.channel] == 0) {
+    const std::uint16_t schema = spec->schema_text.empty() ? 0 : w.file->add_schema(spec->schema_name, "omgidl", spec->schema_text);
+    w.ids[item.channel] = w.file->add_channel(schema, spec->topic, "cdr", spec->metadata);
+  }
+  if (item.is_channel) return true;
+  const mcap::Message m{w.ids[item.channel], spec->sequence++, item.log_time, item.publish_time, item.sample.bytes()};
+  const auto s = w.file->write(m);
+  if (!s) fail(s.error);
+  return s.ok;
+}
+
+bool RecordSink::close_file() {
+  auto& w = *writer_;
+  if (!w.file) return true;
+  bool ok = true;
+  if (!failed()) {
+    const auto s = w.file->add_metadata("mitori.loss", loss_ ? loss_() : std::map<std::string, std::string>{});
+    if (!s) fail(s.error);
+    ok = s.ok;
+  }
+  const auto c = w.file->close();
+  if (!c) fail(c.error);
+  ok = ok && c.ok;
+  w.file.reset();
+  if (closed_) closed_(current_file(), ok);
+  return ok;
+}
+
+void RecordSink::run() {
+  for (;;) {
+    std::deque<Item> batch;
+    {
+      std::unique_lock lock(mutex_);
+      has_items_.wait_for(lock, std::chrono::milliseconds(100), [&] { return !queue_.empty() || finishing_; });
+      if (queue_.empty() && finishing_) break;
+      batch.swap(queue_);
+    }
+    std::uint64_t bytes = 0;
+    bool ok = !failed();
+    for (auto& item : batch) {
+      bytes += item.sample.bytes().size();
+      if (ok) ok = write_item(item);
+    }
+    {
+      std::lock_guard lock(mutex_);
+      queued_bytes_ -= bytes;
+    }
+    has_room_.notify_all();
+    if (!ok) continue;  // keep draining so producers never wait on a dead sink
+    auto& w = *writer_;
+    const auto now = Clock::now();
+    if (options_.flush_s > 0 && now - w.last_flush >= seconds(options_.flush_s)) {
+      const auto s = w.file->flush_chunk();
+      if (!s) fail(s.error);
+      w.last_flush = now;
+    }
+    const bool by_size = options_.split_size > 0 && w.file->bytes_written() >= options_.split_size;
+    const bool by_time = options_.split_duration_s > 0 && now - w.opened >= seconds(options_.split_duration_s);
+    if ((by_size || by_time) && !failed()) {
+      if (close_file()) {
+        ++w.index;
+        try {
+          open_file();
+        } catch (const std::exception& e) {
+          fail(e.what());
+        }
+      }
+    }
+  }
+  close_file();
+}
+
+bool RecordSink::finish() {
+  {
+    std::lock_guard lock(mutex_);
+    finishing_ = true;
+  }
+  has_items_.notify_all();
+  if (thread_.joinable()) thread_.join();
+  return !failed();
+}
+
+bool RecordSink::failed() const {
+  std::lock_guard lock(mutex_);
+  return failed_;
+}
+std::string RecordSink::error() const {
+  std::lock_guard lock(mutex_);
+  return error_;
+}
+std::filesystem::path RecordSink::current_file() const {
+  std::lock_guard lock(mutex_);
+  return current_;
+}
+std::uint64_t RecordSink::queued_bytes() const {
+  std::lock_guard lock(mutex_);
+  return queued_bytes_;
+}
+
+}  // namespace mitori::tools

@@ -1,0 +1,100 @@
+// The file side of `mitori record`: MCAP writing (chunk CRCs, compression, the write calls) on
+// a thread of its own behind a bounded queue, so taking samples from DDS never waits for the
+// disk, and a full disk stops the recording without losing what is already written.
+#pragma once
+
+#include <condition_variable>
+#include <cstddef>
+#include <cstdint>
+#include <deque>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <mutex>
+#include <ostream>
+#include <span>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "mitori/mcap/types.hpp"
+#include "mitori/mesh/dynamic.hpp"
+
+namespace mitori::tools {
+
+class RecordSink {
+ public:
+  struct Options {
+    std::filesystem::path output;
+    mcap::WriterOptions mcap;
+    std::uint64_t split_size = 0;         // bytes; 0 = one file
+    double split_duration_s = 0;          // seconds; 0 = one file
+    double flush_s = 1.0;                 // a chunk is closed at least this often
+    std::size_t queue_bytes = 1u << 30;   // producers wait beyond this
+  };
+  using FileClosed = std::function<void(const std::filesystem::path&, bool ok)>;
+  // Loss counters for the file being closed, asked for on the writer thread.
+  using LossSnapshot = std::function<std::map<std::string, std::string>()>;
+
+  // Opens the first file now: a path that cannot be created throws here, not later.
+  RecordSink(Options options, LossSnapshot loss, FileClosed closed);
+  ~RecordSink();
+  RecordSink(const RecordSink&) = delete;
+  RecordSink& operator=(const RecordSink&) = delete;
+
+  // A channel for every file of the recording; returns the index push() takes.
+  std::size_t add_channel(std::string schema_name, std::string schema_text, std::string topic,
+                          std::map<std::string, std::string> metadata);
+  // Copies the sample into the queue (waiting while the queue is full). False once the sink
+  // has failed: the caller stops recording and reports error().
+  bool push(std::size_t channel, std::uint64_t log_time, std::uint64_t publish_time,
+            mesh::RawSample sample);
+  // Writes everything queued, closes the file; true if every write succeeded.
+  bool finish();
+
+  bool failed() const;
+  std::string error() const;
+  std::filesystem::path current_file() const;
+  std::uint64_t queued_bytes() const;
+
+ private:
+  struct Item {
+    bool is_channel = false;
+    std::size_t channel = 0;
+    std::uint64_t log_time = 0, publish_time = 0;
+    mesh::RawSample sample;  // the received bytes themselves: no copy until the chunk
+  };
+  struct ChannelSpec {
+    std::string schema_name, schema_text, topic;
+    std::map<std::string, std::string> metadata;
+    std::uint32_t sequence = 0;
+  };
+
+  void run();
+  void open_file();
+  bool close_file();
+  bool write_item(Item& item);
+  void fail(const std::string& message);
+  std::filesystem::path file_name(int index) const;
+
+  Options options_;
+  LossSnapshot loss_;
+  FileClosed closed_;
+
+  mutable std::mutex mutex_;
+  std::condition_variable has_items_, has_room_;
+  std::deque<Item> queue_;
+  std::uint64_t queued_bytes_ = 0;
+  bool finishing_ = false;
+  bool failed_ = false;
+  std::string error_;
+  std::filesystem::path current_;
+
+  // Writer thread only.
+  struct WriterState;
+  std::unique_ptr<WriterState> writer_;
+  std::deque<ChannelSpec> channels_;  // additions guarded by mutex_; a deque keeps references stable
+  std::thread thread_;
+};
+
+}  // namespace mitori::tools
