@@ -56,27 +56,32 @@ echo "mitori tools vs ddsperf on $(hostname), $(nproc) cores, Cyclone $(dpkg-que
 echo
 echo "1. record throughput, 600 KiB samples, ${duration}s, reliable keep-all publisher (ddsperf pub)"
 size=614400
-next_domain
-ddsperf -i "$domain" -D $((duration + 2)) sub waitset > "$tmp/dsub.txt" 2>&1 & sub=$!; pids+=("$sub")
-ddsperf -i "$domain" -D "$duration" -k all pub size $size > "$tmp/dpub.txt" 2>&1 || true
-wait "$sub" || true
-dds_rate=$(ddsperf_rate "$tmp/dsub.txt")
-next_domain
-"$mitori" record --domain "$domain" -o "$tmp/rec.mcap" DDSPerfRDataKS --compression none --wait 0 \
-  --duration $((duration + 4)) -q > "$tmp/rec.txt" 2>&1 & rec=$!; pids+=("$rec")
-sleep 1
-ddsperf -i "$domain" -D "$duration" -k all pub size $size > "$tmp/dpub2.txt" 2>&1 || true
-wait "$rec" || true
-read -r rec_rate rec_count rec_lost < <(bag_json "$tmp/rec.mcap" | python3 -c '
+ratios=()
+for round in 1 2 3; do
+  next_domain
+  ddsperf -i "$domain" -D $((duration + 2)) sub waitset > "$tmp/dsub.txt" 2>&1 & sub=$!; pids+=("$sub")
+  ddsperf -i "$domain" -D "$duration" -k all pub size $size > "$tmp/dpub.txt" 2>&1 || true
+  wait "$sub" || true
+  dds_rate=$(ddsperf_rate "$tmp/dsub.txt")
+  next_domain
+  "$mitori" record --domain "$domain" -o "$tmp/rec.mcap" DDSPerfRDataKS --compression none --wait 0 \
+    --duration $((duration + 4)) -q > "$tmp/rec.txt" 2>&1 & rec=$!; pids+=("$rec")
+  sleep 1
+  ddsperf -i "$domain" -D "$duration" -k all pub size $size > "$tmp/dpub2.txt" 2>&1 || true
+  wait "$rec" || true
+  read -r rec_rate rec_count rec_lost < <(bag_json "$tmp/rec.mcap" | python3 -c '
 import json, sys
 j = json.load(sys.stdin)
 ch = [c for c in j["channels"] if c["topic"] == "DDSPerfRDataKS"][0]
 print(ch["rate_hz"], ch["count"], ch.get("lost", 0))')
-printf "   ddsperf sub: %.0f samples/s (%.2f GB/s)\n" "$dds_rate" "$(python3 -c "print($dds_rate*$size/1e9)")"
-printf "   mitori record: %.0f samples/s (%.2f GB/s) to %s, %s samples, lost %s\n" "$rec_rate" \
-  "$(python3 -c "print($rec_rate*$size/1e9)")" "$tmpbase" "$rec_count" "$rec_lost"
-printf "   ratio record/ddsperf: %s\n" "$(python3 -c "print(f'{$rec_rate/$dds_rate:.2f}' if $dds_rate > 0 else 'n/a')")"
-rm -f "$tmp/rec.mcap"
+  ratio=$(python3 -c "print(f'{$rec_rate/$dds_rate:.2f}' if $dds_rate > 0 else '0')")
+  ratios+=("$ratio")
+  printf "   round %d: ddsperf sub %.0f samples/s (%.2f GB/s) | mitori record %.0f samples/s (%.2f GB/s), %s samples, lost %s | ratio %s\n" \
+    "$round" "$dds_rate" "$(python3 -c "print($dds_rate*$size/1e9)")" "$rec_rate" \
+    "$(python3 -c "print($rec_rate*$size/1e9)")" "$rec_count" "$rec_lost" "$ratio"
+  rm -f "$tmp/rec.mcap"
+done
+printf "   median ratio record/ddsperf: %s\n" "$(printf '%s\n' "${ratios[@]}" | sort -g | sed -n 2p)"
 
 # --- 2. mixed load ----------------------------------------------------------------------------
 echo
@@ -100,21 +105,23 @@ sleep 1
 kill -INT "$rec"; wait "$rec" || true
 arm_sent=$(awk '/published/ { print $2 }' "$tmp/arm.txt")
 poses_sent=$(awk '/published/ { print $2 }' "$tmp/poses.txt")
-bag_json "$tmp/mixed.mcap" | ARM="$arm_sent" POSES="$poses_sent" python3 -c '
+bag_json "$tmp/mixed.mcap" > "$tmp/mixed.json" || echo "   (could not read $tmp/mixed.mcap)"
+ARM="$arm_sent" POSES="$poses_sent" python3 - "$tmp/mixed.json" <<'EOF2'
 import json, os, sys
-j = json.load(sys.stdin)
+j = json.load(open(sys.argv[1]))
 sent = {"arm_state": int(os.environ["ARM"] or 0), "object_poses": int(os.environ["POSES"] or 0)}
 meta = {}
 for m in j.get("metadata", []):
-    if m["name"] == "mitori.loss": meta = m["values"]
+    if m["name"] == "mitori.loss":
+        meta = m["values"]
 for c in j["channels"]:
     t = c["topic"]
-    extra = f"published {sent[t]}" if t in sent else "publisher-side count: header.seq"
-    print(f"   {t:13s} recorded {c[\"count\"]:7d}  ({extra})  lost {meta.get(t + \".lost\", \"?\")}"
-          f" (dds status {meta.get(t + \".lost_dds_status\", \"?\")}, sequence gaps {meta.get(t + \".lost_sequence_gaps\", \"?\")})")
-print(f"   file {j[\"size_bytes\"] / 1e6:.1f} MB for {j[\"duration_s\"]:.1f} s, compression {list(j.get(\"compression\", {}).keys())}")
-' || echo "   (could not read $tmp/mixed.mcap)"
-cp "$tmp/mixed.mcap" "$tmp/replay-src.mcap" 2>/dev/null || true
+    extra = "published %d" % sent[t] if t in sent else "sent count: from header.seq"
+    print("   %-13s recorded %7d  (%s)  lost %s (dds status %s, sequence gaps %s)" % (
+        t, c["count"], extra, meta.get(t + ".lost", "?"), meta.get(t + ".lost_dds_status", "?"),
+        meta.get(t + ".lost_sequence_gaps", "?")))
+print("   file %.1f MB for %.1f s, compression %s" % (j["size_bytes"] / 1e6, j["duration_s"], list(j.get("compression", {}))))
+EOF2
 rm -f "$tmp/mixed.mcap"
 
 # --- 3. replay timing -------------------------------------------------------------------------

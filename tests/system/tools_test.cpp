@@ -324,6 +324,60 @@ TEST_F(Tools, AKilledRecordingIsRecoveredChunkByChunk) {
   EXPECT_EQ(decoded, reader.statistics()->message_count);
 }
 
+TEST_F(Tools, LossIsCountedFromSequenceGapsAndFailsTheRecordingWhenAsked) {
+  mesh::Writer<mitori_perception_ObjectPose> writer(participant_, "object_poses");
+  const std::string bag = file("gaps.mcap");
+  const pid_t rec = start("record", {"record", "-o", bag, "object_poses", "--fail-on-loss"});
+  ASSERT_TRUE(mesh::wait_until([&] {
+    return processes_.log_of("record").find("recording object_poses") != std::string::npos;
+  }, 10s)) << processes_.log_of("record");
+  ASSERT_TRUE(writer.wait_for_readers(1, 10s));
+  std::this_thread::sleep_for(300ms);
+  // The writer numbers its samples 1..10 but 4, 5 and 8 never leave it.
+  for (uint32_t i : {1u, 2u, 3u, 6u, 7u, 9u, 10u}) ASSERT_TRUE(writer.write(pose(i)));
+  std::this_thread::sleep_for(1500ms);  // one live status line at least
+  EXPECT_THAT(processes_.log_of("record"), HasSubstr("lost 3"));
+  processes_.signal(rec, SIGINT);
+  EXPECT_EQ(processes_.wait_exit(rec, 10s), 3) << processes_.log_of("record");
+  EXPECT_THAT(processes_.log_of("record"), HasSubstr("LOST 3 sample(s): object_poses 3 (0 by DDS status, 3 by sequence gaps)"));
+  auto [info_rc, info] = run("bag_info", {"bag", "info", bag, "--json"});
+  ASSERT_EQ(info_rc, 0) << info;
+  const auto j = nlohmann::json::parse(info);
+  EXPECT_EQ(j["channels"][0]["count"], 7);
+  EXPECT_EQ(j["channels"][0]["lost"], "3");
+}
+
+TEST_F(Tools, RecordingsSplitBySizeIntoFilesThatAreEachComplete) {
+  mesh::Writer<mitori_perception_ObjectPose> writer(participant_, "object_poses");
+  const std::string bag = file("split.mcap");
+  const pid_t rec = start("record", {"record", "-o", bag, "object_poses", "--split-size", "20000",
+                                     "--chunk-size", "4096", "--compression", "none"});
+  ASSERT_TRUE(mesh::wait_until([&] {
+    return processes_.log_of("record").find("recording object_poses") != std::string::npos;
+  }, 10s));
+  ASSERT_TRUE(writer.wait_for_readers(1, 10s));
+  std::this_thread::sleep_for(300ms);
+  // About 60 KB of samples, written in bursts the 100 ms split check sees between.
+  for (uint32_t i = 0; i < 400; ++i) {
+    ASSERT_TRUE(writer.write(pose(i)));
+    if (i % 50 == 49) std::this_thread::sleep_for(150ms);
+  }
+  std::this_thread::sleep_for(500ms);
+  processes_.signal(rec, SIGINT);
+  ASSERT_EQ(processes_.wait_exit(rec, 10s), 0) << processes_.log_of("record");
+  uint64_t total = 0;
+  int files = 0;
+  for (int i = 0; std::filesystem::exists(file("split_" + std::string(i < 10 ? "000" : "00") + std::to_string(i) + ".mcap")); ++i) {
+    mcap::Reader r(file("split_" + std::string(i < 10 ? "000" : "00") + std::to_string(i) + ".mcap"));
+    EXPECT_TRUE(r.indexed()) << i;
+    ASSERT_TRUE(r.statistics());
+    total += r.statistics()->message_count;
+    ++files;
+  }
+  EXPECT_GE(files, 2);
+  EXPECT_EQ(total, 400u);
+}
+
 TEST_F(Tools, BadInputGivesAClearMessageAndANonZeroExit) {
   auto [echo_rc, echo] = run("echo_unknown", {"echo", "no_such_topic", "--wait", "1"});
   EXPECT_EQ(echo_rc, 1);

@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <poll.h>
+#include <sys/prctl.h>
 #include <termios.h>
 #include <unistd.h>
 
@@ -76,6 +77,8 @@ class Player {
 
   int run() {
     install_stop_handlers();
+    // Timer slack would add up to 50 us to every sleep of the schedule.
+    prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
     const auto remaps = parse_remaps(options_.remaps);
     std::set<std::string> wanted(options_.topics.begin(), options_.topics.end());
     for (const auto& t : wanted) {
@@ -177,8 +180,11 @@ class Player {
       if (!options_.lockstep.empty()) return true;
       const auto now = Clock::now();
       if (now >= due) return true;
-      // Short sleeps keep commands responsive; the last one lands on the due time.
-      std::this_thread::sleep_until(std::min(due, now + std::chrono::milliseconds(20)));
+      // Short sleeps keep commands responsive; the last stretch is spun, because a sleeping
+      // thread on a busy machine wakes up to a millisecond late.
+      constexpr auto kSpin = std::chrono::microseconds(300);
+      if (due - now > kSpin) std::this_thread::sleep_until(std::min(due - kSpin, now + std::chrono::milliseconds(20)));
+      else std::this_thread::yield();
     }
   }
 
