@@ -207,6 +207,7 @@ class Player {
     paused_at_ = wall_start_;
     if (paused_) paused_at_ = wall_start_;
     bool have_origin = false;
+    bool first_sample = true;
     uint64_t origin = 0;
     bool ok = true;
     file_.read_messages(ro, [&](const mcap::MessageView& m) {
@@ -227,6 +228,12 @@ class Player {
         return false;
       }
       ++published_;
+      // The schedule starts once the first sample is out: a first write costs more (the
+      // writer's first packet), and the samples after it must not be bunched to catch up.
+      if (first_sample) {
+        first_sample = false;
+        wall_start_ = Clock::now();
+      }
       if (!options_.lockstep.empty()) {
         while (!acknowledged(published_)) {
           poll_commands();
