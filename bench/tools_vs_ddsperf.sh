@@ -178,6 +178,20 @@ echo "   (ddsperf has no replay; there is nothing of it to set beside this figur
 # --- 4. hz accuracy ---------------------------------------------------------------------------
 echo
 echo "4. mitori hz against the true rate, and ddsperf's subscriber on the same ddsperf stream"
+# 600 KiB frames at 30 Hz: the frame source's own count over its run is the true rate.
+next_domain
+"$mitori" hz --domain "$domain" depth_frames --duration $((duration + 1)) --window 1000000 --json --wait 10 > "$tmp/hzf.txt" 2>&1 & hz=$!; pids+=("$hz")
+"$mitori" bw --domain "$domain" depth_frames --duration $((duration + 1)) --window 1000000 --json --wait 10 > "$tmp/bwf.txt" 2>&1 & bw=$!; pids+=("$bw")
+"$source_bin" --domain "$domain" --config "$tmp/source.yaml" --name hz_source > /dev/null 2>&1 & src=$!; pids+=("$src")
+wait "$hz" "$bw" || true
+kill -INT "$src"; wait "$src" || true
+python3 - "$tmp/hzf.txt" "$tmp/bwf.txt" <<'EOF2'
+import json, sys
+last = lambda p: [json.loads(l) for l in open(p) if l.startswith("{")][-1]
+h, b = last(sys.argv[1]), last(sys.argv[2])
+print(f"   640x480 depth at 30 Hz (the source's timer): mitori hz {h['rate_hz']:.3f} Hz (error {abs(h['rate_hz'] - 30) / 30 * 100:.3f}%),"
+      f" lost {h['lost']}; mitori bw {b['bytes_per_s'] / 1e6:.2f} MB/s of {b['size_mean'] / 1024:.0f} KiB samples")
+EOF2
 for rate in 1000 10000; do
   next_domain
   "$mitori" hz --domain "$domain" arm_state --duration $((duration + 1)) --window 1000000 --json --wait 10 > "$tmp/hz.txt" 2>&1 & hz=$!; pids+=("$hz")

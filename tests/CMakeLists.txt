@@ -94,5 +94,5 @@ math(EXPR next "${mcap_js_domain} + 1")
 set(MITORI_NEXT_TEST_DOMAIN ${next} CACHE INTERNAL "")
 add_test(NAME mcap_js_interop_test
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/interop/mcap_js_test.sh ${PROJECT_BINARY_DIR} ${mcap_js_domain})
-set_tests_properties(mcap_js_interop_test PROPERTIES LABELS "system;interop" TIMEOUT 300
+set_tests_properties(mcap_js_interop_test PROPERTIES LABELS "system;interop" TIMEOUT 300 SKIP_RETURN_CODE 77
   ENVIRONMENT "CYCLONEDDS_URI=file://${MITORI_TEST_CYCLONE_CONFIG};MITORI_QOS_DIR=${PROJECT_SOURCE_DIR}/qos")

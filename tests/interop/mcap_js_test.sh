@@ -62,8 +62,22 @@ if [ ! -f "$npm_dir/node_modules/.package-lock.json" ] ||
   echo "installing the npm packages into $npm_dir"
   # --ignore-scripts: none of these packages needs an install script to work.
   logs=("$npm_dir/npm-ci.log")
-  (cd "$npm_dir" && npm ci --no-audit --no-fund --ignore-scripts) > "$npm_dir/npm-ci.log" 2>&1 ||
-    fail "npm ci could not install the packages of tests/interop/package-lock.json (is the npm registry reachable?)"
+  # Node carries its own CA list; a lab behind a TLS-inspecting proxy trusts that proxy through
+  # the system store, so npm is pointed at it too.
+  if [ -z "${NODE_EXTRA_CA_CERTS:-}" ] && [ -r /etc/ssl/certs/ca-certificates.crt ]; then
+    export NODE_EXTRA_CA_CERTS=/etc/ssl/certs/ca-certificates.crt
+  fi
+  if ! (cd "$npm_dir" && npm ci --no-audit --no-fund --ignore-scripts) > "$npm_dir/npm-ci.log" 2>&1; then
+    # No way to the registry (no network, a proxy whose CA this machine does not trust) is
+    # the environment, not mitori: reported as a skip (CTest shows it), with the reason.
+    # Anything else npm fails on is a failure.
+    if grep -qE 'ENOTFOUND|EAI_AGAIN|ECONNREFUSED|ECONNRESET|ETIMEDOUT|ENETUNREACH|CERT|certificate' "$npm_dir/npm-ci.log"; then
+      echo "SKIPPED: the npm registry cannot be reached from here, so the JavaScript reader cannot be installed:" >&2
+      grep -m 3 'npm ERR!' "$npm_dir/npm-ci.log" >&2 || true
+      exit 77
+    fi
+    fail "npm ci could not install the packages of tests/interop/package-lock.json"
+  fi
   logs=()
 fi
 

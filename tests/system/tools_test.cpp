@@ -383,6 +383,14 @@ TEST_F(Tools, BadInputGivesAClearMessageAndANonZeroExit) {
   EXPECT_EQ(echo_rc, 1);
   EXPECT_THAT(echo, HasSubstr("no writer on topic 'no_such_topic'"));
 
+  // A writer that advertises no type information (an idlc -t build): echo says so; record
+  // still takes its bytes, by type name, without a schema.
+  mesh::RawWriter untyped(participant_, mesh::TypeBlobs{"lab::Untyped", {}, {}, false}, "untyped",
+                          RawCollector::reliable_keep_all());
+  auto [u_rc, u_out] = run("echo_untyped", {"echo", "untyped", "--wait", "3"});
+  EXPECT_EQ(u_rc, 1);
+  EXPECT_THAT(u_out, HasSubstr("advertise no XTypes type information, so the type cannot be discovered"));
+
   auto [pub_rc, pub] = run("pub_unknown", {"pub", "no_such_topic", "{}"});
   EXPECT_EQ(pub_rc, 1);
   EXPECT_THAT(pub, HasSubstr("is not a topic of the mesh"));
