@@ -140,6 +140,9 @@ class Recorder {
     }
     status_line(true);
     if (!closed) rc = 1;
+    uint64_t total = 0;
+    for (const auto& t : tracks_) total += t->received;
+    out_ << "recorded " << total << " sample(s) of " << tracks_.size() << " topic(s)\n";
     const uint64_t lost = total_lost();
     if (lost > 0) {
       err_ << "mitori record: LOST " << lost << " sample(s):";
@@ -290,7 +293,6 @@ class Recorder {
     // On a terminal the line rewrites itself; in a log each status is a line of its own.
     if (isatty(STDERR_FILENO) && !final_line) err_ << "\r" << buf << "\033[K" << std::flush;
     else err_ << buf << "\n" << std::flush;
-    (void)out_;
   }
 
   const RecordOptions& options_;
