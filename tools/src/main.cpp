@@ -83,6 +83,7 @@ int main(int argc, char** argv) {
   std::string rec_compression = "zstd";
   auto* rec = app.add_subcommand("record", "Record live topics (raw CDR) into MCAP");
   tools::add_live_options(*rec, rec_o.live);
+  rec->get_option("--wait")->description("seconds for each named topic's writers to appear before giving up (0: wait for ever)");
   rec->add_option("topics", rec_o.topics, "topics to record");
   rec->add_option("-o,--output", rec_o.output, "the .mcap file")->required();
   rec->add_option("-e,--regex", rec_o.regex, "record topics matching this regular expression");
