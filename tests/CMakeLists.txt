@@ -49,7 +49,7 @@ mitori_add_test(dyntype_unit_test LABEL unit
           unit/dyntype_encode_test.cpp unit/dyntype_robustness_test.cpp
   LIBS mitori::dyntype)
 mitori_add_test(mesh_integration_test LABEL integration
-  SOURCES integration/qos_readback_test.cpp integration/status_events_test.cpp
+  SOURCES integration/qos_readback_test.cpp integration/status_events_test.cpp integration/discovery_test.cpp
   LIBS mitori::mesh)
 mitori_add_test(types_integration_test LABEL integration
   SOURCES integration/types_roundtrip_test.cpp
