@@ -73,9 +73,14 @@ mitori_perception_ObjectPose pose(uint32_t i) {
 
 class Tools : public ::testing::Test {
  protected:
+  // Each run starts with an empty folder: files of an earlier run must not count.
+  static std::filesystem::path fresh(std::filesystem::path dir) {
+    std::filesystem::remove_all(dir);
+    return dir;
+  }
   Tools()
-      : logs_(std::filesystem::path(MITORI_TEST_OUTPUT_DIR) /
-              ::testing::UnitTest::GetInstance()->current_test_info()->name()),
+      : logs_(fresh(std::filesystem::path(MITORI_TEST_OUTPUT_DIR) /
+                    ::testing::UnitTest::GetInstance()->current_test_info()->name())),
         participant_(test_domain(), shipped_qos()),
         processes_(logs_) {
     std::filesystem::create_directories(logs_);
