@@ -34,12 +34,13 @@ TEST(RateWindow, JitterShowsInTheSpreadNotTheRate) {
 
 TEST(SeqTracker, CountsGapsAndFillsThemWhenLateSamplesArrive) {
   SeqTracker t;
-  for (uint64_t s : {1u, 2u, 3u, 7u, 8u}) EXPECT_EQ(t.add(s), SeqTracker::Verdict::kNew);
+  auto stamp = [](uint64_t s) { return static_cast<int64_t>(s) * 1000; };
+  for (uint64_t s : {1u, 2u, 3u, 7u, 8u}) EXPECT_EQ(t.add(s, stamp(s)), SeqTracker::Verdict::kNew);
   EXPECT_EQ(t.missing(), 3u);
-  EXPECT_EQ(t.add(5), SeqTracker::Verdict::kNew);
+  EXPECT_EQ(t.add(5, stamp(5)), SeqTracker::Verdict::kNew);
   EXPECT_EQ(t.missing(), 2u);
-  EXPECT_EQ(t.add(2), SeqTracker::Verdict::kDuplicate);
-  EXPECT_EQ(t.add(5), SeqTracker::Verdict::kDuplicate);
+  EXPECT_EQ(t.add(2, stamp(2)), SeqTracker::Verdict::kDuplicate);
+  EXPECT_EQ(t.add(5, stamp(5)), SeqTracker::Verdict::kDuplicate);
   EXPECT_EQ(t.duplicates(), 2u);
   EXPECT_EQ(t.missing(), 2u);
 }
@@ -48,8 +49,8 @@ TEST(SeqTracker, TheCycloneBurstPatternKeepsEverySampleOnce) {
   // What a reader matched during a burst was handed: 64..128, then 1..299 again.
   SeqTracker t;
   uint64_t kept = 0;
-  for (uint64_t s = 64; s <= 128; ++s) kept += t.add(s) == SeqTracker::Verdict::kNew;
-  for (uint64_t s = 1; s <= 299; ++s) kept += t.add(s) == SeqTracker::Verdict::kNew;
+  for (uint64_t s = 64; s <= 128; ++s) kept += t.add(s, static_cast<int64_t>(s)) == SeqTracker::Verdict::kNew;
+  for (uint64_t s = 1; s <= 299; ++s) kept += t.add(s, static_cast<int64_t>(s)) == SeqTracker::Verdict::kNew;
   EXPECT_EQ(kept, 299u);
   EXPECT_EQ(t.duplicates(), 65u);
   EXPECT_EQ(t.missing(), 0u);
@@ -57,19 +58,30 @@ TEST(SeqTracker, TheCycloneBurstPatternKeepsEverySampleOnce) {
 
 TEST(SeqTracker, AWriterThatRepeatsItsNumberIsNotJudgedByIt) {
   SeqTracker t;
-  EXPECT_EQ(t.add(0), SeqTracker::Verdict::kNew);
-  EXPECT_EQ(t.add(0), SeqTracker::Verdict::kUnsequenced);
-  EXPECT_EQ(t.add(0), SeqTracker::Verdict::kUnsequenced);
+  EXPECT_EQ(t.add(0, 10), SeqTracker::Verdict::kNew);
+  EXPECT_EQ(t.add(0, 20), SeqTracker::Verdict::kUnsequenced);
+  EXPECT_EQ(t.add(0, 30), SeqTracker::Verdict::kUnsequenced);
   EXPECT_TRUE(t.unsequenced());
   EXPECT_EQ(t.duplicates(), 0u);
 }
 
+TEST(SeqTracker, NumbersRestartedPerKeyAreKeptNotDropped) {
+  // One writer, two keys, each numbered 0..9: the second run is other samples.
+  SeqTracker t;
+  int64_t now = 0;
+  size_t dropped = 0;
+  for (int key = 0; key < 2; ++key)
+    for (uint64_t s = 0; s < 10; ++s) dropped += t.add(s, ++now) == SeqTracker::Verdict::kDuplicate;
+  EXPECT_EQ(dropped, 0u);
+  EXPECT_TRUE(t.unsequenced());
+}
+
 TEST(SeqTracker, AJumpBeyondTheWindowIsCountedOnce) {
   SeqTracker t;
-  t.add(1);
-  t.add(1 + 3 * SeqTracker::kWindow);
+  t.add(1, 1);
+  t.add(1 + 3 * SeqTracker::kWindow, 2);
   EXPECT_EQ(t.missing(), 3 * SeqTracker::kWindow - 1);
-  EXPECT_EQ(t.add(2), SeqTracker::Verdict::kTooOld);
+  EXPECT_EQ(t.add(2, 3), SeqTracker::Verdict::kTooOld);
 }
 
 TEST(RecordedQos, PoliciesSurviveTheChannelMetadata) {

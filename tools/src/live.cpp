@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
+#include <termios.h>
 #include <unistd.h>
 
 
@@ -11,9 +12,16 @@ namespace mitori::tools {
 namespace {
 
 volatile std::sig_atomic_t g_stop = 0;
+// A terminal mode to put back if a second Ctrl-C ends the process (play's raw keyboard).
+termios g_saved_terminal{};
+volatile std::sig_atomic_t g_terminal_saved = 0;
 
 void on_signal(int) {
-  if (g_stop != 0) _exit(130);  // a second Ctrl-C: the user means it
+  if (g_stop != 0) {
+    // A second Ctrl-C: the user means it. tcsetattr is async-signal-safe.
+    if (g_terminal_saved != 0) tcsetattr(STDIN_FILENO, TCSANOW, &g_saved_terminal);
+    _exit(130);
+  }
   g_stop = 1;
 }
 
@@ -46,12 +54,18 @@ void add_live_options(CLI::App& app, LiveOptions& options) {
       ->capture_default_str();
 }
 
+void restore_terminal_on_exit(const ::termios& saved) {
+  g_saved_terminal = saved;
+  g_terminal_saved = 1;
+}
+
 void install_stop_handlers() {
   struct sigaction sa {};
   sa.sa_handler = on_signal;
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
+  sigaction(SIGHUP, &sa, nullptr);  // a closed ssh session stops a recording cleanly too
 }
 bool stop_requested() { return g_stop != 0; }
 void request_stop() { g_stop = 1; }

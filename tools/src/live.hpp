@@ -3,6 +3,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <termios.h>
 
 #include <chrono>
 #include <memory>
@@ -36,6 +37,8 @@ void add_live_options(CLI::App& app, LiveOptions& options);
 void install_stop_handlers();
 bool stop_requested();
 void request_stop();
+// Raw terminal modes are restored even when a second signal ends the process at once.
+void restore_terminal_on_exit(const ::termios& saved);
 
 class Session {
  public:

@@ -31,6 +31,7 @@ class Keyboard {
     raw.c_lflag &= ~static_cast<tcflag_t>(ICANON | ECHO);
     raw.c_cc[VMIN] = 0;
     raw.c_cc[VTIME] = 0;
+    restore_terminal_on_exit(saved_);
     active_ = tcsetattr(STDIN_FILENO, TCSANOW, &raw) == 0;
   }
   ~Keyboard() {
@@ -112,7 +113,13 @@ class Player {
       if (!play_once(first)) break;
     } while (options_.loop && !stop_requested() && !stopped_);
     if (!options_.quiet) out_ << "published " << published_ << " sample(s)\n";
-    for (auto& [id, o] : outputs_) dds_wait_for_acks(o.writer->handle(), DDS_SECS(2));
+    // One deadline for all writers, and Ctrl-C cuts it short.
+    const auto until = Clock::now() + std::chrono::seconds(2);
+    for (auto& [id, o] : outputs_) {
+      while (!stop_requested() && Clock::now() < until &&
+             dds_wait_for_acks(o.writer->handle(), DDS_MSECS(50)) == DDS_RETCODE_TIMEOUT) {
+      }
+    }
     return 0;
   }
 
@@ -172,6 +179,7 @@ class Player {
           step_ = false;
           // A stepped sample moves the schedule with it, so resuming does not burst.
           wall_start_ += Clock::now() - due;
+          paused_at_ = Clock::now();  // the pause so far is accounted for
           return true;
         }
         std::this_thread::sleep_for(std::chrono::milliseconds(5));

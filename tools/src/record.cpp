@@ -133,6 +133,11 @@ class Recorder {
       }
     }
     if (rc == 0 && !drain()) rc = 1;
+    if (stop_requested() && sink_->queued_bytes() > (64u << 20)) {
+      std::lock_guard lock(print_mutex_);
+      err_ << "\nfinishing: " << (sink_->queued_bytes() >> 20)
+           << " MiB still to write (Ctrl-C again abandons them; the file stays recoverable)\n";
+    }
     const bool closed = sink_->finish();
     if (!closed) {
       std::lock_guard lock(print_mutex_);
@@ -235,7 +240,7 @@ class Recorder {
         const auto log_time = static_cast<uint64_t>(dds_time());
         if (track.seq_path) {
           if (auto seq = track.seq_path->read(cdr)) {
-            const auto verdict = track.seqs[info.publication_handle].add(*seq);
+            const auto verdict = track.seqs[info.publication_handle].add(*seq, info.source_timestamp_ns);
             track.update_gaps();
             // A sample the recording already has would replay twice: drop it, and count it.
             if (verdict == SeqTracker::Verdict::kDuplicate) return;

@@ -139,7 +139,13 @@ void RecordSink::run() {
     bool ok = !failed();
     for (auto& item : batch) {
       bytes += item.sample.bytes().size();
-      if (ok) ok = write_item(item);
+      // A codec or allocation failure must end the recording cleanly, not the process.
+      try {
+        if (ok) ok = write_item(item);
+      } catch (const std::exception& e) {
+        fail(e.what());
+        ok = false;
+      }
     }
     {
       std::lock_guard lock(mutex_);
@@ -147,6 +153,21 @@ void RecordSink::run() {
     }
     has_room_.notify_all();
     if (!ok) continue;  // keep draining so producers never wait on a dead sink
+    try {
+      rotate_or_flush();
+    } catch (const std::exception& e) {
+      fail(e.what());
+    }
+  }
+  try {
+    close_file();
+  } catch (const std::exception& e) {
+    fail(e.what());
+  }
+}
+
+void RecordSink::rotate_or_flush() {
+  {
     auto& w = *writer_;
     const auto now = Clock::now();
     if (options_.flush_s > 0 && now - w.last_flush >= seconds(options_.flush_s)) {
@@ -167,7 +188,6 @@ void RecordSink::run() {
       }
     }
   }
-  close_file();
 }
 
 bool RecordSink::finish() {

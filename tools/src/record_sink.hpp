@@ -71,6 +71,7 @@ class RecordSink {
   };
 
   void run();
+  void rotate_or_flush();
   void open_file();
   bool close_file();
   bool write_item(Item& item);

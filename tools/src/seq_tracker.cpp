@@ -10,19 +10,14 @@ void SeqTracker::mark(std::uint64_t seq, bool on) {
   word = on ? (word | bit) : (word & ~bit);
 }
 
-SeqTracker::Verdict SeqTracker::add(std::uint64_t seq) {
-  const auto verdict = judge(seq);
-  last_ = seq;
+SeqTracker::Verdict SeqTracker::add(std::uint64_t seq, std::int64_t source_timestamp) {
+  const auto verdict = judge(seq, source_timestamp);
+  if (verdict == Verdict::kNew) stamps_[seq % kWindow] = source_timestamp;
   return verdict;
 }
 
-SeqTracker::Verdict SeqTracker::judge(std::uint64_t seq) {
+SeqTracker::Verdict SeqTracker::judge(std::uint64_t seq, std::int64_t stamp) {
   if (unsequenced_) return Verdict::kUnsequenced;
-  if (started_ && seq == last_) {
-    unsequenced_ = true;
-    missing_ = 0;
-    return Verdict::kUnsequenced;
-  }
   if (!started_) {
     started_ = true;
     max_ = seq;
@@ -44,8 +39,12 @@ SeqTracker::Verdict SeqTracker::judge(std::uint64_t seq) {
   }
   if (max_ - seq >= kWindow) return Verdict::kTooOld;
   if (seen(seq)) {
-    ++duplicates_;
-    return Verdict::kDuplicate;
+    if (stamps_[seq % kWindow] == stamp) {
+      ++duplicates_;
+      return Verdict::kDuplicate;
+    }
+    unsequenced_ = true;
+    return Verdict::kUnsequenced;
   }
   mark(seq, true);
   if (missing_ > 0) --missing_;  // a late sample fills its gap

@@ -37,12 +37,17 @@ bool drain(dds_entity_t reader, Fn&& fn) {
     std::array<dds_sample_info_t, 32> info{};
     const int n = dds_take(reader, buf.data(), info.data(), buf.size(), static_cast<uint32_t>(buf.size()));
     if (n <= 0) break;
+    struct LoanBack {
+      dds_entity_t reader;
+      std::array<void*, 32>& buf;
+      int n;
+      ~LoanBack() { dds_return_loan(reader, buf.data(), n); }
+    } loan{reader, buf, n};
     for (int i = 0; i < n; ++i) {
       const auto k = static_cast<size_t>(i);
       fn(*static_cast<const Sample*>(buf[k]), info[k]);
     }
     changed = true;
-    dds_return_loan(reader, buf.data(), n);
   }
   return changed;
 }
@@ -171,6 +176,9 @@ MatchingQos reader_qos_matching(const std::vector<EndpointInfo>& writers) {
   qos::Policies& p = m.policies;
   p = qos::default_policies(qos::Role::kReader);
   p.history = {qos::HistoryKind::kKeepAll, 1};
+  // Bounded: a consumer that falls behind throttles reliable writers and shows best-effort
+  // overflow as rejected samples, instead of growing without limit.
+  p.resource_limits.max_samples = kMatchingReaderMaxSamples;
   if (writers.empty()) {
     m.qos = make_qos(p, qos::Role::kReader);
     return m;
@@ -211,6 +219,9 @@ MatchingQos reader_qos_matching(const std::vector<EndpointInfo>& writers) {
   if (any_exclusive && any_shared)
     m.downgrades.push_back("ownership: writers mix shared and exclusive; matching the shared ones");
   p.ownership = any_exclusive && !any_shared ? qos::Ownership::kExclusive : qos::Ownership::kShared;
+  if (p.ownership == qos::Ownership::kExclusive)
+    m.downgrades.push_back("ownership: exclusive; a raw reader sees every key as one instance, so only "
+                           "the strongest writer's samples arrive");
   if (!partitions.empty()) {
     if (default_partition) partitions.insert("");
     m.partitions.assign(partitions.begin(), partitions.end());

@@ -386,6 +386,24 @@ const ddsi_sertype_ops kRawSertypeOps = {
 
 namespace {
 
+bool blobs_decode(const std::vector<std::byte>& type_information, const std::vector<std::byte>& type_mapping) {
+  if (type_information.empty() || type_mapping.empty()) return false;
+  const auto ti = cdr_data(type_information);
+  const auto tm = cdr_data(type_mapping);
+  ddsi_typeinfo_t* info = ddsi_typeinfo_deser(&ti);
+  ddsi_typemap_t* map = ddsi_typemap_deser(&tm);
+  const bool ok = info != nullptr && map != nullptr && ddsi_typeinfo_valid(info);
+  if (info != nullptr) {
+    ddsi_typeinfo_fini(info);
+    dds_free(info);
+  }
+  if (map != nullptr) {
+    ddsi_typemap_fini(map);
+    dds_free(map);
+  }
+  return ok;
+}
+
 // Creates a topic on a raw-CDR sertype. Cyclone may swap in an equal sertype it already has;
 // the one in use is returned.
 std::pair<Entity, ddsi_sertype*> raw_topic(const Participant& participant, const std::string& topic,
@@ -393,8 +411,9 @@ std::pair<Entity, ddsi_sertype*> raw_topic(const Participant& participant, const
                                            const std::vector<std::byte>& type_information,
                                            const std::vector<std::byte>& type_mapping) {
   auto* st = new RawSertype();
-  // A type information without its type mapping crashes 0.10.2 in ddsi_typemap_typeobj.
-  if (!type_information.empty() && !type_mapping.empty()) {
+  // A type information without a usable type mapping crashes 0.10.2 in ddsi_typemap_typeobj,
+  // and recorded blobs may be damaged: both are attached only if both decode.
+  if (blobs_decode(type_information, type_mapping)) {
     st->type_information = type_information;
     st->type_mapping = type_mapping;
   }
@@ -402,10 +421,9 @@ std::pair<Entity, ddsi_sertype*> raw_topic(const Participant& participant, const
   ddsi_sertype* generic = &st->c;
   const dds_entity_t t = dds_create_topic_sertype(participant.handle(), topic.c_str(), &generic,
                                                   nullptr, nullptr, nullptr);
-  if (t < 0) {
-    raw_type_free(&st->c);
-    throw DdsError("dds_create_topic_sertype(" + topic + ")", t);
-  }
+  // On failure the sertype is not freed here: some of Cyclone's error paths have already
+  // dropped (and possibly freed) it, and the caller cannot tell which. A leak is the safe side.
+  if (t < 0) throw DdsError("dds_create_topic_sertype(" + topic + ")", t);
   return {Entity(t), generic};
 }
 

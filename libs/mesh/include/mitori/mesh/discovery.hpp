@@ -81,6 +81,7 @@ std::shared_ptr<const dds_typeinfo_t> copy_type_info(const dds_typeinfo_t* info)
 // of them offer it, deadline and liveliness no stricter than the loosest, ownership as theirs,
 // history keep-all (a recorder or rate meter must not drop), their partitions. `downgrades`
 // says what could not be matched as the first writer asked (mixed reliability, say).
+inline constexpr int32_t kMatchingReaderMaxSamples = 2048;
 struct MatchingQos {
   Qos qos;
   qos::Policies policies;
