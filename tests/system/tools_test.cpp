@@ -114,20 +114,36 @@ class Tools : public ::testing::Test {
   }
   std::string file(const std::string& name) const { return (logs_ / name).string(); }
 
+  bool wait_log(const std::string& process, const std::string& text, std::chrono::milliseconds timeout = 10s) {
+    return mesh::wait_until([&] { return processes_.log_of(process).find(text) != std::string::npos; }, timeout);
+  }
+  // The recorder's reader has matched the test's writer: what is written now is recorded.
+  void wait_recorder_matched(const std::string& process, const std::string& topic) {
+    ASSERT_TRUE(wait_log(process, topic + ": 1 writer(s) matched")) << processes_.log_of(process);
+  }
+  // The newest "N msgs" of the recorder's once-a-second status line.
+  uint64_t recorded_so_far(const std::string& process) {
+    const std::string log = processes_.log_of(process);
+    const auto at = log.rfind(" msgs");
+    if (at == std::string::npos) return 0;
+    const auto start = log.rfind(' ', at - 1);
+    return std::stoull(log.substr(start + 1, at - start - 1));
+  }
+  bool wait_recorded(const std::string& process, uint64_t n, std::chrono::milliseconds timeout = 10s) {
+    return mesh::wait_until([&] { return recorded_so_far(process) >= n; }, timeout);
+  }
+
   // Records `n` poses published by this process; returns the bytes the recorder was sent.
   std::vector<Bytes> record_poses(const std::string& out, uint32_t n) {
     RawCollector original(participant_, "object_poses");
     mesh::Writer<mitori_perception_ObjectPose> writer(participant_, "object_poses");
     const pid_t rec = start("record", {"record", "-o", out, "object_poses", "--compression", "lz4"});
-    // As a user would: start publishing once the recorder says it records the topic.
-    EXPECT_TRUE(mesh::wait_until([&] {
-      return processes_.log_of("record").find("recording object_poses") != std::string::npos;
-    }, 10s)) << processes_.log_of("record");
+    // As a user would: start publishing once the recorder says it has matched the writer.
+    wait_recorder_matched("record", "object_poses");
     EXPECT_TRUE(writer.wait_for_readers(2, 10s)) << processes_.log_of("record");
-    std::this_thread::sleep_for(300ms);
     for (uint32_t i = 0; i < n; ++i) EXPECT_TRUE(writer.write(pose(i)));
     EXPECT_TRUE(original.wait_for(n, 10s));
-    std::this_thread::sleep_for(300ms);  // the recorder takes what is in flight
+    EXPECT_TRUE(wait_recorded("record", n)) << processes_.log_of("record");
     processes_.signal(rec, SIGINT);
     EXPECT_EQ(processes_.wait_exit(rec, 10s), 0) << processes_.log_of("record");
     return original.samples();
@@ -267,8 +283,7 @@ TEST_F(Tools, PlaybackIsDrivenFromTheControlTopicAndLockstepWaitsForEveryAck) {
   mesh::Writer<mitori_playback_PlaybackAck> ack(participant_, "play_ack");
   const pid_t player = start("lockstep", {"play", bag, "--lockstep", "probe", "--no-keyboard"});
   ASSERT_TRUE(got.wait_for(1, 10s)) << processes_.log_of("lockstep");
-  std::this_thread::sleep_for(500ms);
-  EXPECT_EQ(got.poll(), 1u) << "the player went on without an acknowledgement";
+  EXPECT_FALSE(got.wait_for(2, 500ms)) << "the player went on without an acknowledgement";
   for (uint64_t k = 1; k <= 20; ++k) {
     ASSERT_TRUE(got.wait_for(k, 5s)) << "sample " << k;
     mitori_playback_PlaybackAck a{};
@@ -285,8 +300,7 @@ TEST_F(Tools, PlaybackIsDrivenFromTheControlTopicAndLockstepWaitsForEveryAck) {
   const pid_t paused = start("paused", {"play", bag, "--start-paused", "--name", "p1", "--remap",
                                         "object_poses:=poses2", "--no-keyboard"});
   ASSERT_TRUE(control.wait_for_readers(1, 10s));
-  std::this_thread::sleep_for(700ms);
-  EXPECT_EQ(second.poll(), 0u) << "a paused player published";
+  EXPECT_FALSE(second.wait_for(1, 700ms)) << "a paused player published";
   auto command = [&](mitori_playback_PlaybackCommand c, const char* who) {
     mitori_playback_PlaybackControl m{};
     std::snprintf(m.player, sizeof m.player, "%s", who);
@@ -296,8 +310,7 @@ TEST_F(Tools, PlaybackIsDrivenFromTheControlTopicAndLockstepWaitsForEveryAck) {
   command(mitori_playback_PLAYBACK_STEP, "p1");
   ASSERT_TRUE(second.wait_for(1, 5s));
   command(mitori_playback_PLAYBACK_RESUME, "another-player");  // not for p1: ignored
-  std::this_thread::sleep_for(500ms);
-  EXPECT_EQ(second.poll(), 1u);
+  EXPECT_FALSE(second.wait_for(2, 500ms)) << "a command for another player was obeyed";
   command(mitori_playback_PLAYBACK_RESUME, "p1");
   EXPECT_TRUE(second.wait_for(20, 10s));
   EXPECT_EQ(processes_.wait_exit(paused, 10s), 0) << processes_.log_of("paused");
@@ -308,7 +321,8 @@ TEST_F(Tools, AKilledRecordingIsRecoveredChunkByChunk) {
       "source", {MITORI_FRAME_SOURCE_BIN, "--domain", std::to_string(test_domain()), "--name", "source"});
   const std::string bag = file("killed.mcap");
   const pid_t rec = start("record", {"record", "-o", bag, "depth_frames", "--flush", "0.2"});
-  std::this_thread::sleep_for(2500ms);
+  // Two seconds of frames, several chunks of them closed on disk, then the recorder dies.
+  ASSERT_TRUE(wait_recorded("record", 30, 15s)) << processes_.log_of("record");
   processes_.signal(rec, SIGKILL);
   processes_.wait_exit(rec, 5s);
   processes_.signal(source, SIGINT);
@@ -333,14 +347,11 @@ TEST_F(Tools, LossIsCountedFromSequenceGapsAndFailsTheRecordingWhenAsked) {
   mesh::Writer<mitori_perception_ObjectPose> writer(participant_, "object_poses");
   const std::string bag = file("gaps.mcap");
   const pid_t rec = start("record", {"record", "-o", bag, "object_poses", "--fail-on-loss"});
-  ASSERT_TRUE(mesh::wait_until([&] {
-    return processes_.log_of("record").find("recording object_poses") != std::string::npos;
-  }, 10s)) << processes_.log_of("record");
-  ASSERT_TRUE(writer.wait_for_readers(1, 10s));
-  std::this_thread::sleep_for(300ms);
+  wait_recorder_matched("record", "object_poses");
   // The writer numbers its samples 1..10 but 4, 5 and 8 never leave it.
   for (uint32_t i : {1u, 2u, 3u, 6u, 7u, 9u, 10u}) ASSERT_TRUE(writer.write(pose(i)));
-  std::this_thread::sleep_for(1500ms);  // one live status line at least
+  // Seen while recording, on the live status line, not only at the end.
+  EXPECT_TRUE(wait_recorded("record", 7)) << processes_.log_of("record");
   EXPECT_THAT(processes_.log_of("record"), HasSubstr("lost 3"));
   processes_.signal(rec, SIGINT);
   EXPECT_EQ(processes_.wait_exit(rec, 10s), 3) << processes_.log_of("record");
@@ -357,17 +368,14 @@ TEST_F(Tools, RecordingsSplitBySizeIntoFilesThatAreEachComplete) {
   const std::string bag = file("split.mcap");
   const pid_t rec = start("record", {"record", "-o", bag, "object_poses", "--split-size", "20000",
                                      "--chunk-size", "4096", "--compression", "none"});
-  ASSERT_TRUE(mesh::wait_until([&] {
-    return processes_.log_of("record").find("recording object_poses") != std::string::npos;
-  }, 10s));
-  ASSERT_TRUE(writer.wait_for_readers(1, 10s));
-  std::this_thread::sleep_for(300ms);
-  // About 60 KB of samples, written in bursts the 100 ms split check sees between.
-  for (uint32_t i = 0; i < 400; ++i) {
-    ASSERT_TRUE(writer.write(pose(i)));
-    if (i % 50 == 49) std::this_thread::sleep_for(150ms);
-  }
-  std::this_thread::sleep_for(500ms);
+  wait_recorder_matched("record", "object_poses");
+  // About 60 KB of samples in two halves; the second is written once the first has made the
+  // recorder start a new file, so the split is seen whatever the batching.
+  for (uint32_t i = 0; i < 200; ++i) ASSERT_TRUE(writer.write(pose(i)));
+  ASSERT_TRUE(mesh::wait_until([&] { return std::filesystem::exists(file("split_0001.mcap")); }, 10s))
+      << processes_.log_of("record");
+  for (uint32_t i = 200; i < 400; ++i) ASSERT_TRUE(writer.write(pose(i)));
+  ASSERT_TRUE(wait_recorded("record", 400)) << processes_.log_of("record");
   processes_.signal(rec, SIGINT);
   ASSERT_EQ(processes_.wait_exit(rec, 10s), 0) << processes_.log_of("record");
   uint64_t total = 0;

@@ -255,8 +255,16 @@ class Recorder {
       mesh::take_status_events(track.reader->handle(), mesh::Side::kReader, [&](const mesh::StatusEvent& e) {
         if (const auto* l = std::get_if<mesh::SampleLostEvent>(&e)) track.lost_status += static_cast<uint64_t>(l->change);
         if (const auto* r = std::get_if<mesh::SampleRejectedEvent>(&e)) track.lost_status += static_cast<uint64_t>(r->change);
-        if (std::holds_alternative<mesh::IncompatibleQosEvent>(e))
+        if (std::holds_alternative<mesh::IncompatibleQosEvent>(e)) {
+          std::lock_guard lock(print_mutex_);
           err_ << "\nmitori record: " << track.topic << ": " << mesh::describe(e) << "\n";
+        }
+        // The reader's side of the match: from here on the writers' samples are taken (the
+        // writer may have seen this reader earlier, and what it sent before is not).
+        if (const auto* m = std::get_if<mesh::MatchedEvent>(&e); m != nullptr && !options_.quiet) {
+          std::lock_guard lock(print_mutex_);
+          err_ << "\n" << track.topic << ": " << m->current << " writer(s) matched\n";
+        }
       });
     }
     return true;
