@@ -25,14 +25,6 @@ void on_signal(int) {
   g_stop = 1;
 }
 
-int env_domain() {
-  const char* env = std::getenv("MITORI_DOMAIN");
-  if (env == nullptr || *env == '\0') return 0;
-  char* end = nullptr;
-  const long v = std::strtol(env, &end, 10);
-  return (*end == '\0' && v >= 0 && v <= 232) ? static_cast<int>(v) : 0;
-}
-
 std::string read_file(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw ToolError("--dds-config " + path + ": cannot be read");
@@ -44,7 +36,7 @@ std::string read_file(const std::string& path) {
 }  // namespace
 
 void add_live_options(CLI::App& app, LiveOptions& options) {
-  options.domain = env_domain();
+  options.domain = mesh::default_domain();
   app.add_option("--domain", options.domain, "DDS domain id (default $MITORI_DOMAIN or 0)")
       ->check(CLI::Range(0, 232));
   app.add_option("--dds-config", options.dds_config,

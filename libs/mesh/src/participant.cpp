@@ -1,6 +1,16 @@
 #include "mitori/mesh/participant.hpp"
 
+#include <cstdlib>
+
 namespace mitori::mesh {
+
+int default_domain() {
+  const char* env = std::getenv("MITORI_DOMAIN");
+  if (env == nullptr || *env == '\0') return 0;
+  char* end = nullptr;
+  const long v = std::strtol(env, &end, 10);
+  return (*end == '\0' && v >= 0 && v <= 232) ? static_cast<int>(v) : 0;
+}
 
 Participant::Participant(dds_domainid_t domain, const qos::QosConfig& config,
                          const ParticipantOptions& options)

@@ -33,14 +33,6 @@ struct CommonOptions {
   std::string dds_config;
 };
 
-int default_domain() {
-  const char* env = std::getenv("MITORI_DOMAIN");
-  if (env == nullptr || *env == '\0') return 0;
-  char* end = nullptr;
-  const long v = std::strtol(env, &end, 10);
-  return (*end == '\0' && v >= 0 && v <= 232) ? static_cast<int>(v) : 0;
-}
-
 std::string hostname() {
   char buf[256] = {};
   if (gethostname(buf, sizeof buf - 1) != 0) return "unknown";
@@ -192,7 +184,7 @@ int run(int argc, char** argv, const ServiceInfo& info, const ServiceFactory& ma
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
 
   CommonOptions opt;
-  opt.domain = default_domain();
+  opt.domain = mesh::default_domain();
   opt.name = info.default_name;
   CLI::App app{info.description, info.default_name};
   app.add_option("--config", opt.config, "Service config file (YAML)")->check(CLI::ExistingFile);

@@ -12,6 +12,10 @@
 
 namespace mitori::mesh {
 
+// The domain a process uses unless told otherwise: $MITORI_DOMAIN when it is a valid domain id
+// (0-232), else 0. Services and tools share it, so one variable moves a whole lab's mesh.
+int default_domain();
+
 struct ParticipantOptions {
   // A Cyclone configuration (XML text or file:// URI). When set, the domain is created with
   // it instead of CYCLONEDDS_URI, so one process can hold domains with different settings.
