@@ -1,4 +1,5 @@
 #include "bag_info.hpp"
+#include "units.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -32,19 +33,6 @@ std::string iso_time(std::uint64_t ns) {
                 tm.tm_mon + 1, tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec,
                 static_cast<unsigned long long>(ns % 1'000'000'000u));
   return buf;
-}
-
-std::string human_bytes(std::uint64_t n) {
-  const char* units[] = {"B", "KiB", "MiB", "GiB", "TiB"};
-  auto v = static_cast<double>(n);
-  std::size_t u = 0;
-  while (v >= 1024.0 && u + 1 < std::size(units)) {
-    v /= 1024.0;
-    ++u;
-  }
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(u == 0 ? 0 : 1) << v << ' ' << units[u];
-  return s.str();
 }
 
 struct Codec {
@@ -150,7 +138,7 @@ void print_json(const std::filesystem::path& file, const Summary& s, std::ostrea
 
 void print_text(const std::filesystem::path& file, const Summary& s, std::ostream& out) {
   out << "file:        " << file.string() << '\n'
-      << "size:        " << human_bytes(s.size) << " (" << s.size << " bytes)\n"
+      << "size:        " << human_bytes(static_cast<double>(s.size)) << " (" << s.size << " bytes)\n"
       << "profile:     " << (s.profile.empty() ? "(none)" : s.profile) << '\n'
       << "library:     " << s.library << '\n';
   if (s.indexed) {
@@ -166,8 +154,8 @@ void print_text(const std::filesystem::path& file, const Summary& s, std::ostrea
       << "messages:    " << s.messages << '\n'
       << "chunks:      " << s.chunks << '\n';
   for (const auto& [name, c] : s.codecs) {
-    out << "compression: " << name << ": " << c.chunks << " chunks, " << human_bytes(c.uncompressed)
-        << " -> " << human_bytes(c.compressed) << " (ratio " << std::setprecision(2) << c.ratio()
+    out << "compression: " << name << ": " << c.chunks << " chunks, " << human_bytes(static_cast<double>(c.uncompressed))
+        << " -> " << human_bytes(static_cast<double>(c.compressed)) << " (ratio " << std::setprecision(2) << c.ratio()
         << ")\n";
   }
   bool any_lost = false;

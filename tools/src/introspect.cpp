@@ -1,4 +1,5 @@
 #include "introspect.hpp"
+#include "units.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -7,10 +8,6 @@
 
 namespace mitori::tools {
 namespace {
-
-std::chrono::nanoseconds seconds(double s) {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(s));
-}
 
 std::string join(const std::set<std::string>& items) {
   std::string out;

@@ -1,4 +1,5 @@
 #include "live.hpp"
+#include "units.hpp"
 
 #include <csignal>
 #include <cstdlib>
@@ -71,8 +72,7 @@ Session::Session(const LiveOptions& options)
 }
 
 std::vector<mesh::EndpointInfo> Session::find_writers(const std::string& topic) {
-  const auto timeout = std::chrono::duration_cast<std::chrono::nanoseconds>(
-      std::chrono::duration<double>(options_.wait_s));
+  const auto timeout = seconds(options_.wait_s);
   discovery_->wait_for([&](const mesh::Discovery& d) { return !d.writers(topic).empty() || stop_requested(); },
                        timeout);
   auto writers = discovery_->writers(topic);
@@ -100,8 +100,7 @@ std::shared_ptr<const mesh::DynamicType> Session::resolve_type(
     throw ToolError("the writers of '" + writers.front().topic + "' (type " + writers.front().type_name +
                     ") advertise no XTypes type information, so the type cannot be discovered");
   try {
-    const auto timeout = std::chrono::duration_cast<std::chrono::nanoseconds>(
-        std::chrono::duration<double>(std::max(options_.wait_s, 1.0)));
+    const auto timeout = seconds(std::max(options_.wait_s, 1.0));
     return mesh::DynamicType::resolve(*participant_, with_info->type_info.get(), timeout);
   } catch (const mesh::SetupError& e) {
     throw ToolError("type " + with_info->type_name + " of '" + with_info->topic +

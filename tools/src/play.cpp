@@ -1,4 +1,5 @@
 #include "play.hpp"
+#include "units.hpp"
 
 #include <fcntl.h>
 #include <poll.h>
@@ -132,11 +133,11 @@ class Player {
       for (const auto& [id, o] : outputs_)
         if (o.writer->matched_readers() < need) return false;
       return true;
-    }, std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(options_.live.wait_s)));
+    }, seconds(options_.live.wait_s));
     if (!ok) err_ << "note: not every topic has " << need << " subscriber(s) after " << options_.live.wait_s << " s; playing anyway\n";
     // The writer sees a reader before that reader has seen the writer, and a volatile Cyclone
     // reader ignores what arrives in between: give discovery the other half of its handshake.
-    std::this_thread::sleep_for(std::chrono::duration<double>(options_.settle_s));
+    std::this_thread::sleep_for(seconds(options_.settle_s));
   }
 
   // Commands from the keyboard and the control topic; returns false to stop.

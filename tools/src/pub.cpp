@@ -1,4 +1,5 @@
 #include "pub.hpp"
+#include "units.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -56,8 +57,7 @@ int pub(const PubOptions& options, std::ostream& out, std::ostream& err) {
     auto bytes = encode_sample(0);
 
     mesh::wait_until([&] { return writer.matched_readers() > 0 || stop_requested(); },
-                     std::chrono::duration_cast<std::chrono::nanoseconds>(
-                         std::chrono::duration<double>(options.wait_matched_s)));
+                     seconds(options.wait_matched_s));
     if (!options.quiet)
       err << "publishing " << entry->type_name << " on " << options.topic << " (profile "
           << entry->profile << ", " << writer.matched_readers() << " reader(s) matched)\n";
@@ -65,7 +65,7 @@ int pub(const PubOptions& options, std::ostream& out, std::ostream& err) {
     const auto started = Clock::now();
     auto next = started;
     const auto period = options.rate_hz > 0
-        ? std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / options.rate_hz))
+        ? seconds(1.0 / options.rate_hz)
         : Clock::duration::zero();
     uint64_t sent = 0;
     while (!stop_requested() && (options.count == 0 || sent < options.count)) {

@@ -1,4 +1,5 @@
 #include "rate.hpp"
+#include "units.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -9,18 +10,6 @@
 
 namespace mitori::tools {
 namespace {
-
-std::string human_bytes(double b) {
-  const char* units[] = {"B", "KiB", "MiB", "GiB"};
-  int u = 0;
-  while (b >= 1024.0 && u < 3) {
-    b /= 1024.0;
-    ++u;
-  }
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.2f %s", b, units[u]);
-  return buf;
-}
 
 std::string line(RateMode mode, const RateStats& s, uint64_t total, uint64_t lost) {
   char buf[256];
@@ -58,7 +47,7 @@ int rate(RateMode mode, const RateOptions& options, std::ostream& out, std::ostr
     uint64_t lost = 0;
     using Clock = std::chrono::steady_clock;
     const auto start = Clock::now();
-    auto next_report = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.report_s));
+    auto next_report = start + seconds(options.report_s);
     const auto on_sample = [&](std::span<const std::byte> cdr, const mesh::RawSampleInfo& info) {
       if (!info.valid_data) return;
       const int64_t t = options.reception_time ? dds_time() : info.source_timestamp_ns;
@@ -82,7 +71,7 @@ int rate(RateMode mode, const RateOptions& options, std::ostream& out, std::ostr
     };
     while (!stop_requested()) {
       const auto now = Clock::now();
-      if (options.duration_s > 0 && now - start >= std::chrono::duration<double>(options.duration_s)) break;
+      if (options.duration_s > 0 && now - start >= seconds(options.duration_s)) break;
       const auto until = std::min(next_report - now, std::chrono::duration_cast<Clock::duration>(std::chrono::milliseconds(100)));
       wait.wait(std::max<std::chrono::nanoseconds>(until, std::chrono::nanoseconds(0)));
       while (reader.take(on_sample, 64) > 0) {
@@ -93,7 +82,7 @@ int rate(RateMode mode, const RateOptions& options, std::ostream& out, std::ostr
       });
       if (Clock::now() >= next_report) {
         report();
-        next_report += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.report_s));
+        next_report += seconds(options.report_s);
       }
     }
     report();

@@ -1,4 +1,5 @@
 #include "record.hpp"
+#include "units.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -51,13 +52,6 @@ struct Track {
     duplicates = dups;
   }
 };
-
-std::string human(double bytes) {
-  char buf[32];
-  if (bytes >= 1024.0 * 1024 * 1024) std::snprintf(buf, sizeof buf, "%.2f GiB", bytes / (1024.0 * 1024 * 1024));
-  else std::snprintf(buf, sizeof buf, "%.1f MiB", bytes / (1024.0 * 1024));
-  return buf;
-}
 
 // The writer's own sequence number, if the type carries one (mitori's Header and Stamp do).
 std::optional<dyn::FieldPath> sequence_path(const dyn::Type& t) {
@@ -162,10 +156,6 @@ class Recorder {
   }
 
  private:
-  static Clock::duration seconds(double s) {
-    return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
-  }
-
   bool selected(const std::string& topic) const {
     if (exclude_ && std::regex_search(topic, *exclude_)) return false;
     if (options_.all) return true;
@@ -299,8 +289,8 @@ class Recorder {
     const double elapsed = std::chrono::duration<double>(Clock::now() - started_).count();
     char buf[256];
     std::snprintf(buf, sizeof buf, "[record] %.1f s  %zu topic(s)  %llu msgs  %s  (%s/s)  lost %llu  file %s",
-                  elapsed, tracks_.size(), static_cast<unsigned long long>(msgs), human(static_cast<double>(bytes)).c_str(),
-                  human(elapsed > 0 ? static_cast<double>(bytes) / elapsed : 0).c_str(),
+                  elapsed, tracks_.size(), static_cast<unsigned long long>(msgs), human_bytes(static_cast<double>(bytes)).c_str(),
+                  human_bytes(elapsed > 0 ? static_cast<double>(bytes) / elapsed : 0).c_str(),
                   static_cast<unsigned long long>(total_lost()), sink_->current_file().filename().string().c_str());
     std::lock_guard lock(print_mutex_);
     // On a terminal the line rewrites itself; in a log each status is a line of its own.

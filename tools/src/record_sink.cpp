@@ -1,4 +1,5 @@
 #include "record_sink.hpp"
+#include "units.hpp"
 
 #include <chrono>
 #include <cstdio>
@@ -8,9 +9,6 @@
 namespace mitori::tools {
 namespace {
 using Clock = std::chrono::steady_clock;
-Clock::duration seconds(double s) {
-  return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
-}
 }  // namespace
 
 struct RecordSink::WriterState {
