@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include "dyntype_test_support.hpp"
 #include "mitori/dyntype/cdr.hpp"
 
 #include <sstream>
@@ -9,23 +10,8 @@ namespace {
 
 using json = nlohmann::ordered_json;
 
-std::vector<std::byte> hex(const std::string& text) {
-  std::vector<std::byte> out;
-  std::istringstream in(text);
-  std::string b;
-  while (in >> b) out.push_back(static_cast<std::byte>(std::stoul(b, nullptr, 16)));
-  return out;
-}
+using namespace test;
 
-const TypeRef u8 = primitive(Kind::UInt8);
-const TypeRef u16 = primitive(Kind::UInt16);
-const TypeRef i16 = primitive(Kind::Int16);
-const TypeRef u32 = primitive(Kind::UInt32);
-const TypeRef i32 = primitive(Kind::Int32);
-const TypeRef i64 = primitive(Kind::Int64);
-
-// Cyclone's own layout of this type (XCDR1 little endian), given as ground truth.
-TypeRef h_type() { return struct_type("H", {{"stamp_ns", i64}, {"seq", u32}, {"frame_id", string_type()}}); }
 const char* kH = "00 01 00 00  08 07 06 05 04 03 02 01  2a 00 00 00  04 00 00 00 6d 61 70 00";
 
 TEST(DyntypeDecode, CycloneFinalStructXcdr1) {

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include "dyntype_test_support.hpp"
 #include "mitori/dyntype/cdr.hpp"
 #include "mitori/dyntype/idl.hpp"
 
@@ -12,23 +13,7 @@ namespace {
 
 using json = nlohmann::ordered_json;
 
-std::vector<std::byte> hex(const std::string& text) {
-  std::vector<std::byte> out;
-  std::istringstream in(text);
-  std::string b;
-  while (in >> b) out.push_back(static_cast<std::byte>(std::stoul(b, nullptr, 16)));
-  return out;
-}
-
-const TypeRef u8 = primitive(Kind::UInt8);
-const TypeRef u16 = primitive(Kind::UInt16);
-const TypeRef u32 = primitive(Kind::UInt32);
-const TypeRef i32 = primitive(Kind::Int32);
-const TypeRef i64 = primitive(Kind::Int64);
-const TypeRef f32 = primitive(Kind::Float32);
-const TypeRef f64 = primitive(Kind::Float64);
-
-TypeRef h_type() { return struct_type("H", {{"stamp_ns", i64}, {"seq", u32}, {"frame_id", string_type()}}); }
+using namespace test;
 
 TEST(DyntypeEncode, MatchesCycloneXcdr1Bytes) {
   const auto r = encode(*h_type(), {{"stamp_ns", 0x0102030405060708}, {"seq", 42}, {"frame_id", "map"}},

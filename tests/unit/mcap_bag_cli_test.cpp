@@ -3,9 +3,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include <unistd.h>
 
-#include <atomic>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -15,6 +13,7 @@
 #include "bag_info.hpp"
 #include "bag_recover.hpp"
 #include "mitori/mcap/mcap.hpp"
+#include "support/scratch_dir.hpp"
 
 namespace mitori::tools {
 namespace {
@@ -30,13 +29,6 @@ struct CliRun {
 
 class BagCli : public ::testing::Test {
  protected:
-  void SetUp() override {
-    static std::atomic<int> counter{0};
-    dir_ = fs::path(::testing::TempDir()) /
-           ("mcap_cli_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
 
   // 10 s of /camera at 30 Hz (300 frames) and /pose at 100 Hz, in chunks of ~20 messages.
   fs::path record(bool finish) {
@@ -74,7 +66,8 @@ class BagCli : public ::testing::Test {
     return {code, out.str(), err.str()};
   }
 
-  fs::path dir_;
+  testing::ScratchDir scratch_{"mcap_cli"};
+  const fs::path& dir_ = scratch_.path();
 };
 
 TEST_F(BagCli, InfoOfAFinishedRecording) {

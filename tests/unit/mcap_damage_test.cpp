@@ -5,9 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <sys/resource.h>
-#include <unistd.h>
 
-#include <atomic>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -16,6 +14,7 @@
 #include <vector>
 
 #include "mitori/mcap/mcap.hpp"
+#include "support/scratch_dir.hpp"
 
 namespace mitori::mcap {
 namespace {
@@ -28,13 +27,6 @@ constexpr int kPerChunk = 10;
 
 class McapDamage : public ::testing::Test {
  protected:
-  void SetUp() override {
-    static std::atomic<int> counter{0};
-    dir_ = fs::path(::testing::TempDir()) /
-           ("mcap_dmg_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
 
   // kChunks chunks of kPerChunk messages each, chunk k on log times 100k.., plus metadata.
   fs::path write_sample(Compression c, const std::string& name = "sample.mcap") {
@@ -70,7 +62,8 @@ class McapDamage : public ::testing::Test {
     return p;
   }
 
-  fs::path dir_;
+  testing::ScratchDir scratch_{"mcap_dmg"};
+  const fs::path& dir_ = scratch_.path();
 };
 
 std::size_t count_messages(const Reader& r) {

@@ -2,15 +2,14 @@
 // summary (statistics, chunk indexes, metadata) telling the truth about the data.
 #include <gtest/gtest.h>
 
-#include <unistd.h>
 
-#include <atomic>
 #include <cstring>
 #include <filesystem>
 #include <string>
 #include <vector>
 
 #include "mitori/mcap/mcap.hpp"
+#include "support/scratch_dir.hpp"
 
 namespace mitori::mcap {
 namespace {
@@ -19,15 +18,9 @@ namespace fs = std::filesystem;
 
 class McapRoundTrip : public ::testing::Test {
  protected:
-  void SetUp() override {
-    static std::atomic<int> counter{0};
-    dir_ = fs::path(::testing::TempDir()) /
-           ("mcap_rt_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
   fs::path file(const std::string& name) const { return dir_ / name; }
-  fs::path dir_;
+  testing::ScratchDir scratch_{"mcap_rt"};
+  const fs::path& dir_ = scratch_.path();
 };
 
 std::vector<std::byte> payload(std::size_t size, std::uint32_t seed) {
