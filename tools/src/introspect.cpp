@@ -45,7 +45,7 @@ int topics(const TopicsOptions& options, std::ostream& out, std::ostream& err) {
     };
     std::map<std::string, Row> rows;
     for (const auto& e : session.discovery().endpoints()) {
-      if (e.topic.rfind("DCPS", 0) == 0) continue;
+      if (mesh::is_builtin_topic(e.topic)) continue;
       auto& r = rows[e.topic];
       r.types.insert(e.type_name);
       if (e.side == mesh::Side::kWriter) {

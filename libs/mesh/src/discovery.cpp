@@ -164,8 +164,7 @@ std::vector<std::string> Discovery::topics(bool include_own) const {
   std::set<std::string> names;
   for (const auto& [key, ep] : endpoints_) {
     if (ep.own && !include_own) continue;
-    // Cyclone's own built-in and type-lookup endpoints are not topics anyone publishes on.
-    if (ep.topic.rfind("DCPS", 0) == 0) continue;
+    if (is_builtin_topic(ep.topic)) continue;
     names.insert(ep.topic);
   }
   return {names.begin(), names.end()};

@@ -34,6 +34,17 @@ dds_duration_t remaining_ns(Clock::time_point deadline) {
   return left.count() > 0 ? std::chrono::duration_cast<std::chrono::nanoseconds>(left).count() : 0;
 }
 
+// Cyclone asks its peers for a type only once some endpoint has referenced it, and answers
+// PRECONDITION_NOT_MET at once until then: the call is retried within the caller's budget.
+template <class Call>
+dds_return_t retry_until_known(Clock::time_point deadline, Call&& call) {
+  for (;;) {
+    const dds_return_t rc = call(remaining_ns(deadline));
+    if (rc != DDS_RETCODE_PRECONDITION_NOT_MET || remaining_ns(deadline) == 0) return rc;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
+
 std::vector<std::byte> copy_blob(const unsigned char* data, uint32_t size) {
   std::vector<std::byte> out(size);
   if (size > 0) std::memcpy(out.data(), data, size);
@@ -99,12 +110,9 @@ class TypeWalker {
                      sizeof(id._u.equivalence_hash));
     if (auto it = cache_.find(hash); it != cache_.end()) return it->second;
     dds_typeobj_t* obj = nullptr;
-    dds_return_t rc = DDS_RETCODE_TIMEOUT;
-    do {
-      rc = dds_get_typeobj(entity_, reinterpret_cast<const dds_typeid_t*>(&id),
-                           remaining_ns(deadline_), &obj);
-    } while (rc == DDS_RETCODE_PRECONDITION_NOT_MET && remaining_ns(deadline_) > 0 &&
-             (std::this_thread::sleep_for(std::chrono::milliseconds(20)), true));
+    const dds_return_t rc = retry_until_known(deadline_, [&](dds_duration_t left) {
+      return dds_get_typeobj(entity_, reinterpret_cast<const dds_typeid_t*>(&id), left, &obj);
+    });
     if (rc < 0 || obj == nullptr)
       throw SetupError(where + ": type object not available (" + dds_strretcode(rc) + ")");
     std::shared_ptr<dds_typeobj_t> owner(obj, [](dds_typeobj_t* o) { dds_free_typeobj(o); });
@@ -483,13 +491,10 @@ std::shared_ptr<const DynamicType> DynamicType::resolve(const Participant& parti
   // The type and every type it depends on, as the type map a writer needs to advertise it.
   TypeLibrary lib(participant);
   ddsi_type* resolved = nullptr;
-  dds_return_t rc;
-  for (;;) {
-    rc = ddsi_wait_for_type_resolved(lib.gv, complete, remaining_ns(deadline), &resolved,
-                                     DDSI_TYPE_INCLUDE_DEPS, DDSI_TYPE_SEND_REQUEST);
-    if (rc != DDS_RETCODE_PRECONDITION_NOT_MET || remaining_ns(deadline) == 0) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
+  dds_return_t rc = retry_until_known(deadline, [&](dds_duration_t left) {
+    return ddsi_wait_for_type_resolved(lib.gv, complete, left, &resolved, DDSI_TYPE_INCLUDE_DEPS,
+                                       DDSI_TYPE_SEND_REQUEST);
+  });
   if (rc != DDS_RETCODE_OK || resolved == nullptr)
     throw SetupError(t->blobs_.type_name + ": dependencies not resolved (" + dds_strretcode(rc) + ")");
   unsigned char* data = nullptr;

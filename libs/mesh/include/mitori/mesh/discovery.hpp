@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "mitori/mesh/entity.hpp"
@@ -18,6 +19,9 @@
 namespace mitori::mesh {
 
 std::string guid_string(const dds_guid_t& guid);
+
+// Cyclone's own built-in and type-lookup endpoints: not topics anyone publishes on.
+inline bool is_builtin_topic(std::string_view topic) { return topic.starts_with("DCPS"); }
 
 struct ParticipantInfo {
   std::string key;
