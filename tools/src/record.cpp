@@ -24,23 +24,20 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// One recorded topic: its reader, its type and what it has seen.
+// One recorded topic: its reader, its channel in the sink and what it has seen.
 struct Track {
   std::string topic;
-  std::shared_ptr<const mesh::DynamicType> type;  // null when the writers advertise none
-  std::string type_name;
   std::unique_ptr<mesh::RawReader> reader;
-  std::map<std::string, std::string> metadata;
-  std::string schema;
-  std::size_t channel = 0;     // in the sink
+  std::size_t channel = 0;
   // Read by the sink thread when it closes a file, so atomics.
   std::atomic<uint64_t> received{0};
   std::atomic<uint64_t> bytes{0};
   std::atomic<uint64_t> lost_status{0};  // SAMPLE_LOST + SAMPLE_REJECTED
   std::atomic<uint64_t> seq_gaps{0};     // samples missing between sequence numbers
-  std::atomic<uint64_t> duplicates{0};   // dropped: the same writer's sequence number seen before
+  std::atomic<uint64_t> duplicates{0};   // dropped: a writer's number and source time seen before
   std::map<dds_instance_handle_t, SeqTracker> seqs;  // per writer
-  std::optional<dyn::FieldPath> seq_path;
+  std::shared_ptr<const mesh::DynamicType> type;  // null when the writers advertise none
+  std::optional<dyn::FieldPath> seq_path;  // into `type`: the writers' own sequence number
   uint64_t lost() const { return lost_status + seq_gaps; }
   void update_gaps() {
     uint64_t gaps = 0, dups = 0;
@@ -163,11 +160,14 @@ class Recorder {
     return std::find(options_.topics.begin(), options_.topics.end(), topic) != options_.topics.end();
   }
 
+  bool has_track(const std::string& topic) const {
+    return std::any_of(tracks_.begin(), tracks_.end(), [&](const auto& t) { return t->topic == topic; });
+  }
+
   std::string missing_topics() const {
     std::string missing;
     for (const auto& t : options_.topics) {
-      const bool have = std::any_of(tracks_.begin(), tracks_.end(), [&](const auto& tr) { return tr->topic == t; });
-      if (!have && failed_.count(t) == 0) missing += (missing.empty() ? "" : ", ") + t;
+      if (!has_track(t) && failed_.count(t) == 0) missing += (missing.empty() ? "" : ", ") + t;
     }
     return missing;
   }
@@ -176,7 +176,7 @@ class Recorder {
     session_.discovery().update();
     for (const auto& topic : session_.discovery().topics()) {
       if (!selected(topic) || failed_.count(topic) != 0) continue;
-      if (std::any_of(tracks_.begin(), tracks_.end(), [&](const auto& t) { return t->topic == topic; })) continue;
+      if (has_track(topic)) continue;
       const auto writers = session_.discovery().writers(topic);
       if (writers.empty()) continue;
       try {
@@ -195,10 +195,11 @@ class Recorder {
     mesh::TypeBlobs blobs;
     blobs.type_name = writers.front().type_name;
     blobs.keyed = true;
+    std::string schema;  // empty: recorded without one
     try {
       t->type = session_.resolve_type(writers);
       blobs = t->type->blobs();
-      t->schema = dyn::to_omgidl(*t->type->type());
+      schema = dyn::to_omgidl(*t->type->type());
       t->seq_path = sequence_path(*t->type->type());
     } catch (const ToolError& e) {
       // Still worth keeping: the bytes replay by type name; only decoding needs the schema.
@@ -208,17 +209,14 @@ class Recorder {
     for (const auto& d : matching.downgrades) err_ << "\nnote: " << topic << ": " << d << "\n";
     t->reader = std::make_unique<mesh::RawReader>(session_.participant(), blobs.type_name, blobs.keyed,
                                                   topic, matching.qos);
-    t->type_name = blobs.type_name;
-    t->metadata = channel_metadata(writers.front().policies, writers.front().partitions, blobs);
     wait_.add(*t->reader);
-    add_channel(*t);
+    t->channel = sink_->add_channel(blobs.type_name, schema, topic,
+                                    channel_metadata(writers.front().policies, writers.front().partitions, blobs));
     if (!options_.quiet)
-      err_ << "\nrecording " << topic << " [" << t->type_name << "] from " << writers.size() << " writer(s)\n";
+      err_ << "\nrecording " << topic << " [" << blobs.type_name << "] from " << writers.size() << " writer(s)\n";
     std::lock_guard lock(tracks_mutex_);
     tracks_.push_back(std::move(t));
   }
-
-  void add_channel(Track& t) { t.channel = sink_->add_channel(t.type_name, t.schema, t.topic, t.metadata); }
 
   bool drain() {
     for (auto& t : tracks_) {
