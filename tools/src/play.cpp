@@ -1,13 +1,10 @@
 #include "play.hpp"
 #include "units.hpp"
 
-#include <fcntl.h>
-#include <poll.h>
 #include <sys/prctl.h>
 #include <termios.h>
 #include <unistd.h>
 
-#include <cstring>
 #include <map>
 #include <optional>
 #include <thread>
@@ -197,15 +194,21 @@ class Player {
     }
   }
 
-  bool acknowledged(uint64_t k) {
-    for (auto s : acks_->take()) {
+  // True once every named subscriber has acknowledged sample k; otherwise waits up to `wait`
+  // for acknowledgements to arrive (a short wait keeps commands responsive).
+  bool acknowledged(uint64_t k, std::chrono::nanoseconds wait) {
+    auto all_acked = [&] {
+      for (const auto& name : options_.lockstep) {
+        auto it = acked_.find(name);
+        if (it == acked_.end() || it->second < k) return false;
+      }
+      return true;
+    };
+    if (all_acked()) return true;
+    for (auto s : acks_->take(wait)) {
       if (s.valid()) acked_[s.data.subscriber] = s.data.processed;
     }
-    for (const auto& name : options_.lockstep) {
-      auto it = acked_.find(name);
-      if (it == acked_.end() || it->second < k) return false;
-    }
-    return true;
+    return all_acked();
   }
 
   bool play_once(uint64_t first) {
@@ -214,7 +217,6 @@ class Player {
     ro.start_time = first + static_cast<uint64_t>(options_.start_offset_s * 1e9);
     wall_start_ = Clock::now();
     paused_at_ = wall_start_;
-    if (paused_) paused_at_ = wall_start_;
     bool have_origin = false;
     bool first_sample = true;
     uint64_t origin = 0;
@@ -244,21 +246,18 @@ class Player {
         wall_start_ = Clock::now();
       }
       if (!options_.lockstep.empty()) {
-        while (!acknowledged(published_)) {
+        while (!acknowledged(published_, std::chrono::milliseconds(5))) {
           poll_commands();
           if (halted()) {
             ok = false;
             return false;
           }
-          acks_wait();
         }
       }
       return true;
     });
     return ok;
   }
-
-  void acks_wait() { std::this_thread::sleep_for(std::chrono::microseconds(200)); }
 
   const PlayOptions& options_;
   std::ostream& out_;
