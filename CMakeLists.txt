@@ -29,6 +29,9 @@ find_package(Threads REQUIRED)
 # Installed binaries find their QoS and deployment files relative to themselves, so an installed
 # prefix can be copied to another lab machine; the build tree falls back to the source files.
 set(MITORI_DATA_INSTALL_DIR "${CMAKE_INSTALL_DATADIR}/mitori")
+# Every program in one folder, as in an installed tree: `mitori launch` finds the services next
+# to itself in both.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
 
 add_subdirectory(idl)
 add_subdirectory(qos)

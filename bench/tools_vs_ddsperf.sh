@@ -27,8 +27,8 @@ while [ $# -gt 0 ]; do
     *) echo "unknown argument: $1" >&2; exit 2 ;;
   esac
 done
-mitori="$build/tools/mitori"
-source_bin="$build/services/frame_source/mitori-frame-source"
+mitori="$build/bin/mitori"
+source_bin="$build/bin/mitori-frame-source"
 for b in "$mitori" "$source_bin"; do [ -x "$b" ] || { echo "no $b: build first" >&2; exit 2; }; done
 command -v ddsperf >/dev/null || { echo "ddsperf not found (Debian package cyclonedds-tools)" >&2; exit 2; }
 command -v python3 >/dev/null || { echo "python3 is needed for the statistics" >&2; exit 2; }

@@ -1,3 +1,4 @@
+install(FILES local.yaml lab.yaml README.md DESTINATION ${MITORI_DATA_INSTALL_DIR}/deploy)
 install(FILES cyclone/loopback.xml DESTINATION ${MITORI_DATA_INSTALL_DIR}/deploy/cyclone)
 install(FILES config/frame_source.yaml config/frame_monitor.yaml
         DESTINATION ${MITORI_DATA_INSTALL_DIR}/deploy/config)

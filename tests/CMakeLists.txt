@@ -96,3 +96,23 @@ add_test(NAME mcap_js_interop_test
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/interop/mcap_js_test.sh ${PROJECT_BINARY_DIR} ${mcap_js_domain})
 set_tests_properties(mcap_js_interop_test PROPERTIES LABELS "system;interop" TIMEOUT 300 SKIP_RETURN_CODE 77
   ENVIRONMENT "CYCLONEDDS_URI=file://${MITORI_TEST_CYCLONE_CONFIG};MITORI_QOS_DIR=${PROJECT_SOURCE_DIR}/qos")
+
+mitori_add_test(deploy_unit_test LABEL unit
+  SOURCES unit/deploy_test.cpp unit/deploy_errors_test.cpp unit/deploy_generate_test.cpp
+  LIBS mitori::deploy)
+target_compile_definitions(deploy_unit_test PRIVATE
+  MITORI_DEPLOY_README="${PROJECT_SOURCE_DIR}/deploy/README.md")
+
+mitori_add_test(launch_system_test LABEL system TIMEOUT 180
+  SOURCES system/launch_test.cpp
+  LIBS mitori::mesh)
+target_compile_definitions(launch_system_test PRIVATE MITORI_CLI_BIN="$<TARGET_FILE:mitori>")
+add_dependencies(launch_system_test mitori mitori-frame-source mitori-frame-monitor)
+
+# Hosts in network namespaces (needs root; reported as skipped where namespaces cannot be made).
+mitori_add_test(multihost_system_test LABEL system TIMEOUT 240
+  SOURCES system/multihost_test.cpp
+  LIBS mitori::mesh nlohmann_json::nlohmann_json)
+target_compile_definitions(multihost_system_test PRIVATE MITORI_CLI_BIN="$<TARGET_FILE:mitori>")
+add_dependencies(multihost_system_test mitori mitori-frame-source mitori-frame-monitor)
+set_tests_properties(multihost_system_test PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")

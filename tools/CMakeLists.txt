@@ -4,9 +4,11 @@ add_library(mitori_cli STATIC
   src/analyze.cpp
   src/live.cpp src/introspect.cpp src/echo.cpp src/rate_window.cpp src/rate.cpp src/pub.cpp
   src/recorded_qos.cpp src/seq_tracker.cpp src/record_sink.cpp src/record.cpp src/play.cpp
-  src/bag_info.cpp src/bag_recover.cpp src/bag_cat.cpp)
+  src/bag_info.cpp src/bag_recover.cpp src/bag_cat.cpp
+  src/deploy_common.cpp src/deploy_cmd.cpp src/deploy_verify.cpp src/host_network.cpp
+  src/child_process.cpp src/restart_backoff.cpp src/service_log.cpp src/supervisor.cpp src/launch.cpp)
 target_include_directories(mitori_cli PUBLIC src)
-target_link_libraries(mitori_cli PUBLIC mitori::contact mitori::mesh mitori::mcap mitori::dyntype
+target_link_libraries(mitori_cli PUBLIC mitori::contact mitori::mesh mitori::mcap mitori::dyntype mitori::deploy
                       CLI11::CLI11 PRIVATE nlohmann_json::nlohmann_json)
 mitori_target_defaults(mitori_cli)
 

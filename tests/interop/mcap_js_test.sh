@@ -20,7 +20,7 @@ fi
 build=$(cd "$1" && pwd)
 domain=$2
 here=$(cd "$(dirname "$0")" && pwd)
-mitori=$build/tools/mitori
+mitori=$build/bin/mitori
 npm_dir=$build/interop-npm
 out=$build/interop-out
 

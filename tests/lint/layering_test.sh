@@ -14,7 +14,7 @@ if [ -n "$inline" ]; then
   echo "QoS set inline outside libs/mesh/src/qos.cpp:"; echo "$inline"; status=1
 fi
 # A service keeps its pure core in core/ and include/; src/ holds the DDS node and main.
-pure_dirs=(libs/qos)
+pure_dirs=(libs/qos libs/deploy)
 for d in services/*/core services/*/include; do
   case "$d" in services/runtime/*) ;; *) [ -d "$d" ] && pure_dirs+=("$d") ;; esac
 done

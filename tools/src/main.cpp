@@ -8,7 +8,9 @@
 #include "bag_cat.hpp"
 #include "bag_info.hpp"
 #include "bag_recover.hpp"
+#include "deploy_cmd.hpp"
 #include "echo.hpp"
+#include "launch.hpp"
 #include "introspect.hpp"
 #include "play.hpp"
 #include "pub.hpp"
@@ -141,6 +143,43 @@ int main(int argc, char** argv) {
   bag_recover->add_option("file", bag_file, "the damaged .mcap file")->required();
   bag_recover->add_option("-o,--output", recover_out, "the repaired file (default FILE.recovered.mcap)");
 
+  tools::LaunchOptions launch_o;
+  auto* launch = app.add_subcommand("launch", "Start and supervise this host's services of a deployment file");
+  launch->add_option("file", launch_o.file, "the deployment file (deploy/*.yaml)")->required()->check(CLI::ExistingFile);
+  launch->add_option("--host", launch_o.host, "which host of the file this machine is (default: its hostname)");
+  launch->add_option("--log-dir", launch_o.log_dir, "per-service logs, status and DDS config (default: the file's log_dir, else ~/.local/state/mitori/NAME/HOST)");
+  launch->add_option("--bin-dir", launch_o.bin_dir, "where the service programs are (default: $MITORI_BIN_DIR, next to mitori, PATH)");
+  launch->add_option("--domain", launch_o.domain, "DDS domain instead of the file's")->check(CLI::Range(0, 232));
+  launch->add_flag("--no-color", launch_o.no_colour, "no colours in the console output");
+  launch->add_flag("--dry-run", launch_o.dry_run, "print what would start, start nothing");
+  launch->add_flag("--status", launch_o.show_status, "print the status table of the launcher running with this log folder");
+
+  auto* dep = app.add_subcommand("deploy", "Check a deployment file; per-host DDS config and systemd unit; verify a live mesh");
+  dep->require_subcommand(1);
+  tools::DeployOptions dep_o;
+  auto add_deploy = [&](const char* name, const char* what, bool with_host) {
+    auto* c = dep->add_subcommand(name, what);
+    c->add_option("file", dep_o.file, "the deployment file")->required();
+    if (with_host) {
+      c->add_option("--host", dep_o.host, "the host (default: this machine's hostname)");
+      c->add_option("-o,--output", dep_o.output, "write to this file instead of stdout");
+    }
+    return c;
+  };
+  auto* dep_check = add_deploy("check", "Validate a deployment file, reporting every problem with its place", false);
+  auto* dep_config = add_deploy("config", "Print the Cyclone DDS XML of one host", true);
+  auto* dep_systemd = add_deploy("systemd", "Print a systemd unit that launches one host's services at boot", true);
+  dep_systemd->add_option("--user", dep_o.user, "run the services as this user (default: root)");
+  dep_systemd->add_option("--log-dir", dep_o.log_dir, "parent of the unit's log folder")->capture_default_str();
+  tools::VerifyOptions verify_o;
+  auto* dep_verify = dep->add_subcommand("verify", "From this host: every service alive, every topic reaching here with its profiled QoS");
+  dep_verify->add_option("file", verify_o.file, "the deployment file")->required();
+  dep_verify->add_option("--host", verify_o.host, "the host this runs on (default: hostname); its DDS config is used");
+  dep_verify->add_option("--dds-config", verify_o.dds_config, "a Cyclone XML file instead of the host's generated one");
+  dep_verify->add_option("--timeout", verify_o.timeout_s, "seconds for every service to report")->capture_default_str();
+  dep_verify->add_option("--listen", verify_o.listen_s, "seconds of samples counted per topic")->capture_default_str();
+  dep_verify->add_flag("--json", verify_o.json, "one JSON object");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -166,6 +205,11 @@ int main(int argc, char** argv) {
     play_o.keyboard = !no_keyboard;
     return tools::play(play_o, out, err);
   }
+  if (*launch) return tools::run_tool(err, [&] { return tools::run_launch(launch_o); });
+  if (*dep_check) return tools::deploy_check(dep_o, out, err);
+  if (*dep_config) return tools::deploy_config(dep_o, out, err);
+  if (*dep_systemd) return tools::deploy_systemd(dep_o, out, err);
+  if (*dep_verify) return tools::deploy_verify(verify_o, out, err);
   if (*bag_info) return tools::bag_info(bag_file, bag_json, out, err);
   if (*bag_cat) return tools::bag_cat(cat_o, out, err);
   if (*bag_recover) {

@@ -170,6 +170,14 @@ std::vector<std::string> Discovery::topics(bool include_own) const {
   return {names.begin(), names.end()};
 }
 
+std::optional<std::string> matched_writer_key(dds_entity_t reader, dds_instance_handle_t publication) {
+  dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(reader, publication);
+  if (ep == nullptr) return std::nullopt;
+  std::string key = guid_string(ep->key);
+  dds_builtintopic_free_endpoint(ep);
+  return key;
+}
+
 MatchingQos reader_qos_matching(const std::vector<EndpointInfo>& writers) {
   MatchingQos m;
   qos::Policies& p = m.policies;

@@ -78,6 +78,10 @@ class Discovery {
   std::map<std::string, EndpointInfo> endpoints_;
 };
 
+// The key (GUID) of the writer a sample came from, given the publication handle of its
+// sample info: which host and process wrote it. Empty when the writer is gone already.
+std::optional<std::string> matched_writer_key(dds_entity_t reader, dds_instance_handle_t publication);
+
 // A copy of a type information that outlives the discovery sample it came from.
 std::shared_ptr<const dds_typeinfo_t> copy_type_info(const dds_typeinfo_t* info);
 

@@ -1,0 +1,123 @@
+// A deployment file (deploy/*.yaml, schema in deploy/README.md) as plain values: which
+// services run on which lab machine, with which config, and how the machines reach each
+// other. Pure: no DDS, so `mitori deploy check` runs on any machine.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace mitori::deploy {
+
+// One problem in a deployment file: where (file:line and the path inside the document, such as
+// "hosts[1].services[0].program") and what is wrong, with the offending value.
+struct Problem {
+  std::string file;
+  int line = 0;       // 1-based; 0 when the problem has no single place (a key missing from
+                      // the top level, an unreadable file); a key missing from a nested map
+                      // is placed at that map
+  std::string path;   // "hosts[1].services[0].program"
+  std::string message;
+
+  std::string to_string() const;  // "lab.yaml:23: hosts[1].services[0].program: ..."
+};
+
+// Thrown by load() with every problem found, not just the first.
+class DeploymentError : public std::runtime_error {
+ public:
+  explicit DeploymentError(std::vector<Problem> problems);
+  const std::vector<Problem>& problems() const { return problems_; }
+
+ private:
+  std::vector<Problem> problems_;
+};
+
+enum class RestartPolicy { never, on_failure, always };
+const char* to_string(RestartPolicy policy);
+
+struct Restart {
+  RestartPolicy policy = RestartPolicy::on_failure;
+  double initial_delay_s = 0.5;  // first restart after this long, doubling per crash ...
+  double max_delay_s = 10.0;     // ... up to this
+  double reset_after_s = 30.0;   // a run this long counts as healthy: the delay starts over
+  int max_restarts = 0;          // crashes in a row before giving up; 0: never give up
+};
+
+struct ServiceSpec {
+  std::string name;      // --name on the health topic; unique in the deployment
+  std::string program;   // a known service, e.g. "frame_source" -> mitori-frame-source
+  std::filesystem::path config;         // absolute; empty: the service's defaults
+  std::filesystem::path qos_overrides;  // absolute; empty: the deployment's (if any)
+  std::string log_level = "info";
+  std::vector<std::string> args;        // extra command-line arguments, appended
+  std::map<std::string, std::string> env;
+  Restart restart;
+  std::vector<int> cpu_affinity;        // empty: no pinning
+  int realtime_priority = 0;            // SCHED_FIFO 1..99; 0: the normal scheduler
+  double stop_timeout_s = 5.0;          // SIGTERM, then SIGKILL after this long
+};
+
+struct HostSpec {
+  std::string name;
+  std::string interface;  // a network interface name ("enp3s0") or empty
+  std::string address;    // the host's IP address on that network, or empty
+  bool multicast = true;  // false: discovery by unicast peers (the other hosts' addresses)
+  std::vector<ServiceSpec> services;
+};
+
+// Cyclone settings shared by every host; the defaults fit depth frames on a wired LAN.
+struct DdsSettings {
+  double lease_duration_s = 5.0;        // how long a silent peer is kept (rides out link cuts)
+  std::string socket_receive_buffer = "10MB";  // asked for; the kernel's rmem_max caps it
+  std::string socket_send_buffer = "2MB";
+  std::string max_message_size = "65500B";     // UDP payload
+  std::string fragment_size = "62000B";        // DDSI fragment of a large sample
+  int max_participants = 60;            // MaxAutoParticipantIndex for unicast discovery
+};
+
+struct Deployment {
+  std::filesystem::path file;  // absolute path of the file it was loaded from
+  std::string name;
+  int domain = 0;
+  std::filesystem::path qos_overrides;  // absolute, or empty
+  std::filesystem::path log_dir;        // absolute, or empty: the launcher's default
+  DdsSettings dds;
+  std::vector<HostSpec> hosts;
+
+  const HostSpec* find_host(const std::string& name) const;
+  std::vector<std::string> host_names() const;
+};
+
+// A Cyclone memory size ("65500B", "10MB", "2 MiB"; kB and MB count in 1024s, as Cyclone
+// reads them) in bytes; nothing when Cyclone would not read it.
+std::optional<int64_t> memsize_bytes(const std::string& text);
+
+// The service programs mitori ships (program name -> executable name).
+const std::map<std::string, std::string>& known_programs();
+
+// Reads and validates a file; relative paths in it are relative to the file's folder. Throws
+// DeploymentError listing every problem (unknown key, unknown program, duplicate host or
+// service name, missing config or QoS file, bad interface name or address, out-of-range
+// values, a unicast host without an address to reach it by).
+Deployment load(const std::filesystem::path& file);
+Deployment parse(const std::string& yaml_text, const std::filesystem::path& file);
+
+// The Cyclone DDS XML for one host: its interface, multicast on or off, unicast peers (the
+// addresses of the hosts that need them), socket buffers and message sizes. Throws
+// std::invalid_argument for an unknown host.
+std::string cyclone_xml(const Deployment& deployment, const std::string& host);
+
+struct SystemdOptions {
+  std::filesystem::path mitori_executable;  // absolute path of the installed `mitori`
+  std::string user;                         // empty: root
+  std::filesystem::path log_dir = "/var/log/mitori";
+};
+// A systemd unit that runs `mitori launch FILE --host NAME` at boot.
+std::string systemd_unit(const Deployment& deployment, const std::string& host,
+                         const SystemdOptions& options);
+
+}  // namespace mitori::deploy

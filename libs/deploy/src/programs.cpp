@@ -1,0 +1,17 @@
+#include <map>
+#include <string>
+
+#include "mitori/deploy/deployment.hpp"
+
+namespace mitori::deploy {
+
+// Grows with every service mitori ships; launch runs the executable from the install's bin/.
+const std::map<std::string, std::string>& known_programs() {
+  static const std::map<std::string, std::string> programs = {
+      {"frame_source", "mitori-frame-source"},
+      {"frame_monitor", "mitori-frame-monitor"},
+  };
+  return programs;
+}
+
+}  // namespace mitori::deploy
