@@ -18,22 +18,32 @@ prefix="$tmp/lab-machine"
 unset MITORI_QOS_DIR   # the installed binaries must find their own files
 export CYCLONEDDS_URI="file://$prefix/share/mitori/deploy/cyclone/loopback.xml"
 for f in share/mitori/qos/profiles.yaml share/mitori/qos/topics.yaml bin/mitori-frame-source \
-         bin/mitori-frame-monitor lib/cmake/mitori/mitoriConfig.cmake include/mitori/mesh/mesh.hpp \
+         bin/mitori-frame-monitor bin/mitori share/mitori/deploy/local.yaml share/mitori/deploy/lab.yaml \
+         share/mitori/deploy/config/frame_source.yaml lib/cmake/mitori/mitoriConfig.cmake include/mitori/mesh/mesh.hpp \
          include/mitori/idl/sensing.h; do
   [ -e "$prefix/$f" ] || fail "$f missing from the installed tree"
 done
 
-"$prefix/bin/mitori-frame-monitor" --domain "$domain" --log-file "$tmp/monitor-file.log" > "$tmp/monitor.log" 2>&1 & pids+=($!)
-"$prefix/bin/mitori-frame-source" --domain "$domain" --config "$prefix/share/mitori/deploy/config/frame_source.yaml" > "$tmp/source.log" 2>&1 & pids+=($!)
+# A lab machine runs its part of a deployment with the installed launcher, which finds the
+# installed services next to itself and the deployment's config files relative to the file.
+deployment="$prefix/share/mitori/deploy/local.yaml"
+"$prefix/bin/mitori" deploy check "$prefix/share/mitori/deploy/lab.yaml" > "$tmp/check.log" 2>&1 \
+  || fail "the installed lab.yaml does not validate"
+"$prefix/bin/mitori" launch "$deployment" --host local --domain "$domain" --log-dir "$tmp/launch" --no-color \
+  > "$tmp/launch.log" 2>&1 & pids+=($!)
 # Wait (by condition) until the monitor has measured frames, at most 15 s.
 for _ in $(seq 150); do
-  grep -q "[1-9][0-9]* received" "$tmp/monitor-file.log" 2>/dev/null && break
+  grep -q "[1-9][0-9]* received" "$tmp/launch/frame_monitor.log" 2>/dev/null && break
   sleep 0.1
 done
-grep -q "[1-9][0-9]* received" "$tmp/monitor-file.log" || fail "the installed monitor received no frames"
-for p in "${pids[@]}"; do kill -INT "$p"; done
-for p in "${pids[@]}"; do wait "$p" || fail "a service exited with $? after SIGINT"; done
+grep -q "[1-9][0-9]* received" "$tmp/launch/frame_monitor.log" || fail "the installed monitor received no frames"
+kill -INT "${pids[0]}"
+wait "${pids[0]}" || fail "the launcher exited with $? after SIGINT"
 pids=()
+"$prefix/bin/mitori" deploy systemd "$prefix/share/mitori/deploy/lab.yaml" --host arm-controller > "$tmp/unit" \
+  || fail "mitori deploy systemd"
+grep -q "^ExecStart=$prefix/bin/mitori launch $prefix/share/mitori/deploy/lab.yaml --host arm-controller" "$tmp/unit" \
+  || fail "the systemd unit does not run the installed launcher: $(grep ExecStart "$tmp/unit")"
 
 # The CMake package: a program outside the tree builds against the installed mesh layer.
 cmake -S "$(dirname "$0")/consumer" -B "$tmp/consumer" -G Ninja -DCMAKE_PREFIX_PATH="$prefix" \

@@ -23,6 +23,7 @@ struct VerifyOptions {
   std::string file;
   std::string host;          // the host this probe runs on; empty: hostname
   std::string dds_config;    // empty: the XML generated for --host
+  int domain = -1;           // >= 0: instead of the file's
   double timeout_s = 20.0;   // for every service to report on health
   double listen_s = 3.0;     // samples counted per topic after that
   bool json = false;

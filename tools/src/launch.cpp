@@ -43,21 +43,25 @@ fs::path find_program(const std::string& executable, const std::string& bin_dir)
 }
 
 // The launcher's environment, with the DDS settings of this host in place of any the user had.
-std::vector<std::string> child_environment(const deploy::ServiceSpec& service, const fs::path& xml) {
+std::vector<std::string> child_environment(const deploy::ServiceSpec& service, const std::string& host,
+                                           const fs::path& xml) {
   std::vector<std::string> env;
   for (char** e = environ; *e != nullptr; ++e) {
     const std::string entry = *e;
     const std::string key = entry.substr(0, entry.find('='));
-    if (key == "CYCLONEDDS_URI" || key == "MITORI_DOMAIN" || service.env.count(key) > 0) continue;
+    if (key == "CYCLONEDDS_URI" || key == "MITORI_DOMAIN" || key == "MITORI_HOST" || service.env.count(key) > 0)
+      continue;
     env.push_back(entry);
   }
   env.push_back("CYCLONEDDS_URI=file://" + xml.string());
+  env.push_back("MITORI_HOST=" + host);  // what the service reports as its host on health
   for (const auto& [key, value] : service.env) env.push_back(key + "=" + value);
   return env;
 }
 
-SupervisedService supervised(const deploy::Deployment& d, const deploy::ServiceSpec& s,
-                             const fs::path& xml, const fs::path& log_dir, const std::string& bin_dir) {
+SupervisedService supervised(const deploy::Deployment& d, const deploy::HostSpec& host,
+                             const deploy::ServiceSpec& s, const fs::path& xml, const fs::path& log_dir,
+                             const std::string& bin_dir) {
   SupervisedService out;
   out.name = s.name;
   out.program = s.program;
@@ -69,7 +73,7 @@ SupervisedService supervised(const deploy::Deployment& d, const deploy::ServiceS
   const fs::path qos = s.qos_overrides.empty() ? d.qos_overrides : s.qos_overrides;
   if (!qos.empty()) argv.insert(argv.end(), {"--qos-overrides", qos.string()});
   argv.insert(argv.end(), s.args.begin(), s.args.end());
-  out.command.env = child_environment(s, xml);
+  out.command.env = child_environment(s, host.name, xml);
   out.command.cpu_affinity = s.cpu_affinity;
   out.command.realtime_priority = s.realtime_priority;
   out.restart = s.restart;
@@ -145,7 +149,7 @@ int run_launch(const LaunchOptions& o) {
     if (!out) throw ToolError(xml.string() + ": cannot write");
   }
   std::vector<SupervisedService> services;
-  for (const auto& s : host.services) services.push_back(supervised(d, s, xml, log_dir, o.bin_dir));
+  for (const auto& s : host.services) services.push_back(supervised(d, host, s, xml, log_dir, o.bin_dir));
 
   if (o.dry_run) {
     std::cout << "host " << host.name << " of " << d.file.string() << " (domain " << d.domain

@@ -176,6 +176,7 @@ int main(int argc, char** argv) {
   dep_verify->add_option("file", verify_o.file, "the deployment file")->required();
   dep_verify->add_option("--host", verify_o.host, "the host this runs on (default: hostname); its DDS config is used");
   dep_verify->add_option("--dds-config", verify_o.dds_config, "a Cyclone XML file instead of the host's generated one");
+  dep_verify->add_option("--domain", verify_o.domain, "DDS domain instead of the file's")->check(CLI::Range(0, 232));
   dep_verify->add_option("--timeout", verify_o.timeout_s, "seconds for every service to report")->capture_default_str();
   dep_verify->add_option("--listen", verify_o.listen_s, "seconds of samples counted per topic")->capture_default_str();
   dep_verify->add_flag("--json", verify_o.json, "one JSON object");

@@ -33,7 +33,10 @@ struct CommonOptions {
   std::string dds_config;
 };
 
+// The host a service reports on health: the deployment's name for it when `mitori launch`
+// started it (MITORI_HOST), so the mesh speaks of "arm-controller", not of "pc-0317".
 std::string hostname() {
+  if (const char* host = std::getenv("MITORI_HOST"); host != nullptr && *host != '\0') return host;
   char buf[256] = {};
   if (gethostname(buf, sizeof buf - 1) != 0) return "unknown";
   return buf;
