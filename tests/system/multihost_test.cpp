@@ -6,7 +6,7 @@
 // `mitori record --all` records everything. Then the faults: the vision link is cut for 2 s,
 // and a service is killed; the recording shows what crossed, and when.
 //
-// Needs root (or CAP_NET_ADMIN and CAP_SYS_ADMIN) for `ip netns`; skipped, saying why,
+// Needs root (or CAP_NET_ADMIN and CAP_SYS_ADMIN) for `ip netns add` and nsenter; skipped, saying why,
 // where namespaces cannot be made. Nothing is added to the namespace the test runs in.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -86,21 +86,21 @@ class NetnsLab {
     const std::string sw = ns("switch");
     if (auto e = step("ip netns add " + sw); !e.empty()) return e;
     made_.push_back(sw);
-    for (const auto& c : {"ip -n " + sw + " link add br0 type bridge", "ip -n " + sw + " link set br0 up"})
+    for (const auto& c : {in(sw) + "ip link add br0 type bridge", in(sw) + "ip link set br0 up"})
       if (auto e = step(c); !e.empty()) return e;
     for (const auto& h : kHosts) {
       const std::string n = ns(h.name);
       if (auto e = step("ip netns add " + n); !e.empty()) return e;
       made_.push_back(n);
       std::vector<std::string> cmds = {
-          "ip -n " + n + " link set lo up",
+          in(n) + "ip link set lo up",
           // Made inside the switch namespace, the far end moved straight into the host's.
-          "ip -n " + sw + " link add " + port(h.name) + " type veth peer name eth0 netns " + n,
-          "ip -n " + sw + " link set " + port(h.name) + " master br0 up",
-          "ip -n " + n + " addr add " + h.address + "/24 dev eth0",
-          "ip -n " + n + " link set eth0 up"};
-      if (h.multicast) cmds.push_back("ip -n " + n + " route add 224.0.0.0/4 dev eth0");
-      else cmds.push_back("ip -n " + n + " link set eth0 multicast off");
+          in(sw) + "ip link add " + port(h.name) + " type veth peer name eth0 netns " + n,
+          in(sw) + "ip link set " + port(h.name) + " master br0 up",
+          in(n) + "ip addr add " + h.address + "/24 dev eth0",
+          in(n) + "ip link set eth0 up"};
+      if (h.multicast) cmds.push_back(in(n) + "ip route add 224.0.0.0/4 dev eth0");
+      else cmds.push_back(in(n) + "ip link set eth0 multicast off");
       for (const auto& c : cmds)
         if (auto e = step(c); !e.empty()) return e;
     }
@@ -108,15 +108,18 @@ class NetnsLab {
   }
 
   std::string ns(const std::string& host) const { return tag_ + host; }
+  // Enters only the network namespace (not `ip -n` / `ip netns exec`, which also remount /sys
+  // in a mount namespace of their own and fail where / is not a mount point, as in a chroot).
+  static std::string in(const std::string& netns) { return "nsenter --net=/run/netns/" + netns + " "; }
   static std::string port(const std::string& host) { return "p-" + host; }
   void set_link(const std::string& host, bool up) {
-    const auto r = run_command("ip -n " + ns("switch") + " link set " + port(host) + (up ? " up" : " down"));
+    const auto r = run_command(in(ns("switch")) + "ip link set " + port(host) + (up ? " up" : " down"));
     ASSERT_EQ(r.exit_code, 0) << r.output;
   }
 
   // argv that runs `command` in the host's namespace under the host's own hostname.
   std::vector<std::string> in_host(const std::string& host, const std::string& command) const {
-    return {find_tool("ip"), "netns", "exec", ns(host), find_tool("unshare"), "--uts", "/bin/sh", "-c",
+    return {find_tool("nsenter"), "--net=/run/netns/" + ns(host), find_tool("unshare"), "--uts", "/bin/sh", "-c",
             "hostname " + host + " && exec " + command};
   }
 
@@ -135,8 +138,8 @@ class MultiHost : public ::testing::Test {
 
   void SetUp() override {
     if (geteuid() != 0) GTEST_SKIP() << "network namespaces need root; run the test as root to cover multi-host deployments";
-    if (find_tool("ip").empty() || find_tool("unshare").empty())
-      GTEST_SKIP() << "ip (iproute2) or unshare (util-linux) is not installed";
+    if (find_tool("ip").empty() || find_tool("unshare").empty() || find_tool("nsenter").empty())
+      GTEST_SKIP() << "ip (iproute2), or unshare and nsenter (util-linux), are not installed";
     NetnsLab::remove_stale();
     if (const auto why = lab_.build(); !why.empty())
       GTEST_SKIP() << "cannot make network namespaces here: " << why;

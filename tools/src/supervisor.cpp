@@ -4,6 +4,7 @@
 #include <poll.h>
 #include <sys/signalfd.h>
 #include <sys/wait.h>
+#include <termios.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -259,7 +260,10 @@ int Supervisor::run() {
   while (!finished()) {
     std::vector<pollfd> fds;
     fds.push_back({signal_fd_, POLLIN, 0});
-    if (options_.keyboard) fds.push_back({STDIN_FILENO, POLLIN, 0});
+    // Only while in the terminal's foreground: a background launcher reading the terminal
+    // would be stopped (SIGTTIN) with its services' output piling up behind it.
+    const bool keyboard = options_.keyboard && tcgetpgrp(STDIN_FILENO) == getpgrp();
+    if (keyboard) fds.push_back({STDIN_FILENO, POLLIN, 0});
     std::vector<Child*> owners;
     for (auto& c : children_) {
       if (c.output_fd < 0) continue;
@@ -268,10 +272,10 @@ int Supervisor::run() {
     }
     const int ready = poll(fds.data(), fds.size(), wait_timeout_ms(Clock::now()));
     if (ready < 0 && errno != EINTR) throw std::runtime_error(std::string("poll: ") + strerror(errno));
-    const size_t first_pipe = options_.keyboard ? 2 : 1;
+    const size_t first_pipe = keyboard ? 2 : 1;
     for (size_t i = first_pipe; i < fds.size(); ++i)
       if (fds[i].revents != 0) drain(*owners[i - first_pipe]);
-    if (options_.keyboard && (fds[1].revents & (POLLIN | POLLHUP)) != 0) {
+    if (keyboard && (fds[1].revents & (POLLIN | POLLHUP)) != 0) {
       char buf[256];
       const ssize_t n = read(STDIN_FILENO, buf, sizeof buf);
       if (n <= 0) options_.keyboard = false;  // stdin closed: stop watching it
