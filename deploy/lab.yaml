@@ -3,7 +3,7 @@
 #
 #   on each machine:  mitori launch lab.yaml            (its hostname picks its part)
 #   on a laptop:      mitori deploy config lab.yaml --host laptop -o laptop.xml
-#                     mitori record --all -o run.mcap --dds-config laptop.xml
+#                     mitori record --all -o run.mcap --dds-config laptop.xml --domain 0
 #   from anywhere:    mitori deploy verify lab.yaml --host laptop
 #
 # Until the observation and execution services exist, the controllers run frame monitors

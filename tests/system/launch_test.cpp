@@ -141,8 +141,15 @@ TEST_F(Launch, RestartsAKilledServiceAndStopsEverythingOnSigint) {
   EXPECT_EQ(again->at("camera").pid, camera) << "a peer's crash must not touch the others";
   ASSERT_TRUE(mesh::wait_until([&] { collect(); return pids_on_health["monitor"].count(second_monitor) > 0; }, 20s));
 
+  // A second launcher for the same host and folder would start every service twice.
+  const auto second = run_command(kMitori + " launch " + file.string() + " --host local --log-dir " + log_dir().string());
+  EXPECT_EQ(second.exit_code, 1) << second.output;
+  EXPECT_THAT(second.output, HasSubstr("another mitori launch already runs host 'local'"));
+
   // Status on request, from the running launcher and from the status file.
   kill(launcher, SIGUSR1);
+  ASSERT_TRUE(mesh::wait_until([&] { return processes_.log_of("launch").find("SERVICE") != std::string::npos; }, 10s))
+      << "no status table after SIGUSR1";
   const auto table = run_command(kMitori + " launch " + file.string() + " --host local --status --log-dir " + log_dir().string());
   EXPECT_EQ(table.exit_code, 0) << table.output;
   EXPECT_THAT(table.output, HasSubstr("monitor"));
@@ -156,7 +163,6 @@ TEST_F(Launch, RestartsAKilledServiceAndStopsEverythingOnSigint) {
   EXPECT_FALSE(process_alive(second_monitor));
 
   const std::string console = processes_.log_of("launch");
-  EXPECT_THAT(console, HasSubstr("SERVICE"));  // the SIGUSR1 table
   EXPECT_THAT(console, HasSubstr("camera  | "));
   std::ifstream camera_log(log_dir() / "camera.log");
   const std::string camera_text((std::istreambuf_iterator<char>(camera_log)), std::istreambuf_iterator<char>());

@@ -222,13 +222,16 @@ TEST_F(DeployErrors, InterfaceNamesFollowLinuxRules) {
         << good;
 }
 
-TEST_F(DeployErrors, AddressesAreIpv4OrIpv6) {
+TEST_F(DeployErrors, AddressesAreIpv4) {
   const auto address = [&](const std::string& text) {
     return "mitori_deployment: 1\nname: lab\nhosts:\n  - name: here\n    address: '" + text + "'\n";
   };
   for (const char* bad : {"300.1.1.1", "192.168.1", "vision.local", "fe80::1%eth0", ""})
-    expect_problem(problems(address(bad)), "hosts[0].address", 5, {"not an IPv4 or IPv6 address"});
-  for (const char* good : {"10.0.0.1", "::1", "fe80::1", "2001:db8::17"})
+    expect_problem(problems(address(bad)), "hosts[0].address", 5, {"not an IPv4 address"});
+  // The generated config is UDP over IPv4: an IPv6 address would fail every service at start.
+  for (const char* v6 : {"::1", "fe80::1", "2001:db8::17"})
+    expect_problem(problems(address(v6)), "hosts[0].address", 5, {"IPv6", "IPv4"});
+  for (const char* good : {"10.0.0.1", "127.0.0.1", "192.168.10.11"})
     EXPECT_NO_THROW(files_.parse(address(good))) << good;
 }
 
@@ -313,15 +316,25 @@ TEST_F(DeployErrors, EnvAndArgsHoldSingleValues) {
                  {"expected a list"});
 }
 
+TEST_F(DeployErrors, EnvCannotOverrideWhatLaunchSets) {
+  // A second CYCLONEDDS_URI in the environment would silently lose to the launcher's.
+  for (const char* reserved : {"CYCLONEDDS_URI", "MITORI_HOST", "MITORI_DOMAIN"})
+    expect_problem(service_problems("        env: {" + std::string(reserved) + ": x}\n"),
+                   "hosts[0].services[0].env." + std::string(reserved), 7, {"set by mitori launch"});
+}
+
 TEST_F(DeployErrors, DdsSizesTakeCyclonesUnits) {
   const auto found = dds_problems(R"(  socket_receive_buffer: 10mb
   socket_send_buffer: 65500
-  max_message_size: 3 GiB
+  max_message_size: 64KiB
   fragment_size: 0B
 )");
   expect_problem(found, "dds.socket_receive_buffer", 4, {"'10mb'", "65500B", "KiB"});
   expect_problem(found, "dds.socket_send_buffer", 5, {"'65500'", "expected a size"});
-  expect_problem(found, "dds.max_message_size", 6, {"between 1B and 2147483647B"});
+  // A UDP datagram over IPv4 carries at most 65507 bytes.
+  expect_problem(found, "dds.max_message_size", 6, {"between 1B and 65507B"});
+  expect_problem(dds_problems("  socket_receive_buffer: 3 GiB\n"), "dds.socket_receive_buffer", 4,
+                 {"between 1B and 2147483647B"});
   expect_problem(found, "dds.fragment_size", 7, {"between 1B and 65535B"});
   for (const char* bad : {"MB", "1.2.3MB", "1,5MB", "-1MB", "2 TiB", "10 MB "})
     expect_problem(dds_problems("  socket_send_buffer: '" + std::string(bad) + "'\n"),

@@ -104,7 +104,8 @@ TEST_F(DeployGenerate, XmlCarriesTheDeploymentsSettings) {
   const std::string xml = cyclone_xml(lab_, "laptop");
   EXPECT_THAT(xml, HasSubstr("<?xml version=\"1.0\" encoding=\"UTF-8\"?>"));
   EXPECT_THAT(xml, HasSubstr("<CycloneDDS xmlns=\"https://cdds.io/config\">"));
-  EXPECT_THAT(xml, HasSubstr("<Domain Id=\"7\">"));
+  EXPECT_THAT(xml, HasSubstr("<Domain Id=\"any\">"));
+  EXPECT_THAT(xml, HasSubstr("domain 7 in this deployment"));
   EXPECT_THAT(xml, HasSubstr("Generated"));
   EXPECT_THAT(xml, HasSubstr(lab_.file.string()));
   EXPECT_THAT(xml, HasSubstr("host 'laptop'"));
@@ -129,7 +130,7 @@ TEST_F(DeployGenerate, AllMulticastNeedsNoPeersAndNoInterface) {
   EXPECT_EQ(peers_of(xml), "");
   EXPECT_THAT(xml, Not(HasSubstr("<Interfaces>")));
   EXPECT_THAT(xml, HasSubstr("<LeaseDuration>5 s</LeaseDuration>"));
-  EXPECT_THAT(xml, HasSubstr("<Domain Id=\"0\">"));
+  EXPECT_THAT(xml, HasSubstr("<Domain Id=\"any\">"));
   EXPECT_EQ(tag_balance_problem(xml), "");
 }
 
@@ -157,12 +158,13 @@ TEST_F(DeployGenerate, UnknownHostNamesTheKnownOnes) {
 TEST_F(DeployGenerate, SystemdUnitLaunchesTheHost) {
   const std::string unit = systemd_unit(lab_, "vision", options_);
   EXPECT_THAT(unit, HasSubstr("\nExecStart=/usr/local/bin/mitori launch " + lab_.file.string() +
-                              " --host vision --log-dir /var/log/mitori/lab --no-color\n"));
+                              " --host vision --log-dir /var/log/mitori/lab/vision --no-color\n"));
   for (const char* line :
        {"[Unit]\n", "Description=mitori deployment lab on host vision\n",
         "Wants=network-online.target\n", "After=network-online.target\n", "[Service]\n",
         "Type=simple\n", "KillMode=mixed\n", "KillSignal=SIGTERM\n", "Restart=on-failure\n",
-        "RestartSec=2\n", "LimitNOFILE=65536\n", "[Install]\n", "WantedBy=multi-user.target\n"})
+        "RestartSec=2\n", "StartLimitIntervalSec=0\n", "LogsDirectory=mitori/lab/vision\n",
+        "LimitNOFILE=65536\n", "[Install]\n", "WantedBy=multi-user.target\n"})
     EXPECT_THAT(unit, HasSubstr(line));
   EXPECT_LT(unit.find("[Unit]"), unit.find("[Service]"));
   EXPECT_LT(unit.find("[Service]"), unit.find("[Install]"));
@@ -197,7 +199,7 @@ TEST_F(DeployGenerate, SystemdUnitKeepsTheFilesOwnLogDir) {
   Deployment d = lab_;
   d.log_dir = "/data/logs/lab";
   EXPECT_THAT(systemd_unit(d, "vision", options_),
-              HasSubstr(" --log-dir /data/logs/lab --no-color\n"));
+              HasSubstr(" --log-dir /data/logs/lab/vision --no-color\n"));
 }
 
 }  // namespace

@@ -50,7 +50,7 @@ hosts:
         realtime_priority: 80
         stop_timeout_s: 8.5
   - name: laptop
-    address: fe80::1
+    address: 10.0.0.3
 )";
 
 class DeployParse : public ::testing::Test {
@@ -104,7 +104,7 @@ TEST_F(DeployParse, ReadsEveryFieldOfAValidFile) {
   EXPECT_EQ(arm.services.at(0).realtime_priority, 80);
   EXPECT_EQ(arm.services.at(0).stop_timeout_s, 8.5);
 
-  EXPECT_EQ(d.hosts[2].address, "fe80::1");
+  EXPECT_EQ(d.hosts[2].address, "10.0.0.3");
   EXPECT_TRUE(d.hosts[2].services.empty());
   EXPECT_EQ(d.find_host("arm"), &d.hosts[1]);
   EXPECT_EQ(d.find_host("nobody"), nullptr);

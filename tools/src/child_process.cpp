@@ -55,6 +55,9 @@ pid_t spawn_child(const ChildCommand& command, int output_fd, const sigset_t& ch
     throw std::runtime_error(std::string("fork: ") + strerror(error));
   }
   if (pid > 0) {
+    // The child does the same; whichever runs first, the group exists before the launcher
+    // signals it (kill(-pid) on a group not made yet would be lost).
+    setpgid(pid, pid);
     close(null_fd);
     return pid;
   }
@@ -75,6 +78,12 @@ pid_t spawn_child(const ChildCommand& command, int output_fd, const sigset_t& ch
   // priority, not the service.
   if (command.realtime_priority > 0 && sched_setscheduler(0, SCHED_FIFO, &rt) != 0)
     child_report(STDERR_FILENO, "SCHED_FIFO not set, running with the normal scheduler", errno);
+  // Ignored signals stay ignored across exec: whatever the launcher ignores (SIGPIPE) or
+  // inherited ignored (nohup, `&`) must not reach the service that way.
+  struct sigaction default_action{};
+  default_action.sa_handler = SIG_DFL;
+  for (const int s : {SIGPIPE, SIGINT, SIGQUIT, SIGTERM, SIGHUP, SIGTTIN, SIGTTOU, SIGCHLD})
+    sigaction(s, &default_action, nullptr);
   sigprocmask(SIG_SETMASK, &child_mask, nullptr);
   execve(command.executable.c_str(), argv.data(), envp.data());
   child_report(STDERR_FILENO, command.executable.c_str(), errno);

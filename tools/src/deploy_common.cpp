@@ -37,7 +37,7 @@ const deploy::HostSpec& select_host(const deploy::Deployment& deployment, const 
 std::filesystem::path host_log_dir(const deploy::Deployment& deployment, const deploy::HostSpec& host,
                                    const std::string& override_dir) {
   if (!override_dir.empty()) return std::filesystem::absolute(override_dir);
-  if (!deployment.log_dir.empty()) return deployment.log_dir;
+  if (!deployment.log_dir.empty()) return deployment.log_dir / host.name;
   std::filesystem::path state;
   if (const char* xdg = std::getenv("XDG_STATE_HOME"); xdg != nullptr && *xdg != '\0') state = xdg;
   else if (const char* home = std::getenv("HOME"); home != nullptr && *home != '\0')

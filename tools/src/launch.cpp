@@ -1,7 +1,11 @@
 #include "launch.hpp"
 
+#include <fcntl.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <unistd.h>
+
+#include <cerrno>
 
 #include <algorithm>
 #include <cstdio>
@@ -118,7 +122,8 @@ int print_status(const fs::path& status_file) {
   std::getline(in, first);
   long pid = 0;
   std::sscanf(first.c_str(), "# mitori launch, pid %ld", &pid);
-  const bool alive = pid > 0 && kill(static_cast<pid_t>(pid), 0) == 0;
+  // EPERM: alive, only not ours to signal (a launcher run as root, asked by a user).
+  const bool alive = pid > 0 && (kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM);
   std::cout << first << (alive ? "" : "  (NOT RUNNING: this is its last status)") << "\n" << in.rdbuf();
   return alive ? 0 : 1;
 }
@@ -172,6 +177,13 @@ int run_launch(const LaunchOptions& o) {
               << "; its DDS config for tools is " << xml.string() << "\n";
     return 0;
   }
+  // One launcher per host and folder: a second would start every service twice. The lock is
+  // held (the descriptor stays open) until this process ends, however it ends.
+  const int lock_fd = open((log_dir / "launch.lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (lock_fd < 0 || flock(lock_fd, LOCK_EX | LOCK_NB) != 0)
+    throw ToolError("another mitori launch already runs host '" + host.name + "' with " + log_dir.string() +
+                    " (see `mitori launch " + o.file + " --host " + host.name + " --log-dir " +
+                    log_dir.string() + " --status`)");
   SupervisorOptions so;
   so.colour = !o.no_colour && isatty(STDOUT_FILENO) && std::getenv("NO_COLOR") == nullptr;
   so.keyboard = isatty(STDIN_FILENO);
@@ -179,9 +191,10 @@ int run_launch(const LaunchOptions& o) {
   so.launcher_log = log_dir / "launch.log";
   Supervisor supervisor(std::move(services), so);
   std::printf("launch | host %s of %s: %zu service(s) on domain %d; logs and DDS config in %s\n"
-              "launch | Ctrl-C stops them; %s`kill -USR1 %d` or `mitori launch %s --host %s --status` shows status\n",
+              "launch | Ctrl-C stops them; %s`kill -USR1 %d` or `mitori launch %s --host %s --log-dir %s --status` "
+              "shows status\n",
               host.name.c_str(), d.file.c_str(), host.services.size(), d.domain, log_dir.c_str(),
-              so.keyboard ? "Enter, " : "", getpid(), d.file.c_str(), host.name.c_str());
+              so.keyboard ? "Enter, " : "", getpid(), d.file.c_str(), host.name.c_str(), log_dir.c_str());
   std::fflush(stdout);
   return supervisor.run();
 }

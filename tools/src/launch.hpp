@@ -10,8 +10,8 @@ struct LaunchOptions {
   std::string file;
   std::string host;     // empty: this machine's hostname
   std::string log_dir;  // empty: the file's log_dir, else under $XDG_STATE_HOME
-  std::string bin_dir;
-  int domain = -1;      // >= 0: instead of the file's (a second copy of a mesh, a test)  // where the service programs are; empty: next to mitori, then PATH
+  std::string bin_dir;  // where the service programs are; empty: next to mitori, then PATH
+  int domain = -1;      // >= 0: instead of the file's (a second copy of a mesh, a test)
   bool no_colour = false;
   bool dry_run = false;      // print what would start, start nothing
   bool show_status = false;  // print a running launcher's status table and exit

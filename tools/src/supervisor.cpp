@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <csignal>
 #include <cstring>
 #include <ctime>
 #include <fstream>
@@ -77,6 +78,10 @@ Supervisor::Supervisor(std::vector<SupervisedService> services, SupervisorOption
   }
   if (!options_.launcher_log.empty()) launcher_log_ = std::fopen(options_.launcher_log.c_str(), "ae");
 
+  // Inherited SIG_IGN on SIGCHLD would make the kernel reap the services itself, and a
+  // console that went away (`| tee` ended by Ctrl-C) must not end the launcher by SIGPIPE.
+  std::signal(SIGCHLD, SIG_DFL);
+  std::signal(SIGPIPE, SIG_IGN);
   const sigset_t signals = supervised_signals();
   sigprocmask(SIG_BLOCK, &signals, &old_mask_);
   child_mask_ = old_mask_;
@@ -87,10 +92,7 @@ Supervisor::Supervisor(std::vector<SupervisedService> services, SupervisorOption
 
 Supervisor::~Supervisor() {
   for (auto& c : children_) {
-    if (c.pid > 0) {
-      kill(-c.pid, SIGKILL);
-      waitpid(c.pid, nullptr, 0);
-    }
+    if (c.pid > 0 && signal_child(c.pid, SIGKILL)) waitpid(c.pid, nullptr, 0);
     if (c.output_fd >= 0) close(c.output_fd);
   }
   if (signal_fd_ >= 0) close(signal_fd_);
@@ -132,7 +134,9 @@ void Supervisor::start(Child& c) {
 void Supervisor::drain(Child& c) {
   if (c.output_fd < 0) return;
   char buf[8192];
-  for (;;) {
+  // A bounded pass: a service that writes without pause must not keep the loop from signals,
+  // exits and the other services' output.
+  for (int pass = 0; pass < 8; ++pass) {
     const ssize_t n = read(c.output_fd, buf, sizeof buf);
     if (n > 0) {
       c.log->feed(buf, static_cast<size_t>(n));
@@ -165,8 +169,10 @@ void Supervisor::on_exit(pid_t pid, int wait_status) {
 
   if (c.state == State::stopping) {
     c.state = State::stopped;
-    if (!clean) failed_ = true;
-    c.log->note(std::string(c.killed ? "killed after its stop timeout: " : "stopped: ") + c.last_exit);
+    // Ended by the SIGTERM it was sent (before its runner took the signal over) is a stop too.
+    const bool stopped_by_us = WIFSIGNALED(wait_status) && WTERMSIG(wait_status) == SIGTERM;
+    if (!clean && !stopped_by_us) failed_ = true;
+    c.log->note(std::string(c.killed ? "killed: " : "stopped: ") + c.last_exit);
     write_status_file();
     return;
   }
@@ -197,7 +203,7 @@ void Supervisor::begin_stop(const char* why) {
   const auto now = Clock::now();
   for (auto& c : children_) {
     if (c.state == State::running) {
-      kill(-c.pid, SIGTERM);
+      signal_child(c.pid, SIGTERM);
       c.state = State::stopping;
       c.next_action = now + std::chrono::milliseconds(static_cast<int64_t>(c.spec.stop_timeout_s * 1000));
     } else if (c.state == State::backoff || c.state == State::waiting) {
@@ -210,23 +216,35 @@ void Supervisor::begin_stop(const char* why) {
 void Supervisor::kill_all_now() {
   for (auto& c : children_) {
     if (c.pid > 0) {
-      kill(-c.pid, SIGKILL);
-      c.killed = true;
+      c.killed = signal_child(c.pid, SIGKILL);
       c.state = State::stopping;
     }
   }
+}
+
+bool Supervisor::signal_child(pid_t pid, int sig) {
+  if (kill(-pid, sig) == 0) return true;
+  return kill(pid, sig) == 0;  // its group not there (yet): the process itself
 }
 
 void Supervisor::on_timer(Clock::time_point now) {
   for (auto& c : children_) {
     if (c.state == State::backoff && now >= c.next_action && !stopping_) {
       ++c.restarts;
-      start(c);
+      try {
+        start(c);
+      } catch (const std::exception& e) {
+        // Out of processes or descriptors for now: a failed start is a crash, with back-off.
+        c.log->note(std::string("could not restart: ") + e.what());
+        const auto delay = c.backoff.on_exit(true, std::chrono::milliseconds(0));
+        c.state = delay ? State::backoff : State::failed;
+        if (delay) c.next_action = now + *delay;
+        else failed_ = true;
+      }
     } else if (c.state == State::stopping && !c.killed && now >= c.next_action) {
       c.log->note("did not stop within " + seconds_text(std::chrono::milliseconds(
                       static_cast<int64_t>(c.spec.stop_timeout_s * 1000))) + ": SIGKILL");
-      kill(-c.pid, SIGKILL);
-      c.killed = true;
+      c.killed = signal_child(c.pid, SIGKILL);
     }
   }
 }

@@ -75,6 +75,8 @@ class Supervisor {
   void drain(Child& child);
   void begin_stop(const char* why);
   void kill_all_now();
+  // To the service's process group; false when neither it nor the process is there.
+  static bool signal_child(pid_t pid, int sig);
   void on_timer(Clock::time_point now);
   bool finished() const;
   int wait_timeout_ms(Clock::time_point now) const;

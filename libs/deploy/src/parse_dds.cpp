@@ -30,6 +30,7 @@ std::optional<std::string> read_size(Problems& problems, const std::optional<Val
 
 DdsSettings parse_dds(Problems& problems, const Value& value) {
   constexpr std::int64_t kMaxSize = INT32_MAX;           // Cyclone's memsize
+  constexpr std::int64_t kMaxDatagram = 65507;           // the largest UDP payload over IPv4
   constexpr std::int64_t kMaxFragmentSize = UINT16_MAX;  // Cyclone's FragmentSize is 16 bits
   DdsSettings dds;
   const Fields fields(problems, value,
@@ -39,7 +40,7 @@ DdsSettings parse_dds(Problems& problems, const Value& value) {
   set_if(dds.socket_receive_buffer,
          read_size(problems, fields.get("socket_receive_buffer"), kMaxSize));
   set_if(dds.socket_send_buffer, read_size(problems, fields.get("socket_send_buffer"), kMaxSize));
-  set_if(dds.max_message_size, read_size(problems, fields.get("max_message_size"), kMaxSize));
+  set_if(dds.max_message_size, read_size(problems, fields.get("max_message_size"), kMaxDatagram));
   set_if(dds.fragment_size, read_size(problems, fields.get("fragment_size"), kMaxFragmentSize));
   set_if(dds.max_participants, fields.integer("max_participants", 1, 120));
   // Both hold valid sizes here: a bad value was reported and left the default in place.

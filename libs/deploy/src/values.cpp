@@ -33,8 +33,11 @@ std::optional<std::string> name_problem(const std::string& name, const NameRule&
 std::optional<std::string> env_name_problem(const std::string& name) {
   bool valid = !name.empty() && std::isdigit(static_cast<unsigned char>(name.front())) == 0;
   for (const char c : name) valid = valid && (is_ascii_alnum(c) || c == '_');
-  if (valid) return std::nullopt;
-  return "not an environment variable name ([A-Za-z_][A-Za-z0-9_]*)";
+  if (!valid) return "not an environment variable name ([A-Za-z_][A-Za-z0-9_]*)";
+  // mitori launch sets these from the file; a second value would silently lose.
+  for (const char* reserved : {"CYCLONEDDS_URI", "MITORI_HOST", "MITORI_DOMAIN"})
+    if (name == reserved) return "set by mitori launch from the deployment (dds, hosts, domain); not settable here";
+  return std::nullopt;
 }
 
 bool is_ip_address(const std::string& text) {
@@ -44,8 +47,11 @@ bool is_ip_address(const std::string& text) {
 }
 
 std::optional<std::string> address_problem(const std::string& text) {
-  if (is_ip_address(text)) return std::nullopt;
-  return "not an IPv4 or IPv6 address";
+  unsigned char buffer[sizeof(struct in_addr)];
+  if (inet_pton(AF_INET, text.c_str(), buffer) == 1) return std::nullopt;
+  // The generated config speaks UDP over IPv4; IPv6 would need udp6 on every host at once.
+  if (is_ip_address(text)) return "an IPv6 address: deployments use IPv4 addresses";
+  return "not an IPv4 address";
 }
 
 std::optional<std::string> interface_problem(const std::string& name) {
