@@ -1,3 +1,4 @@
 add_subdirectory(runtime)
 add_subdirectory(frame_source)
 add_subdirectory(frame_monitor)
+add_subdirectory(task_recognition)

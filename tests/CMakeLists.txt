@@ -116,3 +116,8 @@ mitori_add_test(multihost_system_test LABEL system TIMEOUT 240
 target_compile_definitions(multihost_system_test PRIVATE MITORI_CLI_BIN="$<TARGET_FILE:mitori>")
 add_dependencies(multihost_system_test mitori mitori-frame-source mitori-frame-monitor)
 set_tests_properties(multihost_system_test PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+
+mitori_add_test(task_recognition_unit_test LABEL unit
+  SOURCES unit/pose_correction_test.cpp unit/transition_filter_test.cpp
+  LIBS mitori::task_recognition_core)
+target_compile_definitions(task_recognition_unit_test PRIVATE MITORI_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")

@@ -1,0 +1,179 @@
+#include "mitori/task_recognition/pose_correction.hpp"
+
+#include <Eigen/SVD>
+
+#include <cmath>
+#include <map>
+#include <stdexcept>
+
+namespace mitori::task_recognition {
+
+namespace {
+
+using contact::ContactType;
+using contact::DetectedContact;
+using contact::Polyhedron;
+using V = Eigen::Vector3d;
+
+struct Plane {
+  V normal;  // outward, world
+  V point;   // any point of the face, world
+};
+
+Plane face_plane(const Polyhedron& model, int face, const Eigen::Isometry3d& pose) {
+  const auto& f = model.faces.at(static_cast<size_t>(face));
+  return {pose.linear() * f.normal, pose * model.vertices.at(static_cast<size_t>(f.vertices.front()))};
+}
+
+V vertex(const Polyhedron& model, int index, const Eigen::Isometry3d& pose) {
+  return pose * model.vertices.at(static_cast<size_t>(index));
+}
+
+struct Line {
+  V point;
+  V direction;
+};
+
+Line edge_line(const Polyhedron& model, int edge, const Eigen::Isometry3d& pose) {
+  const auto& e = model.edges.at(static_cast<size_t>(edge));
+  const V a = vertex(model, e.a, pose);
+  return {a, vertex(model, e.b, pose) - a};
+}
+
+// Vertex v of the grasped object on face (n, f) of the environment (eq. 3.3):
+//   e = n . (R v + T - f)  ->  de/dT = n,  de/dr = v x n.
+ContactResidual vertex_on_face(const V& v, const Plane& face) {
+  ContactResidual r;
+  r.value = face.normal.dot(v - face.point);
+  r.row << face.normal.transpose(), v.cross(face.normal).transpose();
+  return r;
+}
+
+// Vertex u of the environment on face (n, p) of the grasped object (eq. 3.5):
+//   e = R n . (u - R p - T)  ->  de/dT = -n,  de/dr = n x u.
+ContactResidual face_on_vertex(const Plane& face, const V& u) {
+  ContactResidual r;
+  r.value = face.normal.dot(u - face.point);
+  r.row << -face.normal.transpose(), face.normal.cross(u).transpose();
+  return r;
+}
+
+// Edge (p1, e1) of the grasped object against edge (p2, e2) of the environment (eq. 3.7): the
+// signed distance between the two lines along m = e1 x e2 / |e1 x e2|,
+//   e = m . (p2 - R p1 - T),
+// where m turns with e1. With g = (I - m m^T)(p2 - p1):
+//   de/dT = -m,  de/dr = ((g . e1) e2 - (e1 . e2) g) / |e1 x e2| - p1 x m.
+ContactResidual edge_on_edge(const Line& grasped, const Line& environment) {
+  const V w = grasped.direction.cross(environment.direction);
+  const double length = w.norm();
+  if (length < 1e-12) throw std::invalid_argument("edge-edge contact between parallel edges");
+  const V m = w / length;
+  const V d = environment.point - grasped.point;
+  const V g = d - m * m.dot(d);
+  ContactResidual r;
+  r.value = m.dot(d);
+  const V by_r = (g.dot(grasped.direction) * environment.direction - grasped.direction.dot(environment.direction) * g) / length -
+                 grasped.point.cross(m);
+  r.row << -m.transpose(), by_r.transpose();
+  return r;
+}
+
+// Applies q = [T; r] in world coordinates: x -> R(r) x + T.
+Eigen::Isometry3d moved(const Eigen::Isometry3d& pose, const Eigen::Matrix<double, 6, 1>& q) {
+  Eigen::Isometry3d step = Eigen::Isometry3d::Identity();
+  const V r = q.tail<3>();
+  if (r.norm() > 0.0) step.linear() = Eigen::AngleAxisd(r.norm(), r.normalized()).toRotationMatrix();
+  step.translation() = q.head<3>();
+  return step * pose;
+}
+
+// The elements that take part: every non-singular one, and per singular group the one
+// closest to holding at `pose`.
+std::vector<const DetectedContact*> active_contacts(const contact::ContactRelation& relation, const Polyhedron& grasped,
+                                                    const Eigen::Isometry3d& pose, const Polyhedron& environment,
+                                                    const Eigen::Isometry3d& world_T_environment) {
+  std::vector<const DetectedContact*> active;
+  std::map<int, std::pair<const DetectedContact*, double>> best_of_group;
+  for (const auto& c : relation.contacts) {
+    if (c.singular_group < 0) {
+      active.push_back(&c);
+      continue;
+    }
+    const double size = std::abs(contact_residual(c, grasped, pose, environment, world_T_environment).value);
+    auto [it, inserted] = best_of_group.try_emplace(c.singular_group, &c, size);
+    if (!inserted && size < it->second.second) it->second = {&c, size};
+  }
+  for (const auto& [group, best] : best_of_group) active.push_back(best.first);
+  return active;
+}
+
+double rms(const std::vector<ContactResidual>& residuals) {
+  if (residuals.empty()) return 0.0;
+  double sum = 0.0;
+  for (const auto& r : residuals) sum += r.value * r.value;
+  return std::sqrt(sum / static_cast<double>(residuals.size()));
+}
+
+}  // namespace
+
+ContactResidual contact_residual(const DetectedContact& c, const Polyhedron& grasped,
+                                 const Eigen::Isometry3d& world_T_grasped, const Polyhedron& environment,
+                                 const Eigen::Isometry3d& world_T_environment) {
+  switch (c.element.type) {
+    case ContactType::kVertexFace:
+      return vertex_on_face(vertex(grasped, c.grasped_feature, world_T_grasped),
+                            face_plane(environment, c.environment_feature, world_T_environment));
+    case ContactType::kFaceVertex:
+      return face_on_vertex(face_plane(grasped, c.grasped_feature, world_T_grasped),
+                            vertex(environment, c.environment_feature, world_T_environment));
+    case ContactType::kEdgeEdge:
+      return edge_on_edge(edge_line(grasped, c.grasped_feature, world_T_grasped),
+                          edge_line(environment, c.environment_feature, world_T_environment));
+  }
+  throw std::invalid_argument("unknown contact type");
+}
+
+PoseCorrection correct_pose(const contact::ContactRelation& relation, const Polyhedron& grasped,
+                            const Eigen::Isometry3d& measured, const Polyhedron& environment,
+                            const Eigen::Isometry3d& world_T_environment, const CorrectionOptions& options) {
+  PoseCorrection out;
+  out.world_T_grasped = measured;
+  const auto active = active_contacts(relation, grasped, measured, environment, world_T_environment);
+  auto residuals_at = [&](const Eigen::Isometry3d& pose) {
+    std::vector<ContactResidual> rs;
+    rs.reserve(active.size());
+    for (const auto* c : active) rs.push_back(contact_residual(*c, grasped, pose, environment, world_T_environment));
+    return rs;
+  };
+  auto residuals = residuals_at(measured);
+  out.rms_before_m = rms(residuals);
+  if (active.empty()) {
+    out.converged = true;
+    return out;
+  }
+  for (out.iterations = 1; out.iterations <= options.max_iterations; ++out.iterations) {
+    Eigen::MatrixXd rows(static_cast<Eigen::Index>(residuals.size()), 6);
+    Eigen::VectorXd values(static_cast<Eigen::Index>(residuals.size()));
+    for (size_t i = 0; i < residuals.size(); ++i) {
+      rows.row(static_cast<Eigen::Index>(i)) = residuals[i].row;
+      values(static_cast<Eigen::Index>(i)) = residuals[i].value;
+    }
+    // rows q = -values in the least-squares sense; the SVD's pseudo-inverse moves the object
+    // only in the directions the contacts constrain (eq. 3.14 and the SVD that follows it).
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(rows, Eigen::ComputeThinU | Eigen::ComputeThinV);
+    svd.setThreshold(options.singular_value_ratio);
+    out.rank = static_cast<int>(svd.rank());
+    const Eigen::Matrix<double, 6, 1> q = svd.solve(-values);
+    out.world_T_grasped = moved(out.world_T_grasped, q);
+    residuals = residuals_at(out.world_T_grasped);
+    if (q.norm() < options.step_tolerance) {
+      out.converged = true;
+      break;
+    }
+  }
+  out.iterations = std::min(out.iterations, options.max_iterations);
+  out.rms_after_m = rms(residuals);
+  return out;
+}
+
+}  // namespace mitori::task_recognition

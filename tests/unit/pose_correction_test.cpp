@@ -1,0 +1,157 @@
+// Vision error correction by contact constraints (thesis 3.4) on the thesis's peg and block:
+// each residual's linearisation against a numerical derivative, and measured poses with
+// millimetre and degree errors corrected back onto the contact relation.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "mitori/contact/detection.hpp"
+#include "mitori/task_recognition/pose_correction.hpp"
+
+namespace mitori::task_recognition {
+namespace {
+
+using contact::ContactType;
+using contact::DetectedContact;
+using contact::Polyhedron;
+using V = Eigen::Vector3d;
+
+const Polyhedron& peg() {
+  static const Polyhedron p = Polyhedron::load(std::string(MITORI_MODELS_DIR) + "/peg.off");
+  return p;
+}
+const Polyhedron& block() {
+  static const Polyhedron b = Polyhedron::load(std::string(MITORI_MODELS_DIR) + "/holed_block.off");
+  return b;
+}
+
+Eigen::Isometry3d pose(const V& position, const V& rotation_vector = V::Zero()) {
+  Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
+  if (rotation_vector.norm() > 0)
+    p.linear() = Eigen::AngleAxisd(rotation_vector.norm(), rotation_vector.normalized()).toRotationMatrix();
+  p.translation() = position;
+  return p;
+}
+
+Eigen::Isometry3d world_T_block() { return pose(V(0.6, -0.1, 0.75), V(0, 0, 0.4)); }
+// Peg poses of the thesis's states, in the block's frame (see transitions_test.cpp).
+Eigen::Isometry3d on_top_face() { return world_T_block() * pose(V(0.032, 0, 0.06)); }
+Eigen::Isometry3d at_the_bottom() { return world_T_block() * pose(V(0, 0, 0.02)); }
+
+Eigen::Isometry3d moved(const Eigen::Isometry3d& p, const Eigen::Matrix<double, 6, 1>& q) {
+  return pose(q.head<3>(), q.tail<3>()) * p;
+}
+
+double angle_between(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+  return Eigen::AngleAxisd(a.linear().transpose() * b.linear()).angle();
+}
+
+TEST(PoseCorrection, EachResidualsRowIsItsDerivative) {
+  // One contact of each type, in poses where detection finds them.
+  const auto relations = {
+      contact::detect_contacts(peg(), on_top_face(), block(), world_T_block(), 1e-4),
+      contact::detect_contacts(peg(), at_the_bottom(), block(), world_T_block(), 1e-4)};
+  std::set<ContactType> seen;
+  // A tilted, shifted peg as the linearisation point, so no term vanishes by symmetry.
+  const Eigen::Isometry3d at = pose(V(0.001, -0.002, 0.0015), V(0.01, -0.02, 0.015)) * on_top_face();
+  for (const auto& relation : relations)
+    for (const auto& c : relation.contacts) {
+      seen.insert(c.element.type);
+      const auto base = contact_residual(c, peg(), at, block(), world_T_block());
+      for (int k = 0; k < 6; ++k) {
+        Eigen::Matrix<double, 6, 1> q = Eigen::Matrix<double, 6, 1>::Zero();
+        const double h = 1e-7;
+        q(k) = h;
+        const double plus = contact_residual(c, peg(), moved(at, q), block(), world_T_block()).value;
+        q(k) = -h;
+        const double minus = contact_residual(c, peg(), moved(at, q), block(), world_T_block()).value;
+        EXPECT_NEAR(base.row(k), (plus - minus) / (2 * h), 1e-6)
+            << "type " << static_cast<int>(c.element.type) << " component " << k;
+      }
+    }
+  EXPECT_TRUE(seen.count(ContactType::kVertexFace));
+  EXPECT_TRUE(seen.count(ContactType::kFaceVertex));
+}
+
+TEST(PoseCorrection, EdgeEdgeRowIsItsDerivative) {
+  // Two skew edges: the peg's bottom edge along x over a block edge turned about z.
+  DetectedContact c;
+  c.element.type = ContactType::kEdgeEdge;
+  int peg_edge = -1, block_edge = -1;
+  for (size_t i = 0; i < peg().edges.size() && peg_edge < 0; ++i) {
+    const auto& e = peg().edges[i];
+    const V d = peg().vertices[static_cast<size_t>(e.b)] - peg().vertices[static_cast<size_t>(e.a)];
+    if (std::abs(d.z()) < 1e-9 && std::abs(d.y()) < 1e-9) peg_edge = static_cast<int>(i);
+  }
+  for (size_t i = 0; i < block().edges.size() && block_edge < 0; ++i) {
+    const auto& e = block().edges[i];
+    const V d = block().vertices[static_cast<size_t>(e.b)] - block().vertices[static_cast<size_t>(e.a)];
+    if (std::abs(d.z()) < 1e-9 && std::abs(d.x()) < 1e-9) block_edge = static_cast<int>(i);
+  }
+  ASSERT_GE(peg_edge, 0);
+  ASSERT_GE(block_edge, 0);
+  c.grasped_feature = peg_edge;
+  c.environment_feature = block_edge;
+  const Eigen::Isometry3d at = pose(V(0.01, 0.02, 0.07), V(0.05, 0.1, 0.3)) * world_T_block();
+  const auto base = contact_residual(c, peg(), at, block(), world_T_block());
+  for (int k = 0; k < 6; ++k) {
+    Eigen::Matrix<double, 6, 1> q = Eigen::Matrix<double, 6, 1>::Zero();
+    const double h = 1e-7;
+    q(k) = h;
+    const double plus = contact_residual(c, peg(), moved(at, q), block(), world_T_block()).value;
+    q(k) = -h;
+    const double minus = contact_residual(c, peg(), moved(at, q), block(), world_T_block()).value;
+    EXPECT_NEAR(base.row(k), (plus - minus) / (2 * h), 1e-6) << "component " << k;
+  }
+}
+
+TEST(PoseCorrection, APegOnTheTopFaceIsPutBackOnItAndKeepsItsFreeMotion) {
+  const auto relation = contact::detect_contacts(peg(), on_top_face(), block(), world_T_block(), 1e-4);
+  ASSERT_FALSE(relation.contacts.empty());
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> mm(0.0, 0.001), deg(0.0, 1.0 * M_PI / 180.0);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Eigen::Matrix<double, 6, 1> error = (Eigen::Matrix<double, 6, 1>() << mm(rng), mm(rng), mm(rng), deg(rng),
+                                               deg(rng), deg(rng)).finished();
+    const Eigen::Isometry3d measured = moved(on_top_face(), error);
+    const auto result = correct_pose(relation, peg(), measured, block(), world_T_block());
+    ASSERT_TRUE(result.converged) << trial;
+    EXPECT_EQ(result.rank, 3) << "face on face fixes height and two tilts";
+    EXPECT_LT(result.rms_after_m, 1e-9);
+    EXPECT_GT(result.rms_before_m, 1e-5);
+    // Height and tilt are the truth's again; sliding along the face and turning about its
+    // normal stay as measured (no contact says anything about them).
+    const Eigen::Isometry3d block_T_true = world_T_block().inverse() * on_top_face();
+    const Eigen::Isometry3d block_T_corrected = world_T_block().inverse() * result.world_T_grasped;
+    EXPECT_NEAR(block_T_corrected.translation().z(), block_T_true.translation().z(), 1e-9);
+    EXPECT_NEAR(block_T_corrected.linear().col(2).dot(V::UnitZ()), 1.0, 1e-12);
+  }
+}
+
+TEST(PoseCorrection, APegAtTheBottomOfTheHoleIsFullyRecovered) {
+  const auto relation = contact::detect_contacts(peg(), at_the_bottom(), block(), world_T_block(), 1e-4);
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> mm(0.0, 0.001), deg(0.0, 1.0 * M_PI / 180.0);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Eigen::Matrix<double, 6, 1> error = (Eigen::Matrix<double, 6, 1>() << mm(rng), mm(rng), mm(rng), deg(rng),
+                                               deg(rng), deg(rng)).finished();
+    const auto result = correct_pose(relation, peg(), moved(at_the_bottom(), error), block(), world_T_block());
+    ASSERT_TRUE(result.converged) << trial;
+    EXPECT_EQ(result.rank, 6) << "a zero-clearance hole with a bottom leaves no motion";
+    EXPECT_LT((result.world_T_grasped.translation() - at_the_bottom().translation()).norm(), 1e-9);
+    EXPECT_LT(angle_between(result.world_T_grasped, at_the_bottom()), 1e-9);
+  }
+}
+
+TEST(PoseCorrection, NoContactLeavesThePoseAsMeasured) {
+  const Eigen::Isometry3d measured = world_T_block() * pose(V(0.03, 0, 0.2));
+  const auto relation = contact::detect_contacts(peg(), measured, block(), world_T_block(), 1e-4);
+  ASSERT_TRUE(relation.contacts.empty());
+  const auto result = correct_pose(relation, peg(), measured, block(), world_T_block());
+  EXPECT_TRUE(result.converged);
+  EXPECT_EQ(result.rank, 0);
+  EXPECT_TRUE(result.world_T_grasped.isApprox(measured));
+}
+
+}  // namespace
+}  // namespace mitori::task_recognition
