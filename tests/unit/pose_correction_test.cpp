@@ -46,6 +46,21 @@ double angle_between(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
   return Eigen::AngleAxisd(a.linear().transpose() * b.linear()).angle();
 }
 
+// The residual's row against a central difference of the residual itself, per component of q.
+void expect_row_is_derivative(const DetectedContact& c, const Eigen::Isometry3d& at) {
+  const auto base = contact_residual(c, peg(), at, block(), world_T_block());
+  for (int k = 0; k < 6; ++k) {
+    Eigen::Matrix<double, 6, 1> q = Eigen::Matrix<double, 6, 1>::Zero();
+    const double h = 1e-7;
+    q(k) = h;
+    const double plus = contact_residual(c, peg(), moved(at, q), block(), world_T_block()).value;
+    q(k) = -h;
+    const double minus = contact_residual(c, peg(), moved(at, q), block(), world_T_block()).value;
+    EXPECT_NEAR(base.row(k), (plus - minus) / (2 * h), 1e-6)
+        << "type " << static_cast<int>(c.element.type) << " component " << k;
+  }
+}
+
 TEST(PoseCorrection, EachResidualsRowIsItsDerivative) {
   // One contact of each type, in poses where detection finds them.
   const auto relations = {
@@ -57,17 +72,7 @@ TEST(PoseCorrection, EachResidualsRowIsItsDerivative) {
   for (const auto& relation : relations)
     for (const auto& c : relation.contacts) {
       seen.insert(c.element.type);
-      const auto base = contact_residual(c, peg(), at, block(), world_T_block());
-      for (int k = 0; k < 6; ++k) {
-        Eigen::Matrix<double, 6, 1> q = Eigen::Matrix<double, 6, 1>::Zero();
-        const double h = 1e-7;
-        q(k) = h;
-        const double plus = contact_residual(c, peg(), moved(at, q), block(), world_T_block()).value;
-        q(k) = -h;
-        const double minus = contact_residual(c, peg(), moved(at, q), block(), world_T_block()).value;
-        EXPECT_NEAR(base.row(k), (plus - minus) / (2 * h), 1e-6)
-            << "type " << static_cast<int>(c.element.type) << " component " << k;
-      }
+      expect_row_is_derivative(c, at);
     }
   EXPECT_TRUE(seen.count(ContactType::kVertexFace));
   EXPECT_TRUE(seen.count(ContactType::kFaceVertex));
@@ -93,16 +98,7 @@ TEST(PoseCorrection, EdgeEdgeRowIsItsDerivative) {
   c.grasped_feature = peg_edge;
   c.environment_feature = block_edge;
   const Eigen::Isometry3d at = pose(V(0.01, 0.02, 0.07), V(0.05, 0.1, 0.3)) * world_T_block();
-  const auto base = contact_residual(c, peg(), at, block(), world_T_block());
-  for (int k = 0; k < 6; ++k) {
-    Eigen::Matrix<double, 6, 1> q = Eigen::Matrix<double, 6, 1>::Zero();
-    const double h = 1e-7;
-    q(k) = h;
-    const double plus = contact_residual(c, peg(), moved(at, q), block(), world_T_block()).value;
-    q(k) = -h;
-    const double minus = contact_residual(c, peg(), moved(at, q), block(), world_T_block()).value;
-    EXPECT_NEAR(base.row(k), (plus - minus) / (2 * h), 1e-6) << "component " << k;
-  }
+  expect_row_is_derivative(c, at);
 }
 
 TEST(PoseCorrection, APegOnTheTopFaceIsPutBackOnItAndKeepsItsFreeMotion) {
