@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "mitori/contact/detection.hpp"
+#include "mitori/task_recognition/task_model.hpp"
 #include "mitori/task_recognition/transition_filter.hpp"
 
 namespace mitori::task_recognition {
@@ -12,12 +13,16 @@ using contact::ContactRelation;
 using contact::Polyhedron;
 using V = Eigen::Vector3d;
 
+Eigen::Isometry3d at(const V& peg_in_block) {
+  Eigen::Isometry3d block_T_peg = Eigen::Isometry3d::Identity();
+  block_T_peg.translation() = peg_in_block;
+  return block_T_peg;
+}
+
 ContactRelation relation_at(const V& peg_in_block) {
   static const Polyhedron peg = Polyhedron::load(std::string(MITORI_MODELS_DIR) + "/peg.off");
   static const Polyhedron block = Polyhedron::load(std::string(MITORI_MODELS_DIR) + "/holed_block.off");
-  Eigen::Isometry3d block_T_peg = Eigen::Isometry3d::Identity();
-  block_T_peg.translation() = peg_in_block;
-  return contact::detect_contacts(peg, block_T_peg, block, Eigen::Isometry3d::Identity(), 1e-4);
+  return contact::detect_contacts(peg, at(peg_in_block), block, Eigen::Isometry3d::Identity(), 1e-4);
 }
 
 struct FrameRun {
@@ -56,6 +61,28 @@ TEST(TransitionFilter, FlickerAndImpossibleJumpsDoNotBecomeStates) {
   EXPECT_EQ(filter.counts().frames, 41u);
   EXPECT_EQ(filter.counts().flicker_rejected, 2u);
   EXPECT_GE(filter.counts().impossible_rejected, 2u);
+}
+
+TEST(TaskModel, TheFilteredDemonstrationGivesTheThesisSubSkills) {
+  const V positions[] = {V(0.032, 0, 0.12), V(0.032, 0, 0.06), V(0.025, 0, 0.06), V(0, 0, 0.04), V(0, 0, 0.02)};
+  TransitionFilter filter;
+  std::vector<Eigen::Isometry3d> poses;
+  for (const auto& p : positions)
+    for (int i = 0; i < 12; ++i)
+      if (filter.add(relation_at(p))) poses.push_back(at(p));
+  const TaskModel model = build_task_model(filter.states(), poses);
+  ASSERT_EQ(model.states.size(), 5u);
+  ASSERT_EQ(model.transitions.size(), 4u);
+  using contact::SubSkill;
+  const SubSkill expected[] = {SubSkill::kMakeContactTranslation, SubSkill::kSlideTranslation,
+                               SubSkill::kSingularMaintainingToConstraining, SubSkill::kMakeContactTranslation};
+  const V directions[] = {V(0, 0, -1), V(-1, 0, 0), V(0, 0, -1), V(0, 0, -1)};
+  for (size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(model.transitions[i].plan.sub_skill, expected[i]) << i << ": " << contact::to_string(model.transitions[i].plan.sub_skill);
+    EXPECT_NEAR((model.transitions[i].plan.direction - directions[i]).norm(), 0.0, 1e-9) << i;
+  }
+  EXPECT_TRUE(model.states[2].analysis.singular);
+  EXPECT_THROW(build_task_model(filter.states(), {}), std::invalid_argument);
 }
 
 TEST(TransitionFilter, WithoutOverrideAnImpossibleStateIsNeverTaken) {

@@ -1,0 +1,27 @@
+#include "mitori/task_recognition/task_model.hpp"
+
+#include <stdexcept>
+
+namespace mitori::task_recognition {
+
+TaskModel build_task_model(const std::vector<AcceptedState>& states, const std::vector<Eigen::Isometry3d>& poses) {
+  if (states.size() != poses.size())
+    throw std::invalid_argument("build_task_model: " + std::to_string(states.size()) + " states but " +
+                                std::to_string(poses.size()) + " poses");
+  TaskModel model;
+  model.states.reserve(states.size());
+  for (size_t i = 0; i < states.size(); ++i)
+    model.states.push_back({states[i].relation, contact::analyze_relation(states[i].relation), poses[i],
+                            states[i].first_frame, states[i].after_impossible});
+  for (size_t i = 0; i + 1 < model.states.size(); ++i) {
+    const auto& a = model.states[i];
+    const auto& b = model.states[i + 1];
+    model.transitions.push_back(
+        {i, i + 1,
+         contact::plan_transition(a.relation, a.analysis, b.relation, b.analysis,
+                                  contact::DemonstratedMotion{a.world_T_grasped, b.world_T_grasped})});
+  }
+  return model;
+}
+
+}  // namespace mitori::task_recognition
