@@ -1,0 +1,173 @@
+#include "mitori/perception/surface_matcher.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/SVD>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace mitori::perception {
+
+namespace {
+
+using V = Eigen::Vector3d;
+
+// The closest point of segment a-b to p.
+V closest_on_segment(const V& a, const V& b, const V& p) {
+  const V ab = b - a;
+  const double len2 = ab.squaredNorm();
+  if (len2 <= 0.0) return a;
+  return a + std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) * ab;
+}
+
+struct Correspondence {
+  V point;    // measured, world
+  V normal;   // the face's normal at the closest point, world
+  V target;   // the closest point on the model, world
+  double residual;
+};
+
+double tukey_weight(double r, double c) {
+  const double u = r / c;
+  if (std::abs(u) >= 1.0) return 0.0;
+  const double t = 1.0 - u * u;
+  return t * t;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+// Applies q = [T; r] as a rotation r about the model's origin c (in world coordinates) and a
+// translation T: x -> R (x - c) + c + T. About the object, not the world origin a metre
+// away, so that rotation and translation stay apart in the normal equations.
+Eigen::Isometry3d moved(const Eigen::Isometry3d& pose, const Eigen::Matrix<double, 6, 1>& q) {
+  const V r = q.tail<3>();
+  const Eigen::Matrix3d rotation =
+      r.norm() > 0.0 ? Eigen::AngleAxisd(r.norm(), r.normalized()).toRotationMatrix() : Eigen::Matrix3d::Identity();
+  Eigen::Isometry3d out = pose;
+  out.linear() = rotation * pose.linear();
+  out.translation() = pose.translation() + q.head<3>();
+  return out;
+}
+
+std::vector<Correspondence> correspond(const contact::Polyhedron& model, const std::vector<V>& points,
+                                       const Eigen::Isometry3d& world_T_model, const V& camera,
+                                       double max_distance) {
+  const Eigen::Isometry3d model_T_world = world_T_model.inverse();
+  const V camera_in_model = model_T_world * camera;
+  std::vector<size_t> visible;
+  for (size_t f = 0; f < model.faces.size(); ++f) {
+    const auto& face = model.faces[f];
+    const V on_face = model.vertices[static_cast<size_t>(face.vertices.front())];
+    if (face.normal.dot(camera_in_model - on_face) > 0.0) visible.push_back(f);
+  }
+  std::vector<Correspondence> out;
+  out.reserve(points.size());
+  for (const V& p_world : points) {
+    const V p = model_T_world * p_world;
+    double best = std::numeric_limits<double>::infinity();
+    V best_point = V::Zero();
+    size_t best_face = 0;
+    for (const size_t f : visible) {
+      const V c = closest_point_on_face(model, f, p);
+      const double d = (c - p).squaredNorm();
+      if (d < best) {
+        best = d;
+        best_point = c;
+        best_face = f;
+      }
+    }
+    if (visible.empty() || std::sqrt(best) > max_distance) continue;
+    const V n = world_T_model.linear() * model.faces[best_face].normal;
+    const V target = world_T_model * best_point;
+    out.push_back({p_world, n, target, n.dot(p_world - target)});
+  }
+  return out;
+}
+
+}  // namespace
+
+V closest_point_on_face(const contact::Polyhedron& model, size_t face_index, const V& p) {
+  const auto& face = model.faces.at(face_index);
+  const V origin = model.vertices[static_cast<size_t>(face.vertices.front())];
+  const V projected = p - face.normal * face.normal.dot(p - origin);
+  // Inside the convex polygon when on the inner side of every edge (counter-clockwise seen
+  // from outside, i.e. along the normal).
+  bool inside = true;
+  const size_t n = face.vertices.size();
+  for (size_t i = 0; i < n && inside; ++i) {
+    const V a = model.vertices[static_cast<size_t>(face.vertices[i])];
+    const V b = model.vertices[static_cast<size_t>(face.vertices[(i + 1) % n])];
+    inside = face.normal.dot((b - a).cross(projected - a)) >= 0.0;
+  }
+  if (inside) return projected;
+  double best = std::numeric_limits<double>::infinity();
+  V best_point = origin;
+  for (size_t i = 0; i < n; ++i) {
+    const V c = closest_on_segment(model.vertices[static_cast<size_t>(face.vertices[i])],
+                                   model.vertices[static_cast<size_t>(face.vertices[(i + 1) % n])], projected);
+    const double d = (c - projected).squaredNorm();
+    if (d < best) {
+      best = d;
+      best_point = c;
+    }
+  }
+  return best_point;
+}
+
+MatchResult match_surface(const contact::Polyhedron& model, const std::vector<V>& points,
+                          const Eigen::Isometry3d& initial, const V& camera, const MatchOptions& options) {
+  MatchResult result;
+  result.world_T_model = initial;
+  for (result.iterations = 1; result.iterations <= options.max_iterations; ++result.iterations) {
+    const auto pairs = correspond(model, points, result.world_T_model, camera, options.max_distance_m);
+    if (pairs.size() < 6) break;  // too few to fix six DOFs
+    std::vector<double> magnitudes;
+    magnitudes.reserve(pairs.size());
+    for (const auto& c : pairs) magnitudes.push_back(std::abs(c.residual));
+    // 1.4826 MAD: the standard deviation of Gaussian residuals.
+    const double scale = std::max(options.min_scale_m, 1.4826 * median(magnitudes));
+    const V centre = result.world_T_model.translation();
+    Eigen::Matrix<double, 6, 6> normal = Eigen::Matrix<double, 6, 6>::Zero();
+    Eigen::Matrix<double, 6, 1> rhs = Eigen::Matrix<double, 6, 1>::Zero();
+    for (const auto& c : pairs) {
+      const double w = tukey_weight(c.residual, options.tukey_c * scale);
+      if (w == 0.0) continue;
+      // Moving the model by q moves the target point t to R (t - c) + c + T: the residual
+      // n.(p - t) changes by -[n, (t - c) x n] q (to first order; the normal turns too, which
+      // is second order here because p - t lies along n).
+      Eigen::Matrix<double, 6, 1> row;
+      row << -c.normal, -(c.target - centre).cross(c.normal);
+      normal += w * row * row.transpose();
+      rhs -= w * row * c.residual;
+    }
+    const Eigen::Matrix<double, 6, 1> q =
+        normal.jacobiSvd(Eigen::ComputeFullU | Eigen::ComputeFullV).solve(rhs);
+    result.world_T_model = moved(result.world_T_model, q);
+    if (q.norm() < options.step_tolerance) {
+      result.converged = true;
+      break;
+    }
+  }
+  result.iterations = std::min(result.iterations, options.max_iterations);
+  // The figures of the final pose.
+  const auto pairs = correspond(model, points, result.world_T_model, camera, options.max_distance_m);
+  std::vector<double> magnitudes;
+  for (const auto& c : pairs) magnitudes.push_back(std::abs(c.residual));
+  const double scale = std::max(options.min_scale_m, 1.4826 * median(magnitudes));
+  double sum = 0.0;
+  for (const auto& c : pairs)
+    if (tukey_weight(c.residual, options.tukey_c * scale) > 0.0) {
+      ++result.inliers;
+      sum += c.residual * c.residual;
+    }
+  result.fit_error_m = result.inliers > 0 ? std::sqrt(sum / result.inliers) : 0.0;
+  return result;
+}
+
+}  // namespace mitori::perception

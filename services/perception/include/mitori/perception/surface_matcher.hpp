@@ -1,0 +1,42 @@
+// 3D template matching of a CAD model to measured points (thesis 3.3): an iterative closest
+// point method whose correspondences are the closest points on the model's faces (not sampled
+// model points), solved as a weighted least-squares problem, point to plane, with robust
+// weights (Tukey's biweight over a scale estimated from the residuals), so that points of the
+// demonstrator's fingers, of the other object or of noise pull the pose as little as possible.
+// Only the faces turned toward the camera can have produced points, so only they are matched.
+// Pure: Eigen and libs/contact.
+#pragma once
+
+#include <Eigen/Geometry>
+
+#include <vector>
+
+#include "mitori/contact/polyhedron.hpp"
+
+namespace mitori::perception {
+
+struct MatchOptions {
+  int max_iterations = 30;
+  double step_tolerance = 1e-7;     // |q| (m and rad) below which the pose stands
+  double min_scale_m = 0.0005;      // the robust scale never goes below the sensor's noise
+  double tukey_c = 4.685;           // Tukey's constant, in robust scales
+  double max_distance_m = 0.02;     // points farther than this from the model are ignored
+};
+
+struct MatchResult {
+  Eigen::Isometry3d world_T_model = Eigen::Isometry3d::Identity();
+  double fit_error_m = 0.0;   // RMS point-to-face distance of the inliers
+  int inliers = 0;            // points with a non-zero weight at the end
+  int iterations = 0;
+  bool converged = false;
+};
+
+// Points in world coordinates; the camera position decides which faces are visible.
+MatchResult match_surface(const contact::Polyhedron& model, const std::vector<Eigen::Vector3d>& points,
+                          const Eigen::Isometry3d& initial_world_T_model, const Eigen::Vector3d& camera_position,
+                          const MatchOptions& options = {});
+
+// The closest point on a convex planar face of `model` (model coordinates) to `p`.
+Eigen::Vector3d closest_point_on_face(const contact::Polyhedron& model, size_t face, const Eigen::Vector3d& p);
+
+}  // namespace mitori::perception
