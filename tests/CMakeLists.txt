@@ -122,6 +122,6 @@ mitori_add_test(task_recognition_unit_test LABEL unit
   LIBS mitori::task_recognition_core)
 target_compile_definitions(task_recognition_unit_test PRIVATE MITORI_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 mitori_add_test(perception_unit_test LABEL unit
-  SOURCES unit/surface_matcher_test.cpp
+  SOURCES unit/surface_matcher_test.cpp unit/segmentation_test.cpp
   LIBS mitori::perception_core)
 target_compile_definitions(perception_unit_test PRIVATE MITORI_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")

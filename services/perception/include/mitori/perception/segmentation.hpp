@@ -1,0 +1,75 @@
+// Which pixels of a depth frame are the assembly parts, and which part (thesis 3.1, 3.2):
+//  - background subtraction against the empty scene (the table without the parts), learnt as
+//    the per-pixel median of a few frames so that sensor noise does not become foreground;
+//  - of the foreground, the environment object is what stays: each pixel keeps the depth it
+//    has shown most often (the mode of its depth histogram through the sequence, estimated by
+//    a majority vote in constant memory per pixel), and a pixel at that depth is the
+//    environment object, a pixel nearer than it the grasped object (which moves, so it never
+//    holds a pixel long enough to become its mode);
+//  - the first warm_up_frames frames are the warm-up: the scene must show the environment object
+//    alone (the demonstrator's hand still out of view), and every part pixel counts as
+//    environment while the modes form. After that, a grasped object that stays still for
+//    max_votes frames becomes environment too, as an assembled part should;
+//  - small specks in either mask (noise, edge pixels) are removed by an opening and a minimum
+//    blob size.
+// Frames are row-major millimetres, 0 = no return. OpenCV is used inside, not in this header.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace mitori::perception {
+
+struct SegmentationConfig {
+  uint16_t foreground_threshold_mm = 10;  // nearer than the empty scene by this: a part
+  uint16_t stable_tolerance_mm = 6;       // within this of the pixel's mode: the same surface
+  uint16_t nearer_margin_mm = 6;          // nearer than the mode by this: the grasped object
+  int warm_up_frames = 30;                // the environment alone, at the start (2 s at 15 fps)
+  int min_votes = 10;                     // agreeing frames before a pixel's mode is trusted
+  int max_votes = 300;                    // cap: a pixel forgets a surface that left in ~this many frames
+  int min_blob_pixels = 25;               // connected regions smaller than this are dropped
+  std::string problem() const;            // empty when usable
+};
+
+enum class PixelClass : uint8_t { kBackground = 0, kEnvironment = 1, kGrasped = 2, kInvalid = 3 };
+
+struct SegmentationCounts {
+  int environment = 0;
+  int grasped = 0;
+  int invalid = 0;
+};
+
+class Segmenter {
+ public:
+  // Throws std::invalid_argument for a bad size or config.
+  Segmenter(int width, int height, SegmentationConfig config = {});
+
+  // The empty scene: add a few frames, then finish (per-pixel median of the valid values).
+  void add_background_frame(std::span<const uint16_t> depth_mm);
+  void finish_background();
+  bool has_background() const { return !background_.empty(); }
+
+  // Classifies one frame into `out` (width x height) and updates each pixel's history.
+  SegmentationCounts classify(std::span<const uint16_t> depth_mm, std::span<PixelClass> out);
+
+  // Past the warm-up: the grasped object can be told from the environment.
+  bool ready() const { return frames_ >= static_cast<uint64_t>(config_.warm_up_frames); }
+  int width() const { return width_; }
+  int height() const { return height_; }
+
+ private:
+  void check_size(size_t n, const char* what) const;
+
+  int width_;
+  int height_;
+  SegmentationConfig config_;
+  std::vector<std::vector<uint16_t>> background_frames_;
+  std::vector<uint16_t> background_;
+  std::vector<uint16_t> mode_depth_;  // per pixel: the depth voted for
+  std::vector<int16_t> mode_votes_;
+  uint64_t frames_ = 0;
+};
+
+}  // namespace mitori::perception
