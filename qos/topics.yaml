@@ -62,6 +62,14 @@ topics:
     type: mitori::system::StreamStats
     profile: state_stream
     description: rate, loss and latency of a stream as one service receives it
+  world_truth:
+    type: mitori::sim::WorldTruth
+    profile: state_stream
+    description: simulation only; the true poses for the simulated sensors and for scoring
+  demonstration_events:
+    type: mitori::sim::DemonstrationEvent
+    profile: command_event
+    description: a demonstration started or ended (what an operator would say)
   play_control:
     type: mitori::playback::PlaybackControl
     profile: command_event

@@ -121,7 +121,17 @@ mitori_add_test(task_recognition_unit_test LABEL unit
   SOURCES unit/pose_correction_test.cpp unit/transition_filter_test.cpp
   LIBS mitori::task_recognition_core)
 target_compile_definitions(task_recognition_unit_test PRIVATE MITORI_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+mitori_add_test(depth_camera_unit_test LABEL unit
+  SOURCES unit/depth_camera_test.cpp unit/depth_camera_noise_test.cpp
+  LIBS mitori::depth_camera_core)
+target_compile_definitions(depth_camera_unit_test PRIVATE MITORI_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+
 mitori_add_test(perception_unit_test LABEL unit
   SOURCES unit/surface_matcher_test.cpp unit/segmentation_test.cpp
   LIBS mitori::perception_core)
 target_compile_definitions(perception_unit_test PRIVATE MITORI_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+
+mitori_add_test(world_unit_test LABEL unit
+  SOURCES unit/world_test.cpp
+  LIBS mitori::world_core)
+target_compile_definitions(world_unit_test PRIVATE MITORI_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")

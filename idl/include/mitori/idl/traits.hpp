@@ -12,6 +12,7 @@
 #include "mitori/idl/control.h"
 #include "mitori/idl/perception.h"
 #include "mitori/idl/playback.h"
+#include "mitori/idl/sim.h"
 #include "mitori/idl/sensing.h"
 #include "mitori/idl/skill.h"
 #include "mitori/idl/system.h"
@@ -44,6 +45,8 @@ MITORI_TOPIC_TYPE(mitori_system_StreamStats);
 MITORI_TOPIC_TYPE(mitori_bench_Payload);
 MITORI_TOPIC_TYPE(mitori_playback_PlaybackControl);
 MITORI_TOPIC_TYPE(mitori_playback_PlaybackAck);
+MITORI_TOPIC_TYPE(mitori_sim_WorldTruth);
+MITORI_TOPIC_TYPE(mitori_sim_DemonstrationEvent);
 
 #undef MITORI_TOPIC_TYPE
 
@@ -59,7 +62,8 @@ inline constexpr const dds_topic_descriptor_t* kAllTopicDescriptors[] = {
     &mitori_control_HandSetpoint_desc,  &mitori_control_HandState_desc,
     &mitori_system_Health_desc,         &mitori_system_StreamStats_desc,
     &mitori_bench_Payload_desc,         &mitori_playback_PlaybackControl_desc,
-    &mitori_playback_PlaybackAck_desc,
+    &mitori_playback_PlaybackAck_desc,  &mitori_sim_WorldTruth_desc,
+    &mitori_sim_DemonstrationEvent_desc,
 };
 
 inline const dds_topic_descriptor_t* find_descriptor(std::string_view type_name) {

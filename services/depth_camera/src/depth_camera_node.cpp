@@ -1,0 +1,148 @@
+#include "depth_camera_node.hpp"
+
+#include <cmath>
+#include <filesystem>
+
+#include "mitori/depth_camera/shapes.hpp"
+#include "mitori/idl/geometry.hpp"
+#include "mitori/runtime/data_files.hpp"
+
+namespace mitori::depth_camera {
+
+namespace {
+
+
+Eigen::Vector3d vec(runtime::ConfigMap& m, const std::string& key, const Eigen::Vector3d& fallback) {
+  return {m.number(key + "_x", fallback.x(), -10, 10), m.number(key + "_y", fallback.y(), -10, 10),
+          m.number(key + "_z", fallback.z(), -10, 10)};
+}
+
+// make_box has its origin at the bottom face's centre; the truth gives the box's centre.
+Eigen::Isometry3d centred(const Eigen::Isometry3d& world_T_centre, const Eigen::Vector3d& size) {
+  return world_T_centre * Eigen::Translation3d(0, 0, -size.z() / 2);
+}
+
+}  // namespace
+
+DepthCameraConfig DepthCameraConfig::from(runtime::ConfigMap& m) {
+  DepthCameraConfig c;
+  c.camera_id = m.text("camera_id", c.camera_id, 32);
+  c.frame_id = m.text("frame_id", c.frame_id, 32);
+  c.models_dir = m.text("models_dir", "", 4096);
+  c.rate_hz = m.number("rate_hz", c.rate_hz, 0.1, 120.0);
+  c.width = static_cast<uint32_t>(m.integer("width", c.width, 16, 1280));
+  c.height = static_cast<uint32_t>(m.integer("height", c.height, 16, 960));
+  c.horizontal_fov_rad = m.number("horizontal_fov_rad", c.horizontal_fov_rad, 0.1, 3.0);
+  c.eye_m = vec(m, "eye", c.eye_m);
+  c.target_m = vec(m, "target", c.target_m);
+  c.noise.sigma_at_1m_m = m.number("sigma_at_1m_m", c.noise.sigma_at_1m_m, 0.0, 0.05);
+  c.noise.min_valid_m = m.number("min_valid_m", c.noise.min_valid_m, 0.01, 100.0);
+  c.noise.max_valid_m = m.number("max_valid_m", c.noise.max_valid_m, 0.01, 100.0);
+  c.seed = static_cast<uint64_t>(m.integer("seed", 1, 0, INT64_MAX));
+  if (const auto why = c.noise.problem(); !why.empty()) throw runtime::ConfigError(m.source() + ": " + why);
+  return c;
+}
+
+DepthCameraNode::DepthCameraNode(DepthCameraConfig config)
+    : config_(std::move(config)),
+      intrinsics_(Intrinsics::from_fov(config_.width, config_.height, config_.horizontal_fov_rad)),
+      world_T_camera_(look_at(config_.eye_m, config_.target_m, Eigen::Vector3d::UnitZ())),
+      renderer_(intrinsics_),
+      noise_(intrinsics_, config_.noise, config_.seed),
+      true_m_(intrinsics_.pixel_count()),
+      depth_mm_(intrinsics_.pixel_count()) {
+  const std::filesystem::path models =
+      config_.models_dir.empty() ? runtime::models_dir() : std::filesystem::path(config_.models_dir);
+  // The table the block stands on: its top at z = 0.
+  renderer_.add_object(make_box(1.2, 1.2, 0.05, "table"), Eigen::Isometry3d(Eigen::Translation3d(0, 0, -0.05)));
+  block_id_ = renderer_.add_object(contact::Polyhedron::load(models / "holed_block.off"));
+  peg_id_ = renderer_.add_object(contact::Polyhedron::load(models / "peg.off"));
+  renderer_.set_visible(block_id_, false);
+  renderer_.set_visible(peg_id_, false);
+  idl::copy_bounded(frame_.camera_id, config_.camera_id);
+  idl::copy_bounded(frame_.header.frame_id, config_.frame_id);
+  frame_.width = intrinsics_.width;
+  frame_.height = intrinsics_.height;
+  frame_.intrinsics = {intrinsics_.fx, intrinsics_.fy, intrinsics_.cx, intrinsics_.cy};
+  frame_.depth_unit_m = 0.001f;
+  frame_.min_valid_m = static_cast<float>(config_.noise.min_valid_m);
+  frame_.max_valid_m = static_cast<float>(config_.noise.max_valid_m);
+  idl::borrow_sequence(frame_.depth, std::span<uint16_t>(depth_mm_));
+}
+
+void DepthCameraNode::configure(runtime::Context& ctx) {
+  log_ = &ctx.log;
+  truth_reader_.emplace(ctx.participant, "world_truth");
+  writer_.emplace(ctx.participant, "depth_frames");
+  ctx.dispatcher.on_data<mitori_sim_WorldTruth>(
+      *truth_reader_, [this](const mitori_sim_WorldTruth& t, const mesh::SampleInfo&) { on_truth(t); });
+  ctx.log.info("{}x{} depth frames at {} Hz from ({:.2f}, {:.2f}, {:.2f}) m on depth_frames", intrinsics_.width,
+               intrinsics_.height, config_.rate_hz, config_.eye_m.x(), config_.eye_m.y(), config_.eye_m.z());
+}
+
+void DepthCameraNode::on_truth(const mitori_sim_WorldTruth& t) {
+  Scene s;
+  for (uint32_t i = 0; i < t.objects._length; ++i) {
+    const auto& o = t.objects._buffer[i];
+    if (const auto why = idl::pose_problem(o.world_T_object)) {
+      if (truth_rejected_++ % 100 == 0)
+        log_->warn("world_truth rejected ({} so far): {} has {}", truth_rejected_, o.object_id, *why);
+      return;
+    }
+    const std::string id = o.object_id;
+    if (id == "peg") {
+      s.peg = idl::from_idl(o.world_T_object);
+      s.peg_in_view = o.in_view;
+    } else if (id == "holed_block") {
+      s.block = idl::from_idl(o.world_T_object);
+    }
+  }
+  if (idl::pose_problem(t.world_T_occluder)) {
+    ++truth_rejected_;
+    return;
+  }
+  s.occluder = idl::from_idl(t.world_T_occluder);
+  s.occluder_size = idl::from_idl(t.occluder_size_m);
+  s.occluder_in_view = t.occluder_in_view && s.occluder_size.minCoeff() > 0;
+  s.known = true;
+  const std::lock_guard lock(scene_mutex_);
+  scene_ = s;
+}
+
+std::chrono::nanoseconds DepthCameraNode::tick_period() const {
+  return std::chrono::nanoseconds(static_cast<int64_t>(std::llround(1e9 / config_.rate_hz)));
+}
+
+void DepthCameraNode::tick(std::chrono::steady_clock::time_point) {
+  Scene s;
+  {
+    const std::lock_guard lock(scene_mutex_);
+    s = scene_;
+  }
+  if (!s.known) return;  // nothing to see before the world says what there is
+  renderer_.set_visible(block_id_, true);
+  renderer_.set_pose(block_id_, s.block);
+  renderer_.set_visible(peg_id_, s.peg_in_view);
+  if (s.peg_in_view) renderer_.set_pose(peg_id_, s.peg);
+  if (s.occluder_in_view && !s.occluder_size.isApprox(occluder_built_size_)) {
+    if (occluder_id_ < 0)
+      occluder_id_ = renderer_.add_object(make_box(s.occluder_size.x(), s.occluder_size.y(), s.occluder_size.z(), "hand"));
+    occluder_built_size_ = s.occluder_size;
+  }
+  if (occluder_id_ >= 0) {
+    renderer_.set_visible(occluder_id_, s.occluder_in_view);
+    if (s.occluder_in_view) renderer_.set_pose(occluder_id_, centred(s.occluder, s.occluder_size));
+  }
+  renderer_.render(world_T_camera_, true_m_);
+  noise_.apply(true_m_, depth_mm_);
+  frame_.header.stamp_ns = dds_time();
+  ++frame_.header.seq;
+  if (auto st = writer_->write(frame_); st) ++written_;
+}
+
+runtime::ServiceHealth DepthCameraNode::health() const {
+  return {truth_rejected_ > 0, std::to_string(written_) + " frames written, " + std::to_string(truth_rejected_) +
+                                   " truth samples rejected"};
+}
+
+}  // namespace mitori::depth_camera

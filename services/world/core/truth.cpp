@@ -1,0 +1,85 @@
+#include "mitori/world/truth.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace mitori::world {
+
+namespace {
+
+contact::ContactRelation to_world(contact::ContactRelation relation, const Eigen::Isometry3d& world_T_block) {
+  const Eigen::Matrix3d r = world_T_block.linear();
+  for (auto& c : relation.contacts) {
+    c.element.point = world_T_block * c.element.point;
+    c.element.normal = r * c.element.normal;
+    c.element.edge_grasped = r * c.element.edge_grasped;
+    c.element.edge_environment = r * c.element.edge_environment;
+  }
+  return relation;
+}
+
+}  // namespace
+
+ContactKey contact_key(const contact::ContactRelation& relation) {
+  ContactKey key;
+  key.reserve(relation.contacts.size());
+  for (const auto& c : relation.contacts)
+    key.emplace_back(static_cast<int>(c.element.type), c.grasped_feature, c.environment_feature, c.singular_group >= 0);
+  std::sort(key.begin(), key.end());
+  return key;
+}
+
+std::string dof_signature(const ContactRun& run) {
+  static constexpr const char* kNames[] = {"m", "d", "c", "tsm", "sd", "sc"};
+  auto part = [](const contact::DofKinds& kinds) {
+    std::string out;
+    for (size_t i = 0; i < contact::kDofKinds; ++i) {
+      if (kinds[i] == 0) continue;
+      if (!out.empty()) out += ' ';
+      out += kNames[i] + std::to_string(kinds[i]);
+    }
+    return out;
+  };
+  std::string out = "T " + part(run.dofs.translation) + " | R " + part(run.dofs.rotation);
+  if (run.analysis.singular) out += " singular";
+  return out;
+}
+
+std::vector<ContactRun> truth_contact_sequence(const Demonstration& demonstration, const PegInHoleModels& models,
+                                               double frame_rate_hz, double tolerance_m) {
+  if (!(frame_rate_hz > 0) || !std::isfinite(frame_rate_hz))
+    throw std::invalid_argument("truth_contact_sequence: frame rate " + std::to_string(frame_rate_hz) +
+                                " Hz must be finite and > 0");
+  if (!(tolerance_m > 0) || !std::isfinite(tolerance_m))
+    throw std::invalid_argument("truth_contact_sequence: tolerance " + std::to_string(tolerance_m) +
+                                " m must be finite and > 0");
+  std::vector<ContactRun> runs;
+  const auto frames = static_cast<size_t>(std::floor(demonstration.duration_s() * frame_rate_hz)) + 1;
+  for (size_t k = 0; k < frames; ++k) {
+    const double t = static_cast<double>(k) / frame_rate_hz;
+    const Sample s = demonstration.at(t);
+    // Detected in the block's frame: the relation depends on the relative pose only, and
+    // there it does not depend on where the block stands (see truth.hpp).
+    auto relation = contact::detect_contacts(models.peg, s.block_T_peg, models.block, Eigen::Isometry3d::Identity(),
+                                             tolerance_m);
+    auto key = contact_key(relation);
+    if (!runs.empty() && runs.back().key == key) {
+      runs.back().last_s = t;
+      ++runs.back().frames;
+      continue;
+    }
+    ContactRun run;
+    run.key = std::move(key);
+    run.analysis = contact::analyze_relation(relation);
+    run.dofs = contact::state_dofs(run.analysis);
+    run.relation = to_world(std::move(relation), s.world_T_block);
+    run.first_s = run.last_s = t;
+    run.frames = 1;
+    run.phase = s.phase;
+    runs.push_back(std::move(run));
+  }
+  return runs;
+}
+
+}  // namespace mitori::world

@@ -1,0 +1,205 @@
+// A person's demonstration of the thesis's peg-in-hole (chapter 6, Figures 6.1-6.4) as a
+// function of time: the physical truth the simulated depth camera renders and every later
+// stage is scored against. Pure: Eigen and libs/contact; no clock, no global state.
+//
+// Phases (services/world/README.md has the full story):
+//   approach  the peg, held in the fingers, is carried from a start pose above and aside of the
+//             block to a hover pose just above the place where it will be put down;
+//   put_down  it is lowered, level, onto the block's top face (the bottom face on the top face);
+//   slide     it is slid on the top face, first sideways into line with the hole (turning to
+//             the hole's orientation), then straight toward the hole until it is over it;
+//   insert    it goes down into the hole, axis aligned with the hole's;
+//   push      it is pushed the rest of the way to the hole's bottom;
+//   release   the fingers open and the hand withdraws; the peg stays at the bottom.
+// Each move follows a minimum-jerk profile, with short pauses between them. A band-limited
+// 8-12 Hz tremor is added only in directions the current contact leaves free, so the truth
+// never penetrates the block and keeps the contact it should (see `DemonstrationConfig`).
+// The holed block is fixed on the table; the world frame has z up, the table top at z = 0.
+#pragma once
+
+#include <Eigen/Geometry>
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "mitori/world/geometry.hpp"
+#include "mitori/world/tremor.hpp"
+
+namespace mitori::world {
+
+enum class Phase { kApproach, kPutDown, kSlide, kInsert, kPush, kRelease };
+inline constexpr size_t kPhaseCount = 6;
+
+std::string_view to_string(Phase p);
+
+// Nominal durations of the demonstration's moves and pauses, seconds. Each one is scaled per
+// seed by a factor drawn in [1 - timing_variation, 1 + timing_variation].
+struct DemonstrationTiming {
+  double hold_start_s = 0.4;       // still at the start pose, the peg in the fingers
+  double carry_s = 1.6;            // approach: start pose -> hover pose
+  double hover_s = 0.3;            // pause above the put-down point; the tremor across the face fades
+  double put_down_s = 0.8;         // lowering onto the top face
+  double settle_s = 0.3;           // pause on the face
+  double slide_lateral_s = 1.0;    // sideways (and turning) into line with the hole
+  double line_up_s = 0.35;         // pause in line; the tremor along the face fades
+  double slide_to_hole_s = 1.3;    // straight on to the hole's mouth
+  double mouth_s = 0.35;           // pause over the hole
+  double insert_s = 1.0;           // into the hole, to insert_depth_fraction of its depth
+  double insert_pause_s = 0.15;
+  double push_s = 0.8;             // on to the bottom
+  double hold_bottom_s = 0.4;
+  double open_s = 0.25;            // the fingers open (release starts: no longer grasped)
+  double withdraw_s = 1.0;         // the hand leaves
+  double hold_end_s = 0.4;
+};
+
+struct DemonstrationConfig {
+  // ---- scene (world frame: z up, the table top at z = 0) ----
+  Eigen::Vector3d block_position_m = Eigen::Vector3d::Zero();  // the block's bottom-face centre
+  double block_yaw_rad = 0.0;                                  // about world z
+
+  // ---- approach (block frame) ----
+  // The peg's start pose: its origin at block_T_peg = start_offset_m (+- the variation on each
+  // axis), turned by start_yaw_rad (+- variation) about z and tilted by up to start_tilt_rad
+  // about a random horizontal axis, as a hand holds it.
+  Eigen::Vector3d start_offset_m{0.20, 0.12, 0.17};
+  double start_position_variation_m = 0.02;
+  double start_yaw_rad = 0.35;
+  double start_yaw_variation_rad = 0.15;
+  double start_tilt_rad = 0.12;
+  // The carry path bows sideways by up to this (either way) and lifts by up to carry_lift_max_m
+  // at its middle (a person's hand moves on a gentle arc, not a line).
+  double carry_bow_max_m = 0.03;
+  double carry_lift_max_m = 0.03;
+  double hover_height_m = 0.025;   // the peg's bottom above the top face before it is put down
+
+  // ---- where the peg is put down on the top face (block frame) ----
+  // On the strip of the top face on the hole's +x side, in the middle of the strip's width;
+  // sideways (along y) uniformly within +- set_down_lateral_range_m of the hole's axis, along x
+  // within +- set_down_along_range_m, turned within +- set_down_yaw_range_rad. The strip is
+  // only a little wider than the peg (35 mm for 30 mm on the shipped models), so the along and
+  // yaw ranges are small; the constructor checks the peg (with its tremor) stays on the strip.
+  double set_down_lateral_range_m = 0.02;
+  double set_down_along_range_m = 0.0005;
+  double set_down_yaw_range_rad = 0.06;
+  double insert_depth_fraction = 0.6;  // of the hole's depth, where `insert` ends and `push` begins
+
+  DemonstrationTiming timing;
+  double timing_variation = 0.15;  // each duration x U[1 - v, 1 + v]
+
+  // ---- tremor (physiological, band-limited, deterministic per seed) ----
+  // Across the motion: the peg's position moves by up to tremor_peak_m on each axis and turns
+  // by up to tremor_rotation_peak_rad about each axis (peak bounds; the realised peak over a
+  // demonstration is typically 0.7-1 of it), in the directions the contact leaves free:
+  //   free (approach)      all three translations and rotations;
+  //   on the top face      translation along the face and rotation about its normal only (the
+  //                        bottom face stays on the top face): the tremor along the face normal
+  //                        and about the horizontal axes fades out during the hover pause;
+  //   in line with, over   none across the motion: the peg is in line with the hole to enter a
+  //   and in the hole      zero-clearance fit, so the tremor along the face fades out during the
+  //                        line-up pause;
+  // Along the motion, from the put-down on (it fades in during the hover pause): the
+  // demonstration runs ahead of and behind its smooth timing by up to tremor_time_jitter_s, at
+  // the same frequencies. That moves the peg only along its path, by speed x jitter (0.2 mm
+  // at 50 mm/s with the default, the speed of the moves in contact), vanishes when the hand
+  // pauses, and never reverses the motion (2 pi tremor_max_hz jitter < 1), so it cannot push
+  // the peg into a face it has just reached nor make a contact flicker.
+  double tremor_peak_m = 0.2e-3;
+  double tremor_rotation_peak_rad = 0.002;
+  double tremor_time_jitter_s = 0.004;
+  double tremor_min_hz = 8.0;
+  double tremor_max_hz = 12.0;
+
+  // ---- the demonstrator's fingers, as one occluding box (peg frame at the grasp) ----
+  // The box is centred on the peg's axis at grip_height_m above the peg's bottom, aligned with
+  // the peg; it overlaps the peg's upper part (the fingers wrap around it). After the release
+  // the hand moves by withdraw_m (block frame) with its own tremor.
+  Eigen::Vector3d hand_box_size_m{0.036, 0.05, 0.025};
+  double grip_height_m = 0.06;
+  Eigen::Vector3d withdraw_m{0.06, 0.05, 0.12};
+
+  // Empty when usable; otherwise the first field at fault, with its value and what it must
+  // be (durations > 0, tremor >= 0, variations >= 0, frequencies 0 < min <= max, ...).
+  std::string problem() const;
+};
+
+// The hand's occluder: a box of size_m centred at world_T_box, its edges along the box axes.
+struct Occluder {
+  Eigen::Isometry3d world_T_box = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d size_m = Eigen::Vector3d::Zero();
+};
+
+struct Sample {
+  double t_s = 0;
+  Phase phase = Phase::kApproach;
+  bool grasped = true;   // the fingers hold the peg (false from the start of `release`)
+  Eigen::Isometry3d world_T_peg = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d world_T_block = Eigen::Isometry3d::Identity();
+  // The peg in the block's frame, the truth world_T_peg is made from (world_T_block *
+  // block_T_peg): exact where the demonstration is exact (on the hole's axis, on the face).
+  Eigen::Isometry3d block_T_peg = Eigen::Isometry3d::Identity();
+  Occluder hand;
+};
+
+class Demonstration {
+ public:
+  // Throws std::invalid_argument with config.problem(), or when the config does not fit the
+  // geometry (the peg would not stay on the top face while it is put down and turned, the
+  // hover pose is too low for the tilted peg, the hand's box would reach into the block).
+  Demonstration(const DemonstrationConfig& config, uint64_t seed, const PegInHoleGeometry& geometry);
+
+  double duration_s() const { return duration_s_; }
+  // The truth at t (clamped to [0, duration_s()]).
+  Sample at(double t_s) const;
+  // The same without tremor: the smooth, minimum-jerk motion the tremor is added to.
+  Eigen::Isometry3d nominal_block_T_peg(double t_s) const;
+
+  // When each phase starts, in Phase order; the first is 0.
+  const std::vector<double>& phase_starts_s() const { return phase_starts_s_; }
+  Phase phase_at(double t_s) const;
+
+  const Eigen::Isometry3d& world_T_block() const { return world_T_block_; }
+  // Where the peg is put down and where it ends (the hole's bottom), block frame.
+  const Eigen::Isometry3d& set_down_block_T_peg() const { return set_down_; }
+  const Eigen::Isometry3d& final_block_T_peg() const { return final_; }
+  const PegInHoleGeometry& geometry() const { return geometry_; }
+  const DemonstrationConfig& config() const { return config_; }
+  uint64_t seed() const { return seed_; }
+
+ private:
+  struct Segment {
+    double t0_s;
+    double duration_s;
+    Eigen::Vector3d p0, p1, bow;      // position from, to; bow: offset at mid-path (sin(pi s))
+    Eigen::Quaterniond q0, q1;
+  };
+  struct Pose {
+    Eigen::Vector3d p;
+    Eigen::Quaterniond q;
+  };
+  void add_move(double duration_s, const Pose& from, const Pose& to, const Eigen::Vector3d& bow);
+  Pose nominal(double t_s) const;
+  Eigen::Isometry3d tremored_block_T_peg(double t_s) const;
+  void check_fit() const;
+
+  DemonstrationConfig config_;
+  uint64_t seed_;
+  PegInHoleGeometry geometry_;
+  Tremor tremor_;
+  Eigen::Isometry3d world_T_block_;
+  Eigen::Isometry3d peg_T_hand_;
+  Eigen::Isometry3d set_down_;
+  Eigen::Isometry3d final_;
+  std::vector<Segment> segments_;
+  std::vector<double> phase_starts_s_;
+  // Times the tremor envelopes change: the across-face tremor fades (and the along-path one
+  // rises) over [hover0, hover1], the along-face tremor fades over [line_up0, line_up1], the
+  // hand's own tremor rises over the opening.
+  double hover0_s_ = 0, hover1_s_ = 0, line_up0_s_ = 0, line_up1_s_ = 0;
+  double release_s_ = 0, open_end_s_ = 0, withdraw_end_s_ = 0;
+  double duration_s_ = 0;
+};
+
+}  // namespace mitori::world

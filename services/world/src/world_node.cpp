@@ -1,0 +1,123 @@
+#include "world_node.hpp"
+
+#include <cmath>
+
+#include "mitori/idl/geometry.hpp"
+#include "mitori/runtime/data_files.hpp"
+
+namespace mitori::world {
+
+namespace {
+
+
+mitori_sim_DemonstrationPhase to_idl(Phase p) {
+  switch (p) {
+    case Phase::kApproach: return mitori_sim_PHASE_APPROACH;
+    case Phase::kPutDown: return mitori_sim_PHASE_PUT_DOWN;
+    case Phase::kSlide: return mitori_sim_PHASE_SLIDE;
+    case Phase::kInsert: return mitori_sim_PHASE_INSERT;
+    case Phase::kPush: return mitori_sim_PHASE_PUSH;
+    case Phase::kRelease: return mitori_sim_PHASE_RELEASE;
+  }
+  return mitori_sim_PHASE_WAITING;
+}
+
+}  // namespace
+
+WorldConfig WorldConfig::from(runtime::ConfigMap& m) {
+  WorldConfig c;
+  c.world_id = m.text("world_id", c.world_id, 32);
+  c.models_dir = m.text("models_dir", "", 4096);
+  c.seed = static_cast<uint64_t>(m.integer("seed", 1, 0, INT64_MAX));
+  c.rate_hz = m.number("rate_hz", c.rate_hz, 1.0, 1000.0);
+  c.lead_in_s = m.number("lead_in_s", c.lead_in_s, 0.0, 60.0);
+  c.time_scale = m.number("time_scale", c.time_scale, 0.01, 100.0);
+  c.demonstration.block_position_m.x() = m.number("block_x_m", c.demonstration.block_position_m.x(), -10, 10);
+  c.demonstration.block_position_m.y() = m.number("block_y_m", c.demonstration.block_position_m.y(), -10, 10);
+  c.demonstration.block_yaw_rad = m.number("block_yaw_rad", c.demonstration.block_yaw_rad, -M_PI, M_PI);
+  c.demonstration.tremor_peak_m = m.number("tremor_peak_m", c.demonstration.tremor_peak_m, 0.0, 0.005);
+  c.demonstration.timing_variation = m.number("timing_variation", c.demonstration.timing_variation, 0.0, 0.5);
+  if (const auto why = c.demonstration.problem(); !why.empty()) throw runtime::ConfigError(m.source() + ": " + why);
+  return c;
+}
+
+WorldNode::WorldNode(WorldConfig config)
+    : config_(std::move(config)),
+      models_(PegInHoleModels::load(config_.models_dir.empty() ? runtime::models_dir() : config_.models_dir)),
+      demonstration_(config_.demonstration, config_.seed, models_.geometry) {
+  idl::copy_bounded(truth_.world_id, config_.world_id);
+  idl::copy_bounded(truth_.header.frame_id, "world");
+  truth_.seed = config_.seed;
+  idl::copy_bounded(objects_[0].object_id, "peg");
+  idl::copy_bounded(objects_[1].object_id, "holed_block");
+  truth_.objects._buffer = objects_;
+  truth_.objects._length = 2;
+  truth_.objects._maximum = 2;
+  truth_.objects._release = false;
+}
+
+void WorldNode::configure(runtime::Context& ctx) {
+  log_ = &ctx.log;
+  truth_writer_.emplace(ctx.participant, "world_truth");
+  event_writer_.emplace(ctx.participant, "demonstration_events");
+  ctx.log.info("demonstration seed {}: {:.1f} s after a {:.1f} s lead-in, truth at {} Hz (time x{})", config_.seed,
+               demonstration_.duration_s(), config_.lead_in_s, config_.rate_hz, config_.time_scale);
+}
+
+void WorldNode::activate() { started_ = std::chrono::steady_clock::now(); }
+
+std::chrono::nanoseconds WorldNode::tick_period() const {
+  return std::chrono::nanoseconds(static_cast<int64_t>(std::llround(1e9 / config_.rate_hz)));
+}
+
+void WorldNode::publish_event(mitori_sim_DemonstrationEventKind kind) {
+  mitori_sim_DemonstrationEvent e{};
+  idl::copy_bounded(e.demonstration_id, config_.world_id + "-" + std::to_string(config_.seed));
+  e.header.stamp_ns = dds_time();
+  e.header.seq = kind == mitori_sim_DEMONSTRATION_STARTED ? 1 : 2;
+  idl::copy_bounded(e.header.frame_id, "world");
+  e.kind = kind;
+  if (auto st = event_writer_->write(e); !st) log_->warn("demonstration event write failed: {}", st.message());
+  else log_->info("demonstration {}", kind == mitori_sim_DEMONSTRATION_STARTED ? "started" : "ended");
+}
+
+void WorldNode::tick(std::chrono::steady_clock::time_point now) {
+  const double t = std::chrono::duration<double>(now - started_).count() * config_.time_scale - config_.lead_in_s;
+  const Sample s = demonstration_.at(std::max(0.0, t));
+  const bool waiting = t < 0.0;
+  const bool done = t > demonstration_.duration_s();
+  if (!waiting && !announced_start_) {
+    publish_event(mitori_sim_DEMONSTRATION_STARTED);
+    announced_start_ = true;
+  }
+  if (done && !announced_end_) {
+    publish_event(mitori_sim_DEMONSTRATION_ENDED);
+    announced_end_ = true;
+  }
+  truth_.header.stamp_ns = dds_time();
+  ++truth_.header.seq;
+  truth_.demonstration_time_s = t;
+  truth_.phase = waiting ? mitori_sim_PHASE_WAITING : done ? mitori_sim_PHASE_DONE : to_idl(s.phase);
+  objects_[0].world_T_object = idl::to_idl(s.world_T_peg);
+  objects_[0].grasped = s.grasped && !waiting;
+  objects_[0].in_view = !waiting;
+  objects_[1].world_T_object = idl::to_idl(s.world_T_block);
+  objects_[1].grasped = false;
+  objects_[1].in_view = true;
+  truth_.world_T_occluder = idl::to_idl(s.hand.world_T_box);
+  truth_.occluder_size_m = idl::to_idl(s.hand.size_m);
+  truth_.occluder_in_view = !waiting && !done;
+  if (auto st = truth_writer_->write(truth_); !st) {
+    if (write_failures_++ == 0) log_->warn("truth write failed: {}", st.message());
+    return;
+  }
+  ++written_;
+}
+
+runtime::ServiceHealth WorldNode::health() const {
+  return {write_failures_ > 0, std::to_string(written_) + " truth samples, " + std::to_string(write_failures_) +
+                                   " failed; demonstration " +
+                                   (announced_end_ ? "ended" : announced_start_ ? "running" : "in lead-in")};
+}
+
+}  // namespace mitori::world

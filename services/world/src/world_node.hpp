@@ -1,0 +1,60 @@
+// The world service (simulation): owns the truth of the thesis's peg-in-hole scene and plays a
+// person's demonstration, publishing the true poses on world_truth (simulation topic: only the
+// simulated sensors and scoring read it) and telling demonstration_events when the
+// demonstration starts and ends. A lead-in with only the holed block in view comes first, as a
+// person walks up to the table.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "mitori/mesh/writer.hpp"
+#include "mitori/runtime/config.hpp"
+#include "mitori/runtime/service.hpp"
+#include "mitori/world/demonstration.hpp"
+
+namespace mitori::world {
+
+struct WorldConfig {
+  std::string world_id = "sim";
+  std::filesystem::path models_dir;   // empty: the installed or source tree's models/
+  uint64_t seed = 1;
+  double rate_hz = 60.0;              // truth samples per second
+  double lead_in_s = 2.5;             // only the block in view (perception learns the scene)
+  double time_scale = 1.0;            // 2: the demonstration runs twice as fast as real time
+  DemonstrationConfig demonstration;
+
+  static WorldConfig from(runtime::ConfigMap& map);
+};
+
+class WorldNode final : public runtime::Service {
+ public:
+  explicit WorldNode(WorldConfig config);
+
+  void configure(runtime::Context& ctx) override;
+  void activate() override;
+  void tick(std::chrono::steady_clock::time_point now) override;
+  std::chrono::nanoseconds tick_period() const override;
+  runtime::ServiceHealth health() const override;
+
+ private:
+  void publish_event(mitori_sim_DemonstrationEventKind kind);
+
+  WorldConfig config_;
+  PegInHoleModels models_;
+  Demonstration demonstration_;
+  std::optional<mesh::Writer<mitori_sim_WorldTruth>> truth_writer_;
+  std::optional<mesh::Writer<mitori_sim_DemonstrationEvent>> event_writer_;
+  mitori_sim_WorldTruth truth_{};
+  mitori_sim_ObjectTruth objects_[2]{};
+  spdlog::logger* log_ = nullptr;
+  std::chrono::steady_clock::time_point started_{};
+  bool announced_start_ = false;
+  bool announced_end_ = false;
+  uint64_t written_ = 0;
+  uint64_t write_failures_ = 0;
+};
+
+}  // namespace mitori::world

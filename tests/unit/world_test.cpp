@@ -1,0 +1,599 @@
+// The world's demonstration of the thesis's peg-in-hole (chapter 6): geometry read from the
+// shipped models, smooth human-like motion with tremor, a truth that never penetrates the
+// block, keeps its contacts and goes through the thesis's contact states in order, the same for
+// the same seed and a little different for another.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "mitori/world/demonstration.hpp"
+#include "mitori/world/truth.hpp"
+
+namespace mitori::world {
+namespace {
+
+using ::testing::HasSubstr;
+using V = Eigen::Vector3d;
+
+const PegInHoleModels& models() {
+  static const PegInHoleModels m = PegInHoleModels::load(MITORI_MODELS_DIR);
+  return m;
+}
+const PegInHoleGeometry& geometry() { return models().geometry; }
+
+// The block somewhere on the table and turned, so world and block frames differ.
+DemonstrationConfig turned_scene() {
+  DemonstrationConfig c;
+  c.block_position_m = V(0.45, -0.12, 0.0);
+  c.block_yaw_rad = 0.5;
+  return c;
+}
+
+DemonstrationConfig without_tremor(DemonstrationConfig c) {
+  c.tremor_peak_m = 0;
+  c.tremor_rotation_peak_rad = 0;
+  c.tremor_time_jitter_s = 0;
+  return c;
+}
+
+Eigen::Isometry3d block_T_peg(const Sample& s) {
+  EXPECT_TRUE(s.world_T_peg.isApprox(s.world_T_block * s.block_T_peg, 1e-12));
+  return s.block_T_peg;
+}
+
+std::vector<V> peg_corners(const Eigen::Isometry3d& pose) {
+  const auto& g = geometry();
+  std::vector<V> out;
+  for (double z : {0.0, g.peg_length_m})
+    for (double x : {-g.peg_half_x_m, g.peg_half_x_m})
+      for (double y : {-g.peg_half_y_m, g.peg_half_y_m}) out.push_back(pose * V(x, y, z));
+  return out;
+}
+
+std::vector<V> box_corners(const Occluder& box) {
+  std::vector<V> out;
+  for (double x : {-0.5, 0.5})
+    for (double y : {-0.5, 0.5})
+      for (double z : {-0.5, 0.5}) out.push_back(box.world_T_box * V(x, y, z).cwiseProduct(box.size_m));
+  return out;
+}
+
+// ---- geometry from the models ---------------------------------------------------------------
+
+TEST(PegInHoleGeometryTest, DimensionsComeFromTheShippedModels) {
+  const auto& g = geometry();
+  EXPECT_NEAR(g.peg_half_x_m, 0.015, 1e-12);
+  EXPECT_NEAR(g.peg_half_y_m, 0.015, 1e-12);
+  EXPECT_NEAR(g.peg_length_m, 0.080, 1e-12);
+  EXPECT_TRUE(g.block_min_m.isApprox(V(-0.05, -0.05, 0), 1e-12));
+  EXPECT_TRUE(g.block_max_m.isApprox(V(0.05, 0.05, 0.06), 1e-12));
+  EXPECT_NEAR(g.hole_centre_m.norm(), 0.0, 1e-12);
+  EXPECT_NEAR(g.hole_half_x_m, 0.015, 1e-12);  // a zero-clearance fit
+  EXPECT_NEAR(g.hole_bottom_z_m, 0.020, 1e-12);
+  EXPECT_NEAR(g.hole_depth_m(), 0.040, 1e-12);
+  // The convex pieces make up the block.
+  double pieces = 0;
+  for (const auto& b : g.block_pieces()) pieces += 8 * b.half_size_m.prod();
+  EXPECT_NEAR(pieces, models().block.volume(), 1e-12);
+}
+
+TEST(PegInHoleGeometryTest, ModelsThatAreNotAPegAndAHoledBlockAreRejected) {
+  EXPECT_THROW(PegInHoleGeometry::from_models(models().block, models().peg), contact::ModelError);
+  // A peg 2 mm wider than the hole.
+  auto wide = models().peg;
+  for (auto& v : wide.vertices) v.x() *= 32.0 / 30.0;
+  try {
+    PegInHoleGeometry::from_models(wide, models().block);
+    FAIL() << "a peg wider than the hole was accepted";
+  } catch (const contact::ModelError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("does not fit the hole"));
+  }
+  EXPECT_THROW(PegInHoleModels::load("/nonexistent"), contact::ModelError);
+}
+
+Eigen::Isometry3d at(double x, double y, double z, double tilt_about_x = 0) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.linear() = Eigen::AngleAxisd(tilt_about_x, V::UnitX()).toRotationMatrix();
+  t.translation() = V(x, y, z);
+  return t;
+}
+
+TEST(PenetrationTest, KnownPosesGiveTheirDepth) {
+  const auto& g = geometry();
+  EXPECT_EQ(peg_penetration_m(g, at(0, 0.2, 0.2)), 0.0);           // free
+  EXPECT_LT(peg_penetration_m(g, at(0.032, 0, 0.06)), 1e-12);      // standing on the top face
+  EXPECT_LT(peg_penetration_m(g, at(0, 0, 0.04)), 1e-12);          // in the hole, touching its walls
+  EXPECT_LT(peg_penetration_m(g, at(0, 0, 0.02)), 1e-12);          // at the bottom
+  EXPECT_NEAR(peg_penetration_m(g, at(0.032, 0, 0.059)), 1e-3, 1e-12);  // 1 mm into the top face
+  EXPECT_NEAR(peg_penetration_m(g, at(0.0005, 0, 0.03)), 5e-4, 1e-12);  // 0.5 mm into a wall
+  EXPECT_NEAR(peg_penetration_m(g, at(0, 0, 0.0195)), 5e-4, 1e-12);     // through the bottom
+  EXPECT_GT(peg_penetration_m(g, at(0, 0, 0.03, 0.01)), 1e-4);          // tilted in a tight hole
+}
+
+// ---- config ---------------------------------------------------------------------------------
+
+TEST(DemonstrationConfigTest, DefaultsAreValidAndProblemsNameTheField) {
+  EXPECT_EQ(DemonstrationConfig{}.problem(), "");
+  auto with = [](auto change) {
+    DemonstrationConfig c;
+    change(c);
+    return c.problem();
+  };
+  EXPECT_THAT(with([](auto& c) { c.timing.carry_s = 0; }), HasSubstr("timing.carry_s = 0"));
+  EXPECT_THAT(with([](auto& c) { c.timing.open_s = std::nan(""); }), HasSubstr("timing.open_s"));
+  EXPECT_THAT(with([](auto& c) { c.timing_variation = 0.8; }), HasSubstr("timing_variation"));
+  EXPECT_THAT(with([](auto& c) { c.tremor_peak_m = -1e-4; }), HasSubstr("tremor_peak_m"));
+  EXPECT_THAT(with([](auto& c) { c.tremor_rotation_peak_rad = -1; }), HasSubstr("tremor_rotation_peak_rad"));
+  EXPECT_THAT(with([](auto& c) { c.tremor_max_hz = 5; }), HasSubstr("tremor_max_hz"));
+  EXPECT_THAT(with([](auto& c) { c.tremor_min_hz = 0; }), HasSubstr("tremor_min_hz"));
+  EXPECT_THAT(with([](auto& c) { c.tremor_time_jitter_s = 0.05; }), HasSubstr("could reverse"));
+  EXPECT_THAT(with([](auto& c) { c.set_down_lateral_range_m = -0.01; }), HasSubstr("set_down_lateral_range_m"));
+  EXPECT_THAT(with([](auto& c) { c.insert_depth_fraction = 1; }), HasSubstr("insert_depth_fraction"));
+  EXPECT_THAT(with([](auto& c) { c.hand_box_size_m.y() = 0; }), HasSubstr("hand_box_size_m"));
+  EXPECT_THAT(with([](auto& c) { c.withdraw_m.z() = -0.1; }), HasSubstr("withdraw_m"));
+  EXPECT_THAT(with([](auto& c) { c.block_position_m.x() = INFINITY; }), HasSubstr("block_position_m"));
+}
+
+TEST(DemonstrationConfigTest, TheConstructorRejectsABadConfigAndOneThatDoesNotFitTheGeometry) {
+  auto message = [](const DemonstrationConfig& c) -> std::string {
+    try {
+      Demonstration d(c, 1, geometry());
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "";
+  };
+  DemonstrationConfig c;
+  c.timing.insert_s = -1;
+  EXPECT_THAT(message(c), HasSubstr("timing.insert_s"));
+  c = {};
+  c.set_down_yaw_range_rad = 0.3;  // a turned 30 mm peg does not fit the 35 mm strip
+  EXPECT_THAT(message(c), HasSubstr("strip"));
+  c = {};
+  c.grip_height_m = 0.03;  // the fingers would reach into the block with the peg at the bottom
+  EXPECT_THAT(message(c), HasSubstr("fingers"));
+  c = {};
+  c.start_offset_m.z() = 0.07;  // carried at the height of the top face
+  EXPECT_THAT(message(c), HasSubstr("carried peg"));
+}
+
+// ---- phases and timing ------------------------------------------------------------------------
+
+double nominal_duration(const DemonstrationTiming& t) {
+  return t.hold_start_s + t.carry_s + t.hover_s + t.put_down_s + t.settle_s + t.slide_lateral_s + t.line_up_s +
+         t.slide_to_hole_s + t.mouth_s + t.insert_s + t.insert_pause_s + t.push_s + t.hold_bottom_s + t.open_s +
+         t.withdraw_s + t.hold_end_s;
+}
+
+TEST(DemonstrationTest, PhasesComeInOrderAndTheHandLetsGoAtTheRelease) {
+  const Demonstration d(turned_scene(), 7, geometry());
+  const auto& starts = d.phase_starts_s();
+  ASSERT_EQ(starts.size(), kPhaseCount);
+  EXPECT_EQ(starts[0], 0.0);
+  for (size_t i = 1; i < starts.size(); ++i) EXPECT_GT(starts[i], starts[i - 1] + 0.3) << i;
+  EXPECT_LT(starts.back(), d.duration_s() - 1.0);
+  const double nominal = nominal_duration(DemonstrationTiming{});
+  EXPECT_GE(d.duration_s(), 0.85 * nominal);
+  EXPECT_LE(d.duration_s(), 1.15 * nominal);
+  for (double t = 0; t <= d.duration_s(); t += 0.01) {
+    const Sample s = d.at(t);
+    const size_t p = static_cast<size_t>(s.phase);
+    EXPECT_GE(t, starts[p]);
+    if (p + 1 < starts.size()) {
+      EXPECT_LT(t, starts[p + 1]);
+    }
+    EXPECT_EQ(s.grasped, s.phase != Phase::kRelease) << t;
+  }
+  EXPECT_EQ(to_string(Phase::kApproach), "approach");
+  EXPECT_EQ(to_string(Phase::kPutDown), "put_down");
+  EXPECT_EQ(to_string(Phase::kRelease), "release");
+}
+
+// ---- smooth, human-like motion ----------------------------------------------------------------
+
+constexpr double kDt = 1e-3;
+
+// Finite-difference speed, acceleration and jerk maxima of a position along the demonstration.
+struct Derivatives {
+  double speed = 0, acceleration = 0, jerk = 0;
+};
+template <typename F>
+Derivatives derivatives(const Demonstration& d, F position, double from_s = 0) {
+  Derivatives out;
+  const int n = static_cast<int>(d.duration_s() / kDt);
+  std::vector<V> p(static_cast<size_t>(n) + 1);
+  for (int i = 0; i <= n; ++i) p[static_cast<size_t>(i)] = position(d.at(i * kDt));
+  for (auto i = static_cast<size_t>(from_s / kDt); i + 3 < p.size(); ++i) {
+    out.speed = std::max(out.speed, (p[i + 1] - p[i]).norm() / kDt);
+    out.acceleration = std::max(out.acceleration, (p[i + 2] - 2 * p[i + 1] + p[i]).norm() / (kDt * kDt));
+    out.jerk = std::max(out.jerk, (p[i + 3] - 3 * p[i + 2] + 3 * p[i + 1] - p[i]).norm() / (kDt * kDt * kDt));
+  }
+  return out;
+}
+
+TEST(DemonstrationTest, NoJumpsBetweenMillisecondSamples) {
+  constexpr double kMaxSpeed = 1.0;  // m/s: far above a person's placing motion
+  for (uint64_t seed : {1u, 2u, 3u}) {
+    const Demonstration d(turned_scene(), seed, geometry());
+    Sample prev = d.at(0);
+    double fastest = 0;
+    for (double t = kDt; t <= d.duration_s(); t += kDt) {
+      const Sample s = d.at(t);
+      const auto a = peg_corners(prev.world_T_peg), b = peg_corners(s.world_T_peg);
+      const auto ha = box_corners(prev.hand), hb = box_corners(s.hand);
+      for (size_t i = 0; i < a.size(); ++i) {
+        fastest = std::max(fastest, (b[i] - a[i]).norm() / kDt);
+        ASSERT_LT((b[i] - a[i]).norm(), kMaxSpeed * kDt) << "peg corner " << i << " at t = " << t;
+        ASSERT_LT((hb[i] - ha[i]).norm(), kMaxSpeed * kDt) << "hand corner " << i << " at t = " << t;
+      }
+      ASSERT_TRUE(s.world_T_block.isApprox(prev.world_T_block, 0));
+      prev = s;
+    }
+    // A person moves the peg at tens of centimetres per second at most.
+    EXPECT_GT(fastest, 0.1);
+    EXPECT_LT(fastest, 0.6);
+  }
+}
+
+TEST(DemonstrationTest, TheSmoothMotionHasBoundedAccelerationAndJerk) {
+  // Without tremor: minimum-jerk moves joined at rest, so acceleration and jerk stay small; a
+  // velocity step of 1 mm/s would show as 1000 m/s^3, an acceleration step of 0.1 m/s^2 as 100.
+  for (uint64_t seed : {1u, 2u, 3u}) {
+    const Demonstration d(without_tremor(turned_scene()), seed, geometry());
+    const auto origin = derivatives(d, [](const Sample& s) { return V(s.world_T_peg.translation()); });
+    const auto tip = derivatives(d, [](const Sample& s) { return V(s.world_T_peg * V(0.015, 0.015, 0.08)); });
+    const auto hand = derivatives(d, [](const Sample& s) { return V(s.hand.world_T_box.translation()); });
+    for (const auto& [name, m] : {std::pair{"origin", origin}, {"tip", tip}, {"hand", hand}}) {
+      SCOPED_TRACE(std::string(name) + " seed " + std::to_string(seed));
+      EXPECT_LT(m.speed, 0.6);
+      EXPECT_LT(m.acceleration, 2.0);
+      EXPECT_LT(m.jerk, 30.0);
+    }
+  }
+}
+
+TEST(DemonstrationTest, WithTremorTheJerkStaysWithinTheTremorsBound) {
+  const DemonstrationConfig c = turned_scene();
+  for (uint64_t seed : {4u, 5u}) {
+    const Demonstration smooth(without_tremor(c), seed, geometry());
+    const Demonstration d(c, seed, geometry());
+    auto origin = [](const Sample& s) { return V(s.world_T_peg.translation()); };
+    const auto n = derivatives(smooth, origin);
+    const auto m = derivatives(d, origin);
+    // The along-path jitter acts from the hover pause on, where the moves are slow.
+    const double hover_s = smooth.phase_starts_s()[static_cast<size_t>(Phase::kPutDown)] - 0.4;
+    const auto in_contact = derivatives(smooth, origin, hover_s);
+    EXPECT_LT(in_contact.speed, 0.1) << "placing moves are slow";
+    // x(t) = p(t + w(t)) + e(t) n(t): chain rule with |w^(k)| <= jitter w^k and the additive
+    // tremor's |n'''| <= peak w^3 on each axis (w = 2 pi f_max); 20 % for the fading envelopes.
+    const double w = 2 * std::numbers::pi * c.tremor_max_hz;
+    const double jw = c.tremor_time_jitter_s * w;
+    const double bound = 1.2 * (std::pow(1 + jw, 3) * n.jerk + 3 * (1 + jw) * n.acceleration * jw * w +
+                                in_contact.speed * jw * w * w + std::sqrt(3.0) * c.tremor_peak_m * w * w * w);
+    EXPECT_LT(m.jerk, bound) << "seed " << seed;
+    EXPECT_GT(m.jerk, n.jerk) << "the tremor is there";
+    EXPECT_LT(m.acceleration,
+              1.2 * (std::pow(1 + jw, 2) * n.acceleration + in_contact.speed * jw * w + std::sqrt(3.0) * c.tremor_peak_m * w * w));
+  }
+}
+
+// ---- geometric consistency of the truth ---------------------------------------------------------
+
+TEST(DemonstrationTest, ThePegEndsAtTheHolesBottomOverTwentySeeds) {
+  const auto& g = geometry();
+  const V bottom(g.hole_centre_m.x(), g.hole_centre_m.y(), g.hole_bottom_z_m);
+  for (uint64_t seed = 1; seed <= 20; ++seed) {
+    const Demonstration d(turned_scene(), seed, geometry());
+    const Sample end = d.at(d.duration_s());
+    const Eigen::Isometry3d p = block_T_peg(end);
+    EXPECT_LT((p.translation() - bottom).norm(), 0.5e-3) << "seed " << seed;
+    EXPECT_LT(Eigen::AngleAxisd(p.linear()).angle(), 1e-6) << "seed " << seed;
+    EXPECT_FALSE(end.grasped);
+    // The hand has left: its box is well away from where it held the peg.
+    const V grip = end.world_T_peg * V(0, 0, d.config().grip_height_m);
+    EXPECT_GT((end.hand.world_T_box.translation() - grip).norm(), 0.1) << "seed " << seed;
+  }
+}
+
+TEST(DemonstrationTest, NeverPenetratesAndKeepsItsContactsOverTwentySeeds) {
+  constexpr double kPenetrationTolerance = 0.05e-3;
+  const auto& g = geometry();
+  for (uint64_t seed = 1; seed <= 20; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const Demonstration d(turned_scene(), seed, geometry());
+    const auto& starts = d.phase_starts_s();
+    const double slide = starts[static_cast<size_t>(Phase::kSlide)];
+    const double insert = starts[static_cast<size_t>(Phase::kInsert)];
+    const double release = starts[static_cast<size_t>(Phase::kRelease)];
+    double deepest = 0, off_face = 0, off_axis = 0, lowest_hand = INFINITY;
+    for (double t = 0; t <= d.duration_s(); t += 2 * kDt) {
+      const Sample s = d.at(t);
+      const Eigen::Isometry3d p = block_T_peg(s);
+      deepest = std::max(deepest, peg_penetration_m(g, p));
+      if (t >= slide && t < insert) {
+        // Sliding: the bottom face stays on the top face (its four corners at its height).
+        for (int i = 0; i < 4; ++i) off_face = std::max(off_face, std::abs(peg_corners(p)[static_cast<size_t>(i)].z() - g.top_z_m()));
+      }
+      if (t >= insert && t < release) {
+        // Inserting: on the hole's axis and square to it (a zero-clearance fit).
+        off_axis = std::max(off_axis, (p.translation().head<2>() - g.hole_centre_m).norm());
+        off_axis = std::max(off_axis, Eigen::AngleAxisd(p.linear()).angle() * g.peg_length_m);
+      }
+      for (const V& corner : box_corners(s.hand))
+        lowest_hand = std::min(lowest_hand, (s.world_T_block.inverse() * corner).z());
+    }
+    EXPECT_LT(deepest, kPenetrationTolerance);
+    EXPECT_LT(off_face, 1e-9);
+    EXPECT_LT(off_axis, 1e-9);
+    EXPECT_GT(lowest_hand, g.top_z_m()) << "the fingers stay above the block";
+  }
+}
+
+TEST(DemonstrationTest, WhileGraspedTheFingersHoldThePegsUpperPart) {
+  const Demonstration d(turned_scene(), 3, geometry());
+  for (double t = 0; t < d.phase_starts_s().back(); t += 0.05) {
+    const Sample s = d.at(t);
+    const Eigen::Isometry3d peg_T_box = s.world_T_peg.inverse() * s.hand.world_T_box;
+    EXPECT_TRUE(peg_T_box.translation().isApprox(V(0, 0, d.config().grip_height_m), 1e-9)) << t;
+    EXPECT_TRUE(peg_T_box.linear().isIdentity(1e-9)) << t;
+    EXPECT_EQ(s.hand.size_m, d.config().hand_box_size_m);
+  }
+}
+
+// ---- the expected contact-state sequence --------------------------------------------------------
+
+struct ExpectedState {
+  const char* signature;  // libs/contact's DOF classification (see dof_signature)
+  Phase phase;            // the phase the state begins in
+  size_t contacts;        // elements of the relation
+};
+// free; the bottom face on the top face (its four corners, vertex-face); slid over the hole's
+// edge (two corners on the top face, two on the rim edges: singular, with the rim's corners on
+// the peg's bottom edges); over the hole, aligned (the corners exactly on the rim's corners:
+// libs/contact finds no element, so it reads as free); in the hole (walls on the four sides);
+// at the bottom.
+const ExpectedState kExpected[] = {
+    {"T m3 | R m3", Phase::kApproach, 0},
+    {"T m2 d1 | R m1 d2", Phase::kPutDown, 4},
+    {"T m1 tsm1 sd1 | R m1 sd2 singular", Phase::kSlide, 8},
+    {"T m3 | R m3", Phase::kSlide, 0},
+    {"T m1 c2 | R c3", Phase::kInsert, 16},
+    {"T d1 c2 | R c3", Phase::kPush, 20},
+};
+
+void expect_the_thesis_sequence(const std::vector<ContactRun>& runs) {
+  ASSERT_EQ(runs.size(), std::size(kExpected)) << [&] {
+    std::string all;
+    for (const auto& r : runs) all += "\n  " + dof_signature(r) + " (" + std::string(to_string(r.phase)) + ")";
+    return all;
+  }();
+  for (size_t i = 0; i < runs.size(); ++i) {
+    SCOPED_TRACE("state " + std::to_string(i));
+    EXPECT_EQ(dof_signature(runs[i]), kExpected[i].signature);
+    EXPECT_EQ(runs[i].phase, kExpected[i].phase) << to_string(runs[i].phase);
+    EXPECT_EQ(runs[i].relation.contacts.size(), kExpected[i].contacts);
+    EXPECT_GE(runs[i].frames, 3u) << "a state the camera sees, not a flicker";
+  }
+}
+
+TEST(TruthContactSequenceTest, TwentySeedsGoThroughTheThesisStatesInOrder) {
+  for (uint64_t seed = 1; seed <= 20; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const Demonstration d(turned_scene(), seed, geometry());
+    const auto runs = truth_contact_sequence(d, models(), 30.0);
+    expect_the_thesis_sequence(runs);
+    if (runs.size() != std::size(kExpected)) continue;
+    // On the top face: the peg's four bottom corners on it, pushing along its normal.
+    const V up = d.world_T_block().linear() * V::UnitZ();
+    for (const auto& c : runs[1].relation.contacts) {
+      EXPECT_EQ(c.element.type, contact::ContactType::kVertexFace);
+      EXPECT_NEAR(c.element.normal.dot(up), 1.0, 1e-9);
+    }
+    EXPECT_EQ(runs[1].analysis.dofs.translation, (contact::DofCounts{2, 1, 0}));
+    EXPECT_TRUE(runs[2].analysis.singular);
+    EXPECT_EQ(runs[4].analysis.dofs.translation, (contact::DofCounts{1, 0, 2}));
+    EXPECT_EQ(runs[5].analysis.dofs.translation, (contact::DofCounts{0, 1, 2}));
+    // The aligned state is the pause over the hole, and the last state lasts to the end.
+    const Eigen::Isometry3d mouth = block_T_peg(d.at(0.5 * (runs[3].first_s + runs[3].last_s)));
+    EXPECT_LT((mouth.translation() - V(0, 0, geometry().top_z_m())).norm(), 1e-9);
+    EXPECT_NEAR(runs.back().last_s, d.duration_s(), 1.0 / 30.0);
+  }
+}
+
+TEST(TruthContactSequenceTest, AtAThousandFramesASecondNoBriefStateIsMissed) {
+  for (uint64_t seed : {1u, 11u}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const Demonstration d(turned_scene(), seed, geometry());
+    expect_the_thesis_sequence(truth_contact_sequence(d, models(), 1000.0));
+  }
+}
+
+TEST(TruthContactSequenceTest, TheTruthDoesNotDependOnWhereTheBlockStands) {
+  DemonstrationConfig here;  // the block at the world origin, square to the world axes
+  for (uint64_t seed : {3u, 8u}) {
+    const auto a = truth_contact_sequence(Demonstration(here, seed, geometry()), models(), 30.0);
+    const Demonstration turned(turned_scene(), seed, geometry());
+    const auto b = truth_contact_sequence(turned, models(), 30.0);
+    ASSERT_EQ(a.size(), b.size());
+    for (size_t i = 0; i < a.size(); ++i) {
+      EXPECT_EQ(a[i].key, b[i].key);
+      EXPECT_EQ(a[i].first_s, b[i].first_s);
+      EXPECT_EQ(a[i].frames, b[i].frames);
+      ASSERT_EQ(a[i].relation.contacts.size(), b[i].relation.contacts.size());
+      // The elements are in world coordinates: the turned scene's are the others, moved.
+      for (size_t k = 0; k < a[i].relation.contacts.size(); ++k) {
+        const auto& ea = a[i].relation.contacts[k].element;
+        const auto& eb = b[i].relation.contacts[k].element;
+        EXPECT_LT((turned.world_T_block() * ea.point - eb.point).norm(), 1e-12);
+        EXPECT_LT((turned.world_T_block().linear() * ea.normal - eb.normal).norm(), 1e-12);
+      }
+    }
+  }
+}
+
+TEST(TruthContactSequenceTest, RejectsABadFrameRate) {
+  const Demonstration d(DemonstrationConfig{}, 1, geometry());
+  EXPECT_THROW(truth_contact_sequence(d, models(), 0.0), std::invalid_argument);
+  EXPECT_THROW(truth_contact_sequence(d, models(), 30.0, -1e-4), std::invalid_argument);
+}
+
+// ---- seeds ----------------------------------------------------------------------------------------
+
+bool same(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) { return (a.matrix().array() == b.matrix().array()).all(); }
+
+TEST(DemonstrationSeedTest, TheSameSeedGivesIdenticalSamples) {
+  const Demonstration a(turned_scene(), 42, geometry());
+  const Demonstration b(turned_scene(), 42, geometry());
+  ASSERT_EQ(a.duration_s(), b.duration_s());
+  EXPECT_EQ(a.phase_starts_s(), b.phase_starts_s());
+  for (double t = 0; t <= a.duration_s(); t += 0.0137) {
+    const Sample x = a.at(t), y = b.at(t);
+    ASSERT_TRUE(same(x.world_T_peg, y.world_T_peg)) << t;
+    ASSERT_TRUE(same(x.hand.world_T_box, y.hand.world_T_box)) << t;
+    ASSERT_EQ(x.phase, y.phase);
+    ASSERT_EQ(x.grasped, y.grasped);
+  }
+}
+
+TEST(DemonstrationSeedTest, OtherSeedsDifferByMillimetresAndTenthsOfASecond) {
+  std::vector<double> durations, set_down_y, start_x;
+  for (uint64_t seed = 1; seed <= 20; ++seed) {
+    const Demonstration d(turned_scene(), seed, geometry());
+    durations.push_back(d.duration_s());
+    set_down_y.push_back(d.set_down_block_T_peg().translation().y());
+    start_x.push_back(block_T_peg(d.at(0)).translation().x());
+  }
+  auto range = [](const std::vector<double>& v) {
+    const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+    return *hi - *lo;
+  };
+  EXPECT_GT(range(durations), 0.3);
+  EXPECT_LT(range(durations), 0.3 * nominal_duration(DemonstrationTiming{}));
+  EXPECT_GT(range(set_down_y), 0.015);
+  EXPECT_LE(range(set_down_y), 2 * DemonstrationConfig{}.set_down_lateral_range_m);
+  EXPECT_GT(range(start_x), 0.01);
+  EXPECT_LE(range(start_x), 2 * DemonstrationConfig{}.start_position_variation_m + 1e-3);
+
+  // Two seeds side by side: their phases start a few tenths of a second apart, their peg a
+  // few millimetres to centimetres apart, and they end in the same place.
+  const Demonstration a(turned_scene(), 1, geometry());
+  const Demonstration b(turned_scene(), 2, geometry());
+  double phase_gap = 0;
+  for (size_t i = 0; i < kPhaseCount; ++i)
+    phase_gap = std::max(phase_gap, std::abs(a.phase_starts_s()[i] - b.phase_starts_s()[i]));
+  EXPECT_GT(phase_gap, 0.1);
+  EXPECT_LT(phase_gap, 2.0);
+  double apart = 0;
+  for (double t = 0; t <= std::min(a.duration_s(), b.duration_s()); t += 0.01)
+    apart = std::max(apart, (a.at(t).world_T_peg.translation() - b.at(t).world_T_peg.translation()).norm());
+  EXPECT_GT(apart, 0.003);
+  EXPECT_LT((a.at(a.duration_s()).world_T_peg.translation() - b.at(b.duration_s()).world_T_peg.translation()).norm(),
+            1e-9);
+}
+
+// ---- tremor ----------------------------------------------------------------------------------------
+
+TEST(TremorTest, BoundedDeterministicAndSeedDependent) {
+  const Tremor a(9, 3, 8, 12), b(9, 3, 8, 12), c(10, 3, 8, 12);
+  double peak = 0, differ = 0;
+  for (double t = 0; t < 5; t += 1e-3) {
+    for (size_t ch = 0; ch < 3; ++ch) {
+      peak = std::max(peak, std::abs(a.value(ch, t)));
+      ASSERT_EQ(a.value(ch, t), b.value(ch, t));
+      differ = std::max(differ, std::abs(a.value(ch, t) - c.value(ch, t)));
+    }
+  }
+  EXPECT_LE(peak, 1.0);
+  EXPECT_GT(peak, 0.6);
+  EXPECT_GT(differ, 0.5);
+  EXPECT_THROW(Tremor(1, 3, 0, 12), std::invalid_argument);
+  EXPECT_THROW(Tremor(1, 3, 12, 8), std::invalid_argument);
+}
+
+// Fraction of the signal's power (Hann-windowed DFT) within [lo_hz, hi_hz].
+double band_fraction(const std::vector<double>& x, double dt, double lo_hz, double hi_hz) {
+  const size_t n = x.size();
+  double in = 0, all = 0;
+  for (double f = 0.25; f <= 0.5 / dt; f += 0.25) {
+    double re = 0, im = 0;
+    for (size_t i = 0; i < n; ++i) {
+      const double w = 0.5 - 0.5 * std::cos(2 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(n - 1));
+      re += w * x[i] * std::cos(2 * std::numbers::pi * f * static_cast<double>(i) * dt);
+      im += w * x[i] * std::sin(2 * std::numbers::pi * f * static_cast<double>(i) * dt);
+    }
+    const double p = re * re + im * im;
+    all += p;
+    if (f >= lo_hz && f <= hi_hz) in += p;
+  }
+  return in / all;
+}
+
+TEST(TremorTest, TheDemonstrationsTremorIsWithinItsAmplitudeAndBand) {
+  const DemonstrationConfig c = turned_scene();
+  for (uint64_t seed : {1u, 2u, 3u, 4u, 5u}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const Demonstration with(c, seed, geometry());
+    const Demonstration smooth(without_tremor(c), seed, geometry());
+    // While carried (before the hover pause, where it starts to fade) the tremor is free on
+    // every axis: the difference to the smooth motion is the tremor itself.
+    const double end = with.phase_starts_s()[static_cast<size_t>(Phase::kPutDown)] - 0.5;
+    std::vector<double> axis[3];
+    double peak[3] = {0, 0, 0}, turn = 0;
+    for (double t = 0; t < end; t += kDt) {
+      const Eigen::Isometry3d a = block_T_peg(with.at(t));
+      const Eigen::Isometry3d n = smooth.nominal_block_T_peg(t);
+      EXPECT_TRUE(n.isApprox(block_T_peg(smooth.at(t)), 1e-12));
+      const V d = a.translation() - n.translation();
+      for (int i = 0; i < 3; ++i) {
+        axis[i].push_back(d(i));
+        peak[i] = std::max(peak[i], std::abs(d(i)));
+      }
+      turn = std::max(turn, Eigen::AngleAxisd(a.linear() * n.linear().transpose()).angle());
+    }
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_LE(peak[i], c.tremor_peak_m + 1e-12) << "axis " << i;
+      EXPECT_GE(peak[i], 0.4 * c.tremor_peak_m) << "axis " << i;
+      EXPECT_GT(band_fraction(axis[i], kDt, 6.0, 14.0), 0.95) << "axis " << i;
+    }
+    // Physiological tremor: a tenth to three tenths of a millimetre.
+    const double largest = std::max({peak[0], peak[1], peak[2]});
+    EXPECT_GE(largest, 0.1e-3);
+    EXPECT_LE(largest, 0.3e-3);
+    EXPECT_LE(turn, std::sqrt(3.0) * c.tremor_rotation_peak_rad + 1e-12);
+    EXPECT_GT(turn, 0.3 * c.tremor_rotation_peak_rad);
+  }
+}
+
+TEST(TremorTest, InContactTheTremorOnlyMovesTheWayTheContactAllows) {
+  const DemonstrationConfig c = turned_scene();
+  const Demonstration with(c, 6, geometry());
+  const Demonstration smooth(without_tremor(c), 6, geometry());
+  const auto& starts = with.phase_starts_s();
+  // Sliding sideways on the top face: the tremor moves the peg within the face and turns it
+  // about the face's normal, and does move it.
+  double along_face = 0;
+  for (double t = starts[static_cast<size_t>(Phase::kSlide)]; t < starts[static_cast<size_t>(Phase::kSlide)] + 0.5; t += kDt) {
+    const Eigen::Isometry3d a = block_T_peg(with.at(t));
+    const Eigen::Isometry3d n = smooth.nominal_block_T_peg(t);
+    EXPECT_NEAR(a.translation().z(), n.translation().z(), 1e-12);
+    const V axis = Eigen::AngleAxisd(a.linear() * n.linear().transpose()).axis();
+    const double angle = Eigen::AngleAxisd(a.linear() * n.linear().transpose()).angle();
+    if (angle > 1e-9) {
+      EXPECT_NEAR(std::abs(axis.z()), 1.0, 1e-9);
+    }
+    along_face = std::max(along_face, (a.translation() - n.translation()).norm());
+  }
+  EXPECT_GT(along_face, 0.05e-3);
+  // Inserting: only along the hole's axis.
+  for (double t = starts[static_cast<size_t>(Phase::kInsert)]; t < starts[static_cast<size_t>(Phase::kRelease)]; t += kDt) {
+    const Eigen::Isometry3d a = block_T_peg(with.at(t));
+    EXPECT_LT(a.translation().head<2>().norm(), 1e-12);
+    EXPECT_TRUE(a.linear().isIdentity(1e-12));
+  }
+}
+
+}  // namespace
+}  // namespace mitori::world
