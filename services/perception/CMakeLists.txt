@@ -1,7 +1,13 @@
-# Perception (thesis 3.1-3.3): the pure core (OpenCV only inside segmentation.cpp); the DDS node
-# follows.
+# Perception (thesis 3.1-3.3): the pure core (OpenCV only inside segmentation.cpp), then the DDS
+# node (src/).
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc)
 mitori_library(mitori_perception_core ALIAS mitori::perception_core
-  SOURCES core/surface_matcher.cpp core/segmentation.cpp
+  SOURCES core/surface_matcher.cpp core/segmentation.cpp core/object_tracker.cpp
   PUBLIC mitori::contact
   PRIVATE opencv_core opencv_imgproc)
+
+# The service: depth_frames in, object_poses out.
+add_executable(mitori-perception src/main.cpp src/perception_node.cpp)
+target_link_libraries(mitori-perception PRIVATE mitori::perception_core mitori::depth_camera_core mitori::runtime)
+mitori_target_defaults(mitori-perception)
+install(TARGETS mitori-perception RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -95,6 +95,7 @@ void DepthCameraNode::on_truth(const mitori_sim_WorldTruth& t) {
       s.peg_in_view = o.in_view;
     } else if (id == "holed_block") {
       s.block = idl::from_idl(o.world_T_object);
+      s.block_in_view = o.in_view;
     }
   }
   if (idl::pose_problem(t.world_T_occluder)) {
@@ -120,7 +121,7 @@ void DepthCameraNode::tick(std::chrono::steady_clock::time_point) {
     s = scene_;
   }
   if (!s.known) return;  // nothing to see before the world says what there is
-  renderer_.set_visible(block_id_, true);
+  renderer_.set_visible(block_id_, s.block_in_view);
   renderer_.set_pose(block_id_, s.block);
   renderer_.set_visible(peg_id_, s.peg_in_view);
   if (s.peg_in_view) renderer_.set_pose(peg_id_, s.peg);

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "mitori/depth_camera/cell.hpp"
 #include "mitori/depth_camera/depth_renderer.hpp"
 #include "mitori/depth_camera/stereo_noise.hpp"
 #include "mitori/mesh/reader.hpp"
@@ -26,8 +27,8 @@ struct DepthCameraConfig {
   uint32_t width = 280;               // thesis sensor: 280 x 200, up to 640 x 480
   uint32_t height = 200;
   double horizontal_fov_rad = 0.7;
-  Eigen::Vector3d eye_m{0.0, -0.42, 0.62};     // camera centre, world
-  Eigen::Vector3d target_m{0.0, 0.0, 0.04};    // what it looks at
+  Eigen::Vector3d eye_m = kDefaultEye;         // camera centre, world
+  Eigen::Vector3d target_m = kDefaultTarget;   // what it looks at
   StereoNoiseConfig noise;
   uint64_t seed = 1;
 
@@ -48,7 +49,7 @@ class DepthCameraNode final : public runtime::Service {
     bool known = false;
     Eigen::Isometry3d peg, block, occluder;
     Eigen::Vector3d occluder_size = Eigen::Vector3d::Zero();
-    bool peg_in_view = false, occluder_in_view = false;
+    bool peg_in_view = false, block_in_view = false, occluder_in_view = false;
   };
   void on_truth(const mitori_sim_WorldTruth& truth);
 

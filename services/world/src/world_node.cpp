@@ -30,6 +30,7 @@ WorldConfig WorldConfig::from(runtime::ConfigMap& m) {
   c.models_dir = m.text("models_dir", "", 4096);
   c.seed = static_cast<uint64_t>(m.integer("seed", 1, 0, INT64_MAX));
   c.rate_hz = m.number("rate_hz", c.rate_hz, 1.0, 1000.0);
+  c.empty_scene_s = m.number("empty_scene_s", c.empty_scene_s, 0.0, 60.0);
   c.lead_in_s = m.number("lead_in_s", c.lead_in_s, 0.0, 60.0);
   c.time_scale = m.number("time_scale", c.time_scale, 0.01, 100.0);
   c.demonstration.block_position_m.x() = m.number("block_x_m", c.demonstration.block_position_m.x(), -10, 10);
@@ -60,8 +61,10 @@ void WorldNode::configure(runtime::Context& ctx) {
   log_ = &ctx.log;
   truth_writer_.emplace(ctx.participant, "world_truth");
   event_writer_.emplace(ctx.participant, "demonstration_events");
-  ctx.log.info("demonstration seed {}: {:.1f} s after a {:.1f} s lead-in, truth at {} Hz (time x{})", config_.seed,
-               demonstration_.duration_s(), config_.lead_in_s, config_.rate_hz, config_.time_scale);
+  ctx.log.info("demonstration seed {}: {:.1f} s after {:.1f} s of empty table and {:.1f} s of the block alone, "
+               "truth at {} Hz (time x{})",
+               config_.seed, demonstration_.duration_s(), config_.empty_scene_s, config_.lead_in_s, config_.rate_hz,
+               config_.time_scale);
 }
 
 void WorldNode::activate() { started_ = std::chrono::steady_clock::now(); }
@@ -82,7 +85,9 @@ void WorldNode::publish_event(mitori_sim_DemonstrationEventKind kind) {
 }
 
 void WorldNode::tick(std::chrono::steady_clock::time_point now) {
-  const double t = std::chrono::duration<double>(now - started_).count() * config_.time_scale - config_.lead_in_s;
+  const double since_start = std::chrono::duration<double>(now - started_).count() * config_.time_scale;
+  const bool empty_table = since_start < config_.empty_scene_s;
+  const double t = since_start - config_.empty_scene_s - config_.lead_in_s;
   const Sample s = demonstration_.at(std::max(0.0, t));
   const bool waiting = t < 0.0;
   const bool done = t > demonstration_.duration_s();
@@ -103,7 +108,7 @@ void WorldNode::tick(std::chrono::steady_clock::time_point now) {
   objects_[0].in_view = !waiting;
   objects_[1].world_T_object = idl::to_idl(s.world_T_block);
   objects_[1].grasped = false;
-  objects_[1].in_view = true;
+  objects_[1].in_view = !empty_table;
   truth_.world_T_occluder = idl::to_idl(s.hand.world_T_box);
   truth_.occluder_size_m = idl::to_idl(s.hand.size_m);
   truth_.occluder_in_view = !waiting && !done;

@@ -1,8 +1,9 @@
 // The world service (simulation): owns the truth of the thesis's peg-in-hole scene and plays a
 // person's demonstration, publishing the true poses on world_truth (simulation topic: only the
 // simulated sensors and scoring read it) and telling demonstration_events when the
-// demonstration starts and ends. A lead-in with only the holed block in view comes first, as a
-// person walks up to the table.
+// demonstration starts and ends. Two lead-ins come first: the empty table (perception learns its
+// background), then the holed block alone (perception learns what stays), as when a person
+// sets the block down and walks up to the table.
 #pragma once
 
 #include <filesystem>
@@ -22,7 +23,8 @@ struct WorldConfig {
   std::filesystem::path models_dir;   // empty: the installed or source tree's models/
   uint64_t seed = 1;
   double rate_hz = 60.0;              // truth samples per second
-  double lead_in_s = 2.5;             // only the block in view (perception learns the scene)
+  double empty_scene_s = 1.0;         // nothing on the table
+  double lead_in_s = 2.5;             // then only the block in view
   double time_scale = 1.0;            // 2: the demonstration runs twice as fast as real time
   DemonstrationConfig demonstration;
 

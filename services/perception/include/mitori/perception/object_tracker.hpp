@@ -1,0 +1,49 @@
+// One CAD model followed through depth frames (thesis 3.3): found globally on the first frame
+// it is seen in (a search over orientations from the points' centroid, each refined by the
+// weighted matcher, the best fit kept), then tracked from its last pose, and found again when
+// the fit fails (too few inliers, too large an error). Pure: Eigen and libs/contact.
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "mitori/contact/polyhedron.hpp"
+#include "mitori/perception/surface_matcher.hpp"
+
+namespace mitori::perception {
+
+struct TrackerOptions {
+  MatchOptions match;
+  int min_points = 60;             // fewer points of the object: not seen in this frame
+  int min_inliers = 40;
+  double max_fit_error_m = 0.003;  // worse: lost, search again next frame
+  // The global search: rotations about the vertical through the centroid in these steps,
+  // combined with these tilts (radians) about two horizontal axes.
+  double yaw_step_rad = 0.2618;    // 15 degrees
+  std::vector<double> tilts_rad = {0.0};
+  bool stands_on_table = false;    // the environment object: its bottom at z = 0
+};
+
+class ObjectTracker {
+ public:
+  ObjectTracker(contact::Polyhedron model, TrackerOptions options);
+
+  // The object's pose from this frame's points (world), or nothing when it is not seen well.
+  std::optional<MatchResult> update(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& camera);
+
+  bool tracking() const { return last_.has_value(); }
+  void reset() { last_.reset(); }
+  uint64_t searches() const { return searches_; }
+
+ private:
+  MatchResult search(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& camera) const;
+  bool good(const MatchResult& r) const;
+
+  contact::Polyhedron model_;
+  TrackerOptions options_;
+  double model_centre_height_m_ = 0;  // of the model's vertices above its origin
+  std::optional<Eigen::Isometry3d> last_;
+  uint64_t searches_ = 0;
+};
+
+}  // namespace mitori::perception

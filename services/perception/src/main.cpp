@@ -1,0 +1,11 @@
+// mitori-perception: object poses from depth frames by weighted 3D template matching.
+#include "mitori/runtime/runner.hpp"
+#include "perception_node.hpp"
+
+int main(int argc, char** argv) {
+  using namespace mitori;
+  return runtime::run(argc, argv, {"perception", "Object poses from depth frames (background subtraction, segmentation, weighted ICP)"},
+                      [](runtime::ConfigMap& config) {
+                        return std::make_unique<perception::PerceptionNode>(perception::PerceptionConfig::from(config));
+                      });
+}

@@ -1,0 +1,71 @@
+// The perception service (thesis 3.1-3.3): from each depth frame, the pixels of the parts
+// (background subtraction of the empty scene), split into the grasped and the environment
+// object by each pixel's depth history, back-projected into the world, and each object's pose
+// by weighted template matching of its CAD model, found globally once and then tracked.
+// Publishes both objects' poses, with fit error and inliers, on object_poses for every frame.
+//
+// Config (YAML, every key optional):
+//   camera_id: camera0            frames of other cameras are ignored
+//   grasped_object: peg           model file <models_dir>/<name>.off
+//   environment_object: holed_block
+//   models_dir: ""                default: the installed or source tree's models/
+//   eye_x/_y/_z, target_x/_y/_z   the camera's calibration (default: the thesis cell's)
+//   background_frames: 10         frames of the empty table learnt as background
+//   point_stride: 2               every n-th pixel in u and v becomes a point
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mitori/mesh/reader.hpp"
+#include "mitori/mesh/writer.hpp"
+#include "mitori/perception/object_tracker.hpp"
+#include "mitori/perception/segmentation.hpp"
+#include "mitori/runtime/config.hpp"
+#include "mitori/runtime/service.hpp"
+
+namespace mitori::perception {
+
+struct PerceptionConfig {
+  std::string camera_id = "camera0";
+  std::string grasped_object = "peg";
+  std::string environment_object = "holed_block";
+  std::string models_dir;
+  Eigen::Vector3d eye_m, target_m;
+  int background_frames = 10;
+  int point_stride = 2;
+  SegmentationConfig segmentation;
+
+  static PerceptionConfig from(runtime::ConfigMap& map);
+};
+
+class PerceptionNode final : public runtime::Service {
+ public:
+  explicit PerceptionNode(PerceptionConfig config);
+
+  void configure(runtime::Context& ctx) override;
+  runtime::ServiceHealth health() const override;
+
+ private:
+  void on_frame(const mitori_sensing_DepthFrame& frame);
+  std::optional<std::string> frame_problem(const mitori_sensing_DepthFrame& frame) const;
+  void publish(const mitori_sensing_DepthFrame& frame, const std::string& object, mitori_perception_ObjectRole role,
+               const MatchResult& fit);
+
+  PerceptionConfig config_;
+  Eigen::Isometry3d world_T_camera_;
+  ObjectTracker grasped_;
+  ObjectTracker environment_;
+  std::unique_ptr<Segmenter> segmenter_;
+  int background_seen_ = 0;
+  std::vector<PixelClass> classes_;
+  std::optional<mesh::Reader<mitori_sensing_DepthFrame>> reader_;
+  std::optional<mesh::Writer<mitori_perception_ObjectPose>> writer_;
+  spdlog::logger* log_ = nullptr;
+  uint64_t frames_ = 0, rejected_ = 0, grasped_poses_ = 0, environment_poses_ = 0;
+  double last_ms_ = 0;
+};
+
+}  // namespace mitori::perception
