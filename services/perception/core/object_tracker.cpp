@@ -5,13 +5,14 @@
 namespace mitori::perception {
 
 ObjectTracker::ObjectTracker(contact::Polyhedron model, TrackerOptions options)
-    : model_(std::move(model)), options_(std::move(options)) {
-  double lo = 1e9, hi = -1e9;
-  for (const auto& v : model_.vertices) {
-    lo = std::min(lo, v.z());
-    hi = std::max(hi, v.z());
-  }
-  model_centre_height_m_ = (lo + hi) / 2;
+    : model_(std::move(model)), options_(std::move(options)) {}
+
+MatchResult ObjectTracker::refine(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& camera,
+                                  const Eigen::Isometry3d& start) const {
+  const MatchResult coarse = match_surface(model_, points, start, camera, options_.match);
+  MatchOptions fine = options_.match;
+  fine.max_scale_m = options_.fine_max_scale_m;
+  return match_surface(model_, points, coarse.world_T_model, camera, fine);
 }
 
 bool ObjectTracker::good(const MatchResult& r) const {
@@ -19,14 +20,25 @@ bool ObjectTracker::good(const MatchResult& r) const {
 }
 
 MatchResult ObjectTracker::search(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& camera) const {
+  // Where the model's origin (the centre of its bottom face) starts. A part on the table: at
+  // the centroid, on the table. A grasped part: under the lowest points of its blob, because
+  // the fingers hold it from above and the lowest points are the part's own.
+  std::vector<double> heights;
+  heights.reserve(points.size());
+  for (const auto& p : points) heights.push_back(p.z());
+  std::nth_element(heights.begin(), heights.begin() + static_cast<std::ptrdiff_t>(heights.size() / 20), heights.end());
+  const double low_z = heights[heights.size() / 20];
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  for (const auto& p : points) centroid += p;
-  centroid /= static_cast<double>(points.size());
-  // The visible surface lies toward the camera from the centre: start from the centroid
-  // pushed away from the camera a little, at the model's mid-height.
+  int counted = 0;
+  for (const auto& p : points)
+    if (options_.stands_on_table || p.z() < low_z + options_.low_band_m) {
+      centroid += p;
+      ++counted;
+    }
+  centroid /= std::max(1, counted);
+  // The visible surface lies toward the camera from the axis: start a little behind it.
   Eigen::Vector3d start = centroid + (centroid - camera).normalized() * 0.01;
-  start.z() -= model_centre_height_m_;
-  if (options_.stands_on_table) start.z() = 0.0;
+  start.z() = options_.stands_on_table ? 0.0 : low_z;
   MatchResult best;
   best.fit_error_m = 1e9;
   for (double yaw = 0.0; yaw < M_PI / 2 - 1e-9; yaw += options_.yaw_step_rad)  // the models' 90-degree symmetry
@@ -40,8 +52,7 @@ MatchResult ObjectTracker::search(const std::vector<Eigen::Vector3d>& points, co
         initial.translation() = start;
         MatchOptions coarse = options_.match;
         coarse.max_distance_m = std::max(coarse.max_distance_m, 0.05);  // the start may be off by centimetres
-        MatchResult r = match_surface(model_, points, initial, camera, coarse);
-        r = match_surface(model_, points, r.world_T_model, camera, options_.match);
+        const MatchResult r = refine(points, camera, match_surface(model_, points, initial, camera, coarse).world_T_model);
         const bool better = r.inliers > best.inliers * 11 / 10 ||
                             (r.inliers * 11 / 10 >= best.inliers && r.fit_error_m < best.fit_error_m);
         if (better) best = r;
@@ -56,7 +67,11 @@ std::optional<MatchResult> ObjectTracker::update(const std::vector<Eigen::Vector
     return std::nullopt;
   }
   if (last_) {
-    const MatchResult r = match_surface(model_, points, *last_, camera, options_.match);
+    // Tracking: the fine stage alone, so that the fingers cannot drag the fit off the part;
+    // a move too large for it (fast carrying) fails the check and is searched for instead.
+    MatchOptions fine = options_.match;
+    fine.max_scale_m = options_.fine_max_scale_m;
+    const MatchResult r = match_surface(model_, points, *last_, camera, fine);
     if (good(r)) {
       last_ = r.world_T_model;
       return r;

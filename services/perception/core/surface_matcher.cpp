@@ -131,7 +131,7 @@ MatchResult match_surface(const contact::Polyhedron& model, const std::vector<V>
     magnitudes.reserve(pairs.size());
     for (const auto& c : pairs) magnitudes.push_back(std::abs(c.residual));
     // 1.4826 MAD: the standard deviation of Gaussian residuals.
-    const double scale = std::max(options.min_scale_m, 1.4826 * median(magnitudes));
+    const double scale = std::clamp(1.4826 * median(magnitudes), options.min_scale_m, options.max_scale_m);
     const V centre = result.world_T_model.translation();
     Eigen::Matrix<double, 6, 6> normal = Eigen::Matrix<double, 6, 6>::Zero();
     Eigen::Matrix<double, 6, 1> rhs = Eigen::Matrix<double, 6, 1>::Zero();
@@ -159,7 +159,7 @@ MatchResult match_surface(const contact::Polyhedron& model, const std::vector<V>
   const auto pairs = correspond(model, points, result.world_T_model, camera, options.max_distance_m);
   std::vector<double> magnitudes;
   for (const auto& c : pairs) magnitudes.push_back(std::abs(c.residual));
-  const double scale = std::max(options.min_scale_m, 1.4826 * median(magnitudes));
+  const double scale = std::clamp(1.4826 * median(magnitudes), options.min_scale_m, options.max_scale_m);
   double sum = 0.0;
   for (const auto& c : pairs)
     if (tukey_weight(c.residual, options.tukey_c * scale) > 0.0) {

@@ -13,7 +13,8 @@
 namespace mitori::perception {
 
 struct TrackerOptions {
-  MatchOptions match;
+  MatchOptions match;               // the coarse stage (from the last pose or a search start)
+  double fine_max_scale_m = 0.001;  // the fine stage after it: the sensor noise, not the fingers
   int min_points = 60;             // fewer points of the object: not seen in this frame
   int min_inliers = 40;
   double max_fit_error_m = 0.003;  // worse: lost, search again next frame
@@ -22,6 +23,7 @@ struct TrackerOptions {
   double yaw_step_rad = 0.2618;    // 15 degrees
   std::vector<double> tilts_rad = {0.0};
   bool stands_on_table = false;    // the environment object: its bottom at z = 0
+  double low_band_m = 0.02;        // a grasped part's search starts under its lowest points
 };
 
 class ObjectTracker {
@@ -38,10 +40,12 @@ class ObjectTracker {
  private:
   MatchResult search(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& camera) const;
   bool good(const MatchResult& r) const;
+  // The coarse match from `start`, then the fine one with the sensor-sized robust scale.
+  MatchResult refine(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& camera,
+                     const Eigen::Isometry3d& start) const;
 
   contact::Polyhedron model_;
   TrackerOptions options_;
-  double model_centre_height_m_ = 0;  // of the model's vertices above its origin
   std::optional<Eigen::Isometry3d> last_;
   uint64_t searches_ = 0;
 };

@@ -9,6 +9,7 @@
 
 #include <Eigen/Geometry>
 
+#include <limits>
 #include <vector>
 
 #include "mitori/contact/polyhedron.hpp"
@@ -18,7 +19,11 @@ namespace mitori::perception {
 struct MatchOptions {
   int max_iterations = 30;
   double step_tolerance = 1e-7;     // |q| (m and rad) below which the pose stands
-  double min_scale_m = 0.0005;      // the robust scale never goes below the sensor's noise
+  double min_scale_m = 0.0005;      // the robust scale never goes below the sensor's noise ...
+  // ... nor above this: close to the answer, points further off than a few sensor sigmas (the
+  // fingers around the peg, 3-10 mm off its faces) are not the model, however many they are.
+  // Infinite for a coarse start far from the answer, where every residual is large.
+  double max_scale_m = std::numeric_limits<double>::infinity();
   double tukey_c = 4.685;           // Tukey's constant, in robust scales
   double max_distance_m = 0.02;     // points farther than this from the model are ignored
 };
