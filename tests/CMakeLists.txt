@@ -135,3 +135,11 @@ mitori_add_test(world_unit_test LABEL unit
   SOURCES unit/world_test.cpp
   LIBS mitori::world_core)
 target_compile_definitions(world_unit_test PRIVATE MITORI_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+
+# The observation services as processes (world, depth camera, perception, task recognition).
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+mitori_add_test(observation_system_test LABEL system TIMEOUT 180
+  SOURCES system/observation_test.cpp
+  LIBS mitori::mesh Eigen3::Eigen)
+target_compile_definitions(observation_system_test PRIVATE MITORI_CLI_BIN="$<TARGET_FILE:mitori>")
+add_dependencies(observation_system_test mitori mitori-world mitori-depth-camera mitori-perception mitori-task-recognition)

@@ -121,6 +121,10 @@ TEST(PoseCorrection, APegOnTheTopFaceIsPutBackOnItAndKeepsItsFreeMotion) {
     const Eigen::Isometry3d block_T_corrected = world_T_block().inverse() * result.world_T_grasped;
     EXPECT_NEAR(block_T_corrected.translation().z(), block_T_true.translation().z(), 1e-9);
     EXPECT_NEAR(block_T_corrected.linear().col(2).dot(V::UnitZ()), 1.0, 1e-12);
+    // Straightening the tilt turns the peg about its contacts: the centre of its bottom face
+    // (on the top face) moves along the face by the tilt's second-order amount only.
+    const Eigen::Isometry3d block_T_measured = world_T_block().inverse() * measured;
+    EXPECT_LT((block_T_corrected.translation() - block_T_measured.translation()).head<2>().norm(), 0.0005) << trial;
   }
 }
 

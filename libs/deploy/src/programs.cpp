@@ -10,6 +10,10 @@ const std::map<std::string, std::string>& known_programs() {
   static const std::map<std::string, std::string> programs = {
       {"frame_source", "mitori-frame-source"},
       {"frame_monitor", "mitori-frame-monitor"},
+      {"world", "mitori-world"},
+      {"depth_camera", "mitori-depth-camera"},
+      {"perception", "mitori-perception"},
+      {"task_recognition", "mitori-task-recognition"},
   };
   return programs;
 }

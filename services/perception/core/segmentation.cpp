@@ -56,6 +56,13 @@ void Segmenter::finish_background() {
   background_frames_.shrink_to_fit();
 }
 
+bool Segmenter::set_background(std::vector<uint16_t> background) {
+  if (background.size() != static_cast<size_t>(width_) * static_cast<size_t>(height_)) return false;
+  background_ = std::move(background);
+  background_frames_.clear();
+  return true;
+}
+
 namespace {
 
 // Drops connected regions of `mask` smaller than `min_pixels`, after an opening.

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <fstream>
 
 #include "mitori/depth_camera/camera.hpp"
 #include "mitori/depth_camera/cell.hpp"
@@ -46,6 +47,8 @@ PerceptionConfig PerceptionConfig::from(runtime::ConfigMap& m) {
   c.target_m = vec(m, "target", depth_camera::kDefaultTarget);
   c.background_frames = static_cast<int>(m.integer("background_frames", c.background_frames, 1, 1000));
   c.point_stride = static_cast<int>(m.integer("point_stride", c.point_stride, 1, 16));
+  c.background_file = m.text("background_file", "-", 4096);
+  if (c.background_file == "-") c.background_file.clear();
   return c;
 }
 
@@ -96,12 +99,14 @@ void PerceptionNode::on_frame(const mitori_sensing_DepthFrame& f) {
     background_seen_ = 0;
     grasped_.reset();
     environment_.reset();
+    if (load_background()) log_->info("background of {}x{} from {}", w, h, config_.background_file);
   }
   if (!segmenter_->has_background()) {
     segmenter_->add_background_frame(depth);
     if (++background_seen_ >= config_.background_frames) {
       segmenter_->finish_background();
       log_->info("background learnt from {} frames", background_seen_);
+      save_background();
     }
     return;
   }
@@ -126,6 +131,33 @@ void PerceptionNode::on_frame(const mitori_sensing_DepthFrame& f) {
       ++grasped_poses_;
     }
   last_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+// The file: width and height as two uint32, then the depths (uint16, row-major), host order.
+void PerceptionNode::save_background() const {
+  if (config_.background_file.empty()) return;
+  std::ofstream out(config_.background_file, std::ios::binary | std::ios::trunc);
+  const uint32_t size[2] = {static_cast<uint32_t>(segmenter_->width()), static_cast<uint32_t>(segmenter_->height())};
+  out.write(reinterpret_cast<const char*>(size), sizeof size);
+  const auto& bg = segmenter_->background();
+  out.write(reinterpret_cast<const char*>(bg.data()), static_cast<std::streamsize>(bg.size() * sizeof(uint16_t)));
+  if (!out) log_->warn("could not write the background to {}", config_.background_file);
+}
+
+bool PerceptionNode::load_background() {
+  if (config_.background_file.empty()) return false;
+  std::ifstream in(config_.background_file, std::ios::binary);
+  uint32_t size[2] = {0, 0};
+  if (!in.read(reinterpret_cast<char*>(size), sizeof size)) return false;
+  if (size[0] != static_cast<uint32_t>(segmenter_->width()) || size[1] != static_cast<uint32_t>(segmenter_->height())) {
+    log_->warn("{} holds a {}x{} background, not {}x{}: learning a new one", config_.background_file, size[0], size[1],
+               segmenter_->width(), segmenter_->height());
+    return false;
+  }
+  std::vector<uint16_t> bg(static_cast<size_t>(size[0]) * size[1]);
+  if (!in.read(reinterpret_cast<char*>(bg.data()), static_cast<std::streamsize>(bg.size() * sizeof(uint16_t))))
+    return false;
+  return segmenter_->set_background(std::move(bg));
 }
 
 void PerceptionNode::publish(const mitori_sensing_DepthFrame& f, const std::string& object,

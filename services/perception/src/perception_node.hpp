@@ -11,6 +11,8 @@
 //   models_dir: ""                default: the installed or source tree's models/
 //   eye_x/_y/_z, target_x/_y/_z   the camera's calibration (default: the thesis cell's)
 //   background_frames: 10         frames of the empty table learnt as background
+//   background_file: PATH         (default: none) where the learnt background is kept, so a restarted
+//                                 perception (the empty table long gone) can go on
 //   point_stride: 2               every n-th pixel in u and v becomes a point
 #pragma once
 
@@ -35,6 +37,7 @@ struct PerceptionConfig {
   std::string models_dir;
   Eigen::Vector3d eye_m, target_m;
   int background_frames = 10;
+  std::string background_file;
   int point_stride = 2;
   SegmentationConfig segmentation;
 
@@ -50,6 +53,8 @@ class PerceptionNode final : public runtime::Service {
 
  private:
   void on_frame(const mitori_sensing_DepthFrame& frame);
+  void save_background() const;
+  bool load_background();
   std::optional<std::string> frame_problem(const mitori_sensing_DepthFrame& frame) const;
   void publish(const mitori_sensing_DepthFrame& frame, const std::string& object, mitori_perception_ObjectRole role,
                const MatchResult& fit);

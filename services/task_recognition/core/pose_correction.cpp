@@ -42,19 +42,19 @@ Line edge_line(const Polyhedron& model, int edge, const Eigen::Isometry3d& pose)
 
 // Vertex v of the grasped object on face (n, f) of the environment (eq. 3.3):
 //   e = n . (R v + T - f)  ->  de/dT = n,  de/dr = v x n.
-ContactResidual vertex_on_face(const V& v, const Plane& face) {
+ContactResidual vertex_on_face(const V& v, const Plane& face, const V& pivot) {
   ContactResidual r;
   r.value = face.normal.dot(v - face.point);
-  r.row << face.normal.transpose(), v.cross(face.normal).transpose();
+  r.row << face.normal.transpose(), (v - pivot).cross(face.normal).transpose();
   return r;
 }
 
 // Vertex u of the environment on face (n, p) of the grasped object (eq. 3.5):
 //   e = R n . (u - R p - T)  ->  de/dT = -n,  de/dr = n x u.
-ContactResidual face_on_vertex(const Plane& face, const V& u) {
+ContactResidual face_on_vertex(const Plane& face, const V& u, const V& pivot) {
   ContactResidual r;
   r.value = face.normal.dot(u - face.point);
-  r.row << -face.normal.transpose(), face.normal.cross(u).transpose();
+  r.row << -face.normal.transpose(), face.normal.cross(u - pivot).transpose();
   return r;
 }
 
@@ -63,7 +63,7 @@ ContactResidual face_on_vertex(const Plane& face, const V& u) {
 //   e = m . (p2 - R p1 - T),
 // where m turns with e1. With g = (I - m m^T)(p2 - p1):
 //   de/dT = -m,  de/dr = ((g . e1) e2 - (e1 . e2) g) / |e1 x e2| - p1 x m.
-ContactResidual edge_on_edge(const Line& grasped, const Line& environment) {
+ContactResidual edge_on_edge(const Line& grasped, const Line& environment, const V& pivot) {
   const V w = grasped.direction.cross(environment.direction);
   const double length = w.norm();
   if (length < 1e-12) throw std::invalid_argument("edge-edge contact between parallel edges");
@@ -73,18 +73,33 @@ ContactResidual edge_on_edge(const Line& grasped, const Line& environment) {
   ContactResidual r;
   r.value = m.dot(d);
   const V by_r = (g.dot(grasped.direction) * environment.direction - grasped.direction.dot(environment.direction) * g) / length -
-                 grasped.point.cross(m);
+                 (grasped.point - pivot).cross(m);
   r.row << -m.transpose(), by_r.transpose();
   return r;
 }
 
-// Applies q = [T; r] in world coordinates: x -> R(r) x + T.
-Eigen::Isometry3d moved(const Eigen::Isometry3d& pose, const Eigen::Matrix<double, 6, 1>& q) {
+// Applies q = [T; r] about `pivot`: x -> R(r) (x - pivot) + pivot + T.
+Eigen::Isometry3d moved(const Eigen::Isometry3d& pose, const Eigen::Matrix<double, 6, 1>& q, const V& pivot) {
   Eigen::Isometry3d step = Eigen::Isometry3d::Identity();
   const V r = q.tail<3>();
   if (r.norm() > 0.0) step.linear() = Eigen::AngleAxisd(r.norm(), r.normalized()).toRotationMatrix();
-  step.translation() = q.head<3>();
+  step.translation() = pivot - step.linear() * pivot + q.head<3>();
   return step * pose;
+}
+
+// Where a contact is at the measured pose (not where detection found it, which may have been
+// another pose): the grasped vertex, the environment vertex, or the grasped edge's middle.
+V contact_point(const DetectedContact& c, const Polyhedron& grasped, const Eigen::Isometry3d& pose,
+                const Polyhedron& environment, const Eigen::Isometry3d& world_T_environment) {
+  switch (c.element.type) {
+    case ContactType::kVertexFace: return vertex(grasped, c.grasped_feature, pose);
+    case ContactType::kFaceVertex: return vertex(environment, c.environment_feature, world_T_environment);
+    case ContactType::kEdgeEdge: {
+      const Line l = edge_line(grasped, c.grasped_feature, pose);
+      return l.point + 0.5 * l.direction;
+    }
+  }
+  return c.element.point;
 }
 
 // The elements that take part: every non-singular one, and per singular group the one
@@ -118,17 +133,17 @@ double rms(const std::vector<ContactResidual>& residuals) {
 
 ContactResidual contact_residual(const DetectedContact& c, const Polyhedron& grasped,
                                  const Eigen::Isometry3d& world_T_grasped, const Polyhedron& environment,
-                                 const Eigen::Isometry3d& world_T_environment) {
+                                 const Eigen::Isometry3d& world_T_environment, const V& pivot) {
   switch (c.element.type) {
     case ContactType::kVertexFace:
       return vertex_on_face(vertex(grasped, c.grasped_feature, world_T_grasped),
-                            face_plane(environment, c.environment_feature, world_T_environment));
+                            face_plane(environment, c.environment_feature, world_T_environment), pivot);
     case ContactType::kFaceVertex:
       return face_on_vertex(face_plane(grasped, c.grasped_feature, world_T_grasped),
-                            vertex(environment, c.environment_feature, world_T_environment));
+                            vertex(environment, c.environment_feature, world_T_environment), pivot);
     case ContactType::kEdgeEdge:
       return edge_on_edge(edge_line(grasped, c.grasped_feature, world_T_grasped),
-                          edge_line(environment, c.environment_feature, world_T_environment));
+                          edge_line(environment, c.environment_feature, world_T_environment), pivot);
   }
   throw std::invalid_argument("unknown contact type");
 }
@@ -139,10 +154,14 @@ PoseCorrection correct_pose(const contact::ContactRelation& relation, const Poly
   PoseCorrection out;
   out.world_T_grasped = measured;
   const auto active = active_contacts(relation, grasped, measured, environment, world_T_environment);
+  V pivot = V::Zero();
+  for (const auto* c : active) pivot += contact_point(*c, grasped, measured, environment, world_T_environment);
+  if (!active.empty()) pivot /= static_cast<double>(active.size());
   auto residuals_at = [&](const Eigen::Isometry3d& pose) {
     std::vector<ContactResidual> rs;
     rs.reserve(active.size());
-    for (const auto* c : active) rs.push_back(contact_residual(*c, grasped, pose, environment, world_T_environment));
+    for (const auto* c : active)
+      rs.push_back(contact_residual(*c, grasped, pose, environment, world_T_environment, pivot));
     return rs;
   };
   auto residuals = residuals_at(measured);
@@ -164,7 +183,9 @@ PoseCorrection correct_pose(const contact::ContactRelation& relation, const Poly
     svd.setThreshold(options.singular_value_ratio);
     out.rank = static_cast<int>(svd.rank());
     const Eigen::Matrix<double, 6, 1> q = svd.solve(-values);
-    out.world_T_grasped = moved(out.world_T_grasped, q);
+    out.world_T_grasped = moved(out.world_T_grasped, q, pivot);
+    // The pivot moves with the object, so that every step turns about the same contacts.
+    pivot += q.head<3>();
     residuals = residuals_at(out.world_T_grasped);
     if (q.norm() < options.step_tolerance) {
       out.converged = true;

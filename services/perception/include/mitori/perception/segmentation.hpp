@@ -50,6 +50,10 @@ class Segmenter {
   void add_background_frame(std::span<const uint16_t> depth_mm);
   void finish_background();
   bool has_background() const { return !background_.empty(); }
+  // The learnt background, to keep across restarts (the empty table is not seen again), and
+  // putting it back; false when the size does not match this segmenter's.
+  const std::vector<uint16_t>& background() const { return background_; }
+  bool set_background(std::vector<uint16_t> background);
 
   // Classifies one frame into `out` (width x height) and updates each pixel's history.
   SegmentationCounts classify(std::span<const uint16_t> depth_mm, std::span<PixelClass> out);

@@ -29,8 +29,10 @@ struct PoseCorrection {
 };
 
 // One contact element as a residual of the grasped object's pose: what must be zero, and its
-// derivative with respect to q = [T; r] (a translation T and a rotation vector r applied in
-// world coordinates, eq. 3.1 for small angles).
+// derivative with respect to q = [T; r]: a translation T and a rotation vector r about the
+// point `pivot` (world coordinates), x -> R (x - pivot) + pivot + T (eq. 3.1 for small angles).
+// The correction turns the object about its contacts' centroid, so that straightening a tilt
+// does not also carry it sideways, along directions no contact constrains.
 struct ContactResidual {
   double value = 0.0;
   Eigen::Matrix<double, 1, 6> row = Eigen::Matrix<double, 1, 6>::Zero();
@@ -41,7 +43,8 @@ struct ContactResidual {
 ContactResidual contact_residual(const contact::DetectedContact& contact, const contact::Polyhedron& grasped,
                                  const Eigen::Isometry3d& world_T_grasped,
                                  const contact::Polyhedron& environment,
-                                 const Eigen::Isometry3d& world_T_environment);
+                                 const Eigen::Isometry3d& world_T_environment,
+                                 const Eigen::Vector3d& pivot = Eigen::Vector3d::Zero());
 
 // Corrects the measured pose so that `relation` holds. A singular contact (a vertex on a
 // vertex or an edge) is a choice of alternatives: of each singular group only the element that

@@ -1,0 +1,13 @@
+# mitori-world configuration: every field, with its default.
+world_id: sim                  # key of world_truth
+# models_dir: /path/to/models   # default: the installed or source tree's models/
+seed: 1                        # of the demonstration (start pose, timing, tremor)
+rate_hz: 60                    # truth samples per second
+empty_scene_s: 1.0             # the empty table first (perception learns its background)
+lead_in_s: 2.5                 # then the holed block alone (perception learns what stays)
+time_scale: 1.0                # 2: the demonstration plays twice as fast
+block_x_m: 0.0                 # the holed block's place on the table
+block_y_m: 0.0
+block_yaw_rad: 0.0
+tremor_peak_m: 0.0002          # the demonstrator's tremor (peak, per axis)
+timing_variation: 0.15         # each move's duration x U[1 - v, 1 + v]

@@ -1,0 +1,269 @@
+#include "task_recognition_node.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <set>
+#include <tuple>
+
+#include "mitori/contact/transitions.hpp"
+#include "mitori/idl/geometry.hpp"
+#include "mitori/runtime/data_files.hpp"
+#include "mitori/task_recognition/pose_correction.hpp"
+#include "mitori/task_recognition/task_model.hpp"
+#include "task_model_idl.hpp"
+
+namespace mitori::task_recognition {
+
+namespace {
+
+constexpr double kExactTolerance_m = 1e-4;  // the relation at the corrected pose
+constexpr auto kPairTimeout = std::chrono::seconds(2);
+constexpr size_t kMaxPending = 64;
+constexpr size_t kMaxRmsHistory = 1000;
+constexpr auto kRejectLogPeriod = std::chrono::seconds(2);
+
+std::filesystem::path models_path(const std::string& configured) {
+  return configured.empty() ? runtime::models_dir() : std::filesystem::path(configured);
+}
+
+std::string text(const Eigen::Vector3d& v) {
+  char buf[80];
+  std::snprintf(buf, sizeof buf, "(%.3f, %.3f, %.3f)", v.x(), v.y(), v.z());
+  return buf;
+}
+
+std::string text(const contact::DofCounts& d) {
+  return std::to_string(d.maintaining) + "/" + std::to_string(d.detaching) + "/" + std::to_string(d.constraining);
+}
+
+// Every element of `first` (by type and features) is also in `exact`.
+bool keeps_all(const contact::ContactRelation& first, const contact::ContactRelation& exact) {
+  std::set<std::tuple<int, int, int>> found;
+  for (const auto& c : exact.contacts)
+    found.emplace(static_cast<int>(c.element.type), c.grasped_feature, c.environment_feature);
+  return std::all_of(first.contacts.begin(), first.contacts.end(), [&](const contact::DetectedContact& c) {
+    return found.count({static_cast<int>(c.element.type), c.grasped_feature, c.environment_feature}) > 0;
+  });
+}
+
+}  // namespace
+
+TaskRecognitionConfig TaskRecognitionConfig::from(runtime::ConfigMap& m) {
+  TaskRecognitionConfig c;
+  c.models_dir = m.text("models_dir", "", 4096);
+  c.grasped_object = m.text("grasped_object", c.grasped_object, 32);
+  c.environment_object = m.text("environment_object", c.environment_object, 32);
+  c.contact_tolerance_m = m.number("contact_tolerance_m", c.contact_tolerance_m, 1e-5, 0.05);
+  c.min_frames = static_cast<int>(m.integer("min_frames", c.min_frames, 1, 1000));
+  c.override_frames = static_cast<int>(m.integer("override_frames", c.override_frames, 0, 10000));
+  c.task_id = m.text("task_id", c.task_id, 32);
+  c.end_after_idle_s = m.number("end_after_idle_s", c.end_after_idle_s, 0.0, 3600.0);
+  if (c.grasped_object == c.environment_object)
+    throw runtime::ConfigError(m.source() + ": grasped_object and environment_object are both '" +
+                               c.grasped_object + "'");
+  return c;
+}
+
+TaskRecognitionNode::TaskRecognitionNode(TaskRecognitionConfig config)
+    : config_(std::move(config)),
+      grasped_model_(contact::Polyhedron::load(models_path(config_.models_dir) / (config_.grasped_object + ".off"))),
+      environment_model_(
+          contact::Polyhedron::load(models_path(config_.models_dir) / (config_.environment_object + ".off"))),
+      filter_({config_.min_frames, config_.override_frames}) {}
+
+void TaskRecognitionNode::configure(runtime::Context& ctx) {
+  log_ = &ctx.log;
+  pose_reader_.emplace(ctx.participant, "object_poses");
+  event_reader_.emplace(ctx.participant, "demonstration_events");
+  state_writer_.emplace(ctx.participant, "contact_state");
+  model_writer_.emplace(ctx.participant, "task_model");
+  ctx.dispatcher.on_data<mitori_perception_ObjectPose>(*pose_reader_, [this](const auto& p, const auto&) {
+    const std::lock_guard lock(mutex_);
+    on_pose(p);
+  });
+  ctx.dispatcher.on_data<mitori_sim_DemonstrationEvent>(*event_reader_, [this](const auto& e, const auto&) {
+    const std::lock_guard lock(mutex_);
+    on_event(e);
+  });
+  ctx.log.info("recognising {} against {} (tolerance {:.1f} mm, states after {} frames, impossible after {})",
+               config_.grasped_object, config_.environment_object, config_.contact_tolerance_m * 1e3,
+               config_.min_frames, config_.override_frames);
+}
+
+void TaskRecognitionNode::reject(const std::string& why) {
+  ++rejected_;
+  last_rejection_ = why;
+  const auto now = Clock::now();
+  if (rejected_logged_ > 0 && now - last_reject_log_ < kRejectLogPeriod) return;
+  log_->warn("rejected object pose: {} ({} rejected, {} since the last report)", why, rejected_,
+             rejected_ - rejected_logged_);
+  rejected_logged_ = rejected_;
+  last_reject_log_ = now;
+}
+
+void TaskRecognitionNode::on_pose(const mitori_perception_ObjectPose& p) {
+  const std::string id = p.object_id;
+  const bool grasped = id == config_.grasped_object;
+  if (!grasped && id != config_.environment_object) return reject("unknown object id '" + id + "'");
+  if (const auto why = idl::pose_problem(p.world_T_object))
+    return reject(id + " seq " + std::to_string(p.header.seq) + " has " + *why);
+  if (!std::isfinite(p.fit_error_m) || p.fit_error_m < 0)
+    return reject(id + " seq " + std::to_string(p.header.seq) + " has fit error " + std::to_string(p.fit_error_m));
+
+  const auto now = Clock::now();
+  std::erase_if(pending_, [&](const auto& e) { return now - e.second.arrived > kPairTimeout; });
+  auto [it, inserted] = pending_.try_emplace(p.header.seq);
+  if (inserted) it->second.arrived = now;
+  (grasped ? it->second.grasped : it->second.environment) = idl::from_idl(p.world_T_object);
+  it->second.stamp_ns = p.header.stamp_ns;
+  if (!grasped) frame_id_ = p.header.frame_id;
+  if (it->second.grasped && it->second.environment) {
+    const uint64_t seq = it->first;
+    const PendingPair pair = it->second;
+    pending_.erase(pending_.begin(), std::next(it));  // older frames will never complete
+    on_pair(seq, pair);
+  } else if (pending_.size() > kMaxPending) {
+    pending_.erase(pending_.begin());
+  }
+}
+
+void TaskRecognitionNode::on_pair(uint64_t seq, const PendingPair& pair) {
+  ++pairs_;
+  last_pair_ = Clock::now();
+  const Eigen::Isometry3d& world_T_environment = *pair.environment;
+  try {
+    const auto measured = contact::detect_contacts(grasped_model_, *pair.grasped, environment_model_,
+                                                   world_T_environment, config_.contact_tolerance_m);
+    const auto corrected =
+        correct_pose(measured, grasped_model_, *pair.grasped, environment_model_, world_T_environment);
+    auto exact = contact::detect_contacts(grasped_model_, corrected.world_T_grasped, environment_model_,
+                                          world_T_environment, kExactTolerance_m);
+    if (!keeps_all(measured, exact)) exact = measured;
+    if (!measured.contacts.empty()) {
+      rms_before_m_.push_back(corrected.rms_before_m);
+      if (rms_before_m_.size() > kMaxRmsHistory) rms_before_m_.pop_front();
+    }
+    recent_.push_back({filter_.counts().frames, seq, pair.stamp_ns, corrected.world_T_grasped});
+    while (recent_.size() > static_cast<size_t>(std::max(config_.min_frames, config_.override_frames)) + 1)
+      recent_.pop_front();
+    if (const auto state = filter_.add(exact)) on_new_state(*state);
+  } catch (const std::exception& e) {
+    ++failures_;
+    log_->warn("frame seq {}: {}", seq, e.what());
+  }
+}
+
+void TaskRecognitionNode::on_new_state(const AcceptedState& state) {
+  const auto began = std::find_if(recent_.begin(), recent_.end(),
+                                  [&](const FrameRecord& r) { return r.filter_frame == state.first_frame; });
+  const FrameRecord record = began != recent_.end() ? *began : recent_.back();
+  state_poses_.push_back(record.world_T_grasped);
+  model_current_ = false;
+  const auto analysis = contact::analyze_relation(state.relation);
+  const size_t index = filter_.states().size() - 1;
+  log_->info("state {} from frame seq {}: {} contacts{}{}, translation m/d/c {}, rotation {}, motion {}", index,
+             record.seq, state.relation.contacts.size(), analysis.singular ? ", singular" : "",
+             state.after_impossible ? ", after an impossible transition" : "", text(analysis.dofs.translation),
+             text(analysis.dofs.rotation), text(analysis.dofs.motion));
+
+  mitori_task_ContactState msg{};
+  idl::copy_bounded(msg.grasped_object_id, config_.grasped_object);
+  idl::copy_bounded(msg.environment_object_id, config_.environment_object);
+  msg.header.stamp_ns = record.stamp_ns;
+  msg.header.seq = record.seq;
+  idl::copy_bounded(msg.header.frame_id, frame_id_);
+  msg.state_index = static_cast<uint32_t>(index);
+  AnalysisStorage storage;
+  if (!to_idl(state.relation, analysis, storage, msg.analysis))
+    log_->warn("state {}: only the first {} of {} contacts published", index, storage.elements.size(),
+               state.relation.contacts.size());
+  if (auto st = state_writer_->write(msg); !st) {
+    ++failures_;
+    log_->warn("contact_state write failed: {}", st.message());
+  } else {
+    ++states_published_;
+  }
+}
+
+void TaskRecognitionNode::publish_model(const std::string& why) {
+  const auto& states = filter_.states();
+  if (states.size() < 2) {  // would replace a latched model with one that has no transition
+    log_->warn("{} with {} contact state(s): no task model", why, states.size());
+    return;
+  }
+  const TaskModel model = build_task_model(states, state_poses_);
+  mitori_task_TaskModel msg{};
+  idl::copy_bounded(msg.task_id, config_.task_id);
+  idl::copy_bounded(msg.grasped_object_id, config_.grasped_object);
+  idl::copy_bounded(msg.environment_object_id, config_.environment_object);
+  msg.header.stamp_ns = dds_time();
+  msg.header.seq = models_published_ + 1;
+  idl::copy_bounded(msg.header.frame_id, frame_id_);
+  TaskModelStorage storage;
+  if (!to_idl(model, storage, msg)) log_->warn("task model truncated to the IDL bounds");
+  log_->info("{}: task model {} with {} states", why, config_.task_id, model.states.size());
+  for (const auto& t : model.transitions) {
+    const auto& p = t.plan;
+    log_->info("  {} -> {}: {}, direction {}{}", t.from_state, t.to_state, contact::to_string(p.sub_skill),
+               text(p.direction),
+               p.rotation_axis.isZero() ? "" : ", axis " + text(p.rotation_axis) + " through " + text(p.axis_point_m));
+  }
+  if (auto st = model_writer_->write(msg); !st) {
+    ++failures_;
+    log_->warn("task_model write failed: {}", st.message());
+    return;
+  }
+  ++models_published_;
+  model_current_ = true;
+}
+
+void TaskRecognitionNode::reset() {
+  filter_ = TransitionFilter({config_.min_frames, config_.override_frames});
+  state_poses_.clear();
+  recent_.clear();
+  pending_.clear();
+  last_pair_.reset();
+  model_current_ = false;
+}
+
+void TaskRecognitionNode::on_event(const mitori_sim_DemonstrationEvent& e) {
+  if (e.kind == mitori_sim_DEMONSTRATION_STARTED) {
+    log_->info("demonstration {} started: {} earlier state(s) dropped", e.demonstration_id, filter_.states().size());
+    reset();
+  } else if (e.kind == mitori_sim_DEMONSTRATION_ENDED) {
+    publish_model(std::string("demonstration ") + e.demonstration_id + " ended");
+  }
+}
+
+void TaskRecognitionNode::tick(Clock::time_point now) {
+  const std::lock_guard lock(mutex_);
+  if (config_.end_after_idle_s <= 0 || model_current_ || !last_pair_ || filter_.states().size() < 2) return;
+  if (std::chrono::duration<double>(now - *last_pair_).count() < config_.end_after_idle_s) return;
+  char why[64];
+  std::snprintf(why, sizeof why, "no object poses for %.1f s", config_.end_after_idle_s);
+  publish_model(why);
+  model_current_ = true;  // also when it failed: once per idle spell, not every tick
+}
+
+runtime::ServiceHealth TaskRecognitionNode::health() const {
+  const std::lock_guard lock(mutex_);
+  std::string rms = "no contacts yet";
+  if (!rms_before_m_.empty()) {
+    std::vector<double> sorted(rms_before_m_.begin(), rms_before_m_.end());
+    std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "correction rms %.2f mm last, %.2f mm median", rms_before_m_.back() * 1e3,
+                  sorted[sorted.size() / 2] * 1e3);
+    rms = buf;
+  }
+  std::string detail = std::to_string(pairs_) + " pose pairs, " + std::to_string(filter_.states().size()) +
+                       " states, " + std::to_string(rejected_) + " rejected" +
+                       (rejected_ > 0 ? " (last: " + last_rejection_ + ")" : "") + ", " + rms + ", " +
+                       std::to_string(models_published_) + " task models published";
+  if (failures_ > 0) detail += ", " + std::to_string(failures_) + " failures";
+  return {rejected_ > 0 || failures_ > 0, detail};
+}
+
+}  // namespace mitori::task_recognition

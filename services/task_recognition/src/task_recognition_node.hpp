@@ -1,0 +1,113 @@
+// The task recognition service (thesis 3.4, 3.5): pairs the grasped and environment object
+// poses of each depth frame (object_poses), finds their contact relation, corrects the vision
+// error of the grasped object's pose by it, and filters the per-frame relations into the
+// demonstration's sequence of contact states. Each new state goes out on contact_state; at the
+// end of the demonstration (demonstration_events ENDED, or no poses for a while) the task
+// model, states and the sub-skill of each transition, goes out on task_model (latched).
+//
+// Config (YAML, every key optional):
+//   models_dir: ""                   # the CAD models' directory; empty: the installed or
+//                                    # source tree's models/ (<grasped>.off, <environment>.off)
+//   grasped_object: peg              # object_id of the grasped object (and its model's name)
+//   environment_object: holed_block  # object_id of the environment object
+//   contact_tolerance_m: 0.003       # features this close at the measured poses are in contact
+//                                    # (vision is off by a few mm; the correction then makes
+//                                    # the contacts exact)
+//   min_frames: 3                    # consecutive frames before a possible transition is taken
+//   override_frames: 10              # ... before an impossible one is (0: never)
+//   task_id: peg_in_hole             # the task model's key
+//   end_after_idle_s: 3.0            # no pose pair for this long after two or more states ends
+//                                    # the demonstration without an ENDED event (0: never)
+#pragma once
+
+#include <Eigen/Geometry>
+
+#include <chrono>
+#include <deque>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mitori/contact/polyhedron.hpp"
+#include "mitori/mesh/reader.hpp"
+#include "mitori/mesh/writer.hpp"
+#include "mitori/runtime/config.hpp"
+#include "mitori/runtime/service.hpp"
+#include "mitori/task_recognition/transition_filter.hpp"
+
+namespace mitori::task_recognition {
+
+struct TaskRecognitionConfig {
+  std::string models_dir;  // empty: runtime::models_dir()
+  std::string grasped_object = "peg";
+  std::string environment_object = "holed_block";
+  double contact_tolerance_m = 0.003;
+  int min_frames = 3;
+  int override_frames = 10;
+  std::string task_id = "peg_in_hole";
+  double end_after_idle_s = 3.0;
+
+  static TaskRecognitionConfig from(runtime::ConfigMap& map);
+};
+
+class TaskRecognitionNode final : public runtime::Service {
+ public:
+  explicit TaskRecognitionNode(TaskRecognitionConfig config);
+
+  void configure(runtime::Context& ctx) override;
+  void tick(std::chrono::steady_clock::time_point now) override;
+  runtime::ServiceHealth health() const override;
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  struct PendingPair {  // the poses of one depth frame, as they arrive
+    std::optional<Eigen::Isometry3d> grasped, environment;
+    int64_t stamp_ns = 0;
+    Clock::time_point arrived;
+  };
+  struct FrameRecord {  // a frame fed to the filter, for where a state began
+    uint64_t filter_frame = 0;
+    uint64_t seq = 0;
+    int64_t stamp_ns = 0;
+    Eigen::Isometry3d world_T_grasped;
+  };
+
+  // All below run with mutex_ held.
+  void on_pose(const mitori_perception_ObjectPose& pose);
+  void on_event(const mitori_sim_DemonstrationEvent& event);
+  void on_pair(uint64_t seq, const PendingPair& pair);
+  void on_new_state(const AcceptedState& state);
+  void publish_model(const std::string& why);
+  void reset();
+  void reject(const std::string& why);
+
+  TaskRecognitionConfig config_;
+  contact::Polyhedron grasped_model_, environment_model_;
+  std::optional<mesh::Reader<mitori_perception_ObjectPose>> pose_reader_;
+  std::optional<mesh::Reader<mitori_sim_DemonstrationEvent>> event_reader_;
+  std::optional<mesh::Writer<mitori_task_ContactState>> state_writer_;
+  std::optional<mesh::Writer<mitori_task_TaskModel>> model_writer_;  // latched: kept alive
+  spdlog::logger* log_ = nullptr;
+
+  mutable std::mutex mutex_;  // poses and events arrive on the dispatcher, tick on the runner
+  std::map<uint64_t, PendingPair> pending_;  // by header.seq
+  std::deque<FrameRecord> recent_;
+  TransitionFilter filter_;
+  std::vector<Eigen::Isometry3d> state_poses_;  // parallel to filter_.states()
+  std::string frame_id_ = "world";
+  std::optional<Clock::time_point> last_pair_;
+  bool model_current_ = false;  // the published model has every state seen so far
+
+  uint64_t pairs_ = 0;
+  uint64_t rejected_ = 0, rejected_logged_ = 0;
+  Clock::time_point last_reject_log_{};
+  std::string last_rejection_;
+  uint64_t failures_ = 0;  // analysis errors and failed writes
+  std::deque<double> rms_before_m_;  // recent vision errors the correction removed
+  uint64_t models_published_ = 0;
+  uint64_t states_published_ = 0;
+};
+
+}  // namespace mitori::task_recognition

@@ -1,0 +1,108 @@
+// The observation pipeline as separate processes under `mitori launch` on an isolated domain:
+// the world plays a demonstration, the depth camera renders it, perception finds the poses and
+// task recognition publishes contact states and, at the end, the task model. Perception is
+// killed mid-demonstration; the launcher restarts it and the pose stream comes back while the
+// other services run on.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <algorithm>
+#include <fstream>
+#include <map>
+
+#include "mitori/idl/geometry.hpp"
+#include "mitori/mesh/mesh.hpp"
+#include "support/launch_status.hpp"
+#include "support/process_group.hpp"
+#include "support/scratch_dir.hpp"
+#include "support/test_env.hpp"
+
+namespace mitori {
+namespace {
+
+using namespace std::chrono_literals;
+using StatusMap = std::map<std::string, testing::LaunchedService>;
+
+TEST(ObservationPipeline, ProducesPosesAndATaskModelAndSurvivesAPerceptionCrash) {
+  testing::ScratchDir scratch("observation");
+  testing::ProcessGroup processes(scratch.path() / "processes");
+  const auto dir = scratch.path();
+  std::ofstream(dir / "world.yaml") << "seed: 3\n";
+  std::ofstream(dir / "perception.yaml") << "background_file: " << (dir / "background.bin").string() << "\n";
+  const auto file = dir / "observation.yaml";
+  std::ofstream(file) << "mitori_deployment: 1\nname: obstest\ndomain: " << testing::test_domain()
+                      << "\nhosts:\n  - name: local\n    interface: lo\n    address: 127.0.0.1\n    multicast: false\n"
+                         "    services:\n"
+                         "      - {name: world, program: world, config: world.yaml}\n"
+                         "      - {name: depth_camera, program: depth_camera}\n"
+                         "      - {name: perception, program: perception, config: perception.yaml,\n"
+                         "         restart: {initial_delay_s: 0.2}}\n"
+                         "      - {name: task_recognition, program: task_recognition}\n";
+  mesh::Participant participant(testing::test_domain(), testing::shipped_qos());
+  mesh::Reader<mitori_perception_ObjectPose> poses(participant, "object_poses");
+  mesh::Reader<mitori_sim_WorldTruth> truth(participant, "world_truth");
+  mesh::Reader<mitori_task_TaskModel> models(participant, "task_model");
+  const auto logs = dir / "logs";
+  const pid_t launcher = processes.spawn(
+      "launch", {MITORI_CLI_BIN, "launch", file.string(), "--host", "local", "--log-dir", logs.string(), "--no-color"});
+
+  Eigen::Isometry3d block_truth = Eigen::Isometry3d::Identity();
+  bool have_truth = false;
+  std::vector<double> block_errors_mm;
+  uint64_t last_peg_seq = 0;
+  auto drain = [&] {
+    for (const auto& s : truth.take(0ms))
+      if (s.valid())
+        for (uint32_t i = 0; i < s.data.objects._length; ++i)
+          if (std::string(s.data.objects._buffer[i].object_id) == "holed_block" && s.data.objects._buffer[i].in_view) {
+            block_truth = idl::from_idl(s.data.objects._buffer[i].world_T_object);
+            have_truth = true;
+          }
+    for (const auto& s : poses.take(50ms)) {
+      if (!s.valid()) continue;
+      const std::string id = s.data.object_id;
+      if (id == "peg") last_peg_seq = std::max(last_peg_seq, s.data.header.seq);
+      if (id == "holed_block" && have_truth)
+        block_errors_mm.push_back(
+            (idl::from_idl(s.data.world_T_object).translation() - block_truth.translation()).norm() * 1000);
+    }
+  };
+  // The peg is seen once the demonstrator comes in.
+  ASSERT_TRUE(mesh::wait_until([&] { drain(); return last_peg_seq > 0; }, 30s)) << processes.log_of("launch");
+  const auto before = testing::read_launch_status(logs / "status");
+  ASSERT_TRUE(before.count("perception") && before.count("world") && before.count("depth_camera"));
+  const uint64_t seq_at_kill = last_peg_seq;
+  ASSERT_EQ(kill(before.at("perception").pid, SIGKILL), 0);
+  // Restarted by the launcher; the peg's poses come back from later frames.
+  ASSERT_TRUE(mesh::wait_until([&] { drain(); return last_peg_seq > seq_at_kill + 15; }, 20s))
+      << "the pose stream did not recover\n" << processes.log_of("launch");
+  const auto after = testing::read_launch_status(logs / "status");
+  EXPECT_EQ(after.at("perception").restarts, 1);
+  EXPECT_EQ(after.at("world").pid, before.at("world").pid) << "the world must run on";
+  EXPECT_EQ(after.at("depth_camera").pid, before.at("depth_camera").pid) << "the camera must run on";
+  EXPECT_EQ(after.at("task_recognition").pid, before.at("task_recognition").pid);
+
+  // The demonstration ends: task recognition publishes the task model (latched).
+  std::optional<size_t> states;
+  ASSERT_TRUE(mesh::wait_until([&] {
+    drain();
+    for (const auto& s : models.take(0ms))
+      if (s.valid()) states = s.data.states._length;
+    return states.has_value();
+  }, 40s)) << processes.log_of("launch");
+  EXPECT_GE(*states, 3u);
+  ASSERT_GT(block_errors_mm.size(), 50u);
+  std::sort(block_errors_mm.begin(), block_errors_mm.end());
+  EXPECT_LT(block_errors_mm[block_errors_mm.size() / 2], 0.5) << "median block position error, mm";
+  std::printf("FIGURE block position error: median %.3f mm over %zu poses; task model with %zu states\n",
+              block_errors_mm[block_errors_mm.size() / 2], block_errors_mm.size(), *states);
+
+  processes.signal(launcher, SIGINT);
+  const auto code = processes.wait_exit(launcher, 20s);
+  ASSERT_TRUE(code.has_value());
+  EXPECT_EQ(*code, 0) << processes.log_of("launch");
+}
+
+}  // namespace
+}  // namespace mitori
