@@ -6,6 +6,7 @@ rate_hz: 60                    # truth samples per second
 empty_scene_s: 1.0             # the empty table first (perception learns its background)
 lead_in_s: 2.5                 # then the holed block alone (perception learns what stays)
 time_scale: 1.0                # 2: the demonstration plays twice as fast
+show_hand: true                # false: no occluding fingers (to measure what they cost)
 block_x_m: 0.0                 # the holed block's place on the table
 block_y_m: 0.0
 block_yaw_rad: 0.0

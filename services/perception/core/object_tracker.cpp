@@ -15,8 +15,9 @@ MatchResult ObjectTracker::refine(const std::vector<Eigen::Vector3d>& points, co
   return match_surface(model_, points, coarse.world_T_model, camera, fine);
 }
 
-bool ObjectTracker::good(const MatchResult& r) const {
-  return r.inliers >= options_.min_inliers && r.fit_error_m <= options_.max_fit_error_m;
+bool ObjectTracker::good(const MatchResult& r, size_t points) const {
+  return r.inliers >= options_.min_inliers && r.fit_error_m <= options_.max_fit_error_m &&
+         static_cast<double>(r.inliers) >= options_.min_inlier_fraction * static_cast<double>(points);
 }
 
 MatchResult ObjectTracker::search(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& camera) const {
@@ -72,14 +73,14 @@ std::optional<MatchResult> ObjectTracker::update(const std::vector<Eigen::Vector
     MatchOptions fine = options_.match;
     fine.max_scale_m = options_.fine_max_scale_m;
     const MatchResult r = match_surface(model_, points, *last_, camera, fine);
-    if (good(r)) {
+    if (good(r, points.size())) {
       last_ = r.world_T_model;
       return r;
     }
   }
   ++searches_;
   const MatchResult r = search(points, camera);
-  if (!good(r)) {
+  if (!good(r, points.size())) {
     last_.reset();
     return std::nullopt;
   }

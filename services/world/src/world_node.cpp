@@ -33,6 +33,7 @@ WorldConfig WorldConfig::from(runtime::ConfigMap& m) {
   c.empty_scene_s = m.number("empty_scene_s", c.empty_scene_s, 0.0, 60.0);
   c.lead_in_s = m.number("lead_in_s", c.lead_in_s, 0.0, 60.0);
   c.time_scale = m.number("time_scale", c.time_scale, 0.01, 100.0);
+  c.show_hand = m.flag("show_hand", c.show_hand);
   c.demonstration.block_position_m.x() = m.number("block_x_m", c.demonstration.block_position_m.x(), -10, 10);
   c.demonstration.block_position_m.y() = m.number("block_y_m", c.demonstration.block_position_m.y(), -10, 10);
   c.demonstration.block_yaw_rad = m.number("block_yaw_rad", c.demonstration.block_yaw_rad, -M_PI, M_PI);
@@ -111,7 +112,7 @@ void WorldNode::tick(std::chrono::steady_clock::time_point now) {
   objects_[1].in_view = !empty_table;
   truth_.world_T_occluder = idl::to_idl(s.hand.world_T_box);
   truth_.occluder_size_m = idl::to_idl(s.hand.size_m);
-  truth_.occluder_in_view = !waiting && !done;
+  truth_.occluder_in_view = config_.show_hand && !waiting && !done;
   if (auto st = truth_writer_->write(truth_); !st) {
     if (write_failures_++ == 0) log_->warn("truth write failed: {}", st.message());
     return;

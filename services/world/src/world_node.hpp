@@ -26,6 +26,7 @@ struct WorldConfig {
   double empty_scene_s = 1.0;         // nothing on the table
   double lead_in_s = 2.5;             // then only the block in view
   double time_scale = 1.0;            // 2: the demonstration runs twice as fast as real time
+  bool show_hand = true;              // false: no occluding fingers (to measure what they cost)
   DemonstrationConfig demonstration;
 
   static WorldConfig from(runtime::ConfigMap& map);

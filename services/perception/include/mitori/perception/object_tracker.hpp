@@ -17,6 +17,9 @@ struct TrackerOptions {
   double fine_max_scale_m = 0.001;  // the fine stage after it: the sensor noise, not the fingers
   int min_points = 60;             // fewer points of the object: not seen in this frame
   int min_inliers = 40;
+  // A pose that explains fewer of the object's points than this is a wrong local minimum (half
+  // the part fitted, the rest left over), however small its error: search again.
+  double min_inlier_fraction = 0.7;
   double max_fit_error_m = 0.003;  // worse: lost, search again next frame
   // The global search: rotations about the vertical through the centroid in these steps,
   // combined with these tilts (radians) about two horizontal axes.
@@ -39,7 +42,7 @@ class ObjectTracker {
 
  private:
   MatchResult search(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& camera) const;
-  bool good(const MatchResult& r) const;
+  bool good(const MatchResult& r, size_t points) const;
   // The coarse match from `start`, then the fine one with the sensor-sized robust scale.
   MatchResult refine(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& camera,
                      const Eigen::Isometry3d& start) const;
