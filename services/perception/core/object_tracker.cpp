@@ -68,11 +68,11 @@ std::optional<MatchResult> ObjectTracker::update(const std::vector<Eigen::Vector
     return std::nullopt;
   }
   if (last_) {
-    // Tracking: the fine stage alone, so that the fingers cannot drag the fit off the part;
-    // a move too large for it (fast carrying) fails the check and is searched for instead.
-    MatchOptions fine = options_.match;
-    fine.max_scale_m = options_.fine_max_scale_m;
-    const MatchResult r = match_surface(model_, points, *last_, camera, fine);
+    // Tracking: a medium stage first (a scale of a few sensor sigmas, so that points of every
+    // face pull, and a part slid along its own faces comes back), then the fine one.
+    MatchOptions medium = options_.match;
+    medium.max_scale_m = options_.tracking_max_scale_m;
+    const MatchResult r = refine(points, camera, match_surface(model_, points, *last_, camera, medium).world_T_model);
     if (good(r, points.size())) {
       last_ = r.world_T_model;
       return r;

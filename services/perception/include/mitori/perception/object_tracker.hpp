@@ -15,6 +15,7 @@ namespace mitori::perception {
 struct TrackerOptions {
   MatchOptions match;               // the coarse stage (from the last pose or a search start)
   double fine_max_scale_m = 0.001;  // the fine stage after it: the sensor noise, not the fingers
+  double tracking_max_scale_m = 0.003;  // the first stage when tracking from the last pose
   int min_points = 60;             // fewer points of the object: not seen in this frame
   int min_inliers = 40;
   // A pose that explains fewer of the object's points than this is a wrong local minimum (half
