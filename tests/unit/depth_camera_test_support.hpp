@@ -11,19 +11,13 @@
 #include "mitori/depth_camera/camera.hpp"
 #include "mitori/depth_camera/depth_renderer.hpp"
 #include "mitori/depth_camera/shapes.hpp"
+#include "support/peg_in_hole.hpp"
 
 namespace mitori::depth_camera::test {
 
-inline const contact::Polyhedron& peg() {
-  static const contact::Polyhedron p = contact::Polyhedron::load(std::string(MITORI_MODELS_DIR) + "/peg.off");
-  return p;
-}
+inline const contact::Polyhedron& peg() { return testing::peg_model(); }
+inline const contact::Polyhedron& block() { return testing::block_model(); }
 
-inline const contact::Polyhedron& block() {
-  static const contact::Polyhedron p =
-      contact::Polyhedron::load(std::string(MITORI_MODELS_DIR) + "/holed_block.off");
-  return p;
-}
 
 inline Eigen::Isometry3d at(double x, double y, double z) {
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();

@@ -7,6 +7,7 @@
 
 #include "mitori/contact/detection.hpp"
 #include "mitori/task_recognition/pose_correction.hpp"
+#include "support/peg_in_hole.hpp"
 
 namespace mitori::task_recognition {
 namespace {
@@ -15,23 +16,10 @@ using contact::ContactType;
 using contact::DetectedContact;
 using contact::Polyhedron;
 using V = Eigen::Vector3d;
+using testing::pose;
+const Polyhedron& peg() { return testing::peg_model(); }
+const Polyhedron& block() { return testing::block_model(); }
 
-const Polyhedron& peg() {
-  static const Polyhedron p = Polyhedron::load(std::string(MITORI_MODELS_DIR) + "/peg.off");
-  return p;
-}
-const Polyhedron& block() {
-  static const Polyhedron b = Polyhedron::load(std::string(MITORI_MODELS_DIR) + "/holed_block.off");
-  return b;
-}
-
-Eigen::Isometry3d pose(const V& position, const V& rotation_vector = V::Zero()) {
-  Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
-  if (rotation_vector.norm() > 0)
-    p.linear() = Eigen::AngleAxisd(rotation_vector.norm(), rotation_vector.normalized()).toRotationMatrix();
-  p.translation() = position;
-  return p;
-}
 
 Eigen::Isometry3d world_T_block() { return pose(V(0.6, -0.1, 0.75), V(0, 0, 0.4)); }
 // Peg poses of the thesis's states, in the block's frame (see transitions_test.cpp).

@@ -5,25 +5,16 @@
 #include <random>
 
 #include "mitori/perception/surface_matcher.hpp"
+#include "support/peg_in_hole.hpp"
 
 namespace mitori::perception {
 namespace {
 
 using contact::Polyhedron;
 using V = Eigen::Vector3d;
+using testing::pose;
+const Polyhedron& peg() { return testing::peg_model(); }
 
-const Polyhedron& peg() {
-  static const Polyhedron p = Polyhedron::load(std::string(MITORI_MODELS_DIR) + "/peg.off");
-  return p;
-}
-
-Eigen::Isometry3d pose(const V& position, const V& rotation_vector = V::Zero()) {
-  Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
-  if (rotation_vector.norm() > 0)
-    p.linear() = Eigen::AngleAxisd(rotation_vector.norm(), rotation_vector.normalized()).toRotationMatrix();
-  p.translation() = position;
-  return p;
-}
 
 // Points on the faces of `model` at `truth` that face `camera`, about `spacing` apart, with
 // Gaussian noise along the line of sight.

@@ -5,12 +5,12 @@
 #include "mitori/contact/detection.hpp"
 #include "mitori/task_recognition/task_model.hpp"
 #include "mitori/task_recognition/transition_filter.hpp"
+#include "support/peg_in_hole.hpp"
 
 namespace mitori::task_recognition {
 namespace {
 
 using contact::ContactRelation;
-using contact::Polyhedron;
 using V = Eigen::Vector3d;
 
 Eigen::Isometry3d at(const V& peg_in_block) {
@@ -20,9 +20,8 @@ Eigen::Isometry3d at(const V& peg_in_block) {
 }
 
 ContactRelation relation_at(const V& peg_in_block) {
-  static const Polyhedron peg = Polyhedron::load(std::string(MITORI_MODELS_DIR) + "/peg.off");
-  static const Polyhedron block = Polyhedron::load(std::string(MITORI_MODELS_DIR) + "/holed_block.off");
-  return contact::detect_contacts(peg, at(peg_in_block), block, Eigen::Isometry3d::Identity(), 1e-4);
+  return contact::detect_contacts(testing::peg_model(), at(peg_in_block), testing::block_model(),
+                                  Eigen::Isometry3d::Identity(), 1e-4);
 }
 
 struct FrameRun {
