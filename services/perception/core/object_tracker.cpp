@@ -74,8 +74,15 @@ std::optional<MatchResult> ObjectTracker::update(const std::vector<Eigen::Vector
     medium.max_scale_m = options_.tracking_max_scale_m;
     const MatchResult r = refine(points, camera, match_surface(model_, points, *last_, camera, medium).world_T_model);
     if (good(r, points.size())) {
-      last_ = r.world_T_model;
-      return r;
+      if (static_cast<double>(r.inliers) >= options_.recheck_below_fraction * static_cast<double>(points.size())) {
+        last_ = r.world_T_model;
+        return r;
+      }
+      ++searches_;
+      const MatchResult fresh = search(points, camera);
+      const MatchResult& best = fresh.inliers > r.inliers && good(fresh, points.size()) ? fresh : r;
+      last_ = best.world_T_model;
+      return best;
     }
   }
   ++searches_;

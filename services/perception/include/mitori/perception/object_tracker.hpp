@@ -21,6 +21,10 @@ struct TrackerOptions {
   // A pose that explains fewer of the object's points than this is a wrong local minimum (half
   // the part fitted, the rest left over), however small its error: search again.
   double min_inlier_fraction = 0.7;
+  // A tracked pose that explains fewer than this is checked against a fresh search, and the one
+  // that explains more points is kept: a part slid or tilted along its own faces is a local
+  // minimum that tracking alone never leaves.
+  double recheck_below_fraction = 0.9;
   double max_fit_error_m = 0.003;  // worse: lost, search again next frame
   // The global search: rotations about the vertical through the centroid in these steps,
   // combined with these tilts (radians) about two horizontal axes.
