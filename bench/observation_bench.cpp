@@ -102,8 +102,9 @@ int main(int argc, char** argv) {
       }
       peg_px += object_of[i] == peg && mm[i] != 0;
     }
-    for (uint32_t v = 0; v < height; v += 2)
-      for (uint32_t u = 0; u < width; u += 2) {
+    const auto stride = static_cast<uint32_t>(perception::point_stride_for(static_cast<int>(width)));
+    for (uint32_t v = 0; v < height; v += stride)
+      for (uint32_t u = 0; u < width; u += stride) {
         const size_t i = v * width + u;
         if (classes[i] != perception::PixelClass::kGrasped && classes[i] != perception::PixelClass::kEnvironment) continue;
         const Eigen::Vector3d p = world_T_camera * k.back_project(u, v, mm[i] * 0.001);

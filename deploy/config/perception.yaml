@@ -10,4 +10,4 @@ target_x: 0.0
 target_y: 0.0
 target_z: 0.04
 background_frames: 10          # the first frames, of the empty table, are the background
-point_stride: 2                # every n-th pixel in u and v becomes a point
+point_stride: 0                # every n-th pixel in u and v becomes a point (0: ~140 columns)

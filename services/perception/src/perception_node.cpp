@@ -46,7 +46,7 @@ PerceptionConfig PerceptionConfig::from(runtime::ConfigMap& m) {
   c.eye_m = vec(m, "eye", depth_camera::kDefaultEye);
   c.target_m = vec(m, "target", depth_camera::kDefaultTarget);
   c.background_frames = static_cast<int>(m.integer("background_frames", c.background_frames, 1, 1000));
-  c.point_stride = static_cast<int>(m.integer("point_stride", c.point_stride, 1, 16));
+  c.point_stride = static_cast<int>(m.integer("point_stride", c.point_stride, 0, 16));
   c.background_file = m.text("background_file", "-", 4096);
   if (c.background_file == "-") c.background_file.clear();
   return c;
@@ -113,8 +113,9 @@ void PerceptionNode::on_frame(const mitori_sensing_DepthFrame& f) {
   segmenter_->classify(depth, classes_);
   depth_camera::Intrinsics k{f.width, f.height, f.intrinsics.fx, f.intrinsics.fy, f.intrinsics.cx, f.intrinsics.cy};
   std::vector<Eigen::Vector3d> grasped_points, environment_points;
-  for (int v = 0; v < h; v += config_.point_stride)
-    for (int u = 0; u < w; u += config_.point_stride) {
+  const int stride = config_.point_stride > 0 ? config_.point_stride : point_stride_for(w);
+  for (int v = 0; v < h; v += stride)
+    for (int u = 0; u < w; u += stride) {
       const auto i = static_cast<size_t>(v * w + u);
       if (classes_[i] != PixelClass::kGrasped && classes_[i] != PixelClass::kEnvironment) continue;
       const Eigen::Vector3d p = world_T_camera_ * k.back_project(u, v, depth[i] * static_cast<double>(f.depth_unit_m));

@@ -13,7 +13,7 @@
 //   background_frames: 10         frames of the empty table learnt as background
 //   background_file: PATH         (default: none) where the learnt background is kept, so a restarted
 //                                 perception (the empty table long gone) can go on
-//   point_stride: 2               every n-th pixel in u and v becomes a point
+//   point_stride: 0               every n-th pixel in u and v becomes a point (0: ~140 columns)
 #pragma once
 
 #include <memory>
@@ -38,7 +38,7 @@ struct PerceptionConfig {
   Eigen::Vector3d eye_m, target_m;
   int background_frames = 10;
   std::string background_file;
-  int point_stride = 2;
+  int point_stride = 0;
   SegmentationConfig segmentation;
 
   static PerceptionConfig from(runtime::ConfigMap& map);

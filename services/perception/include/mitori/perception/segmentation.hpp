@@ -33,6 +33,11 @@ struct SegmentationConfig {
   std::string problem() const;            // empty when usable
 };
 
+// Every n-th pixel in u and v becomes a point: about 140 columns whatever the resolution, so a
+// 640x480 frame costs the matcher what a 280x200 one does (more points add little accuracy
+// once the faces are covered, and the matcher's time grows with them).
+inline int point_stride_for(int width) { return width <= 210 ? 1 : (width + 70) / 140; }
+
 enum class PixelClass : uint8_t { kBackground = 0, kEnvironment = 1, kGrasped = 2, kInvalid = 3 };
 
 struct SegmentationCounts {
