@@ -17,6 +17,17 @@ TEST(ConfigMap, ReadsTypedFieldsWithDefaults) {
   EXPECT_NO_THROW(m.finish());
 }
 
+TEST(ConfigMap, TripleReadsThreeKeysEachWithItsFallback) {
+  ConfigMap m = ConfigMap::parse("eye_x: 0.3\neye_z: 0.5\n", "c.yaml");
+  const auto eye = m.triple("eye", {0.0, -0.4, 0.6}, -10, 10);
+  EXPECT_DOUBLE_EQ(eye[0], 0.3);
+  EXPECT_DOUBLE_EQ(eye[1], -0.4);  // absent: the fallback
+  EXPECT_DOUBLE_EQ(eye[2], 0.5);
+  EXPECT_NO_THROW(m.finish());
+  ConfigMap far = ConfigMap::parse("eye_y: 20\n", "c.yaml");
+  EXPECT_THROW(far.triple("eye", {0, 0, 0}, -10, 10), ConfigError);
+}
+
 TEST(ConfigMap, EmptyPathMeansDefaults) {
   ConfigMap m = ConfigMap::load("");
   EXPECT_DOUBLE_EQ(m.number("rate_hz", 15, 0, 100), 15);

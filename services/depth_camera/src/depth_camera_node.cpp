@@ -12,9 +12,10 @@ namespace mitori::depth_camera {
 namespace {
 
 
-Eigen::Vector3d vec(runtime::ConfigMap& m, const std::string& key, const Eigen::Vector3d& fallback) {
-  return {m.number(key + "_x", fallback.x(), -10, 10), m.number(key + "_y", fallback.y(), -10, 10),
-          m.number(key + "_z", fallback.z(), -10, 10)};
+// A point of the cell, metres, from <key>_x/_y/_z.
+Eigen::Vector3d point(runtime::ConfigMap& m, const std::string& key, const Eigen::Vector3d& fallback) {
+  const auto p = m.triple(key, {fallback.x(), fallback.y(), fallback.z()}, -10, 10);
+  return {p[0], p[1], p[2]};
 }
 
 // make_box has its origin at the bottom face's centre; the truth gives the box's centre.
@@ -33,8 +34,8 @@ DepthCameraConfig DepthCameraConfig::from(runtime::ConfigMap& m) {
   c.width = static_cast<uint32_t>(m.integer("width", c.width, 16, 1280));
   c.height = static_cast<uint32_t>(m.integer("height", c.height, 16, 960));
   c.horizontal_fov_rad = m.number("horizontal_fov_rad", c.horizontal_fov_rad, 0.1, 3.0);
-  c.eye_m = vec(m, "eye", c.eye_m);
-  c.target_m = vec(m, "target", c.target_m);
+  c.eye_m = point(m, "eye", c.eye_m);
+  c.target_m = point(m, "target", c.target_m);
   c.noise.sigma_at_1m_m = m.number("sigma_at_1m_m", c.noise.sigma_at_1m_m, 0.0, 0.05);
   c.noise.min_valid_m = m.number("min_valid_m", c.noise.min_valid_m, 0.01, 100.0);
   c.noise.max_valid_m = m.number("max_valid_m", c.noise.max_valid_m, 0.01, 100.0);

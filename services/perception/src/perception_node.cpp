@@ -13,9 +13,10 @@ namespace mitori::perception {
 
 namespace {
 
-Eigen::Vector3d vec(runtime::ConfigMap& m, const std::string& key, const Eigen::Vector3d& fallback) {
-  return {m.number(key + "_x", fallback.x(), -10, 10), m.number(key + "_y", fallback.y(), -10, 10),
-          m.number(key + "_z", fallback.z(), -10, 10)};
+// A point of the cell, metres, from <key>_x/_y/_z.
+Eigen::Vector3d point(runtime::ConfigMap& m, const std::string& key, const Eigen::Vector3d& fallback) {
+  const auto p = m.triple(key, {fallback.x(), fallback.y(), fallback.z()}, -10, 10);
+  return {p[0], p[1], p[2]};
 }
 
 contact::Polyhedron load_model(const std::string& dir, const std::string& name) {
@@ -43,8 +44,8 @@ PerceptionConfig PerceptionConfig::from(runtime::ConfigMap& m) {
   c.grasped_object = m.text("grasped_object", c.grasped_object, 32);
   c.environment_object = m.text("environment_object", c.environment_object, 32);
   c.models_dir = m.text("models_dir", "", 4096);
-  c.eye_m = vec(m, "eye", depth_camera::kDefaultEye);
-  c.target_m = vec(m, "target", depth_camera::kDefaultTarget);
+  c.eye_m = point(m, "eye", depth_camera::kDefaultEye);
+  c.target_m = point(m, "target", depth_camera::kDefaultTarget);
   c.background_frames = static_cast<int>(m.integer("background_frames", c.background_frames, 1, 1000));
   c.point_stride = static_cast<int>(m.integer("point_stride", c.point_stride, 0, 16));
   c.background_file = m.text("background_file", "-", 4096);

@@ -76,6 +76,12 @@ bool parse_all(const std::string& text, Parse parse, T& out) {
 
 }  // namespace
 
+std::array<double, 3> ConfigMap::triple(const std::string& prefix, const std::array<double, 3>& fallback,
+                                        double min, double max) {
+  return {number(prefix + "_x", fallback[0], min, max), number(prefix + "_y", fallback[1], min, max),
+          number(prefix + "_z", fallback[2], min, max)};
+}
+
 double ConfigMap::number(const std::string& key, double fallback, double min, double max) {
   const auto n = find(key);
   if (!n) return fallback;

@@ -3,6 +3,7 @@
 // and a key the service does not know is an error (a typo must not silently use a default).
 #pragma once
 
+#include <array>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -32,6 +33,9 @@ class ConfigMap {
   ~ConfigMap();
 
   double number(const std::string& key, double fallback, double min, double max);
+  // A point or vector as three keys <prefix>_x, <prefix>_y, <prefix>_z, each with its fallback.
+  std::array<double, 3> triple(const std::string& prefix, const std::array<double, 3>& fallback, double min,
+                               double max);
   int64_t integer(const std::string& key, int64_t fallback, int64_t min, int64_t max);
   std::string text(const std::string& key, const std::string& fallback, size_t max_length);
   bool flag(const std::string& key, bool fallback);
