@@ -125,6 +125,19 @@ mitori_add_test(depth_camera_unit_test LABEL unit
   SOURCES unit/depth_camera_test.cpp unit/depth_camera_noise_test.cpp
   LIBS mitori::depth_camera_core)
 target_compile_definitions(depth_camera_unit_test PRIVATE MITORI_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+# Playback of recorded images: OpenCV writes the test's PNGs (a target of its own, so the
+# renderer's tests do not pay for OpenCV).
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs)
+mitori_add_test(depth_camera_folder_unit_test LABEL unit
+  SOURCES unit/depth_camera_folder_test.cpp
+  LIBS mitori::depth_camera_folder opencv_core opencv_imgcodecs)
+# The service playing such a folder, as a process.
+mitori_add_test(depth_camera_folder_system_test LABEL system TIMEOUT 120
+  SOURCES system/depth_camera_folder_test.cpp
+  LIBS mitori::mesh opencv_core opencv_imgcodecs)
+target_compile_definitions(depth_camera_folder_system_test PRIVATE
+  MITORI_DEPTH_CAMERA_BIN="$<TARGET_FILE:mitori-depth-camera>")
+add_dependencies(depth_camera_folder_system_test mitori-depth-camera)
 
 mitori_add_test(perception_unit_test LABEL unit
   SOURCES unit/surface_matcher_test.cpp unit/segmentation_test.cpp

@@ -1,4 +1,12 @@
 # mitori-depth-camera configuration: every field, with its default.
+source: render                 # render: simulate world_truth; folder: play recorded images
+# With source: folder (services/depth_camera/README.md: the folder, the intrinsics file). Relative
+# paths are relative to the working directory. rate_hz is the playback rate; camera_id,
+# frame_id, min_valid_m and max_valid_m label the frames; the other keys are for rendering.
+# folder: /path/to/recording   # required with source: folder: the *.png depth images, by name
+# intrinsics_file: /path/to/recording/intrinsics.yaml   # default: <folder>/intrinsics.yaml
+# loop: false                  # after the last image: start again (true) or stop publishing
+# depth_unit_m: 0.001          # metres per count of the 16-bit images (frames are published in mm)
 camera_id: camera0             # key of the frames on depth_frames
 frame_id: camera0_optical
 # models_dir: /path/to/models   # default: the installed or source tree's models/

@@ -11,7 +11,6 @@ namespace mitori::depth_camera {
 
 namespace {
 
-
 // A point of the cell, metres, from <key>_x/_y/_z.
 Eigen::Vector3d point(runtime::ConfigMap& m, const std::string& key, const Eigen::Vector3d& fallback) {
   const auto p = m.triple(key, {fallback.x(), fallback.y(), fallback.z()}, -10, 10);
@@ -23,10 +22,58 @@ Eigen::Isometry3d centred(const Eigen::Isometry3d& world_T_centre, const Eigen::
   return world_T_centre * Eigen::Translation3d(0, 0, -size.z() / 2);
 }
 
+// The fields of a frame that stay the same from frame to frame; depth borrows depth_mm.
+void init_frame(mitori_sensing_DepthFrame& frame, const DepthCameraConfig& config, const Intrinsics& k,
+                std::vector<uint16_t>& depth_mm) {
+  idl::copy_bounded(frame.camera_id, config.camera_id);
+  idl::copy_bounded(frame.header.frame_id, config.frame_id);
+  frame.width = k.width;
+  frame.height = k.height;
+  frame.intrinsics = {k.fx, k.fy, k.cx, k.cy};
+  frame.depth_unit_m = static_cast<float>(ImageFolder::kFrameUnitM);  // millimetres
+  frame.min_valid_m = static_cast<float>(config.noise.min_valid_m);
+  frame.max_valid_m = static_cast<float>(config.noise.max_valid_m);
+  idl::borrow_sequence(frame.depth, std::span<uint16_t>(depth_mm));
+}
+
+// Stamps the frame, counts it in seq and writes it; true if written.
+bool publish(mesh::Writer<mitori_sensing_DepthFrame>& writer, mitori_sensing_DepthFrame& frame) {
+  frame.header.stamp_ns = dds_time();
+  ++frame.header.seq;
+  return writer.write(frame).ok();
+}
+
+std::chrono::nanoseconds period_of(double rate_hz) {
+  return std::chrono::nanoseconds(static_cast<int64_t>(std::llround(1e9 / rate_hz)));
+}
+
 }  // namespace
 
 DepthCameraConfig DepthCameraConfig::from(runtime::ConfigMap& m) {
   DepthCameraConfig c;
+  c.config_file = m.source();
+  const std::string source = m.text("source", "render", 16);
+  if (source == "folder") {
+    c.source = FrameSource::kFolder;
+  } else if (source != "render") {
+    throw runtime::ConfigError(m.source() + ": field 'source', value '" + source + "': must be render or folder");
+  }
+  // Optional paths are absent keys (text() rejects an empty value).
+  const std::string folder = m.text("folder", "", 4096);
+  const std::string intrinsics_file = m.text("intrinsics_file", "", 4096);
+  c.folder.depth_unit_m = m.number("depth_unit_m", c.folder.depth_unit_m, 1e-6, 1.0);
+  c.folder.loop = m.flag("loop", c.folder.loop);
+  if (c.source == FrameSource::kFolder && folder.empty())
+    throw runtime::ConfigError(m.source() + ": field 'folder' is missing: source 'folder' needs the folder of images");
+  if (c.source == FrameSource::kRender) {
+    // Most likely a forgotten `source: folder`: say so rather than render instead.
+    for (const auto& [key, value] : {std::pair{"folder", folder}, std::pair{"intrinsics_file", intrinsics_file}})
+      if (!value.empty())
+        throw runtime::ConfigError(m.source() + ": field '" + key + "', value '" + value +
+                                   "': only used with source: folder (source is render)");
+  }
+  c.folder.folder = folder;
+  c.intrinsics_file = intrinsics_file;
   c.camera_id = m.text("camera_id", c.camera_id, 32);
   c.frame_id = m.text("frame_id", c.frame_id, 32);
   c.models_dir = m.text("models_dir", "", 4096);
@@ -60,15 +107,7 @@ DepthCameraNode::DepthCameraNode(DepthCameraConfig config)
   peg_id_ = renderer_.add_object(contact::Polyhedron::load(models / "peg.off"));
   renderer_.set_visible(block_id_, false);
   renderer_.set_visible(peg_id_, false);
-  idl::copy_bounded(frame_.camera_id, config_.camera_id);
-  idl::copy_bounded(frame_.header.frame_id, config_.frame_id);
-  frame_.width = intrinsics_.width;
-  frame_.height = intrinsics_.height;
-  frame_.intrinsics = {intrinsics_.fx, intrinsics_.fy, intrinsics_.cx, intrinsics_.cy};
-  frame_.depth_unit_m = 0.001f;
-  frame_.min_valid_m = static_cast<float>(config_.noise.min_valid_m);
-  frame_.max_valid_m = static_cast<float>(config_.noise.max_valid_m);
-  idl::borrow_sequence(frame_.depth, std::span<uint16_t>(depth_mm_));
+  init_frame(frame_, config_, intrinsics_, depth_mm_);
 }
 
 void DepthCameraNode::configure(runtime::Context& ctx) {
@@ -111,9 +150,7 @@ void DepthCameraNode::on_truth(const mitori_sim_WorldTruth& t) {
   scene_ = s;
 }
 
-std::chrono::nanoseconds DepthCameraNode::tick_period() const {
-  return std::chrono::nanoseconds(static_cast<int64_t>(std::llround(1e9 / config_.rate_hz)));
-}
+std::chrono::nanoseconds DepthCameraNode::tick_period() const { return period_of(config_.rate_hz); }
 
 void DepthCameraNode::tick(std::chrono::steady_clock::time_point) {
   Scene s;
@@ -137,14 +174,105 @@ void DepthCameraNode::tick(std::chrono::steady_clock::time_point) {
   }
   renderer_.render(world_T_camera_, true_m_);
   noise_.apply(true_m_, depth_mm_);
-  frame_.header.stamp_ns = dds_time();
-  ++frame_.header.seq;
-  if (auto st = writer_->write(frame_); st) ++written_;
+  if (publish(*writer_, frame_)) ++written_;
 }
 
 runtime::ServiceHealth DepthCameraNode::health() const {
   return {truth_rejected_ > 0, std::to_string(written_) + " frames written, " + std::to_string(truth_rejected_) +
                                    " truth samples rejected"};
+}
+
+// ---------------------------------------------------------------------------------------------
+// source: folder
+
+FolderPlaybackNode::FolderPlaybackNode(DepthCameraConfig config)
+    : config_(std::move(config)),
+      intrinsics_file_(config_.intrinsics_file.empty() ? config_.folder.folder / "intrinsics.yaml"
+                                                       : config_.intrinsics_file) {
+  const auto setup_error = [this](const std::string& field, const std::string& why) {
+    return runtime::ConfigError(config_.config_file + ": field '" + field + "': " + why);
+  };
+  // The folder first: without it, its default intrinsics file is not there either.
+  try {
+    static_cast<void>(list_images(config_.folder.folder));
+  } catch (const FolderError& e) {
+    throw setup_error("folder", e.what());
+  }
+  Intrinsics intrinsics;
+  try {
+    intrinsics = load_intrinsics(intrinsics_file_);
+  } catch (const FolderError& e) {
+    throw setup_error("intrinsics_file", e.what());
+  }
+  if (intrinsics.pixel_count() > mitori_sensing_MAX_DEPTH_PIXELS)
+    throw setup_error("intrinsics_file", intrinsics_file_.string() + ": " + std::to_string(intrinsics.width) + " x " +
+                                             std::to_string(intrinsics.height) + " is more than the " +
+                                             std::to_string(mitori_sensing_MAX_DEPTH_PIXELS) +
+                                             " pixels a DepthFrame holds");
+  try {
+    folder_.emplace(config_.folder, intrinsics);
+  } catch (const FolderError& e) {
+    throw setup_error("folder", e.what());
+  }
+  depth_mm_.resize(intrinsics.pixel_count());
+  init_frame(frame_, config_, intrinsics, depth_mm_);
+}
+
+void FolderPlaybackNode::configure(runtime::Context& ctx) {
+  log_ = &ctx.log;
+  writer_.emplace(ctx.participant, "depth_frames");
+  const Intrinsics& k = folder_->intrinsics();
+  ctx.log.info("playing {} images of {} ({}x{}, fx {} fy {} cx {} cy {} from {}; {} m a count) at {} Hz on "
+               "depth_frames, loop {}",
+               folder_->files().size(), config_.folder.folder.string(), k.width, k.height, k.fx, k.fy, k.cx, k.cy,
+               intrinsics_file_.string(), config_.folder.depth_unit_m, config_.rate_hz, config_.folder.loop);
+}
+
+std::chrono::nanoseconds FolderPlaybackNode::tick_period() const { return period_of(config_.rate_hz); }
+
+void FolderPlaybackNode::tick(std::chrono::steady_clock::time_point) {
+  if (folder_->finished()) return;
+  const FolderStep step = folder_->next(depth_mm_);
+  if (step.kind == FolderStep::Kind::kFrame) {
+    if (publish(*writer_, frame_)) ++written_;
+  } else if (step.kind == FolderStep::Kind::kSkipped) {
+    on_skipped(step);
+  }
+  if (folder_->completed_passes() > announced_passes_) on_pass_completed();
+}
+
+void FolderPlaybackNode::on_skipped(const FolderStep& step) {
+  last_problem_ = step.file.filename().string() + ": " + step.problem;
+  // Every bad image once; when looping over them again, every 100th skip.
+  if (folder_->completed_passes() == 0 || folder_->skipped() % 100 == 1)
+    log_->warn("skipped image {} ({} skipped so far): {}", step.file.string(), folder_->skipped(), step.problem);
+}
+
+void FolderPlaybackNode::on_pass_completed() {
+  const bool first = announced_passes_ == 0;
+  announced_passes_ = folder_->completed_passes();
+  if (folder_->finished()) {
+    log_->info("end of the folder: {} frames written, {} images skipped; loop is off, no more frames are published",
+               written_, folder_->skipped());
+  } else if (first) {
+    log_->info("end of the folder: {} frames written, {} images skipped; looping from the first image", written_,
+               folder_->skipped());
+  }
+}
+
+runtime::ServiceHealth FolderPlaybackNode::health() const {
+  std::string detail;
+  if (folder_->finished()) detail = "end of the folder, loop off: no more frames; ";
+  detail += std::to_string(written_) + " frames written from " + std::to_string(folder_->files().size()) + " images";
+  if (config_.folder.loop) detail += ", pass " + std::to_string(folder_->completed_passes() + 1);
+  detail += ", " + std::to_string(folder_->skipped()) + " skipped";
+  if (!last_problem_.empty()) detail += " (last: " + last_problem_ + ")";
+  return {folder_->skipped() > 0, detail};
+}
+
+std::unique_ptr<runtime::Service> make_node(DepthCameraConfig config) {
+  if (config.source == FrameSource::kFolder) return std::make_unique<FolderPlaybackNode>(std::move(config));
+  return std::make_unique<DepthCameraNode>(std::move(config));
 }
 
 }  // namespace mitori::depth_camera

@@ -1,9 +1,14 @@
-// The depth camera service (simulation): renders the scene the world service reports
-// (world_truth: the CAD models at their true poses, the table, the demonstrator's fingers)
-// from the configured camera pose, adds the stereo sensor's noise, and publishes depth frames
-// on the sensor-stream topic at the configured rate.
+// The depth camera service, with one of two sources of frames (config `source`):
+//  - render (simulation, the default): renders the scene the world service reports
+//    (world_truth: the CAD models at their true poses, the table, the demonstrator's fingers)
+//    from the configured camera pose, adds the stereo sensor's noise (DepthCameraNode);
+//  - folder: plays a real sensor's recorded 16-bit depth images, one per tick, with the
+//    intrinsics of its file, and does not read world_truth (FolderPlaybackNode).
+// Either publishes depth frames on the sensor-stream topic at the configured rate.
 #pragma once
 
+#include <filesystem>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -11,6 +16,7 @@
 
 #include "mitori/depth_camera/cell.hpp"
 #include "mitori/depth_camera/depth_renderer.hpp"
+#include "mitori/depth_camera/image_folder.hpp"
 #include "mitori/depth_camera/stereo_noise.hpp"
 #include "mitori/mesh/reader.hpp"
 #include "mitori/mesh/writer.hpp"
@@ -19,7 +25,11 @@
 
 namespace mitori::depth_camera {
 
+enum class FrameSource { kRender, kFolder };
+
 struct DepthCameraConfig {
+  std::string config_file;            // where this came from, for error messages
+  FrameSource source = FrameSource::kRender;
   std::string camera_id = "camera0";
   std::string frame_id = "camera0_optical";
   std::string models_dir;             // empty: the installed or source tree's models/
@@ -29,11 +39,18 @@ struct DepthCameraConfig {
   double horizontal_fov_rad = 0.7;
   Eigen::Vector3d eye_m = kDefaultEye;         // camera centre, world
   Eigen::Vector3d target_m = kDefaultTarget;   // what it looks at
-  StereoNoiseConfig noise;
+  StereoNoiseConfig noise;            // min_valid_m and max_valid_m also label played frames
   uint64_t seed = 1;
+  // source: folder. Relative paths are relative to the working directory (as models_dir).
+  ImageFolderConfig folder;           // the images, the metres of one count, loop
+  std::filesystem::path intrinsics_file;  // empty: <folder>/intrinsics.yaml
 
   static DepthCameraConfig from(runtime::ConfigMap& map);
 };
+
+// The node the config's source asks for. Throws runtime::ConfigError on a setup error of the
+// folder source (naming the config file, the field and the folder's or intrinsics file's problem).
+std::unique_ptr<runtime::Service> make_node(DepthCameraConfig config);
 
 class DepthCameraNode final : public runtime::Service {
  public:
@@ -70,6 +87,34 @@ class DepthCameraNode final : public runtime::Service {
   Scene scene_;
   uint64_t written_ = 0;
   uint64_t truth_rejected_ = 0;
+};
+
+// source: folder. Each tick plays the folder's next image; an unusable one is skipped (its tick
+// publishes nothing), counted and logged. After the last image it starts again (loop) or stops
+// publishing, saying so once in the log and from then on in health.
+class FolderPlaybackNode final : public runtime::Service {
+ public:
+  explicit FolderPlaybackNode(DepthCameraConfig config);
+
+  void configure(runtime::Context& ctx) override;
+  void tick(std::chrono::steady_clock::time_point now) override;
+  std::chrono::nanoseconds tick_period() const override;
+  runtime::ServiceHealth health() const override;
+
+ private:
+  void on_skipped(const FolderStep& step);
+  void on_pass_completed();
+
+  DepthCameraConfig config_;
+  std::filesystem::path intrinsics_file_;
+  std::optional<ImageFolder> folder_;
+  std::vector<uint16_t> depth_mm_;
+  mitori_sensing_DepthFrame frame_{};
+  std::optional<mesh::Writer<mitori_sensing_DepthFrame>> writer_;
+  spdlog::logger* log_ = nullptr;
+  uint64_t written_ = 0;
+  uint64_t announced_passes_ = 0;   // completed passes already logged
+  std::string last_problem_;         // of the last skipped image: "name: what was wrong"
 };
 
 }  // namespace mitori::depth_camera
