@@ -9,6 +9,6 @@ mitori_target_defaults(mitori-bench-contact)
 target_compile_definitions(mitori-bench-contact PRIVATE MITORI_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 
 add_executable(mitori-bench-observation observation_bench.cpp)
-target_link_libraries(mitori-bench-observation PRIVATE mitori::perception_core mitori::depth_camera_core mitori::world_core CLI11::CLI11)
+target_link_libraries(mitori-bench-observation PRIVATE mitori::observation CLI11::CLI11)
 mitori_target_defaults(mitori-bench-observation)
 target_compile_definitions(mitori-bench-observation PRIVATE MITORI_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")

@@ -2,12 +2,13 @@
 # node (src/).
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc)
 mitori_library(mitori_perception_core ALIAS mitori::perception_core
-  SOURCES core/surface_matcher.cpp core/segmentation.cpp core/object_tracker.cpp
-  PUBLIC mitori::contact
+  SOURCES core/surface_matcher.cpp core/free_space.cpp core/segmentation.cpp core/object_tracker.cpp
+    core/frame_perception.cpp
+  PUBLIC mitori::contact mitori::depth_camera_core
   PRIVATE opencv_core opencv_imgproc)
 
 # The service: depth_frames in, object_poses out.
 add_executable(mitori-perception src/main.cpp src/perception_node.cpp)
-target_link_libraries(mitori-perception PRIVATE mitori::perception_core mitori::depth_camera_core mitori::runtime)
+target_link_libraries(mitori-perception PRIVATE mitori::perception_core mitori::runtime)
 mitori_target_defaults(mitori-perception)
 install(TARGETS mitori-perception RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

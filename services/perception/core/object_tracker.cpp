@@ -1,34 +1,84 @@
 #include "mitori/perception/object_tracker.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace mitori::perception {
 
 ObjectTracker::ObjectTracker(contact::Polyhedron model, TrackerOptions options)
     : model_(std::move(model)), options_(std::move(options)) {}
 
-MatchResult ObjectTracker::refine(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& camera,
-                                  const Eigen::Isometry3d& start) const {
-  const MatchResult coarse = match_surface(model_, points, start, camera, options_.match);
+MatchResult ObjectTracker::fine(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& camera,
+                                const Eigen::Isometry3d& start) const {
   MatchOptions fine = options_.match;
   fine.max_scale_m = options_.fine_max_scale_m;
-  return match_surface(model_, points, coarse.world_T_model, camera, fine);
+  fine.occluder_margin_m = options_.fine_occluder_margin_m;
+  return match_surface(model_, points, start, camera, fine);
 }
 
-bool ObjectTracker::good(const MatchResult& r, size_t points) const {
-  return r.inliers >= options_.min_inliers && r.fit_error_m <= options_.max_fit_error_m &&
-         static_cast<double>(r.inliers) >= options_.min_inlier_fraction * static_cast<double>(points);
+ObjectTracker::Candidate ObjectTracker::refine(const std::vector<Eigen::Vector3d>& points,
+                                               const Eigen::Vector3d& camera, const Eigen::Isometry3d& start,
+                                               const MatchOptions& first) const {
+  Candidate best = judged(fine(points, camera, match_surface(model_, points, start, camera, first).world_T_model),
+                          points, camera);
+  const auto& e = best.evidence;
+  if (4 * e.occluded < e.on_surface && e.seen_through <= options_.recheck_seen_through_fraction * e.on_surface)
+    return best;
+  // A face that sits behind its real surface takes that surface for an occluder and stays
+  // there; a face beyond the part's end is seen through but its points barely pull (the fine
+  // stage's reach is the sensor's noise). Both are a few millimetres along the normal of a
+  // face turned toward the camera: try the pose moved along each such normal, both ways, in
+  // steps (free-space evidence is cheap next to a match), and refine the best supported.
+  const Eigen::Isometry3d& pose = best.fit.world_T_model;
+  const Eigen::Vector3d camera_in_model = pose.inverse() * camera;
+  Eigen::Isometry3d forward = pose;
+  double forward_score = -std::numeric_limits<double>::infinity();
+  for (const auto& face : model_.faces) {
+    if (face.normal.dot(camera_in_model) <= face.offset) continue;
+    for (const double step : {-0.009, -0.006, -0.0045, -0.003, -0.0015, 0.0015, 0.003, 0.0045, 0.006, 0.009, 0.012}) {
+      Eigen::Isometry3d moved = pose;
+      moved.translation() += pose.linear() * face.normal * step;
+      const double score = free_space_evidence(model_, moved, camera, points, scene_, options_.ray_tolerance_m).score();
+      if (score > forward_score) {
+        forward_score = score;
+        forward = moved;
+      }
+    }
+  }
+  Candidate other = judged(fine(points, camera, forward), points, camera);
+  return other.evidence.score() > best.evidence.score() ? other : best;
 }
 
-MatchResult ObjectTracker::search(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& camera) const {
-  // Where the model's origin (the centre of its bottom face) starts. A part on the table: at
-  // the centroid, on the table. A grasped part: under the lowest points of its blob, because
-  // the fingers hold it from above and the lowest points are the part's own.
+ObjectTracker::Candidate ObjectTracker::judged(MatchResult fit, const std::vector<Eigen::Vector3d>& points,
+                                               const Eigen::Vector3d& camera) const {
+  const auto evidence = free_space_evidence(model_, fit.world_T_model, camera, points, scene_, options_.ray_tolerance_m);
+  return {fit, evidence};
+}
+
+bool ObjectTracker::good(const Candidate& c, size_t points) const {
+  const auto& e = c.evidence;
+  return c.fit.inliers >= options_.min_inliers && e.on_surface >= options_.min_inliers &&
+         c.fit.fit_error_m <= options_.max_fit_error_m &&
+         e.seen_through <= options_.max_seen_through_fraction * e.on_surface &&
+         e.on_surface + e.occluded >= options_.min_explained_fraction * static_cast<double>(points);
+}
+
+ObjectTracker::Candidate ObjectTracker::search(const std::vector<Eigen::Vector3d>& points,
+                                               const Eigen::Vector3d& camera) const {
+  // Where the model starts. A part on the table: at the centroid, its bottom on the table. A
+  // grasped part, roughly upright: its bottom at the blob's lowest points (the fingers hold it
+  // higher up), and also its top at the highest (its lower end may be hidden in the hole). The
+  // 5 % quantiles, so that a few stray points do not decide.
   std::vector<double> heights;
   heights.reserve(points.size());
   for (const auto& p : points) heights.push_back(p.z());
-  std::nth_element(heights.begin(), heights.begin() + static_cast<std::ptrdiff_t>(heights.size() / 20), heights.end());
-  const double low_z = heights[heights.size() / 20];
+  const auto quantile = [&](size_t i) {
+    std::nth_element(heights.begin(), heights.begin() + static_cast<std::ptrdiff_t>(i), heights.end());
+    return heights[i];
+  };
+  const double low_z = quantile(heights.size() / 20);
+  const double high_z = quantile(heights.size() - 1 - heights.size() / 20);
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   int counted = 0;
   for (const auto& p : points)
@@ -37,14 +87,22 @@ MatchResult ObjectTracker::search(const std::vector<Eigen::Vector3d>& points, co
       ++counted;
     }
   centroid /= std::max(1, counted);
-  // The visible surface lies toward the camera from the axis: start a little behind it.
-  Eigen::Vector3d start = centroid + (centroid - camera).normalized() * 0.01;
-  start.z() = options_.stands_on_table ? 0.0 : low_z;
-  MatchResult best;
-  best.fit_error_m = 1e9;
+  double model_bottom = model_.vertices.front().z(), model_top = model_bottom;
+  for (const auto& v : model_.vertices) {
+    model_bottom = std::min(model_bottom, v.z());
+    model_top = std::max(model_top, v.z());
+  }
+  std::vector<double> start_heights;
+  if (options_.stands_on_table) start_heights = {-model_bottom};
+  else start_heights = {low_z - model_bottom, high_z - model_top};
+  std::optional<Candidate> best;
+  for (const double start_z : start_heights)
   for (double yaw = 0.0; yaw < M_PI / 2 - 1e-9; yaw += options_.yaw_step_rad)  // the models' 90-degree symmetry
     for (const double tilt_x : options_.tilts_rad)
       for (const double tilt_y : options_.tilts_rad) {
+        // The visible surface lies toward the camera from the axis: start a little behind it.
+        Eigen::Vector3d start = centroid + (centroid - camera).normalized() * 0.01;
+        start.z() = start_z;
         Eigen::Isometry3d initial = Eigen::Isometry3d::Identity();
         initial.linear() = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
                             Eigen::AngleAxisd(tilt_x, Eigen::Vector3d::UnitX()) *
@@ -53,46 +111,95 @@ MatchResult ObjectTracker::search(const std::vector<Eigen::Vector3d>& points, co
         initial.translation() = start;
         MatchOptions coarse = options_.match;
         coarse.max_distance_m = std::max(coarse.max_distance_m, 0.05);  // the start may be off by centimetres
-        const MatchResult r = refine(points, camera, match_surface(model_, points, initial, camera, coarse).world_T_model);
-        const bool better = r.inliers > best.inliers * 11 / 10 ||
-                            (r.inliers * 11 / 10 >= best.inliers && r.fit_error_m < best.fit_error_m);
-        if (better) best = r;
+        Candidate c = refine(points, camera, match_surface(model_, points, initial, camera, coarse).world_T_model,
+                             options_.match);
+        const bool better = !best || c.evidence.score() > best->evidence.score() ||
+                            (c.evidence.score() == best->evidence.score() && c.fit.fit_error_m < best->fit.fit_error_m);
+        if (better) best = std::move(c);
       }
-  return best;
+  return *best;
+}
+
+std::optional<MatchResult> ObjectTracker::keep(const Candidate& c) {
+  // The motion since the last frame, for the next prediction: none after a search (the last
+  // pose may have been a different answer), and never more than a hand moves in a frame.
+  velocity_ = Eigen::Vector3d::Zero();
+  if (last_) {
+    velocity_ = c.fit.world_T_model.translation() - last_->translation();
+    if (velocity_.norm() > options_.max_motion_per_frame_m) velocity_ = Eigen::Vector3d::Zero();
+  }
+  last_ = c.fit.world_T_model;
+  evidence_ = c.evidence;
+  return c.fit;
 }
 
 std::optional<MatchResult> ObjectTracker::update(const std::vector<Eigen::Vector3d>& points,
-                                                 const Eigen::Vector3d& camera) {
+                                                 const Eigen::Vector3d& camera,
+                                                 const std::vector<Eigen::Vector3d>& scene) {
   if (static_cast<int>(points.size()) < options_.min_points) {
-    last_.reset();
+    reset();
     return std::nullopt;
   }
+  // Only scene points whose rays pass near the object's own points can be seen through a pose
+  // that explains them: rays within the model's size of their bounding sphere. (The points
+  // themselves may lie far behind, on the table.)
+  Eigen::Vector3d low = points.front(), high = low;
+  for (const auto& p : points) {
+    low = low.cwiseMin(p);
+    high = high.cwiseMax(p);
+  }
+  Eigen::Vector3d model_low = model_.vertices.front(), model_high = model_low;
+  for (const auto& v : model_.vertices) {
+    model_low = model_low.cwiseMin(v);
+    model_high = model_high.cwiseMax(v);
+  }
+  const Eigen::Vector3d centre = (low + high) / 2;
+  const double radius = (high - low).norm() / 2 + (model_high - model_low).norm();
+  const Eigen::Vector3d to_centre = centre - camera;
+  scene_.clear();
+  for (const auto& p : scene) {
+    const Eigen::Vector3d ray = (p - camera).normalized();
+    if ((to_centre - to_centre.dot(ray) * ray).squaredNorm() <= radius * radius) scene_.push_back(p);
+  }
+
   if (last_) {
-    // Tracking: a medium stage first (a scale of a few sensor sigmas, so that points of every
-    // face pull, and a part slid along its own faces comes back), then the fine one.
+    // Tracking. Where the part should be: the last pose moved on by the last frame's motion
+    // (a hand moves smoothly). A motion prior judges every candidate against that prediction:
+    // a pose that jumped must be supported by more points than it moved millimetres, because
+    // the fingers' faces offer poses a few millimetres off with as many points on them.
+    Eigen::Isometry3d predicted = *last_;
+    predicted.translation() += velocity_;
+    const auto prior = [&](const Candidate& c) {
+      return c.evidence.score() -
+             options_.support_per_mm_moved * 1e3 * (c.fit.world_T_model.translation() - predicted.translation()).norm();
+    };
+    const auto steady = [&](const Candidate& c) {
+      return good(c, points.size()) && c.evidence.score() >= options_.recheck_below_support * evidence_.score() &&
+             c.evidence.seen_through <= options_.recheck_seen_through_fraction * c.evidence.on_surface;
+    };
+    // The fine stage from the prediction alone, when it holds up: one match per frame.
+    Candidate tracked = judged(fine(points, camera, predicted), points, camera);
+    if (steady(tracked)) return keep(tracked);
+    // Otherwise also a medium stage first (a scale of a few sensor sigmas, so that points of
+    // every face pull and a part that moved more than the fine stage reaches comes back), and
+    // the fine stage from the last pose (the part stopped).
     MatchOptions medium = options_.match;
     medium.max_scale_m = options_.tracking_max_scale_m;
-    const MatchResult r = refine(points, camera, match_surface(model_, points, *last_, camera, medium).world_T_model);
-    if (good(r, points.size())) {
-      if (static_cast<double>(r.inliers) >= options_.recheck_below_fraction * static_cast<double>(points.size())) {
-        last_ = r.world_T_model;
-        return r;
-      }
-      ++searches_;
-      const MatchResult fresh = search(points, camera);
-      const MatchResult& best = fresh.inliers > r.inliers && good(fresh, points.size()) ? fresh : r;
-      last_ = best.world_T_model;
-      return best;
-    }
-  }
-  ++searches_;
-  const MatchResult r = search(points, camera);
-  if (!good(r, points.size())) {
+    medium.occluder_margin_m = options_.tracking_occluder_margin_m;
+    for (Candidate c : {refine(points, camera, predicted, medium), judged(fine(points, camera, *last_), points, camera)})
+      if (good(c, points.size()) && (!good(tracked, points.size()) || prior(c) > prior(tracked))) tracked = std::move(c);
+    if (steady(tracked)) return keep(tracked);
+    ++searches_;
+    const Candidate fresh = search(points, camera);
+    if (good(fresh, points.size()) && (!good(tracked, points.size()) || prior(fresh) > prior(tracked))) return keep(fresh);
+    if (good(tracked, points.size())) return keep(tracked);
     last_.reset();
     return std::nullopt;
   }
-  last_ = r.world_T_model;
-  return r;
+  ++searches_;
+  const Candidate found = search(points, camera);
+  if (!good(found, points.size())) return std::nullopt;
+  return keep(found);
 }
 
 }  // namespace mitori::perception

@@ -1,5 +1,7 @@
 #include "mitori/perception/surface_matcher.hpp"
 
+#include "mitori/perception/free_space.hpp"
+
 #include <Eigen/Cholesky>
 #include <Eigen/SVD>
 
@@ -57,8 +59,9 @@ Eigen::Isometry3d moved(const Eigen::Isometry3d& pose, const Eigen::Matrix<doubl
 
 std::vector<Correspondence> correspond(const contact::Polyhedron& model, const std::vector<V>& points,
                                        const Eigen::Isometry3d& world_T_model, const V& camera,
-                                       double max_distance) {
+                                       double max_distance, double occluder_margin) {
   const Eigen::Isometry3d model_T_world = world_T_model.inverse();
+  const RayCaster rays(model, world_T_model, camera);
   const V camera_in_model = model_T_world * camera;
   std::vector<size_t> visible;
   for (size_t f = 0; f < model.faces.size(); ++f) {
@@ -69,6 +72,10 @@ std::vector<Correspondence> correspond(const contact::Polyhedron& model, const s
   std::vector<Correspondence> out;
   out.reserve(points.size());
   for (const V& p_world : points) {
+    if (occluder_margin > 0.0) {
+      const auto t = rays.entry(p_world);
+      if (t && (*t - 1.0) * (p_world - camera).norm() > occluder_margin) continue;
+    }
     const V p = model_T_world * p_world;
     double best = std::numeric_limits<double>::infinity();
     V best_point = V::Zero();
@@ -125,7 +132,7 @@ MatchResult match_surface(const contact::Polyhedron& model, const std::vector<V>
   MatchResult result;
   result.world_T_model = initial;
   for (result.iterations = 1; result.iterations <= options.max_iterations; ++result.iterations) {
-    const auto pairs = correspond(model, points, result.world_T_model, camera, options.max_distance_m);
+    const auto pairs = correspond(model, points, result.world_T_model, camera, options.max_distance_m, options.occluder_margin_m);
     if (pairs.size() < 6) break;  // too few to fix six DOFs
     std::vector<double> magnitudes;
     magnitudes.reserve(pairs.size());
@@ -156,7 +163,7 @@ MatchResult match_surface(const contact::Polyhedron& model, const std::vector<V>
   }
   result.iterations = std::min(result.iterations, options.max_iterations);
   // The figures of the final pose.
-  const auto pairs = correspond(model, points, result.world_T_model, camera, options.max_distance_m);
+  const auto pairs = correspond(model, points, result.world_T_model, camera, options.max_distance_m, options.occluder_margin_m);
   std::vector<double> magnitudes;
   for (const auto& c : pairs) magnitudes.push_back(std::abs(c.residual));
   const double scale = std::clamp(1.4826 * median(magnitudes), options.min_scale_m, options.max_scale_m);

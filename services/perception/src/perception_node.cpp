@@ -24,17 +24,7 @@ contact::Polyhedron load_model(const std::string& dir, const std::string& name) 
   return contact::Polyhedron::load(d / (name + ".off"));
 }
 
-TrackerOptions grasped_options() {
-  TrackerOptions o;
-  o.tilts_rad = {-0.15, 0.0, 0.15};  // a hand holds the peg roughly upright
-  return o;
-}
-
-TrackerOptions environment_options() {
-  TrackerOptions o;
-  o.stands_on_table = true;
-  return o;
-}
+constexpr auto kModelRetry = std::chrono::seconds(5);
 
 }  // namespace
 
@@ -46,8 +36,9 @@ PerceptionConfig PerceptionConfig::from(runtime::ConfigMap& m) {
   c.models_dir = m.text("models_dir", "", 4096);
   c.eye_m = point(m, "eye", depth_camera::kDefaultEye);
   c.target_m = point(m, "target", depth_camera::kDefaultTarget);
-  c.background_frames = static_cast<int>(m.integer("background_frames", c.background_frames, 1, 1000));
-  c.point_stride = static_cast<int>(m.integer("point_stride", c.point_stride, 0, 16));
+  c.options.background_frames =
+      static_cast<int>(m.integer("background_frames", c.options.background_frames, 1, 1000));
+  c.options.point_stride = static_cast<int>(m.integer("point_stride", c.options.point_stride, 0, 16));
   c.background_file = m.text("background_file", "-", 4096);
   if (c.background_file == "-") c.background_file.clear();
   return c;
@@ -55,9 +46,7 @@ PerceptionConfig PerceptionConfig::from(runtime::ConfigMap& m) {
 
 PerceptionNode::PerceptionNode(PerceptionConfig config)
     : config_(std::move(config)),
-      world_T_camera_(depth_camera::look_at(config_.eye_m, config_.target_m, Eigen::Vector3d::UnitZ())),
-      grasped_(load_model(config_.models_dir, config_.grasped_object), grasped_options()),
-      environment_(load_model(config_.models_dir, config_.environment_object), environment_options()) {}
+      world_T_camera_(depth_camera::look_at(config_.eye_m, config_.target_m, Eigen::Vector3d::UnitZ())) {}
 
 void PerceptionNode::configure(runtime::Context& ctx) {
   log_ = &ctx.log;
@@ -65,8 +54,34 @@ void PerceptionNode::configure(runtime::Context& ctx) {
   writer_.emplace(ctx.participant, "object_poses");
   ctx.dispatcher.on_data<mitori_sensing_DepthFrame>(
       *reader_, [this](const mitori_sensing_DepthFrame& f, const mesh::SampleInfo&) { on_frame(f); });
+  ensure_models();
   ctx.log.info("matching {} (grasped) and {} (environment) in {}'s frames; the first {} frames are the empty scene",
-               config_.grasped_object, config_.environment_object, config_.camera_id, config_.background_frames);
+               config_.grasped_object, config_.environment_object, config_.camera_id,
+               config_.options.background_frames);
+}
+
+bool PerceptionNode::ensure_models() {
+  if (perception_) return true;
+  const auto now = std::chrono::steady_clock::now();
+  if (now < next_model_try_) return false;
+  next_model_try_ = now + kModelRetry;
+  try {
+    perception_.emplace(load_model(config_.models_dir, config_.grasped_object),
+                        load_model(config_.models_dir, config_.environment_object), world_T_camera_, config_.options);
+    if (!model_problem_.empty()) log_->info("models loaded: perception resumes");
+    model_problem_.clear();
+    return true;
+  } catch (const std::exception& e) {
+    if (model_problem_ != e.what())
+      log_->error("{} (frames are rejected until it loads; tried again every {} s)", e.what(), kModelRetry.count());
+    model_problem_ = e.what();
+    return false;
+  }
+}
+
+void PerceptionNode::reject(uint64_t seq, const std::string& why) {
+  last_rejection_ = why;
+  if (rejected_++ % 50 == 0) log_->warn("depth frame {} rejected ({} so far): {}", seq, rejected_, why);
 }
 
 std::optional<std::string> PerceptionNode::frame_problem(const mitori_sensing_DepthFrame& f) const {
@@ -86,52 +101,27 @@ std::optional<std::string> PerceptionNode::frame_problem(const mitori_sensing_De
 
 void PerceptionNode::on_frame(const mitori_sensing_DepthFrame& f) {
   if (config_.camera_id != f.camera_id) return;
-  if (const auto why = frame_problem(f)) {
-    if (rejected_++ % 50 == 0) log_->warn("depth frame {} rejected ({} so far): {}", f.header.seq, rejected_, *why);
-    return;
-  }
+  if (const auto why = frame_problem(f)) return reject(f.header.seq, *why);
+  if (!ensure_models()) return reject(f.header.seq, "no model: " + model_problem_);
   const auto start = std::chrono::steady_clock::now();
   ++frames_;
-  const auto w = static_cast<int>(f.width), h = static_cast<int>(f.height);
-  const std::span<const uint16_t> depth(f.depth._buffer, f.depth._length);
-  if (!segmenter_ || segmenter_->width() != w || segmenter_->height() != h) {
-    segmenter_ = std::make_unique<Segmenter>(w, h, config_.segmentation);
-    classes_.assign(depth.size(), PixelClass::kBackground);
-    background_seen_ = 0;
-    grasped_.reset();
-    environment_.reset();
-    if (load_background()) log_->info("background of {}x{} from {}", w, h, config_.background_file);
+  const depth_camera::Intrinsics k{f.width, f.height, f.intrinsics.fx, f.intrinsics.fy, f.intrinsics.cx, f.intrinsics.cy};
+  const auto out = perception_->process(std::span<const uint16_t>(f.depth._buffer, f.depth._length), k, f.depth_unit_m);
+  if (out.restarted && frames_ > 1) log_->warn("frames are now {}x{}: learning the scene again", f.width, f.height);
+  if (out.restarted && load_background())
+    log_->info("background of {}x{} from {}", f.width, f.height, config_.background_file);
+  if (out.background_finished) {
+    log_->info("background learnt from {} frames", config_.options.background_frames);
+    save_background();
   }
-  if (!segmenter_->has_background()) {
-    segmenter_->add_background_frame(depth);
-    if (++background_seen_ >= config_.background_frames) {
-      segmenter_->finish_background();
-      log_->info("background learnt from {} frames", background_seen_);
-      save_background();
-    }
-    return;
-  }
-  segmenter_->classify(depth, classes_);
-  depth_camera::Intrinsics k{f.width, f.height, f.intrinsics.fx, f.intrinsics.fy, f.intrinsics.cx, f.intrinsics.cy};
-  std::vector<Eigen::Vector3d> grasped_points, environment_points;
-  const int stride = config_.point_stride > 0 ? config_.point_stride : point_stride_for(w);
-  for (int v = 0; v < h; v += stride)
-    for (int u = 0; u < w; u += stride) {
-      const auto i = static_cast<size_t>(v * w + u);
-      if (classes_[i] != PixelClass::kGrasped && classes_[i] != PixelClass::kEnvironment) continue;
-      const Eigen::Vector3d p = world_T_camera_ * k.back_project(u, v, depth[i] * static_cast<double>(f.depth_unit_m));
-      (classes_[i] == PixelClass::kGrasped ? grasped_points : environment_points).push_back(p);
-    }
-  const Eigen::Vector3d camera = world_T_camera_.translation();
-  if (const auto fit = environment_.update(environment_points, camera)) {
-    publish(f, config_.environment_object, mitori_perception_ROLE_ENVIRONMENT, *fit);
+  if (out.environment) {
+    publish(f, config_.environment_object, mitori_perception_ROLE_ENVIRONMENT, out.environment->fit);
     ++environment_poses_;
   }
-  if (segmenter_->ready())
-    if (const auto fit = grasped_.update(grasped_points, camera)) {
-      publish(f, config_.grasped_object, mitori_perception_ROLE_GRASPED, *fit);
-      ++grasped_poses_;
-    }
+  if (out.grasped) {
+    publish(f, config_.grasped_object, mitori_perception_ROLE_GRASPED, out.grasped->fit);
+    ++grasped_poses_;
+  }
   last_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
@@ -139,27 +129,29 @@ void PerceptionNode::on_frame(const mitori_sensing_DepthFrame& f) {
 void PerceptionNode::save_background() const {
   if (config_.background_file.empty()) return;
   std::ofstream out(config_.background_file, std::ios::binary | std::ios::trunc);
-  const uint32_t size[2] = {static_cast<uint32_t>(segmenter_->width()), static_cast<uint32_t>(segmenter_->height())};
+  const Segmenter& segmenter = *perception_->segmenter();
+  const uint32_t size[2] = {static_cast<uint32_t>(segmenter.width()), static_cast<uint32_t>(segmenter.height())};
   out.write(reinterpret_cast<const char*>(size), sizeof size);
-  const auto& bg = segmenter_->background();
+  const auto& bg = segmenter.background();
   out.write(reinterpret_cast<const char*>(bg.data()), static_cast<std::streamsize>(bg.size() * sizeof(uint16_t)));
   if (!out) log_->warn("could not write the background to {}", config_.background_file);
 }
 
 bool PerceptionNode::load_background() {
   if (config_.background_file.empty()) return false;
+  Segmenter& segmenter = *perception_->segmenter();
   std::ifstream in(config_.background_file, std::ios::binary);
   uint32_t size[2] = {0, 0};
   if (!in.read(reinterpret_cast<char*>(size), sizeof size)) return false;
-  if (size[0] != static_cast<uint32_t>(segmenter_->width()) || size[1] != static_cast<uint32_t>(segmenter_->height())) {
+  if (size[0] != static_cast<uint32_t>(segmenter.width()) || size[1] != static_cast<uint32_t>(segmenter.height())) {
     log_->warn("{} holds a {}x{} background, not {}x{}: learning a new one", config_.background_file, size[0], size[1],
-               segmenter_->width(), segmenter_->height());
+               segmenter.width(), segmenter.height());
     return false;
   }
   std::vector<uint16_t> bg(static_cast<size_t>(size[0]) * size[1]);
   if (!in.read(reinterpret_cast<char*>(bg.data()), static_cast<std::streamsize>(bg.size() * sizeof(uint16_t))))
     return false;
-  return segmenter_->set_background(std::move(bg));
+  return segmenter.set_background(std::move(bg));
 }
 
 void PerceptionNode::publish(const mitori_sensing_DepthFrame& f, const std::string& object,
@@ -181,7 +173,9 @@ runtime::ServiceHealth PerceptionNode::health() const {
   std::snprintf(buf, sizeof buf, "%llu frames (last %.1f ms), %llu grasped and %llu environment poses, %llu rejected",
                 static_cast<unsigned long long>(frames_), last_ms_, static_cast<unsigned long long>(grasped_poses_),
                 static_cast<unsigned long long>(environment_poses_), static_cast<unsigned long long>(rejected_));
-  return {rejected_ > 0, buf};
+  std::string detail = buf;
+  if (rejected_ > 0) detail += " (last: " + last_rejection_ + ")";
+  return {rejected_ > 0 || !model_problem_.empty(), detail};
 }
 
 }  // namespace mitori::perception

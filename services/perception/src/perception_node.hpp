@@ -14,8 +14,12 @@
 //   background_file: PATH         (default: none) where the learnt background is kept, so a restarted
 //                                 perception (the empty table long gone) can go on
 //   point_stride: 0               every n-th pixel in u and v becomes a point (0: ~140 columns)
+// A model file that does not load is not fatal: the service keeps running, says why in its log
+// and health, counts the frames it cannot use, and tries the file again every few seconds (a
+// lab fixes the file without restarting the mesh).
 #pragma once
 
+#include <chrono>
 #include <memory>
 #include <optional>
 #include <string>
@@ -23,8 +27,7 @@
 
 #include "mitori/mesh/reader.hpp"
 #include "mitori/mesh/writer.hpp"
-#include "mitori/perception/object_tracker.hpp"
-#include "mitori/perception/segmentation.hpp"
+#include "mitori/perception/frame_perception.hpp"
 #include "mitori/runtime/config.hpp"
 #include "mitori/runtime/service.hpp"
 
@@ -36,10 +39,8 @@ struct PerceptionConfig {
   std::string environment_object = "holed_block";
   std::string models_dir;
   Eigen::Vector3d eye_m, target_m;
-  int background_frames = 10;
   std::string background_file;
-  int point_stride = 0;
-  SegmentationConfig segmentation;
+  PerceptionOptions options;
 
   static PerceptionConfig from(runtime::ConfigMap& map);
 };
@@ -53,23 +54,24 @@ class PerceptionNode final : public runtime::Service {
 
  private:
   void on_frame(const mitori_sensing_DepthFrame& frame);
+  bool ensure_models();  // false while a model file does not load
   void save_background() const;
   bool load_background();
   std::optional<std::string> frame_problem(const mitori_sensing_DepthFrame& frame) const;
   void publish(const mitori_sensing_DepthFrame& frame, const std::string& object, mitori_perception_ObjectRole role,
                const MatchResult& fit);
+  void reject(uint64_t seq, const std::string& why);
 
   PerceptionConfig config_;
   Eigen::Isometry3d world_T_camera_;
-  ObjectTracker grasped_;
-  ObjectTracker environment_;
-  std::unique_ptr<Segmenter> segmenter_;
-  int background_seen_ = 0;
-  std::vector<PixelClass> classes_;
+  std::optional<FramePerception> perception_;
+  std::string model_problem_;
+  std::chrono::steady_clock::time_point next_model_try_{};
   std::optional<mesh::Reader<mitori_sensing_DepthFrame>> reader_;
   std::optional<mesh::Writer<mitori_perception_ObjectPose>> writer_;
   spdlog::logger* log_ = nullptr;
   uint64_t frames_ = 0, rejected_ = 0, grasped_poses_ = 0, environment_poses_ = 0;
+  std::string last_rejection_;
   double last_ms_ = 0;
 };
 

@@ -4,8 +4,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <set>
-#include <tuple>
 
 #include "mitori/contact/transitions.hpp"
 #include "mitori/idl/geometry.hpp"
@@ -18,7 +16,6 @@ namespace mitori::task_recognition {
 
 namespace {
 
-constexpr double kExactTolerance_m = 1e-4;  // the relation at the corrected pose
 constexpr auto kPairTimeout = std::chrono::seconds(2);
 constexpr size_t kMaxPending = 64;
 constexpr size_t kMaxRmsHistory = 1000;
@@ -36,16 +33,6 @@ std::string text(const Eigen::Vector3d& v) {
 
 std::string text(const contact::DofCounts& d) {
   return std::to_string(d.maintaining) + "/" + std::to_string(d.detaching) + "/" + std::to_string(d.constraining);
-}
-
-// Every element of `first` (by type and features) is also in `exact`.
-bool keeps_all(const contact::ContactRelation& first, const contact::ContactRelation& exact) {
-  std::set<std::tuple<int, int, int>> found;
-  for (const auto& c : exact.contacts)
-    found.emplace(static_cast<int>(c.element.type), c.grasped_feature, c.environment_feature);
-  return std::all_of(first.contacts.begin(), first.contacts.end(), [&](const contact::DetectedContact& c) {
-    return found.count({static_cast<int>(c.element.type), c.grasped_feature, c.environment_feature}) > 0;
-  });
 }
 
 }  // namespace
@@ -71,7 +58,8 @@ TaskRecognitionNode::TaskRecognitionNode(TaskRecognitionConfig config)
       grasped_model_(contact::Polyhedron::load(models_path(config_.models_dir) / (config_.grasped_object + ".off"))),
       environment_model_(
           contact::Polyhedron::load(models_path(config_.models_dir) / (config_.environment_object + ".off"))),
-      filter_({config_.min_frames, config_.override_frames}) {}
+      recognizer_(grasped_model_, environment_model_,
+                  {config_.contact_tolerance_m, {config_.min_frames, config_.override_frames}}) {}
 
 void TaskRecognitionNode::configure(runtime::Context& ctx) {
   log_ = &ctx.log;
@@ -132,47 +120,38 @@ void TaskRecognitionNode::on_pose(const mitori_perception_ObjectPose& p) {
 void TaskRecognitionNode::on_pair(uint64_t seq, const PendingPair& pair) {
   ++pairs_;
   last_pair_ = Clock::now();
-  const Eigen::Isometry3d& world_T_environment = *pair.environment;
   try {
-    const auto measured = contact::detect_contacts(grasped_model_, *pair.grasped, environment_model_,
-                                                   world_T_environment, config_.contact_tolerance_m);
-    const auto corrected =
-        correct_pose(measured, grasped_model_, *pair.grasped, environment_model_, world_T_environment);
-    auto exact = contact::detect_contacts(grasped_model_, corrected.world_T_grasped, environment_model_,
-                                          world_T_environment, kExactTolerance_m);
-    if (!keeps_all(measured, exact)) exact = measured;
-    if (!measured.contacts.empty()) {
-      rms_before_m_.push_back(corrected.rms_before_m);
+    recent_stamps_.emplace_back(seq, pair.stamp_ns);
+    if (recent_stamps_.size() > kMaxPending) recent_stamps_.pop_front();
+    const auto frame = recognizer_.add(*pair.grasped, *pair.environment, seq);
+    if (!frame.measured.contacts.empty()) {
+      rms_before_m_.push_back(frame.correction.rms_before_m);
       if (rms_before_m_.size() > kMaxRmsHistory) rms_before_m_.pop_front();
     }
-    recent_.push_back({filter_.counts().frames, seq, pair.stamp_ns, corrected.world_T_grasped});
-    while (recent_.size() > static_cast<size_t>(std::max(config_.min_frames, config_.override_frames)) + 1)
-      recent_.pop_front();
-    if (const auto state = filter_.add(exact)) on_new_state(*state);
+    if (frame.new_state) on_new_state(*frame.new_state, frame.new_state_began_seq);
   } catch (const std::exception& e) {
     ++failures_;
     log_->warn("frame seq {}: {}", seq, e.what());
   }
 }
 
-void TaskRecognitionNode::on_new_state(const AcceptedState& state) {
-  const auto began = std::find_if(recent_.begin(), recent_.end(),
-                                  [&](const FrameRecord& r) { return r.filter_frame == state.first_frame; });
-  const FrameRecord record = began != recent_.end() ? *began : recent_.back();
-  state_poses_.push_back(record.world_T_grasped);
+void TaskRecognitionNode::on_new_state(const AcceptedState& state, uint64_t began_seq) {
+  const auto stamp = std::find_if(recent_stamps_.begin(), recent_stamps_.end(),
+                                  [&](const auto& r) { return r.first == began_seq; });
+  const int64_t began_stamp_ns = stamp != recent_stamps_.end() ? stamp->second : recent_stamps_.back().second;
   model_current_ = false;
   const auto analysis = contact::analyze_relation(state.relation);
-  const size_t index = filter_.states().size() - 1;
+  const size_t index = recognizer_.states().size() - 1;
   log_->info("state {} from frame seq {}: {} contacts{}{}, translation m/d/c {}, rotation {}, motion {}", index,
-             record.seq, state.relation.contacts.size(), analysis.singular ? ", singular" : "",
+             began_seq, state.relation.contacts.size(), analysis.singular ? ", singular" : "",
              state.after_impossible ? ", after an impossible transition" : "", text(analysis.dofs.translation),
              text(analysis.dofs.rotation), text(analysis.dofs.motion));
 
   mitori_task_ContactState msg{};
   idl::copy_bounded(msg.grasped_object_id, config_.grasped_object);
   idl::copy_bounded(msg.environment_object_id, config_.environment_object);
-  msg.header.stamp_ns = record.stamp_ns;
-  msg.header.seq = record.seq;
+  msg.header.stamp_ns = began_stamp_ns;
+  msg.header.seq = began_seq;
   idl::copy_bounded(msg.header.frame_id, frame_id_);
   msg.state_index = static_cast<uint32_t>(index);
   AnalysisStorage storage;
@@ -188,12 +167,12 @@ void TaskRecognitionNode::on_new_state(const AcceptedState& state) {
 }
 
 void TaskRecognitionNode::publish_model(const std::string& why) {
-  const auto& states = filter_.states();
+  const auto& states = recognizer_.states();
   if (states.size() < 2) {  // would replace a latched model with one that has no transition
     log_->warn("{} with {} contact state(s): no task model", why, states.size());
     return;
   }
-  const TaskModel model = build_task_model(states, state_poses_);
+  const TaskModel model = recognizer_.model();
   mitori_task_TaskModel msg{};
   idl::copy_bounded(msg.task_id, config_.task_id);
   idl::copy_bounded(msg.grasped_object_id, config_.grasped_object);
@@ -220,9 +199,8 @@ void TaskRecognitionNode::publish_model(const std::string& why) {
 }
 
 void TaskRecognitionNode::reset() {
-  filter_ = TransitionFilter({config_.min_frames, config_.override_frames});
-  state_poses_.clear();
-  recent_.clear();
+  recognizer_.reset();
+  recent_stamps_.clear();
   pending_.clear();
   last_pair_.reset();
   model_current_ = false;
@@ -230,7 +208,7 @@ void TaskRecognitionNode::reset() {
 
 void TaskRecognitionNode::on_event(const mitori_sim_DemonstrationEvent& e) {
   if (e.kind == mitori_sim_DEMONSTRATION_STARTED) {
-    log_->info("demonstration {} started: {} earlier state(s) dropped", e.demonstration_id, filter_.states().size());
+    log_->info("demonstration {} started: {} earlier state(s) dropped", e.demonstration_id, recognizer_.states().size());
     reset();
   } else if (e.kind == mitori_sim_DEMONSTRATION_ENDED) {
     publish_model(std::string("demonstration ") + e.demonstration_id + " ended");
@@ -239,7 +217,7 @@ void TaskRecognitionNode::on_event(const mitori_sim_DemonstrationEvent& e) {
 
 void TaskRecognitionNode::tick(Clock::time_point now) {
   const std::lock_guard lock(mutex_);
-  if (config_.end_after_idle_s <= 0 || model_current_ || !last_pair_ || filter_.states().size() < 2) return;
+  if (config_.end_after_idle_s <= 0 || model_current_ || !last_pair_ || recognizer_.states().size() < 2) return;
   if (std::chrono::duration<double>(now - *last_pair_).count() < config_.end_after_idle_s) return;
   char why[64];
   std::snprintf(why, sizeof why, "no object poses for %.1f s", config_.end_after_idle_s);
@@ -258,7 +236,7 @@ runtime::ServiceHealth TaskRecognitionNode::health() const {
                   sorted[sorted.size() / 2] * 1e3);
     rms = buf;
   }
-  std::string detail = std::to_string(pairs_) + " pose pairs, " + std::to_string(filter_.states().size()) +
+  std::string detail = std::to_string(pairs_) + " pose pairs, " + std::to_string(recognizer_.states().size()) +
                        " states, " + std::to_string(rejected_) + " rejected" +
                        (rejected_ > 0 ? " (last: " + last_rejection_ + ")" : "") + ", " + rms + ", " +
                        std::to_string(models_published_) + " task models published";

@@ -35,7 +35,7 @@
 #include "mitori/mesh/writer.hpp"
 #include "mitori/runtime/config.hpp"
 #include "mitori/runtime/service.hpp"
-#include "mitori/task_recognition/transition_filter.hpp"
+#include "mitori/task_recognition/recognizer.hpp"
 
 namespace mitori::task_recognition {
 
@@ -67,18 +67,12 @@ class TaskRecognitionNode final : public runtime::Service {
     int64_t stamp_ns = 0;
     Clock::time_point arrived;
   };
-  struct FrameRecord {  // a frame fed to the filter, for where a state began
-    uint64_t filter_frame = 0;
-    uint64_t seq = 0;
-    int64_t stamp_ns = 0;
-    Eigen::Isometry3d world_T_grasped;
-  };
 
   // All below run with mutex_ held.
   void on_pose(const mitori_perception_ObjectPose& pose);
   void on_event(const mitori_sim_DemonstrationEvent& event);
   void on_pair(uint64_t seq, const PendingPair& pair);
-  void on_new_state(const AcceptedState& state);
+  void on_new_state(const AcceptedState& state, uint64_t began_seq);
   void publish_model(const std::string& why);
   void reset();
   void reject(const std::string& why);
@@ -93,9 +87,8 @@ class TaskRecognitionNode final : public runtime::Service {
 
   mutable std::mutex mutex_;  // poses and events arrive on the dispatcher, tick on the runner
   std::map<uint64_t, PendingPair> pending_;  // by header.seq
-  std::deque<FrameRecord> recent_;
-  TransitionFilter filter_;
-  std::vector<Eigen::Isometry3d> state_poses_;  // parallel to filter_.states()
+  std::deque<std::pair<uint64_t, int64_t>> recent_stamps_;  // seq -> stamp, for where a state began
+  Recognizer recognizer_;
   std::string frame_id_ = "world";
   std::optional<Clock::time_point> last_pair_;
   bool model_current_ = false;  // the published model has every state seen so far

@@ -30,7 +30,9 @@ ContactKey contact_key(const contact::ContactRelation& relation) {
   return key;
 }
 
-std::string dof_signature(const ContactRun& run) {
+std::string dof_signature(const ContactRun& run) { return dof_signature(run.dofs, run.analysis.singular); }
+
+std::string dof_signature(const contact::StateDofs& dofs, bool singular) {
   static constexpr const char* kNames[] = {"m", "d", "c", "tsm", "sd", "sc"};
   auto part = [](const contact::DofKinds& kinds) {
     std::string out;
@@ -41,8 +43,8 @@ std::string dof_signature(const ContactRun& run) {
     }
     return out;
   };
-  std::string out = "T " + part(run.dofs.translation) + " | R " + part(run.dofs.rotation);
-  if (run.analysis.singular) out += " singular";
+  std::string out = "T " + part(dofs.translation) + " | R " + part(dofs.rotation);
+  if (singular) out += " singular";
   return out;
 }
 

@@ -1,13 +1,17 @@
 // One CAD model followed through depth frames (thesis 3.3): found globally on the first frame
 // it is seen in (a search over orientations from the points' centroid, each refined by the
-// weighted matcher, the best fit kept), then tracked from its last pose, and found again when
-// the fit fails (too few inliers, too large an error). Pure: Eigen and libs/contact.
+// weighted matcher), then tracked from its last pose, and found again when the fit fails (too
+// few inliers, too large an error, rays seen through it). Poses are compared by their
+// free-space evidence (free_space.hpp), not by inliers alone: with the demonstrator's fingers
+// around the part, a pose that explains the fingers has inliers too, but the camera sees
+// through it. Pure: Eigen and libs/contact.
 #pragma once
 
 #include <optional>
 #include <vector>
 
 #include "mitori/contact/polyhedron.hpp"
+#include "mitori/perception/free_space.hpp"
 #include "mitori/perception/surface_matcher.hpp"
 
 namespace mitori::perception {
@@ -15,16 +19,28 @@ namespace mitori::perception {
 struct TrackerOptions {
   MatchOptions match;               // the coarse stage (from the last pose or a search start)
   double fine_max_scale_m = 0.001;  // the fine stage after it: the sensor noise, not the fingers
+  double fine_occluder_margin_m = 0.002;  // and without points this far in front of the model
   double tracking_max_scale_m = 0.003;  // the first stage when tracking from the last pose
+  double tracking_occluder_margin_m = 0.004;  // (the part moves a few mm between frames)
   int min_points = 60;             // fewer points of the object: not seen in this frame
   int min_inliers = 40;
-  // A pose that explains fewer of the object's points than this is a wrong local minimum (half
-  // the part fitted, the rest left over), however small its error: search again.
-  double min_inlier_fraction = 0.7;
-  // A tracked pose that explains fewer than this is checked against a fresh search, and the one
-  // that explains more points is kept: a part slid or tilted along its own faces is a local
+  // A pose that explains (on its surface or hidden behind an occluder) fewer of the object's
+  // points than this is a wrong local minimum (half the part fitted, the rest left over),
+  // however small its error: search again.
+  double min_explained_fraction = 0.5;
+  // A pose the camera sees through at more than this fraction of its surface points is wrong.
+  double max_seen_through_fraction = 0.1;
+  // A tracked pose whose support (FreeSpaceEvidence::score) falls below this fraction of the
+  // last frame's, or that is seen through at all beyond noise, is checked against a fresh
+  // search, and the better supported kept: a part slid or tilted along its own faces is a local
   // minimum that tracking alone never leaves.
-  double recheck_below_fraction = 0.9;
+  double recheck_below_support = 0.85;
+  double recheck_seen_through_fraction = 0.03;
+  double ray_tolerance_m = 0.002;  // along a ray, this near the surface is on it (the noise is along rays)
+  // The motion prior when tracking: a candidate pose's support counts this many points less
+  // per millimetre it lies from the last pose.
+  double support_per_mm_moved = 1.0;
+  double max_motion_per_frame_m = 0.02;  // faster than this between frames: not a prediction
   double max_fit_error_m = 0.003;  // worse: lost, search again next frame
   // The global search: rotations about the vertical through the centroid in these steps,
   // combined with these tilts (radians) about two horizontal axes.
@@ -39,22 +55,44 @@ class ObjectTracker {
   ObjectTracker(contact::Polyhedron model, TrackerOptions options);
 
   // The object's pose from this frame's points (world), or nothing when it is not seen well.
-  std::optional<MatchResult> update(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& camera);
+  // `scene` holds the frame's other points (any class, the object's excluded): they only count
+  // when a pose claims a surface where the camera saw past it.
+  std::optional<MatchResult> update(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& camera,
+                                    const std::vector<Eigen::Vector3d>& scene = {});
+  // The free-space evidence of the last pose update() returned.
+  const FreeSpaceEvidence& evidence() const { return evidence_; }
 
   bool tracking() const { return last_.has_value(); }
-  void reset() { last_.reset(); }
+  void reset() {
+    last_.reset();
+    velocity_ = Eigen::Vector3d::Zero();
+  }
   uint64_t searches() const { return searches_; }
 
  private:
-  MatchResult search(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& camera) const;
-  bool good(const MatchResult& r, size_t points) const;
-  // The coarse match from `start`, then the fine one with the sensor-sized robust scale.
-  MatchResult refine(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& camera,
-                     const Eigen::Isometry3d& start) const;
+  struct Candidate {
+    MatchResult fit;
+    FreeSpaceEvidence evidence;
+  };
+  Candidate search(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& camera) const;
+  Candidate judged(MatchResult fit, const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& camera) const;
+  bool good(const Candidate& c, size_t points) const;
+  std::optional<MatchResult> keep(const Candidate& c);
+  // The match from `start` (with `first`, then the fine stage), judged by its free-space
+  // evidence; when many points lie in front of it, also the same pose moved toward the camera by
+  // their depth, the better supported kept: a pose behind the part's real surface takes that
+  // surface for an occluder and stays there, which the fine stage alone cannot see.
+  Candidate refine(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& camera,
+                   const Eigen::Isometry3d& start, const MatchOptions& first) const;
+  MatchResult fine(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& camera,
+                   const Eigen::Isometry3d& start) const;
 
   contact::Polyhedron model_;
   TrackerOptions options_;
   std::optional<Eigen::Isometry3d> last_;
+  FreeSpaceEvidence evidence_;          // of the last pose kept
+  Eigen::Vector3d velocity_ = Eigen::Vector3d::Zero();  // its motion in the frame before
+  std::vector<Eigen::Vector3d> scene_;  // this frame's scene points near the object
   uint64_t searches_ = 0;
 };
 

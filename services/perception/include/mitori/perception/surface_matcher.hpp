@@ -26,6 +26,10 @@ struct MatchOptions {
   double max_scale_m = std::numeric_limits<double>::infinity();
   double tukey_c = 4.685;           // Tukey's constant, in robust scales
   double max_distance_m = 0.02;     // points farther than this from the model are ignored
+  // Points this far or more in front of the model along their camera ray are occluders (the
+  // fingers around the part), left out of the fit; 0 keeps every point. Only meaningful close
+  // to the answer: from a start centimetres off, every point may be in front.
+  double occluder_margin_m = 0.0;
 };
 
 struct MatchResult {

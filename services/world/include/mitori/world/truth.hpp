@@ -40,6 +40,7 @@ struct ContactRun {
 // (m maintaining, d detaching, c constraining, tsm true singular maintaining, sd singular
 // detaching, sc singular constraining).
 std::string dof_signature(const ContactRun& run);
+std::string dof_signature(const contact::StateDofs& dofs, bool singular);
 
 // Samples frames at t = k / frame_rate_hz for k = 0 .. floor(duration * rate) and returns the
 // collapsed runs in time order.

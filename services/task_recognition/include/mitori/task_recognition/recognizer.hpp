@@ -1,0 +1,71 @@
+// Task recognition of one demonstration, frame by frame, as the service does it without DDS:
+// the contact relation at the measured poses (within a tolerance as large as vision's error),
+// the grasped object's pose corrected by that relation (3.4), the relation at the corrected
+// pose (exact, so that the filter sees the contacts the correction made hold, not the ones a
+// tolerance admits), and the transition filter (3.5). The service and the scoring against
+// truth run this one path. Pure: Eigen and libs/contact.
+#pragma once
+
+#include <Eigen/Geometry>
+
+#include <cstdint>
+#include <deque>
+#include <optional>
+#include <vector>
+
+#include "mitori/contact/detection.hpp"
+#include "mitori/contact/polyhedron.hpp"
+#include "mitori/task_recognition/pose_correction.hpp"
+#include "mitori/task_recognition/task_model.hpp"
+#include "mitori/task_recognition/transition_filter.hpp"
+
+namespace mitori::task_recognition {
+
+// The relation at a corrected pose is detected within this: rounding, not vision.
+inline constexpr double kExactToleranceM = 1e-4;
+
+struct RecognizerOptions {
+  double contact_tolerance_m = 0.003;  // vision is off by a few mm; the correction makes contacts exact
+  TransitionFilterOptions filter;
+};
+
+struct RecognizedFrame {
+  contact::ContactRelation measured;  // at the measured pose, within the tolerance
+  contact::ContactRelation exact;     // at the corrected pose: what the filter was given
+  PoseCorrection correction;
+  std::optional<AcceptedState> new_state;
+  uint64_t new_state_began_seq = 0;   // the caller's seq of the frame the new state's run began in
+};
+
+class Recognizer {
+ public:
+  // The models must outlive the recognizer.
+  Recognizer(const contact::Polyhedron& grasped, const contact::Polyhedron& environment, RecognizerOptions options = {});
+
+  // One frame's poses; `seq` identifies the frame to the caller. Throws what libs/contact
+  // throws on a relation it cannot analyse.
+  RecognizedFrame add(const Eigen::Isometry3d& world_T_grasped, const Eigen::Isometry3d& world_T_environment,
+                      uint64_t seq);
+
+  const std::vector<AcceptedState>& states() const { return filter_.states(); }
+  // The corrected pose of the grasped object where each state began.
+  const std::vector<Eigen::Isometry3d>& state_poses() const { return state_poses_; }
+  TaskModel model() const { return build_task_model(filter_.states(), state_poses_); }
+  const FilterCounts& counts() const { return filter_.counts(); }
+  void reset();
+
+ private:
+  struct Recent {
+    uint64_t filter_frame;
+    uint64_t seq;
+    Eigen::Isometry3d world_T_grasped;
+  };
+  const contact::Polyhedron& grasped_;
+  const contact::Polyhedron& environment_;
+  RecognizerOptions options_;
+  TransitionFilter filter_;
+  std::deque<Recent> recent_;  // enough frames back to find where a run began
+  std::vector<Eigen::Isometry3d> state_poses_;
+};
+
+}  // namespace mitori::task_recognition

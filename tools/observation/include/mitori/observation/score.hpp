@@ -1,0 +1,51 @@
+// A run of the observation pipeline scored against its truth (offline_run.hpp): the pose
+// error of the grasped object before and after the contact correction, while the truth is in
+// contact; the recognised sequence of contact states and sub-skills against the truth's; the
+// time per frame of each stage. And the picture of the trajectories, as thesis Figures 6.2/6.3.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "mitori/observation/offline_run.hpp"
+
+namespace mitori::observation {
+
+struct PoseError {
+  double position_mm = 0;  // of the model's origin
+  double angle_deg = 0;    // of the relative rotation
+};
+// `symmetry_about_z`: the model looks the same turned by 360/n degrees about its z axis (the
+// square peg: 4), so those turns are not errors.
+PoseError pose_error(const Eigen::Isometry3d& estimate, const Eigen::Isometry3d& truth, int symmetry_about_z = 1);
+
+struct Percentiles {
+  double p50 = 0, p99 = 0;
+  size_t count = 0;
+};
+Percentiles percentiles(std::vector<double> values);
+
+// A relation by what does not depend on how the models' features are numbered (the square
+// peg turned a quarter is the same peg): "free", or its elements by type and its DOF kinds.
+std::string state_name(const contact::ContactRelation& relation);
+
+struct RunScore {
+  // The states by their contact elements (type and features), and the transitions' sub-skills.
+  std::vector<std::string> recognised_states, true_states;
+  std::vector<std::string> recognised_skills, true_skills;
+  bool states_match = false;  // the same states and sub-skills in the same order
+  // Medians over the frames where the truth is in contact and the correction had contacts to
+  // correct by; the raw pose is the perceived one.
+  size_t contact_frames = 0;
+  PoseError raw, corrected;
+  double block_mm = 0;         // the environment object's median position error
+  double peg_seen = 0;         // fraction of the demonstration's frames with a peg pose
+  Percentiles perception_ms, recognition_ms;
+};
+RunScore score_run(const RunResult& run);
+
+// The peg's x, y and z through the demonstration, true, perceived and corrected, in three
+// panels sharing the time axis; contact frames shaded. A standalone SVG document.
+std::string trajectories_svg(const RunResult& run, const std::string& title);
+
+}  // namespace mitori::observation

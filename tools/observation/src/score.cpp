@@ -1,0 +1,95 @@
+#include "mitori/observation/score.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "mitori/contact/transitions.hpp"
+#include "mitori/world/truth.hpp"
+
+namespace mitori::observation {
+
+namespace {
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+std::string name_of(const contact::ContactRelation& relation, const contact::RelationAnalysis& analysis) {
+  if (relation.contacts.empty()) return "free";
+  int counts[3] = {0, 0, 0};
+  for (const auto& c : relation.contacts) ++counts[static_cast<int>(c.element.type)];
+  static constexpr const char* kTypes[3] = {"vertex-face", "face-vertex", "edge-edge"};
+  std::string out;
+  for (int i = 0; i < 3; ++i)
+    if (counts[i] > 0) out += (out.empty() ? "" : " + ") + std::to_string(counts[i]) + " " + kTypes[i];
+  return out + " (" + world::dof_signature(contact::state_dofs(analysis), analysis.singular) + ")";
+}
+
+void describe(const task_recognition::TaskModel& model, std::vector<std::string>& states,
+              std::vector<std::string>& skills) {
+  for (const auto& s : model.states) states.push_back(name_of(s.relation, s.analysis));
+  for (const auto& t : model.transitions) skills.emplace_back(contact::to_string(t.plan.sub_skill));
+}
+
+}  // namespace
+
+std::string state_name(const contact::ContactRelation& relation) {
+  return name_of(relation, relation.contacts.empty() ? contact::RelationAnalysis{} : contact::analyze_relation(relation));
+}
+
+PoseError pose_error(const Eigen::Isometry3d& estimate, const Eigen::Isometry3d& truth, int symmetry_about_z) {
+  double angle = M_PI;
+  for (int k = 0; k < std::max(1, symmetry_about_z); ++k) {
+    const Eigen::Matrix3d same = Eigen::AngleAxisd(2 * M_PI * k / std::max(1, symmetry_about_z), Eigen::Vector3d::UnitZ())
+                                     .toRotationMatrix();
+    angle = std::min(angle, std::abs(Eigen::AngleAxisd(Eigen::Matrix3d(truth.linear().transpose() * estimate.linear() * same)).angle()));
+  }
+  return {(estimate.translation() - truth.translation()).norm() * 1e3, angle * 180.0 / M_PI};
+}
+
+Percentiles percentiles(std::vector<double> v) {
+  Percentiles p;
+  p.count = v.size();
+  if (v.empty()) return p;
+  std::sort(v.begin(), v.end());
+  p.p50 = v[v.size() / 2];
+  p.p99 = v[std::min(v.size() - 1, static_cast<size_t>(0.99 * static_cast<double>(v.size())))];
+  return p;
+}
+
+RunScore score_run(const RunResult& run) {
+  RunScore s;
+  describe(run.recognised, s.recognised_states, s.recognised_skills);
+  describe(run.truth, s.true_states, s.true_skills);
+  s.states_match = s.recognised_states == s.true_states && s.recognised_skills == s.true_skills;
+  std::vector<double> raw_mm, raw_deg, corrected_mm, corrected_deg, block_mm, perception_ms, recognition_ms;
+  size_t demo_frames = 0, seen = 0;
+  for (const auto& f : run.frames) {
+    if (f.phase != "empty") perception_ms.push_back(f.perception_ms);
+    if (f.corrected_peg) recognition_ms.push_back(f.recognition_ms);
+    if (f.block) block_mm.push_back(pose_error(f.block->fit.world_T_model, f.true_block).position_mm);
+    if (f.t_s < 0) continue;
+    ++demo_frames;
+    seen += f.peg.has_value();
+    if (!f.true_contact || !f.corrected_peg || !f.corrected_by_contacts) continue;
+    const auto raw = pose_error(f.peg->fit.world_T_model, f.true_peg, 4);
+    const auto corrected = pose_error(*f.corrected_peg, f.true_peg, 4);
+    raw_mm.push_back(raw.position_mm);
+    raw_deg.push_back(raw.angle_deg);
+    corrected_mm.push_back(corrected.position_mm);
+    corrected_deg.push_back(corrected.angle_deg);
+  }
+  s.contact_frames = raw_mm.size();
+  s.raw = {median(raw_mm), median(raw_deg)};
+  s.corrected = {median(corrected_mm), median(corrected_deg)};
+  s.block_mm = median(block_mm);
+  s.peg_seen = demo_frames > 0 ? static_cast<double>(seen) / static_cast<double>(demo_frames) : 0.0;
+  s.perception_ms = percentiles(perception_ms);
+  s.recognition_ms = percentiles(recognition_ms);
+  return s;
+}
+
+}  // namespace mitori::observation
