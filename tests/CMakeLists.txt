@@ -51,6 +51,12 @@ mitori_add_test(dyntype_unit_test LABEL unit
 mitori_add_test(mesh_integration_test LABEL integration
   SOURCES integration/qos_readback_test.cpp integration/status_events_test.cpp integration/discovery_test.cpp
   LIBS mitori::mesh)
+# The observation pipeline offline against truth, twenty demonstrations (about 2 minutes).
+mitori_add_test(observation_scoring_test LABEL integration TIMEOUT 600
+  SOURCES integration/observation_scoring_test.cpp
+  LIBS mitori::observation)
+target_compile_definitions(observation_scoring_test PRIVATE MITORI_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+
 mitori_add_test(types_integration_test LABEL integration
   SOURCES integration/types_roundtrip_test.cpp
   LIBS mitori::mesh)
@@ -153,6 +159,17 @@ target_compile_definitions(world_unit_test PRIVATE MITORI_MODELS_DIR="${PROJECT_
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 mitori_add_test(observation_system_test LABEL system TIMEOUT 180
   SOURCES system/observation_test.cpp
-  LIBS mitori::mesh Eigen3::Eigen)
-target_compile_definitions(observation_system_test PRIVATE MITORI_CLI_BIN="$<TARGET_FILE:mitori>")
+  LIBS mitori::mesh mitori::observation Eigen3::Eigen)
+target_compile_definitions(observation_system_test PRIVATE MITORI_CLI_BIN="$<TARGET_FILE:mitori>"
+  MITORI_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 add_dependencies(observation_system_test mitori mitori-world mitori-depth-camera mitori-perception mitori-task-recognition)
+# Bad input to perception and task recognition (frames, poses, model files), each service a
+# process: rejected, counted on health, logged, and the service runs on.
+mitori_add_test(observation_bad_input_system_test LABEL system TIMEOUT 120
+  SOURCES system/observation_bad_input_test.cpp
+  LIBS mitori::mesh Eigen3::Eigen)
+target_compile_definitions(observation_bad_input_system_test PRIVATE
+  MITORI_PERCEPTION_BIN="$<TARGET_FILE:mitori-perception>"
+  MITORI_TASK_RECOGNITION_BIN="$<TARGET_FILE:mitori-task-recognition>"
+  MITORI_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+add_dependencies(observation_bad_input_system_test mitori-perception mitori-task-recognition)

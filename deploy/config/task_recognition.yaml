@@ -2,8 +2,10 @@
 grasped_object: peg            # <models_dir>/<name>.off
 environment_object: holed_block
 # models_dir: /path/to/models   # default: the installed or source tree's models/
-contact_tolerance_m: 0.003     # features this close at the measured poses are in contact
-min_frames: 3                  # frames a new contact state must last (flicker)
-override_frames: 10            # ... before an impossible direct transition is taken (0: never)
+contact_tolerance_m: 0.001     # features this close at the measured poses are in contact
+min_frames: 3                  # frames of the last `window` a new contact state must show (flicker)
+window: 5
+override_frames: 8             # ... of the last `override_window` for an impossible direct
+override_window: 12            # transition, taken through the implied state between (0: never)
 task_id: peg_in_hole           # key of the task model
 end_after_idle_s: 3.0          # no poses for this long after a demonstration: it ended (0: off)

@@ -35,10 +35,10 @@ TEST(TransitionFilter, FlickerAndImpossibleJumpsDoNotBecomeStates) {
   const ContactRelation rim = relation_at(V(0.025, 0, 0.06));
   const ContactRelation entering = relation_at(V(0, 0, 0.04));
   const ContactRelation bottom = relation_at(V(0, 0, 0.02));
-  TransitionFilter filter({3, 10});
+  TransitionFilter filter({3, 8, 5, 12});
   const FrameRun runs[] = {
       {&free, 5},     {&top, 1},       // a one-frame touch: flicker
-      {&free, 2},     {&top, 6},       // the peg put down
+      {&free, 4},     {&top, 6},       // the peg put down
       {&bottom, 2},                    // two frames of nonsense: impossible and too short
       {&top, 3},      {&rim, 5},       // slid to the rim
       {&entering, 12},                 // the aligned state at the mouth was too short to see
@@ -48,28 +48,54 @@ TEST(TransitionFilter, FlickerAndImpossibleJumpsDoNotBecomeStates) {
     for (int i = 0; i < r.frames; ++i) filter.add(*r.relation);
 
   const auto& states = filter.states();
-  ASSERT_EQ(states.size(), 5u);
-  const ContactRelation* expected[] = {&free, &top, &rim, &entering, &bottom};
+  ASSERT_EQ(states.size(), 6u);
+  const ContactRelation* expected[] = {&free, &top, &rim, &free, &entering, &bottom};
   for (size_t i = 0; i < states.size(); ++i)
     EXPECT_EQ(TransitionFilter::signature(states[i].relation), TransitionFilter::signature(*expected[i])) << i;
-  EXPECT_FALSE(states[1].after_impossible);
-  EXPECT_FALSE(states[2].after_impossible);
-  EXPECT_TRUE(states[3].after_impossible) << "rim -> entering skips the aligned state";
-  EXPECT_FALSE(states[4].after_impossible);
-  EXPECT_EQ(states[1].first_frame, 8u);  // the run of six that started at frame 8
-  EXPECT_EQ(filter.counts().frames, 41u);
+  EXPECT_FALSE(states[2].implied);
+  EXPECT_TRUE(states[3].implied) << "rim -> entering passes the aligned state the camera missed: free";
+  EXPECT_TRUE(states[4].after_impossible);
+  EXPECT_FALSE(states[5].after_impossible);
+  EXPECT_EQ(states[1].first_frame, 10u);  // the run of six that started at frame 10
+  EXPECT_EQ(states[4].first_frame, states[3].first_frame + 1);
+  EXPECT_EQ(filter.counts().frames, 43u);
   EXPECT_EQ(filter.counts().flicker_rejected, 2u);
   EXPECT_GE(filter.counts().impossible_rejected, 2u);
 }
 
-TEST(TaskModel, TheFilteredDemonstrationGivesTheThesisSubSkills) {
+TEST(TransitionFilter, AVoteOverTheWindowTakesAStateThroughFlicker) {
+  const ContactRelation top = relation_at(V(0.032, 0, 0.06));
+  const ContactRelation rim = relation_at(V(0.025, 0, 0.06));
+  TransitionFilter filter({3, 8, 5, 12});
+  for (int i = 0; i < 4; ++i) filter.add(top);
+  // The rim seen in three of five frames, never twice in a row: taken at the third, from the
+  // first of its votes.
+  const ContactRelation* frames[] = {&rim, &top, &rim, &top, &rim};
+  std::vector<AcceptedState> added;
+  for (const auto* f : frames) added = filter.add(*f);
+  ASSERT_EQ(added.size(), 1u);
+  EXPECT_EQ(TransitionFilter::signature(added[0].relation), TransitionFilter::signature(rim));
+  EXPECT_EQ(added[0].first_frame, 4u);
+}
+
+TEST(TransitionFilter, RejectsWindowsItCannotFill) {
+  EXPECT_THROW(TransitionFilter({6, 8, 5, 12}), std::invalid_argument);
+  EXPECT_THROW(TransitionFilter({3, 13, 5, 12}), std::invalid_argument);
+  EXPECT_THROW(TransitionFilter({3, 8, 0, 12}), std::invalid_argument);
+  EXPECT_NO_THROW(TransitionFilter({3, 0, 5, 12}));
+}
+
+// The thesis's sequence, rim straight into the hole (the filter would put the implied free
+// state between them, which the thesis's demonstration did not have).
+TEST(TaskModel, TheThesisDemonstrationGivesTheThesisSubSkills) {
   const V positions[] = {V(0.032, 0, 0.12), V(0.032, 0, 0.06), V(0.025, 0, 0.06), V(0, 0, 0.04), V(0, 0, 0.02)};
-  TransitionFilter filter;
+  std::vector<AcceptedState> states;
   std::vector<Eigen::Isometry3d> poses;
-  for (const auto& p : positions)
-    for (int i = 0; i < 12; ++i)
-      if (filter.add(relation_at(p))) poses.push_back(at(p));
-  const TaskModel model = build_task_model(filter.states(), poses);
+  for (const auto& p : positions) {
+    states.push_back({relation_at(p), 12 * states.size(), false, false});
+    poses.push_back(at(p));
+  }
+  const TaskModel model = build_task_model(states, poses);
   ASSERT_EQ(model.states.size(), 5u);
   ASSERT_EQ(model.transitions.size(), 4u);
   using contact::SubSkill;
@@ -81,15 +107,15 @@ TEST(TaskModel, TheFilteredDemonstrationGivesTheThesisSubSkills) {
     EXPECT_NEAR((model.transitions[i].plan.direction - directions[i]).norm(), 0.0, 1e-9) << i;
   }
   EXPECT_TRUE(model.states[2].analysis.singular);
-  EXPECT_THROW(build_task_model(filter.states(), {}), std::invalid_argument);
+  EXPECT_THROW(build_task_model(states, {}), std::invalid_argument);
 }
 
 TEST(TransitionFilter, WithoutOverrideAnImpossibleStateIsNeverTaken) {
   const ContactRelation top = relation_at(V(0.032, 0, 0.06));
   const ContactRelation bottom = relation_at(V(0, 0, 0.02));
-  TransitionFilter filter({3, 0});
+  TransitionFilter filter({3, 0, 5, 12});
   for (int i = 0; i < 4; ++i) filter.add(top);
-  for (int i = 0; i < 50; ++i) EXPECT_FALSE(filter.add(bottom).has_value());
+  for (int i = 0; i < 50; ++i) EXPECT_TRUE(filter.add(bottom).empty());
   ASSERT_EQ(filter.states().size(), 1u);
   EXPECT_EQ(filter.counts().impossible_rejected, 50u);
 }

@@ -49,12 +49,20 @@ FrameOutcome FramePerception::process(std::span<const uint16_t> depth, const dep
 
   // The grasped part's points, the environment object's, and the rest of the scene (the table
   // and whatever else returned light): each tracker gets the others as free-space evidence.
-  std::vector<Eigen::Vector3d> grasped_points, environment_points, other_points;
+  auto& grasped_points = grasped_points_;
+  auto& environment_points = environment_points_;
+  auto& other_points = other_points_;
+  grasped_points.clear();
+  environment_points.clear();
+  other_points.clear();
   const int stride = options_.point_stride > 0 ? options_.point_stride : point_stride_for(w);
-  for (int v = 0; v < h; v += stride)
-    for (int u = 0; u < w; u += stride) {
+  const int fine = options_.grasped_point_stride > 0 ? options_.grasped_point_stride : grasped_point_stride_for(w);
+  for (int v = 0; v < h; v += fine)
+    for (int u = 0; u < w; u += fine) {
       const auto i = static_cast<size_t>(v * w + u);
       if (classes_[i] == PixelClass::kInvalid || depth[i] == 0) continue;
+      const bool on_coarse_grid = u % stride == 0 && v % stride == 0;
+      if (classes_[i] != PixelClass::kGrasped && !on_coarse_grid) continue;
       const Eigen::Vector3d p = world_T_camera_ * k.back_project(u, v, depth[i] * depth_unit_m);
       (classes_[i] == PixelClass::kGrasped       ? grasped_points
        : classes_[i] == PixelClass::kEnvironment ? environment_points
@@ -65,9 +73,9 @@ FrameOutcome FramePerception::process(std::span<const uint16_t> depth, const dep
   if (const auto fit = environment_.update(environment_points, camera, other_points))
     out.environment = Sighting{*fit, environment_.evidence()};
   if (segmenter_->ready()) {
-    other_points.insert(other_points.end(), environment_points.begin(), environment_points.end());
-    if (const auto fit = grasped_.update(grasped_points, camera, other_points))
-      out.grasped = Sighting{*fit, grasped_.evidence()};
+    std::vector<Eigen::Vector3d> scene = other_points;
+    scene.insert(scene.end(), environment_points.begin(), environment_points.end());
+    if (const auto fit = grasped_.update(grasped_points, camera, scene)) out.grasped = Sighting{*fit, grasped_.evidence()};
   }
   return out;
 }

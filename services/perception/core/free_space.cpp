@@ -55,13 +55,17 @@ std::optional<double> RayCaster::entry(const V& point_world, double inset_m) con
 
 FreeSpaceEvidence free_space_evidence(const contact::Polyhedron& model, const Eigen::Isometry3d& world_T_model,
                                       const V& camera, const std::vector<V>& object_points,
-                                      const std::vector<V>& scene_points, double tolerance_m) {
+                                      const std::vector<V>& scene_points, double tolerance_m, double reach_m) {
   const RayCaster rays(model, world_T_model, camera);
   FreeSpaceEvidence e;
   // Along-ray offset of the point from the surface, in metres (positive: the point is behind).
   const auto offset = [&](const V& p, double t) { return (1.0 - t) * (p - camera).norm(); };
   std::vector<double> in_front;
   for (const V& p : object_points) {
+    if (rays.beyond_bounds(p) > reach_m) {
+      ++e.far;
+      continue;
+    }
     const auto t = rays.entry(p);
     if (!t) {
       ++e.outside;

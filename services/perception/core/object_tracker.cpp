@@ -56,12 +56,12 @@ ObjectTracker::Candidate ObjectTracker::judged(MatchResult fit, const std::vecto
   return {fit, evidence};
 }
 
-bool ObjectTracker::good(const Candidate& c, size_t points) const {
+bool ObjectTracker::good(const Candidate& c) const {
   const auto& e = c.evidence;
   return c.fit.inliers >= options_.min_inliers && e.on_surface >= options_.min_inliers &&
          c.fit.fit_error_m <= options_.max_fit_error_m &&
          e.seen_through <= options_.max_seen_through_fraction * e.on_surface &&
-         e.on_surface + e.occluded >= options_.min_explained_fraction * static_cast<double>(points);
+         e.on_surface + e.occluded >= options_.min_explained_fraction * static_cast<double>(e.near());
 }
 
 ObjectTracker::Candidate ObjectTracker::search(const std::vector<Eigen::Vector3d>& points,
@@ -174,7 +174,7 @@ std::optional<MatchResult> ObjectTracker::update(const std::vector<Eigen::Vector
              options_.support_per_mm_moved * 1e3 * (c.fit.world_T_model.translation() - predicted.translation()).norm();
     };
     const auto steady = [&](const Candidate& c) {
-      return good(c, points.size()) && c.evidence.score() >= options_.recheck_below_support * evidence_.score() &&
+      return good(c) && c.evidence.score() >= options_.recheck_below_support * evidence_.score() &&
              c.evidence.seen_through <= options_.recheck_seen_through_fraction * c.evidence.on_surface;
     };
     // The fine stage from the prediction alone, when it holds up: one match per frame.
@@ -187,18 +187,18 @@ std::optional<MatchResult> ObjectTracker::update(const std::vector<Eigen::Vector
     medium.max_scale_m = options_.tracking_max_scale_m;
     medium.occluder_margin_m = options_.tracking_occluder_margin_m;
     for (Candidate c : {refine(points, camera, predicted, medium), judged(fine(points, camera, *last_), points, camera)})
-      if (good(c, points.size()) && (!good(tracked, points.size()) || prior(c) > prior(tracked))) tracked = std::move(c);
+      if (good(c) && (!good(tracked) || prior(c) > prior(tracked))) tracked = std::move(c);
     if (steady(tracked)) return keep(tracked);
     ++searches_;
     const Candidate fresh = search(points, camera);
-    if (good(fresh, points.size()) && (!good(tracked, points.size()) || prior(fresh) > prior(tracked))) return keep(fresh);
-    if (good(tracked, points.size())) return keep(tracked);
+    if (good(fresh) && (!good(tracked) || prior(fresh) > prior(tracked))) return keep(fresh);
+    if (good(tracked)) return keep(tracked);
     last_.reset();
     return std::nullopt;
   }
   ++searches_;
   const Candidate found = search(points, camera);
-  if (!good(found, points.size())) return std::nullopt;
+  if (!good(found)) return std::nullopt;
   return keep(found);
 }
 

@@ -52,12 +52,21 @@ void PerceptionNode::configure(runtime::Context& ctx) {
   log_ = &ctx.log;
   reader_.emplace(ctx.participant, "depth_frames");
   writer_.emplace(ctx.participant, "object_poses");
-  ctx.dispatcher.on_data<mitori_sensing_DepthFrame>(
-      *reader_, [this](const mitori_sensing_DepthFrame& f, const mesh::SampleInfo&) { on_frame(f); });
+  ctx.dispatcher.on_data<mitori_sensing_DepthFrame>(*reader_, [this](const mitori_sensing_DepthFrame& f,
+                                                                      const mesh::SampleInfo&) {
+    const std::lock_guard lock(mutex_);
+    on_frame(f);
+  });
+  const std::lock_guard lock(mutex_);
   ensure_models();
   ctx.log.info("matching {} (grasped) and {} (environment) in {}'s frames; the first {} frames are the empty scene",
                config_.grasped_object, config_.environment_object, config_.camera_id,
                config_.options.background_frames);
+}
+
+void PerceptionNode::tick(std::chrono::steady_clock::time_point) {
+  const std::lock_guard lock(mutex_);
+  ensure_models();  // a fixed model file is picked up without waiting for a frame
 }
 
 bool PerceptionNode::ensure_models() {
@@ -169,12 +178,15 @@ void PerceptionNode::publish(const mitori_sensing_DepthFrame& f, const std::stri
 }
 
 runtime::ServiceHealth PerceptionNode::health() const {
+  const std::lock_guard lock(mutex_);
   char buf[256];
   std::snprintf(buf, sizeof buf, "%llu frames (last %.1f ms), %llu grasped and %llu environment poses, %llu rejected",
                 static_cast<unsigned long long>(frames_), last_ms_, static_cast<unsigned long long>(grasped_poses_),
                 static_cast<unsigned long long>(environment_poses_), static_cast<unsigned long long>(rejected_));
-  std::string detail = buf;
-  if (rejected_ > 0) detail += " (last: " + last_rejection_ + ")";
+  // The model problem first (the detail is bounded), and named once.
+  const std::string no_model = "no model: " + model_problem_;
+  std::string detail = model_problem_.empty() ? buf : no_model + "; " + buf;
+  if (rejected_ > 0) detail += " (last: " + (last_rejection_ == no_model ? "no model" : last_rejection_) + ")";
   return {rejected_ > 0 || !model_problem_.empty(), detail};
 }
 

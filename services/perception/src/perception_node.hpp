@@ -21,6 +21,7 @@
 
 #include <chrono>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -50,9 +51,11 @@ class PerceptionNode final : public runtime::Service {
   explicit PerceptionNode(PerceptionConfig config);
 
   void configure(runtime::Context& ctx) override;
+  void tick(std::chrono::steady_clock::time_point now) override;
   runtime::ServiceHealth health() const override;
 
  private:
+  // All below run with mutex_ held.
   void on_frame(const mitori_sensing_DepthFrame& frame);
   bool ensure_models();  // false while a model file does not load
   void save_background() const;
@@ -70,6 +73,7 @@ class PerceptionNode final : public runtime::Service {
   std::optional<mesh::Reader<mitori_sensing_DepthFrame>> reader_;
   std::optional<mesh::Writer<mitori_perception_ObjectPose>> writer_;
   spdlog::logger* log_ = nullptr;
+  mutable std::mutex mutex_;  // frames arrive on the dispatcher, tick and health run on the runner
   uint64_t frames_ = 0, rejected_ = 0, grasped_poses_ = 0, environment_poses_ = 0;
   std::string last_rejection_;
   double last_ms_ = 0;

@@ -66,7 +66,10 @@ ContactResidual face_on_vertex(const Plane& face, const V& u, const V& pivot) {
 ContactResidual edge_on_edge(const Line& grasped, const Line& environment, const V& pivot) {
   const V w = grasped.direction.cross(environment.direction);
   const double length = w.norm();
-  if (length < 1e-12) throw std::invalid_argument("edge-edge contact between parallel edges");
+  // Edges that have become parallel (the correction lined the peg's edge up with the rim's)
+  // have no distance along a common normal: the element holds along its whole length and
+  // says nothing more than the elements at its ends, so it constrains nothing here.
+  if (length < 1e-9) return {};
   const V m = w / length;
   const V d = environment.point - grasped.point;
   const V g = d - m * m.dot(d);

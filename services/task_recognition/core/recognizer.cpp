@@ -1,8 +1,11 @@
 #include "mitori/task_recognition/recognizer.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <set>
 #include <tuple>
+
+#include "mitori/contact/motion_dofs.hpp"
 
 namespace mitori::task_recognition {
 
@@ -16,6 +19,25 @@ bool keeps_all(const contact::ContactRelation& first, const contact::ContactRela
   return std::all_of(first.contacts.begin(), first.contacts.end(), [&](const contact::DetectedContact& c) {
     return found.count({static_cast<int>(c.element.type), c.grasped_feature, c.environment_feature}) > 0;
   });
+}
+
+// A face-vertex element's normal is the grasped object's face normal at the corrected pose:
+// where that face lies on a face of the environment object (a face-face contact, the peg's side
+// on the hole's wall), vision leaves it off parallel by tenths of a degree (the correction
+// cannot remove it where the contacts are singular: a corner on an edge fixes one of its two
+// faces), and the DOF analysis, which decides at 1e-9, then finds the sliding direction
+// constrained. Normals that close to an environment face's are that face's, as in the ideal
+// state they stand for.
+void snap_face_normals(contact::ContactRelation& relation, const contact::Polyhedron& environment, double angle_rad) {
+  const double cos_limit = std::cos(angle_rad);
+  for (auto& c : relation.contacts) {
+    if (c.element.type != contact::ContactType::kFaceVertex) continue;
+    for (const auto& face : environment.faces)
+      if (-face.normal.dot(c.element.normal) >= cos_limit) {
+        c.element.normal = -face.normal;
+        break;
+      }
+  }
 }
 
 }  // namespace
@@ -32,25 +54,63 @@ void Recognizer::reset() {
 
 RecognizedFrame Recognizer::add(const Eigen::Isometry3d& world_T_grasped, const Eigen::Isometry3d& world_T_environment,
                                 uint64_t seq) {
+  // Everything in the environment object's frame: the relation depends on the relative pose
+  // only, and there the environment's faces are where its model has them, so faces that
+  // coincide at a zero-clearance fit coincide exactly rather than to the rounding of a turned
+  // world frame (which turns maintaining DOFs into constraining ones in the analysis).
+  const Eigen::Isometry3d identity = Eigen::Isometry3d::Identity();
+  const Eigen::Isometry3d& world_T_env = world_T_environment;
+  const Eigen::Isometry3d env_T_grasped = world_T_env.inverse() * world_T_grasped;
   RecognizedFrame out;
-  out.measured =
-      contact::detect_contacts(grasped_, world_T_grasped, environment_, world_T_environment, options_.contact_tolerance_m);
-  out.correction = correct_pose(out.measured, grasped_, world_T_grasped, environment_, world_T_environment);
-  out.exact = contact::detect_contacts(grasped_, out.correction.world_T_grasped, environment_, world_T_environment,
-                                       kExactToleranceM);
+  out.measured = contact::detect_contacts(grasped_, env_T_grasped, environment_, identity, options_.contact_tolerance_m);
+  // Detection within a tolerance also pairs edges that are parallel or nearly so (the peg's
+  // bottom edge lying along the rim's, a fraction of a millimetre above it): such an element
+  // has no well-defined contact normal, and the vertices at the edge's ends, which detection
+  // finds as well, say what it would.
+  const double min_sin = std::sin(options_.min_edge_angle_rad);
+  const auto degenerate = [min_sin](const contact::DetectedContact& c) {
+    if (contact::element_problem(c.element)) return true;
+    if (c.element.type != contact::ContactType::kEdgeEdge) return false;
+    const auto& a = c.element.edge_grasped;
+    const auto& b = c.element.edge_environment;
+    return a.cross(b).norm() < min_sin * a.norm() * b.norm();
+  };
+  std::erase_if(out.measured.contacts, degenerate);
+  out.correction = correct_pose(out.measured, grasped_, env_T_grasped, environment_, identity);
+  // The corrected pose brings the object's other features to where they touch too (the rim's
+  // corners onto the peg's faces, once its lower corners are on the hole's walls): what lies
+  // within the growth tolerance there joins the relation, and the pose is corrected again by
+  // all of it, until nothing more joins.
+  contact::ContactRelation used = out.measured;
+  for (int round = 0; round < options_.growth_rounds && !used.contacts.empty(); ++round) {
+    auto grown = contact::detect_contacts(grasped_, out.correction.world_T_grasped, environment_, identity,
+                                          options_.growth_tolerance_m);
+    std::erase_if(grown.contacts, degenerate);
+    if (grown.contacts.size() <= used.contacts.size() || !keeps_all(used, grown)) break;
+    const auto again = correct_pose(grown, grasped_, out.correction.world_T_grasped, environment_, identity);
+    if (!again.converged) break;
+    out.correction.world_T_grasped = again.world_T_grasped;
+    out.correction.rms_after_m = again.rms_after_m;
+    used = std::move(grown);
+  }
+  out.exact = contact::detect_contacts(grasped_, out.correction.world_T_grasped, environment_, identity, kExactToleranceM);
+  std::erase_if(out.exact.contacts, degenerate);
   // A correction that lost an element of the measured relation did not converge onto it: the
   // measured relation is the better guess.
-  if (!keeps_all(out.measured, out.exact)) out.exact = out.measured;
+  if (!keeps_all(used, out.exact)) out.exact = used;
+  snap_face_normals(out.exact, environment_, options_.snap_angle_rad);
   recent_.push_back({filter_.counts().frames, seq, out.correction.world_T_grasped});
-  const auto keep = static_cast<size_t>(std::max(options_.filter.min_frames, options_.filter.override_frames)) + 1;
+  // The caller gets the corrected pose in the world, as it gave the measured one.
+  out.correction.world_T_grasped = world_T_env * out.correction.world_T_grasped;
+  const auto keep = static_cast<size_t>(std::max(options_.filter.window, options_.filter.override_window)) + 1;
   while (recent_.size() > keep) recent_.pop_front();
-  out.new_state = filter_.add(out.exact);
-  if (out.new_state) {
+  out.new_states = filter_.add(out.exact);
+  for (const auto& state : out.new_states) {
     const auto began = std::find_if(recent_.begin(), recent_.end(),
-                                    [&](const Recent& r) { return r.filter_frame == out.new_state->first_frame; });
+                                    [&](const Recent& r) { return r.filter_frame == state.first_frame; });
     const Recent& record = began != recent_.end() ? *began : recent_.back();
     state_poses_.push_back(record.world_T_grasped);
-    out.new_state_began_seq = record.seq;
+    out.new_states_began.push_back(record.seq);
   }
   return out;
 }

@@ -12,7 +12,7 @@ TaskModel build_task_model(const std::vector<AcceptedState>& states, const std::
   model.states.reserve(states.size());
   for (size_t i = 0; i < states.size(); ++i)
     model.states.push_back({states[i].relation, contact::analyze_relation(states[i].relation), poses[i],
-                            states[i].first_frame, states[i].after_impossible});
+                            states[i].first_frame, states[i].after_impossible, states[i].implied});
   for (size_t i = 0; i + 1 < model.states.size(); ++i) {
     const auto& a = model.states[i];
     const auto& b = model.states[i + 1];

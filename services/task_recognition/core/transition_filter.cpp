@@ -1,12 +1,28 @@
 #include "mitori/task_recognition/transition_filter.hpp"
 
 #include <algorithm>
+#include <stdexcept>
 
 #include "mitori/contact/transitions.hpp"
 
 namespace mitori::task_recognition {
 
-TransitionFilter::TransitionFilter(TransitionFilterOptions options) : options_(options) {}
+std::string TransitionFilterOptions::problem() const {
+  if (window < 1 || override_window < 1)
+    return "windows must be >= 1 (window " + std::to_string(window) + ", override_window " +
+           std::to_string(override_window) + ")";
+  if (min_frames < 1 || min_frames > window)
+    return "min_frames " + std::to_string(min_frames) + " must be in [1, window " + std::to_string(window) + "]";
+  if (override_frames < 0 || override_frames > override_window)
+    return "override_frames " + std::to_string(override_frames) + " must be in [0, override_window " +
+           std::to_string(override_window) + "]";
+  return {};
+}
+
+TransitionFilter::TransitionFilter(TransitionFilterOptions options) : options_(options) {
+  if (const auto why = options_.problem(); !why.empty()) throw std::invalid_argument("transition filter: " + why);
+}
+
 
 std::string TransitionFilter::signature(const contact::ContactRelation& relation) {
   std::vector<std::string> parts;
@@ -20,38 +36,71 @@ std::string TransitionFilter::signature(const contact::ContactRelation& relation
   return out.empty() ? "free" : out;
 }
 
-std::optional<AcceptedState> TransitionFilter::add(const contact::ContactRelation& relation) {
+void TransitionFilter::accept(AcceptedState state, const std::string& key, std::vector<AcceptedState>& added) {
+  states_.push_back(std::move(state));
+  added.push_back(states_.back());
+  current_ = key;
+}
+
+std::vector<AcceptedState> TransitionFilter::add(const contact::ContactRelation& relation) {
   const uint64_t frame = counts_.frames++;
   const std::string key = signature(relation);
+  std::vector<AcceptedState> added;
+  // Runs of identical frames, only to count flicker: a run that ends short of min_frames.
+  if (key != run_key_) {
+    if (run_ > 0 && run_ < options_.min_frames && run_key_ != current_) ++counts_.flicker_rejected;
+    run_key_ = key;
+    run_ = 0;
+  }
+  ++run_;
   if (states_.empty()) {  // the first frame's relation is where the demonstration starts
-    states_.push_back({relation, frame, false});
-    current_ = key;
-    return states_.back();
+    accept({relation, frame, false, false}, key, added);
+    return added;
   }
-  if (key == current_) {
-    if (candidate_run_ > 0 && candidate_run_ < options_.min_frames) ++counts_.flicker_rejected;
-    candidate_.clear();
-    candidate_run_ = 0;
-    return std::nullopt;
+  recent_.push_back({key, relation, frame});
+  while (recent_.size() > static_cast<size_t>(std::max(options_.window, options_.override_window))) recent_.pop_front();
+  if (key == current_) return added;
+
+  // The votes for this frame's relation, and where its vote began (its first frame in the
+  // window). It wins when it has enough and more than the current state has in the same
+  // window: a state the frames keep coming back to is not left for what flickers beside it.
+  const auto wins = [&](int window, int needed, const Seen** first) {
+    int n = 0, current = 0;
+    const size_t from = recent_.size() > static_cast<size_t>(window) ? recent_.size() - static_cast<size_t>(window) : 0;
+    for (size_t i = from; i < recent_.size(); ++i) {
+      current += recent_[i].key == current_;
+      if (recent_[i].key == key && n++ == 0) *first = &recent_[i];
+    }
+    return n >= needed && n > current;
+  };
+  const Seen* first = nullptr;
+  const contact::ContactRelation& state = states_.back().relation;
+  if (contact::transition_possible(state, relation)) {
+    if (!wins(options_.window, options_.min_frames, &first)) return added;
+    const Seen taken = *first;
+    accept({taken.relation, taken.frame, false, false}, key, added);
+    recent_.clear();
+    return added;
   }
-  if (key != candidate_) {
-    if (candidate_run_ > 0 && candidate_run_ < options_.min_frames) ++counts_.flicker_rejected;
-    candidate_ = key;
-    candidate_relation_ = relation;
-    candidate_first_ = frame;
-    candidate_run_ = 0;
-  }
-  ++candidate_run_;
-  const bool possible = contact::transition_possible(states_.back().relation, candidate_relation_);
-  if (!possible) ++counts_.impossible_rejected;
-  const bool long_enough = candidate_run_ >= options_.min_frames;
-  const bool overridden = options_.override_frames > 0 && candidate_run_ >= options_.override_frames;
-  if (!long_enough || (!possible && !overridden)) return std::nullopt;
-  states_.push_back({candidate_relation_, candidate_first_, !possible});
-  current_ = candidate_;
-  candidate_.clear();
-  candidate_run_ = 0;
-  return states_.back();
+  ++counts_.impossible_rejected;
+  if (options_.override_frames == 0 || !wins(options_.override_window, options_.override_frames, &first)) return added;
+  const Seen taken = *first;
+  // The implied state: the elements the two relations share, as they are in the old state.
+  // Not the alternatives of a singular contact (a corner on the rim touches the top face or
+  // the wall): one of them held, and which one the new state keeps says nothing.
+  contact::ContactRelation common;
+  for (const auto& c : state.contacts)
+    for (const auto& d : relation.contacts)
+      if (c.singular_group < 0 && d.singular_group < 0 && c.element.type == d.element.type &&
+          c.grasped_feature == d.grasped_feature && c.environment_feature == d.environment_feature) {
+        common.contacts.push_back(c);
+        break;
+      }
+  // Where the implied state began: between the two, at the frame before the new one's vote.
+  accept({common, taken.frame > 0 ? taken.frame - 1 : 0, false, true}, signature(common), added);
+  accept({taken.relation, taken.frame, true, false}, key, added);
+  recent_.clear();
+  return added;
 }
 
 }  // namespace mitori::task_recognition

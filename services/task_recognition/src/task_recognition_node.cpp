@@ -20,6 +20,7 @@ constexpr auto kPairTimeout = std::chrono::seconds(2);
 constexpr size_t kMaxPending = 64;
 constexpr size_t kMaxRmsHistory = 1000;
 constexpr auto kRejectLogPeriod = std::chrono::seconds(2);
+constexpr auto kModelRetry = std::chrono::seconds(5);
 
 std::filesystem::path models_path(const std::string& configured) {
   return configured.empty() ? runtime::models_dir() : std::filesystem::path(configured);
@@ -44,7 +45,11 @@ TaskRecognitionConfig TaskRecognitionConfig::from(runtime::ConfigMap& m) {
   c.environment_object = m.text("environment_object", c.environment_object, 32);
   c.contact_tolerance_m = m.number("contact_tolerance_m", c.contact_tolerance_m, 1e-5, 0.05);
   c.min_frames = static_cast<int>(m.integer("min_frames", c.min_frames, 1, 1000));
+  c.window = static_cast<int>(m.integer("window", c.window, 1, 1000));
   c.override_frames = static_cast<int>(m.integer("override_frames", c.override_frames, 0, 10000));
+  c.override_window = static_cast<int>(m.integer("override_window", c.override_window, 1, 10000));
+  const TransitionFilterOptions filter{c.min_frames, c.override_frames, c.window, c.override_window};
+  if (const auto why = filter.problem(); !why.empty()) throw runtime::ConfigError(m.source() + ": " + why);
   c.task_id = m.text("task_id", c.task_id, 32);
   c.end_after_idle_s = m.number("end_after_idle_s", c.end_after_idle_s, 0.0, 3600.0);
   if (c.grasped_object == c.environment_object)
@@ -53,13 +58,13 @@ TaskRecognitionConfig TaskRecognitionConfig::from(runtime::ConfigMap& m) {
   return c;
 }
 
-TaskRecognitionNode::TaskRecognitionNode(TaskRecognitionConfig config)
-    : config_(std::move(config)),
-      grasped_model_(contact::Polyhedron::load(models_path(config_.models_dir) / (config_.grasped_object + ".off"))),
-      environment_model_(
-          contact::Polyhedron::load(models_path(config_.models_dir) / (config_.environment_object + ".off"))),
-      recognizer_(grasped_model_, environment_model_,
-                  {config_.contact_tolerance_m, {config_.min_frames, config_.override_frames}}) {}
+TaskRecognitionNode::Recognition::Recognition(contact::Polyhedron grasped, contact::Polyhedron environment,
+                                              const RecognizerOptions& options)
+    : grasped_model(std::move(grasped)),
+      environment_model(std::move(environment)),
+      recognizer(grasped_model, environment_model, options) {}
+
+TaskRecognitionNode::TaskRecognitionNode(TaskRecognitionConfig config) : config_(std::move(config)) {}
 
 void TaskRecognitionNode::configure(runtime::Context& ctx) {
   log_ = &ctx.log;
@@ -75,10 +80,40 @@ void TaskRecognitionNode::configure(runtime::Context& ctx) {
     const std::lock_guard lock(mutex_);
     on_event(e);
   });
+  {
+    const std::lock_guard lock(mutex_);
+    ensure_models();
+  }
   ctx.log.info("recognising {} against {} (tolerance {:.1f} mm, states after {} frames, impossible after {})",
                config_.grasped_object, config_.environment_object, config_.contact_tolerance_m * 1e3,
                config_.min_frames, config_.override_frames);
 }
+
+bool TaskRecognitionNode::ensure_models() {
+  if (recognition_) return true;
+  const auto now = Clock::now();
+  if (now < next_model_try_) return false;
+  next_model_try_ = now + kModelRetry;
+  try {
+    const auto dir = models_path(config_.models_dir);
+    RecognizerOptions options;
+    options.contact_tolerance_m = config_.contact_tolerance_m;
+    options.filter = {config_.min_frames, config_.override_frames, config_.window, config_.override_window};
+    recognition_.emplace(contact::Polyhedron::load(dir / (config_.grasped_object + ".off")),
+                         contact::Polyhedron::load(dir / (config_.environment_object + ".off")), options);
+    if (!model_problem_.empty()) log_->info("models loaded: task recognition resumes");
+    model_problem_.clear();
+    return true;
+  } catch (const std::exception& e) {
+    if (model_problem_ != e.what())
+      log_->error("{} (object poses are rejected until it loads; tried again every {} s)", e.what(),
+                  kModelRetry.count());
+    model_problem_ = e.what();
+    return false;
+  }
+}
+
+size_t TaskRecognitionNode::state_count() const { return recognition_ ? recognition_->recognizer.states().size() : 0; }
 
 void TaskRecognitionNode::reject(const std::string& why) {
   ++rejected_;
@@ -99,6 +134,7 @@ void TaskRecognitionNode::on_pose(const mitori_perception_ObjectPose& p) {
     return reject(id + " seq " + std::to_string(p.header.seq) + " has " + *why);
   if (!std::isfinite(p.fit_error_m) || p.fit_error_m < 0)
     return reject(id + " seq " + std::to_string(p.header.seq) + " has fit error " + std::to_string(p.fit_error_m));
+  if (!ensure_models()) return reject("no model: " + model_problem_);
 
   const auto now = Clock::now();
   std::erase_if(pending_, [&](const auto& e) { return now - e.second.arrived > kPairTimeout; });
@@ -106,7 +142,6 @@ void TaskRecognitionNode::on_pose(const mitori_perception_ObjectPose& p) {
   if (inserted) it->second.arrived = now;
   (grasped ? it->second.grasped : it->second.environment) = idl::from_idl(p.world_T_object);
   it->second.stamp_ns = p.header.stamp_ns;
-  if (!grasped) frame_id_ = p.header.frame_id;
   if (it->second.grasped && it->second.environment) {
     const uint64_t seq = it->first;
     const PendingPair pair = it->second;
@@ -123,12 +158,12 @@ void TaskRecognitionNode::on_pair(uint64_t seq, const PendingPair& pair) {
   try {
     recent_stamps_.emplace_back(seq, pair.stamp_ns);
     if (recent_stamps_.size() > kMaxPending) recent_stamps_.pop_front();
-    const auto frame = recognizer_.add(*pair.grasped, *pair.environment, seq);
+    const auto frame = recognition_->recognizer.add(*pair.grasped, *pair.environment, seq);
     if (!frame.measured.contacts.empty()) {
       rms_before_m_.push_back(frame.correction.rms_before_m);
       if (rms_before_m_.size() > kMaxRmsHistory) rms_before_m_.pop_front();
     }
-    if (frame.new_state) on_new_state(*frame.new_state, frame.new_state_began_seq);
+    for (size_t i = 0; i < frame.new_states.size(); ++i) on_new_state(frame.new_states[i], frame.new_states_began[i]);
   } catch (const std::exception& e) {
     ++failures_;
     log_->warn("frame seq {}: {}", seq, e.what());
@@ -141,10 +176,11 @@ void TaskRecognitionNode::on_new_state(const AcceptedState& state, uint64_t bega
   const int64_t began_stamp_ns = stamp != recent_stamps_.end() ? stamp->second : recent_stamps_.back().second;
   model_current_ = false;
   const auto analysis = contact::analyze_relation(state.relation);
-  const size_t index = recognizer_.states().size() - 1;
+  const size_t index = state_count() - 1;
   log_->info("state {} from frame seq {}: {} contacts{}{}, translation m/d/c {}, rotation {}, motion {}", index,
              began_seq, state.relation.contacts.size(), analysis.singular ? ", singular" : "",
-             state.after_impossible ? ", after an impossible transition" : "", text(analysis.dofs.translation),
+             state.implied ? ", implied (not seen: the common contacts of its neighbours)" : "",
+             text(analysis.dofs.translation),
              text(analysis.dofs.rotation), text(analysis.dofs.motion));
 
   mitori_task_ContactState msg{};
@@ -152,7 +188,7 @@ void TaskRecognitionNode::on_new_state(const AcceptedState& state, uint64_t bega
   idl::copy_bounded(msg.environment_object_id, config_.environment_object);
   msg.header.stamp_ns = began_stamp_ns;
   msg.header.seq = began_seq;
-  idl::copy_bounded(msg.header.frame_id, frame_id_);
+  idl::copy_bounded(msg.header.frame_id, config_.environment_object);  // the recognizer's frame
   msg.state_index = static_cast<uint32_t>(index);
   AnalysisStorage storage;
   if (!to_idl(state.relation, analysis, storage, msg.analysis))
@@ -167,19 +203,18 @@ void TaskRecognitionNode::on_new_state(const AcceptedState& state, uint64_t bega
 }
 
 void TaskRecognitionNode::publish_model(const std::string& why) {
-  const auto& states = recognizer_.states();
-  if (states.size() < 2) {  // would replace a latched model with one that has no transition
-    log_->warn("{} with {} contact state(s): no task model", why, states.size());
+  if (state_count() < 2) {  // would replace a latched model with one that has no transition
+    log_->warn("{} with {} contact state(s): no task model", why, state_count());
     return;
   }
-  const TaskModel model = recognizer_.model();
+  const TaskModel model = recognition_->recognizer.model();
   mitori_task_TaskModel msg{};
   idl::copy_bounded(msg.task_id, config_.task_id);
   idl::copy_bounded(msg.grasped_object_id, config_.grasped_object);
   idl::copy_bounded(msg.environment_object_id, config_.environment_object);
   msg.header.stamp_ns = dds_time();
   msg.header.seq = models_published_ + 1;
-  idl::copy_bounded(msg.header.frame_id, frame_id_);
+  idl::copy_bounded(msg.header.frame_id, config_.environment_object);  // the recognizer's frame
   TaskModelStorage storage;
   if (!to_idl(model, storage, msg)) log_->warn("task model truncated to the IDL bounds");
   log_->info("{}: task model {} with {} states", why, config_.task_id, model.states.size());
@@ -199,7 +234,7 @@ void TaskRecognitionNode::publish_model(const std::string& why) {
 }
 
 void TaskRecognitionNode::reset() {
-  recognizer_.reset();
+  if (recognition_) recognition_->recognizer.reset();
   recent_stamps_.clear();
   pending_.clear();
   last_pair_.reset();
@@ -208,7 +243,7 @@ void TaskRecognitionNode::reset() {
 
 void TaskRecognitionNode::on_event(const mitori_sim_DemonstrationEvent& e) {
   if (e.kind == mitori_sim_DEMONSTRATION_STARTED) {
-    log_->info("demonstration {} started: {} earlier state(s) dropped", e.demonstration_id, recognizer_.states().size());
+    log_->info("demonstration {} started: {} earlier state(s) dropped", e.demonstration_id, state_count());
     reset();
   } else if (e.kind == mitori_sim_DEMONSTRATION_ENDED) {
     publish_model(std::string("demonstration ") + e.demonstration_id + " ended");
@@ -217,7 +252,8 @@ void TaskRecognitionNode::on_event(const mitori_sim_DemonstrationEvent& e) {
 
 void TaskRecognitionNode::tick(Clock::time_point now) {
   const std::lock_guard lock(mutex_);
-  if (config_.end_after_idle_s <= 0 || model_current_ || !last_pair_ || recognizer_.states().size() < 2) return;
+  ensure_models();  // a fixed model file is picked up without waiting for a pose
+  if (config_.end_after_idle_s <= 0 || model_current_ || !last_pair_ || state_count() < 2) return;
   if (std::chrono::duration<double>(now - *last_pair_).count() < config_.end_after_idle_s) return;
   char why[64];
   std::snprintf(why, sizeof why, "no object poses for %.1f s", config_.end_after_idle_s);
@@ -236,12 +272,15 @@ runtime::ServiceHealth TaskRecognitionNode::health() const {
                   sorted[sorted.size() / 2] * 1e3);
     rms = buf;
   }
-  std::string detail = std::to_string(pairs_) + " pose pairs, " + std::to_string(recognizer_.states().size()) +
-                       " states, " + std::to_string(rejected_) + " rejected" +
-                       (rejected_ > 0 ? " (last: " + last_rejection_ + ")" : "") + ", " + rms + ", " +
-                       std::to_string(models_published_) + " task models published";
+  // The model problem first (the detail is bounded), and named once.
+  const std::string no_model = "no model: " + model_problem_;
+  std::string detail = model_problem_.empty() ? "" : no_model + "; ";
+  const std::string last = last_rejection_ == no_model ? "no model" : last_rejection_;
+  detail += std::to_string(pairs_) + " pose pairs, " + std::to_string(state_count()) + " states, " +
+            std::to_string(rejected_) + " rejected" + (rejected_ > 0 ? " (last: " + last + ")" : "") + ", " + rms +
+            ", " + std::to_string(models_published_) + " task models published";
   if (failures_ > 0) detail += ", " + std::to_string(failures_) + " failures";
-  return {rejected_ > 0 || failures_ > 0, detail};
+  return {rejected_ > 0 || failures_ > 0 || !model_problem_.empty(), detail};
 }
 
 }  // namespace mitori::task_recognition

@@ -10,14 +10,21 @@
 //                                    # source tree's models/ (<grasped>.off, <environment>.off)
 //   grasped_object: peg              # object_id of the grasped object (and its model's name)
 //   environment_object: holed_block  # object_id of the environment object
-//   contact_tolerance_m: 0.003       # features this close at the measured poses are in contact
-//                                    # (vision is off by a few mm; the correction then makes
-//                                    # the contacts exact)
-//   min_frames: 3                    # consecutive frames before a possible transition is taken
-//   override_frames: 10              # ... before an impossible one is (0: never)
+//   contact_tolerance_m: 0.001       # features this close at the measured poses are in contact
+//                                    # (vision is off by tenths of a mm; the correction then
+//                                    # makes the contacts exact)
+//   min_frames: 3                    # frames of the last `window` showing a relation before a
+//   window: 5                        # possible transition is taken
+//   override_frames: 8               # ... of the last `override_window` before an impossible
+//   override_window: 12              # one is, through the implied state between (0: never)
+// Contact states and the task model are expressed in the environment object's frame (their
+// header's frame_id is its object id): the task is where the block is, wherever it stands.
 //   task_id: peg_in_hole             # the task model's key
 //   end_after_idle_s: 3.0            # no pose pair for this long after two or more states ends
 //                                    # the demonstration without an ENDED event (0: never)
+// A model file that does not load is not fatal: the service keeps running, says why in its log
+// and health, rejects and counts the poses it cannot use, and tries the files again every few
+// seconds (a lab fixes the file without restarting the mesh).
 #pragma once
 
 #include <Eigen/Geometry>
@@ -43,9 +50,11 @@ struct TaskRecognitionConfig {
   std::string models_dir;  // empty: runtime::models_dir()
   std::string grasped_object = "peg";
   std::string environment_object = "holed_block";
-  double contact_tolerance_m = 0.003;
+  double contact_tolerance_m = 0.001;
   int min_frames = 3;
-  int override_frames = 10;
+  int window = 5;
+  int override_frames = 8;
+  int override_window = 12;
   std::string task_id = "peg_in_hole";
   double end_after_idle_s = 3.0;
 
@@ -76,9 +85,19 @@ class TaskRecognitionNode final : public runtime::Service {
   void publish_model(const std::string& why);
   void reset();
   void reject(const std::string& why);
+  bool ensure_models();  // false while a model file does not load
+  size_t state_count() const;
+
+  // The two models and the recognizer that refers to them, made together and never moved.
+  struct Recognition {
+    Recognition(contact::Polyhedron grasped, contact::Polyhedron environment, const RecognizerOptions& options);
+    Recognition(const Recognition&) = delete;
+    Recognition& operator=(const Recognition&) = delete;
+    contact::Polyhedron grasped_model, environment_model;
+    Recognizer recognizer;
+  };
 
   TaskRecognitionConfig config_;
-  contact::Polyhedron grasped_model_, environment_model_;
   std::optional<mesh::Reader<mitori_perception_ObjectPose>> pose_reader_;
   std::optional<mesh::Reader<mitori_sim_DemonstrationEvent>> event_reader_;
   std::optional<mesh::Writer<mitori_task_ContactState>> state_writer_;
@@ -88,8 +107,9 @@ class TaskRecognitionNode final : public runtime::Service {
   mutable std::mutex mutex_;  // poses and events arrive on the dispatcher, tick on the runner
   std::map<uint64_t, PendingPair> pending_;  // by header.seq
   std::deque<std::pair<uint64_t, int64_t>> recent_stamps_;  // seq -> stamp, for where a state began
-  Recognizer recognizer_;
-  std::string frame_id_ = "world";
+  std::optional<Recognition> recognition_;  // empty while a model file does not load
+  std::string model_problem_;
+  Clock::time_point next_model_try_{};
   std::optional<Clock::time_point> last_pair_;
   bool model_current_ = false;  // the published model has every state seen so far
 

@@ -45,6 +45,9 @@ int main(int argc, char** argv) {
   app.add_option("--height", options.height, "depth image height")->capture_default_str()->check(CLI::Range(32, 4096));
   app.add_option("--fps", options.fps, "frame rate")->capture_default_str()->check(CLI::Range(1.0, 120.0));
   app.add_flag("--no-fingers", no_fingers, "without the demonstrator's fingers in view");
+  app.add_option("--point-stride", options.perception.point_stride,
+                 "every n-th pixel becomes a point (0: about 140 columns whatever the resolution)")
+      ->capture_default_str();
   app.add_option("--out", out_dir, "folder for the trajectory pictures (created)")->capture_default_str();
   app.add_option("--models-dir", models_dir, "CAD models (default: the installed or source tree's models/)");
   bool trace = false;
@@ -60,16 +63,16 @@ int main(int argc, char** argv) {
     std::printf("observation pipeline at %ux%u, %.0f fps, fingers %s, %d demonstrations from seed %llu\n",
                 options.width, options.height, options.fps, options.fingers ? "on" : "off", seeds,
                 static_cast<unsigned long long>(first_seed));
-    std::printf("%5s %6s %7s | %-16s | %-16s | %8s %6s | %-15s %s\n", "seed", "match", "states", "raw mm / deg",
+    std::printf("%5s %6s %6s %7s | %-16s | %-16s | %8s %6s | %-15s %s\n", "seed", "match", "elems", "states", "raw mm / deg",
                 "corrected mm/deg", "block mm", "seen", "percept ms p50/99", "recog ms p50");
-    int matches = 0;
+    int matches = 0, element_matches = 0;
     std::vector<double> raw_mm, raw_deg, corrected_mm, corrected_deg, perception_p50, perception_p99, recognition_p50;
     std::vector<std::string> mismatches;
     for (int i = 0; i < seeds; ++i) {
       options.seed = first_seed + static_cast<uint64_t>(i);
       std::fprintf(stderr, "\rseed %llu (%d of %d)...", static_cast<unsigned long long>(options.seed), i + 1, seeds);
       const auto run = observation::run_observation(models, options);
-      const auto s = observation::score_run(run);
+      const auto s = observation::score_run(run, models.peg);
       if (trace)
         for (const auto& f : run.frames) {
           if (f.t_s < 0) continue;
@@ -78,10 +81,11 @@ int main(int argc, char** argv) {
                       f.phase.c_str(), f.peg ? "seen" : "----", raw.position_mm, raw.angle_deg,
                       observation::state_name(f.true_relation).c_str(),
                       f.corrected_peg ? observation::state_name(f.measured_relation).c_str() : "-",
-                      f.corrected_peg ? observation::state_name(f.exact_relation).c_str() : "-",
+                      f.corrected_peg ? (observation::state_name(f.exact_relation) + " " + task_recognition::TransitionFilter::signature(f.exact_relation)).c_str() : "-",
                       f.recognition_error.empty() ? "" : (" | error: " + f.recognition_error).c_str());
         }
       matches += s.states_match;
+      element_matches += s.elements_match;
       raw_mm.push_back(s.raw.position_mm);
       raw_deg.push_back(s.raw.angle_deg);
       corrected_mm.push_back(s.corrected.position_mm);
@@ -90,8 +94,9 @@ int main(int argc, char** argv) {
       perception_p99.push_back(s.perception_ms.p99);
       recognition_p50.push_back(s.recognition_ms.p50);
       std::fprintf(stderr, "\r%40s\r", "");
-      std::printf("%5llu %6s %3zu/%-3zu | %7.2f / %5.2f  | %7.2f / %5.2f  | %8.2f %5.0f%% | %6.1f / %6.1f  %6.2f\n",
+      std::printf("%5llu %6s %6s %3zu/%-3zu | %7.2f / %5.2f  | %7.2f / %5.2f  | %8.2f %5.0f%% | %6.1f / %6.1f  %6.2f\n",
                   static_cast<unsigned long long>(options.seed), s.states_match ? "yes" : "NO",
+                  s.elements_match ? "yes" : "NO",
                   s.recognised_states.size(), s.true_states.size(), s.raw.position_mm, s.raw.angle_deg,
                   s.corrected.position_mm, s.corrected.angle_deg, s.block_mm, 100 * s.peg_seen, s.perception_ms.p50,
                   s.perception_ms.p99, s.recognition_ms.p50);
@@ -99,12 +104,15 @@ int main(int argc, char** argv) {
       if (!s.states_match)
         mismatches.push_back("  seed " + std::to_string(options.seed) + ":\n    recognised: " +
                              join(s.recognised_states) + "\n      skills: " + join(s.recognised_skills) +
-                             "\n    true:       " + join(s.true_states) + "\n      skills: " + join(s.true_skills));
+                             "\n      elements: " + join(s.recognised_elements) + "\n    true:       " +
+                             join(s.true_states) + "\n      skills: " + join(s.true_skills) +
+                             "\n      elements: " + join(s.true_elements));
       const auto svg_path = std::filesystem::path(out_dir) / ("trajectories-seed-" + std::to_string(options.seed) + ".svg");
       std::ofstream(svg_path) << observation::trajectories_svg(
           run, "peg position, seed " + std::to_string(options.seed) + ": true, perceived, corrected by the contacts");
     }
-    std::printf("\nrecognised as the truth (states and sub-skills): %d of %d\n", matches, seeds);
+    std::printf("\nrecognised as the truth: %d of %d (states by their contact elements: %d of %d)\n", matches, seeds,
+                element_matches, seeds);
     std::printf("peg pose error while in contact, median of the runs' medians:\n");
     std::printf("  perceived: %.2f mm, %.2f deg\n  corrected: %.2f mm, %.2f deg\n", median(raw_mm), median(raw_deg),
                 median(corrected_mm), median(corrected_deg));

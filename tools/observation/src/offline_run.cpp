@@ -21,10 +21,8 @@ double ms_since(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
-// The truth's states analysed as task recognition analyses its own: the runs of the true
-// contact relation at the camera's rate, each with the true peg pose where it began.
-task_recognition::TaskModel true_task_model(const world::Demonstration& demo, const world::PegInHoleModels& models,
-                                            double fps) {
+task_recognition::TaskModel true_model(const world::Demonstration& demo, const world::PegInHoleModels& models,
+                                       double fps) {
   std::vector<task_recognition::AcceptedState> states;
   std::vector<Eigen::Isometry3d> poses;
   for (const auto& run : world::truth_contact_sequence(demo, models, fps)) {
@@ -39,8 +37,12 @@ task_recognition::TaskModel true_task_model(const world::Demonstration& demo, co
 
 }  // namespace
 
+task_recognition::TaskModel true_task_model(uint64_t seed, const world::PegInHoleModels& models, double fps) {
+  return true_model(world::Demonstration(world::DemonstrationConfig{}, seed, models.geometry), models, fps);
+}
+
 RunResult run_observation(const world::PegInHoleModels& models, const RunOptions& o,
-                          const std::function<void(double)>& progress) {
+                          const std::function<void(double)>& progress, const FrameHook& on_frame) {
   const world::Demonstration demo(world::DemonstrationConfig{}, o.seed, models.geometry);
   const auto k = depth_camera::Intrinsics::from_fov(o.width, o.height, o.horizontal_fov_rad);
   const auto world_T_camera =
@@ -111,11 +113,12 @@ RunResult run_observation(const world::PegInHoleModels& models, const RunOptions
       }
       r.recognition_ms = ms_since(start);
     }
+    if (on_frame) on_frame(r, perception);
     result.frames.push_back(std::move(r));
     if (progress && i % 16 == 0) progress(static_cast<double>(i + 1) / static_cast<double>(frames));
   }
   result.recognised = recognizer.model();
-  result.truth = true_task_model(demo, models, o.fps);
+  result.truth = true_model(demo, models, o.fps);
   return result;
 }
 

@@ -28,6 +28,75 @@ std::string name_of(const contact::ContactRelation& relation, const contact::Rel
   return out + " (" + world::dof_signature(contact::state_dofs(analysis), analysis.singular) + ")";
 }
 
+// How a turn of the grasped model onto itself renumbers its features: vertex, face (patch) and
+// edge index maps. Empty maps: the turn is not a symmetry of the model.
+struct FeatureMap {
+  std::vector<int> vertex, face, edge;
+};
+
+FeatureMap feature_map(const contact::Polyhedron& model, const Eigen::Matrix3d& turn) {
+  FeatureMap m;
+  for (const auto& p : model.vertices) {
+    int found = -1;
+    for (size_t j = 0; j < model.vertices.size(); ++j)
+      if ((turn * p - model.vertices[j]).norm() < 1e-9) found = static_cast<int>(j);
+    if (found < 0) return {};
+    m.vertex.push_back(found);
+  }
+  for (const auto& f : model.faces) {
+    int found = -1;
+    for (size_t j = 0; j < model.faces.size(); ++j)
+      if ((turn * f.normal - model.faces[j].normal).norm() < 1e-9 && std::abs(f.offset - model.faces[j].offset) < 1e-9)
+        found = model.face_patch[j];
+    if (found < 0) return {};
+    m.face.push_back(found);
+  }
+  for (const auto& e : model.edges) {
+    int found = -1;
+    for (size_t j = 0; j < model.edges.size(); ++j) {
+      const auto& o = model.edges[j];
+      const int a = m.vertex[static_cast<size_t>(e.a)], b = m.vertex[static_cast<size_t>(e.b)];
+      if ((o.a == a && o.b == b) || (o.a == b && o.b == a)) found = static_cast<int>(j);
+    }
+    if (found < 0) return {};
+    m.edge.push_back(found);
+  }
+  return m;
+}
+
+// The relation's signature (its elements by type and features) with the grasped model's
+// features renumbered by `map`. The alternatives of a singular contact (a corner on a corner:
+// on this face or on that one) are named by their type only: which of them detection lists
+// depends on where within a tenth of a millimetre the corners stand, not on the state.
+std::string comparable_signature(const contact::ContactRelation& relation, const FeatureMap* map) {
+  contact::ContactRelation r = relation;
+  for (auto& c : r.contacts) {
+    if (c.singular_group >= 0) {
+      c.grasped_feature = -1;
+      c.environment_feature = -1;
+      continue;
+    }
+    if (!map) continue;
+    const auto i = static_cast<size_t>(c.grasped_feature);
+    switch (c.element.type) {
+      case contact::ContactType::kVertexFace: c.grasped_feature = map->vertex.at(i); break;
+      case contact::ContactType::kFaceVertex: c.grasped_feature = map->face.at(i); break;
+      case contact::ContactType::kEdgeEdge: c.grasped_feature = map->edge.at(i); break;
+    }
+  }
+  return task_recognition::TransitionFilter::signature(r);
+}
+
+// The grasped model's turns onto itself about its z axis (the square peg: four).
+std::vector<FeatureMap> symmetries(const contact::Polyhedron& grasped) {
+  std::vector<FeatureMap> maps;
+  for (int k = 0; k < 4; ++k) {
+    auto map = feature_map(grasped, Eigen::AngleAxisd(M_PI / 2 * k, Eigen::Vector3d::UnitZ()).toRotationMatrix());
+    if (!map.vertex.empty()) maps.push_back(std::move(map));
+  }
+  return maps;
+}
+
 void describe(const task_recognition::TaskModel& model, std::vector<std::string>& states,
               std::vector<std::string>& skills) {
   for (const auto& s : model.states) states.push_back(name_of(s.relation, s.analysis));
@@ -60,11 +129,25 @@ Percentiles percentiles(std::vector<double> v) {
   return p;
 }
 
-RunScore score_run(const RunResult& run) {
+RunScore score_run(const RunResult& run, const contact::Polyhedron& grasped) {
   RunScore s;
   describe(run.recognised, s.recognised_states, s.recognised_skills);
   describe(run.truth, s.true_states, s.true_skills);
-  s.states_match = s.recognised_states == s.true_states && s.recognised_skills == s.true_skills;
+  // A state is the truth's when one of the peg's turns onto itself makes their elements the
+  // same: the square peg turned a quarter is the same peg, its features numbered otherwise
+  // (and the tracker may settle on another of the four turns after a search).
+  const auto maps = symmetries(grasped);
+  for (const auto& st : run.truth.states) s.true_elements.push_back(comparable_signature(st.relation, nullptr));
+  for (size_t i = 0; i < run.recognised.states.size(); ++i) {
+    const auto& relation = run.recognised.states[i].relation;
+    std::string shown = comparable_signature(relation, &maps.front());
+    for (const auto& map : maps)
+      if (i < s.true_elements.size() && comparable_signature(relation, &map) == s.true_elements[i])
+        shown = s.true_elements[i];
+    s.recognised_elements.push_back(shown);
+  }
+  s.elements_match = s.recognised_elements == s.true_elements;
+  s.states_match = s.elements_match && s.recognised_skills == s.true_skills;
   std::vector<double> raw_mm, raw_deg, corrected_mm, corrected_deg, block_mm, perception_ms, recognition_ms;
   size_t demo_frames = 0, seen = 0;
   for (const auto& f : run.frames) {

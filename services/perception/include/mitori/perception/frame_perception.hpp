@@ -28,6 +28,7 @@ struct PerceptionOptions {
   SegmentationConfig segmentation;
   int background_frames = 10;  // the first frames, of the empty scene
   int point_stride = 0;        // every n-th pixel in u and v; 0: point_stride_for(width)
+  int grasped_point_stride = 0;  // ... of the grasped part; 0: grasped_point_stride_for(width)
   TrackerOptions grasped = grasped_tracker_options();
   TrackerOptions environment = environment_tracker_options();
 };
@@ -60,6 +61,11 @@ class FramePerception {
   // This frame's classes (row-major), for scoring the segmentation.
   const std::vector<PixelClass>& classes() const { return classes_; }
   const Eigen::Isometry3d& world_T_camera() const { return world_T_camera_; }
+  // This frame's points (world) of the grasped part, of the environment object and of the
+  // rest of the scene, as the trackers were given them: for a baseline matcher on the same data.
+  const std::vector<Eigen::Vector3d>& grasped_points() const { return grasped_points_; }
+  const std::vector<Eigen::Vector3d>& environment_points() const { return environment_points_; }
+  const std::vector<Eigen::Vector3d>& other_points() const { return other_points_; }
 
  private:
   contact::Polyhedron grasped_model_, environment_model_;
@@ -68,6 +74,7 @@ class FramePerception {
   ObjectTracker grasped_, environment_;
   std::unique_ptr<Segmenter> segmenter_;
   std::vector<PixelClass> classes_;
+  std::vector<Eigen::Vector3d> grasped_points_, environment_points_, other_points_;
   int background_seen_ = 0;
 };
 

@@ -24,14 +24,17 @@ struct FreeSpaceEvidence {
   int on_surface = 0;    // the object's points on the model's surface along their rays
   int occluded = 0;      // the object's points in front of it
   int seen_through = 0;  // points (the object's or the scene's) behind it
-  int outside = 0;       // the object's points whose rays miss the model
+  int outside = 0;       // the object's points whose rays miss the model, near it
+  int far = 0;           // the object's points farther than the reach from the model: another
+                         // thing (the hand that let go), not evidence either way
   double occluder_depth_m = 0.0;  // how far in front of the surface the occluded points are (median)
 
   // The pose's support: points it explains, less those it contradicts, counted twice (a ray
   // seen through the model is evidence against the whole pose, a point on it evidence for it),
-  // less half of the object's points it leaves unexplained (some of those are the fingers
-  // beside the part, but a pose that fits the fingers leaves more of the part out).
+  // less half of the object's points near it it leaves unexplained (some of those are the
+  // fingers beside the part, but a pose that fits the fingers leaves more of the part out).
   double score() const { return on_surface - 2.0 * seen_through - 0.5 * outside; }
+  int near() const { return on_surface + occluded + seen_through + outside; }
 };
 
 // Where a ray from the camera first enters a model: for each point given in world coordinates,
@@ -43,6 +46,10 @@ class RayCaster {
   // `inset_m`: count only crossings this far inside a face's edges (a ray grazing the
   // silhouette is not evidence either way: the pose is off by a fraction of a pixel there).
   std::optional<double> entry(const Eigen::Vector3d& point_world, double inset_m = 0.0) const;
+  // How far the point lies outside the model's bounding sphere (negative: inside).
+  double beyond_bounds(const Eigen::Vector3d& point_world) const {
+    return (model_T_world_ * point_world - centre_).norm() - radius_;
+  }
 
  private:
   const contact::Polyhedron& model_;
@@ -55,9 +62,11 @@ class RayCaster {
 
 // `tolerance_m`: how far along the ray a point may be from the surface and still lie on it
 // (a few sensor sigmas); a ray is only seen through the model when it crosses a face at least
-// that far inside its edges. `scene_points` count only when seen through the model.
+// that far inside its edges. `scene_points` count only when seen through the model. Object
+// points farther than `reach_m` outside the model's bounding sphere are counted as far.
 FreeSpaceEvidence free_space_evidence(const contact::Polyhedron& model, const Eigen::Isometry3d& world_T_model,
                                       const Eigen::Vector3d& camera, const std::vector<Eigen::Vector3d>& object_points,
-                                      const std::vector<Eigen::Vector3d>& scene_points, double tolerance_m);
+                                      const std::vector<Eigen::Vector3d>& scene_points, double tolerance_m,
+                                      double reach_m = 0.02);
 
 }  // namespace mitori::perception

@@ -76,7 +76,7 @@ class ObjectTracker {
   };
   Candidate search(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& camera) const;
   Candidate judged(MatchResult fit, const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& camera) const;
-  bool good(const Candidate& c, size_t points) const;
+  bool good(const Candidate& c) const;
   std::optional<MatchResult> keep(const Candidate& c);
   // The match from `start` (with `first`, then the fine stage), judged by its free-space
   // evidence; when many points lie in front of it, also the same pose moved toward the camera by

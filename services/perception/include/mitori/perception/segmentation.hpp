@@ -15,6 +15,7 @@
 // Frames are row-major millimetres, 0 = no return. OpenCV is used inside, not in this header.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -37,6 +38,9 @@ struct SegmentationConfig {
 // 640x480 frame costs the matcher what a 280x200 one does (more points add little accuracy
 // once the faces are covered, and the matcher's time grows with them).
 inline int point_stride_for(int width) { return width <= 210 ? 1 : (width + 70) / 140; }
+// The grasped part is small in the image and mostly hidden by the fingers: what is left of it
+// is sampled twice as densely (about 280 columns), or its pose rests on too few points.
+inline int grasped_point_stride_for(int width) { return std::max(1, point_stride_for(width) / 2); }
 
 enum class PixelClass : uint8_t { kBackground = 0, kEnvironment = 1, kGrasped = 2, kInvalid = 3 };
 

@@ -25,16 +25,30 @@ namespace mitori::task_recognition {
 inline constexpr double kExactToleranceM = 1e-4;
 
 struct RecognizerOptions {
-  double contact_tolerance_m = 0.003;  // vision is off by a few mm; the correction makes contacts exact
+  // Perception is off by tenths of a millimetre: 1 mm finds the contacts without taking a face
+  // 2 mm away (the block's side, under a peg put down near its edge) for one. The correction
+  // then makes them exact.
+  double contact_tolerance_m = 0.001;
+  // After a correction, features this close join the relation and the pose is corrected again
+  // (at most this many times): the correction's own better pose finds the contacts vision missed.
+  double growth_tolerance_m = 0.0005;
+  int growth_rounds = 3;
+  // Grasped faces this close to parallel with an environment face lie on it (recognizer.cpp):
+  // more than vision's tilt error (tenths of a degree), less than any deliberate tilt.
+  double snap_angle_rad = 0.02;
+  // Edge-edge elements between edges closer to parallel than this are dropped (recognizer.cpp).
+  double min_edge_angle_rad = 0.1;
   TransitionFilterOptions filter;
 };
 
+// Relations and the states are in the environment object's frame (see recognizer.cpp); the
+// corrected pose is in the world.
 struct RecognizedFrame {
   contact::ContactRelation measured;  // at the measured pose, within the tolerance
   contact::ContactRelation exact;     // at the corrected pose: what the filter was given
-  PoseCorrection correction;
-  std::optional<AcceptedState> new_state;
-  uint64_t new_state_began_seq = 0;   // the caller's seq of the frame the new state's run began in
+  PoseCorrection correction;          // world_T_grasped: the corrected pose, world
+  std::vector<AcceptedState> new_states;   // usually none; an implied one and the one seen at most
+  std::vector<uint64_t> new_states_began;  // the caller's seq of the frame each one's vote began in
 };
 
 class Recognizer {
@@ -48,7 +62,8 @@ class Recognizer {
                       uint64_t seq);
 
   const std::vector<AcceptedState>& states() const { return filter_.states(); }
-  // The corrected pose of the grasped object where each state began.
+  // The corrected pose of the grasped object where each state began, in the environment
+  // object's frame, like the states' relations and so the task model.
   const std::vector<Eigen::Isometry3d>& state_poses() const { return state_poses_; }
   TaskModel model() const { return build_task_model(filter_.states(), state_poses_); }
   const FilterCounts& counts() const { return filter_.counts(); }

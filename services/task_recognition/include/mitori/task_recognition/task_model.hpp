@@ -19,6 +19,7 @@ struct RecognisedState {
   Eigen::Isometry3d world_T_grasped = Eigen::Isometry3d::Identity();  // where the state began
   uint64_t first_frame = 0;
   bool after_impossible = false;
+  bool implied = false;  // not seen (transition_filter.hpp)
 };
 
 struct RecognisedTransition {

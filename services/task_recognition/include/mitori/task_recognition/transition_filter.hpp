@@ -1,13 +1,17 @@
 // The contact-state sequence of a demonstration from per-frame contact relations (thesis 3.5):
-// a relation becomes the new state only when it has been seen in enough consecutive frames
-// (vision noise makes contacts flicker at their tolerance) and the transition to it from the
-// current state is possible (3.5.2: one relation's elements a proper subset of the other's).
+// a relation becomes the new state only when it has been seen in enough of the recent frames
+// (vision noise makes contacts flicker at their tolerance, so a vote over a short window rather
+// than a run of identical frames) and the transition to it from the current state is possible
+// (3.5.2: one relation's elements a proper subset of the other's).
 // A relation that keeps being seen although the transition to it is impossible is accepted
-// after a longer run and marked: the demonstration passed through a state too short for the
-// camera, and the recognised sequence says so rather than freezing in the old state.
+// after a longer vote, through the state the demonstration must have passed on the way and the
+// camera missed: contacts cannot change from one set to another at once, those of the old
+// state that the new one lacks break first, so the intermediate state is the two relations'
+// common elements (free, when they share none: the peg lifted off the rim before it entered).
 #pragma once
 
 #include <cstdint>
+#include <deque>
 #include <optional>
 #include <string>
 #include <vector>
@@ -17,14 +21,18 @@
 namespace mitori::task_recognition {
 
 struct TransitionFilterOptions {
-  int min_frames = 3;        // consecutive frames before a possible transition is taken
-  int override_frames = 10;  // ... before an impossible one is (0: never)
+  int min_frames = 3;        // frames of the last `window` showing a relation before a possible transition is taken
+  int override_frames = 8;   // ... of the last `override_window` before an impossible one is (0: never)
+  int window = 5;
+  int override_window = 12;
+  std::string problem() const;  // empty when usable (each count at most its window, windows >= 1)
 };
 
 struct AcceptedState {
   contact::ContactRelation relation;
-  uint64_t first_frame = 0;        // the frame its run started in
-  bool after_impossible = false;   // reached by an impossible direct transition (see above)
+  uint64_t first_frame = 0;        // the first frame of the vote that took it
+  bool after_impossible = false;   // reached from the state before through an implied one
+  bool implied = false;            // not seen: the common elements of its neighbours (see above)
 };
 
 struct FilterCounts {
@@ -35,10 +43,14 @@ struct FilterCounts {
 
 class TransitionFilter {
  public:
-  explicit TransitionFilter(TransitionFilterOptions options = {});
+  TransitionFilter() : TransitionFilter(TransitionFilterOptions{}) {}
 
-  // The frame's relation; returns the new state when this frame completes a transition.
-  std::optional<AcceptedState> add(const contact::ContactRelation& relation);
+  // Throws std::invalid_argument with options.problem().
+  explicit TransitionFilter(TransitionFilterOptions options);
+
+  // The frame's relation; returns the states this frame added: none, one, or an implied one and
+  // the one seen.
+  std::vector<AcceptedState> add(const contact::ContactRelation& relation);
 
   const std::vector<AcceptedState>& states() const { return states_; }
   const FilterCounts& counts() const { return counts_; }
@@ -47,13 +59,19 @@ class TransitionFilter {
   static std::string signature(const contact::ContactRelation& relation);
 
  private:
+  struct Seen {
+    std::string key;
+    contact::ContactRelation relation;
+    uint64_t frame;
+  };
+  void accept(AcceptedState state, const std::string& key, std::vector<AcceptedState>& added);
+
   TransitionFilterOptions options_;
   std::vector<AcceptedState> states_;
   std::string current_;
-  std::string candidate_;
-  contact::ContactRelation candidate_relation_;
-  uint64_t candidate_first_ = 0;
-  int candidate_run_ = 0;
+  std::deque<Seen> recent_;    // the last max(window, override_window) frames
+  std::string run_key_;        // the relation of the current run of identical frames
+  int run_ = 0;
   FilterCounts counts_;
 };
 

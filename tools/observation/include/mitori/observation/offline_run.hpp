@@ -32,9 +32,7 @@ struct RunOptions {
   double lead_in_s = 2.5;
   depth_camera::StereoNoiseConfig noise;
   perception::PerceptionOptions perception;
-  // Perception is off by tenths of a millimetre: a 1 mm tolerance finds the contacts without
-  // taking a face 2 mm away (the block's side, under a peg put down near its edge) for one.
-  task_recognition::RecognizerOptions recognition{0.001, {}};
+  task_recognition::RecognizerOptions recognition;
 };
 
 struct FrameRecord {
@@ -65,8 +63,16 @@ struct RunResult {
   task_recognition::TaskModel truth;       // the same analysis of the true poses' states
 };
 
+// The truth's states analysed as task recognition analyses its own: the runs of the true
+// contact relation at the camera's rate, each with the true peg pose where it began.
+task_recognition::TaskModel true_task_model(uint64_t seed, const world::PegInHoleModels& models, double fps);
+
+// Called after each frame is perceived and recognised, with its record and the perception
+// (its points and classes), e.g. to run a baseline matcher on the same points.
+using FrameHook = std::function<void(const FrameRecord&, const perception::FramePerception&)>;
+
 // Runs one demonstration. `progress` (optional) is called with the fraction done.
 RunResult run_observation(const world::PegInHoleModels& models, const RunOptions& options,
-                          const std::function<void(double)>& progress = {});
+                          const std::function<void(double)>& progress = {}, const FrameHook& on_frame = {});
 
 }  // namespace mitori::observation

@@ -33,7 +33,12 @@ struct RunScore {
   // The states by their contact elements (type and features), and the transitions' sub-skills.
   std::vector<std::string> recognised_states, true_states;
   std::vector<std::string> recognised_skills, true_skills;
-  bool states_match = false;  // the same states and sub-skills in the same order
+  // The states by their elements' features, the perceived grasped object's renumbered by the
+  // quarter turn that separates it from the truth (a square peg looks the same turned); the
+  // alternatives of a singular contact by their type only.
+  std::vector<std::string> recognised_elements, true_elements;
+  bool elements_match = false;  // the same states (by elements) in the same order
+  bool states_match = false;    // ... and the same sub-skills
   // Medians over the frames where the truth is in contact and the correction had contacts to
   // correct by; the raw pose is the perceived one.
   size_t contact_frames = 0;
@@ -42,7 +47,7 @@ struct RunScore {
   double peg_seen = 0;         // fraction of the demonstration's frames with a peg pose
   Percentiles perception_ms, recognition_ms;
 };
-RunScore score_run(const RunResult& run);
+RunScore score_run(const RunResult& run, const contact::Polyhedron& grasped);
 
 // The peg's x, y and z through the demonstration, true, perceived and corrected, in three
 // panels sharing the time axis; contact frames shaded. A standalone SVG document.

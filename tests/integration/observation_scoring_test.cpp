@@ -1,0 +1,56 @@
+// The observation pipeline scored against the truth on the twenty randomised demonstrations of
+// seeds 1-20 at the default sensor (280x200, 15 fps, stereo noise, the demonstrator's fingers
+// in view): the services' cores run offline (tools/observation), frame for frame as the
+// services run them. Prints FIGURE lines; `mitori-observation-report` prints the full report.
+//
+// The goal is the truth's sequence of states and sub-skills in at least 19 of the 20.
+// Not reached yet: 5 of 20 at the commit that added this test (the rest gain a brief state
+// from a perception glitch in the insertion, or a partial in-hole state). The check below
+// keeps that figure from falling while the work goes on; the pose error goals are met.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+
+#include "mitori/observation/score.hpp"
+
+namespace mitori::observation {
+namespace {
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
+TEST(ObservationScoring, TwentyDemonstrationsAgainstTheirTruth) {
+  const auto models = world::PegInHoleModels::load(MITORI_MODELS_DIR);
+  int matches = 0;
+  std::vector<double> raw_mm, raw_deg, corrected_mm, corrected_deg, perception_p50;
+  for (uint64_t seed = 1; seed <= 20; ++seed) {
+    RunOptions options;
+    options.seed = seed;
+    const auto score = score_run(run_observation(models, options), models.peg);
+    matches += score.states_match;
+    raw_mm.push_back(score.raw.position_mm);
+    raw_deg.push_back(score.raw.angle_deg);
+    corrected_mm.push_back(score.corrected.position_mm);
+    corrected_deg.push_back(score.corrected.angle_deg);
+    perception_p50.push_back(score.perception_ms.p50);
+    EXPECT_GT(score.contact_frames, 40u) << "seed " << seed << ": too few frames in contact to score";
+    EXPECT_GT(score.peg_seen, 0.8) << "seed " << seed;
+    std::printf("seed %2llu: %s, %zu states (truth %zu), in contact perceived %.2f mm %.2f deg, corrected %.2f mm %.2f deg\n",
+                static_cast<unsigned long long>(seed), score.states_match ? "recognised" : "NOT recognised",
+                score.recognised_states.size(), score.true_states.size(), score.raw.position_mm, score.raw.angle_deg,
+                score.corrected.position_mm, score.corrected.angle_deg);
+  }
+  std::printf("FIGURE recognised as the truth (states and sub-skills): %d of 20\n", matches);
+  std::printf("FIGURE peg error in contact, median over the runs: perceived %.2f mm %.2f deg, corrected %.2f mm %.2f deg\n",
+              median(raw_mm), median(raw_deg), median(corrected_mm), median(corrected_deg));
+  std::printf("FIGURE perception p50 per frame, median over the runs: %.1f ms\n", median(perception_p50));
+  EXPECT_LE(median(corrected_mm), 1.0);
+  EXPECT_LE(median(corrected_deg), 0.5);
+  EXPECT_GE(matches, 4) << "fewer demonstrations recognised than when this test was written (5 of 20)";
+}
+
+}  // namespace
+}  // namespace mitori::observation
