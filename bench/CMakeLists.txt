@@ -12,3 +12,11 @@ add_executable(mitori-bench-observation observation_bench.cpp)
 target_link_libraries(mitori-bench-observation PRIVATE mitori::observation CLI11::CLI11)
 mitori_target_defaults(mitori-bench-observation)
 target_compile_definitions(mitori-bench-observation PRIVATE MITORI_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+
+# PCL's stock ICP as a baseline next to perception's matcher. PCL's headers only in this file.
+find_package(PCL 1.13 REQUIRED COMPONENTS common kdtree search registration)
+add_executable(mitori-bench-pcl-baseline pcl_baseline_bench.cpp)
+target_include_directories(mitori-bench-pcl-baseline SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_link_libraries(mitori-bench-pcl-baseline PRIVATE mitori::observation CLI11::CLI11 pcl_common pcl_kdtree pcl_search)
+mitori_target_defaults(mitori-bench-pcl-baseline)
+target_compile_definitions(mitori-bench-pcl-baseline PRIVATE MITORI_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
