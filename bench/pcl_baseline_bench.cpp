@@ -78,7 +78,9 @@ std::vector<std::vector<Eigen::Vector3d>> sample_faces(const contact::Polyhedron
       hi = hi.cwiseMax(p);
       centroid += vertex(i);
     }
-    const auto cells = [&](int axis) { return std::max(1, static_cast<int>(std::ceil((hi[axis] - lo[axis]) / step_m))); };
+    const auto cells = [&](int axis) {
+      return std::max(1, static_cast<int>(std::ceil((hi[axis] - lo[axis]) / step_m)));
+    };
     const int na = cells(0), nb = cells(1);
     for (int a = 0; a < na; ++a)
       for (int b = 0; b < nb; ++b) {
@@ -273,11 +275,14 @@ int main(int argc, char** argv) {
     const auto block_step = block.update(p.environment_points(), camera, pose(r.block));
     if (trace && peg_step) {
       const auto e = observation::pose_error(peg_step->world_T_model, r.true_peg, 4);
-      std::fprintf(stderr, "%-9s t %6.2f s  points %4zu, model %5zu  pcl: fitness %5.2f mm rms, error %6.2f mm %5.1f deg, %7.1f ms%s  mitori: %s\n",
-                   r.phase.c_str(), r.t_s, p.grasped_points().size(), peg_step->model_points, std::sqrt(peg_step->fitness_m2) * 1e3, e.position_mm,
-                   e.angle_deg, peg_step->align_ms, peg_step->reinitialised ? " (diverged)" : "",
-                   r.peg ? (cell(observation::pose_error(r.peg->fit.world_T_model, r.true_peg, 4).position_mm, true) + " mm").c_str()
-                         : "-");
+      const std::string mitori_mm =
+          r.peg ? cell(observation::pose_error(r.peg->fit.world_T_model, r.true_peg, 4).position_mm, true) + " mm" : "-";
+      std::fprintf(stderr,
+                   "%-9s t %6.2f s  points %4zu, model %5zu  pcl: fitness %5.2f mm rms, error %6.2f mm %5.1f deg, "
+                   "%7.1f ms%s  mitori: %s\n",
+                   r.phase.c_str(), r.t_s, p.grasped_points().size(), peg_step->model_points,
+                   std::sqrt(peg_step->fitness_m2) * 1e3, e.position_mm, e.angle_deg, peg_step->align_ms,
+                   peg_step->reinitialised ? " (diverged)" : "", mitori_mm.c_str());
     }
     auto it = std::find_if(phases.begin(), phases.end(), [&](const PhaseStats& s) { return s.phase == r.phase; });
     if (it == phases.end()) {
