@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "mitori/runtime/config.hpp"
+#include "mitori/runtime/rejection_log.hpp"
 
 namespace mitori::runtime {
 namespace {
@@ -69,6 +70,25 @@ TEST(ConfigMap, NonMapAndBadYamlAreErrors) {
   EXPECT_THROW(ConfigMap::parse("- a\n- b\n", "c.yaml"), ConfigError);
   EXPECT_THROW(ConfigMap::parse("a: [\n", "c.yaml"), ConfigError);
   EXPECT_THROW(ConfigMap::load("/nonexistent.yaml"), ConfigError);
+}
+
+}  // namespace
+}  // namespace mitori::runtime
+
+namespace mitori::runtime {
+namespace {
+
+TEST(RejectionLog, EachKindAtOnceThenOncePerPeriod) {
+  RejectionLog log(std::chrono::seconds(2));
+  const auto t0 = RejectionLog::Clock::time_point{} + std::chrono::hours(1);
+  EXPECT_TRUE(log.note("frame 12: 4x3 but 10 values", t0));
+  EXPECT_FALSE(log.note("frame 13: 4x3 but 10 values", t0 + std::chrono::milliseconds(100)));  // the same kind
+  EXPECT_TRUE(log.note("fx -1.5 must be > 0", t0 + std::chrono::milliseconds(200)));          // a new kind: at once
+  EXPECT_FALSE(log.note("frame 14: 5x3 but 10 values", t0 + std::chrono::seconds(1)));
+  EXPECT_TRUE(log.note("frame 15: 4x3 but 11 values", t0 + std::chrono::milliseconds(2100)));
+  EXPECT_EQ(log.unlogged(), 2u);
+  EXPECT_EQ(log.count(), 5u);
+  EXPECT_EQ(RejectionLog::kind_of("seq 12 has fit error -0.001"), "seq # has fit error #");
 }
 
 }  // namespace

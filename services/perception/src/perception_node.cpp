@@ -90,7 +90,12 @@ bool PerceptionNode::ensure_models() {
 
 void PerceptionNode::reject(uint64_t seq, const std::string& why) {
   last_rejection_ = why;
-  if (rejected_++ % 50 == 0) log_->warn("depth frame {} rejected ({} so far): {}", seq, rejected_, why);
+  ++rejected_;
+  if (!rejections_.note(why, std::chrono::steady_clock::now())) return;
+  if (rejections_.unlogged() == 0) log_->warn("depth frame {} rejected ({} so far): {}", seq, rejected_, why);
+  else
+    log_->warn("depth frame {} rejected ({} so far, {} more like it since the last report): {}", seq, rejected_,
+               rejections_.unlogged(), why);
 }
 
 std::optional<std::string> PerceptionNode::frame_problem(const mitori_sensing_DepthFrame& f) const {
@@ -104,6 +109,8 @@ std::optional<std::string> PerceptionNode::frame_problem(const mitori_sensing_De
   for (const double v : {k.fx, k.fy, k.cx, k.cy})
     if (!std::isfinite(v)) return "non-finite intrinsics";
   if (k.fx <= 0 || k.fy <= 0) return "intrinsics fx " + std::to_string(k.fx) + ", fy " + std::to_string(k.fy);
+  const depth_camera::Intrinsics intrinsics{f.width, f.height, k.fx, k.fy, k.cx, k.cy};
+  if (auto why = intrinsics.problem(); !why.empty()) return "intrinsics: " + why;  // e.g. the principal point
   if (!(f.depth_unit_m > 0) || !std::isfinite(f.depth_unit_m)) return "depth unit " + std::to_string(f.depth_unit_m);
   return std::nullopt;
 }

@@ -30,6 +30,7 @@
 #include "mitori/mesh/writer.hpp"
 #include "mitori/perception/frame_perception.hpp"
 #include "mitori/runtime/config.hpp"
+#include "mitori/runtime/rejection_log.hpp"
 #include "mitori/runtime/service.hpp"
 
 namespace mitori::perception {
@@ -75,6 +76,7 @@ class PerceptionNode final : public runtime::Service {
   spdlog::logger* log_ = nullptr;
   mutable std::mutex mutex_;  // frames arrive on the dispatcher, tick and health run on the runner
   uint64_t frames_ = 0, rejected_ = 0, grasped_poses_ = 0, environment_poses_ = 0;
+  runtime::RejectionLog rejections_;  // the first of each kind logged at once, then one per period
   std::string last_rejection_;
   double last_ms_ = 0;
 };

@@ -19,7 +19,6 @@ namespace {
 constexpr auto kPairTimeout = std::chrono::seconds(2);
 constexpr size_t kMaxPending = 64;
 constexpr size_t kMaxRmsHistory = 1000;
-constexpr auto kRejectLogPeriod = std::chrono::seconds(2);
 constexpr auto kModelRetry = std::chrono::seconds(5);
 
 std::filesystem::path models_path(const std::string& configured) {
@@ -118,12 +117,9 @@ size_t TaskRecognitionNode::state_count() const { return recognition_ ? recognit
 void TaskRecognitionNode::reject(const std::string& why) {
   ++rejected_;
   last_rejection_ = why;
-  const auto now = Clock::now();
-  if (rejected_logged_ > 0 && now - last_reject_log_ < kRejectLogPeriod) return;
-  log_->warn("rejected object pose: {} ({} rejected, {} since the last report)", why, rejected_,
-             rejected_ - rejected_logged_);
-  rejected_logged_ = rejected_;
-  last_reject_log_ = now;
+  if (!rejections_.note(why, Clock::now())) return;
+  log_->warn("rejected object pose: {} ({} rejected, {} more like it since the last report)", why, rejected_,
+             rejections_.unlogged());
 }
 
 void TaskRecognitionNode::on_pose(const mitori_perception_ObjectPose& p) {

@@ -41,6 +41,7 @@
 #include "mitori/mesh/reader.hpp"
 #include "mitori/mesh/writer.hpp"
 #include "mitori/runtime/config.hpp"
+#include "mitori/runtime/rejection_log.hpp"
 #include "mitori/runtime/service.hpp"
 #include "mitori/task_recognition/recognizer.hpp"
 
@@ -114,8 +115,8 @@ class TaskRecognitionNode final : public runtime::Service {
   bool model_current_ = false;  // the published model has every state seen so far
 
   uint64_t pairs_ = 0;
-  uint64_t rejected_ = 0, rejected_logged_ = 0;
-  Clock::time_point last_reject_log_{};
+  uint64_t rejected_ = 0;
+  runtime::RejectionLog rejections_;  // the first of each kind logged at once, then one per 2 s
   std::string last_rejection_;
   uint64_t failures_ = 0;  // analysis errors and failed writes
   std::deque<double> rms_before_m_;  // recent vision errors the correction removed

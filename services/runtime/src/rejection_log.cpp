@@ -1,0 +1,31 @@
+#include "mitori/runtime/rejection_log.hpp"
+
+#include <cctype>
+
+namespace mitori::runtime {
+
+std::string RejectionLog::kind_of(const std::string& why) {
+  std::string kind;
+  for (const char c : why) {
+    const bool numeric = std::isdigit(static_cast<unsigned char>(c)) || c == '.' || c == '-';
+    if (!numeric) kind += c;
+    else if (kind.empty() || kind.back() != '#') kind += '#';
+  }
+  return kind;
+}
+
+bool RejectionLog::note(const std::string& why, Clock::time_point now) {
+  ++count_;
+  const auto [it, first] = kinds_.try_emplace(kind_of(why));
+  Kind& k = it->second;
+  if (!first && now - k.last_logged < period_) {
+    ++k.unlogged;
+    return false;
+  }
+  unlogged_ = k.unlogged;
+  k.unlogged = 0;
+  k.last_logged = now;
+  return true;
+}
+
+}  // namespace mitori::runtime
