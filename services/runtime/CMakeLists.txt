@@ -1,6 +1,6 @@
 # mitori::runtime: the lifecycle, flags, logging and health every service shares.
 mitori_library(mitori_runtime ALIAS mitori::runtime
-  SOURCES src/config.cpp src/logging.cpp src/health.cpp src/runner.cpp src/data_files.cpp src/rejection_log.cpp
+  SOURCES src/config.cpp src/logging.cpp src/health.cpp src/runner.cpp src/data_files.cpp src/rejection_log.cpp src/retried_setup.cpp
   PUBLIC mitori::mesh spdlog::spdlog
   PRIVATE yaml-cpp CLI11::CLI11)
 target_compile_definitions(mitori_runtime PRIVATE MITORI_SOURCE_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")

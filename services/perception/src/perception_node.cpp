@@ -19,13 +19,6 @@ Eigen::Vector3d point(runtime::ConfigMap& m, const std::string& key, const Eigen
   return {p[0], p[1], p[2]};
 }
 
-contact::Polyhedron load_model(const std::string& dir, const std::string& name) {
-  const std::filesystem::path d = dir.empty() ? runtime::models_dir() : std::filesystem::path(dir);
-  return contact::Polyhedron::load(d / (name + ".off"));
-}
-
-constexpr auto kModelRetry = std::chrono::seconds(5);
-
 }  // namespace
 
 PerceptionConfig PerceptionConfig::from(runtime::ConfigMap& m) {
@@ -70,22 +63,14 @@ void PerceptionNode::tick(std::chrono::steady_clock::time_point) {
 }
 
 bool PerceptionNode::ensure_models() {
-  if (perception_) return true;
-  const auto now = std::chrono::steady_clock::now();
-  if (now < next_model_try_) return false;
-  next_model_try_ = now + kModelRetry;
-  try {
-    perception_.emplace(load_model(config_.models_dir, config_.grasped_object),
-                        load_model(config_.models_dir, config_.environment_object), world_T_camera_, config_.options);
-    if (!model_problem_.empty()) log_->info("models loaded: perception resumes");
-    model_problem_.clear();
-    return true;
-  } catch (const std::exception& e) {
-    if (model_problem_ != e.what())
-      log_->error("{} (frames are rejected until it loads; tried again every {} s)", e.what(), kModelRetry.count());
-    model_problem_ = e.what();
-    return false;
-  }
+  return perception_ || model_setup_.attempt(
+                            [&] {
+                              perception_.emplace(
+                                  contact::Polyhedron::load(runtime::model_file(config_.models_dir, config_.grasped_object)),
+                                  contact::Polyhedron::load(runtime::model_file(config_.models_dir, config_.environment_object)),
+                                  world_T_camera_, config_.options);
+                            },
+                            *log_, std::chrono::steady_clock::now());
 }
 
 void PerceptionNode::reject(uint64_t seq, const std::string& why) {
@@ -118,7 +103,7 @@ std::optional<std::string> PerceptionNode::frame_problem(const mitori_sensing_De
 void PerceptionNode::on_frame(const mitori_sensing_DepthFrame& f) {
   if (config_.camera_id != f.camera_id) return;
   if (const auto why = frame_problem(f)) return reject(f.header.seq, *why);
-  if (!ensure_models()) return reject(f.header.seq, "no model: " + model_problem_);
+  if (!ensure_models()) return reject(f.header.seq, "no model: " + model_setup_.problem());
   const auto start = std::chrono::steady_clock::now();
   ++frames_;
   const depth_camera::Intrinsics k{f.width, f.height, f.intrinsics.fx, f.intrinsics.fy, f.intrinsics.cx, f.intrinsics.cy};
@@ -191,10 +176,10 @@ runtime::ServiceHealth PerceptionNode::health() const {
                 static_cast<unsigned long long>(frames_), last_ms_, static_cast<unsigned long long>(grasped_poses_),
                 static_cast<unsigned long long>(environment_poses_), static_cast<unsigned long long>(rejected_));
   // The model problem first (the detail is bounded), and named once.
-  const std::string no_model = "no model: " + model_problem_;
-  std::string detail = model_problem_.empty() ? buf : no_model + "; " + buf;
+  const std::string no_model = "no model: " + model_setup_.problem();
+  std::string detail = model_setup_.problem().empty() ? buf : no_model + "; " + buf;
   if (rejected_ > 0) detail += " (last: " + (last_rejection_ == no_model ? "no model" : last_rejection_) + ")";
-  return {rejected_ > 0 || !model_problem_.empty(), detail};
+  return {rejected_ > 0 || !model_setup_.problem().empty(), detail};
 }
 
 }  // namespace mitori::perception

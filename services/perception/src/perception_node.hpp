@@ -31,6 +31,7 @@
 #include "mitori/perception/frame_perception.hpp"
 #include "mitori/runtime/config.hpp"
 #include "mitori/runtime/rejection_log.hpp"
+#include "mitori/runtime/retried_setup.hpp"
 #include "mitori/runtime/service.hpp"
 
 namespace mitori::perception {
@@ -68,9 +69,8 @@ class PerceptionNode final : public runtime::Service {
 
   PerceptionConfig config_;
   Eigen::Isometry3d world_T_camera_;
-  std::optional<FramePerception> perception_;
-  std::string model_problem_;
-  std::chrono::steady_clock::time_point next_model_try_{};
+  std::optional<FramePerception> perception_;  // empty while a model file does not load
+  runtime::RetriedSetup model_setup_{"perception", "frames are rejected"};
   std::optional<mesh::Reader<mitori_sensing_DepthFrame>> reader_;
   std::optional<mesh::Writer<mitori_perception_ObjectPose>> writer_;
   spdlog::logger* log_ = nullptr;

@@ -9,4 +9,8 @@ std::filesystem::path models_dir() {
   return MITORI_SOURCE_MODELS_DIR;
 }
 
+std::filesystem::path model_file(const std::string& dir, const std::string& name) {
+  return (dir.empty() ? models_dir() : std::filesystem::path(dir)) / (name + ".off");
+}
+
 }  // namespace mitori::runtime

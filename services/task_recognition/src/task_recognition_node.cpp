@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 
 #include "mitori/contact/transitions.hpp"
 #include "mitori/idl/geometry.hpp"
@@ -19,11 +18,6 @@ namespace {
 constexpr auto kPairTimeout = std::chrono::seconds(2);
 constexpr size_t kMaxPending = 64;
 constexpr size_t kMaxRmsHistory = 1000;
-constexpr auto kModelRetry = std::chrono::seconds(5);
-
-std::filesystem::path models_path(const std::string& configured) {
-  return configured.empty() ? runtime::models_dir() : std::filesystem::path(configured);
-}
 
 std::string text(const Eigen::Vector3d& v) {
   char buf[80];
@@ -89,27 +83,19 @@ void TaskRecognitionNode::configure(runtime::Context& ctx) {
 }
 
 bool TaskRecognitionNode::ensure_models() {
-  if (recognition_) return true;
-  const auto now = Clock::now();
-  if (now < next_model_try_) return false;
-  next_model_try_ = now + kModelRetry;
-  try {
-    const auto dir = models_path(config_.models_dir);
-    RecognizerOptions options;
-    options.contact_tolerance_m = config_.contact_tolerance_m;
-    options.filter = {config_.min_frames, config_.override_frames, config_.window, config_.override_window};
-    recognition_.emplace(contact::Polyhedron::load(dir / (config_.grasped_object + ".off")),
-                         contact::Polyhedron::load(dir / (config_.environment_object + ".off")), options);
-    if (!model_problem_.empty()) log_->info("models loaded: task recognition resumes");
-    model_problem_.clear();
-    return true;
-  } catch (const std::exception& e) {
-    if (model_problem_ != e.what())
-      log_->error("{} (object poses are rejected until it loads; tried again every {} s)", e.what(),
-                  kModelRetry.count());
-    model_problem_ = e.what();
-    return false;
-  }
+  return recognition_ || model_setup_.attempt(
+                             [&] {
+                               RecognizerOptions options;
+                               options.contact_tolerance_m = config_.contact_tolerance_m;
+                               options.filter = {config_.min_frames, config_.override_frames, config_.window,
+                                                 config_.override_window};
+                               recognition_.emplace(
+                                   contact::Polyhedron::load(runtime::model_file(config_.models_dir, config_.grasped_object)),
+                                   contact::Polyhedron::load(
+                                       runtime::model_file(config_.models_dir, config_.environment_object)),
+                                   options);
+                             },
+                             *log_, Clock::now());
 }
 
 size_t TaskRecognitionNode::state_count() const { return recognition_ ? recognition_->recognizer.states().size() : 0; }
@@ -130,7 +116,7 @@ void TaskRecognitionNode::on_pose(const mitori_perception_ObjectPose& p) {
     return reject(id + " seq " + std::to_string(p.header.seq) + " has " + *why);
   if (!std::isfinite(p.fit_error_m) || p.fit_error_m < 0)
     return reject(id + " seq " + std::to_string(p.header.seq) + " has fit error " + std::to_string(p.fit_error_m));
-  if (!ensure_models()) return reject("no model: " + model_problem_);
+  if (!ensure_models()) return reject("no model: " + model_setup_.problem());
 
   const auto now = Clock::now();
   std::erase_if(pending_, [&](const auto& e) { return now - e.second.arrived > kPairTimeout; });
@@ -269,14 +255,14 @@ runtime::ServiceHealth TaskRecognitionNode::health() const {
     rms = buf;
   }
   // The model problem first (the detail is bounded), and named once.
-  const std::string no_model = "no model: " + model_problem_;
-  std::string detail = model_problem_.empty() ? "" : no_model + "; ";
+  const std::string no_model = "no model: " + model_setup_.problem();
+  std::string detail = model_setup_.problem().empty() ? "" : no_model + "; ";
   const std::string last = last_rejection_ == no_model ? "no model" : last_rejection_;
   detail += std::to_string(pairs_) + " pose pairs, " + std::to_string(state_count()) + " states, " +
             std::to_string(rejected_) + " rejected" + (rejected_ > 0 ? " (last: " + last + ")" : "") + ", " + rms +
             ", " + std::to_string(models_published_) + " task models published";
   if (failures_ > 0) detail += ", " + std::to_string(failures_) + " failures";
-  return {rejected_ > 0 || failures_ > 0 || !model_problem_.empty(), detail};
+  return {rejected_ > 0 || failures_ > 0 || !model_setup_.problem().empty(), detail};
 }
 
 }  // namespace mitori::task_recognition

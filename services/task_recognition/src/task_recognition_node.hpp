@@ -42,6 +42,7 @@
 #include "mitori/mesh/writer.hpp"
 #include "mitori/runtime/config.hpp"
 #include "mitori/runtime/rejection_log.hpp"
+#include "mitori/runtime/retried_setup.hpp"
 #include "mitori/runtime/service.hpp"
 #include "mitori/task_recognition/recognizer.hpp"
 
@@ -109,8 +110,7 @@ class TaskRecognitionNode final : public runtime::Service {
   std::map<uint64_t, PendingPair> pending_;  // by header.seq
   std::deque<std::pair<uint64_t, int64_t>> recent_stamps_;  // seq -> stamp, for where a state began
   std::optional<Recognition> recognition_;  // empty while a model file does not load
-  std::string model_problem_;
-  Clock::time_point next_model_try_{};
+  runtime::RetriedSetup model_setup_{"task recognition", "object poses are rejected"};
   std::optional<Clock::time_point> last_pair_;
   bool model_current_ = false;  // the published model has every state seen so far
 

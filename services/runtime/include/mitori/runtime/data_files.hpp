@@ -3,10 +3,13 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
 
 namespace mitori::runtime {
 
 // The CAD models (peg.off, holed_block.off).
 std::filesystem::path models_dir();
+// <dir>/<name>.off, with models_dir() when `dir` is empty (a service's models_dir key unset).
+std::filesystem::path model_file(const std::string& dir, const std::string& name);
 
 }  // namespace mitori::runtime
