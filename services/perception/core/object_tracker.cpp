@@ -7,7 +7,13 @@
 namespace mitori::perception {
 
 ObjectTracker::ObjectTracker(contact::Polyhedron model, TrackerOptions options)
-    : model_(std::move(model)), options_(std::move(options)) {}
+    : model_(std::move(model)), options_(std::move(options)) {
+  model_low_ = model_high_ = model_.vertices.front();
+  for (const auto& v : model_.vertices) {
+    model_low_ = model_low_.cwiseMin(v);
+    model_high_ = model_high_.cwiseMax(v);
+  }
+}
 
 MatchResult ObjectTracker::fine(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& camera,
                                 const Eigen::Isometry3d& start) const {
@@ -87,11 +93,7 @@ ObjectTracker::Candidate ObjectTracker::search(const std::vector<Eigen::Vector3d
       ++counted;
     }
   centroid /= std::max(1, counted);
-  double model_bottom = model_.vertices.front().z(), model_top = model_bottom;
-  for (const auto& v : model_.vertices) {
-    model_bottom = std::min(model_bottom, v.z());
-    model_top = std::max(model_top, v.z());
-  }
+  const double model_bottom = model_low_.z(), model_top = model_high_.z();
   std::vector<double> start_heights;
   if (options_.stands_on_table) start_heights = {-model_bottom};
   else start_heights = {low_z - model_bottom, high_z - model_top};
@@ -148,13 +150,8 @@ std::optional<MatchResult> ObjectTracker::update(const std::vector<Eigen::Vector
     low = low.cwiseMin(p);
     high = high.cwiseMax(p);
   }
-  Eigen::Vector3d model_low = model_.vertices.front(), model_high = model_low;
-  for (const auto& v : model_.vertices) {
-    model_low = model_low.cwiseMin(v);
-    model_high = model_high.cwiseMax(v);
-  }
   const Eigen::Vector3d centre = (low + high) / 2;
-  const double radius = (high - low).norm() / 2 + (model_high - model_low).norm();
+  const double radius = (high - low).norm() / 2 + (model_high_ - model_low_).norm();
   const Eigen::Vector3d to_centre = centre - camera;
   scene_.clear();
   for (const auto& p : scene) {

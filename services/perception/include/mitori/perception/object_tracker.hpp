@@ -88,6 +88,7 @@ class ObjectTracker {
                    const Eigen::Isometry3d& start) const;
 
   contact::Polyhedron model_;
+  Eigen::Vector3d model_low_, model_high_;  // its bounding box, model coordinates
   TrackerOptions options_;
   std::optional<Eigen::Isometry3d> last_;
   FreeSpaceEvidence evidence_;          // of the last pose kept
