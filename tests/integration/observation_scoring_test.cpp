@@ -17,11 +17,6 @@
 namespace mitori::observation {
 namespace {
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : v[v.size() / 2];
-}
-
 TEST(ObservationScoring, TwentyDemonstrationsAgainstTheirTruth) {
   const auto models = world::PegInHoleModels::load(MITORI_MODELS_DIR);
   int matches = 0;

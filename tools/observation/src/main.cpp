@@ -21,12 +21,6 @@ std::string join(const std::vector<std::string>& v) {
   return out;
 }
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -114,10 +108,10 @@ int main(int argc, char** argv) {
     std::printf("\nrecognised as the truth: %d of %d (states by their contact elements: %d of %d)\n", matches, seeds,
                 element_matches, seeds);
     std::printf("peg pose error while in contact, median of the runs' medians:\n");
-    std::printf("  perceived: %.2f mm, %.2f deg\n  corrected: %.2f mm, %.2f deg\n", median(raw_mm), median(raw_deg),
-                median(corrected_mm), median(corrected_deg));
+    std::printf("  perceived: %.2f mm, %.2f deg\n  corrected: %.2f mm, %.2f deg\n", observation::median(raw_mm), observation::median(raw_deg),
+                observation::median(corrected_mm), observation::median(corrected_deg));
     std::printf("perception per frame: p50 %.1f ms, p99 %.1f ms (medians over the runs); task recognition p50 %.2f ms\n",
-                median(perception_p50), median(perception_p99), median(recognition_p50));
+                observation::median(perception_p50), observation::median(perception_p99), observation::median(recognition_p50));
     if (!mismatches.empty()) {
       std::printf("\nnot recognised as the truth ('>' separates states; a state is its contact elements):\n");
       for (const auto& m : mismatches) std::printf("%s\n", m.c_str());

@@ -10,13 +10,6 @@ namespace mitori::observation {
 
 namespace {
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
-}
-
 std::string name_of(const contact::ContactRelation& relation, const contact::RelationAnalysis& analysis) {
   if (relation.contacts.empty()) return "free";
   int counts[3] = {0, 0, 0};
@@ -107,6 +100,13 @@ void describe(const task_recognition::TaskModel& model, std::vector<std::string>
 
 std::string state_name(const contact::ContactRelation& relation) {
   return name_of(relation, relation.contacts.empty() ? contact::RelationAnalysis{} : contact::analyze_relation(relation));
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
 }
 
 PoseError pose_error(const Eigen::Isometry3d& estimate, const Eigen::Isometry3d& truth, int symmetry_about_z) {

@@ -19,6 +19,9 @@ struct PoseError {
 // square peg: 4), so those turns are not errors.
 PoseError pose_error(const Eigen::Isometry3d& estimate, const Eigen::Isometry3d& truth, int symmetry_about_z = 1);
 
+// The middle value (the upper one of an even count); 0 for none.
+double median(std::vector<double> values);
+
 struct Percentiles {
   double p50 = 0, p99 = 0;
   size_t count = 0;
