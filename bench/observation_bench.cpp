@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <map>
 
+#include "mitori/contact/solid.hpp"
 #include "mitori/observation/score.hpp"
 #include "mitori/world/demonstration.hpp"
 
@@ -28,6 +29,7 @@ int main(int argc, char** argv) {
 
   const auto models = world::PegInHoleModels::load(MITORI_MODELS_DIR);
   const auto run = observation::run_observation(models, options);
+  const auto peg_same = contact::symmetries(models.peg);  // a turned peg is not an error
 
   struct Stats {
     std::vector<double> peg_mm, block_mm, precision, recall, ms;
@@ -47,7 +49,7 @@ int main(int argc, char** argv) {
     if (f.block) st.block_mm.push_back(observation::pose_error(f.block->fit.world_T_model, f.true_block).position_mm);
     if (f.peg && f.t_s >= 0) {
       ++st.peg_seen;
-      st.peg_mm.push_back(observation::pose_error(f.peg->fit.world_T_model, f.true_peg).position_mm);
+      st.peg_mm.push_back(observation::pose_error(f.peg->fit.world_T_model, f.true_peg, peg_same).position_mm);
     }
   }
   const auto time = observation::percentiles(frame_ms);

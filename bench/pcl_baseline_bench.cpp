@@ -35,6 +35,7 @@
 #include <string>
 #include <vector>
 
+#include "mitori/contact/solid.hpp"
 #include "mitori/observation/score.hpp"
 #include "mitori/world/geometry.hpp"
 
@@ -196,8 +197,9 @@ std::string quantile(std::vector<double> values, double q) {
 struct ObjectStats {
   int mitori_seen = 0, pcl_posed = 0, both = 0, reinits = 0;
   std::vector<double> mitori_mm, mitori_deg, pcl_mm, pcl_deg, pcl_ms;
+  // `same`: the model's motions onto itself, not counted as error.
   void add(const std::optional<Eigen::Isometry3d>& mitori, const std::optional<PclTracker::Step>& pcl,
-           const Eigen::Isometry3d& truth) {
+           const Eigen::Isometry3d& truth, const std::vector<Eigen::Isometry3d>& same) {
     mitori_seen += mitori.has_value();
     if (pcl) {
       ++pcl_posed;
@@ -206,8 +208,8 @@ struct ObjectStats {
     }
     if (!mitori || !pcl) return;
     ++both;
-    const auto m = observation::pose_error(*mitori, truth, 4);
-    const auto p = observation::pose_error(pcl->world_T_model, truth, 4);
+    const auto m = observation::pose_error(*mitori, truth, same);
+    const auto p = observation::pose_error(pcl->world_T_model, truth, same);
     mitori_mm.push_back(m.position_mm);
     mitori_deg.push_back(m.angle_deg);
     pcl_mm.push_back(p.position_mm);
@@ -262,6 +264,7 @@ int main(int argc, char** argv) {
   const auto models = world::PegInHoleModels::load(MITORI_MODELS_DIR);
   PclTracker peg(models.peg, icp, options.perception.grasped.min_points);
   PclTracker block(models.block, icp, options.perception.environment.min_points);
+  const auto peg_same = contact::symmetries(models.peg), block_same = contact::symmetries(models.block);
 
   std::vector<PhaseStats> phases(1);  // the first: all frames; then each phase in the order met
   phases[0].phase = "all";
@@ -274,9 +277,9 @@ int main(int argc, char** argv) {
     const auto peg_step = peg.update(p.grasped_points(), camera, pose(r.peg));
     const auto block_step = block.update(p.environment_points(), camera, pose(r.block));
     if (trace && peg_step) {
-      const auto e = observation::pose_error(peg_step->world_T_model, r.true_peg, 4);
+      const auto e = observation::pose_error(peg_step->world_T_model, r.true_peg, peg_same);
       const std::string mitori_mm =
-          r.peg ? cell(observation::pose_error(r.peg->fit.world_T_model, r.true_peg, 4).position_mm, true) + " mm" : "-";
+          r.peg ? cell(observation::pose_error(r.peg->fit.world_T_model, r.true_peg, peg_same).position_mm, true) + " mm" : "-";
       std::fprintf(stderr,
                    "%-9s t %6.2f s  points %4zu, model %5zu  pcl: fitness %5.2f mm rms, error %6.2f mm %5.1f deg, "
                    "%7.1f ms%s  mitori: %s\n",
@@ -292,8 +295,8 @@ int main(int argc, char** argv) {
     }
     for (PhaseStats* s : {&phases[0], &*it}) {
       ++s->frames;
-      if (r.t_s >= 0) s->peg.add(pose(r.peg), peg_step, r.true_peg);
-      s->block.add(pose(r.block), block_step, r.true_block);
+      if (r.t_s >= 0) s->peg.add(pose(r.peg), peg_step, r.true_peg, peg_same);
+      s->block.add(pose(r.block), block_step, r.true_block, block_same);
       s->mitori_ms.push_back(r.perception_ms);
       if (peg_step || block_step)
         s->pcl_ms.push_back((peg_step ? peg_step->align_ms : 0.0) + (block_step ? block_step->align_ms : 0.0));

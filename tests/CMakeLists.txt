@@ -38,7 +38,7 @@ mitori_add_test(runtime_unit_test LABEL unit
   LIBS mitori::runtime mitori::frame_monitor_core mitori::frame_source_core)
 mitori_add_test(contact_unit_test LABEL unit
   SOURCES unit/contact_tables_test.cpp unit/cone_test.cpp unit/analyze_cli_test.cpp
-          unit/polyhedron_detection_test.cpp unit/transitions_test.cpp
+          unit/polyhedron_detection_test.cpp unit/transitions_test.cpp unit/solid_test.cpp
   LIBS mitori::contact mitori_cli)
 target_compile_definitions(contact_unit_test PRIVATE MITORI_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 mitori_add_test(mcap_unit_test LABEL unit

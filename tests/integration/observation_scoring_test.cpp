@@ -24,7 +24,7 @@ TEST(ObservationScoring, TwentyDemonstrationsAgainstTheirTruth) {
   for (uint64_t seed = 1; seed <= 20; ++seed) {
     RunOptions options;
     options.seed = seed;
-    const auto score = score_run(run_observation(models, options), models.peg);
+    const auto score = score_run(run_observation(models, options), models);
     matches += score.states_match;
     raw_mm.push_back(score.raw.position_mm);
     raw_deg.push_back(score.raw.angle_deg);

@@ -53,13 +53,6 @@ double angle_between(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
   return Eigen::AngleAxisd(a.linear().transpose() * b.linear()).angle();
 }
 
-TEST(SurfaceMatcher, ClosestPointOnAFaceIsInsideOrOnItsBorder) {
-  // Face 0 is the peg's bottom (z = 0, 30 mm square centred on the axis).
-  EXPECT_TRUE(closest_point_on_face(peg(), 0, V(0.005, -0.004, -0.01)).isApprox(V(0.005, -0.004, 0)));
-  EXPECT_TRUE(closest_point_on_face(peg(), 0, V(0.03, 0.0, -0.01)).isApprox(V(0.015, 0.0, 0)));
-  EXPECT_TRUE(closest_point_on_face(peg(), 0, V(0.03, 0.04, 0.01)).isApprox(V(0.015, 0.015, 0)));
-}
-
 TEST(SurfaceMatcher, RecoversThePoseFromNoisyVisiblePoints) {
   const V camera(0.0, -0.45, 1.4);
   std::mt19937_64 rng(3);
@@ -96,6 +89,41 @@ TEST(SurfaceMatcher, FingersOnThePegPullItLittle) {
   const auto least_squares = match_surface(peg(), points, start, camera, plain);
   EXPECT_GT((least_squares.world_T_model.translation() - truth.translation()).norm(),
             3 * (robust.world_T_model.translation() - truth.translation()).norm());
+}
+
+// The peg at the bottom of the hole (block at the origin): only its top face in view, which
+// says nothing about where it stands across the hole. Started 3 mm into a wall, the match
+// alone leaves it there; with the block as an obstacle it is pushed back into the hole.
+TEST(SurfaceMatcher, AnObstacleKeepsThePegOutOfTheHolesWalls) {
+  const V camera(0.0, 0.0, 1.2);  // straight above: the top face alone
+  std::mt19937_64 rng(5);
+  const Eigen::Isometry3d truth = pose(V(0, 0, 0.02), V::Zero());
+  const auto points = visible_points(peg(), truth, camera, 0.002, 0.0003, rng);
+  const Eigen::Isometry3d start = perturbed(truth, V(0.003, 0, 0), V::Zero());
+  const auto alone = match_surface(peg(), points, start, camera);
+  EXPECT_NEAR(alone.world_T_model.translation().x(), 0.003, 0.0005);
+  const Separation separation(peg(), testing::block_model());
+  const Obstacle block{&separation, Eigen::Isometry3d::Identity()};
+  EXPECT_GT(separation.deepest(start, block.world_T_fixed), 0.0029);
+  const auto kept_out = match_surface(peg(), points, start, camera, {}, &block);
+  EXPECT_LT((kept_out.world_T_model.translation() - truth.translation()).norm(), 0.0005);
+  EXPECT_LT(separation.deepest(kept_out.world_T_model, block.world_T_fixed), 0.0005);
+}
+
+TEST(Separation, FindsATiltedPegInTheWallsAndNoneUpright) {
+  const Separation separation(peg(), testing::block_model());
+  const Eigen::Isometry3d block = Eigen::Isometry3d::Identity();
+  EXPECT_EQ(separation.overlaps(pose(V(0, 0, 0.02), V::Zero()), block, 0.0).size(), 0u);
+  EXPECT_EQ(separation.overlaps(pose(V(0, 0, 0.07), V::Zero()), block, 0.0).size(), 0u);  // above the block
+  // Tilted 2 degrees about x at the bottom: its top end leans into one wall, its bottom into
+  // the other, and the rim's edge enters its side.
+  const auto tilted = separation.overlaps(pose(V(0, 0, 0.02), V(0.035, 0, 0)), block, 0.0);
+  EXPECT_GT(tilted.size(), 4u);
+  EXPECT_GT(separation.deepest(pose(V(0, 0, 0.02), V(0.035, 0, 0)), block), 0.0005);
+  for (const auto& o : tilted) {
+    EXPECT_GT(o.depth, 0.0);
+    EXPECT_NEAR(o.direction.norm(), 1.0, 1e-9);
+  }
 }
 
 }  // namespace

@@ -129,5 +129,35 @@ TEST(TransitionFilter, SignatureIgnoresTheOrderOfElements) {
   EXPECT_EQ(TransitionFilter::signature(ContactRelation{}), "free");
 }
 
+// The hand that lets go pulls the peg's pose off the bottom for a few frames: the states go
+// bottom > in the hole > bottom. The task model leaves such a brief return out, not a long one,
+// and not a sequence that never comes back.
+TEST(TransitionFilter, BriefExcursionsAreLeftOutOfTheTaskModel) {
+  const ContactRelation free = relation_at(V(0.032, 0, 0.12));
+  const ContactRelation top = relation_at(V(0.032, 0, 0.06));
+  const ContactRelation entering = relation_at(V(0, 0, 0.04));
+  const ContactRelation bottom = relation_at(V(0, 0, 0.02));
+  const auto states = [](std::vector<std::pair<const ContactRelation*, uint64_t>> seq) {
+    std::vector<AcceptedState> out;
+    for (const auto& [r, frame] : seq) out.push_back({*r, frame, false, false});
+    return out;
+  };
+  using Kept = std::vector<size_t>;
+  EXPECT_EQ(without_excursions(states({{&free, 0}, {&entering, 10}, {&bottom, 30}, {&entering, 50}, {&bottom, 53}}), 8),
+            (Kept{0, 1, 2}));
+  // Two states away and back within the limit: both left out.
+  EXPECT_EQ(without_excursions(states({{&free, 0}, {&bottom, 30}, {&entering, 50}, {&top, 52}, {&bottom, 55}}), 8),
+            (Kept{0, 1}));
+  // Away for longer: kept.
+  EXPECT_EQ(without_excursions(states({{&free, 0}, {&bottom, 30}, {&entering, 50}, {&bottom, 58}}), 8),
+            (Kept{0, 1, 2, 3}));
+  // Never back: kept, however brief.
+  EXPECT_EQ(without_excursions(states({{&free, 0}, {&top, 10}, {&entering, 12}, {&bottom, 14}}), 8),
+            (Kept{0, 1, 2, 3}));
+  // 0: everything kept.
+  EXPECT_EQ(without_excursions(states({{&bottom, 0}, {&entering, 1}, {&bottom, 2}}), 0), (Kept{0, 1, 2}));
+  EXPECT_THROW(TransitionFilter({3, 8, 5, 12, -1}), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace mitori::task_recognition

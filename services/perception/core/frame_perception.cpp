@@ -21,7 +21,9 @@ FramePerception::FramePerception(contact::Polyhedron grasped, contact::Polyhedro
       world_T_camera_(world_T_camera),
       options_(std::move(options)),
       grasped_(std::move(grasped), options_.grasped),
-      environment_(std::move(environment), options_.environment) {}
+      environment_(std::move(environment), options_.environment) {
+  grasped_.keep_out_of(environment_model_);
+}
 
 FrameOutcome FramePerception::process(std::span<const uint16_t> depth, const depth_camera::Intrinsics& k,
                                       double depth_unit_m) {
@@ -70,12 +72,15 @@ FrameOutcome FramePerception::process(std::span<const uint16_t> depth, const dep
           .push_back(p);
     }
   const Eigen::Vector3d camera = world_T_camera_.translation();
-  if (const auto fit = environment_.update(environment_points, camera, other_points))
+  std::optional<Eigen::Isometry3d> environment_pose;
+  if (const auto fit = environment_.update(environment_points, camera, other_points)) {
     out.environment = Sighting{*fit, environment_.evidence()};
+    environment_pose = fit->world_T_model;
+  }
   if (segmenter_->ready()) {
     std::vector<Eigen::Vector3d> scene = other_points;
     scene.insert(scene.end(), environment_points.begin(), environment_points.end());
-    if (const auto fit = grasped_.update(grasped_points, camera, scene)) out.grasped = Sighting{*fit, grasped_.evidence()};
+    if (const auto fit = grasped_.update(grasped_points, camera, scene, environment_pose)) out.grasped = Sighting{*fit, grasped_.evidence()};
   }
   return out;
 }

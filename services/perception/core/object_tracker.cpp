@@ -4,10 +4,12 @@
 #include <cmath>
 #include <limits>
 
+#include "mitori/contact/solid.hpp"
+
 namespace mitori::perception {
 
 ObjectTracker::ObjectTracker(contact::Polyhedron model, TrackerOptions options)
-    : model_(std::move(model)), options_(std::move(options)) {
+    : model_(std::move(model)), symmetries_(contact::symmetries(model_)), options_(std::move(options)) {
   model_low_ = model_high_ = model_.vertices.front();
   for (const auto& v : model_.vertices) {
     model_low_ = model_low_.cwiseMin(v);
@@ -20,13 +22,13 @@ MatchResult ObjectTracker::fine(const std::vector<Eigen::Vector3d>& points, cons
   MatchOptions fine = options_.match;
   fine.max_scale_m = options_.fine_max_scale_m;
   fine.occluder_margin_m = options_.fine_occluder_margin_m;
-  return match_surface(model_, points, start, camera, fine);
+  return match_surface(model_, points, start, camera, fine, obstacle());
 }
 
 ObjectTracker::Candidate ObjectTracker::refine(const std::vector<Eigen::Vector3d>& points,
                                                const Eigen::Vector3d& camera, const Eigen::Isometry3d& start,
                                                const MatchOptions& first) const {
-  Candidate best = judged(fine(points, camera, match_surface(model_, points, start, camera, first).world_T_model),
+  Candidate best = judged(fine(points, camera, match_surface(model_, points, start, camera, first, obstacle()).world_T_model),
                           points, camera);
   const auto& e = best.evidence;
   if (4 * e.occluded < e.on_surface && e.seen_through <= options_.recheck_seen_through_fraction * e.on_surface)
@@ -55,6 +57,8 @@ ObjectTracker::Candidate ObjectTracker::refine(const std::vector<Eigen::Vector3d
   Candidate other = judged(fine(points, camera, forward), points, camera);
   return other.evidence.score() > best.evidence.score() ? other : best;
 }
+
+void ObjectTracker::keep_out_of(contact::Polyhedron obstacle) { separation_.emplace(model_, std::move(obstacle)); }
 
 ObjectTracker::Candidate ObjectTracker::judged(MatchResult fit, const std::vector<Eigen::Vector3d>& points,
                                                const Eigen::Vector3d& camera) const {
@@ -122,7 +126,30 @@ ObjectTracker::Candidate ObjectTracker::search(const std::vector<Eigen::Vector3d
   return *best;
 }
 
-std::optional<MatchResult> ObjectTracker::keep(const Candidate& c) {
+Eigen::Isometry3d ObjectTracker::nearest_alike(const Eigen::Isometry3d& pose) const {
+  if (!remembered_) return pose;
+  // The same surfaces, numbered as the pose this part had when last seen: the least turn from
+  // it, and the least shift (a peg turned end for end moves its origin to the other end).
+  Eigen::Isometry3d best = pose;
+  double best_cost = std::numeric_limits<double>::infinity();
+  for (const auto& s : symmetries_) {
+    const Eigen::Isometry3d alike = pose * s;
+    const double turn = Eigen::AngleAxisd(Eigen::Matrix3d(remembered_->linear().transpose() * alike.linear())).angle();
+    const double cost = std::abs(turn) + (alike.translation() - remembered_->translation()).norm() / 0.01;
+    if (cost < best_cost) {
+      best_cost = cost;
+      best = alike;
+    }
+  }
+  return best;
+}
+
+std::optional<MatchResult> ObjectTracker::keep(Candidate c) {
+  // A symmetric part looks the same in several poses; a search may land on any. Keep the one
+  // that numbers its features as before, so that a contact relation does not change its
+  // elements when the part is found again.
+  c.fit.world_T_model = nearest_alike(c.fit.world_T_model);
+  remembered_ = c.fit.world_T_model;
   // The motion since the last frame, for the next prediction: none after a search (the last
   // pose may have been a different answer), and never more than a hand moves in a frame.
   velocity_ = Eigen::Vector3d::Zero();
@@ -137,7 +164,10 @@ std::optional<MatchResult> ObjectTracker::keep(const Candidate& c) {
 
 std::optional<MatchResult> ObjectTracker::update(const std::vector<Eigen::Vector3d>& points,
                                                  const Eigen::Vector3d& camera,
-                                                 const std::vector<Eigen::Vector3d>& scene) {
+                                                 const std::vector<Eigen::Vector3d>& scene,
+                                                 const std::optional<Eigen::Isometry3d>& obstacle_pose) {
+  obstacle_.reset();
+  if (separation_ && obstacle_pose) obstacle_ = Obstacle{&*separation_, *obstacle_pose};
   if (static_cast<int>(points.size()) < options_.min_points) {
     reset();
     return std::nullopt;

@@ -1,5 +1,6 @@
 #include "mitori/perception/surface_matcher.hpp"
 
+#include "mitori/contact/solid.hpp"
 #include "mitori/perception/free_space.hpp"
 
 #include <Eigen/Cholesky>
@@ -14,14 +15,6 @@ namespace mitori::perception {
 namespace {
 
 using V = Eigen::Vector3d;
-
-// The closest point of segment a-b to p.
-V closest_on_segment(const V& a, const V& b, const V& p) {
-  const V ab = b - a;
-  const double len2 = ab.squaredNorm();
-  if (len2 <= 0.0) return a;
-  return a + std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) * ab;
-}
 
 struct Correspondence {
   V point;    // measured, world
@@ -81,7 +74,7 @@ std::vector<Correspondence> correspond(const contact::Polyhedron& model, const s
     V best_point = V::Zero();
     size_t best_face = 0;
     for (const size_t f : visible) {
-      const V c = closest_point_on_face(model, f, p);
+      const V c = contact::closest_point_on_face(model, f, p);
       const double d = (c - p).squaredNorm();
       if (d < best) {
         best = d;
@@ -99,36 +92,9 @@ std::vector<Correspondence> correspond(const contact::Polyhedron& model, const s
 
 }  // namespace
 
-V closest_point_on_face(const contact::Polyhedron& model, size_t face_index, const V& p) {
-  const auto& face = model.faces.at(face_index);
-  const V origin = model.vertices[static_cast<size_t>(face.vertices.front())];
-  const V projected = p - face.normal * face.normal.dot(p - origin);
-  // Inside the convex polygon when on the inner side of every edge (counter-clockwise seen
-  // from outside, i.e. along the normal).
-  bool inside = true;
-  const size_t n = face.vertices.size();
-  for (size_t i = 0; i < n && inside; ++i) {
-    const V a = model.vertices[static_cast<size_t>(face.vertices[i])];
-    const V b = model.vertices[static_cast<size_t>(face.vertices[(i + 1) % n])];
-    inside = face.normal.dot((b - a).cross(projected - a)) >= 0.0;
-  }
-  if (inside) return projected;
-  double best = std::numeric_limits<double>::infinity();
-  V best_point = origin;
-  for (size_t i = 0; i < n; ++i) {
-    const V c = closest_on_segment(model.vertices[static_cast<size_t>(face.vertices[i])],
-                                   model.vertices[static_cast<size_t>(face.vertices[(i + 1) % n])], projected);
-    const double d = (c - projected).squaredNorm();
-    if (d < best) {
-      best = d;
-      best_point = c;
-    }
-  }
-  return best_point;
-}
-
 MatchResult match_surface(const contact::Polyhedron& model, const std::vector<V>& points,
-                          const Eigen::Isometry3d& initial, const V& camera, const MatchOptions& options) {
+                          const Eigen::Isometry3d& initial, const V& camera, const MatchOptions& options,
+                          const Obstacle* obstacle) {
   MatchResult result;
   result.world_T_model = initial;
   for (result.iterations = 1; result.iterations <= options.max_iterations; ++result.iterations) {
@@ -153,6 +119,15 @@ MatchResult match_surface(const contact::Polyhedron& model, const std::vector<V>
       normal += w * row * row.transpose();
       rhs -= w * row * c.residual;
     }
+    if (obstacle)
+      for (const auto& o : obstacle->separation->overlaps(result.world_T_model, obstacle->world_T_fixed,
+                                                          options.allowed_overlap_m)) {
+        // The overlap's point moves by T + r x (x - c); along its direction that must be its depth.
+        Eigen::Matrix<double, 6, 1> row;
+        row << o.direction, (o.point - centre).cross(o.direction);
+        normal += options.overlap_weight * row * row.transpose();
+        rhs += options.overlap_weight * row * o.depth;
+      }
     const Eigen::Matrix<double, 6, 1> q =
         normal.jacobiSvd(Eigen::ComputeFullU | Eigen::ComputeFullV).solve(rhs);
     result.world_T_model = moved(result.world_T_model, q);

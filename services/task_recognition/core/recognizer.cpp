@@ -115,4 +115,14 @@ RecognizedFrame Recognizer::add(const Eigen::Isometry3d& world_T_grasped, const 
   return out;
 }
 
+TaskModel Recognizer::model() const {
+  std::vector<AcceptedState> states;
+  std::vector<Eigen::Isometry3d> poses;
+  for (const size_t i : without_excursions(filter_.states(), static_cast<uint64_t>(options_.filter.excursion_frames))) {
+    states.push_back(filter_.states()[i]);
+    poses.push_back(state_poses_[i]);
+  }
+  return build_task_model(states, poses);
+}
+
 }  // namespace mitori::task_recognition

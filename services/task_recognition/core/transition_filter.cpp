@@ -13,6 +13,7 @@ std::string TransitionFilterOptions::problem() const {
            std::to_string(override_window) + ")";
   if (min_frames < 1 || min_frames > window)
     return "min_frames " + std::to_string(min_frames) + " must be in [1, window " + std::to_string(window) + "]";
+  if (excursion_frames < 0) return "excursion_frames " + std::to_string(excursion_frames) + " must be >= 0";
   if (override_frames < 0 || override_frames > override_window)
     return "override_frames " + std::to_string(override_frames) + " must be in [0, override_window " +
            std::to_string(override_window) + "]";
@@ -101,6 +102,26 @@ std::vector<AcceptedState> TransitionFilter::add(const contact::ContactRelation&
   accept({taken.relation, taken.frame, true, false}, key, added);
   recent_.clear();
   return added;
+}
+
+std::vector<size_t> without_excursions(const std::vector<AcceptedState>& states, uint64_t max_frames) {
+  std::vector<size_t> kept;
+  for (size_t i = 0; i < states.size(); ++i) {
+    // Back to a state kept earlier, soon after leaving it: drop what came between (the state
+    // itself goes on, so it is not added again).
+    const std::string key = TransitionFilter::signature(states[i].relation);
+    bool returned = false;
+    for (size_t k = kept.size(); k-- > 1 && !returned;) {
+      const auto& left = states[kept[k]];  // the first state after the one returned to
+      if (states[i].first_frame - left.first_frame >= max_frames) break;
+      if (TransitionFilter::signature(states[kept[k - 1]].relation) == key) {
+        kept.resize(k);
+        returned = true;
+      }
+    }
+    if (!returned) kept.push_back(i);
+  }
+  return kept;
 }
 
 }  // namespace mitori::task_recognition

@@ -37,12 +37,13 @@ TaskRecognitionConfig TaskRecognitionConfig::from(runtime::ConfigMap& m) {
   c.grasped_object = m.text("grasped_object", c.grasped_object, 32);
   c.environment_object = m.text("environment_object", c.environment_object, 32);
   c.contact_tolerance_m = m.number("contact_tolerance_m", c.contact_tolerance_m, 1e-5, 0.05);
-  c.min_frames = static_cast<int>(m.integer("min_frames", c.min_frames, 1, 1000));
-  c.window = static_cast<int>(m.integer("window", c.window, 1, 1000));
-  c.override_frames = static_cast<int>(m.integer("override_frames", c.override_frames, 0, 10000));
-  c.override_window = static_cast<int>(m.integer("override_window", c.override_window, 1, 10000));
-  const TransitionFilterOptions filter{c.min_frames, c.override_frames, c.window, c.override_window};
-  if (const auto why = filter.problem(); !why.empty()) throw runtime::ConfigError(m.source() + ": " + why);
+  auto& f = c.filter;
+  f.min_frames = static_cast<int>(m.integer("min_frames", f.min_frames, 1, 1000));
+  f.window = static_cast<int>(m.integer("window", f.window, 1, 1000));
+  f.override_frames = static_cast<int>(m.integer("override_frames", f.override_frames, 0, 10000));
+  f.override_window = static_cast<int>(m.integer("override_window", f.override_window, 1, 10000));
+  f.excursion_frames = static_cast<int>(m.integer("excursion_frames", f.excursion_frames, 0, 100000));
+  if (const auto why = f.problem(); !why.empty()) throw runtime::ConfigError(m.source() + ": " + why);
   c.task_id = m.text("task_id", c.task_id, 32);
   c.end_after_idle_s = m.number("end_after_idle_s", c.end_after_idle_s, 0.0, 3600.0);
   if (c.grasped_object == c.environment_object)
@@ -79,7 +80,7 @@ void TaskRecognitionNode::configure(runtime::Context& ctx) {
   }
   ctx.log.info("recognising {} against {} (tolerance {:.1f} mm, states after {} frames, impossible after {})",
                config_.grasped_object, config_.environment_object, config_.contact_tolerance_m * 1e3,
-               config_.min_frames, config_.override_frames);
+               config_.filter.min_frames, config_.filter.override_frames);
 }
 
 bool TaskRecognitionNode::ensure_models() {
@@ -87,8 +88,7 @@ bool TaskRecognitionNode::ensure_models() {
                              [&] {
                                RecognizerOptions options;
                                options.contact_tolerance_m = config_.contact_tolerance_m;
-                               options.filter = {config_.min_frames, config_.override_frames, config_.window,
-                                                 config_.override_window};
+                               options.filter = config_.filter;
                                recognition_.emplace(
                                    contact::Polyhedron::load(runtime::model_file(config_.models_dir, config_.grasped_object)),
                                    contact::Polyhedron::load(

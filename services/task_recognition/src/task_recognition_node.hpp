@@ -17,6 +17,8 @@
 //   window: 5                        # possible transition is taken
 //   override_frames: 8               # ... of the last `override_window` before an impossible
 //   override_window: 12              # one is, through the implied state between (0: never)
+//   excursion_frames: 8              # the task model leaves out states that leave a state and
+//                                    # come back to it within this many frames (0: keeps all)
 // Contact states and the task model are expressed in the environment object's frame (their
 // header's frame_id is its object id): the task is where the block is, wherever it stands.
 //   task_id: peg_in_hole             # the task model's key
@@ -53,10 +55,7 @@ struct TaskRecognitionConfig {
   std::string grasped_object = "peg";
   std::string environment_object = "holed_block";
   double contact_tolerance_m = 0.001;
-  int min_frames = 3;
-  int window = 5;
-  int override_frames = 8;
-  int override_window = 12;
+  TransitionFilterOptions filter;
   std::string task_id = "peg_in_hole";
   double end_after_idle_s = 3.0;
 

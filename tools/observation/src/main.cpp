@@ -10,6 +10,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "mitori/contact/solid.hpp"
 #include "mitori/observation/score.hpp"
 #include "mitori/runtime/data_files.hpp"
 
@@ -54,6 +55,7 @@ int main(int argc, char** argv) {
   try {
     const auto models = world::PegInHoleModels::load(models_dir.empty() ? runtime::models_dir() : std::filesystem::path(models_dir));
     std::filesystem::create_directories(out_dir);
+    const auto peg_same = contact::symmetries(models.peg);
     std::printf("observation pipeline at %ux%u, %.0f fps, fingers %s, %d demonstrations from seed %llu\n",
                 options.width, options.height, options.fps, options.fingers ? "on" : "off", seeds,
                 static_cast<unsigned long long>(first_seed));
@@ -66,13 +68,14 @@ int main(int argc, char** argv) {
       options.seed = first_seed + static_cast<uint64_t>(i);
       std::fprintf(stderr, "\rseed %llu (%d of %d)...", static_cast<unsigned long long>(options.seed), i + 1, seeds);
       const auto run = observation::run_observation(models, options);
-      const auto s = observation::score_run(run, models.peg);
+      const auto s = observation::score_run(run, models);
       if (trace)
         for (const auto& f : run.frames) {
           if (f.t_s < 0) continue;
-          const auto raw = f.peg ? observation::pose_error(f.peg->fit.world_T_model, f.true_peg, 4) : observation::PoseError{};
-          std::printf("  t %5.2f %-9s peg %s %6.2f mm %5.2f deg | true: %s | measured: %s | filtered: %s%s\n", f.t_s,
-                      f.phase.c_str(), f.peg ? "seen" : "----", raw.position_mm, raw.angle_deg,
+          const auto raw = f.peg ? observation::pose_error(f.peg->fit.world_T_model, f.true_peg, peg_same) : observation::PoseError{};
+          const auto& ev = f.peg ? f.peg->evidence : perception::FreeSpaceEvidence{};
+          std::printf("  t %5.2f %-9s peg %s %6.2f mm %5.2f deg (points on %d, occluded %d, seen through %d, outside %d, far %d; pixels grasped %d, of them the peg's %d, the peg's %d) | true: %s | measured: %s | filtered: %s%s\n", f.t_s,
+                      f.phase.c_str(), f.peg ? "seen" : "----", raw.position_mm, raw.angle_deg, ev.on_surface, ev.occluded, ev.seen_through, ev.outside, ev.far, f.grasped_pixels, f.grasped_on_peg, f.peg_pixels,
                       observation::state_name(f.true_relation).c_str(),
                       f.corrected_peg ? observation::state_name(f.measured_relation).c_str() : "-",
                       f.corrected_peg ? (observation::state_name(f.exact_relation) + " " + task_recognition::TransitionFilter::signature(f.exact_relation)).c_str() : "-",

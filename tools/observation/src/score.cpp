@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "mitori/contact/solid.hpp"
 #include "mitori/contact/transitions.hpp"
 #include "mitori/world/truth.hpp"
 
@@ -27,19 +28,21 @@ struct FeatureMap {
   std::vector<int> vertex, face, edge;
 };
 
-FeatureMap feature_map(const contact::Polyhedron& model, const Eigen::Matrix3d& turn) {
+FeatureMap feature_map(const contact::Polyhedron& model, const Eigen::Isometry3d& turn) {
   FeatureMap m;
   for (const auto& p : model.vertices) {
     int found = -1;
     for (size_t j = 0; j < model.vertices.size(); ++j)
-      if ((turn * p - model.vertices[j]).norm() < 1e-9) found = static_cast<int>(j);
+      if ((turn * p - model.vertices[j]).norm() < 1e-7) found = static_cast<int>(j);
     if (found < 0) return {};
     m.vertex.push_back(found);
   }
   for (const auto& f : model.faces) {
     int found = -1;
     for (size_t j = 0; j < model.faces.size(); ++j)
-      if ((turn * f.normal - model.faces[j].normal).norm() < 1e-9 && std::abs(f.offset - model.faces[j].offset) < 1e-9)
+      if ((turn.linear() * f.normal - model.faces[j].normal).norm() < 1e-7 &&
+          std::abs((turn.linear() * f.normal).dot(turn * model.vertices[static_cast<size_t>(f.vertices.front())]) -
+                   model.faces[j].offset) < 1e-7)
         found = model.face_patch[j];
     if (found < 0) return {};
     m.face.push_back(found);
@@ -58,10 +61,12 @@ FeatureMap feature_map(const contact::Polyhedron& model, const Eigen::Matrix3d& 
 }
 
 // The relation's signature (its elements by type and features) with the grasped model's
-// features renumbered by `map`. The alternatives of a singular contact (a corner on a corner:
-// on this face or on that one) are named by their type only: which of them detection lists
-// depends on where within a tenth of a millimetre the corners stand, not on the state.
-std::string comparable_signature(const contact::ContactRelation& relation, const FeatureMap* map) {
+// features renumbered by `grasped` and the environment's by `environment` (null: as they are).
+// The alternatives of a singular contact (a corner on a corner: on this face or on that one)
+// are named by their type only: which of them detection lists depends on where within a tenth
+// of a millimetre the corners stand, not on the state.
+std::string comparable_signature(const contact::ContactRelation& relation, const FeatureMap* grasped,
+                                 const FeatureMap* environment) {
   contact::ContactRelation r = relation;
   for (auto& c : r.contacts) {
     if (c.singular_group >= 0) {
@@ -69,22 +74,30 @@ std::string comparable_signature(const contact::ContactRelation& relation, const
       c.environment_feature = -1;
       continue;
     }
-    if (!map) continue;
-    const auto i = static_cast<size_t>(c.grasped_feature);
+    const auto g = static_cast<size_t>(c.grasped_feature), e = static_cast<size_t>(c.environment_feature);
     switch (c.element.type) {
-      case contact::ContactType::kVertexFace: c.grasped_feature = map->vertex.at(i); break;
-      case contact::ContactType::kFaceVertex: c.grasped_feature = map->face.at(i); break;
-      case contact::ContactType::kEdgeEdge: c.grasped_feature = map->edge.at(i); break;
+      case contact::ContactType::kVertexFace:
+        if (grasped) c.grasped_feature = grasped->vertex.at(g);
+        if (environment) c.environment_feature = environment->face.at(e);
+        break;
+      case contact::ContactType::kFaceVertex:
+        if (grasped) c.grasped_feature = grasped->face.at(g);
+        if (environment) c.environment_feature = environment->vertex.at(e);
+        break;
+      case contact::ContactType::kEdgeEdge:
+        if (grasped) c.grasped_feature = grasped->edge.at(g);
+        if (environment) c.environment_feature = environment->edge.at(e);
+        break;
     }
   }
   return task_recognition::TransitionFilter::signature(r);
 }
 
-// The grasped model's turns onto itself about its z axis (the square peg: four).
-std::vector<FeatureMap> symmetries(const contact::Polyhedron& grasped) {
+// A model's motions onto itself, as feature renumberings.
+std::vector<FeatureMap> feature_maps(const contact::Polyhedron& model) {
   std::vector<FeatureMap> maps;
-  for (int k = 0; k < 4; ++k) {
-    auto map = feature_map(grasped, Eigen::AngleAxisd(M_PI / 2 * k, Eigen::Vector3d::UnitZ()).toRotationMatrix());
+  for (const auto& s : contact::symmetries(model)) {
+    auto map = feature_map(model, s);
     if (!map.vertex.empty()) maps.push_back(std::move(map));
   }
   return maps;
@@ -109,14 +122,18 @@ double median(std::vector<double> v) {
   return *mid;
 }
 
-PoseError pose_error(const Eigen::Isometry3d& estimate, const Eigen::Isometry3d& truth, int symmetry_about_z) {
-  double angle = M_PI;
-  for (int k = 0; k < std::max(1, symmetry_about_z); ++k) {
-    const Eigen::Matrix3d same = Eigen::AngleAxisd(2 * M_PI * k / std::max(1, symmetry_about_z), Eigen::Vector3d::UnitZ())
-                                     .toRotationMatrix();
-    angle = std::min(angle, std::abs(Eigen::AngleAxisd(Eigen::Matrix3d(truth.linear().transpose() * estimate.linear() * same)).angle()));
+PoseError pose_error(const Eigen::Isometry3d& estimate, const Eigen::Isometry3d& truth,
+                     const std::vector<Eigen::Isometry3d>& symmetries) {
+  const auto error = [&](const Eigen::Isometry3d& e) {
+    return PoseError{(e.translation() - truth.translation()).norm() * 1e3,
+                     std::abs(Eigen::AngleAxisd(Eigen::Matrix3d(truth.linear().transpose() * e.linear())).angle()) * 180.0 / M_PI};
+  };
+  PoseError best = error(estimate);
+  for (const auto& s : symmetries) {
+    const PoseError e = error(estimate * s);
+    if (e.position_mm + e.angle_deg < best.position_mm + best.angle_deg) best = e;
   }
-  return {(estimate.translation() - truth.translation()).norm() * 1e3, angle * 180.0 / M_PI};
+  return best;
 }
 
 Percentiles percentiles(std::vector<double> v) {
@@ -129,21 +146,24 @@ Percentiles percentiles(std::vector<double> v) {
   return p;
 }
 
-RunScore score_run(const RunResult& run, const contact::Polyhedron& grasped) {
+RunScore score_run(const RunResult& run, const world::PegInHoleModels& models) {
   RunScore s;
   describe(run.recognised, s.recognised_states, s.recognised_skills);
   describe(run.truth, s.true_states, s.true_skills);
-  // A state is the truth's when one of the peg's turns onto itself makes their elements the
-  // same: the square peg turned a quarter is the same peg, its features numbered otherwise
-  // (and the tracker may settle on another of the four turns after a search).
-  const auto maps = symmetries(grasped);
-  for (const auto& st : run.truth.states) s.true_elements.push_back(comparable_signature(st.relation, nullptr));
+  // A state is the truth's when motions of the models onto themselves make their elements the
+  // same: the square peg turned a quarter or end for end is the same peg, and the block turned
+  // a quarter the same block, their features numbered otherwise. A camera cannot tell them
+  // apart, so the search may settle on any; the task model is as good in each.
+  const auto peg_maps = feature_maps(models.peg), block_maps = feature_maps(models.block);
+  const auto same = contact::symmetries(models.peg);
+  for (const auto& st : run.truth.states) s.true_elements.push_back(comparable_signature(st.relation, nullptr, nullptr));
   for (size_t i = 0; i < run.recognised.states.size(); ++i) {
     const auto& relation = run.recognised.states[i].relation;
-    std::string shown = comparable_signature(relation, &maps.front());
-    for (const auto& map : maps)
-      if (i < s.true_elements.size() && comparable_signature(relation, &map) == s.true_elements[i])
-        shown = s.true_elements[i];
+    std::string shown = comparable_signature(relation, nullptr, nullptr);
+    for (const auto& peg_map : peg_maps)
+      for (const auto& block_map : block_maps)
+        if (i < s.true_elements.size() && comparable_signature(relation, &peg_map, &block_map) == s.true_elements[i])
+          shown = s.true_elements[i];
     s.recognised_elements.push_back(shown);
   }
   s.elements_match = s.recognised_elements == s.true_elements;
@@ -158,8 +178,8 @@ RunScore score_run(const RunResult& run, const contact::Polyhedron& grasped) {
     ++demo_frames;
     seen += f.peg.has_value();
     if (!f.true_contact || !f.corrected_peg || !f.corrected_by_contacts) continue;
-    const auto raw = pose_error(f.peg->fit.world_T_model, f.true_peg, 4);
-    const auto corrected = pose_error(*f.corrected_peg, f.true_peg, 4);
+    const auto raw = pose_error(f.peg->fit.world_T_model, f.true_peg, same);
+    const auto corrected = pose_error(*f.corrected_peg, f.true_peg, same);
     raw_mm.push_back(raw.position_mm);
     raw_deg.push_back(raw.angle_deg);
     corrected_mm.push_back(corrected.position_mm);

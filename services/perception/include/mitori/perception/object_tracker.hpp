@@ -57,8 +57,12 @@ class ObjectTracker {
   // The object's pose from this frame's points (world), or nothing when it is not seen well.
   // `scene` holds the frame's other points (any class, the object's excluded): they only count
   // when a pose claims a surface where the camera saw past it.
+  // `obstacle_pose`: where the solid given to keep_out_of() stands in this frame, if seen.
   std::optional<MatchResult> update(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& camera,
-                                    const std::vector<Eigen::Vector3d>& scene = {});
+                                    const std::vector<Eigen::Vector3d>& scene = {},
+                                    const std::optional<Eigen::Isometry3d>& obstacle_pose = std::nullopt);
+  // The part cannot overlap this solid (the object it touches): every match pushes it out.
+  void keep_out_of(contact::Polyhedron obstacle);
   // The free-space evidence of the last pose update() returned.
   const FreeSpaceEvidence& evidence() const { return evidence_; }
 
@@ -77,7 +81,10 @@ class ObjectTracker {
   Candidate search(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& camera) const;
   Candidate judged(MatchResult fit, const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& camera) const;
   bool good(const Candidate& c) const;
-  std::optional<MatchResult> keep(const Candidate& c);
+  std::optional<MatchResult> keep(Candidate c);
+  // Of the poses in which the model looks the same as at `pose` (its symmetries), the nearest
+  // to the one it was last kept at.
+  Eigen::Isometry3d nearest_alike(const Eigen::Isometry3d& pose) const;
   // The match from `start` (with `first`, then the fine stage), judged by its free-space
   // evidence; when many points lie in front of it, also the same pose moved toward the camera by
   // their depth, the better supported kept: a pose behind the part's real surface takes that
@@ -87,10 +94,16 @@ class ObjectTracker {
   MatchResult fine(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& camera,
                    const Eigen::Isometry3d& start) const;
 
+  const Obstacle* obstacle() const { return obstacle_ ? &*obstacle_ : nullptr; }
+
   contact::Polyhedron model_;
+  std::vector<Eigen::Isometry3d> symmetries_;  // motions of the model onto itself
+  std::optional<Separation> separation_;
+  std::optional<Obstacle> obstacle_;    // this frame's
   Eigen::Vector3d model_low_, model_high_;  // its bounding box, model coordinates
   TrackerOptions options_;
   std::optional<Eigen::Isometry3d> last_;
+  std::optional<Eigen::Isometry3d> remembered_;  // the last pose kept, through losses and resets
   FreeSpaceEvidence evidence_;          // of the last pose kept
   Eigen::Vector3d velocity_ = Eigen::Vector3d::Zero();  // its motion in the frame before
   std::vector<Eigen::Vector3d> scene_;  // this frame's scene points near the object

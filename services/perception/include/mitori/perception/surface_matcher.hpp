@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "mitori/contact/polyhedron.hpp"
+#include "mitori/perception/separation.hpp"
 
 namespace mitori::perception {
 
@@ -30,6 +31,17 @@ struct MatchOptions {
   // fingers around the part), left out of the fit; 0 keeps every point. Only meaningful close
   // to the answer: from a start centimetres off, every point may be in front.
   double occluder_margin_m = 0.0;
+  // With an obstacle: each point where the model overlaps it deeper than `allowed_overlap_m`
+  // pushes the model out as strongly as this many points on the surface pull it.
+  double overlap_weight = 10.0;
+  double allowed_overlap_m = 0.0002;
+};
+
+// A solid the model cannot enter (the object the grasped part touches), where it stands in
+// this frame.
+struct Obstacle {
+  const Separation* separation = nullptr;
+  Eigen::Isometry3d world_T_fixed = Eigen::Isometry3d::Identity();
 };
 
 struct MatchResult {
@@ -43,9 +55,6 @@ struct MatchResult {
 // Points in world coordinates; the camera position decides which faces are visible.
 MatchResult match_surface(const contact::Polyhedron& model, const std::vector<Eigen::Vector3d>& points,
                           const Eigen::Isometry3d& initial_world_T_model, const Eigen::Vector3d& camera_position,
-                          const MatchOptions& options = {});
-
-// The closest point on a convex planar face of `model` (model coordinates) to `p`.
-Eigen::Vector3d closest_point_on_face(const contact::Polyhedron& model, size_t face, const Eigen::Vector3d& p);
+                          const MatchOptions& options = {}, const Obstacle* obstacle = nullptr);
 
 }  // namespace mitori::perception

@@ -65,7 +65,8 @@ class Recognizer {
   // The corrected pose of the grasped object where each state began, in the environment
   // object's frame, like the states' relations and so the task model.
   const std::vector<Eigen::Isometry3d>& state_poses() const { return state_poses_; }
-  TaskModel model() const { return build_task_model(filter_.states(), state_poses_); }
+  // The task model of the states so far, brief excursions left out (without_excursions()).
+  TaskModel model() const;
   const FilterCounts& counts() const { return filter_.counts(); }
   void reset();
 

@@ -25,6 +25,9 @@ struct TransitionFilterOptions {
   int override_frames = 8;   // ... of the last `override_window` before an impossible one is (0: never)
   int window = 5;
   int override_window = 12;
+  // The task model leaves out excursions shorter than this many frames (0: none left out); see
+  // without_excursions().
+  int excursion_frames = 8;
   std::string problem() const;  // empty when usable (each count at most its window, windows >= 1)
 };
 
@@ -74,5 +77,11 @@ class TransitionFilter {
   int run_ = 0;
   FilterCounts counts_;
 };
+
+// The states without brief excursions: states that leave a state and come back to it within
+// `max_frames` frames are no step of the task (the hand that lets go pulls the tracker off the
+// part for a few frames; a contact flickers for longer than the vote), so they are dropped and
+// the state before goes on. Returns the indices of the states kept, in order.
+std::vector<size_t> without_excursions(const std::vector<AcceptedState>& states, uint64_t max_frames);
 
 }  // namespace mitori::task_recognition

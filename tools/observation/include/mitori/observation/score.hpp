@@ -15,9 +15,11 @@ struct PoseError {
   double position_mm = 0;  // of the model's origin
   double angle_deg = 0;    // of the relative rotation
 };
-// `symmetry_about_z`: the model looks the same turned by 360/n degrees about its z axis (the
-// square peg: 4), so those turns are not errors.
-PoseError pose_error(const Eigen::Isometry3d& estimate, const Eigen::Isometry3d& truth, int symmetry_about_z = 1);
+// `symmetries`: the motions that map the model onto itself (contact::symmetries; the square
+// peg's quarter turns and its turning end for end), so that those are not errors: the error
+// is the least over the estimate moved by each. None: the estimate as it is.
+PoseError pose_error(const Eigen::Isometry3d& estimate, const Eigen::Isometry3d& truth,
+                     const std::vector<Eigen::Isometry3d>& symmetries = {});
 
 // The middle value (the upper one of an even count); 0 for none.
 double median(std::vector<double> values);
@@ -36,8 +38,9 @@ struct RunScore {
   // The states by their contact elements (type and features), and the transitions' sub-skills.
   std::vector<std::string> recognised_states, true_states;
   std::vector<std::string> recognised_skills, true_skills;
-  // The states by their elements' features, the perceived grasped object's renumbered by the
-  // quarter turn that separates it from the truth (a square peg looks the same turned); the
+  // The states by their elements' features, the perceived ones renumbered by the motions of
+  // the peg and the block onto themselves that make them the truth's, if any (a camera cannot
+  // tell a square peg turned a quarter or end for end, nor the block turned a quarter); the
   // alternatives of a singular contact by their type only.
   std::vector<std::string> recognised_elements, true_elements;
   bool elements_match = false;  // the same states (by elements) in the same order
@@ -50,7 +53,8 @@ struct RunScore {
   double peg_seen = 0;         // fraction of the demonstration's frames with a peg pose
   Percentiles perception_ms, recognition_ms;
 };
-RunScore score_run(const RunResult& run, const contact::Polyhedron& grasped);
+// `models`: the run's, for their symmetries.
+RunScore score_run(const RunResult& run, const world::PegInHoleModels& models);
 
 // The peg's x, y and z through the demonstration, true, perceived and corrected, in three
 // panels sharing the time axis; contact frames shaded. A standalone SVG document.

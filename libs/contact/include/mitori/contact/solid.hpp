@@ -1,0 +1,40 @@
+// A polyhedron as a solid: the closest point of a face, whether a point lies inside, points
+// along its edges, and the rigid motions that map the model onto itself. Perception uses them
+// to keep a grasped part out of the object it touches, and scoring to compare poses up to the
+// part's symmetry. Pure: Eigen only.
+#pragma once
+
+#include <Eigen/Geometry>
+
+#include <cstddef>
+#include <vector>
+
+#include "mitori/contact/polyhedron.hpp"
+
+namespace mitori::contact {
+
+// The closest point of convex face `face` of `model` to `p` (model coordinates).
+Eigen::Vector3d closest_point_on_face(const Polyhedron& model, size_t face, const Eigen::Vector3d& p);
+
+struct SurfacePoint {
+  Eigen::Vector3d point;   // on the surface
+  Eigen::Vector3d normal;  // outward, of the face the point lies on
+  double distance = 0.0;   // from the query point
+};
+// The closest point of the whole surface (every face) to `p`.
+SurfacePoint closest_surface_point(const Polyhedron& model, const Eigen::Vector3d& p);
+
+// Whether `p` lies inside the closed surface (by the parity of a ray's crossings, so it holds
+// for non-convex models such as the holed block). Points on the surface may go either way.
+bool contains(const Polyhedron& model, const Eigen::Vector3d& p);
+
+// Points along the model's convex and concave edges (flat edges lie inside a face), at most
+// `spacing` apart, ends included: where one solid first enters another.
+std::vector<Eigen::Vector3d> edge_samples(const Polyhedron& model, double spacing);
+
+// Every proper rigid motion S (model coordinates) that maps the model onto itself: its
+// vertices onto its vertices and its faces onto its faces. Identity first. The square peg has
+// eight (quarter turns about its axis, each with or without turning it end for end).
+std::vector<Eigen::Isometry3d> symmetries(const Polyhedron& model);
+
+}  // namespace mitori::contact
