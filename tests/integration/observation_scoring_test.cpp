@@ -3,10 +3,9 @@
 // in view): the services' cores run offline (tools/observation), frame for frame as the
 // services run them. Prints FIGURE lines; `mitori-observation-report` prints the full report.
 //
-// The goal is the truth's sequence of states and sub-skills in at least 19 of the 20.
-// Not reached yet: 5 of 20 at the commit that added this test (the rest gain a brief state
-// from a perception glitch in the insertion, or a partial in-hole state). The check below
-// keeps that figure from falling while the work goes on; the pose error goals are met.
+// The goals (the issue's): the truth's sequence of states and sub-skills in at least 19 of the
+// 20, and after the contact correction, while in contact, a median error of at most 1 mm and
+// 0.5 degrees.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -44,7 +43,7 @@ TEST(ObservationScoring, TwentyDemonstrationsAgainstTheirTruth) {
   std::printf("FIGURE perception p50 per frame, median over the runs: %.1f ms\n", median(perception_p50));
   EXPECT_LE(median(corrected_mm), 1.0);
   EXPECT_LE(median(corrected_deg), 0.5);
-  EXPECT_GE(matches, 4) << "fewer demonstrations recognised than when this test was written (5 of 20)";
+  EXPECT_GE(matches, 19) << "the truth's states and sub-skills must be recognised in 19 of the 20 demonstrations";
 }
 
 }  // namespace

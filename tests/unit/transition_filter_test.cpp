@@ -2,6 +2,10 @@
 // peg-in-hole, with flicker and impossible jumps mixed in as vision noise would.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <iterator>
+#include <utility>
+
 #include "mitori/contact/detection.hpp"
 #include "mitori/task_recognition/task_model.hpp"
 #include "mitori/task_recognition/transition_filter.hpp"
@@ -157,6 +161,31 @@ TEST(TransitionFilter, BriefExcursionsAreLeftOutOfTheTaskModel) {
   // 0: everything kept.
   EXPECT_EQ(without_excursions(states({{&bottom, 0}, {&entering, 1}, {&bottom, 2}}), 0), (Kept{0, 1, 2}));
   EXPECT_THROW(TransitionFilter({3, 8, 5, 12, -1}), std::invalid_argument);
+}
+
+// Entering the hole, vision may miss the rim's corners on the peg's faces for a few frames: the
+// walls alone allow the same motions. The task model takes it as the one state it is.
+TEST(TaskModel, NestedStatesWithTheSameMotionsAreOneState) {
+  const ContactRelation free = relation_at(V(0.032, 0, 0.12));
+  const ContactRelation entering = relation_at(V(0, 0, 0.04));
+  ContactRelation partly_seen = entering;
+  // Four of the eight corner-on-face elements, as seen in a scored run (peg face, rim corner).
+  std::erase_if(partly_seen.contacts, [](const contact::DetectedContact& c) {
+    const std::pair<int, int> missed[] = {{2, 9}, {3, 9}, {4, 10}, {5, 8}};
+    return c.element.type == contact::ContactType::kFaceVertex &&
+           std::find(std::begin(missed), std::end(missed), std::pair{c.grasped_feature, c.environment_feature}) !=
+               std::end(missed);
+  });
+  ASSERT_LT(partly_seen.contacts.size(), entering.contacts.size());
+  const auto a = contact::state_dofs(contact::analyze_relation(partly_seen));
+  const auto b = contact::state_dofs(contact::analyze_relation(entering));
+  ASSERT_TRUE(a.translation == b.translation && a.rotation == b.rotation);
+  const std::vector<AcceptedState> states{{free, 0, false, false}, {partly_seen, 10, false, false}, {entering, 14, false, false}};
+  const auto model = build_task_model(states, {at(V(0.032, 0, 0.12)), at(V(0, 0, 0.045)), at(V(0, 0, 0.04))});
+  ASSERT_EQ(model.states.size(), 2u);
+  EXPECT_EQ(TransitionFilter::signature(model.states[1].relation), TransitionFilter::signature(entering));
+  EXPECT_EQ(model.states[1].first_frame, 10u);
+  ASSERT_EQ(model.transitions.size(), 1u);
 }
 
 }  // namespace

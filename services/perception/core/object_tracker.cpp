@@ -119,8 +119,11 @@ ObjectTracker::Candidate ObjectTracker::search(const std::vector<Eigen::Vector3d
         coarse.max_distance_m = std::max(coarse.max_distance_m, 0.05);  // the start may be off by centimetres
         Candidate c = refine(points, camera, match_surface(model_, points, initial, camera, coarse).world_T_model,
                              options_.match);
-        const bool better = !best || c.evidence.score() > best->evidence.score() ||
-                            (c.evidence.score() == best->evidence.score() && c.fit.fit_error_m < best->fit.fit_error_m);
+        // A pose that passes the checks beats one that does not, however many points that has.
+        const bool better = !best || good(c) > good(*best) ||
+                            (good(c) == good(*best) &&
+                             (c.evidence.score() > best->evidence.score() ||
+                              (c.evidence.score() == best->evidence.score() && c.fit.fit_error_m < best->fit.fit_error_m)));
         if (better) best = std::move(c);
       }
   return *best;

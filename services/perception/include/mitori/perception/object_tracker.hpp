@@ -28,8 +28,10 @@ struct TrackerOptions {
   // points than this is a wrong local minimum (half the part fitted, the rest left over),
   // however small its error: search again.
   double min_explained_fraction = 0.5;
-  // A pose the camera sees through at more than this fraction of its surface points is wrong.
-  double max_seen_through_fraction = 0.1;
+  // A pose the camera sees through at more than this fraction of its surface points is wrong
+  // (a right one: a few percent at the silhouette; the peg fitted into the withdrawing hand's
+  // box, which has more points on it than the peg in the hole: 8-9 %).
+  double max_seen_through_fraction = 0.05;
   // A tracked pose whose support (FreeSpaceEvidence::score) falls below this fraction of the
   // last frame's, or that is seen through at all beyond noise, is checked against a fresh
   // search, and the better supported kept: a part slid or tilted along its own faces is a local

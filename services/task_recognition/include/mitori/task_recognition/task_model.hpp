@@ -33,7 +33,9 @@ struct TaskModel {
   std::vector<RecognisedTransition> transitions;
 };
 
-// `poses[i]` is the (corrected) pose of the grasped object when states[i] began.
+// `poses[i]` is the (corrected) pose of the grasped object when states[i] began. Successive
+// states whose relations are nested and allow the same motions are one state (the fuller
+// relation, from where the first began): vision saw it less completely for a while.
 TaskModel build_task_model(const std::vector<AcceptedState>& states, const std::vector<Eigen::Isometry3d>& poses);
 
 }  // namespace mitori::task_recognition
