@@ -163,6 +163,10 @@ mitori_add_test(observation_system_test LABEL system TIMEOUT 180
 target_compile_definitions(observation_system_test PRIVATE MITORI_CLI_BIN="$<TARGET_FILE:mitori>"
   MITORI_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 add_dependencies(observation_system_test mitori mitori-world mitori-depth-camera mitori-perception mitori-task-recognition)
+# Four services keep up with 15 fps on this machine's two cores only when nothing else runs:
+# with another test beside it perception drops frames, and the undisturbed run's task model,
+# which must be the truth's, loses states. Both cores, then.
+set_tests_properties(observation_system_test PROPERTIES PROCESSORS 2)
 # Bad input to perception and task recognition (frames, poses, model files), each service a
 # process: rejected, counted on health, logged, and the service runs on.
 mitori_add_test(observation_bad_input_system_test LABEL system TIMEOUT 120

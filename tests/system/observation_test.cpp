@@ -8,6 +8,8 @@
 #include <signal.h>
 
 #include <algorithm>
+#include <array>
+#include <cstdio>
 #include <fstream>
 #include <map>
 
@@ -35,6 +37,47 @@ std::filesystem::path write_deployment(const std::filesystem::path& dir, const s
                          "      - {name: world, program: world, config: world.yaml}\n"
                       << middle << "      - {name: task_recognition, program: task_recognition}\n";
   return file;
+}
+
+// A state by what does not depend on how the models' symmetric features are numbered (which
+// of the block's four turns perception settled on): its elements counted by type, its
+// translation and rotation DOFs (maintaining/detaching/constraining), whether it is singular.
+// The scoring test compares the features themselves, up to the symmetries.
+std::string outline(int vertex_face, int face_vertex, int edge_edge, std::array<int, 6> dofs, bool singular) {
+  char buf[128];
+  std::snprintf(buf, sizeof buf, "%d VF + %d FV + %d EE (T %d/%d/%d | R %d/%d/%d)%s", vertex_face, face_vertex,
+                edge_edge, dofs[0], dofs[1], dofs[2], dofs[3], dofs[4], dofs[5], singular ? " singular" : "");
+  return buf;
+}
+
+std::vector<std::string> outline(const mitori_task_TaskModel& m) {
+  std::vector<std::string> out;
+  for (uint32_t i = 0; i < m.states._length; ++i) {
+    const auto& a = m.states._buffer[i];
+    int n[3] = {0, 0, 0};
+    for (uint32_t k = 0; k < a.elements._length; ++k) ++n[a.elements._buffer[k].type];
+    out.push_back(outline(n[0], n[1], n[2],
+                          {a.translation.maintaining, a.translation.detaching, a.translation.constraining,
+                           a.rotation.maintaining, a.rotation.detaching, a.rotation.constraining},
+                          a.singular));
+  }
+  for (uint32_t i = 0; i < m.transitions._length; ++i) out.push_back("skill " + std::to_string(m.transitions._buffer[i].sub_skill));
+  return out;
+}
+
+std::vector<std::string> outline(const task_recognition::TaskModel& m) {
+  std::vector<std::string> out;
+  for (const auto& s : m.states) {
+    int n[3] = {0, 0, 0};
+    for (const auto& c : s.relation.contacts) ++n[static_cast<int>(c.element.type)];
+    const auto& t = s.analysis.dofs.translation;
+    const auto& r = s.analysis.dofs.rotation;
+    out.push_back(outline(n[0], n[1], n[2], {t.maintaining, t.detaching, t.constraining, r.maintaining, r.detaching, r.constraining},
+                          s.analysis.singular));
+  }
+  // The IDL's SubSkillKind lists the sub-skills in contact::SubSkill's order.
+  for (const auto& t : m.transitions) out.push_back("skill " + std::to_string(static_cast<int>(t.plan.sub_skill)));
+  return out;
 }
 
 TEST(ObservationPipeline, ProducesPosesAndATaskModelAndSurvivesAPerceptionCrash) {
@@ -133,21 +176,20 @@ TEST(ObservationPipeline, AnUndisturbedDemonstrationGivesTheTruthsTaskModel) {
   const auto logs = dir / "logs";
   const pid_t launcher = processes.spawn(
       "launch", {MITORI_CLI_BIN, "launch", file.string(), "--host", "local", "--log-dir", logs.string(), "--no-color"});
-  std::optional<size_t> states;
+  std::optional<std::vector<std::string>> recognised;
   ASSERT_TRUE(mesh::wait_until([&] {
     for (const auto& s : models.take(0ms))
-      if (s.valid()) states = s.data.states._length;
-    return states.has_value();
+      if (s.valid()) recognised = outline(s.data);
+    return recognised.has_value();
   }, 60s)) << processes.log_of("launch");
-  const auto truth = observation::true_task_model(kSeed, world::PegInHoleModels::load(MITORI_MODELS_DIR), 15.0);
-  std::printf("FIGURE undisturbed demonstration (seed %llu): task model with %zu states, the truth's has %zu\n",
-              static_cast<unsigned long long>(kSeed), *states, truth.states.size());
-  // The issue asks for the truth's model here, and that is not reached: live, perception
-  // drops frames while a global search runs (the sensor stream keeps the latest frame only)
-  // and 3 to 7 states came out in five runs where the truth has 6 (offline, this seed is
-  // recognised exactly). Checked: a model with transitions, not one that jumped about.
-  EXPECT_GE(*states, 2u) << processes.log_of("launch");
-  EXPECT_LE(*states, truth.states.size() + 3) << processes.log_of("launch");
+  const auto truth = outline(observation::true_task_model(kSeed, world::PegInHoleModels::load(MITORI_MODELS_DIR), 15.0));
+  const auto states = [](const std::vector<std::string>& v) {
+    return std::count_if(v.begin(), v.end(), [](const std::string& s) { return s.rfind("skill", 0) != 0; });
+  };
+  std::printf("FIGURE undisturbed demonstration (seed %llu): task model with %td states, the truth's has %td; %s\n",
+              static_cast<unsigned long long>(kSeed), states(*recognised), states(truth),
+              *recognised == truth ? "the same states and sub-skills" : "NOT the truth's");
+  EXPECT_EQ(*recognised, truth) << processes.log_of("launch");
   processes.signal(launcher, SIGINT);
   const auto code = processes.wait_exit(launcher, 20s);
   ASSERT_TRUE(code.has_value());
