@@ -219,14 +219,32 @@ std::optional<MatchResult> ObjectTracker::update(const std::vector<Eigen::Vector
     for (Candidate c : {refine(points, camera, predicted, medium), judged(fine(points, camera, *last_), points, camera)})
       if (good(c) && (!good(tracked) || prior(c) > prior(tracked))) tracked = std::move(c);
     if (steady(tracked)) return keep(tracked);
+    // A search finds the best supported pose anywhere in the blob. While the part is still
+    // tracked, one farther than a hand moves or turns in a frame is something else of the
+    // part's size (the hand's own box, with more points on it than the part it holds).
+    const auto reachable = [&](const Candidate& c) {
+      const double turn =
+          Eigen::AngleAxisd(Eigen::Matrix3d(last_->linear().transpose() * c.fit.world_T_model.linear())).angle();
+      return (c.fit.world_T_model.translation() - predicted.translation()).norm() <= options_.max_motion_per_frame_m &&
+             std::abs(turn) <= options_.max_turn_per_frame_rad;
+    };
     ++searches_;
     const Candidate fresh = search(points, camera);
-    if (good(fresh) && (!good(tracked) || prior(fresh) > prior(tracked))) return keep(fresh);
+    if (good(fresh) && (!good(tracked) || (reachable(fresh) && prior(fresh) > prior(tracked)))) return keep(fresh);
     if (good(tracked)) return keep(tracked);
     last_.reset();
     return std::nullopt;
   }
   ++searches_;
+  if (remembered_) {
+    // A part lost for a moment (the hand that let go passed in front of it) is looked for
+    // where it was lost before anywhere in the blob: the hand itself, withdrawn, is a box of
+    // the part's size with more points on it.
+    MatchOptions coarse = options_.match;
+    coarse.max_distance_m = std::max(coarse.max_distance_m, options_.reacquire_reach_m);
+    const Candidate near = refine(points, camera, *remembered_, coarse);
+    if (good(near)) return keep(near);
+  }
   const Candidate found = search(points, camera);
   if (!good(found)) return std::nullopt;
   return keep(found);

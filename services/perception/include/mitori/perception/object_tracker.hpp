@@ -42,7 +42,12 @@ struct TrackerOptions {
   // The motion prior when tracking: a candidate pose's support counts this many points less
   // per millimetre it lies from the last pose.
   double support_per_mm_moved = 1.0;
-  double max_motion_per_frame_m = 0.02;  // faster than this between frames: not a prediction
+  // Faster than this between frames: not a prediction, and while the part is tracked, a pose
+  // a search found this far or turned this much is not the part.
+  double max_motion_per_frame_m = 0.02;
+  double max_turn_per_frame_rad = 0.35;
+  // A part lost is first looked for within this of where it was last seen, then everywhere.
+  double reacquire_reach_m = 0.03;
   double max_fit_error_m = 0.003;  // worse: lost, search again next frame
   // The global search: rotations about the vertical through the centroid in these steps,
   // combined with these tilts (radians) about two horizontal axes.
