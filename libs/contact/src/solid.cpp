@@ -155,4 +155,20 @@ std::vector<Eigen::Isometry3d> symmetries(const Polyhedron& model) {
   return out;
 }
 
+Eigen::Isometry3d nearest_alike(const Eigen::Isometry3d& pose, const std::vector<Eigen::Isometry3d>& symmetries,
+                                const Eigen::Isometry3d& reference) {
+  Eigen::Isometry3d best = pose;
+  double best_cost = std::numeric_limits<double>::infinity();
+  for (const auto& s : symmetries) {
+    const Eigen::Isometry3d alike = pose * s;
+    const double turn = Eigen::AngleAxisd(Eigen::Matrix3d(reference.linear().transpose() * alike.linear())).angle();
+    const double cost = std::abs(turn) + (alike.translation() - reference.translation()).norm() / 0.01;
+    if (cost < best_cost) {
+      best_cost = cost;
+      best = alike;
+    }
+  }
+  return best;
+}
+
 }  // namespace mitori::contact

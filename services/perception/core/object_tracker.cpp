@@ -28,8 +28,18 @@ MatchResult ObjectTracker::fine(const std::vector<Eigen::Vector3d>& points, cons
 ObjectTracker::Candidate ObjectTracker::refine(const std::vector<Eigen::Vector3d>& points,
                                                const Eigen::Vector3d& camera, const Eigen::Isometry3d& start,
                                                const MatchOptions& first) const {
-  Candidate best = judged(fine(points, camera, match_surface(model_, points, start, camera, first, obstacle()).world_T_model),
-                          points, camera);
+  return shifted(points, camera, matched(points, camera, start, first));
+}
+
+ObjectTracker::Candidate ObjectTracker::matched(const std::vector<Eigen::Vector3d>& points,
+                                                const Eigen::Vector3d& camera, const Eigen::Isometry3d& start,
+                                                const MatchOptions& first) const {
+  return judged(fine(points, camera, match_surface(model_, points, start, camera, first, obstacle()).world_T_model),
+                points, camera);
+}
+
+ObjectTracker::Candidate ObjectTracker::shifted(const std::vector<Eigen::Vector3d>& points,
+                                                const Eigen::Vector3d& camera, Candidate best) const {
   const auto& e = best.evidence;
   if (4 * e.occluded < e.on_surface && e.seen_through <= options_.recheck_seen_through_fraction * e.on_surface)
     return best;
@@ -101,6 +111,14 @@ ObjectTracker::Candidate ObjectTracker::search(const std::vector<Eigen::Vector3d
   std::vector<double> start_heights;
   if (options_.stands_on_table) start_heights = {-model_bottom};
   else start_heights = {low_z - model_bottom, high_z - model_top};
+  // The coarse stage from each start only has to come within the fine stage's reach: a few
+  // hundred of the points do that as well as all of them, at a fraction of the cost.
+  std::vector<Eigen::Vector3d> sparse;
+  const size_t every = std::max<size_t>(1, points.size() / static_cast<size_t>(std::max(1, options_.coarse_points)));
+  for (size_t i = 0; i < points.size(); i += every) sparse.push_back(points[i]);
+  const Eigen::Vector3d model_centre = (model_low_ + model_high_) / 2;
+  const double reach = (model_high_ - model_low_).norm() / 2 + options_.search_margin_m;
+  std::vector<Eigen::Vector3d> within;
   std::optional<Candidate> best;
   for (const double start_z : start_heights)
   for (double yaw = 0.0; yaw < M_PI / 2 - 1e-9; yaw += options_.yaw_step_rad)  // the models' 90-degree symmetry
@@ -117,8 +135,17 @@ ObjectTracker::Candidate ObjectTracker::search(const std::vector<Eigen::Vector3d
         initial.translation() = start;
         MatchOptions coarse = options_.match;
         coarse.max_distance_m = std::max(coarse.max_distance_m, 0.05);  // the start may be off by centimetres
-        Candidate c = refine(points, camera, match_surface(model_, points, initial, camera, coarse).world_T_model,
-                             options_.match);
+        // Each start matched on the sparse points it could cover (the blob may hold the part
+        // and, a hand's width away, the hand that let go of it) and judged on all; the best
+        // start alone is then refined on all of them (below), shifts along the normals included.
+        const Eigen::Vector3d centre = initial * model_centre;
+        within.clear();
+        for (const auto& p : sparse)
+          if ((p - centre).squaredNorm() <= reach * reach) within.push_back(p);
+        if (within.size() < 6) continue;
+        const auto rough = match_surface(model_, within, initial, camera, coarse);
+        Candidate c = judged(match_surface(model_, within, rough.world_T_model, camera, options_.match, obstacle()),
+                             points, camera);
         // A pose that passes the checks beats one that does not, however many points that has.
         const bool better = !best || good(c) > good(*best) ||
                             (good(c) == good(*best) &&
@@ -126,32 +153,16 @@ ObjectTracker::Candidate ObjectTracker::search(const std::vector<Eigen::Vector3d
                               (c.evidence.score() == best->evidence.score() && c.fit.fit_error_m < best->fit.fit_error_m)));
         if (better) best = std::move(c);
       }
-  return *best;
-}
-
-Eigen::Isometry3d ObjectTracker::nearest_alike(const Eigen::Isometry3d& pose) const {
-  if (!remembered_) return pose;
-  // The same surfaces, numbered as the pose this part had when last seen: the least turn from
-  // it, and the least shift (a peg turned end for end moves its origin to the other end).
-  Eigen::Isometry3d best = pose;
-  double best_cost = std::numeric_limits<double>::infinity();
-  for (const auto& s : symmetries_) {
-    const Eigen::Isometry3d alike = pose * s;
-    const double turn = Eigen::AngleAxisd(Eigen::Matrix3d(remembered_->linear().transpose() * alike.linear())).angle();
-    const double cost = std::abs(turn) + (alike.translation() - remembered_->translation()).norm() / 0.01;
-    if (cost < best_cost) {
-      best_cost = cost;
-      best = alike;
-    }
-  }
-  return best;
+  if (!best) return {};  // no start had points around it: nothing found (good() is false)
+  Candidate refined = refine(points, camera, best->fit.world_T_model, options_.match);
+  return good(refined) >= good(*best) ? refined : *best;
 }
 
 std::optional<MatchResult> ObjectTracker::keep(Candidate c) {
   // A symmetric part looks the same in several poses; a search may land on any. Keep the one
   // that numbers its features as before, so that a contact relation does not change its
   // elements when the part is found again.
-  c.fit.world_T_model = nearest_alike(c.fit.world_T_model);
+  if (remembered_) c.fit.world_T_model = contact::nearest_alike(c.fit.world_T_model, symmetries_, *remembered_);
   remembered_ = c.fit.world_T_model;
   // The motion since the last frame, for the next prediction: none after a search (the last
   // pose may have been a different answer), and never more than a hand moves in a frame.

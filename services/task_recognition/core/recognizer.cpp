@@ -6,6 +6,7 @@
 #include <tuple>
 
 #include "mitori/contact/motion_dofs.hpp"
+#include "mitori/contact/solid.hpp"
 
 namespace mitori::task_recognition {
 
@@ -44,12 +45,19 @@ void snap_face_normals(contact::ContactRelation& relation, const contact::Polyhe
 
 Recognizer::Recognizer(const contact::Polyhedron& grasped, const contact::Polyhedron& environment,
                        RecognizerOptions options)
-    : grasped_(grasped), environment_(environment), options_(options), filter_(options.filter) {}
+    : grasped_(grasped),
+      environment_(environment),
+      options_(options),
+      filter_(options.filter),
+      grasped_symmetries_(contact::symmetries(grasped)),
+      environment_symmetries_(contact::symmetries(environment)) {}
 
 void Recognizer::reset() {
   filter_ = TransitionFilter(options_.filter);
   recent_.clear();
   state_poses_.clear();
+  environment_reference_.reset();
+  grasped_reference_.reset();
 }
 
 RecognizedFrame Recognizer::add(const Eigen::Isometry3d& world_T_grasped, const Eigen::Isometry3d& world_T_environment,
@@ -59,8 +67,16 @@ RecognizedFrame Recognizer::add(const Eigen::Isometry3d& world_T_grasped, const 
   // coincide at a zero-clearance fit coincide exactly rather than to the rounding of a turned
   // world frame (which turns maintaining DOFs into constraining ones in the analysis).
   const Eigen::Isometry3d identity = Eigen::Isometry3d::Identity();
-  const Eigen::Isometry3d& world_T_env = world_T_environment;
-  const Eigen::Isometry3d env_T_grasped = world_T_env.inverse() * world_T_grasped;
+  // A symmetric part looks the same in several poses and perception may report another of
+  // them after losing it (the square peg turned end for end, the block a quarter): the same
+  // contacts, numbered otherwise, which the filter would take for another state. Each pose is
+  // taken as the one alike nearest where it was when the frames last showed the state.
+  const Eigen::Isometry3d world_T_env =
+      environment_reference_
+          ? contact::nearest_alike(world_T_environment, environment_symmetries_, *environment_reference_)
+          : world_T_environment;
+  Eigen::Isometry3d env_T_grasped = world_T_env.inverse() * world_T_grasped;
+  if (grasped_reference_) env_T_grasped = contact::nearest_alike(env_T_grasped, grasped_symmetries_, *grasped_reference_);
   RecognizedFrame out;
   out.measured = contact::detect_contacts(grasped_, env_T_grasped, environment_, identity, options_.contact_tolerance_m);
   // Detection within a tolerance also pairs edges that are parallel or nearly so (the peg's
@@ -105,6 +121,11 @@ RecognizedFrame Recognizer::add(const Eigen::Isometry3d& world_T_grasped, const 
   const auto keep = static_cast<size_t>(std::max(options_.filter.window, options_.filter.override_window)) + 1;
   while (recent_.size() > keep) recent_.pop_front();
   out.new_states = filter_.add(out.exact);
+  if (!grasped_reference_ ||
+      TransitionFilter::signature(out.exact) == TransitionFilter::signature(filter_.states().back().relation)) {
+    environment_reference_ = world_T_env;
+    grasped_reference_ = env_T_grasped;
+  }
   for (const auto& state : out.new_states) {
     const auto began = std::find_if(recent_.begin(), recent_.end(),
                                     [&](const Recent& r) { return r.filter_frame == state.first_frame; });

@@ -37,4 +37,10 @@ std::vector<Eigen::Vector3d> edge_samples(const Polyhedron& model, double spacin
 // eight (quarter turns about its axis, each with or without turning it end for end).
 std::vector<Eigen::Isometry3d> symmetries(const Polyhedron& model);
 
+// Of the poses `pose * S` (S in `symmetries`), in which the model looks the same, the nearest to
+// `reference`: the least turn, then the least shift (a peg turned end for end moves its origin
+// to the other end), a centimetre counted as a radian. Keeps features numbered as they were.
+Eigen::Isometry3d nearest_alike(const Eigen::Isometry3d& pose, const std::vector<Eigen::Isometry3d>& symmetries,
+                                const Eigen::Isometry3d& reference);
+
 }  // namespace mitori::contact

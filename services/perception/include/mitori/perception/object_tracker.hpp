@@ -52,6 +52,8 @@ struct TrackerOptions {
   // The global search: rotations about the vertical through the centroid in these steps,
   // combined with these tilts (radians) about two horizontal axes.
   double yaw_step_rad = 0.2618;    // 15 degrees
+  int coarse_points = 200;         // about this many of the points in each start's coarse stage
+  double search_margin_m = 0.02;   // ... those within the model's bounding sphere and this of a start
   std::vector<double> tilts_rad = {0.0};
   bool stands_on_table = false;    // the environment object: its bottom at z = 0
   double low_band_m = 0.02;        // a grasped part's search starts under its lowest points
@@ -89,15 +91,17 @@ class ObjectTracker {
   Candidate judged(MatchResult fit, const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& camera) const;
   bool good(const Candidate& c) const;
   std::optional<MatchResult> keep(Candidate c);
-  // Of the poses in which the model looks the same as at `pose` (its symmetries), the nearest
-  // to the one it was last kept at.
-  Eigen::Isometry3d nearest_alike(const Eigen::Isometry3d& pose) const;
   // The match from `start` (with `first`, then the fine stage), judged by its free-space
   // evidence; when many points lie in front of it, also the same pose moved toward the camera by
   // their depth, the better supported kept: a pose behind the part's real surface takes that
   // surface for an occluder and stays there, which the fine stage alone cannot see.
   Candidate refine(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& camera,
                    const Eigen::Isometry3d& start, const MatchOptions& first) const;
+  // The two halves of refine(): the match (`first`, then the fine stage) judged, and the
+  // shifts along the visible faces' normals when the evidence calls for them.
+  Candidate matched(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& camera,
+                    const Eigen::Isometry3d& start, const MatchOptions& first) const;
+  Candidate shifted(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& camera, Candidate best) const;
   MatchResult fine(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& camera,
                    const Eigen::Isometry3d& start) const;
 

@@ -80,6 +80,10 @@ class Recognizer {
   const contact::Polyhedron& environment_;
   RecognizerOptions options_;
   TransitionFilter filter_;
+  // The models' motions onto themselves, and the poses (environment in the world, grasped in
+  // the environment's frame) of the last frame whose relation was the current state's.
+  std::vector<Eigen::Isometry3d> grasped_symmetries_, environment_symmetries_;
+  std::optional<Eigen::Isometry3d> environment_reference_, grasped_reference_;
   std::deque<Recent> recent_;  // enough frames back to find where a run began
   std::vector<Eigen::Isometry3d> state_poses_;
 };
