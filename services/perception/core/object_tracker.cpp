@@ -135,6 +135,7 @@ ObjectTracker::Candidate ObjectTracker::search(const std::vector<Eigen::Vector3d
         initial.translation() = start;
         MatchOptions coarse = options_.match;
         coarse.max_distance_m = std::max(coarse.max_distance_m, 0.05);  // the start may be off by centimetres
+        coarse.max_iterations = options_.coarse_iterations;
         // Each start matched on the sparse points it could cover (the blob may hold the part
         // and, a hand's width away, the hand that let go of it) and judged on all; the best
         // start alone is then refined on all of them (below), shifts along the normals included.
@@ -144,8 +145,9 @@ ObjectTracker::Candidate ObjectTracker::search(const std::vector<Eigen::Vector3d
           if ((p - centre).squaredNorm() <= reach * reach) within.push_back(p);
         if (within.size() < 6) continue;
         const auto rough = match_surface(model_, within, initial, camera, coarse);
-        Candidate c = judged(match_surface(model_, within, rough.world_T_model, camera, options_.match, obstacle()),
-                             points, camera);
+        MatchOptions closer = options_.match;
+        closer.max_iterations = options_.coarse_iterations;
+        Candidate c = judged(match_surface(model_, within, rough.world_T_model, camera, closer, obstacle()), points, camera);
         // A pose that passes the checks beats one that does not, however many points that has.
         const bool better = !best || good(c) > good(*best) ||
                             (good(c) == good(*best) &&

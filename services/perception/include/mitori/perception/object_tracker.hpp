@@ -52,7 +52,8 @@ struct TrackerOptions {
   // The global search: rotations about the vertical through the centroid in these steps,
   // combined with these tilts (radians) about two horizontal axes.
   double yaw_step_rad = 0.2618;    // 15 degrees
-  int coarse_points = 200;         // about this many of the points in each start's coarse stage
+  int coarse_points = 120;         // about this many of the points in each start's coarse stage
+  int coarse_iterations = 15;      // ... and its iterations (it only has to come within the fine stage's reach)
   double search_margin_m = 0.02;   // ... those within the model's bounding sphere and this of a start
   std::vector<double> tilts_rad = {0.0};
   bool stands_on_table = false;    // the environment object: its bottom at z = 0
