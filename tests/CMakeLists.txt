@@ -124,7 +124,7 @@ add_dependencies(multihost_system_test mitori mitori-frame-source mitori-frame-m
 set_tests_properties(multihost_system_test PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 
 mitori_add_test(task_recognition_unit_test LABEL unit
-  SOURCES unit/pose_correction_test.cpp unit/transition_filter_test.cpp
+  SOURCES unit/pose_correction_test.cpp unit/transition_filter_test.cpp unit/recognizer_test.cpp
   LIBS mitori::task_recognition_core)
 target_compile_definitions(task_recognition_unit_test PRIVATE MITORI_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 mitori_add_test(depth_camera_unit_test LABEL unit

@@ -4,7 +4,10 @@
 // few inliers, too large an error, rays seen through it). Poses are compared by their
 // free-space evidence (free_space.hpp), not by inliers alone: with the demonstrator's fingers
 // around the part, a pose that explains the fingers has inliers too, but the camera sees
-// through it. Pure: Eigen and libs/contact.
+// through it. The grasped part is kept out of the object it touches (separation.hpp), a lost
+// part is looked for where it was lost before anywhere else, a search result that jumped
+// farther than a hand moves is not the part, and of a symmetric part's alike poses the one
+// numbered as before is kept. Pure: Eigen and libs/contact.
 #pragma once
 
 #include <optional>
