@@ -316,8 +316,8 @@ int main(int argc, char** argv) {
               "samples to their nearest frame point) above %.0f mm rms, or a move of more than %.0f mm in a frame\n",
               icp.all_faces ? "every face" : "the faces turned toward the camera", icp.grid_m * 1e3, peg.samples(),
               block.samples(), std::sqrt(icp.max_fitness_m2) * 1e3, icp.max_jump_m * 1e3);
-  print_accuracy("peg (grasped; 4-fold symmetric about z)", phases, &PhaseStats::peg);
-  print_accuracy("block (environment; 4-fold symmetric about z)", phases, &PhaseStats::block);
+  print_accuracy("peg (grasped; errors up to its 8 motions onto itself: quarter turns, end for end)", phases, &PhaseStats::peg);
+  print_accuracy("block (environment; errors up to its 4 quarter turns)", phases, &PhaseStats::block);
 
   std::printf("\ntime per frame (ms): mitori's perception (segmentation + both objects' trackers) vs PCL's "
               "alignments only (peg, block, and both)\n");
