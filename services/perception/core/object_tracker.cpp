@@ -235,10 +235,11 @@ std::optional<MatchResult> ObjectTracker::update(const std::vector<Eigen::Vector
     // A search finds the best supported pose anywhere in the blob. While the part is still
     // tracked, one farther than a hand moves or turns in a frame is something else of the
     // part's size (the hand's own box, with more points on it than the part it holds).
+    // (Measured from the alike pose nearest the last: a search may land on another of them.)
     const auto reachable = [&](const Candidate& c) {
-      const double turn =
-          Eigen::AngleAxisd(Eigen::Matrix3d(last_->linear().transpose() * c.fit.world_T_model.linear())).angle();
-      return (c.fit.world_T_model.translation() - predicted.translation()).norm() <= options_.max_motion_per_frame_m &&
+      const Eigen::Isometry3d alike = contact::nearest_alike(c.fit.world_T_model, symmetries_, *last_);
+      const double turn = Eigen::AngleAxisd(Eigen::Matrix3d(last_->linear().transpose() * alike.linear())).angle();
+      return (alike.translation() - predicted.translation()).norm() <= options_.max_motion_per_frame_m &&
              std::abs(turn) <= options_.max_turn_per_frame_rad;
     };
     ++searches_;
