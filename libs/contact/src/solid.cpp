@@ -19,16 +19,6 @@ V closest_on_segment(const V& a, const V& b, const V& p) {
   return a + std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) * ab;
 }
 
-bool inside_polygon(const Polyhedron& model, const Face& face, const V& x) {
-  const size_t n = face.vertices.size();
-  for (size_t i = 0; i < n; ++i) {
-    const V& a = model.vertices[static_cast<size_t>(face.vertices[i])];
-    const V& b = model.vertices[static_cast<size_t>(face.vertices[(i + 1) % n])];
-    if (face.normal.dot((b - a).cross(x - a)) < 0.0) return false;
-  }
-  return true;
-}
-
 // The rotation and translation taking points `from` onto `to` (least squares, Kabsch), proper.
 Eigen::Isometry3d fitted(const std::vector<V>& from, const std::vector<V>& to) {
   V cf = V::Zero(), ct = V::Zero();
@@ -69,11 +59,20 @@ bool maps_onto_itself(const Polyhedron& model, const Eigen::Isometry3d& s, doubl
 
 }  // namespace
 
+Box bounding_box(const Polyhedron& model) {
+  Box box{model.vertices.front(), model.vertices.front()};
+  for (const V& v : model.vertices) {
+    box.low = box.low.cwiseMin(v);
+    box.high = box.high.cwiseMax(v);
+  }
+  return box;
+}
+
 V closest_point_on_face(const Polyhedron& model, size_t face_index, const V& p) {
   const auto& face = model.faces.at(face_index);
   const V origin = model.vertices[static_cast<size_t>(face.vertices.front())];
   const V projected = p - face.normal * face.normal.dot(p - origin);
-  if (inside_polygon(model, face, projected)) return projected;
+  if (inside_face(model, face, projected)) return projected;
   double best = std::numeric_limits<double>::infinity();
   V best_point = origin;
   const size_t n = face.vertices.size();
@@ -110,7 +109,7 @@ bool contains(const Polyhedron& model, const V& p) {
     if (std::abs(rate) < 1e-12) continue;
     const double t = (face.offset - face.normal.dot(p)) / rate;
     if (t <= 0.0) continue;
-    if (inside_polygon(model, face, p + t * direction)) ++crossings;
+    if (inside_face(model, face, p + t * direction)) ++crossings;
   }
   return crossings % 2 == 1;
 }

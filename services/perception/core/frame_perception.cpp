@@ -78,9 +78,11 @@ FrameOutcome FramePerception::process(std::span<const uint16_t> depth, const dep
     environment_pose = fit->world_T_model;
   }
   if (segmenter_->ready()) {
-    std::vector<Eigen::Vector3d> scene = other_points;
-    scene.insert(scene.end(), environment_points.begin(), environment_points.end());
-    if (const auto fit = grasped_.update(grasped_points, camera, scene, environment_pose)) out.grasped = Sighting{*fit, grasped_.evidence()};
+    // The grasped part's scene: everything else (the buffer kept, not reallocated per frame).
+    scene_points_.assign(other_points.begin(), other_points.end());
+    scene_points_.insert(scene_points_.end(), environment_points.begin(), environment_points.end());
+    if (const auto fit = grasped_.update(grasped_points, camera, scene_points_, environment_pose))
+      out.grasped = Sighting{*fit, grasped_.evidence()};
   }
   return out;
 }

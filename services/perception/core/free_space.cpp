@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <limits>
 
+#include "mitori/contact/solid.hpp"
+
 namespace mitori::perception {
 
 using V = Eigen::Vector3d;
@@ -13,13 +15,9 @@ RayCaster::RayCaster(const contact::Polyhedron& model, const Eigen::Isometry3d& 
     const auto& face = model.faces[f];
     if (face.normal.dot(camera_) > face.offset) front_faces_.push_back(f);
   }
-  V low = model.vertices.front(), high = low;
-  for (const V& v : model.vertices) {
-    low = low.cwiseMin(v);
-    high = high.cwiseMax(v);
-  }
-  centre_ = (low + high) / 2;
-  radius_ = (high - low).norm() / 2;
+  const auto box = contact::bounding_box(model);
+  centre_ = (box.low + box.high) / 2;
+  radius_ = (box.high - box.low).norm() / 2;
 }
 
 std::optional<double> RayCaster::entry(const V& point_world, double inset_m) const {
@@ -39,15 +37,7 @@ std::optional<double> RayCaster::entry(const V& point_world, double inset_m) con
     if (rate >= 0.0) continue;
     const double t = (face.offset - face.normal.dot(camera_)) / rate;
     if (t <= 0.0 || t >= best) continue;
-    const V x = camera_ + t * d;
-    bool inside = true;
-    const size_t n = face.vertices.size();
-    for (size_t i = 0; i < n && inside; ++i) {
-      const V& a = model_.vertices[static_cast<size_t>(face.vertices[i])];
-      const V& b = model_.vertices[static_cast<size_t>(face.vertices[(i + 1) % n])];
-      inside = face.normal.dot((b - a).cross(x - a)) >= inset_m * (b - a).norm();
-    }
-    if (inside) best = t;
+    if (contact::inside_face(model_, face, camera_ + t * d, inset_m)) best = t;
   }
   if (best == std::numeric_limits<double>::infinity()) return std::nullopt;
   return best;

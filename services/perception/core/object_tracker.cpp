@@ -9,13 +9,10 @@
 namespace mitori::perception {
 
 ObjectTracker::ObjectTracker(contact::Polyhedron model, TrackerOptions options)
-    : model_(std::move(model)), symmetries_(contact::symmetries(model_)), options_(std::move(options)) {
-  model_low_ = model_high_ = model_.vertices.front();
-  for (const auto& v : model_.vertices) {
-    model_low_ = model_low_.cwiseMin(v);
-    model_high_ = model_high_.cwiseMax(v);
-  }
-}
+    : model_(std::move(model)),
+      symmetries_(contact::symmetries(model_)),
+      model_box_(contact::bounding_box(model_)),
+      options_(std::move(options)) {}
 
 MatchResult ObjectTracker::fine(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& camera,
                                 const Eigen::Isometry3d& start) const {
@@ -107,7 +104,7 @@ ObjectTracker::Candidate ObjectTracker::search(const std::vector<Eigen::Vector3d
       ++counted;
     }
   centroid /= std::max(1, counted);
-  const double model_bottom = model_low_.z(), model_top = model_high_.z();
+  const double model_bottom = model_box_.low.z(), model_top = model_box_.high.z();
   std::vector<double> start_heights;
   if (options_.stands_on_table) start_heights = {-model_bottom};
   else start_heights = {low_z - model_bottom, high_z - model_top};
@@ -116,9 +113,14 @@ ObjectTracker::Candidate ObjectTracker::search(const std::vector<Eigen::Vector3d
   std::vector<Eigen::Vector3d> sparse;
   const size_t every = std::max<size_t>(1, points.size() / static_cast<size_t>(std::max(1, options_.coarse_points)));
   for (size_t i = 0; i < points.size(); i += every) sparse.push_back(points[i]);
-  const Eigen::Vector3d model_centre = (model_low_ + model_high_) / 2;
-  const double reach = (model_high_ - model_low_).norm() / 2 + options_.search_margin_m;
+  const Eigen::Vector3d model_centre = (model_box_.low + model_box_.high) / 2;
+  const double reach = (model_box_.high - model_box_.low).norm() / 2 + options_.search_margin_m;
   std::vector<Eigen::Vector3d> within;
+  MatchOptions coarse = options_.match;
+  coarse.max_distance_m = std::max(coarse.max_distance_m, 0.05);  // the start may be off by centimetres
+  coarse.max_iterations = options_.coarse_iterations;
+  MatchOptions closer = options_.match;
+  closer.max_iterations = options_.coarse_iterations;
   std::optional<Candidate> best;
   for (const double start_z : start_heights)
   for (double yaw = 0.0; yaw < M_PI / 2 - 1e-9; yaw += options_.yaw_step_rad)  // the models' 90-degree symmetry
@@ -133,9 +135,6 @@ ObjectTracker::Candidate ObjectTracker::search(const std::vector<Eigen::Vector3d
                             Eigen::AngleAxisd(tilt_y, Eigen::Vector3d::UnitY()))
                                .toRotationMatrix();
         initial.translation() = start;
-        MatchOptions coarse = options_.match;
-        coarse.max_distance_m = std::max(coarse.max_distance_m, 0.05);  // the start may be off by centimetres
-        coarse.max_iterations = options_.coarse_iterations;
         // Each start matched on the sparse points it could cover (the blob may hold the part
         // and, a hand's width away, the hand that let go of it) and judged on all; the best
         // start alone is then refined on all of them (below), shifts along the normals included.
@@ -145,8 +144,6 @@ ObjectTracker::Candidate ObjectTracker::search(const std::vector<Eigen::Vector3d
           if ((p - centre).squaredNorm() <= reach * reach) within.push_back(p);
         if (within.size() < 6) continue;
         const auto rough = match_surface(model_, within, initial, camera, coarse);
-        MatchOptions closer = options_.match;
-        closer.max_iterations = options_.coarse_iterations;
         Candidate c = judged(match_surface(model_, within, rough.world_T_model, camera, closer, obstacle()), points, camera);
         // A pose that passes the checks beats one that does not, however many points that has.
         const bool better = !best || good(c) > good(*best) ||
@@ -197,7 +194,7 @@ std::optional<MatchResult> ObjectTracker::update(const std::vector<Eigen::Vector
     high = high.cwiseMax(p);
   }
   const Eigen::Vector3d centre = (low + high) / 2;
-  const double radius = (high - low).norm() / 2 + (model_high_ - model_low_).norm();
+  const double radius = (high - low).norm() / 2 + (model_box_.high - model_box_.low).norm();
   const Eigen::Vector3d to_centre = centre - camera;
   scene_.clear();
   for (const auto& p : scene) {

@@ -10,16 +10,8 @@ namespace {
 
 using V = Eigen::Vector3d;
 
-void bounds(const contact::Polyhedron& model, V& low, V& high) {
-  low = high = model.vertices.front();
-  for (const V& v : model.vertices) {
-    low = low.cwiseMin(v);
-    high = high.cwiseMax(v);
-  }
-}
-
-bool within(const V& p, const V& low, const V& high) {
-  return (p.array() > low.array()).all() && (p.array() < high.array()).all();
+bool within(const V& p, const contact::Box& box) {
+  return (p.array() > box.low.array()).all() && (p.array() < box.high.array()).all();
 }
 
 }  // namespace
@@ -28,10 +20,9 @@ Separation::Separation(const contact::Polyhedron& moving, contact::Polyhedron fi
     : moving_(moving),
       fixed_(std::move(fixed)),
       moving_samples_(contact::edge_samples(moving_, spacing)),
-      fixed_samples_(contact::edge_samples(fixed_, spacing)) {
-  bounds(moving_, moving_low_, moving_high_);
-  bounds(fixed_, fixed_low_, fixed_high_);
-}
+      fixed_samples_(contact::edge_samples(fixed_, spacing)),
+      moving_box_(contact::bounding_box(moving_)),
+      fixed_box_(contact::bounding_box(fixed_)) {}
 
 std::vector<Overlap> Separation::overlaps(const Eigen::Isometry3d& world_T_moving,
                                           const Eigen::Isometry3d& world_T_fixed, double allowed_m) const {
@@ -39,7 +30,7 @@ std::vector<Overlap> Separation::overlaps(const Eigen::Isometry3d& world_T_movin
   const Eigen::Isometry3d fixed_T_moving = world_T_fixed.inverse() * world_T_moving;
   for (const V& s : moving_samples_) {
     const V p = fixed_T_moving * s;
-    if (!within(p, fixed_low_, fixed_high_) || !contact::contains(fixed_, p)) continue;
+    if (!within(p, fixed_box_) || !contact::contains(fixed_, p)) continue;
     const auto surface = contact::closest_surface_point(fixed_, p);
     if (surface.distance > allowed_m)
       out.push_back({world_T_moving * s, world_T_fixed.linear() * surface.normal, surface.distance - allowed_m});
@@ -47,7 +38,7 @@ std::vector<Overlap> Separation::overlaps(const Eigen::Isometry3d& world_T_movin
   const Eigen::Isometry3d moving_T_fixed = fixed_T_moving.inverse();
   for (const V& s : fixed_samples_) {
     const V p = moving_T_fixed * s;
-    if (!within(p, moving_low_, moving_high_) || !contact::contains(moving_, p)) continue;
+    if (!within(p, moving_box_) || !contact::contains(moving_, p)) continue;
     // The moving part's surface point nearest the intruding point has to pass it: pushed
     // inward, against its own normal.
     const auto surface = contact::closest_surface_point(moving_, p);

@@ -13,6 +13,24 @@
 
 namespace mitori::contact {
 
+struct Box {
+  Eigen::Vector3d low, high;  // corners, model coordinates
+};
+// The axis-aligned box around the model's vertices.
+Box bounding_box(const Polyhedron& model);
+
+// Whether `x`, on the plane of convex face `face`, lies inside its polygon, at least `inset`
+// from every edge (inline: ray casting asks it for every point and face).
+inline bool inside_face(const Polyhedron& model, const Face& face, const Eigen::Vector3d& x, double inset = 0.0) {
+  const size_t n = face.vertices.size();
+  for (size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3d& a = model.vertices[static_cast<size_t>(face.vertices[i])];
+    const Eigen::Vector3d& b = model.vertices[static_cast<size_t>(face.vertices[(i + 1) % n])];
+    if (!(face.normal.dot((b - a).cross(x - a)) >= inset * (b - a).norm())) return false;
+  }
+  return true;
+}
+
 // The closest point of convex face `face` of `model` to `p` (model coordinates).
 Eigen::Vector3d closest_point_on_face(const Polyhedron& model, size_t face, const Eigen::Vector3d& p);
 

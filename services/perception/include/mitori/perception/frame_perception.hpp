@@ -74,7 +74,7 @@ class FramePerception {
   ObjectTracker grasped_, environment_;
   std::unique_ptr<Segmenter> segmenter_;
   std::vector<PixelClass> classes_;
-  std::vector<Eigen::Vector3d> grasped_points_, environment_points_, other_points_;
+  std::vector<Eigen::Vector3d> grasped_points_, environment_points_, other_points_, scene_points_;
   int background_seen_ = 0;
 };
 

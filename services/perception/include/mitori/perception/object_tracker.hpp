@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "mitori/contact/polyhedron.hpp"
+#include "mitori/contact/solid.hpp"
 #include "mitori/perception/free_space.hpp"
 #include "mitori/perception/surface_matcher.hpp"
 
@@ -115,7 +116,7 @@ class ObjectTracker {
   std::vector<Eigen::Isometry3d> symmetries_;  // motions of the model onto itself
   std::optional<Separation> separation_;
   std::optional<Obstacle> obstacle_;    // this frame's
-  Eigen::Vector3d model_low_, model_high_;  // its bounding box, model coordinates
+  contact::Box model_box_;              // its bounding box, model coordinates
   TrackerOptions options_;
   std::optional<Eigen::Isometry3d> last_;
   std::optional<Eigen::Isometry3d> remembered_;  // the last pose kept, through losses and resets

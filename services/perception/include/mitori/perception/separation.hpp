@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "mitori/contact/polyhedron.hpp"
+#include "mitori/contact/solid.hpp"
 
 namespace mitori::perception {
 
@@ -40,7 +41,7 @@ class Separation {
  private:
   contact::Polyhedron moving_, fixed_;
   std::vector<Eigen::Vector3d> moving_samples_, fixed_samples_;  // each in its model's coordinates
-  Eigen::Vector3d moving_low_, moving_high_, fixed_low_, fixed_high_;  // bounding boxes, model coordinates
+  contact::Box moving_box_, fixed_box_;
 };
 
 }  // namespace mitori::perception
