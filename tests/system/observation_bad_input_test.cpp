@@ -260,7 +260,7 @@ TEST_F(ObservationBadInput, PerceptionRejectsCountsAndLogsBadFramesAndRunsOn) {
     EXPECT_EQ(count_of(detail("perception"), "frames"), processed) << "a bad frame was processed";
   }
   EXPECT_EQ(newest_["perception"].state, mitori_system_SERVICE_DEGRADED);
-  // The log says what was wrong (it reports the first of every 50 rejections).
+  // The log says what was wrong (the first rejection of each kind at once).
   EXPECT_THAT(processes_.log_of("perception"), HasSubstr("depth frame 1 rejected (1 so far): 4x3 but 10 depth values"));
   expect_running_on(perception, "perception");
 

@@ -88,6 +88,7 @@ TEST(RejectionLog, EachKindAtOnceThenOncePerPeriod) {
   EXPECT_TRUE(log.note("frame 15: 4x3 but 11 values", t0 + std::chrono::milliseconds(2100)));
   EXPECT_EQ(log.unlogged(), 2u);
   EXPECT_EQ(log.count(), 5u);
+  EXPECT_EQ(log.last(), "frame 15: 4x3 but 11 values");
   EXPECT_EQ(RejectionLog::kind_of("seq 12 has fit error -0.001"), "seq # has fit error #");
 }
 

@@ -74,12 +74,11 @@ bool PerceptionNode::ensure_models() {
 }
 
 void PerceptionNode::reject(uint64_t seq, const std::string& why) {
-  last_rejection_ = why;
-  ++rejected_;
   if (!rejections_.note(why, std::chrono::steady_clock::now())) return;
-  if (rejections_.unlogged() == 0) log_->warn("depth frame {} rejected ({} so far): {}", seq, rejected_, why);
+  const auto so_far = rejections_.count();
+  if (rejections_.unlogged() == 0) log_->warn("depth frame {} rejected ({} so far): {}", seq, so_far, why);
   else
-    log_->warn("depth frame {} rejected ({} so far, {} more like it since the last report): {}", seq, rejected_,
+    log_->warn("depth frame {} rejected ({} so far, {} more like it since the last report): {}", seq, so_far,
                rejections_.unlogged(), why);
 }
 
@@ -174,12 +173,13 @@ runtime::ServiceHealth PerceptionNode::health() const {
   char buf[256];
   std::snprintf(buf, sizeof buf, "%llu frames (last %.1f ms), %llu grasped and %llu environment poses, %llu rejected",
                 static_cast<unsigned long long>(frames_), last_ms_, static_cast<unsigned long long>(grasped_poses_),
-                static_cast<unsigned long long>(environment_poses_), static_cast<unsigned long long>(rejected_));
+                static_cast<unsigned long long>(environment_poses_), static_cast<unsigned long long>(rejections_.count()));
   // The model problem first (the detail is bounded), and named once.
   const std::string no_model = "no model: " + model_setup_.problem();
   std::string detail = model_setup_.problem().empty() ? buf : no_model + "; " + buf;
-  if (rejected_ > 0) detail += " (last: " + (last_rejection_ == no_model ? "no model" : last_rejection_) + ")";
-  return {rejected_ > 0 || !model_setup_.problem().empty(), detail};
+  const auto& last = rejections_.last();
+  if (rejections_.count() > 0) detail += " (last: " + (last == no_model ? "no model" : last) + ")";
+  return {rejections_.count() > 0 || !model_setup_.problem().empty(), detail};
 }
 
 }  // namespace mitori::perception

@@ -75,9 +75,8 @@ class PerceptionNode final : public runtime::Service {
   std::optional<mesh::Writer<mitori_perception_ObjectPose>> writer_;
   spdlog::logger* log_ = nullptr;
   mutable std::mutex mutex_;  // frames arrive on the dispatcher, tick and health run on the runner
-  uint64_t frames_ = 0, rejected_ = 0, grasped_poses_ = 0, environment_poses_ = 0;
+  uint64_t frames_ = 0, grasped_poses_ = 0, environment_poses_ = 0;
   runtime::RejectionLog rejections_;  // the first of each kind logged at once, then one per period
-  std::string last_rejection_;
   double last_ms_ = 0;
 };
 

@@ -16,6 +16,7 @@ std::string RejectionLog::kind_of(const std::string& why) {
 
 bool RejectionLog::note(const std::string& why, Clock::time_point now) {
   ++count_;
+  last_ = why;
   const auto [it, first] = kinds_.try_emplace(kind_of(why));
   Kind& k = it->second;
   if (!first && now - k.last_logged < period_) {

@@ -101,10 +101,8 @@ bool TaskRecognitionNode::ensure_models() {
 size_t TaskRecognitionNode::state_count() const { return recognition_ ? recognition_->recognizer.states().size() : 0; }
 
 void TaskRecognitionNode::reject(const std::string& why) {
-  ++rejected_;
-  last_rejection_ = why;
   if (!rejections_.note(why, Clock::now())) return;
-  log_->warn("rejected object pose: {} ({} rejected, {} more like it since the last report)", why, rejected_,
+  log_->warn("rejected object pose: {} ({} rejected, {} more like it since the last report)", why, rejections_.count(),
              rejections_.unlogged());
 }
 
@@ -257,12 +255,13 @@ runtime::ServiceHealth TaskRecognitionNode::health() const {
   // The model problem first (the detail is bounded), and named once.
   const std::string no_model = "no model: " + model_setup_.problem();
   std::string detail = model_setup_.problem().empty() ? "" : no_model + "; ";
-  const std::string last = last_rejection_ == no_model ? "no model" : last_rejection_;
+  const std::string last = rejections_.last() == no_model ? "no model" : rejections_.last();
+  const auto rejected = rejections_.count();
   detail += std::to_string(pairs_) + " pose pairs, " + std::to_string(state_count()) + " states, " +
-            std::to_string(rejected_) + " rejected" + (rejected_ > 0 ? " (last: " + last + ")" : "") + ", " + rms +
+            std::to_string(rejected) + " rejected" + (rejected > 0 ? " (last: " + last + ")" : "") + ", " + rms +
             ", " + std::to_string(models_published_) + " task models published";
   if (failures_ > 0) detail += ", " + std::to_string(failures_) + " failures";
-  return {rejected_ > 0 || failures_ > 0 || !model_setup_.problem().empty(), detail};
+  return {rejected > 0 || failures_ > 0 || !model_setup_.problem().empty(), detail};
 }
 
 }  // namespace mitori::task_recognition

@@ -19,7 +19,8 @@ class RejectionLog {
   // Counts one rejection; true when this one should be logged. `unlogged()` then says how
   // many of its kind were not, since the last line about that kind.
   bool note(const std::string& why, Clock::time_point now);
-  uint64_t count() const { return count_; }
+  uint64_t count() const { return count_; }  // every rejection noted, logged or not
+  const std::string& last() const { return last_; }  // the reason of the latest one
   uint64_t unlogged() const { return unlogged_; }
 
   static std::string kind_of(const std::string& why);
@@ -33,6 +34,7 @@ class RejectionLog {
   std::map<std::string, Kind> kinds_;
   uint64_t count_ = 0;
   uint64_t unlogged_ = 0;
+  std::string last_;
 };
 
 }  // namespace mitori::runtime
