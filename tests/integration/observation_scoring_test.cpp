@@ -18,18 +18,12 @@ namespace {
 
 TEST(ObservationScoring, TwentyDemonstrationsAgainstTheirTruth) {
   const auto models = world::PegInHoleModels::load(MITORI_MODELS_DIR);
-  int matches = 0;
-  std::vector<double> raw_mm, raw_deg, corrected_mm, corrected_deg, perception_p50;
+  ScoreSummary all;
   for (uint64_t seed = 1; seed <= 20; ++seed) {
     RunOptions options;
     options.seed = seed;
     const auto score = score_run(run_observation(models, options), models);
-    matches += score.states_match;
-    raw_mm.push_back(score.raw.position_mm);
-    raw_deg.push_back(score.raw.angle_deg);
-    corrected_mm.push_back(score.corrected.position_mm);
-    corrected_deg.push_back(score.corrected.angle_deg);
-    perception_p50.push_back(score.perception_ms.p50);
+    all.add(score);
     EXPECT_GT(score.contact_frames, 40u) << "seed " << seed << ": too few frames in contact to score";
     EXPECT_GT(score.peg_seen, 0.8) << "seed " << seed;
     std::printf("seed %2llu: %s, %zu states (truth %zu), in contact perceived %.2f mm %.2f deg, corrected %.2f mm %.2f deg\n",
@@ -37,13 +31,13 @@ TEST(ObservationScoring, TwentyDemonstrationsAgainstTheirTruth) {
                 score.recognised_states.size(), score.true_states.size(), score.raw.position_mm, score.raw.angle_deg,
                 score.corrected.position_mm, score.corrected.angle_deg);
   }
-  std::printf("FIGURE recognised as the truth (states and sub-skills): %d of 20\n", matches);
+  std::printf("FIGURE recognised as the truth (states and sub-skills): %d of 20\n", all.matches);
   std::printf("FIGURE peg error in contact, median over the runs: perceived %.2f mm %.2f deg, corrected %.2f mm %.2f deg\n",
-              median(raw_mm), median(raw_deg), median(corrected_mm), median(corrected_deg));
-  std::printf("FIGURE perception p50 per frame, median over the runs: %.1f ms\n", median(perception_p50));
-  EXPECT_LE(median(corrected_mm), 1.0);
-  EXPECT_LE(median(corrected_deg), 0.5);
-  EXPECT_GE(matches, 19) << "the truth's states and sub-skills must be recognised in 19 of the 20 demonstrations";
+              median(all.raw_mm), median(all.raw_deg), median(all.corrected_mm), median(all.corrected_deg));
+  std::printf("FIGURE perception p50 per frame, median over the runs: %.1f ms\n", median(all.perception_p50));
+  EXPECT_LE(median(all.corrected_mm), 1.0);
+  EXPECT_LE(median(all.corrected_deg), 0.5);
+  EXPECT_GE(all.matches, 19) << "the truth's states and sub-skills must be recognised in 19 of the 20 demonstrations";
 }
 
 }  // namespace

@@ -61,8 +61,7 @@ int main(int argc, char** argv) {
                 static_cast<unsigned long long>(first_seed));
     std::printf("%5s %6s %6s %7s | %-16s | %-16s | %8s %6s | %-15s %s\n", "seed", "match", "elems", "states", "raw mm / deg",
                 "corrected mm/deg", "block mm", "seen", "percept ms p50/99", "recog ms p50");
-    int matches = 0, element_matches = 0;
-    std::vector<double> raw_mm, raw_deg, corrected_mm, corrected_deg, perception_p50, perception_p99, recognition_p50;
+    observation::ScoreSummary all;
     std::vector<std::string> mismatches;
     for (int i = 0; i < seeds; ++i) {
       options.seed = first_seed + static_cast<uint64_t>(i);
@@ -81,15 +80,7 @@ int main(int argc, char** argv) {
                       f.corrected_peg ? (observation::state_name(f.exact_relation) + " " + task_recognition::TransitionFilter::signature(f.exact_relation)).c_str() : "-",
                       f.recognition_error.empty() ? "" : (" | error: " + f.recognition_error).c_str());
         }
-      matches += s.states_match;
-      element_matches += s.elements_match;
-      raw_mm.push_back(s.raw.position_mm);
-      raw_deg.push_back(s.raw.angle_deg);
-      corrected_mm.push_back(s.corrected.position_mm);
-      corrected_deg.push_back(s.corrected.angle_deg);
-      perception_p50.push_back(s.perception_ms.p50);
-      perception_p99.push_back(s.perception_ms.p99);
-      recognition_p50.push_back(s.recognition_ms.p50);
+      all.add(s);
       std::fprintf(stderr, "\r%40s\r", "");
       std::printf("%5llu %6s %6s %3zu/%-3zu | %7.2f / %5.2f  | %7.2f / %5.2f  | %8.2f %5.0f%% | %6.1f / %6.1f  %6.2f\n",
                   static_cast<unsigned long long>(options.seed), s.states_match ? "yes" : "NO",
@@ -108,19 +99,20 @@ int main(int argc, char** argv) {
       std::ofstream(svg_path) << observation::trajectories_svg(
           run, "peg position, seed " + std::to_string(options.seed) + ": true, perceived, corrected by the contacts");
     }
-    std::printf("\nrecognised as the truth: %d of %d (states by their contact elements: %d of %d)\n", matches, seeds,
-                element_matches, seeds);
+    std::printf("\nrecognised as the truth: %d of %d (states by their contact elements: %d of %d)\n", all.matches, seeds,
+                all.element_matches, seeds);
     std::printf("peg pose error while in contact, median of the runs' medians:\n");
-    std::printf("  perceived: %.2f mm, %.2f deg\n  corrected: %.2f mm, %.2f deg\n", observation::median(raw_mm), observation::median(raw_deg),
-                observation::median(corrected_mm), observation::median(corrected_deg));
+    std::printf("  perceived: %.2f mm, %.2f deg\n  corrected: %.2f mm, %.2f deg\n", observation::median(all.raw_mm),
+                observation::median(all.raw_deg), observation::median(all.corrected_mm), observation::median(all.corrected_deg));
     std::printf("perception per frame: p50 %.1f ms, p99 %.1f ms (medians over the runs); task recognition p50 %.2f ms\n",
-                observation::median(perception_p50), observation::median(perception_p99), observation::median(recognition_p50));
+                observation::median(all.perception_p50), observation::median(all.perception_p99),
+                observation::median(all.recognition_p50));
     if (!mismatches.empty()) {
       std::printf("\nnot recognised as the truth ('>' separates states; a state is its contact elements):\n");
       for (const auto& m : mismatches) std::printf("%s\n", m.c_str());
     }
     std::printf("\npictures: %s/trajectories-seed-*.svg\n", out_dir.c_str());
-    return require >= 0 && matches < require ? 1 : 0;
+    return require >= 0 && all.matches < require ? 1 : 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "mitori-observation-report: %s\n", e.what());
     return 2;

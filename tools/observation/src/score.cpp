@@ -195,4 +195,17 @@ RunScore score_run(const RunResult& run, const world::PegInHoleModels& models) {
   return s;
 }
 
+void ScoreSummary::add(const RunScore& s) {
+  ++runs;
+  matches += s.states_match;
+  element_matches += s.elements_match;
+  raw_mm.push_back(s.raw.position_mm);
+  raw_deg.push_back(s.raw.angle_deg);
+  corrected_mm.push_back(s.corrected.position_mm);
+  corrected_deg.push_back(s.corrected.angle_deg);
+  perception_p50.push_back(s.perception_ms.p50);
+  perception_p99.push_back(s.perception_ms.p99);
+  recognition_p50.push_back(s.recognition_ms.p50);
+}
+
 }  // namespace mitori::observation

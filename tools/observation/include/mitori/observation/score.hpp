@@ -56,6 +56,14 @@ struct RunScore {
 // `models`: the run's, for their symmetries.
 RunScore score_run(const RunResult& run, const world::PegInHoleModels& models);
 
+// The figures over several runs, as the report command and the scoring test give them: how
+// many were recognised, and each run's medians and per-frame times, for medians over the runs.
+struct ScoreSummary {
+  int runs = 0, matches = 0, element_matches = 0;
+  std::vector<double> raw_mm, raw_deg, corrected_mm, corrected_deg, perception_p50, perception_p99, recognition_p50;
+  void add(const RunScore& s);
+};
+
 // The peg's x, y and z through the demonstration, true, perceived and corrected, in three
 // panels sharing the time axis; contact frames shaded. A standalone SVG document.
 std::string trajectories_svg(const RunResult& run, const std::string& title);
