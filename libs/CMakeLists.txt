@@ -1,5 +1,6 @@
 add_subdirectory(qos)
 add_subdirectory(contact)
+add_subdirectory(robot)
 add_subdirectory(mesh)
 add_subdirectory(mcap)
 add_subdirectory(dyntype)

@@ -1,0 +1,125 @@
+#include "arm_node.hpp"
+
+#include <cmath>
+
+#include "mitori/idl/geometry.hpp"
+
+namespace mitori::arm {
+
+namespace {
+
+Mode from_idl(mitori_control_ArmMode m) {
+  switch (m) {
+    case mitori_control_ARM_HOLD: return Mode::kHold;
+    case mitori_control_ARM_JOINT_POSITION: return Mode::kJointPosition;
+    case mitori_control_ARM_CARTESIAN_POSE: return Mode::kCartesianPose;
+  }
+  return Mode::kUnknown;  // a value no enumerator has, from a foreign writer
+}
+
+mitori_control_ArmMode to_idl(Mode m) {
+  switch (m) {
+    case Mode::kJointPosition: return mitori_control_ARM_JOINT_POSITION;
+    case Mode::kCartesianPose: return mitori_control_ARM_CARTESIAN_POSE;
+    default: return mitori_control_ARM_HOLD;
+  }
+}
+
+Setpoint from_idl(const mitori_control_ArmSetpoint& s) {
+  Setpoint out;
+  out.seq = s.stamp.seq;
+  out.stamp_ns = s.stamp.stamp_ns;
+  out.valid_until_ns = s.valid_until_ns;
+  out.mode = from_idl(s.mode);
+  for (int i = 0; i < robot::kJoints; ++i) out.q_rad[i] = s.joint_position_rad[i];
+  out.base_p_tcp_m = idl::from_idl(s.base_T_tcp.position_m);
+  const auto& q = s.base_T_tcp.orientation;
+  out.base_q_tcp_wxyz = Eigen::Vector4d(q.w, q.x, q.y, q.z);
+  return out;
+}
+
+}  // namespace
+
+ArmConfig ArmConfig::from(runtime::ConfigMap& m) {
+  ArmConfig c;
+  c.arm_id = static_cast<uint32_t>(m.integer("arm_id", c.arm_id, 0, 15));
+  c.driver = m.text("driver", c.driver, 32);
+  c.tool_length_m = m.number("tool_length_m", c.tool_length_m, 0.0, 0.5);
+  const double period_ms = m.number("period_ms", 2.0, 0.5, 20.0);
+  c.timing.period_ns = static_cast<int64_t>(std::llround(period_ms * 1e6));
+  c.timing.hold_after_cycles = static_cast<int>(m.integer("hold_after_cycles", c.timing.hold_after_cycles, 1, 100));
+  c.timing.max_age_cycles = static_cast<int>(m.integer("max_age_cycles", c.timing.max_age_cycles, 1, 100));
+  if (c.driver != "simulated")
+    throw runtime::ConfigError(m.source() + ": field 'driver', value '" + c.driver + "': only 'simulated' is built");
+  return c;
+}
+
+ArmNode::ArmNode(ArmConfig config)
+    : config_(std::move(config)), controller_(robot::ArmModel::pa10(config_.tool_length_m), config_.timing) {
+  robot::JointMotion initial;
+  initial.q_rad = controller_.model().preferred_rad;
+  driver_ = make_arm_driver(config_.driver, initial);
+  state_.arm_id = config_.arm_id;
+}
+
+void ArmNode::configure(runtime::Context& ctx) {
+  log_ = &ctx.log;
+  setpoints_.emplace(ctx.participant, "arm_setpoint");
+  states_.emplace(ctx.participant, "arm_state");
+  ctx.log.info("{} arm, {} driver, {:.1f} ms cycle, holds after {} cycles without a valid setpoint, rejects "
+               "setpoints older than {} cycles",
+               controller_.model().name, driver_->describe(), static_cast<double>(config_.timing.period_ns) * 1e-6,
+               config_.timing.hold_after_cycles, config_.timing.max_age_cycles);
+}
+
+void ArmNode::activate() { controller_.start(driver_->read()); }
+
+std::chrono::nanoseconds ArmNode::tick_period() const { return std::chrono::nanoseconds(config_.timing.period_ns); }
+
+void ArmNode::report_rejection(const std::string& why, robot::Rejection r) {
+  const std::string line = std::string(robot::to_string(r)) + ": " + why;
+  if (!rejections_.note(line, runtime::RejectionLog::Clock::now())) return;
+  log_->warn("rejected setpoint: {} ({} rejected, {} more like it since the last report)", line, rejections_.count(),
+             rejections_.unlogged());
+}
+
+void ArmNode::tick(std::chrono::steady_clock::time_point) {
+  mesh::SampleInfo info{};
+  const bool got = setpoints_->take_latest_into(received_, info);
+  Setpoint setpoint;
+  if (got) setpoint = from_idl(received_);
+  const int64_t now_ns = dds_time();
+  const CycleResult r = controller_.cycle(got ? &setpoint : nullptr, now_ns, why_);
+  if (r.rejection != robot::Rejection::kNone) report_rejection(why_, r.rejection);
+  driver_->write(r.command);
+  const robot::JointMotion measured = driver_->read();
+  ++cycles_;
+  if (r.flags & kFlagHolding) ++held_cycles_;
+
+  state_.stamp.stamp_ns = now_ns;
+  ++state_.stamp.seq;
+  state_.mode = to_idl(r.mode);
+  for (int i = 0; i < robot::kJoints; ++i) {
+    state_.joint_position_rad[i] = measured.q_rad[i];
+    state_.joint_velocity_rad_s[i] = measured.v_rad_s[i];
+  }
+  state_.base_T_tcp = idl::to_idl(robot::forward(controller_.model(), measured.q_rad));
+  state_.limit_flags = r.flags;
+  state_.last_setpoint_seq = controller_.following_seq();
+  state_.setpoints_rejected = controller_.guard().rejected();
+  state_.last_rejection = static_cast<mitori_control_SetpointRejection>(controller_.guard().last_rejection());
+  if (auto st = states_->write(state_); !st && write_failures_++ == 0)
+    log_->warn("arm state write failed: {}", st.message());
+}
+
+runtime::ServiceHealth ArmNode::health() const {
+  const auto& g = controller_.guard();
+  std::string detail = std::to_string(cycles_) + " cycles, " + std::to_string(held_cycles_) + " holding; " +
+                       (g.holding() ? "holding (no valid setpoint)" : "following setpoint " +
+                                                                          std::to_string(controller_.following_seq())) +
+                       "; rejected: " + g.summary();
+  if (!rejections_.last().empty()) detail += "; last: " + rejections_.last();
+  return {write_failures_ > 0, detail};
+}
+
+}  // namespace mitori::arm

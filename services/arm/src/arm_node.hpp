@@ -1,0 +1,60 @@
+// The arm service (thesis: the PA10 component server): a fixed-rate loop on the runner's tick
+// (2 ms as the PA10, 1 ms allowed) that takes the newest setpoint of the one commander that
+// owns the arm (arm_setpoint has exclusive ownership), runs the ArmController's safety checks
+// and step, drives the joints through the configured driver and publishes arm_state every cycle.
+// Real-time loop: no allocation in a cycle with a good setpoint; the state sample is kept.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "mitori/arm/arm_controller.hpp"
+#include "mitori/arm/arm_driver.hpp"
+#include "mitori/idl/control.h"
+#include "mitori/mesh/reader.hpp"
+#include "mitori/mesh/writer.hpp"
+#include "mitori/runtime/config.hpp"
+#include "mitori/runtime/rejection_log.hpp"
+#include "mitori/runtime/service.hpp"
+
+namespace mitori::arm {
+
+struct ArmConfig {
+  uint32_t arm_id = 0;
+  std::string driver = "simulated";
+  double tool_length_m = 0.15;          // flange to the grasp centre of the hand
+  robot::SetpointTiming timing;
+
+  static ArmConfig from(runtime::ConfigMap& map);
+};
+
+class ArmNode final : public runtime::Service {
+ public:
+  explicit ArmNode(ArmConfig config);
+
+  void configure(runtime::Context& ctx) override;
+  void activate() override;
+  void tick(std::chrono::steady_clock::time_point now) override;
+  std::chrono::nanoseconds tick_period() const override;
+  runtime::ServiceHealth health() const override;
+
+ private:
+  void report_rejection(const std::string& why, robot::Rejection r);
+
+  ArmConfig config_;
+  ArmController controller_;
+  std::unique_ptr<ArmDriver> driver_;
+  std::optional<mesh::Reader<mitori_control_ArmSetpoint>> setpoints_;
+  std::optional<mesh::Writer<mitori_control_ArmState>> states_;
+  mitori_control_ArmSetpoint received_{};
+  mitori_control_ArmState state_{};
+  std::string why_;
+  runtime::RejectionLog rejections_;
+  spdlog::logger* log_ = nullptr;
+  uint64_t cycles_ = 0;
+  uint64_t held_cycles_ = 0;
+  uint64_t write_failures_ = 0;
+};
+
+}  // namespace mitori::arm
