@@ -66,6 +66,10 @@ topics:
     type: mitori::sim::WorldTruth
     profile: state_stream
     description: simulation only; the true poses for the simulated sensors and for scoring
+  hand_contact:
+    type: mitori::sim::HandContact
+    profile: control_stream
+    description: simulation only; what the simulated fingertip sensors feel, from the world's physics
   demonstration_events:
     type: mitori::sim::DemonstrationEvent
     profile: command_event

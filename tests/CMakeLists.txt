@@ -151,10 +151,10 @@ mitori_add_test(perception_unit_test LABEL unit
 target_compile_definitions(perception_unit_test PRIVATE MITORI_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 
 mitori_add_test(robot_unit_test LABEL unit
-  SOURCES unit/robot_test.cpp unit/arm_controller_test.cpp
-  LIBS mitori::robot mitori::arm_core)
+  SOURCES unit/robot_test.cpp unit/arm_controller_test.cpp unit/hand_test.cpp
+  LIBS mitori::robot mitori::arm_core mitori::hand_core)
 mitori_add_test(world_unit_test LABEL unit
-  SOURCES unit/world_test.cpp
+  SOURCES unit/world_test.cpp unit/contact_physics_test.cpp
   LIBS mitori::world_core)
 target_compile_definitions(world_unit_test PRIVATE MITORI_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 

@@ -76,13 +76,6 @@ void ArmNode::activate() { controller_.start(driver_->read()); }
 
 std::chrono::nanoseconds ArmNode::tick_period() const { return std::chrono::nanoseconds(config_.timing.period_ns); }
 
-void ArmNode::report_rejection(const std::string& why, robot::Rejection r) {
-  const std::string line = std::string(robot::to_string(r)) + ": " + why;
-  if (!rejections_.note(line, runtime::RejectionLog::Clock::now())) return;
-  log_->warn("rejected setpoint: {} ({} rejected, {} more like it since the last report)", line, rejections_.count(),
-             rejections_.unlogged());
-}
-
 void ArmNode::tick(std::chrono::steady_clock::time_point) {
   mesh::SampleInfo info{};
   const bool got = setpoints_->take_latest_into(received_, info);
@@ -90,7 +83,9 @@ void ArmNode::tick(std::chrono::steady_clock::time_point) {
   if (got) setpoint = from_idl(received_);
   const int64_t now_ns = dds_time();
   const CycleResult r = controller_.cycle(got ? &setpoint : nullptr, now_ns, why_);
-  if (r.rejection != robot::Rejection::kNone) report_rejection(why_, r.rejection);
+  if (r.rejection != robot::Rejection::kNone)
+    rejections_.report(*log_, "setpoint", std::string(robot::to_string(r.rejection)) + ": " + why_,
+                       runtime::RejectionLog::Clock::now());
   driver_->write(r.command);
   const robot::JointMotion measured = driver_->read();
   ++cycles_;

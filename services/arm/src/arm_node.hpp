@@ -40,8 +40,6 @@ class ArmNode final : public runtime::Service {
   runtime::ServiceHealth health() const override;
 
  private:
-  void report_rejection(const std::string& why, robot::Rejection r);
-
   ArmConfig config_;
   ArmController controller_;
   std::unique_ptr<ArmDriver> driver_;

@@ -1,5 +1,7 @@
 #include "mitori/runtime/rejection_log.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <cctype>
 
 namespace mitori::runtime {
@@ -27,6 +29,11 @@ bool RejectionLog::note(const std::string& why, Clock::time_point now) {
   k.unlogged = 0;
   k.last_logged = now;
   return true;
+}
+
+void RejectionLog::report(spdlog::logger& log, const char* what, const std::string& why, Clock::time_point now) {
+  if (!note(why, now)) return;
+  log.warn("rejected {}: {} ({} rejected, {} more like it since the last report)", what, why, count_, unlogged_);
 }
 
 }  // namespace mitori::runtime

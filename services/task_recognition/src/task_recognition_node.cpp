@@ -101,9 +101,7 @@ bool TaskRecognitionNode::ensure_models() {
 size_t TaskRecognitionNode::state_count() const { return recognition_ ? recognition_->recognizer.states().size() : 0; }
 
 void TaskRecognitionNode::reject(const std::string& why) {
-  if (!rejections_.note(why, Clock::now())) return;
-  log_->warn("rejected object pose: {} ({} rejected, {} more like it since the last report)", why, rejections_.count(),
-             rejections_.unlogged());
+  rejections_.report(*log_, "object pose", why, Clock::now());
 }
 
 void TaskRecognitionNode::on_pose(const mitori_perception_ObjectPose& p) {

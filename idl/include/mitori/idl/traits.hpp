@@ -47,6 +47,7 @@ MITORI_TOPIC_TYPE(mitori_playback_PlaybackControl);
 MITORI_TOPIC_TYPE(mitori_playback_PlaybackAck);
 MITORI_TOPIC_TYPE(mitori_sim_WorldTruth);
 MITORI_TOPIC_TYPE(mitori_sim_DemonstrationEvent);
+MITORI_TOPIC_TYPE(mitori_sim_HandContact);
 
 #undef MITORI_TOPIC_TYPE
 
@@ -63,7 +64,7 @@ inline constexpr const dds_topic_descriptor_t* kAllTopicDescriptors[] = {
     &mitori_system_Health_desc,         &mitori_system_StreamStats_desc,
     &mitori_bench_Payload_desc,         &mitori_playback_PlaybackControl_desc,
     &mitori_playback_PlaybackAck_desc,  &mitori_sim_WorldTruth_desc,
-    &mitori_sim_DemonstrationEvent_desc,
+    &mitori_sim_DemonstrationEvent_desc, &mitori_sim_HandContact_desc,
 };
 
 inline const dds_topic_descriptor_t* find_descriptor(std::string_view type_name) {

@@ -25,6 +25,16 @@ struct LimitedStep {
   uint32_t limited = 0;  // LimitBits
 };
 
+struct JointRange {
+  double lower_rad, upper_rad, velocity_rad_s, acceleration_rad_s2;
+};
+struct SingleJointStep {
+  double q_rad = 0, v_rad_s = 0;
+  uint32_t limited = 0;  // LimitBits
+};
+// One joint's step toward `target_rad`, as step_toward below (the hand's fingers use it too).
+SingleJointStep step_joint(const JointRange& range, double q_rad, double v_rad_s, double target_rad, double dt_s);
+
 // Moves each joint toward `target_rad` over `dt_s`: exactly there when the limits allow it,
 // otherwise as fast as its velocity limit allows while it can still stop at the target with its
 // acceleration limit, its velocity changing by at most that limit; never past a position limit.

@@ -9,6 +9,10 @@
 #include <map>
 #include <string>
 
+namespace spdlog {
+class logger;
+}
+
 namespace mitori::runtime {
 
 class RejectionLog {
@@ -19,6 +23,9 @@ class RejectionLog {
   // Counts one rejection; true when this one should be logged. `unlogged()` then says how
   // many of its kind were not, since the last line about that kind.
   bool note(const std::string& why, Clock::time_point now);
+  // note(), and when it says so a warning: "rejected <what>: <why> (N rejected, M more like it
+  // since the last report)".
+  void report(spdlog::logger& log, const char* what, const std::string& why, Clock::time_point now);
   uint64_t count() const { return count_; }  // every rejection noted, logged or not
   const std::string& last() const { return last_; }  // the reason of the latest one
   uint64_t unlogged() const { return unlogged_; }

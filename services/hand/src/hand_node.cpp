@@ -1,0 +1,143 @@
+#include "hand_node.hpp"
+
+#include <cmath>
+
+#include "mitori/idl/geometry.hpp"
+
+namespace mitori::hand {
+
+namespace {
+
+Mode from_idl(mitori_control_HandMode m) {
+  switch (m) {
+    case mitori_control_HAND_HOLD: return Mode::kHold;
+    case mitori_control_HAND_POSITION: return Mode::kPosition;
+    case mitori_control_HAND_GRASP: return Mode::kGrasp;
+    case mitori_control_HAND_RELEASE: return Mode::kRelease;
+  }
+  return Mode::kUnknown;
+}
+
+mitori_control_HandMode to_idl(Mode m) {
+  switch (m) {
+    case Mode::kPosition: return mitori_control_HAND_POSITION;
+    case Mode::kGrasp: return mitori_control_HAND_GRASP;
+    case Mode::kRelease: return mitori_control_HAND_RELEASE;
+    default: return mitori_control_HAND_HOLD;
+  }
+}
+
+Setpoint from_idl(const mitori_control_HandSetpoint& s) {
+  Setpoint out;
+  out.seq = s.stamp.seq;
+  out.stamp_ns = s.stamp.stamp_ns;
+  out.valid_until_ns = s.valid_until_ns;
+  out.mode = from_idl(s.mode);
+  out.finger_count = s.finger_count;
+  for (size_t i = 0; i < kMaxFingers; ++i)
+    for (size_t j = 0; j < robot::kFingerJoints; ++j) out.q_rad[i][j] = s.fingers[i].joint_position_rad[j];
+  out.grasp_force_n = s.grasp_force_n;
+  return out;
+}
+
+}  // namespace
+
+HandConfig HandConfig::from(runtime::ConfigMap& m) {
+  HandConfig c;
+  c.hand_id = static_cast<uint32_t>(m.integer("hand_id", c.hand_id, 0, 1));
+  c.driver = m.text("driver", c.driver, 32);
+  const double period_ms = m.number("period_ms", 2.0, 0.5, 20.0);
+  c.timing.period_ns = static_cast<int64_t>(std::llround(period_ms * 1e6));
+  c.timing.hold_after_cycles = static_cast<int>(m.integer("hold_after_cycles", c.timing.hold_after_cycles, 1, 100));
+  c.timing.max_age_cycles = static_cast<int>(m.integer("max_age_cycles", c.timing.max_age_cycles, 1, 100));
+  if (c.driver != "simulated")
+    throw runtime::ConfigError(m.source() + ": field 'driver', value '" + c.driver + "': only 'simulated' is built");
+  return c;
+}
+
+HandNode::HandNode(HandConfig config)
+    : config_(std::move(config)),
+      controller_(config_.hand_id == 0 ? robot::HandModel::right() : robot::HandModel::left(), config_.timing) {
+  FingerArray open{};
+  for (size_t i = 0; i < controller_.fingers(); ++i) open[i] = controller_.model().open_rad;
+  driver_ = std::make_unique<SimulatedHandDriver>(open);
+  state_.hand_id = config_.hand_id;
+  state_.finger_count = static_cast<uint8_t>(controller_.fingers());
+  touch_sample_.hand_id = config_.hand_id;
+}
+
+void HandNode::configure(runtime::Context& ctx) {
+  log_ = &ctx.log;
+  setpoints_.emplace(ctx.participant, "hand_setpoint");
+  touch_.emplace(ctx.participant, "hand_contact");
+  states_.emplace(ctx.participant, "hand_state");
+  ctx.log.info("{} hand (id {}), {} driver, {:.1f} ms cycle, holds after {} cycles without a valid setpoint",
+               controller_.model().name, config_.hand_id, driver_->describe(),
+               static_cast<double>(config_.timing.period_ns) * 1e-6, config_.timing.hold_after_cycles);
+}
+
+void HandNode::activate() { controller_.start(driver_->read().q_rad); }
+
+std::chrono::nanoseconds HandNode::tick_period() const { return std::chrono::nanoseconds(config_.timing.period_ns); }
+
+void HandNode::take_touch() {
+  mesh::SampleInfo info{};
+  // Keyed by hand: only this hand's fingertips.
+  if (!touch_->take_latest_into(touch_sample_, info, &touch_sample_)) return;
+  std::array<robot::Wrench, kMaxFingers> wrenches{};
+  std::array<bool, kMaxFingers> touching{};
+  for (size_t i = 0; i < controller_.fingers() && i < touch_sample_.finger_count; ++i) {
+    const auto& w = touch_sample_.fingertip_wrench[i];
+    wrenches[i] << w.force_n.x, w.force_n.y, w.force_n.z, w.torque_nm.x, w.torque_nm.y, w.torque_nm.z;
+    if (!wrenches[i].allFinite()) wrenches[i].setZero();  // a broken simulation must not reach the executor
+    touching[i] = touch_sample_.in_contact[i];
+  }
+  driver_->feel(wrenches, touching);
+}
+
+void HandNode::tick(std::chrono::steady_clock::time_point) {
+  take_touch();
+  mesh::SampleInfo info{};
+  received_.hand_id = config_.hand_id;
+  const bool got = setpoints_->take_latest_into(received_, info, &received_);
+  Setpoint setpoint;
+  if (got) setpoint = from_idl(received_);
+  const int64_t now_ns = dds_time();
+  const HandReading before = driver_->read();
+  const CycleResult r = controller_.cycle(got ? &setpoint : nullptr, now_ns, before.in_contact, why_);
+  if (r.rejection != robot::Rejection::kNone)
+    rejections_.report(*log_, "setpoint", std::string(robot::to_string(r.rejection)) + ": " + why_,
+                       runtime::RejectionLog::Clock::now());
+  driver_->write({r.command, r.mode, r.grasp_force_n});
+  const HandReading now = driver_->read();
+  ++cycles_;
+
+  state_.stamp.stamp_ns = now_ns;
+  ++state_.stamp.seq;
+  state_.mode = to_idl(r.mode);
+  for (size_t i = 0; i < controller_.fingers(); ++i) {
+    auto& f = state_.fingers[i];
+    for (size_t j = 0; j < robot::kFingerJoints; ++j) f.joint_position_rad[j] = now.q_rad[i][j];
+    const auto& w = now.fingertip_wrench[i];
+    f.fingertip_wrench = {{w[0], w[1], w[2]}, {w[3], w[4], w[5]}};
+    f.in_contact = now.in_contact[i];
+  }
+  state_.limit_flags = r.flags;
+  state_.last_setpoint_seq = controller_.following_seq();
+  state_.setpoints_rejected = controller_.guard().rejected();
+  state_.last_rejection = static_cast<mitori_control_SetpointRejection>(controller_.guard().last_rejection());
+  if (auto st = states_->write(state_); !st && write_failures_++ == 0)
+    log_->warn("hand state write failed: {}", st.message());
+}
+
+runtime::ServiceHealth HandNode::health() const {
+  const auto& g = controller_.guard();
+  std::string detail = std::to_string(cycles_) + " cycles; " +
+                       (g.holding() ? std::string("holding (no valid setpoint)")
+                                    : "following setpoint " + std::to_string(controller_.following_seq())) +
+                       "; rejected: " + g.summary();
+  if (!rejections_.last().empty()) detail += "; last: " + rejections_.last();
+  return {write_failures_ > 0, detail};
+}
+
+}  // namespace mitori::hand
