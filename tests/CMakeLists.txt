@@ -158,6 +158,17 @@ mitori_add_test(world_unit_test LABEL unit
   LIBS mitori::world_core)
 target_compile_definitions(world_unit_test PRIVATE MITORI_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 
+# The arm's safety as processes: a killed commander, bad setpoint streams, exclusive ownership.
+add_executable(mitori-test-arm-commander support/arm_commander.cpp)
+target_link_libraries(mitori-test-arm-commander PRIVATE mitori::mesh mitori::robot)
+mitori_target_defaults(mitori-test-arm-commander)
+mitori_add_test(arm_faults_system_test LABEL system TIMEOUT 120
+  SOURCES system/arm_faults_test.cpp
+  LIBS mitori::mesh mitori::robot)
+target_compile_definitions(arm_faults_system_test PRIVATE MITORI_ARM_BIN="$<TARGET_FILE:mitori-arm>"
+  MITORI_ARM_COMMANDER_BIN="$<TARGET_FILE:mitori-test-arm-commander>")
+add_dependencies(arm_faults_system_test mitori-arm mitori-test-arm-commander)
+
 # The observation services as processes (world, depth camera, perception, task recognition).
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 mitori_add_test(observation_system_test LABEL system TIMEOUT 180
