@@ -168,6 +168,9 @@ class Reader {
       const dds_return_t n =
           key != nullptr ? dds_take_instance(reader_.get(), ptrs.data(), infos.data(), buf.size(), cap, instance)
                          : dds_take(reader_.get(), ptrs.data(), infos.data(), buf.size(), cap);
+      // An instance handle Cyclone knows in the process but not (or no longer) in this reader,
+      // e.g. the key only ever seen by another entity: nothing to take.
+      if (n == DDS_RETCODE_PRECONDITION_NOT_MET && key != nullptr) break;
       if (n < 0) throw DdsError(key != nullptr ? "dds_take_instance" : "dds_take", n);
       if (n == 0) break;
       for (int32_t i = 0; i < n; ++i) {
