@@ -1,0 +1,113 @@
+#include "mitori/executor/skill_runner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+namespace mitori::executor {
+
+std::string RunnerOptions::problem() const {
+  if (!(period_s > 0 && period_s <= 0.1)) return "period_s must be in (0, 0.1]";
+  if (!(force_gain_m_per_n > 0) || !(torque_gain_rad_per_nm > 0)) return "gains must be positive";
+  if (!(max_step_m > 0) || !(max_turn_rad > 0)) return "step limits must be positive";
+  if (!(max_force_n > 0)) return "max_force_n must be positive";
+  if (confirm_cycles < 1) return "confirm_cycles must be at least 1";
+  return {};
+}
+
+SkillRunner::SkillRunner(planner::SkillCommand command, RunnerOptions options)
+    : command_(std::move(command)), options_(options) {
+  if (const auto p = options_.problem(); !p.empty()) throw std::invalid_argument("skill runner: " + p);
+}
+
+void SkillRunner::start(const Measurement& m) { setpoint_ = m.task_T_tcp; }
+
+bool SkillRunner::confirmed(bool condition, int& counter) const {
+  counter = condition ? counter + 1 : 0;
+  return counter >= options_.confirm_cycles;
+}
+
+Outcome SkillRunner::fail(std::string why) {
+  reason_ = std::move(why);
+  return Outcome::kFailed;
+}
+
+CycleOutput SkillRunner::cycle(const Measurement& m) {
+  CycleOutput out;
+  ++cycles_;
+  const auto& axes = command_.axes;
+  const Vector6& f = m.contact_wrench;
+  const double force = f.tail<3>().norm();
+  peak_force_n_ = std::max(peak_force_n_, force);
+  char buf[160];
+
+  // ---- end conditions and errors, on what the sensors say now ----
+  if (confirmed(force > options_.max_force_n, over_count_)) {
+    std::snprintf(buf, sizeof buf, "contact force %.1f N above the %.1f N limit", force, options_.max_force_n);
+    out.outcome = fail(buf);
+  }
+  const double counter_force = -f.tail<3>().dot(command_.direction);
+  // The pressed axes: force-controlled translation with a desired force.
+  double pressed = 0, wanted = 0;
+  for (int k = 3; k < 6; ++k) {
+    const double d = axes.desired_wrench[static_cast<size_t>(k)];
+    if (!axes.force_controlled[static_cast<size_t>(k)] || d == 0.0) continue;
+    pressed += f[k] * (d > 0 ? 1.0 : -1.0);
+    wanted += std::abs(d);
+  }
+  if (wanted > 0 && pressed >= options_.lost_fraction * wanted) pressed_established_ = true;
+  if (out.outcome == Outcome::kRunning) {
+    if (command_.end_force_n > 0 && confirmed(counter_force >= command_.end_force_n, end_count_)) {
+      std::snprintf(buf, sizeof buf, "counter-force %.1f N after %.1f mm", counter_force, travelled_m_ * 1e3);
+      reason_ = buf;
+      out.outcome = Outcome::kSucceeded;
+    } else if (command_.end_drag_n > 0 && pressed_established_ && confirmed(pressed < command_.end_drag_n, end_count_)) {
+      std::snprintf(buf, sizeof buf, "normal drag %.1f N after %.1f mm", pressed, travelled_m_ * 1e3);
+      reason_ = buf;
+      out.outcome = Outcome::kSucceeded;
+    } else if (command_.end_force_n == 0 && command_.end_drag_n == 0 &&
+               confirmed(force < options_.detach_force_n, end_count_)) {
+      std::snprintf(buf, sizeof buf, "contact left after %.1f mm", travelled_m_ * 1e3);
+      reason_ = buf;
+      out.outcome = Outcome::kSucceeded;
+    } else if (command_.end_drag_n == 0 && wanted > 0 && pressed_established_ &&
+               confirmed(pressed < options_.lost_fraction * wanted, lost_count_)) {
+      std::snprintf(buf, sizeof buf, "pressed contact lost: %.1f N where %.1f N is pressed", pressed, wanted);
+      out.outcome = fail(buf);
+    } else if (command_.end_drag_n > 0 && confirmed(counter_force > 2 * command_.end_drag_n + 2.0, against_count_)) {
+      std::snprintf(buf, sizeof buf, "unexpected contact: %.1f N against the slide after %.1f mm", counter_force,
+                    travelled_m_ * 1e3);
+      out.outcome = fail(buf);
+    } else if (elapsed_s() > command_.timeout_s) {
+      std::snprintf(buf, sizeof buf, "timeout after %.1f s, %.1f mm along the direction", elapsed_s(),
+                    travelled_m_ * 1e3);
+      out.outcome = fail(buf);
+    }
+  }
+  if (out.outcome != Outcome::kRunning) {
+    out.task_T_tcp_setpoint = setpoint_;
+    out.travelled_m = travelled_m_;
+    return out;
+  }
+
+  // ---- eq. 5.2: the ideal step on position axes, K (f - f_d) on force axes ----
+  const double ideal = command_.speed_m_s * options_.period_s;
+  Eigen::Vector3d dp, dr;
+  for (int k = 0; k < 3; ++k) {
+    const auto r = static_cast<size_t>(k), t = static_cast<size_t>(k + 3);
+    dp[k] = axes.force_controlled[t] ? options_.force_gain_m_per_n * (f[k + 3] - axes.desired_wrench[t])
+                                     : command_.direction[k] * ideal;
+    dr[k] = axes.force_controlled[r] ? options_.torque_gain_rad_per_nm * (f[k] - axes.desired_wrench[r]) : 0.0;
+  }
+  if (dp.norm() > options_.max_step_m) dp *= options_.max_step_m / dp.norm();
+  if (dr.norm() > options_.max_turn_rad) dr *= options_.max_turn_rad / dr.norm();
+  travelled_m_ += ideal;
+  setpoint_.translation() += dp;
+  if (dr.norm() > 0) setpoint_.linear() = Eigen::AngleAxisd(dr.norm(), dr.normalized()).toRotationMatrix() * setpoint_.linear();
+  out.task_T_tcp_setpoint = setpoint_;
+  out.travelled_m = travelled_m_;
+  return out;
+}
+
+}  // namespace mitori::executor

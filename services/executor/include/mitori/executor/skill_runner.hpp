@@ -1,0 +1,86 @@
+// The skill executor's core (thesis 5.1-5.7): one sub-skill run as the hybrid force/position
+// loop of eq. 5.2, once per arm cycle,
+//     pr_{t+1} = pr_t + (pi_{t+1} - pi_t) + K (f - f_d),
+// with the ideal trajectory pi a line along the command's direction at its speed on the
+// position-controlled axes and the force term on the force-controlled ones (the selection is the
+// planner's). f is the wrench the environment exerts on the grasped object, measured through
+// the fingertip sensors: when it falls short of f_d on a pressed axis the hand moves in, when it
+// exceeds it the hand gives way; the fingers' low stiffness is the spring between (5.1).
+// It ends the sub-skill by its condition (5.5 counter-force, 5.6 normal drag, or the contact
+// gone for a detach) and fails it on the errors of 5.7 it can see by force: a pressed contact
+// lost, an unexpected counter-force against a slide, a force above the safety limit, a timeout.
+// Pure: Eigen only; no clock (the period is given), no allocation in a cycle that goes on.
+//
+// Frames: the task frame is the environment object's (the plan's); poses are of the tool centre
+// point (the grasp centre); torques are about it. Axis order: rotation x, y, z, translation x,
+// y, z (the plan's).
+#pragma once
+
+#include <Eigen/Geometry>
+
+#include <string>
+
+#include "mitori/planner/plan.hpp"
+
+namespace mitori::executor {
+
+using Vector6 = Eigen::Matrix<double, 6, 1>;  // torque (or rotation) x, y, z, then force (or translation)
+
+struct RunnerOptions {
+  double period_s = 0.002;
+  // K of eq. 5.2 per cycle: a fraction of the inverse grasp stiffness, so the force error
+  // closes over a few cycles without ringing (3000 N/m, 3 N m/rad fingers: 0.3 / k).
+  double force_gain_m_per_n = 1e-4;
+  double torque_gain_rad_per_nm = 0.1;
+  double max_step_m = 0.0005;          // per cycle, whatever the force error says
+  double max_turn_rad = 0.005;
+  double max_force_n = 60.0;           // above it the sub-skill fails and the hand stops
+  double lost_fraction = 0.2;          // a pressed contact below this share of its force is lost
+  int confirm_cycles = 5;              // an end or an error must hold this long (sensor noise)
+  double detach_force_n = 0.5;         // below it, a detach has left its contact
+
+  std::string problem() const;
+};
+
+struct Measurement {
+  Eigen::Isometry3d task_T_tcp = Eigen::Isometry3d::Identity();
+  Vector6 contact_wrench = Vector6::Zero();  // task frame, torque about the tcp
+};
+
+enum class Outcome { kRunning, kSucceeded, kFailed };
+
+struct CycleOutput {
+  Eigen::Isometry3d task_T_tcp_setpoint = Eigen::Isometry3d::Identity();
+  Outcome outcome = Outcome::kRunning;
+  double travelled_m = 0;              // along the direction, by the ideal trajectory
+};
+
+class SkillRunner {
+ public:
+  SkillRunner(planner::SkillCommand command, RunnerOptions options);
+
+  // The ideal trajectory starts where the hand is.
+  void start(const Measurement& m);
+  CycleOutput cycle(const Measurement& m);
+
+  const std::string& reason() const { return reason_; }  // why it failed, or how it ended
+  const planner::SkillCommand& command() const { return command_; }
+  double elapsed_s() const { return static_cast<double>(cycles_) * options_.period_s; }
+  double peak_force_n() const { return peak_force_n_; }
+
+ private:
+  bool confirmed(bool condition, int& counter) const;
+  Outcome fail(std::string why);
+
+  planner::SkillCommand command_;
+  RunnerOptions options_;
+  Eigen::Isometry3d setpoint_ = Eigen::Isometry3d::Identity();
+  double travelled_m_ = 0;
+  long cycles_ = 0;
+  bool pressed_established_ = false;
+  int end_count_ = 0, lost_count_ = 0, against_count_ = 0, over_count_ = 0;
+  double peak_force_n_ = 0;
+  std::string reason_;
+};
+
+}  // namespace mitori::executor

@@ -1,0 +1,137 @@
+#include "mitori/planner/plan.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include "mitori/contact/motion_dofs.hpp"
+
+namespace mitori::planner {
+
+namespace {
+
+// Allowed motion u for row a: a . u >= 0. Below this a component counts as zero.
+constexpr double kEps = 1e-6;
+
+AxisKind classify(const std::vector<Eigen::Vector3d>& rows, const Eigen::Vector3d& axis) {
+  bool involved = false, plus = true, minus = true;
+  for (const auto& a : rows) {
+    const double c = a.dot(axis) / std::max(a.norm(), 1e-12);
+    if (std::abs(c) > kEps) involved = true;
+    if (c < -kEps) plus = false;
+    if (c > kEps) minus = false;
+  }
+  if (!involved) return AxisKind::kMaintaining;
+  if (plus) return AxisKind::kDetachingPlus;
+  if (minus) return AxisKind::kDetachingMinus;
+  return AxisKind::kConstraining;
+}
+
+bool is_translation(contact::SubSkill k) {
+  using contact::SubSkill;
+  return k == SubSkill::kMakeContactTranslation || k == SubSkill::kSlideTranslation || k == SubSkill::kDetach ||
+         k == SubSkill::kSingularMaintainingToConstraining || k == SubSkill::kSingularDetachingToConstraining ||
+         k == SubSkill::kSingularMaintainingToDetaching;
+}
+
+}  // namespace
+
+AxisSelection select_axes(const contact::ContactRelation& state, double press_force_n) {
+  std::vector<Eigen::Vector3d> translation, rotation;
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const auto& c : state.contacts) centroid += c.element.point;
+  if (!state.contacts.empty()) centroid /= static_cast<double>(state.contacts.size());
+  for (const auto& c : state.contacts) {
+    const Eigen::Matrix<double, 1, 6> row = contact::twist_row(c.element);
+    const Eigen::Vector3d n = row.tail<3>().transpose();
+    translation.push_back(n);
+    // The rotation row about the centroid: (p - c) x n = p x n - c x n.
+    rotation.push_back(row.head<3>().transpose() - centroid.cross(n));
+  }
+  AxisSelection s;
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::Vector3d axis = Eigen::Vector3d::Unit(k);
+    const AxisKind r = classify(rotation, axis);
+    const AxisKind t = classify(translation, axis);
+    const auto ri = static_cast<size_t>(k), ti = static_cast<size_t>(k + 3);
+    s.kinds[ri] = r;
+    s.kinds[ti] = t;
+    s.force_controlled[ri] = r != AxisKind::kMaintaining;
+    s.force_controlled[ti] = t != AxisKind::kMaintaining;
+    s.desired_wrench[ri] = 0.0;
+    s.desired_wrench[ti] = t == AxisKind::kDetachingPlus ? press_force_n
+                           : t == AxisKind::kDetachingMinus ? -press_force_n
+                                                            : 0.0;
+  }
+  return s;
+}
+
+std::string PlannerOptions::problem() const {
+  if (!(press_force_n > 0 && press_force_n < 100)) return "press_force_n must be in (0, 100)";
+  if (!(speed_m_s > 0 && speed_m_s <= 0.1)) return "speed_m_s must be in (0, 0.1]";
+  if (!(end_force_n > 0 && end_force_n < 100)) return "end_force_n must be in (0, 100)";
+  if (!(end_drag_fraction > 0 && end_drag_fraction < 1)) return "end_drag_fraction must be in (0, 1)";
+  if (!(timeout_s > 0)) return "timeout_s must be positive";
+  return {};
+}
+
+Plan plan_task(const std::vector<contact::ContactRelation>& states, const std::vector<TaskTransition>& transitions,
+               const PlannerOptions& o) {
+  if (const auto p = o.problem(); !p.empty()) throw std::invalid_argument("planner options: " + p);
+  Plan plan;
+  for (size_t i = 0; i < transitions.size(); ++i) {
+    const TaskTransition& t = transitions[i];
+    const std::string where = "transition " + std::to_string(i) + " (" + contact::to_string(t.kind) + ")";
+    if (t.from_state >= states.size() || t.to_state >= states.size())
+      throw std::invalid_argument(where + ": state index out of range");
+    if (!is_translation(t.kind)) throw std::invalid_argument(where + ": rotation sub-skills are not executed yet");
+    if (!(std::abs(t.direction.norm() - 1.0) < 1e-6)) throw std::invalid_argument(where + ": no translation direction");
+    SkillCommand c;
+    c.transition_index = i;
+    c.from_state = t.from_state;
+    c.to_state = t.to_state;
+    c.kind = t.kind;
+    c.direction = t.direction;
+    c.rotation_axis = t.rotation_axis;
+    c.axis_point_m = t.axis_point_m;
+    const auto& start = states[t.from_state];
+    c.axes = select_axes(start.singular() ? states[t.to_state] : start, o.press_force_n);
+    // The commanded direction moves by position: it is the motion the sub-skill makes.
+    for (int k = 0; k < 3; ++k)
+      if (std::abs(t.direction[k]) > 0.5) {
+        c.axes.force_controlled[static_cast<size_t>(k + 3)] = false;
+        c.axes.desired_wrench[static_cast<size_t>(k + 3)] = 0.0;
+      }
+    c.speed_m_s = o.speed_m_s;
+    c.timeout_s = o.timeout_s;
+    if (t.kind == contact::SubSkill::kSlideTranslation) c.end_drag_n = o.end_drag_fraction * o.press_force_n;
+    else if (t.kind != contact::SubSkill::kDetach) c.end_force_n = o.end_force_n;
+    plan.steps.push_back(c);
+  }
+  return plan;
+}
+
+std::string describe(const SkillCommand& c) {
+  static const char* kAxis[] = {"x", "y", "z"};
+  std::string s = std::string(contact::to_string(c.kind));
+  char buf[128];
+  std::snprintf(buf, sizeof buf, " along (%.2f, %.2f, %.2f) at %.1f mm/s: T", c.direction.x(), c.direction.y(),
+                c.direction.z(), c.speed_m_s * 1e3);
+  s += buf;
+  for (int part = 1; part >= 0; --part) {
+    if (part == 0) s += " | R";
+    for (int k = 0; k < 3; ++k) {
+      const auto i = static_cast<size_t>(part * 3 + k);
+      if (c.axes.force_controlled[i]) std::snprintf(buf, sizeof buf, " %s F%+.1f", kAxis[k], c.axes.desired_wrench[i]);
+      else std::snprintf(buf, sizeof buf, " %s pos", kAxis[k]);
+      s += buf;
+    }
+  }
+  if (c.end_force_n > 0) std::snprintf(buf, sizeof buf, "; ends at %.1f N counter-force", c.end_force_n);
+  else if (c.end_drag_n > 0) std::snprintf(buf, sizeof buf, "; ends below %.1f N drag", c.end_drag_n);
+  else std::snprintf(buf, sizeof buf, "; ends when the contact is gone");
+  s += buf;
+  return s;
+}
+
+}  // namespace mitori::planner

@@ -1,0 +1,92 @@
+// The planner's core (thesis chapter 5): a task model's transitions turned into sub-skill
+// commands with every parameter the skill executor needs. Pure: Eigen and libs/contact.
+//
+// Frames: everything is in the environment object's frame (the task frame; the task model's
+// contacts and directions are expressed there), and the six axes are the twist's order:
+// rotation about x, y, z, then translation along x, y, z.
+//
+// Position or force per axis (5.2), from the contacts of the state the sub-skill starts in
+// (or, when that state is singular, the state it makes: the thesis leaves motion in singular
+// relations out, and the state it aims at is what guides it): an axis along which the contacts
+// let the object move both ways is maintaining and position-controlled; one along which they
+// let it move one way only is detaching and force-controlled, pressing back against the way it
+// would leave (the environment pushes the object that way with `press_force_n`); one blocked
+// both ways is constraining and force-controlled with zero force. Rotation axes through the
+// contacts' centroid are taken the same way, and every rotation axis that is not maintaining
+// gets zero torque: the object turns to sit flat on what it touches (a type 1 detaching axis of
+// 5.2, and constraining ones; the type 2 case, a positive torque about an edge, is not used).
+#pragma once
+
+#include <Eigen/Core>
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "mitori/contact/detection.hpp"
+#include "mitori/contact/transitions.hpp"
+
+namespace mitori::planner {
+
+using Axes = std::array<bool, 6>;
+using Wrench6 = std::array<double, 6>;
+
+enum class AxisKind { kMaintaining, kDetachingPlus, kDetachingMinus, kConstraining };
+
+struct AxisSelection {
+  std::array<AxisKind, 6> kinds{};
+  Axes force_controlled{};
+  Wrench6 desired_wrench{};  // N on translation axes, N m on rotation axes
+};
+
+// The selection for a state given by its contacts (environment frame).
+AxisSelection select_axes(const contact::ContactRelation& state, double press_force_n);
+
+// One transition of the task model, as the planner needs it.
+struct TaskTransition {
+  size_t from_state = 0;
+  size_t to_state = 0;
+  contact::SubSkill kind = contact::SubSkill::kNone;
+  Eigen::Vector3d direction = Eigen::Vector3d::Zero();  // unit, or zero
+  Eigen::Vector3d rotation_axis = Eigen::Vector3d::Zero();
+  Eigen::Vector3d axis_point_m = Eigen::Vector3d::Zero();
+};
+
+struct PlannerOptions {
+  double press_force_n = 5.0;        // pushed against a detaching direction
+  double speed_m_s = 0.01;           // along the direction, position-controlled
+  double end_force_n = 4.0;          // make-contact ends at this counter-force (5.5)
+  double end_drag_fraction = 0.4;    // a slide ends when the normal drag falls below this share of the press force (5.6)
+  double timeout_s = 20.0;
+
+  std::string problem() const;
+};
+
+struct SkillCommand {
+  size_t transition_index = 0;
+  size_t from_state = 0;
+  size_t to_state = 0;
+  contact::SubSkill kind = contact::SubSkill::kNone;
+  Eigen::Vector3d direction = Eigen::Vector3d::Zero();
+  Eigen::Vector3d rotation_axis = Eigen::Vector3d::Zero();
+  Eigen::Vector3d axis_point_m = Eigen::Vector3d::Zero();
+  AxisSelection axes;
+  double speed_m_s = 0;
+  double end_force_n = 0;            // 0: not this sub-skill's end condition
+  double end_drag_n = 0;             // 0: not this sub-skill's end condition
+  double timeout_s = 0;
+};
+
+struct Plan {
+  std::vector<SkillCommand> steps;
+};
+
+// Throws std::invalid_argument naming the transition that cannot be planned (no direction for
+// a translation sub-skill, a state index out of range, a rotation sub-skill: not executed yet).
+Plan plan_task(const std::vector<contact::ContactRelation>& states, const std::vector<TaskTransition>& transitions,
+               const PlannerOptions& options = {});
+
+// "slide in translation along (-1, 0, 0): T x pos, y pos, z F+5.0 | R x F0, y F0, z pos; ends below 2.0 N drag"
+std::string describe(const SkillCommand& c);
+
+}  // namespace mitori::planner
