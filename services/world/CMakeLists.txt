@@ -2,7 +2,7 @@
 # truth of a person's peg-in-hole demonstration; then its DDS node (src/).
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 mitori_library(mitori_world_core ALIAS mitori::world_core
-  SOURCES core/geometry.cpp core/tremor.cpp core/demonstration.cpp core/truth.cpp
+  SOURCES core/geometry.cpp core/tremor.cpp core/demonstration.cpp core/truth.cpp core/contact_physics.cpp core/peg_contacts.cpp
   PUBLIC mitori::contact Eigen3::Eigen)
 
 # The service around it: plays the demonstration and publishes world_truth.
