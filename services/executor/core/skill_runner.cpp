@@ -9,16 +9,18 @@ namespace mitori::executor {
 
 std::string RunnerOptions::problem() const {
   if (!(period_s > 0 && period_s <= 0.1)) return "period_s must be in (0, 0.1]";
-  if (!(force_gain_m_per_n > 0) || !(torque_gain_rad_per_nm > 0)) return "gains must be positive";
-  if (!(max_step_m > 0) || !(max_turn_rad > 0)) return "step limits must be positive";
+  if (!(force_gain_m_per_n > 0) || !(torque_compliance_rad_per_nm >= 0)) return "gains must be positive";
+  if (!(max_step_m > 0) || !(max_compliance_rad >= 0)) return "step limits must be positive";
   if (!(max_force_n > 0)) return "max_force_n must be positive";
   if (confirm_cycles < 1) return "confirm_cycles must be at least 1";
   return {};
 }
 
-SkillRunner::SkillRunner(planner::SkillCommand command, RunnerOptions options)
+SkillRunner::SkillRunner(planner::SkillCommand command, RunnerOptions options, const Eigen::Isometry3d& tcp_T_object)
     : command_(std::move(command)), options_(options) {
   if (const auto p = options_.problem(); !p.empty()) throw std::invalid_argument("skill runner: " + p);
+  if (command_.target_orientation)
+    target_tcp_rotation_ = command_.target_orientation->toRotationMatrix() * tcp_T_object.linear().transpose();
 }
 
 void SkillRunner::start(const Measurement& m) { setpoint_ = m.task_T_tcp; }
@@ -56,7 +58,11 @@ CycleOutput SkillRunner::cycle(const Measurement& m) {
     pressed += f[k] * (d > 0 ? 1.0 : -1.0);
     wanted += std::abs(d);
   }
-  if (wanted > 0 && pressed >= options_.lost_fraction * wanted) pressed_established_ = true;
+  // The press counts as made once it has held near its force for a while: a slide that starts
+  // with the spring still loaded from the make-contact must not take the first swing for its end.
+  if (wanted > 0 && !pressed_established_ &&
+      confirmed(std::abs(pressed - wanted) <= 0.3 * wanted, settle_count_) && settle_count_ >= 4 * options_.confirm_cycles)
+    pressed_established_ = true;
   if (out.outcome == Outcome::kRunning) {
     if (command_.end_force_n > 0 && confirmed(counter_force >= command_.end_force_n, end_count_)) {
       std::snprintf(buf, sizeof buf, "counter-force %.1f N after %.1f mm", counter_force, travelled_m_ * 1e3);
@@ -64,6 +70,11 @@ CycleOutput SkillRunner::cycle(const Measurement& m) {
       out.outcome = Outcome::kSucceeded;
     } else if (command_.end_drag_n > 0 && pressed_established_ && confirmed(pressed < command_.end_drag_n, end_count_)) {
       std::snprintf(buf, sizeof buf, "normal drag %.1f N after %.1f mm", pressed, travelled_m_ * 1e3);
+      reason_ = buf;
+      out.outcome = Outcome::kSucceeded;
+    } else if (command_.end_drag_n > 0 && pressed_established_ && pressed_in_m_ > options_.slide_drop_m) {
+      std::snprintf(buf, sizeof buf, "the pressed contact gave way %.1f mm after %.1f mm", pressed_in_m_ * 1e3,
+                    travelled_m_ * 1e3);
       reason_ = buf;
       out.outcome = Outcome::kSucceeded;
     } else if (command_.end_force_n == 0 && command_.end_drag_n == 0 &&
@@ -75,7 +86,7 @@ CycleOutput SkillRunner::cycle(const Measurement& m) {
                confirmed(pressed < options_.lost_fraction * wanted, lost_count_)) {
       std::snprintf(buf, sizeof buf, "pressed contact lost: %.1f N where %.1f N is pressed", pressed, wanted);
       out.outcome = fail(buf);
-    } else if (command_.end_drag_n > 0 && confirmed(counter_force > 2 * command_.end_drag_n + 2.0, against_count_)) {
+    } else if (command_.end_drag_n > 0 && confirmed(counter_force > options_.against_slide_n, against_count_)) {
       std::snprintf(buf, sizeof buf, "unexpected contact: %.1f N against the slide after %.1f mm", counter_force,
                     travelled_m_ * 1e3);
       out.outcome = fail(buf);
@@ -93,19 +104,37 @@ CycleOutput SkillRunner::cycle(const Measurement& m) {
 
   // ---- eq. 5.2: the ideal step on position axes, K (f - f_d) on force axes ----
   const double ideal = command_.speed_m_s * options_.period_s;
-  Eigen::Vector3d dp, dr;
+  Eigen::Vector3d dp, compliance;
   for (int k = 0; k < 3; ++k) {
     const auto r = static_cast<size_t>(k), t = static_cast<size_t>(k + 3);
     dp[k] = axes.force_controlled[t] ? options_.force_gain_m_per_n * (f[k + 3] - axes.desired_wrench[t])
                                      : command_.direction[k] * ideal;
-    dr[k] = axes.force_controlled[r] ? options_.torque_gain_rad_per_nm * (f[k] - axes.desired_wrench[r]) : 0.0;
+    compliance[k] = axes.force_controlled[r] ? options_.torque_compliance_rad_per_nm * (f[k] - axes.desired_wrench[r]) : 0.0;
   }
   if (dp.norm() > options_.max_step_m) dp *= options_.max_step_m / dp.norm();
-  if (dr.norm() > options_.max_turn_rad) dr *= options_.max_turn_rad / dr.norm();
+  if (compliance.norm() > options_.max_compliance_rad) compliance *= options_.max_compliance_rad / compliance.norm();
   travelled_m_ += ideal;
   setpoint_.translation() += dp;
-  if (dr.norm() > 0) setpoint_.linear() = Eigen::AngleAxisd(dr.norm(), dr.normalized()).toRotationMatrix() * setpoint_.linear();
+  // Into the contact is against the free direction: the way the desired force is not.
+  if (pressed_established_)
+    for (int k = 3; k < 6; ++k) {
+      const double d = axes.desired_wrench[static_cast<size_t>(k)];
+      if (axes.force_controlled[static_cast<size_t>(k)] && d != 0.0) pressed_in_m_ -= dp[k - 3] * (d > 0 ? 1.0 : -1.0);
+    }
+  // The ideal orientation turns toward the target on the position-controlled rotation axes.
+  if (target_tcp_rotation_) {
+    const Eigen::AngleAxisd to_target(*target_tcp_rotation_ * setpoint_.linear().transpose());
+    const Eigen::Vector3d e = to_target.axis() * to_target.angle();
+    const double most = options_.turn_rate_rad_s * options_.period_s;
+    Eigen::Vector3d dr = Eigen::Vector3d::Zero();
+    for (int k = 0; k < 3; ++k)
+      if (!axes.force_controlled[static_cast<size_t>(k)]) dr[k] = std::clamp(e[k], -most, most);
+    if (dr.norm() > 0) setpoint_.linear() = Eigen::AngleAxisd(dr.norm(), dr.normalized()).toRotationMatrix() * setpoint_.linear();
+  }
   out.task_T_tcp_setpoint = setpoint_;
+  if (compliance.norm() > 0)
+    out.task_T_tcp_setpoint.linear() =
+        Eigen::AngleAxisd(compliance.norm(), compliance.normalized()).toRotationMatrix() * setpoint_.linear();
   out.travelled_m = travelled_m_;
   return out;
 }

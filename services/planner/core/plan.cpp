@@ -84,6 +84,9 @@ Plan plan_task(const std::vector<contact::ContactRelation>& states, const std::v
     const std::string where = "transition " + std::to_string(i) + " (" + contact::to_string(t.kind) + ")";
     if (t.from_state >= states.size() || t.to_state >= states.size())
       throw std::invalid_argument(where + ": state index out of range");
+    // No sub-skill of its own (2.9's rules give none, e.g. out of a singular state on the rim):
+    // the next sub-skill passes through it on its way, guided by that sub-skill's selection.
+    if (t.kind == contact::SubSkill::kNone) continue;
     if (!is_translation(t.kind)) throw std::invalid_argument(where + ": rotation sub-skills are not executed yet");
     if (!(std::abs(t.direction.norm() - 1.0) < 1e-6)) throw std::invalid_argument(where + ": no translation direction");
     SkillCommand c;
@@ -94,6 +97,7 @@ Plan plan_task(const std::vector<contact::ContactRelation>& states, const std::v
     c.direction = t.direction;
     c.rotation_axis = t.rotation_axis;
     c.axis_point_m = t.axis_point_m;
+    c.target_orientation = t.target_orientation;
     const auto& start = states[t.from_state];
     c.axes = select_axes(start.singular() ? states[t.to_state] : start, o.press_force_n);
     // The commanded direction moves by position: it is the motion the sub-skill makes.

@@ -3,7 +3,9 @@
 //     pr_{t+1} = pr_t + (pi_{t+1} - pi_t) + K (f - f_d),
 // with the ideal trajectory pi a line along the command's direction at its speed on the
 // position-controlled axes and the force term on the force-controlled ones (the selection is the
-// planner's). f is the wrench the environment exerts on the grasped object, measured through
+// planner's). On the torque-controlled rotation axes the term is a compliance instead, the hand
+// turned from the ideal orientation in proportion to the torque: friction keeps a torque on a
+// sliding peg, and integrating it as eq. 5.2 does turned the hand, and the peg, without end. f is the wrench the environment exerts on the grasped object, measured through
 // the fingertip sensors: when it falls short of f_d on a pressed axis the hand moves in, when it
 // exceeds it the hand gives way; the fingers' low stiffness is the spring between (5.1).
 // It ends the sub-skill by its condition (5.5 counter-force, 5.6 normal drag, or the contact
@@ -18,6 +20,7 @@
 
 #include <Eigen/Geometry>
 
+#include <optional>
 #include <string>
 
 #include "mitori/planner/plan.hpp"
@@ -29,15 +32,22 @@ using Vector6 = Eigen::Matrix<double, 6, 1>;  // torque (or rotation) x, y, z, t
 struct RunnerOptions {
   double period_s = 0.002;
   // K of eq. 5.2 per cycle: a fraction of the inverse grasp stiffness, so the force error
-  // closes over a few cycles without ringing (3000 N/m, 3 N m/rad fingers: 0.3 / k).
-  double force_gain_m_per_n = 1e-4;
-  double torque_gain_rad_per_nm = 0.1;
-  double max_step_m = 0.0005;          // per cycle, whatever the force error says
-  double max_turn_rad = 0.005;
+  // closes over some ten cycles without ringing (3000 N/m, 3 N m/rad fingers: 0.1 / k).
+  double force_gain_m_per_n = 3e-5;
+  double torque_compliance_rad_per_nm = 0.2;  // the hand's turn per N m on torque-controlled axes
+  double max_compliance_rad = 0.05;
+  double max_step_m = 0.0002;          // per cycle (0.1 m/s), whatever the force error says
+  double turn_rate_rad_s = 0.3;        // toward the command's target orientation, position-controlled axes
   double max_force_n = 60.0;           // above it the sub-skill fails and the hand stops
   double lost_fraction = 0.2;          // a pressed contact below this share of its force is lost
   int confirm_cycles = 5;              // an end or an error must hold this long (sensor noise)
   double detach_force_n = 0.5;         // below it, a detach has left its contact
+  // A slide pushed back harder than this has run into something (friction on the face at the
+  // press force is a third of it; the grasp's spring left loaded by the make-contact adds more).
+  double against_slide_n = 15.0;
+  // A slide also ends when the pressed axis has followed its contact down this far: the press is
+  // held by force control, so the drag of 5.6 does not fall, the hand goes in after it.
+  double slide_drop_m = 0.001;
 
   std::string problem() const;
 };
@@ -57,7 +67,10 @@ struct CycleOutput {
 
 class SkillRunner {
  public:
-  SkillRunner(planner::SkillCommand command, RunnerOptions options);
+  // `tcp_T_object`: where the grasped object is believed to sit in the hand (the command's
+  // target orientation is the object's).
+  SkillRunner(planner::SkillCommand command, RunnerOptions options,
+              const Eigen::Isometry3d& tcp_T_object = Eigen::Isometry3d::Identity());
 
   // The ideal trajectory starts where the hand is.
   void start(const Measurement& m);
@@ -74,11 +87,13 @@ class SkillRunner {
 
   planner::SkillCommand command_;
   RunnerOptions options_;
+  std::optional<Eigen::Matrix3d> target_tcp_rotation_;
   Eigen::Isometry3d setpoint_ = Eigen::Isometry3d::Identity();
   double travelled_m_ = 0;
+  double pressed_in_m_ = 0;  // how far the pressed axes have moved into their contacts
   long cycles_ = 0;
   bool pressed_established_ = false;
-  int end_count_ = 0, lost_count_ = 0, against_count_ = 0, over_count_ = 0;
+  int end_count_ = 0, lost_count_ = 0, against_count_ = 0, over_count_ = 0, settle_count_ = 0;
   double peak_force_n_ = 0;
   std::string reason_;
 };

@@ -17,9 +17,10 @@
 // 5.2, and constraining ones; the type 2 case, a positive torque about an edge, is not used).
 #pragma once
 
-#include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -50,6 +51,10 @@ struct TaskTransition {
   Eigen::Vector3d direction = Eigen::Vector3d::Zero();  // unit, or zero
   Eigen::Vector3d rotation_axis = Eigen::Vector3d::Zero();
   Eigen::Vector3d axis_point_m = Eigen::Vector3d::Zero();
+  // The grasped object's orientation where the state it makes began in the demonstration, when
+  // known: the ideal trajectory turns to it on the position-controlled rotation axes (the
+  // person turned the peg to the hole's orientation while sliding it).
+  std::optional<Eigen::Quaterniond> target_orientation;
 };
 
 struct PlannerOptions {
@@ -70,6 +75,7 @@ struct SkillCommand {
   Eigen::Vector3d direction = Eigen::Vector3d::Zero();
   Eigen::Vector3d rotation_axis = Eigen::Vector3d::Zero();
   Eigen::Vector3d axis_point_m = Eigen::Vector3d::Zero();
+  std::optional<Eigen::Quaterniond> target_orientation;  // of the grasped object, task frame
   AxisSelection axes;
   double speed_m_s = 0;
   double end_force_n = 0;            // 0: not this sub-skill's end condition
@@ -81,7 +87,8 @@ struct Plan {
   std::vector<SkillCommand> steps;
 };
 
-// Throws std::invalid_argument naming the transition that cannot be planned (no direction for
+// A transition without a sub-skill (contact::SubSkill::kNone) gets no command: the next one
+// passes through its state. Throws std::invalid_argument naming the transition that cannot be planned (no direction for
 // a translation sub-skill, a state index out of range, a rotation sub-skill: not executed yet).
 Plan plan_task(const std::vector<contact::ContactRelation>& states, const std::vector<TaskTransition>& transitions,
                const PlannerOptions& options = {});
