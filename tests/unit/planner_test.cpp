@@ -24,6 +24,15 @@ struct Scene {
   }
 };
 
+TaskTransition transition(size_t from, size_t to, contact::SubSkill kind, const V& direction) {
+  TaskTransition t;
+  t.from_state = from;
+  t.to_state = to;
+  t.kind = kind;
+  t.direction = direction;
+  return t;
+}
+
 const Scene& scene() {
   static const Scene s;
   return s;
@@ -62,9 +71,9 @@ TEST(PlanTask, PutDownSlideAndInsertBecomeCommands) {
                                                         scene().at(V(0, 0, 0.04)), scene().at(V(0, 0, 0.02))};
   using contact::SubSkill;
   const std::vector<TaskTransition> transitions = {
-      {0, 1, SubSkill::kMakeContactTranslation, V(0, 0, -1), V::Zero(), V::Zero()},
-      {1, 2, SubSkill::kSlideTranslation, V(-1, 0, 0), V::Zero(), V::Zero()},
-      {2, 3, SubSkill::kMakeContactTranslation, V(0, 0, -1), V::Zero(), V::Zero()}};
+      transition(0, 1, contact::SubSkill::kMakeContactTranslation, V(0, 0, -1)),
+      transition(1, 2, contact::SubSkill::kSlideTranslation, V(-1, 0, 0)),
+      transition(2, 3, contact::SubSkill::kMakeContactTranslation, V(0, 0, -1))};
   const Plan plan = plan_task(states, transitions);
   ASSERT_EQ(plan.steps.size(), 3u);
   EXPECT_GT(plan.steps[0].end_force_n, 0.0);
@@ -80,8 +89,7 @@ TEST(PlanTask, PutDownSlideAndInsertBecomeCommands) {
 
 TEST(PlanTask, ATransitionWithoutADirectionIsRefused) {
   const std::vector<contact::ContactRelation> states(2);
-  const std::vector<TaskTransition> transitions = {{0, 1, contact::SubSkill::kMakeContactTranslation, V::Zero(),
-                                                    V::Zero(), V::Zero()}};
+  const std::vector<TaskTransition> transitions = {transition(0, 1, contact::SubSkill::kMakeContactTranslation, V::Zero())};
   EXPECT_THROW(plan_task(states, transitions), std::invalid_argument);
 }
 

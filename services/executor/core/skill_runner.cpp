@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <stdexcept>
 
 namespace mitori::executor {
@@ -21,9 +22,10 @@ SkillRunner::SkillRunner(planner::SkillCommand command, RunnerOptions options, c
   if (const auto p = options_.problem(); !p.empty()) throw std::invalid_argument("skill runner: " + p);
   if (command_.target_orientation)
     target_tcp_rotation_ = command_.target_orientation->toRotationMatrix() * tcp_T_object.linear().transpose();
+  tcp_p_control_ = tcp_T_object.translation();
 }
 
-void SkillRunner::start(const Measurement& m) { setpoint_ = m.task_T_tcp; }
+void SkillRunner::start(const Measurement& m) { setpoint_ = m.task_T_tcp * Eigen::Translation3d(tcp_p_control_); }
 
 bool SkillRunner::confirmed(bool condition, int& counter) const {
   counter = condition ? counter + 1 : 0;
@@ -39,7 +41,10 @@ CycleOutput SkillRunner::cycle(const Measurement& m) {
   CycleOutput out;
   ++cycles_;
   const auto& axes = command_.axes;
-  const Vector6& f = m.contact_wrench;
+  // The wrench at the compliance centre: the same force, its torque about that point.
+  Vector6 f = m.contact_wrench;
+  const Eigen::Vector3d lever = m.task_T_tcp.linear() * tcp_p_control_;
+  f.head<3>() -= lever.cross(Eigen::Vector3d(f.tail<3>()));
   const double force = f.tail<3>().norm();
   peak_force_n_ = std::max(peak_force_n_, force);
   char buf[160];
@@ -64,21 +69,37 @@ CycleOutput SkillRunner::cycle(const Measurement& m) {
       confirmed(std::abs(pressed - wanted) <= 0.3 * wanted, settle_count_) && settle_count_ >= 4 * options_.confirm_cycles)
     pressed_established_ = true;
   if (out.outcome == Outcome::kRunning) {
-    if (command_.end_force_n > 0 && confirmed(counter_force >= command_.end_force_n, end_count_)) {
-      std::snprintf(buf, sizeof buf, "counter-force %.1f N after %.1f mm", counter_force, travelled_m_ * 1e3);
+    // A make-contact ends on a contact it made: one it started in (the spring still loaded by
+    // the sub-skill before) must first let go below the threshold.
+    if (counter_force < 0.5 * command_.end_force_n) free_of_start_contact_ = true;
+    if (command_.end_force_n > 0 && free_of_start_contact_ && confirmed(counter_force >= command_.end_force_n, end_count_)) {
+      const bool early = travelled_m_ < 0.5 * command_.expected_distance_m;
+      std::snprintf(buf, sizeof buf, "%scounter-force %.1f N after %.1f mm%s", early ? "unexpected contact: " : "",
+                    counter_force, travelled_m_ * 1e3, early ? " of a demonstrated move" : "");
+      if (early) std::snprintf(buf + std::strlen(buf), sizeof buf - std::strlen(buf), " of %.1f mm",
+                               command_.expected_distance_m * 1e3);
       reason_ = buf;
-      out.outcome = Outcome::kSucceeded;
-    } else if (command_.end_drag_n > 0 && pressed_established_ && confirmed(pressed < command_.end_drag_n, end_count_)) {
+      out.outcome = early ? Outcome::kFailed : Outcome::kSucceeded;
+    } else if (command_.end_drag_n > 0 && !command_.target_position_m && pressed_established_ &&
+               confirmed(pressed < command_.end_drag_n, end_count_)) {
       std::snprintf(buf, sizeof buf, "normal drag %.1f N after %.1f mm", pressed, travelled_m_ * 1e3);
       reason_ = buf;
       out.outcome = Outcome::kSucceeded;
-    } else if (command_.end_drag_n > 0 && pressed_established_ && pressed_in_m_ > options_.slide_drop_m) {
+    } else if (command_.target_position_m && at_target_) {
+      std::snprintf(buf, sizeof buf, "at the demonstrated end, %.1f mm along", travelled_m_ * 1e3);
+      reason_ = buf;
+      out.outcome = Outcome::kSucceeded;
+    } else if (!command_.target_position_m && command_.end_distance_m > 0 && travelled_m_ >= command_.end_distance_m) {
+      std::snprintf(buf, sizeof buf, "at the demonstrated end, %.1f mm", travelled_m_ * 1e3);
+      reason_ = buf;
+      out.outcome = Outcome::kSucceeded;
+    } else if (command_.end_drag_n > 0 && !command_.target_position_m && pressed_established_ &&
+               pressed_in_m_ > options_.slide_drop_m) {
       std::snprintf(buf, sizeof buf, "the pressed contact gave way %.1f mm after %.1f mm", pressed_in_m_ * 1e3,
                     travelled_m_ * 1e3);
       reason_ = buf;
       out.outcome = Outcome::kSucceeded;
-    } else if (command_.end_force_n == 0 && command_.end_drag_n == 0 &&
-               confirmed(force < options_.detach_force_n, end_count_)) {
+    } else if (command_.kind == contact::SubSkill::kDetach && confirmed(force < options_.detach_force_n, end_count_)) {
       std::snprintf(buf, sizeof buf, "contact left after %.1f mm", travelled_m_ * 1e3);
       reason_ = buf;
       out.outcome = Outcome::kSucceeded;
@@ -96,8 +117,9 @@ CycleOutput SkillRunner::cycle(const Measurement& m) {
       out.outcome = fail(buf);
     }
   }
+  const Eigen::Translation3d control_T_tcp(-tcp_p_control_);
   if (out.outcome != Outcome::kRunning) {
-    out.task_T_tcp_setpoint = setpoint_;
+    out.task_T_tcp_setpoint = setpoint_ * control_T_tcp;
     out.travelled_m = travelled_m_;
     return out;
   }
@@ -110,6 +132,16 @@ CycleOutput SkillRunner::cycle(const Measurement& m) {
     dp[k] = axes.force_controlled[t] ? options_.force_gain_m_per_n * (f[k + 3] - axes.desired_wrench[t])
                                      : command_.direction[k] * ideal;
     compliance[k] = axes.force_controlled[r] ? options_.torque_compliance_rad_per_nm * (f[k] - axes.desired_wrench[r]) : 0.0;
+  }
+  if (command_.target_position_m) {
+    // Toward the demonstrated end on the position-controlled axes, at the command's speed.
+    Eigen::Vector3d to_go = Eigen::Vector3d::Zero();
+    for (int k = 0; k < 3; ++k)
+      if (!axes.force_controlled[static_cast<size_t>(k + 3)]) to_go[k] = (*command_.target_position_m)[k] - setpoint_.translation()[k];
+    const double step = std::min(ideal, to_go.norm());
+    for (int k = 0; k < 3; ++k)
+      if (!axes.force_controlled[static_cast<size_t>(k + 3)]) dp[k] = to_go.norm() > 0 ? to_go[k] / to_go.norm() * step : 0.0;
+    at_target_ = to_go.norm() < 1e-5;
   }
   if (dp.norm() > options_.max_step_m) dp *= options_.max_step_m / dp.norm();
   if (compliance.norm() > options_.max_compliance_rad) compliance *= options_.max_compliance_rad / compliance.norm();
@@ -131,10 +163,10 @@ CycleOutput SkillRunner::cycle(const Measurement& m) {
       if (!axes.force_controlled[static_cast<size_t>(k)]) dr[k] = std::clamp(e[k], -most, most);
     if (dr.norm() > 0) setpoint_.linear() = Eigen::AngleAxisd(dr.norm(), dr.normalized()).toRotationMatrix() * setpoint_.linear();
   }
-  out.task_T_tcp_setpoint = setpoint_;
+  Eigen::Isometry3d control = setpoint_;
   if (compliance.norm() > 0)
-    out.task_T_tcp_setpoint.linear() =
-        Eigen::AngleAxisd(compliance.norm(), compliance.normalized()).toRotationMatrix() * setpoint_.linear();
+    control.linear() = Eigen::AngleAxisd(compliance.norm(), compliance.normalized()).toRotationMatrix() * setpoint_.linear();
+  out.task_T_tcp_setpoint = control * control_T_tcp;
   out.travelled_m = travelled_m_;
   return out;
 }

@@ -72,6 +72,7 @@ std::string PlannerOptions::problem() const {
   if (!(end_force_n > 0 && end_force_n < 100)) return "end_force_n must be in (0, 100)";
   if (!(end_drag_fraction > 0 && end_drag_fraction < 1)) return "end_drag_fraction must be in (0, 1)";
   if (!(timeout_s > 0)) return "timeout_s must be positive";
+  if (!(min_move_m >= 0)) return "min_move_m must not be negative";
   return {};
 }
 
@@ -84,10 +85,13 @@ Plan plan_task(const std::vector<contact::ContactRelation>& states, const std::v
     const std::string where = "transition " + std::to_string(i) + " (" + contact::to_string(t.kind) + ")";
     if (t.from_state >= states.size() || t.to_state >= states.size())
       throw std::invalid_argument(where + ": state index out of range");
-    // No sub-skill of its own (2.9's rules give none, e.g. out of a singular state on the rim):
-    // the next sub-skill passes through it on its way, guided by that sub-skill's selection.
-    if (t.kind == contact::SubSkill::kNone) continue;
-    if (!is_translation(t.kind)) throw std::invalid_argument(where + ": rotation sub-skills are not executed yet");
+    // No sub-skill of its own (2.9's rules give none: out of a singular state, such as the peg's
+    // edge on the rim while it crosses over the hole): where the demonstration moved, the robot
+    // moves the same way and as far, guided by the selection of the state it makes; where it
+    // hardly moved, the next sub-skill passes through the state on its way.
+    const bool demonstrated_move = t.kind == contact::SubSkill::kNone && t.demonstrated_distance_m >= o.min_move_m;
+    if (t.kind == contact::SubSkill::kNone && !demonstrated_move) continue;
+    if (!demonstrated_move && !is_translation(t.kind)) throw std::invalid_argument(where + ": rotation sub-skills are not executed yet");
     if (!(std::abs(t.direction.norm() - 1.0) < 1e-6)) throw std::invalid_argument(where + ": no translation direction");
     SkillCommand c;
     c.transition_index = i;
@@ -108,8 +112,17 @@ Plan plan_task(const std::vector<contact::ContactRelation>& states, const std::v
       }
     c.speed_m_s = o.speed_m_s;
     c.timeout_s = o.timeout_s;
-    if (t.kind == contact::SubSkill::kSlideTranslation) c.end_drag_n = o.end_drag_fraction * o.press_force_n;
-    else if (t.kind != contact::SubSkill::kDetach) c.end_force_n = o.end_force_n;
+    if (t.kind == contact::SubSkill::kSlideTranslation) {
+      c.end_drag_n = o.end_drag_fraction * o.press_force_n;
+      c.end_distance_m = t.demonstrated_distance_m;
+      c.target_position_m = t.target_position_m;
+    } else if (demonstrated_move) {
+      c.end_distance_m = t.demonstrated_distance_m;
+      c.target_position_m = t.target_position_m;
+    } else if (t.kind != contact::SubSkill::kDetach) {
+      c.end_force_n = o.end_force_n;
+      c.expected_distance_m = t.demonstrated_distance_m;
+    }
     plan.steps.push_back(c);
   }
   return plan;
@@ -117,7 +130,8 @@ Plan plan_task(const std::vector<contact::ContactRelation>& states, const std::v
 
 std::string describe(const SkillCommand& c) {
   static const char* kAxis[] = {"x", "y", "z"};
-  std::string s = std::string(contact::to_string(c.kind));
+  std::string s = c.kind == contact::SubSkill::kNone ? std::string("move as demonstrated")
+                                                     : std::string(contact::to_string(c.kind));
   char buf[128];
   std::snprintf(buf, sizeof buf, " along (%.2f, %.2f, %.2f) at %.1f mm/s: T", c.direction.x(), c.direction.y(),
                 c.direction.z(), c.speed_m_s * 1e3);
@@ -132,7 +146,10 @@ std::string describe(const SkillCommand& c) {
     }
   }
   if (c.end_force_n > 0) std::snprintf(buf, sizeof buf, "; ends at %.1f N counter-force", c.end_force_n);
+  else if (c.end_drag_n > 0 && c.end_distance_m > 0)
+    std::snprintf(buf, sizeof buf, "; ends below %.1f N drag or after %.1f mm", c.end_drag_n, c.end_distance_m * 1e3);
   else if (c.end_drag_n > 0) std::snprintf(buf, sizeof buf, "; ends below %.1f N drag", c.end_drag_n);
+  else if (c.end_distance_m > 0) std::snprintf(buf, sizeof buf, "; ends after %.1f mm, as demonstrated", c.end_distance_m * 1e3);
   else std::snprintf(buf, sizeof buf, "; ends when the contact is gone");
   s += buf;
   return s;

@@ -15,7 +15,7 @@ void judge(Cell& cell, const ExecutionOptions& o, ExecutionResult& r) {
   const auto settle = static_cast<int>(o.settle_s / o.cell.period_s);
   for (int i = 0; i < settle; ++i) {
     cell.cycle(nullptr);
-    r.peak_force_n = std::max(r.peak_force_n, cell.reading().true_contact_force_n);
+    r.settle_peak_force_n = std::max(r.settle_peak_force_n, cell.reading().true_contact_force_n);
   }
   const auto& g = cell.geometry();
   const Eigen::Isometry3d& p = cell.reading().true_block_T_peg;
@@ -48,13 +48,27 @@ PlannedTask planned_task(const task_recognition::TaskModel& model, double frame_
     p.rotation_axis = tr.plan.rotation_axis;
     p.axis_point_m = tr.plan.axis_point_m;
     p.target_orientation = Eigen::Quaterniond(model.states.at(tr.to_state).world_T_grasped.linear());
+    const Eigen::Vector3d moved = model.states.at(tr.to_state).world_T_grasped.translation() -
+                                  model.states.at(tr.from_state).world_T_grasped.translation();
+    // Transitions without a sub-skill have no direction of their own: the demonstration's.
+    if (p.kind == contact::SubSkill::kNone && moved.norm() > 1e-9) p.direction = moved.normalized();
+    p.demonstrated_distance_m = std::max(0.0, moved.dot(p.direction));
+    p.target_position_m = model.states.at(tr.to_state).world_T_grasped.translation();
     t.transitions.push_back(p);
   }
   if (t.transitions.empty()) throw std::invalid_argument("the task model has no transitions");
+  // The robot starts approach_m back from where the demonstration made its first contact.
+  t.transitions.front().demonstrated_distance_m = approach_m;
   const auto& first = model.transitions.front();
   const auto& contact_state = model.states.at(first.to_state);
+  // The demonstration came from far away, the robot starts just above the first contact: toward
+  // it along the new contacts' normals, eq. 5.5's direction for a first contact (rank 0 -> 1),
+  // not the person's long diagonal (along which the peg would slide on after touching).
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();
+  for (const auto& c : contact_state.relation.contacts) normal += c.element.normal;
+  if (normal.norm() > 1e-9) t.transitions.front().direction = -normal.normalized();
   t.block_T_peg_start = contact_state.world_T_grasped;
-  t.block_T_peg_start.translation() -= approach_m * first.plan.direction;
+  t.block_T_peg_start.translation() -= approach_m * t.transitions.front().direction;
   t.demonstration_start_s = static_cast<double>(contact_state.first_frame) / frame_rate_hz;
   return t;
 }

@@ -81,6 +81,12 @@ int main(int argc, char** argv) {
     }
     std::printf("task model of demonstration %llu (%s): %zu states\n", static_cast<unsigned long long>(demonstration_seed),
                 recognised ? "recognised" : "truth", model.states.size());
+    for (size_t i = 0; i < model.states.size(); ++i) {
+      const Eigen::Vector3d p = model.states[i].world_T_grasped.translation() * 1e3;
+      std::printf("  state %zu: %zu contacts%s, begins with the peg at (%.1f, %.1f, %.1f) mm\n", i,
+                  model.states[i].relation.contacts.size(), model.states[i].analysis.singular ? " (singular)" : "",
+                  p.x(), p.y(), p.z());
+    }
     for (const auto& t : model.transitions)
       std::printf("  %zu -> %zu  %-38s direction (%+.2f, %+.2f, %+.2f)%s\n", t.from_state, t.to_state,
                   contact::to_string(t.plan.sub_skill), t.plan.direction.x(), t.plan.direction.y(), t.plan.direction.z(),

@@ -33,8 +33,8 @@ struct RunnerOptions {
   double period_s = 0.002;
   // K of eq. 5.2 per cycle: a fraction of the inverse grasp stiffness, so the force error
   // closes over some ten cycles without ringing (3000 N/m, 3 N m/rad fingers: 0.1 / k).
-  double force_gain_m_per_n = 3e-5;
-  double torque_compliance_rad_per_nm = 0.2;  // the hand's turn per N m on torque-controlled axes
+  double force_gain_m_per_n = 2e-5;
+  double torque_compliance_rad_per_nm = 0.1;  // the hand's turn per N m on torque-controlled axes
   double max_compliance_rad = 0.05;
   double max_step_m = 0.0002;          // per cycle (0.1 m/s), whatever the force error says
   double turn_rate_rad_s = 0.3;        // toward the command's target orientation, position-controlled axes
@@ -47,7 +47,7 @@ struct RunnerOptions {
   double against_slide_n = 15.0;
   // A slide also ends when the pressed axis has followed its contact down this far: the press is
   // held by force control, so the drag of 5.6 does not fall, the hand goes in after it.
-  double slide_drop_m = 0.001;
+  double slide_drop_m = 0.003;
 
   std::string problem() const;
 };
@@ -68,7 +68,10 @@ struct CycleOutput {
 class SkillRunner {
  public:
   // `tcp_T_object`: where the grasped object is believed to sit in the hand (the command's
-  // target orientation is the object's).
+  // target orientation is the object's). Forces are controlled at the object's origin (the
+  // peg's bottom face, where it meets the hole), not at the grasp: a remote centre of compliance,
+  // so that a sideways force at the tip moves the tip sideways instead of swinging the peg about
+  // it in the fingers (Whitney's answer to jamming and wedging).
   SkillRunner(planner::SkillCommand command, RunnerOptions options,
               const Eigen::Isometry3d& tcp_T_object = Eigen::Isometry3d::Identity());
 
@@ -88,11 +91,14 @@ class SkillRunner {
   planner::SkillCommand command_;
   RunnerOptions options_;
   std::optional<Eigen::Matrix3d> target_tcp_rotation_;
-  Eigen::Isometry3d setpoint_ = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d tcp_p_control_ = Eigen::Vector3d::Zero();  // the compliance centre, tcp frame
+  Eigen::Isometry3d setpoint_ = Eigen::Isometry3d::Identity();  // of the compliance centre (tcp axes)
   double travelled_m_ = 0;
   double pressed_in_m_ = 0;  // how far the pressed axes have moved into their contacts
   long cycles_ = 0;
   bool pressed_established_ = false;
+  bool free_of_start_contact_ = false;
+  bool at_target_ = false;
   int end_count_ = 0, lost_count_ = 0, against_count_ = 0, over_count_ = 0, settle_count_ = 0;
   double peak_force_n_ = 0;
   std::string reason_;

@@ -55,6 +55,12 @@ struct TaskTransition {
   // known: the ideal trajectory turns to it on the position-controlled rotation axes (the
   // person turned the peg to the hole's orientation while sliding it).
   std::optional<Eigen::Quaterniond> target_orientation;
+  // How far the demonstration moved along `direction` in the state the transition leaves, or 0
+  // when unknown: the length of the ideal trajectory.
+  double demonstrated_distance_m = 0;
+  // Where the grasped object's origin was when the state the transition makes began, task frame,
+  // when known: the end of the ideal trajectory.
+  std::optional<Eigen::Vector3d> target_position_m;
 };
 
 struct PlannerOptions {
@@ -63,6 +69,9 @@ struct PlannerOptions {
   double end_force_n = 4.0;          // make-contact ends at this counter-force (5.5)
   double end_drag_fraction = 0.4;    // a slide ends when the normal drag falls below this share of the press force (5.6)
   double timeout_s = 20.0;
+  // A transition without a sub-skill becomes a move as demonstrated when the demonstration moved
+  // at least this far in it.
+  double min_move_m = 0.001;
 
   std::string problem() const;
 };
@@ -80,6 +89,18 @@ struct SkillCommand {
   double speed_m_s = 0;
   double end_force_n = 0;            // 0: not this sub-skill's end condition
   double end_drag_n = 0;             // 0: not this sub-skill's end condition
+  // A slide also ends where the demonstrated one did (0: no such end): with a hole a few
+  // millimetres from where it is believed, the peg then rests on a narrow strip of the face and
+  // tips into the hole under the press, which 5.6's drag alone does not see.
+  double end_distance_m = 0;
+  // For slides and demonstrated moves: the ideal trajectory runs to this position of the grasped
+  // object's origin (task frame) on the position-controlled axes, and the sub-skill ends there.
+  // Relative moves would add up every error of the ends before them.
+  std::optional<Eigen::Vector3d> target_position_m;
+  // How far the demonstration moved in this sub-skill (0: unknown). A make-contact whose
+  // counter-force comes before half of it met something else than the contact it was to make
+  // (5.7: an unexpected contact transition), such as the face beside a hole it missed.
+  double expected_distance_m = 0;
   double timeout_s = 0;
 };
 
@@ -87,8 +108,9 @@ struct Plan {
   std::vector<SkillCommand> steps;
 };
 
-// A transition without a sub-skill (contact::SubSkill::kNone) gets no command: the next one
-// passes through its state. Throws std::invalid_argument naming the transition that cannot be planned (no direction for
+// A transition without a sub-skill (contact::SubSkill::kNone) becomes a move along the
+// demonstrated displacement, as far, when that is known and long enough, else no command: the
+// next one passes through its state. Throws std::invalid_argument naming the transition that cannot be planned (no direction for
 // a translation sub-skill, a state index out of range, a rotation sub-skill: not executed yet).
 Plan plan_task(const std::vector<contact::ContactRelation>& states, const std::vector<TaskTransition>& transitions,
                const PlannerOptions& options = {});

@@ -50,7 +50,8 @@ struct ExecutionResult {
   bool success = false;
   std::string verdict;                 // where the peg ended, or why the run stopped
   std::vector<SkillRecord> skills;
-  double peak_force_n = 0;             // the truth's largest contact force
+  double peak_force_n = 0;             // the truth's largest contact force while the robot held the peg
+  double settle_peak_force_n = 0;      // ... after it let go (the peg settling, or falling)
   double duration_s = 0;               // simulated
   double depth_error_m = 0, lateral_error_m = 0, tilt_rad = 0;  // the peg's end, true block frame
   uint64_t setpoints_rejected = 0;
