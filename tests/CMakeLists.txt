@@ -57,6 +57,13 @@ mitori_add_test(observation_scoring_test LABEL integration TIMEOUT 600
   LIBS mitori::observation)
 target_compile_definitions(observation_scoring_test PRIVATE MITORI_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 
+# The execution experiment offline: the plan under random initial errors against the
+# position-only replay, in the simulated cell (a few seconds).
+mitori_add_test(execution_offline_test LABEL integration TIMEOUT 300
+  SOURCES integration/execution_offline_test.cpp
+  LIBS mitori::execution mitori::observation)
+target_compile_definitions(execution_offline_test PRIVATE MITORI_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+
 mitori_add_test(types_integration_test LABEL integration
   SOURCES integration/types_roundtrip_test.cpp
   LIBS mitori::mesh)

@@ -108,7 +108,9 @@ TEST(SkillRunner, NoContactWithinTheTimeoutFails) {
 TEST(SkillRunner, AForceAboveTheLimitFails) {
   auto c = command(contact::SubSkill::kMakeContactTranslation, V(0, 0, -1));
   c.end_force_n = 90.0;  // never reached before the 60 N limit
-  SkillRunner r(c, {});
+  RunnerOptions pushing;
+  pushing.press_limit_n = 200.0;  // a make-contact otherwise stops advancing at 10 N
+  SkillRunner r(c, pushing);
   EXPECT_EQ(run(r, Floor{}, Eigen::Isometry3d::Identity()).outcome, Outcome::kFailed);
   EXPECT_THAT(r.reason(), HasSubstr("above the 60.0 N limit"));
   EXPECT_GT(r.peak_force_n(), 60.0);

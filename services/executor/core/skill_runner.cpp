@@ -55,6 +55,8 @@ CycleOutput SkillRunner::cycle(const Measurement& m) {
     out.outcome = fail(buf);
   }
   const double counter_force = -f.tail<3>().dot(command_.direction);
+  // Early: not yet half of the demonstrated travel, so a counter-force is not the contact aimed at.
+  const bool early = travelled_m_ < 0.5 * command_.expected_distance_m;
   // The pressed axes: force-controlled translation with a desired force.
   double pressed = 0, wanted = 0;
   for (int k = 3; k < 6; ++k) {
@@ -72,25 +74,27 @@ CycleOutput SkillRunner::cycle(const Measurement& m) {
     // A make-contact ends on a contact it made: one it started in (the spring still loaded by
     // the sub-skill before) must first let go below the threshold.
     if (counter_force < 0.5 * command_.end_force_n) free_of_start_contact_ = true;
-    if (command_.end_force_n > 0 && free_of_start_contact_ && confirmed(counter_force >= command_.end_force_n, end_count_)) {
-      const bool early = travelled_m_ < 0.5 * command_.expected_distance_m;
-      std::snprintf(buf, sizeof buf, "%scounter-force %.1f N after %.1f mm%s", early ? "unexpected contact: " : "",
-                    counter_force, travelled_m_ * 1e3, early ? " of a demonstrated move" : "");
-      if (early) std::snprintf(buf + std::strlen(buf), sizeof buf - std::strlen(buf), " of %.1f mm",
-                               command_.expected_distance_m * 1e3);
-      reason_ = buf;
-      out.outcome = early ? Outcome::kFailed : Outcome::kSucceeded;
-    } else if (command_.end_drag_n > 0 && !command_.target_position_m && pressed_established_ &&
-               confirmed(pressed < command_.end_drag_n, end_count_)) {
-      std::snprintf(buf, sizeof buf, "normal drag %.1f N after %.1f mm", pressed, travelled_m_ * 1e3);
+    if (command_.end_force_n > 0 && free_of_start_contact_ && !early &&
+        confirmed(counter_force >= command_.end_force_n, end_count_)) {
+      std::snprintf(buf, sizeof buf, "counter-force %.1f N after %.1f mm", counter_force, travelled_m_ * 1e3);
       reason_ = buf;
       out.outcome = Outcome::kSucceeded;
+    } else if (command_.end_force_n > 0 && early && confirmed(counter_force >= options_.early_contact_n, end_count_)) {
+      // Pressed this hard this early, it found no way around what it met (5.7).
+      std::snprintf(buf, sizeof buf, "unexpected contact: counter-force %.1f N after %.1f mm of a demonstrated %.1f mm",
+                    counter_force, travelled_m_ * 1e3, command_.expected_distance_m * 1e3);
+      out.outcome = fail(buf);
     } else if (command_.target_position_m && at_target_) {
       std::snprintf(buf, sizeof buf, "at the demonstrated end, %.1f mm along", travelled_m_ * 1e3);
       reason_ = buf;
       out.outcome = Outcome::kSucceeded;
     } else if (!command_.target_position_m && command_.end_distance_m > 0 && travelled_m_ >= command_.end_distance_m) {
       std::snprintf(buf, sizeof buf, "at the demonstrated end, %.1f mm", travelled_m_ * 1e3);
+      reason_ = buf;
+      out.outcome = Outcome::kSucceeded;
+    } else if (command_.end_drag_n > 0 && !command_.target_position_m && pressed_established_ &&
+               confirmed(pressed < command_.end_drag_n, end_count_)) {
+      std::snprintf(buf, sizeof buf, "normal drag %.1f N after %.1f mm", pressed, travelled_m_ * 1e3);
       reason_ = buf;
       out.outcome = Outcome::kSucceeded;
     } else if (command_.end_drag_n > 0 && !command_.target_position_m && pressed_established_ &&
@@ -125,13 +129,28 @@ CycleOutput SkillRunner::cycle(const Measurement& m) {
   }
 
   // ---- eq. 5.2: the ideal step on position axes, K (f - f_d) on force axes ----
-  const double ideal = command_.speed_m_s * options_.period_s;
+  // A make-contact presses no harder than press_limit_n: past that it waits (while the
+  // force-controlled axes and the centring find the way) rather than push the peg through.
+  const double guard = command_.end_force_n > 0 ? std::clamp(1.0 - counter_force / options_.press_limit_n, 0.0, 1.0) : 1.0;
+  const double ideal = command_.speed_m_s * options_.period_s * guard;
   Eigen::Vector3d dp, compliance;
   for (int k = 0; k < 3; ++k) {
     const auto r = static_cast<size_t>(k), t = static_cast<size_t>(k + 3);
     dp[k] = axes.force_controlled[t] ? options_.force_gain_m_per_n * (f[k + 3] - axes.desired_wrench[t])
                                      : command_.direction[k] * ideal;
     compliance[k] = axes.force_controlled[r] ? options_.torque_compliance_rad_per_nm * (f[k] - axes.desired_wrench[r]) : 0.0;
+  }
+  // Centring: a peg pressed into a hole it is beside rests on the rim on one side, and the torque
+  // of that support about the peg's bottom centre points the way out; the force-controlled
+  // sideways axes move away from it, so the peg slides over the hole and drops in.
+  // Only while it rests there (held up early in its travel): once it is in, the walls guide it
+  // and their torques would only rock it; at the bottom it is done.
+  const bool held_up = counter_force >= 0.3 * options_.press_limit_n && early;
+  if (options_.centring_gain_m_per_nm > 0 && command_.end_force_n > 0 && held_up) {
+    const Eigen::Vector3d towards = options_.centring_gain_m_per_nm * f.head<3>().cross(-command_.direction);
+    for (int k = 0; k < 3; ++k)
+      if (axes.force_controlled[static_cast<size_t>(k + 3)] && axes.desired_wrench[static_cast<size_t>(k + 3)] == 0.0)
+        dp[k] += towards[k];
   }
   if (command_.target_position_m) {
     // Toward the demonstrated end on the position-controlled axes, at the command's speed.

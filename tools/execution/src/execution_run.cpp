@@ -87,10 +87,15 @@ ExecutionResult execute_plan(const world::PegInHoleModels& models, const planner
     do {
       out = skill.cycle(cell.reading().measurement);
       cell.cycle(&out.task_T_tcp_setpoint);
-      r.peak_force_n = std::max(r.peak_force_n, cell.reading().true_contact_force_n);
+      if (cell.reading().true_contact_force_n > r.peak_force_n) {
+        r.peak_force_n = cell.reading().true_contact_force_n;
+        r.peak_in_skill = r.skills.size();
+        r.peak_depth_m = cell.reading().true_block_T_peg.translation().z() - cell.geometry().hole_bottom_z_m;
+      }
       if (trace) trace(r.skills.size(), cell, out.task_T_tcp_setpoint);
     } while (out.outcome == executor::Outcome::kRunning);
     r.skills.push_back({planner::describe(command), out.outcome, skill.reason(), skill.elapsed_s(), skill.peak_force_n()});
+    r.sensed_peak_force_n = std::max(r.sensed_peak_force_n, skill.peak_force_n());
     if (out.outcome == executor::Outcome::kFailed) {
       r.success = false;
       r.verdict = std::string(contact::to_string(command.kind)) + " failed: " + skill.reason();

@@ -119,8 +119,9 @@ int main(int argc, char** argv) {
         };
       const auto r = execution::execute_plan(models, plan, task, scenario, options, trace);
       hybrid.add(r);
-      std::printf("run %4llu  %-44s  hybrid %-4s %5.1f N %5.2f s  %s\n", static_cast<unsigned long long>(scenario.seed),
-                  scenario.describe().c_str(), r.success ? "ok" : "FAIL", r.peak_force_n, r.duration_s,
+      std::printf("run %4llu  %-44s  hybrid %-4s %5.1f N (sensed %4.1f N, at %4.1f mm in %zu) %5.2f s  %s\n",
+                  static_cast<unsigned long long>(scenario.seed), scenario.describe().c_str(), r.success ? "ok" : "FAIL",
+                  r.peak_force_n, r.sensed_peak_force_n, r.peak_depth_m * 1e3, r.peak_in_skill + 1, r.duration_s,
                   r.success ? "" : r.verdict.c_str());
       if (verbose)
         for (const auto& s : r.skills)

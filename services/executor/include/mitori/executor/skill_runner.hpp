@@ -33,8 +33,8 @@ struct RunnerOptions {
   double period_s = 0.002;
   // K of eq. 5.2 per cycle: a fraction of the inverse grasp stiffness, so the force error
   // closes over some ten cycles without ringing (3000 N/m, 3 N m/rad fingers: 0.1 / k).
-  double force_gain_m_per_n = 2e-5;
-  double torque_compliance_rad_per_nm = 0.1;  // the hand's turn per N m on torque-controlled axes
+  double force_gain_m_per_n = 1e-5;
+  double torque_compliance_rad_per_nm = 0.02;  // the hand's turn per N m on torque-controlled axes
   double max_compliance_rad = 0.05;
   double max_step_m = 0.0002;          // per cycle (0.1 m/s), whatever the force error says
   double turn_rate_rad_s = 0.3;        // toward the command's target orientation, position-controlled axes
@@ -48,6 +48,12 @@ struct RunnerOptions {
   // A slide also ends when the pressed axis has followed its contact down this far: the press is
   // held by force control, so the drag of 5.6 does not fall, the hand goes in after it.
   double slide_drop_m = 0.003;
+  // A make-contact meeting this counter-force before half of its demonstrated travel fails.
+  double early_contact_n = 25.0;
+  // A make-contact slows as its counter-force grows and stops advancing at this one.
+  double press_limit_n = 10.0;
+  // Per cycle, the sideways step per N m of torque about the compliance centre on zero-force axes.
+  double centring_gain_m_per_nm = 2e-3;
 
   std::string problem() const;
 };

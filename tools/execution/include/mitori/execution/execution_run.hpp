@@ -52,6 +52,9 @@ struct ExecutionResult {
   std::vector<SkillRecord> skills;
   double peak_force_n = 0;             // the truth's largest contact force while the robot held the peg
   double settle_peak_force_n = 0;      // ... after it let go (the peg settling, or falling)
+  size_t peak_in_skill = 0;            // which sub-skill the peak came in (index into skills)
+  double peak_depth_m = 0;             // the peg's height above the hole's bottom at the peak
+  double sensed_peak_force_n = 0;      // the largest contact force the fingertips measured
   double duration_s = 0;               // simulated
   double depth_error_m = 0, lateral_error_m = 0, tilt_rad = 0;  // the peg's end, true block frame
   uint64_t setpoints_rejected = 0;
