@@ -43,7 +43,8 @@ struct RunResult {
   int cycles = 0;
 };
 
-RunResult run(SkillRunner& r, const Floor& floor, Eigen::Isometry3d tcp, int max_cycles = 10000) {
+template <class World>
+RunResult run(SkillRunner& r, const World& floor, Eigen::Isometry3d tcp, int max_cycles = 10000) {
   r.start(floor.at(tcp));
   RunResult out;
   for (; out.cycles < max_cycles && out.outcome == Outcome::kRunning; ++out.cycles) {
@@ -114,6 +115,62 @@ TEST(SkillRunner, AForceAboveTheLimitFails) {
   EXPECT_EQ(run(r, Floor{}, Eigen::Isometry3d::Identity()).outcome, Outcome::kFailed);
   EXPECT_THAT(r.reason(), HasSubstr("above the 60.0 N limit"));
   EXPECT_GT(r.peak_force_n(), 60.0);
+}
+
+// Pressing into a hole it is beside, the make-contact presses no harder than its limit, and the
+// torque of the rim it rests on moves it off the rim: the tool at y > 3 mm still rests on the rim,
+// which pushes up 12 mm to the +y side of the tool's point; past it, it goes down to the bottom.
+struct RimBesideAHole {
+  Measurement at(const Eigen::Isometry3d& tcp) const {
+    Measurement m;
+    m.task_T_tcp = tcp;
+    const V p = tcp.translation();
+    double up = 0;
+    if (p.y() > 0.003 && p.z() < 0) up = -kStiffness * p.z();     // on the rim
+    if (p.z() < -0.040) up = -kStiffness * (p.z() + 0.040);       // at the bottom
+    m.contact_wrench[5] = up;
+    if (p.y() > 0.003) m.contact_wrench.head<3>() = V(0, 0.012, 0).cross(V(0, 0, up));
+    return m;
+  }
+};
+
+planner::SkillCommand insertion() {
+  auto c = command(contact::SubSkill::kMakeContactTranslation, V(0, 0, -1));
+  c.end_force_n = 4.0;
+  c.expected_distance_m = 0.040;
+  c.timeout_s = 20;
+  c.axes.force_controlled[3] = c.axes.force_controlled[4] = true;  // the walls: zero force
+  return c;
+}
+
+TEST(SkillRunner, PressedEarlyAMakeContactPushesNoHarderThanItsLimit) {
+  RunnerOptions o;
+  o.centring_gain_m_per_nm = 0;  // it stays on the rim
+  SkillRunner r(insertion(), o);
+  Eigen::Isometry3d tcp = Eigen::Isometry3d::Identity();
+  tcp.translation() = V(0, 0.006, 0.001);
+  const RimBesideAHole rim;
+  r.start(rim.at(tcp));
+  double most = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const Measurement m = rim.at(tcp);
+    most = std::max(most, m.contact_wrench[5]);
+    const CycleOutput out = r.cycle(m);
+    ASSERT_EQ(out.outcome, Outcome::kRunning) << r.reason();
+    tcp = out.task_T_tcp_setpoint;
+  }
+  EXPECT_LT(most, o.press_limit_n + 0.5);
+  EXPECT_GT(most, o.press_limit_n - 1.0);
+}
+
+TEST(SkillRunner, TheRimsTorqueMovesThePegOffTheRimAndIntoTheHole) {
+  SkillRunner r(insertion(), {});
+  Eigen::Isometry3d tcp = Eigen::Isometry3d::Identity();
+  tcp.translation() = V(0, 0.006, 0.001);
+  const RunResult result = run(r, RimBesideAHole{}, tcp);
+  ASSERT_EQ(result.outcome, Outcome::kSucceeded) << r.reason();
+  EXPECT_LT(result.last.translation().y(), 0.003);
+  EXPECT_LT(result.last.translation().z(), -0.039);  // at the bottom
 }
 
 }  // namespace
