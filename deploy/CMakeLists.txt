@@ -2,5 +2,5 @@ install(FILES local.yaml lab.yaml observation.yaml README.md DESTINATION ${MITOR
 install(FILES cyclone/loopback.xml DESTINATION ${MITORI_DATA_INSTALL_DIR}/deploy/cyclone)
 install(FILES config/frame_source.yaml config/frame_monitor.yaml config/world.yaml
         config/depth_camera.yaml config/perception.yaml config/task_recognition.yaml
-        config/arm.yaml config/hand.yaml
+        config/arm.yaml config/hand.yaml config/executor.yaml
         DESTINATION ${MITORI_DATA_INSTALL_DIR}/deploy/config)

@@ -180,6 +180,14 @@ target_compile_definitions(arm_faults_system_test PRIVATE MITORI_ARM_BIN="$<TARG
   MITORI_ARM_COMMANDER_BIN="$<TARGET_FILE:mitori-test-arm-commander>")
 add_dependencies(arm_faults_system_test mitori-arm mitori-test-arm-commander)
 
+# The executor and the arm as processes: either killed while a sub-skill runs.
+mitori_add_test(executor_faults_system_test LABEL system TIMEOUT 120
+  SOURCES system/executor_faults_test.cpp
+  LIBS mitori::mesh)
+target_compile_definitions(executor_faults_system_test PRIVATE MITORI_ARM_BIN="$<TARGET_FILE:mitori-arm>"
+  MITORI_EXECUTOR_BIN="$<TARGET_FILE:mitori-executor>")
+add_dependencies(executor_faults_system_test mitori-arm mitori-executor)
+
 # The observation services as processes (world, depth camera, perception, task recognition).
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 mitori_add_test(observation_system_test LABEL system TIMEOUT 180
