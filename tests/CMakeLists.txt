@@ -185,7 +185,7 @@ mitori_add_test(executor_faults_system_test LABEL system TIMEOUT 120
   SOURCES system/executor_faults_test.cpp
   LIBS mitori::mesh)
 target_compile_definitions(executor_faults_system_test PRIVATE MITORI_ARM_BIN="$<TARGET_FILE:mitori-arm>"
-  MITORI_EXECUTOR_BIN="$<TARGET_FILE:mitori-executor>")
+  MITORI_EXECUTOR_BIN="$<TARGET_FILE:mitori-executor>" MITORI_DEPLOY_CONFIG_DIR="${PROJECT_SOURCE_DIR}/deploy/config")
 add_dependencies(executor_faults_system_test mitori-arm mitori-executor)
 
 # The observation services as processes (world, depth camera, perception, task recognition).

@@ -2,12 +2,12 @@
 arm_id: 0                 # the arm it commands (arm_setpoint / arm_state key)
 hand_id: 0                # the hand whose fingertips it reads (0 right, 1 left)
 period_ms: 2.0            # its loop: the arm's cycle
-arm_base_x_m: -0.55       # where the arm's base stands in the world
-arm_base_y_m: 0.0
-arm_base_z_m: 0.0
-environment_x_m: 0.0      # where the environment object (the task frame) is believed to be
-environment_y_m: 0.0
-environment_z_m: 0.0
+arm_base_x: -0.55         # where the arm's base stands in the world, metres
+arm_base_y: 0.0
+arm_base_z: 0.0
+environment_x: 0.0        # where the environment object (the task frame) is believed to be, metres
+environment_y: 0.0
+environment_z: 0.0
 environment_yaw_rad: 0.0
 grasp_depth_m: 0.055      # the grasped object's origin beyond the grasp centre, along the palm axis
 arm_lost_after_ms: 60.0   # a running sub-skill fails after this long without arm_state (3 leases of 20 ms)

@@ -52,8 +52,10 @@ class ExecutorFaults : public ::testing::Test {
       for (const auto& name : {"arm", "executor"}) std::cerr << "---- " << name << " log ----\n" << processes_.log_of(name);
   }
 
+  // With the shipped config, so that a field the service does not know fails here.
   pid_t start(const std::string& name, const char* binary) {
-    return processes_.spawn(name, {binary, "--domain", std::to_string(testing::test_domain())});
+    return processes_.spawn(name, {binary, "--domain", std::to_string(testing::test_domain()), "--config",
+                                   std::string(MITORI_DEPLOY_CONFIG_DIR) + "/" + name + ".yaml"});
   }
   void kill_now(pid_t pid) {
     processes_.signal(pid, SIGKILL);
