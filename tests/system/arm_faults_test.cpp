@@ -32,6 +32,7 @@ class ArmFaults : public ::testing::Test {
       : scratch_("arm_faults"),
         participant_(testing::test_domain(), testing::shipped_qos()),
         states_(participant_, "arm_state"),
+        setpoint_probe_(participant_, "arm_setpoint"),
         dispatcher_(participant_),
         processes_(scratch_.path() / "logs") {
     dispatcher_.on_data<mitori_control_ArmState>(states_, [this](const auto& s, const auto&) {
@@ -95,6 +96,7 @@ class ArmFaults : public ::testing::Test {
   testing::ScratchDir scratch_;
   mesh::Participant participant_;
   mesh::Reader<mitori_control_ArmState> states_;
+  mesh::Reader<mitori_control_ArmSetpoint> setpoint_probe_;  // counts the commanders on the mesh
   mesh::Dispatcher dispatcher_;
   std::mutex mutex_;
   std::condition_variable cv_;
@@ -112,7 +114,8 @@ TEST_F(ArmFaults, ACommanderKilledMidMotionMakesTheArmHoldWithinThreeCycles) {
   const uint64_t before = latest().stamp.seq;
   kill_now(commander);
   ASSERT_TRUE(wait_for([](const auto& s) { return (s.limit_flags & kHolding) != 0; }, 5s));
-  std::this_thread::sleep_for(200ms);  // fifty cycles of holding to look at
+  const uint64_t held = latest().stamp.seq;
+  ASSERT_TRUE(wait_for([&](const auto& s) { return s.stamp.seq >= held + 50; }, 5s));  // holding states to look at
 
   // The last cycle that took a setpoint, and the first that held: at most 3 cycles apart (fewer
   // when the probe, best effort as every control-stream reader, missed the state of the last).
@@ -168,8 +171,12 @@ TEST_F(ArmFaults, OnlyTheStrongestCommanderOwnsTheArm) {
   start_commander("first", {"--offset-rad", "0.05"});  // the profile's strength, 10
   ASSERT_TRUE(wait_offset(0.05, 15s)) << offset(latest());
   start_commander("weaker", {"--offset-rad", "-0.05"}, 5);
-  std::this_thread::sleep_for(1s);  // ample time for it to be matched and, were it owner, followed
-  EXPECT_NEAR(offset(latest()), 0.05, 1e-6) << "a weaker commander moved the arm";
+  // Both commanders on the mesh, then 250 arm cycles (half a second) in which the weaker one,
+  // were it owner, would have moved joint 1 away from the first's target.
+  ASSERT_TRUE(setpoint_probe_.wait_for_writers(2, 15s)) << "the weaker commander never appeared";
+  const uint64_t both = latest().stamp.seq;
+  ASSERT_TRUE(wait_for([&](const auto& s) { return s.stamp.seq >= both + 250; }, 15s));
+  for (const auto& s : since(both)) ASSERT_NEAR(offset(s), 0.05, 1e-6) << "a weaker commander moved the arm";
   const pid_t stronger = start_commander("stronger", {"--offset-rad", "0.15"}, 20);
   EXPECT_TRUE(wait_offset(0.15, 15s)) << "the stronger commander did not take over: " << offset(latest());
   // Its liveliness (20 ms lease) goes with it; the first, still the strongest alive, has the arm.

@@ -123,7 +123,12 @@ TEST_F(ExecutorFaults, KilledMidSubSkillTheExecutorLeavesTheArmHoldingWithinThre
   }
   kill_now(executor);
   ASSERT_TRUE(wait_arm([](const auto& s) { return (s.limit_flags & kHolding) != 0; }, 5s));
-  std::this_thread::sleep_for(100ms);  // holding states to look at
+  uint64_t held = 0;
+  {
+    std::lock_guard lock(mutex_);
+    held = arm_.back().stamp.seq;
+  }
+  ASSERT_TRUE(wait_arm([&](const auto& s) { return s.stamp.seq >= held + 50; }, 5s));  // holding states to look at
   std::vector<mitori_control_ArmState> after;
   {
     std::lock_guard lock(mutex_);
