@@ -43,22 +43,16 @@ Setpoint from_idl(const mitori_control_ArmSetpoint& s) {
 ArmConfig ArmConfig::from(runtime::ConfigMap& m) {
   ArmConfig c;
   c.arm_id = static_cast<uint32_t>(m.integer("arm_id", c.arm_id, 0, 15));
-  c.driver = m.text("driver", c.driver, 32);
   c.tool_length_m = m.number("tool_length_m", c.tool_length_m, 0.0, 0.5);
-  const double period_ms = m.number("period_ms", 2.0, 0.5, 20.0);
-  c.timing.period_ns = static_cast<int64_t>(std::llround(period_ms * 1e6));
-  c.timing.hold_after_cycles = static_cast<int>(m.integer("hold_after_cycles", c.timing.hold_after_cycles, 1, 100));
-  c.timing.max_age_cycles = static_cast<int>(m.integer("max_age_cycles", c.timing.max_age_cycles, 1, 100));
-  if (c.driver != "simulated")
-    throw runtime::ConfigError(m.source() + ": field 'driver', value '" + c.driver + "': only 'simulated' is built");
+  c.actuator = actuator::read_actuator_config(m);
   return c;
 }
 
 ArmNode::ArmNode(ArmConfig config)
-    : config_(std::move(config)), controller_(robot::ArmModel::pa10(config_.tool_length_m), config_.timing) {
+    : config_(std::move(config)), controller_(robot::ArmModel::pa10(config_.tool_length_m), config_.actuator.timing) {
   robot::JointMotion initial;
   initial.q_rad = controller_.model().preferred_rad;
-  driver_ = make_arm_driver(config_.driver, initial);
+  driver_ = make_arm_driver(config_.actuator.driver, initial);
   state_.arm_id = config_.arm_id;
 }
 
@@ -68,13 +62,13 @@ void ArmNode::configure(runtime::Context& ctx) {
   states_.emplace(ctx.participant, "arm_state");
   ctx.log.info("{} arm, {} driver, {:.1f} ms cycle, holds after {} cycles without a valid setpoint, rejects "
                "setpoints older than {} cycles",
-               controller_.model().name, driver_->describe(), static_cast<double>(config_.timing.period_ns) * 1e-6,
-               config_.timing.hold_after_cycles, config_.timing.max_age_cycles);
+               controller_.model().name, driver_->describe(), static_cast<double>(config_.actuator.timing.period_ns) * 1e-6,
+               config_.actuator.timing.hold_after_cycles, config_.actuator.timing.max_age_cycles);
 }
 
 void ArmNode::activate() { controller_.start(driver_->read()); }
 
-std::chrono::nanoseconds ArmNode::tick_period() const { return std::chrono::nanoseconds(config_.timing.period_ns); }
+std::chrono::nanoseconds ArmNode::tick_period() const { return std::chrono::nanoseconds(config_.actuator.timing.period_ns); }
 
 void ArmNode::tick(std::chrono::steady_clock::time_point) {
   mesh::SampleInfo info{};
@@ -99,22 +93,14 @@ void ArmNode::tick(std::chrono::steady_clock::time_point) {
     state_.joint_velocity_rad_s[i] = measured.v_rad_s[i];
   }
   state_.base_T_tcp = idl::to_idl(robot::forward(controller_.model(), measured.q_rad));
-  state_.limit_flags = r.flags;
-  state_.last_setpoint_seq = controller_.following_seq();
-  state_.setpoints_rejected = controller_.guard().rejected();
-  state_.last_rejection = static_cast<mitori_control_SetpointRejection>(controller_.guard().last_rejection());
+  actuator::report_safety(state_, r.flags, controller_.following_seq(), controller_.guard());
   if (auto st = states_->write(state_); !st && write_failures_++ == 0)
     log_->warn("arm state write failed: {}", st.message());
 }
 
 runtime::ServiceHealth ArmNode::health() const {
-  const auto& g = controller_.guard();
-  std::string detail = std::to_string(cycles_) + " cycles, " + std::to_string(held_cycles_) + " holding; " +
-                       (g.holding() ? "holding (no valid setpoint)" : "following setpoint " +
-                                                                          std::to_string(controller_.following_seq())) +
-                       "; rejected: " + g.summary();
-  if (!rejections_.last().empty()) detail += "; last: " + rejections_.last();
-  return {write_failures_ > 0, detail};
+  return {write_failures_ > 0, std::to_string(cycles_) + " cycles, " + std::to_string(held_cycles_) + " holding; " +
+                                   actuator::safety_summary(controller_.guard(), controller_.following_seq(), rejections_)};
 }
 
 }  // namespace mitori::arm

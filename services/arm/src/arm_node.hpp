@@ -11,6 +11,7 @@
 
 #include "mitori/arm/arm_controller.hpp"
 #include "mitori/arm/arm_driver.hpp"
+#include "mitori/actuator/actuator_node.hpp"
 #include "mitori/idl/control.h"
 #include "mitori/mesh/reader.hpp"
 #include "mitori/mesh/writer.hpp"
@@ -22,9 +23,8 @@ namespace mitori::arm {
 
 struct ArmConfig {
   uint32_t arm_id = 0;
-  std::string driver = "simulated";
   double tool_length_m = 0.15;          // flange to the grasp centre of the hand
-  robot::SetpointTiming timing;
+  actuator::ActuatorConfig actuator;   // driver and setpoint timing
 
   static ArmConfig from(runtime::ConfigMap& map);
 };

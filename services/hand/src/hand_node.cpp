@@ -45,19 +45,13 @@ Setpoint from_idl(const mitori_control_HandSetpoint& s) {
 HandConfig HandConfig::from(runtime::ConfigMap& m) {
   HandConfig c;
   c.hand_id = static_cast<uint32_t>(m.integer("hand_id", c.hand_id, 0, 1));
-  c.driver = m.text("driver", c.driver, 32);
-  const double period_ms = m.number("period_ms", 2.0, 0.5, 20.0);
-  c.timing.period_ns = static_cast<int64_t>(std::llround(period_ms * 1e6));
-  c.timing.hold_after_cycles = static_cast<int>(m.integer("hold_after_cycles", c.timing.hold_after_cycles, 1, 100));
-  c.timing.max_age_cycles = static_cast<int>(m.integer("max_age_cycles", c.timing.max_age_cycles, 1, 100));
-  if (c.driver != "simulated")
-    throw runtime::ConfigError(m.source() + ": field 'driver', value '" + c.driver + "': only 'simulated' is built");
+  c.actuator = actuator::read_actuator_config(m);
   return c;
 }
 
 HandNode::HandNode(HandConfig config)
     : config_(std::move(config)),
-      controller_(config_.hand_id == 0 ? robot::HandModel::right() : robot::HandModel::left(), config_.timing) {
+      controller_(config_.hand_id == 0 ? robot::HandModel::right() : robot::HandModel::left(), config_.actuator.timing) {
   FingerArray open{};
   for (size_t i = 0; i < controller_.fingers(); ++i) open[i] = controller_.model().open_rad;
   driver_ = std::make_unique<SimulatedHandDriver>(open);
@@ -73,12 +67,12 @@ void HandNode::configure(runtime::Context& ctx) {
   states_.emplace(ctx.participant, "hand_state");
   ctx.log.info("{} hand (id {}), {} driver, {:.1f} ms cycle, holds after {} cycles without a valid setpoint",
                controller_.model().name, config_.hand_id, driver_->describe(),
-               static_cast<double>(config_.timing.period_ns) * 1e-6, config_.timing.hold_after_cycles);
+               static_cast<double>(config_.actuator.timing.period_ns) * 1e-6, config_.actuator.timing.hold_after_cycles);
 }
 
 void HandNode::activate() { controller_.start(driver_->read().q_rad); }
 
-std::chrono::nanoseconds HandNode::tick_period() const { return std::chrono::nanoseconds(config_.timing.period_ns); }
+std::chrono::nanoseconds HandNode::tick_period() const { return std::chrono::nanoseconds(config_.actuator.timing.period_ns); }
 
 void HandNode::take_touch() {
   mesh::SampleInfo info{};
@@ -122,22 +116,14 @@ void HandNode::tick(std::chrono::steady_clock::time_point) {
     f.fingertip_wrench = {{w[0], w[1], w[2]}, {w[3], w[4], w[5]}};
     f.in_contact = now.in_contact[i];
   }
-  state_.limit_flags = r.flags;
-  state_.last_setpoint_seq = controller_.following_seq();
-  state_.setpoints_rejected = controller_.guard().rejected();
-  state_.last_rejection = static_cast<mitori_control_SetpointRejection>(controller_.guard().last_rejection());
+  actuator::report_safety(state_, r.flags, controller_.following_seq(), controller_.guard());
   if (auto st = states_->write(state_); !st && write_failures_++ == 0)
     log_->warn("hand state write failed: {}", st.message());
 }
 
 runtime::ServiceHealth HandNode::health() const {
-  const auto& g = controller_.guard();
-  std::string detail = std::to_string(cycles_) + " cycles; " +
-                       (g.holding() ? std::string("holding (no valid setpoint)")
-                                    : "following setpoint " + std::to_string(controller_.following_seq())) +
-                       "; rejected: " + g.summary();
-  if (!rejections_.last().empty()) detail += "; last: " + rejections_.last();
-  return {write_failures_ > 0, detail};
+  return {write_failures_ > 0, std::to_string(cycles_) + " cycles; " +
+                                   actuator::safety_summary(controller_.guard(), controller_.following_seq(), rejections_)};
 }
 
 }  // namespace mitori::hand

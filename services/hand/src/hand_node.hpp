@@ -10,6 +10,7 @@
 #include <string>
 
 #include "mitori/hand/hand_driver.hpp"
+#include "mitori/actuator/actuator_node.hpp"
 #include "mitori/idl/control.h"
 #include "mitori/idl/sim.h"
 #include "mitori/mesh/reader.hpp"
@@ -22,8 +23,7 @@ namespace mitori::hand {
 
 struct HandConfig {
   uint32_t hand_id = 0;                 // 0 right (4 fingers), 1 left (3 fingers)
-  std::string driver = "simulated";
-  robot::SetpointTiming timing;
+  actuator::ActuatorConfig actuator;   // driver and setpoint timing
 
   static HandConfig from(runtime::ConfigMap& map);
 };
