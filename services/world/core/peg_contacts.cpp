@@ -126,10 +126,14 @@ PegInHoleModels with_clearance(const PegInHoleModels& m, double c) {
 
 PegContacts::PegContacts(const PegInHoleModels& models, const Eigen::Isometry3d& world_T_block,
                          const ContactMaterial& material, double spacing_m)
+    : PegContacts(with_clearance(models, material.clearance_m), world_T_block, material, spacing_m, Widened{}) {}
+
+PegContacts::PegContacts(const PegInHoleModels& models, const Eigen::Isometry3d& world_T_block,
+                         const ContactMaterial& material, double spacing_m, Widened)
     : material_(material),
       stiffness_per_length_n_m2_(material.stiffness_n_m / kContactReferenceLengthM),
-      block_(with_clearance(models, material.clearance_m).block),
-      block_pieces_(with_clearance(models, material.clearance_m).geometry.block_pieces()),
+      block_(models.block),
+      block_pieces_(models.geometry.block_pieces()),
       world_T_block_(world_T_block),
       peg_samples_(convex_edge_samples(models.peg, spacing_m)),
       block_samples_(convex_edge_samples(block_, spacing_m)) {

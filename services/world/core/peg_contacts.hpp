@@ -70,6 +70,11 @@ class PegContacts {
   const std::vector<ContactForce>& contacts() const { return contacts_; }
 
  private:
+  // The models with the hole already widened by the clearance (core/peg_contacts.cpp).
+  struct Widened {};
+  PegContacts(const PegInHoleModels& widened, const Eigen::Isometry3d& world_T_block, const ContactMaterial& material,
+              double spacing_m, Widened);
+
   // For a point inside the block (block frame), the shortest way out through the block's real
   // surface: its convex pieces tell inside from outside, but their shared faces are not surface.
   std::optional<Penetration> block_penetration(const Eigen::Vector3d& p_block) const;
