@@ -18,6 +18,10 @@ topics:
     type: mitori::task::TaskModel
     profile: latched_state
     description: the learned task at the end of a demonstration
+  skill_plan:
+    type: mitori::skill::SkillPlan
+    profile: latched_state
+    description: the whole plan of a task, from the planner, before it sends the first command
   skill_command:
     type: mitori::skill::SubSkillCommand
     profile: command_event

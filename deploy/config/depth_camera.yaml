@@ -8,6 +8,7 @@ source: render                 # render: simulate world_truth; folder: play reco
 # loop: false                  # after the last image: start again (true) or stop publishing
 # depth_unit_m: 0.001          # metres per count of the 16-bit images (frames are published in mm)
 camera_id: camera0             # key of the frames on depth_frames
+world_id: sim                  # the world_truth instance rendered (the demonstration world); empty: any
 frame_id: camera0_optical
 # models_dir: /path/to/models   # default: the installed or source tree's models/
 rate_hz: 15                    # thesis sensor: 15 fps (up to 30)

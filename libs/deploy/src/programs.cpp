@@ -14,6 +14,10 @@ const std::map<std::string, std::string>& known_programs() {
       {"depth_camera", "mitori-depth-camera"},
       {"perception", "mitori-perception"},
       {"task_recognition", "mitori-task-recognition"},
+      {"arm", "mitori-arm"},
+      {"hand", "mitori-hand"},
+      {"planner", "mitori-planner"},
+      {"executor", "mitori-executor"},
   };
   return programs;
 }

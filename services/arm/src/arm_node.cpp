@@ -1,8 +1,10 @@
 #include "arm_node.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 #include "mitori/idl/geometry.hpp"
+#include "mitori/robot/kinematics.hpp"
 
 namespace mitori::arm {
 
@@ -45,6 +47,11 @@ ArmConfig ArmConfig::from(runtime::ConfigMap& m) {
   c.arm_id = static_cast<uint32_t>(m.integer("arm_id", c.arm_id, 0, 15));
   c.tool_length_m = m.number("tool_length_m", c.tool_length_m, 0.0, 0.5);
   c.actuator = actuator::read_actuator_config(m);
+  const std::string posture = m.text("start_posture", "preferred", 16);
+  const auto tcp = m.triple("start_tcp", {0.55, 0.0, 0.2}, -2.0, 2.0);
+  if (posture == "tcp") c.start_tcp_m = Eigen::Vector3d(tcp[0], tcp[1], tcp[2]);
+  else if (posture != "preferred")
+    throw runtime::ConfigError(m.source() + ": field 'start_posture', value '" + posture + "': must be preferred or tcp");
   return c;
 }
 
@@ -52,6 +59,21 @@ ArmNode::ArmNode(ArmConfig config)
     : config_(std::move(config)), controller_(robot::ArmModel::pa10(config_.tool_length_m), config_.actuator.timing) {
   robot::JointMotion initial;
   initial.q_rad = controller_.model().preferred_rad;
+  if (config_.start_tcp_m) {
+    Eigen::Isometry3d base_T_tcp = Eigen::Isometry3d::Identity();
+    base_T_tcp.translation() = *config_.start_tcp_m;
+    base_T_tcp.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();  // pointing down
+    robot::IkOptions far;
+    far.max_iterations = 3000;  // from the preferred posture, not from a neighbouring setpoint
+    const robot::IkResult ik = robot::inverse(controller_.model(), base_T_tcp, initial.q_rad, far);
+    if (!ik.converged) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "start_tcp (%.3f, %.3f, %.3f) m, pointing down, is out of the arm's reach",
+                    config_.start_tcp_m->x(), config_.start_tcp_m->y(), config_.start_tcp_m->z());
+      throw runtime::ConfigError(buf);
+    }
+    initial.q_rad = ik.q_rad;
+  }
   driver_ = make_arm_driver(config_.actuator.driver, initial);
   state_.arm_id = config_.arm_id;
 }

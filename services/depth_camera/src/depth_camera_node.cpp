@@ -75,6 +75,7 @@ DepthCameraConfig DepthCameraConfig::from(runtime::ConfigMap& m) {
   c.folder.folder = folder;
   c.intrinsics_file = intrinsics_file;
   c.camera_id = m.text("camera_id", c.camera_id, 32);
+  c.world_id = m.text("world_id", c.world_id, 32);
   c.frame_id = m.text("frame_id", c.frame_id, 32);
   c.models_dir = m.text("models_dir", "", 4096);
   c.rate_hz = m.number("rate_hz", c.rate_hz, 0.1, 120.0);
@@ -121,6 +122,8 @@ void DepthCameraNode::configure(runtime::Context& ctx) {
 }
 
 void DepthCameraNode::on_truth(const mitori_sim_WorldTruth& t) {
+  // Another world on the mesh (the robot cell's) is not this camera's scene.
+  if (!config_.world_id.empty() && config_.world_id != t.world_id) return;
   Scene s;
   for (uint32_t i = 0; i < t.objects._length; ++i) {
     const auto& o = t.objects._buffer[i];

@@ -31,6 +31,7 @@ struct DepthCameraConfig {
   std::string config_file;            // where this came from, for error messages
   FrameSource source = FrameSource::kRender;
   std::string camera_id = "camera0";
+  std::string world_id = "sim";       // the world_truth instance it renders; empty: any
   std::string frame_id = "camera0_optical";
   std::string models_dir;             // empty: the installed or source tree's models/
   double rate_hz = 15.0;              // thesis sensor: 15 fps, up to 30

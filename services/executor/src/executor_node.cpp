@@ -4,63 +4,14 @@
 
 #include "mitori/idl/geometry.hpp"
 #include "mitori/idl/traits.hpp"
+#include "mitori/robot/grasp.hpp"
+#include "skill_command_idl.hpp"
 
 namespace mitori::executor {
 
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-contact::SubSkill from_idl(mitori_task_SubSkillKind k) {
-  switch (k) {
-    case mitori_task_SKILL_MAKE_CONTACT_TRANSLATION: return contact::SubSkill::kMakeContactTranslation;
-    case mitori_task_SKILL_MAKE_CONTACT_ROTATION: return contact::SubSkill::kMakeContactRotation;
-    case mitori_task_SKILL_SLIDE_TRANSLATION: return contact::SubSkill::kSlideTranslation;
-    case mitori_task_SKILL_SLIDE_ROTATION: return contact::SubSkill::kSlideRotation;
-    case mitori_task_SKILL_SINGULAR_MAINTAINING_TO_CONSTRAINING: return contact::SubSkill::kSingularMaintainingToConstraining;
-    case mitori_task_SKILL_SINGULAR_DETACHING_TO_CONSTRAINING: return contact::SubSkill::kSingularDetachingToConstraining;
-    case mitori_task_SKILL_SINGULAR_MAINTAINING_TO_DETACHING: return contact::SubSkill::kSingularMaintainingToDetaching;
-    case mitori_task_SKILL_DETACH: return contact::SubSkill::kDetach;
-    default: return contact::SubSkill::kNone;
-  }
-}
-
-// A command from the network as the runner takes it, or why it cannot be run.
-std::optional<std::string> to_command(const mitori_skill_SubSkillCommand& c, planner::SkillCommand& out) {
-  out.kind = from_idl(c.kind);
-  out.transition_index = c.transition_index;
-  out.direction = idl::from_idl(c.direction);
-  out.rotation_axis = idl::from_idl(c.rotation_axis);
-  out.axis_point_m = idl::from_idl(c.axis_point_m);
-  for (size_t i = 0; i < 6; ++i) {
-    out.axes.force_controlled[i] = c.force_controlled[i];
-    out.axes.desired_wrench[i] = c.desired_wrench[i];
-  }
-  out.speed_m_s = c.speed_m_s;
-  out.end_force_n = c.end_force_n;
-  out.end_drag_n = c.end_drag_n;
-  out.timeout_s = c.timeout_s;
-  out.expected_distance_m = c.expected_distance_m;
-  out.end_distance_m = c.end_distance_m;
-  if (c.has_target_position) out.target_position_m = idl::from_idl(c.target_position_m);
-  if (c.has_target_orientation) {
-    const auto& q = c.target_orientation;
-    out.target_orientation = Eigen::Quaterniond(q.w, q.x, q.y, q.z);
-  }
-  const double numbers[] = {out.speed_m_s, out.end_force_n, out.end_drag_n, out.timeout_s, out.expected_distance_m,
-                            out.end_distance_m};
-  for (double v : numbers)
-    if (!std::isfinite(v) || v < 0) return std::string("a speed, threshold, distance or timeout that is negative or not finite");
-  for (double v : out.axes.desired_wrench)
-    if (!std::isfinite(v)) return std::string("a desired wrench that is not finite");
-  if (!out.direction.allFinite() || std::abs(out.direction.norm() - 1.0) > 1e-3)
-    return std::string("a direction that is not a unit vector");
-  if (!(out.speed_m_s > 0 && out.speed_m_s <= 0.1)) return std::string("a speed outside (0, 0.1] m/s");
-  if (!(out.timeout_s > 0)) return std::string("no timeout");
-  if (out.kind == contact::SubSkill::kMakeContactRotation || out.kind == contact::SubSkill::kSlideRotation)
-    return std::string("a rotation sub-skill (not executed yet)");
-  return std::nullopt;
-}
 
 }  // namespace
 
@@ -83,8 +34,9 @@ ExecutorConfig ExecutorConfig::from(runtime::ConfigMap& m) {
 
 ExecutorNode::ExecutorNode(ExecutorConfig config)
     : config_(std::move(config)), hand_(config_.hand_id == 0 ? robot::HandModel::right() : robot::HandModel::left()) {
-  // The hand points down at the object, which stands up (tools/execution's cell).
-  tcp_T_object_ = Eigen::Translation3d(0, 0, config_.grasp_depth_m) * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX());
+  tcp_T_object_ = robot::nominal_tcp_T_object(config_.grasp_depth_m);
+  finger_q_.resize(hand_.fingers.size());  // sized once: the cycle does not allocate
+  finger_w_.resize(hand_.fingers.size());
   setpoint_.arm_id = config_.arm_id;
   setpoint_.mode = mitori_control_ARM_CARTESIAN_POSE;
   arm_.arm_id = config_.arm_id;
@@ -99,8 +51,8 @@ void ExecutorNode::configure(runtime::Context& ctx) {
   setpoints_.emplace(ctx.participant, "arm_setpoint");
   statuses_.emplace(ctx.participant, "skill_status");
   ctx.dispatcher.on_data<mitori_skill_SubSkillCommand>(*commands_, [this](const auto& c, const auto&) {
-    Pending p{c.command_id, {}};
-    if (const auto why = to_command(c, p.command)) {
+    Pending p{c.command_id, {}, Clock::now()};
+    if (const auto why = planner::from_idl(c, p.command)) {
       report(c.command_id, mitori_skill_SKILL_FAILED, "rejected: " + *why);
       return;
     }
@@ -138,44 +90,45 @@ std::optional<Measurement> ExecutorNode::measure() {
   const Eigen::Isometry3d world_T_tcp = Eigen::Translation3d(config_.world_p_arm_base_m) * idl::from_idl(arm_.base_T_tcp);
   m.task_T_tcp = config_.world_T_task.inverse() * world_T_tcp;
   if (have_hand_) {
-    std::vector<robot::FingerJoints> q(hand_.fingers.size());
-    std::vector<robot::Wrench> w(hand_.fingers.size());
+    auto& q = finger_q_;
+    auto& w = finger_w_;
     for (size_t i = 0; i < hand_.fingers.size(); ++i) {
       const auto& f = hand_sample_.fingers[i];
       for (size_t j = 0; j < robot::kFingerJoints; ++j) q[i][j] = f.joint_position_rad[j];
       w[i] << f.fingertip_wrench.force_n.x, f.fingertip_wrench.force_n.y, f.fingertip_wrench.force_n.z,
           f.fingertip_wrench.torque_nm.x, f.fingertip_wrench.torque_nm.y, f.fingertip_wrench.torque_nm.z;
     }
-    const robot::Wrench on_fingers = robot::sum_fingertips(hand_, q, w);
-    // The first reading, free: the grasped object's weight.
-    if (!tared_) {
-      tare_ = on_fingers;
-      tared_ = true;
-    }
-    const robot::Wrench contact = on_fingers - tare_;
-    const Eigen::Matrix3d R = m.task_T_tcp.linear();
-    m.contact_wrench.head<3>() = R * contact.tail<3>();
-    m.contact_wrench.tail<3>() = R * contact.head<3>();
+    on_fingers_ = robot::sum_fingertips(hand_, q, w);
+    m.contact_wrench = robot::on_task_axes(on_fingers_ - tare_, m.task_T_tcp.linear());
   }
   return m;
 }
 
 void ExecutorNode::tick(std::chrono::steady_clock::time_point now) {
-  const auto m = measure();
+  auto m = measure();
   if (!running_) {
     std::optional<Pending> next;
     {
       const std::lock_guard lock(mutex_);
-      if (!queue_.empty()) {
-        next = std::move(queue_.front());
-        queue_.pop_front();
-      }
+      if (queue_.empty()) return;
+      // A command that comes before the arm's first state waits for it, as long as the arm
+      // would be given to come back.
+      const double waited_ms = std::chrono::duration<double, std::milli>(now - queue_.front().accepted).count();
+      if (!m && waited_ms <= config_.arm_lost_after_ms) return;
+      next = std::move(queue_.front());
+      queue_.pop_front();
     }
-    if (!next) return;
     if (!m) {
       report(next->id, mitori_skill_SKILL_FAILED, "no arm state: is the arm service running?");
+      log_->error("sub-skill {} failed: no arm state within {:.0f} ms of the command", next->id, config_.arm_lost_after_ms);
       ++failed_;
       return;
+    }
+    if (next->command.starts_free && have_hand_) {
+      // Touching nothing, the fingertips feel the object's weight alone: that is the tare.
+      tare_ = on_fingers_;
+      tared_ = true;
+      m->contact_wrench.setZero();
     }
     running_.emplace(next->command, config_.runner, tcp_T_object_);
     running_->start(*m);
@@ -216,6 +169,7 @@ runtime::ServiceHealth ExecutorNode::health() const {
                        (running_ ? "running " + std::to_string(running_id_) : std::string("idle")) + "; last: " +
                        last_outcome_;
   if (!have_hand_) detail += "; no hand state (forces read as zero)";
+  else if (!tared_) detail += "; not tared yet (no sub-skill started free)";
   return {!have_arm_, detail};
 }
 

@@ -112,6 +112,7 @@ Plan plan_task(const std::vector<contact::ContactRelation>& states, const std::v
       }
     c.speed_m_s = o.speed_m_s;
     c.timeout_s = o.timeout_s;
+    c.starts_free = start.contacts.empty();
     if (t.kind == contact::SubSkill::kSlideTranslation) {
       c.end_drag_n = o.end_drag_fraction * o.press_force_n;
       c.end_distance_m = t.demonstrated_distance_m;
@@ -130,7 +131,7 @@ Plan plan_task(const std::vector<contact::ContactRelation>& states, const std::v
 
 std::string describe(const SkillCommand& c) {
   static const char* kAxis[] = {"x", "y", "z"};
-  std::string s = c.kind == contact::SubSkill::kNone ? std::string("move as demonstrated")
+  std::string s = c.kind == contact::SubSkill::kNone ? std::string(c.starts_free ? "move" : "move as demonstrated")
                                                      : std::string(contact::to_string(c.kind));
   char buf[128];
   std::snprintf(buf, sizeof buf, " along (%.2f, %.2f, %.2f) at %.1f mm/s: T", c.direction.x(), c.direction.y(),
@@ -150,6 +151,9 @@ std::string describe(const SkillCommand& c) {
     std::snprintf(buf, sizeof buf, "; ends below %.1f N drag or after %.1f mm", c.end_drag_n, c.end_distance_m * 1e3);
   else if (c.end_drag_n > 0) std::snprintf(buf, sizeof buf, "; ends below %.1f N drag", c.end_drag_n);
   else if (c.end_distance_m > 0) std::snprintf(buf, sizeof buf, "; ends after %.1f mm, as demonstrated", c.end_distance_m * 1e3);
+  else if (c.target_position_m)
+    std::snprintf(buf, sizeof buf, "; ends at (%.1f, %.1f, %.1f) mm", c.target_position_m->x() * 1e3,
+                  c.target_position_m->y() * 1e3, c.target_position_m->z() * 1e3);
   else std::snprintf(buf, sizeof buf, "; ends when the contact is gone");
   s += buf;
   return s;

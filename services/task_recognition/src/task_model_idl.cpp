@@ -93,11 +93,15 @@ bool to_idl(const TaskModel& model, TaskModelStorage& storage, mitori_task_TaskM
   for (size_t i = 0; i < n; ++i)
     if (!to_idl(model.states[i].relation, model.states[i].analysis, storage.states[i], storage.analyses[i]))
       complete = false;
+  storage.poses.clear();
+  for (size_t i = 0; i < n; ++i)
+    storage.poses.push_back({idl::to_idl(model.states[i].world_T_grasped), model.states[i].first_frame});
   storage.transitions.clear();
   for (const auto& t : model.transitions)
     if (t.to_state < n) storage.transitions.push_back(to_idl(t));
   idl::borrow_sequence(out.states, std::span<mitori_task_ContactAnalysis>(storage.analyses));
   idl::borrow_sequence(out.transitions, std::span<mitori_task_Transition>(storage.transitions));
+  idl::borrow_sequence(out.state_poses, std::span<mitori_task_StatePose>(storage.poses));
   return complete;
 }
 

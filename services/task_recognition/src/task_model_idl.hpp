@@ -32,6 +32,7 @@ struct TaskModelStorage {
   std::vector<AnalysisStorage> states;
   std::vector<mitori_task_ContactAnalysis> analyses;
   std::vector<mitori_task_Transition> transitions;
+  std::vector<mitori_task_StatePose> poses;
 };
 
 // The states and transitions of `model` (ids and header are the caller's); returns false if

@@ -132,6 +132,7 @@ void TaskRecognitionNode::on_pose(const mitori_perception_ObjectPose& p) {
 
 void TaskRecognitionNode::on_pair(uint64_t seq, const PendingPair& pair) {
   ++pairs_;
+  world_T_environment_ = *pair.environment;
   last_pair_ = Clock::now();
   try {
     recent_stamps_.emplace_back(seq, pair.stamp_ns);
@@ -195,6 +196,7 @@ void TaskRecognitionNode::publish_model(const std::string& why) {
   idl::copy_bounded(msg.header.frame_id, config_.environment_object);  // the recognizer's frame
   TaskModelStorage storage;
   if (!to_idl(model, storage, msg)) log_->warn("task model truncated to the IDL bounds");
+  msg.world_T_environment = idl::to_idl(world_T_environment_);
   log_->info("{}: task model {} with {} states", why, config_.task_id, model.states.size());
   for (const auto& t : model.transitions) {
     const auto& p = t.plan;

@@ -114,6 +114,7 @@ class TaskRecognitionNode final : public runtime::Service {
   bool model_current_ = false;  // the published model has every state seen so far
 
   uint64_t pairs_ = 0;
+  Eigen::Isometry3d world_T_environment_ = Eigen::Isometry3d::Identity();  // as last seen
   runtime::RejectionLog rejections_;  // the first of each kind logged at once, then one per 2 s
   uint64_t failures_ = 0;  // analysis errors and failed writes
   std::deque<double> rms_before_m_;  // recent vision errors the correction removed

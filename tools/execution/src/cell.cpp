@@ -4,57 +4,10 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "mitori/robot/grasp.hpp"
 #include "mitori/robot/kinematics.hpp"
 
 namespace mitori::execution {
-
-namespace {
-
-Eigen::Isometry3d nominal_tcp_T_peg(double depth_m) {
-  // The hand points down (its z out of the palm), the peg stands up: its origin, the centre of
-  // its bottom face, lies `depth_m` out along the palm axis.
-  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  t.translation() = Eigen::Vector3d(0, 0, depth_m);
-  t.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();
-  return t;
-}
-
-}  // namespace
-
-Eigen::Isometry3d Scenario::grasp_error() const {
-  Eigen::Isometry3d e = Eigen::Isometry3d::Identity();
-  e.translation() = grasp_offset_m;
-  if (grasp_rotation_rad.norm() > 0)
-    e.linear() = Eigen::AngleAxisd(grasp_rotation_rad.norm(), grasp_rotation_rad.normalized()).toRotationMatrix();
-  return e;
-}
-
-std::string Scenario::describe() const {
-  char buf[200];
-  std::snprintf(buf, sizeof buf, "hole %+.2f %+.2f mm, grasp %.2f mm %.2f deg", hole_shift_m.x() * 1e3,
-                hole_shift_m.y() * 1e3, grasp_offset_m.norm() * 1e3, grasp_rotation_rad.norm() * 180 / M_PI);
-  return buf;
-}
-
-Scenario draw_scenario(uint64_t seed, const ErrorBounds& b) {
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  Scenario s;
-  s.seed = seed;
-  Eigen::Vector2d d;
-  do d = Eigen::Vector2d(u(rng), u(rng));
-  while (d.norm() > 1.0);
-  s.hole_shift_m = d * b.hole_m;
-  Eigen::Vector3d p;
-  do p = Eigen::Vector3d(u(rng), u(rng), u(rng));
-  while (p.norm() > 1.0);
-  s.grasp_offset_m = p * b.grasp_offset_m;
-  Eigen::Vector3d axis;
-  do axis = Eigen::Vector3d(u(rng), u(rng), u(rng));
-  while (axis.norm() > 1.0 || axis.norm() < 1e-3);
-  s.grasp_rotation_rad = axis.normalized() * (0.5 * (u(rng) + 1.0) * b.grasp_angle_rad);
-  return s;
-}
 
 Cell::Cell(const world::PegInHoleModels& models, const Scenario& scenario, const CellOptions& options,
            const Eigen::Isometry3d& block_T_peg_start)
@@ -66,7 +19,7 @@ Cell::Cell(const world::PegInHoleModels& models, const Scenario& scenario, const
            robot::SetpointTiming{static_cast<int64_t>(std::llround(options.period_s * 1e9)), 3, 2}),
       world_T_base_(Eigen::Translation3d(options.arm_base_m)),
       world_T_block_true_(Eigen::Translation3d(scenario.hole_shift_m.x(), scenario.hole_shift_m.y(), 0.0)),
-      tcp_T_peg_believed_(nominal_tcp_T_peg(options.grasp_depth_m)) {
+      tcp_T_peg_believed_(robot::nominal_tcp_T_object(options.grasp_depth_m)) {
   const Eigen::Isometry3d world_T_tcp = block_T_peg_start * tcp_T_peg_believed_.inverse();
   robot::IkOptions far;
   far.max_iterations = 3000;
@@ -96,11 +49,9 @@ void Cell::sense() {
   const Eigen::Isometry3d world_T_tcp = world_T_base_ * robot::forward(arm_.model(), q_);
   // Quasi-static: what the environment does to the peg is what the fingers feel, less the weight.
   const robot::Wrench contact_hand = on_fingers() - tare_;
-  const Eigen::Matrix3d R = world_T_tcp.linear();  // believed block frame = world
   executor::Measurement& m = reading_.measurement;
-  m.task_T_tcp = world_T_tcp;
-  m.contact_wrench.head<3>() = R * contact_hand.tail<3>();
-  m.contact_wrench.tail<3>() = R * contact_hand.head<3>();
+  m.task_T_tcp = world_T_tcp;  // believed block frame = world
+  m.contact_wrench = robot::on_task_axes(contact_hand, world_T_tcp.linear());
   reading_.true_contact_force_n = s.peak_contact_force_n;
   reading_.true_block_T_peg = world_T_block_true_.inverse() * s.world_T_peg;
 }

@@ -17,19 +17,16 @@ void judge(Cell& cell, const ExecutionOptions& o, ExecutionResult& r) {
     cell.cycle(nullptr);
     r.settle_peak_force_n = std::max(r.settle_peak_force_n, cell.reading().true_contact_force_n);
   }
-  const auto& g = cell.geometry();
-  const Eigen::Isometry3d& p = cell.reading().true_block_T_peg;
-  r.depth_error_m = p.translation().z() - g.hole_bottom_z_m;
-  r.lateral_error_m = (p.translation().head<2>() - g.hole_centre_m).norm();
-  r.tilt_rad = std::acos(std::clamp(p.linear().col(2).z(), -1.0, 1.0));
-  const bool at_bottom = std::abs(r.depth_error_m) <= o.depth_tolerance_m && r.tilt_rad <= o.tilt_tolerance_rad &&
-                         r.lateral_error_m <= std::max(g.hole_half_x_m, g.hole_half_y_m);
-  char buf[160];
-  std::snprintf(buf, sizeof buf, "peg %.1f mm above the hole's bottom, %.1f mm off its axis, tilted %.1f deg",
-                r.depth_error_m * 1e3, r.lateral_error_m * 1e3, r.tilt_rad * 180 / M_PI);
-  if (r.verdict.empty()) r.verdict = buf;
-  else r.verdict += std::string("; ") + buf;
-  r.success = r.success && at_bottom;
+  world::PlacementTolerance tolerance;
+  tolerance.depth_m = o.depth_tolerance_m;
+  tolerance.tilt_rad = o.tilt_tolerance_rad;
+  const world::PegPlacement end = world::placement(cell.geometry(), cell.reading().true_block_T_peg, tolerance);
+  r.depth_error_m = end.depth_error_m;
+  r.lateral_error_m = end.lateral_error_m;
+  r.tilt_rad = end.tilt_rad;
+  if (r.verdict.empty()) r.verdict = end.describe();
+  else r.verdict += "; " + end.describe();
+  r.success = r.success && end.at_bottom;
   r.duration_s = cell.time_s();
   r.setpoints_rejected = cell.rejected();
 }
@@ -37,39 +34,16 @@ void judge(Cell& cell, const ExecutionOptions& o, ExecutionResult& r) {
 }  // namespace
 
 PlannedTask planned_task(const task_recognition::TaskModel& model, double frame_rate_hz, double approach_m) {
+  std::vector<planner::DemonstratedState> states;
+  for (const auto& s : model.states) states.push_back({s.relation, s.world_T_grasped});
+  std::vector<planner::DemonstratedTransition> transitions;
+  for (const auto& tr : model.transitions) transitions.push_back({tr.from_state, tr.to_state, tr.plan});
+  planner::TaskInput in = planner::task_input(states, transitions, approach_m);
   PlannedTask t;
-  for (const auto& s : model.states) t.states.push_back(s.relation);
-  for (const auto& tr : model.transitions) {
-    planner::TaskTransition p;
-    p.from_state = tr.from_state;
-    p.to_state = tr.to_state;
-    p.kind = tr.plan.sub_skill;
-    p.direction = tr.plan.direction;
-    p.rotation_axis = tr.plan.rotation_axis;
-    p.axis_point_m = tr.plan.axis_point_m;
-    p.target_orientation = Eigen::Quaterniond(model.states.at(tr.to_state).world_T_grasped.linear());
-    const Eigen::Vector3d moved = model.states.at(tr.to_state).world_T_grasped.translation() -
-                                  model.states.at(tr.from_state).world_T_grasped.translation();
-    // Transitions without a sub-skill have no direction of their own: the demonstration's.
-    if (p.kind == contact::SubSkill::kNone && moved.norm() > 1e-9) p.direction = moved.normalized();
-    p.demonstrated_distance_m = std::max(0.0, moved.dot(p.direction));
-    p.target_position_m = model.states.at(tr.to_state).world_T_grasped.translation();
-    t.transitions.push_back(p);
-  }
-  if (t.transitions.empty()) throw std::invalid_argument("the task model has no transitions");
-  // The robot starts approach_m back from where the demonstration made its first contact.
-  t.transitions.front().demonstrated_distance_m = approach_m;
-  const auto& first = model.transitions.front();
-  const auto& contact_state = model.states.at(first.to_state);
-  // The demonstration came from far away, the robot starts just above the first contact: toward
-  // it along the new contacts' normals, eq. 5.5's direction for a first contact (rank 0 -> 1),
-  // not the person's long diagonal (along which the peg would slide on after touching).
-  Eigen::Vector3d normal = Eigen::Vector3d::Zero();
-  for (const auto& c : contact_state.relation.contacts) normal += c.element.normal;
-  if (normal.norm() > 1e-9) t.transitions.front().direction = -normal.normalized();
-  t.block_T_peg_start = contact_state.world_T_grasped;
-  t.block_T_peg_start.translation() -= approach_m * t.transitions.front().direction;
-  t.demonstration_start_s = static_cast<double>(contact_state.first_frame) / frame_rate_hz;
+  t.states = std::move(in.states);
+  t.transitions = std::move(in.transitions);
+  t.block_T_peg_start = in.start_pose;
+  t.demonstration_start_s = static_cast<double>(model.states.at(in.first_contact_state).first_frame) / frame_rate_hz;
   return t;
 }
 

@@ -36,6 +36,7 @@ MITORI_TOPIC_TYPE(mitori_task_ContactState);
 MITORI_TOPIC_TYPE(mitori_task_TaskModel);
 MITORI_TOPIC_TYPE(mitori_skill_SubSkillCommand);
 MITORI_TOPIC_TYPE(mitori_skill_SubSkillStatus);
+MITORI_TOPIC_TYPE(mitori_skill_SkillPlan);
 MITORI_TOPIC_TYPE(mitori_control_ArmSetpoint);
 MITORI_TOPIC_TYPE(mitori_control_ArmState);
 MITORI_TOPIC_TYPE(mitori_control_HandSetpoint);
@@ -65,6 +66,7 @@ inline constexpr const dds_topic_descriptor_t* kAllTopicDescriptors[] = {
     &mitori_bench_Payload_desc,         &mitori_playback_PlaybackControl_desc,
     &mitori_playback_PlaybackAck_desc,  &mitori_sim_WorldTruth_desc,
     &mitori_sim_DemonstrationEvent_desc, &mitori_sim_HandContact_desc,
+    &mitori_skill_SkillPlan_desc,
 };
 
 inline const dds_topic_descriptor_t* find_descriptor(std::string_view type_name) {

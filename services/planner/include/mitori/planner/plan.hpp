@@ -102,6 +102,9 @@ struct SkillCommand {
   // (5.7: an unexpected contact transition), such as the face beside a hole it missed.
   double expected_distance_m = 0;
   double timeout_s = 0;
+  // The grasped object touches nothing at the start (its state has no contact): what the
+  // fingertips feel then is its weight, the executor's tare.
+  bool starts_free = false;
 };
 
 struct Plan {

@@ -18,30 +18,13 @@
 #include "mitori/executor/skill_runner.hpp"
 #include "mitori/robot/hand_model.hpp"
 #include "mitori/world/contact_physics.hpp"
+#include "mitori/world/execution_scenario.hpp"
 
 namespace mitori::execution {
 
-// The initial errors the demonstration did not have (issue: up to 2 mm and 2 degrees in the
-// grasp, up to 2 mm of the hole's position).
-struct ErrorBounds {
-  double hole_m = 0.002;
-  double grasp_offset_m = 0.002;
-  double grasp_angle_rad = 2.0 * M_PI / 180.0;
-};
-
-struct Scenario {
-  uint64_t seed = 0;
-  Eigen::Vector2d hole_shift_m = Eigen::Vector2d::Zero();          // the block's true x, y minus the believed
-  Eigen::Vector3d grasp_offset_m = Eigen::Vector3d::Zero();        // the peg's true place in the hand, its frame
-  Eigen::Vector3d grasp_rotation_rad = Eigen::Vector3d::Zero();    // rotation vector, peg frame
-
-  Eigen::Isometry3d grasp_error() const;   // true tcp_T_peg = believed * grasp_error()
-  std::string describe() const;
-};
-
-// Uniform within the bounds: the hole shift in a disc, the grasp offset in a ball, the grasp
-// rotation about a uniformly random axis by an angle uniform up to the bound.
-Scenario draw_scenario(uint64_t seed, const ErrorBounds& bounds);
+using world::ErrorBounds;
+using world::Scenario;
+using world::draw_scenario;
 
 struct CellOptions {
   double period_s = 0.002;                       // the arm's cycle

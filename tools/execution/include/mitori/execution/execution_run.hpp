@@ -13,6 +13,7 @@
 
 #include "mitori/execution/cell.hpp"
 #include "mitori/planner/plan.hpp"
+#include "mitori/planner/task_input.hpp"
 #include "mitori/task_recognition/task_model.hpp"
 #include "mitori/world/demonstration.hpp"
 
