@@ -1,5 +1,6 @@
 # Every mitori service on one machine, over loopback only: nothing leaves the machine.
-# The README's main job runs this: `mitori launch deploy/local.yaml --host local`.
+# The smallest deployment: `mitori launch deploy/local.yaml --host local` (a frame source and a
+# frame monitor). The README's main job runs observation.yaml and execution.yaml.
 mitori_deployment: 1
 name: local
 domain: 0

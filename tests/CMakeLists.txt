@@ -210,3 +210,14 @@ target_compile_definitions(observation_bad_input_system_test PRIVATE
   MITORI_TASK_RECOGNITION_BIN="$<TARGET_FILE:mitori-task-recognition>"
   MITORI_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 add_dependencies(observation_bad_input_system_test mitori-perception mitori-task-recognition)
+
+# The README's main job end to end (scripts/main-job.sh): the observation's four services and
+# the execution's five, each a process under `mitori launch`. Both cores, as the observation
+# system test: perception keeps up with 15 fps only when nothing else runs beside it.
+mitori_add_test(end_to_end_system_test LABEL system TIMEOUT 300
+  SOURCES system/end_to_end_test.cpp)
+target_compile_definitions(end_to_end_system_test PRIVATE MITORI_MAIN_JOB="${PROJECT_SOURCE_DIR}/scripts/main-job.sh"
+  MITORI_BUILD_DIR="${CMAKE_BINARY_DIR}" MITORI_CLI_BIN="$<TARGET_FILE:mitori>")
+add_dependencies(end_to_end_system_test mitori mitori-run-pictures mitori-world mitori-depth-camera mitori-perception
+  mitori-task-recognition mitori-planner mitori-executor mitori-arm mitori-hand)
+set_tests_properties(end_to_end_system_test PROPERTIES PROCESSORS 2)
