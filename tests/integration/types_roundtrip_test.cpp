@@ -68,6 +68,20 @@ static bool operator==(const mitori_control_FingerState& a, const mitori_control
          a.fingertip_wrench == b.fingertip_wrench && a.in_contact == b.in_contact;
 }
 static bool eq(std::string_view a, std::string_view b) { return a == b; }
+static bool operator==(const mitori_task_StatePose& a, const mitori_task_StatePose& b) {
+  return a.environment_T_grasped == b.environment_T_grasped && a.first_frame == b.first_frame;
+}
+static bool operator==(const mitori_skill_SubSkillCommand& a, const mitori_skill_SubSkillCommand& b) {
+  return a.command_id == b.command_id && a.header == b.header && eq(a.task_id, b.task_id) &&
+         a.transition_index == b.transition_index && a.kind == b.kind && a.direction == b.direction &&
+         a.rotation_axis == b.rotation_axis && a.axis_point_m == b.axis_point_m &&
+         same(a.force_controlled, b.force_controlled) && same(a.desired_wrench, b.desired_wrench) &&
+         a.speed_m_s == b.speed_m_s && a.end_force_n == b.end_force_n && a.end_drag_n == b.end_drag_n &&
+         a.timeout_s == b.timeout_s && a.has_target_position == b.has_target_position &&
+         a.target_position_m == b.target_position_m && a.has_target_orientation == b.has_target_orientation &&
+         a.target_orientation == b.target_orientation && a.expected_distance_m == b.expected_distance_m &&
+         a.end_distance_m == b.end_distance_m && a.starts_free == b.starts_free;
+}
 
 
 namespace mitori {
@@ -219,6 +233,9 @@ TEST_F(TypesRoundTrip, TaskModel) {
   idl::copy_bounded(in.environment_object_id, "block");
   idl::borrow_sequence(in.states, std::span<mitori_task_ContactAnalysis>(states));
   idl::borrow_sequence(in.transitions, std::span<mitori_task_Transition>(transitions));
+  std::vector<mitori_task_StatePose> poses{{v_.pose(), 12}, {v_.pose(), 40}};
+  idl::borrow_sequence(in.state_poses, std::span<mitori_task_StatePose>(poses));
+  in.world_T_environment = v_.pose();
   const auto& out = round_trip("task_model", in);
   EXPECT_TRUE(eq(out.task_id, "peg_in_hole"));
   EXPECT_TRUE(out.header == in.header);
@@ -227,6 +244,9 @@ TEST_F(TypesRoundTrip, TaskModel) {
   EXPECT_TRUE(out.states._buffer[1] == states[1]);
   ASSERT_EQ(out.transitions._length, 1u);
   EXPECT_TRUE(out.transitions._buffer[0] == transitions[0]);
+  ASSERT_EQ(out.state_poses._length, 2u);
+  EXPECT_TRUE(out.state_poses._buffer[1] == poses[1]);
+  EXPECT_TRUE(out.world_T_environment == in.world_T_environment);
 }
 
 TEST_F(TypesRoundTrip, SubSkillCommandAndStatus) {
@@ -247,6 +267,13 @@ TEST_F(TypesRoundTrip, SubSkillCommandAndStatus) {
   cmd.end_force_n = v_.d();
   cmd.end_drag_n = v_.d();
   cmd.timeout_s = v_.d();
+  cmd.has_target_position = true;
+  cmd.target_position_m = v_.v3();
+  cmd.has_target_orientation = true;
+  cmd.target_orientation = v_.pose().orientation;
+  cmd.expected_distance_m = v_.d();
+  cmd.end_distance_m = v_.d();
+  cmd.starts_free = true;
   const auto& c = round_trip("skill_command", cmd);
   EXPECT_EQ(c.command_id, 42u);
   EXPECT_TRUE(c.header == cmd.header);
@@ -262,6 +289,18 @@ TEST_F(TypesRoundTrip, SubSkillCommandAndStatus) {
   EXPECT_EQ(c.end_force_n, cmd.end_force_n);
   EXPECT_EQ(c.end_drag_n, cmd.end_drag_n);
   EXPECT_EQ(c.timeout_s, cmd.timeout_s);
+  EXPECT_TRUE(c == cmd);  // every field, the ones above and the demonstrated target's
+
+  mitori_skill_SkillPlan plan{};
+  idl::copy_bounded(plan.task_id, "peg_in_hole");
+  plan.header = v_.header("block");
+  std::vector<mitori_skill_SubSkillCommand> steps{cmd, cmd};
+  steps[1].command_id = 43;
+  idl::borrow_sequence(plan.steps, std::span<mitori_skill_SubSkillCommand>(steps));
+  const auto& p = round_trip("skill_plan", plan);
+  ASSERT_EQ(p.steps._length, 2u);
+  EXPECT_EQ(p.steps._buffer[1].command_id, 43u);
+  EXPECT_TRUE(p.steps._buffer[0] == cmd);
 
   mitori_skill_SubSkillStatus st{};
   st.command_id = 42;
