@@ -11,4 +11,5 @@ environment_z: 0.0
 environment_yaw_rad: 0.0
 grasp_depth_m: 0.055      # the grasped object's origin beyond the grasp centre, along the palm axis
 arm_lost_after_ms: 60.0   # a running sub-skill fails after this long without arm_state (3 leases of 20 ms)
+first_arm_state_ms: 5000  # a command that comes before any arm_state waits this long for one
 max_force_n: 60.0         # a sub-skill fails above this contact force

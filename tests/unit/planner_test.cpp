@@ -87,6 +87,25 @@ TEST(PlanTask, PutDownSlideAndInsertBecomeCommands) {
             "ends below 2.0 N drag");
 }
 
+// Recognised from a live demonstration: the peg seen free for a frame as it dropped into the
+// hole's mouth (no sub-skill into the in-hole state), then pushed down the hole.
+TEST(PlanTask, AMoveStraightOnIntoAMakeContactIsPartOfIt) {
+  const std::vector<contact::ContactRelation> states = {scene().at(V(0, 0, 0.10)), scene().at(V(0, 0, 0.05)),
+                                                        scene().at(V(0, 0, 0.02))};
+  TaskTransition drop = transition(0, 1, contact::SubSkill::kNone, V(0, 0, -1));
+  drop.demonstrated_distance_m = 0.008;
+  drop.target_position_m = V(0, 0, 0.05);
+  TaskTransition down = transition(1, 2, contact::SubSkill::kMakeContactTranslation, V(0, 0, -1));
+  down.demonstrated_distance_m = 0.03;
+  const Plan plan = plan_task(states, {drop, down});
+  ASSERT_EQ(plan.steps.size(), 1u) << "the drop is not a position-controlled move of its own";
+  EXPECT_EQ(plan.steps[0].kind, contact::SubSkill::kMakeContactTranslation);
+  EXPECT_NEAR(plan.steps[0].expected_distance_m, 0.038, 1e-12);
+  // Sideways into a make-contact downwards, the move stays a move.
+  drop.direction = V(1, 0, 0);
+  EXPECT_EQ(plan_task(states, {drop, down}).steps.size(), 2u);
+}
+
 TEST(PlanTask, ATransitionWithoutADirectionIsRefused) {
   const std::vector<contact::ContactRelation> states(2);
   const std::vector<TaskTransition> transitions = {transition(0, 1, contact::SubSkill::kMakeContactTranslation, V::Zero())};

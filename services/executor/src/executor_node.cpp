@@ -27,6 +27,7 @@ ExecutorConfig ExecutorConfig::from(runtime::ConfigMap& m) {
   c.world_T_task = Eigen::Translation3d(task[0], task[1], task[2]) * Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ());
   c.grasp_depth_m = m.number("grasp_depth_m", c.grasp_depth_m, 0.0, 0.3);
   c.arm_lost_after_ms = m.number("arm_lost_after_ms", c.arm_lost_after_ms, 5.0, 10000.0);
+  c.first_arm_state_ms = m.number("first_arm_state_ms", c.first_arm_state_ms, 0.0, 600000.0);
   c.runner.period_s = c.period_ms * 1e-3;
   c.runner.max_force_n = m.number("max_force_n", c.runner.max_force_n, 1.0, 500.0);
   return c;
@@ -111,16 +112,16 @@ void ExecutorNode::tick(std::chrono::steady_clock::time_point now) {
     {
       const std::lock_guard lock(mutex_);
       if (queue_.empty()) return;
-      // A command that comes before the arm's first state waits for it, as long as the arm
-      // would be given to come back.
+      // A command that comes before the arm's first state waits for it: services started
+      // together discover each other in some hundred milliseconds.
       const double waited_ms = std::chrono::duration<double, std::milli>(now - queue_.front().accepted).count();
-      if (!m && waited_ms <= config_.arm_lost_after_ms) return;
+      if (!m && waited_ms <= config_.first_arm_state_ms) return;
       next = std::move(queue_.front());
       queue_.pop_front();
     }
     if (!m) {
       report(next->id, mitori_skill_SKILL_FAILED, "no arm state: is the arm service running?");
-      log_->error("sub-skill {} failed: no arm state within {:.0f} ms of the command", next->id, config_.arm_lost_after_ms);
+      log_->error("sub-skill {} failed: no arm state within {:.0f} ms of the command", next->id, config_.first_arm_state_ms);
       ++failed_;
       return;
     }

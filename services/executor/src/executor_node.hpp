@@ -33,6 +33,7 @@ struct ExecutorConfig {
   Eigen::Isometry3d world_T_task = Eigen::Isometry3d::Identity();  // the environment object, believed
   double grasp_depth_m = 0.055;         // the grasped object's origin beyond the grasp centre
   double arm_lost_after_ms = 60.0;      // 3 leases of arm_state's 20 ms liveliness
+  double first_arm_state_ms = 5000.0;   // a command before any arm_state waits this long for one
   RunnerOptions runner;
 
   static ExecutorConfig from(runtime::ConfigMap& map);

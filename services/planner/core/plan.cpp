@@ -27,6 +27,9 @@ AxisKind classify(const std::vector<Eigen::Vector3d>& rows, const Eigen::Vector3
   return AxisKind::kConstraining;
 }
 
+// Directions within this of each other are one way.
+constexpr double kSameWayRad = 20.0 * M_PI / 180.0;
+
 bool is_translation(contact::SubSkill k) {
   using contact::SubSkill;
   return k == SubSkill::kMakeContactTranslation || k == SubSkill::kSlideTranslation || k == SubSkill::kDetach ||
@@ -80,6 +83,7 @@ Plan plan_task(const std::vector<contact::ContactRelation>& states, const std::v
                const PlannerOptions& o) {
   if (const auto p = o.problem(); !p.empty()) throw std::invalid_argument("planner options: " + p);
   Plan plan;
+  double carried_m = 0;  // demonstrated travel of moves the next make-contact makes as well
   for (size_t i = 0; i < transitions.size(); ++i) {
     const TaskTransition& t = transitions[i];
     const std::string where = "transition " + std::to_string(i) + " (" + contact::to_string(t.kind) + ")";
@@ -91,6 +95,15 @@ Plan plan_task(const std::vector<contact::ContactRelation>& states, const std::v
     // hardly moved, the next sub-skill passes through the state on its way.
     const bool demonstrated_move = t.kind == contact::SubSkill::kNone && t.demonstrated_distance_m >= o.min_move_m;
     if (t.kind == contact::SubSkill::kNone && !demonstrated_move) continue;
+    // A move straight on into the next make-contact (the peg dropping into the hole's mouth
+    // before it goes down the hole) is the start of that make-contact: by position alone it
+    // would push the peg into the rim wherever the hole is not quite where it was.
+    if (demonstrated_move && i + 1 < transitions.size() &&
+        transitions[i + 1].kind == contact::SubSkill::kMakeContactTranslation &&
+        t.direction.dot(transitions[i + 1].direction) > std::cos(kSameWayRad)) {
+      carried_m += t.demonstrated_distance_m;
+      continue;
+    }
     if (!demonstrated_move && !is_translation(t.kind)) throw std::invalid_argument(where + ": rotation sub-skills are not executed yet");
     if (!(std::abs(t.direction.norm() - 1.0) < 1e-6)) throw std::invalid_argument(where + ": no translation direction");
     SkillCommand c;
@@ -122,9 +135,10 @@ Plan plan_task(const std::vector<contact::ContactRelation>& states, const std::v
       c.target_position_m = t.target_position_m;
     } else if (t.kind != contact::SubSkill::kDetach) {
       c.end_force_n = o.end_force_n;
-      c.expected_distance_m = t.demonstrated_distance_m;
+      c.expected_distance_m = t.demonstrated_distance_m + carried_m;
     }
     plan.steps.push_back(c);
+    carried_m = 0;
   }
   return plan;
 }

@@ -49,9 +49,12 @@ void Cell::sense() {
   const Eigen::Isometry3d world_T_tcp = world_T_base_ * robot::forward(arm_.model(), q_);
   // Quasi-static: what the environment does to the peg is what the fingers feel, less the weight.
   const robot::Wrench contact_hand = on_fingers() - tare_;
-  executor::Measurement& m = reading_.measurement;
+  executor::Measurement m;
   m.task_T_tcp = world_T_tcp;  // believed block frame = world
   m.contact_wrench = robot::on_task_axes(contact_hand, world_T_tcp.linear());
+  sensed_.push_back(m);
+  while (sensed_.size() > static_cast<size_t>(options_.sensor_delay_cycles) + 1) sensed_.pop_front();
+  reading_.measurement = sensed_.front();
   reading_.true_contact_force_n = s.peak_contact_force_n;
   reading_.true_block_T_peg = world_T_block_true_.inverse() * s.world_T_peg;
 }

@@ -63,6 +63,14 @@ int main(int argc, char** argv) {
       ->transform([](std::string s) { return std::to_string(std::stod(s) * M_PI / 180.0); });
   app.add_option("--force-limit-n", force_limit_n, "The documented peak contact force limit the runs are counted against")->capture_default_str();
   app.add_option("--models-dir", models_dir, "Where peg.off and holed_block.off are (default: the installed or source tree's)");
+  int delay_cycles = execution::CellOptions{}.sensor_delay_cycles;
+  app.add_option("--sensor-delay-cycles", delay_cycles, "Cycles the executor sees the sensors late (3: as over DDS; 0: in the same cycle)")
+      ->check(CLI::Range(0, 50))->capture_default_str();
+  executor::RunnerOptions runner;
+  app.add_option("--force-gain", runner.force_gain_m_per_n, "The executor's K of eq. 5.2, m per N per cycle")->capture_default_str();
+  app.add_option("--torque-compliance", runner.torque_compliance_rad_per_nm, "rad per N m on torque-controlled axes")->capture_default_str();
+  app.add_option("--centring-gain", runner.centring_gain_m_per_nm, "m per N m per cycle while held up on a rim")->capture_default_str();
+  app.add_option("--press-limit", runner.press_limit_n, "A make-contact stops advancing at this counter-force, N")->capture_default_str();
   app.add_flag("-v,--verbose", verbose, "Every sub-skill of every run");
   app.add_option("--trace", trace_seed, "Print every 20th cycle of the run with this seed: true peg pose, measured wrench, setpoint");
   CLI11_PARSE(app, argc, argv);
@@ -92,6 +100,8 @@ int main(int argc, char** argv) {
                   contact::to_string(t.plan.sub_skill), t.plan.direction.x(), t.plan.direction.y(), t.plan.direction.z(),
                   t.plan.possible ? "" : "  (not possible directly)");
     execution::ExecutionOptions options;
+    options.cell.sensor_delay_cycles = delay_cycles;
+    options.runner = runner;
     // The recognised model's frames are the camera's (15 fps); the truth's are at kFps.
     const auto task = execution::planned_task(model, recognised ? 15.0 : kFps, options.approach_m);
     const planner::Plan plan = planner::plan_task(task.states, task.transitions, options.planner);

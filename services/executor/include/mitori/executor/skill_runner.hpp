@@ -34,7 +34,10 @@ struct RunnerOptions {
   // K of eq. 5.2 per cycle: a fraction of the inverse grasp stiffness, so the force error
   // closes over some ten cycles without ringing (3000 N/m, 3 N m/rad fingers: 0.1 / k).
   double force_gain_m_per_n = 1e-5;
-  double torque_compliance_rad_per_nm = 0.02;  // the hand's turn per N m on torque-controlled axes
+  // The hand's turn per N m on torque-controlled axes. 0.02 did best with the sensors read in the
+  // same cycle; with the 2-3 cycles they are late over DDS it rocked the peg in the hole until it
+  // wedged (23 of 30 at the bottom); 0.005 is good either way (95 and 99 of seeds 31-130).
+  double torque_compliance_rad_per_nm = 0.005;
   double max_compliance_rad = 0.05;
   double max_step_m = 0.0002;          // per cycle (0.1 m/s), whatever the force error says
   double turn_rate_rad_s = 0.3;        // toward the command's target orientation, position-controlled axes

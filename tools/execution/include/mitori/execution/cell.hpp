@@ -10,6 +10,7 @@
 #include <Eigen/Geometry>
 
 #include <cstdint>
+#include <deque>
 #include <memory>
 #include <random>
 #include <string>
@@ -33,11 +34,15 @@ struct CellOptions {
   double grasp_depth_m = 0.055;                  // the peg's origin (bottom face) beyond the grasp centre
   world::PhysicsOptions physics;
   double grasp_force_n = 10.0;
+  // Cycles between what the arm and the fingertips sense and the executor seeing it: 0 in one
+  // process; over DDS each of arm_state, hand_contact and hand_state waits for the next
+  // service's tick (about 3 cycles in all on the fingertips' path).
+  int sensor_delay_cycles = 3;
 };
 
 // What the executor can know in one cycle, and the truth beside it.
 struct CellReading {
-  executor::Measurement measurement;             // the executor's view, task (believed block) frame
+  executor::Measurement measurement;             // the executor's view, task (believed block) frame, as delayed
   double true_contact_force_n = 0;               // the physics' peak over the cycle
   Eigen::Isometry3d true_block_T_peg = Eigen::Isometry3d::Identity();
 };
@@ -78,6 +83,7 @@ class Cell {
   robot::Joints q_ = robot::Joints::Zero();
   robot::Wrench tare_ = robot::Wrench::Zero();   // the fingertips' sum while free: the peg's weight
   CellReading reading_;
+  std::deque<executor::Measurement> sensed_;  // the last sensor_delay_cycles + 1 measurements, newest last
   uint64_t cycles_ = 0;
   std::string why_;
 };
