@@ -3,6 +3,13 @@ add_executable(mitori-bench-transport transport_bench.cpp)
 target_link_libraries(mitori-bench-transport PRIVATE mitori::mesh CLI11::CLI11)
 mitori_target_defaults(mitori-bench-transport)
 
+# The control path hand -> executor -> arm, one process per role, with the executor's and the
+# arm's real cores (bench/control_path_vs_ddsperf.sh runs it).
+add_executable(mitori-bench-control-path control_path_bench.cpp)
+target_link_libraries(mitori-bench-control-path PRIVATE
+  mitori::mesh mitori::executor_core mitori::arm_core mitori::robot CLI11::CLI11)
+mitori_target_defaults(mitori-bench-control-path)
+
 add_executable(mitori-bench-contact contact_bench.cpp)
 target_link_libraries(mitori-bench-contact PRIVATE mitori::contact)
 mitori_target_defaults(mitori-bench-contact)

@@ -26,7 +26,7 @@ while [ $# -gt 0 ]; do
     *) echo "unknown argument: $1" >&2; exit 2 ;;
   esac
 done
-bench="$build/bench/mitori-bench-transport"
+bench="$build/bin/mitori-bench-transport"
 [ -x "$bench" ] || { echo "no $bench: build first (cmake --build $build)" >&2; exit 2; }
 command -v ddsperf >/dev/null || { echo "ddsperf not found (Debian package cyclonedds-tools)" >&2; exit 2; }
 export CYCLONEDDS_URI="file://$here/deploy/cyclone/loopback.xml"
