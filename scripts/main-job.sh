@@ -13,7 +13,9 @@
 #   --out      the run's folder (default: runs/<UTC time> in the source tree)
 #   --seed     of the initial errors (default: a fresh one from the clock)
 #   --timeout  seconds for the whole run before giving up (default 240)
-# Exit code 0 when every sub-skill succeeded and the peg ended at the bottom of the hole.
+# Exit code 0 when every sub-skill succeeded and the peg ended at the bottom of the hole; 3 when
+# the experiment ran to its end but the robot did not get the peg there (the run's errors and
+# the live recognition vary: see the README's figures); 1 when the pipeline itself failed.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 build="$here/build"
@@ -126,4 +128,4 @@ if grep -q "plan finished: all" "$planner_log" && grep -q "final:.*(at the botto
   exit 0
 fi
 echo "main job: the execution did not end with the peg at the bottom of the hole" >&2
-exit 1
+exit 3

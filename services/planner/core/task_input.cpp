@@ -36,6 +36,25 @@ TaskInput task_input(const std::vector<DemonstratedState>& states,
     }
     in.transitions.push_back(p);
   }
+  // A free state's pose is the camera's alone: nothing touches, so nothing corrected it (with
+  // the fingers in the way it can be millimetres off). A move into one that leads on into a
+  // contact state aims, across the direction the robot then goes in, where that contact state
+  // began, whose pose its contacts corrected (the peg over the hole: where it then stood in it).
+  for (size_t i = 0; i + 1 < transitions.size(); ++i) {
+    TaskTransition& move = in.transitions[i];
+    const size_t over = transitions[i].to_state;
+    if (move.kind != contact::SubSkill::kNone || !move.target_position_m || !states[over].relation.contacts.empty())
+      continue;
+    const size_t next = transitions[i + 1].to_state;
+    if (transitions[i + 1].from_state != over || !states[next].pose || states[next].relation.contacts.empty()) continue;
+    Eigen::Vector3d onward = states[next].pose->translation() - *move.target_position_m;
+    if (i + 2 < transitions.size() && onward.norm() < 1e-3) onward = transitions[i + 2].plan.direction;
+    if (onward.norm() < 1e-9) continue;
+    const Eigen::Vector3d u = onward.normalized();
+    const Eigen::Vector3d across = states[next].pose->translation() - *move.target_position_m;
+    *move.target_position_m += across - across.dot(u) * u;
+    move.target_orientation = Eigen::Quaterniond(states[next].pose->linear());
+  }
   // The robot starts approach_m back from where the demonstration made its first contact.
   in.transitions.front().demonstrated_distance_m = approach_m;
   in.first_contact_state = transitions.front().to_state;
