@@ -140,5 +140,35 @@ TEST(TaskInput, StartsShortOfTheFirstContactAndMovesThereFree) {
   EXPECT_THROW(task_input(states, {}, 0.015), std::invalid_argument);
 }
 
+// Over the hole the peg touches nothing, so its pose is the camera's alone; in the hole its
+// contacts corrected it. The move over the hole aims across the insertion where the peg then
+// stood in the hole, at the height it was demonstrated.
+TEST(TaskInput, AMoveOverTheHoleAimsWhereThePegThenStoodInIt) {
+  const auto at = [](double x, double y, double z) {
+    return std::optional<Eigen::Isometry3d>(Eigen::Isometry3d(Eigen::Translation3d(x, y, z)));
+  };
+  contact::DetectedContact c;
+  c.element.normal = Eigen::Vector3d::UnitZ();
+  const std::vector<DemonstratedState> states = {
+      {{}, at(0.03, 0, 0.1)},                                  // free, above the block
+      {contact::ContactRelation{{c}}, at(0.03, 0, 0.06)},      // on the top face
+      {{}, at(0.005, 0.001, 0.061)},                           // over the hole, seen 5 mm off
+      {contact::ContactRelation{{c, c}}, at(0, 0, 0.058)},     // in its mouth
+      {contact::ContactRelation{{c, c, c}}, at(0, 0, 0.02)}};  // at the bottom
+  std::vector<DemonstratedTransition> transitions(4);
+  for (size_t i = 0; i < 4; ++i) {
+    transitions[i].from_state = i;
+    transitions[i].to_state = i + 1;
+  }
+  for (size_t i : {0u, 3u}) {
+    transitions[i].plan.sub_skill = contact::SubSkill::kMakeContactTranslation;
+    transitions[i].plan.direction = -Eigen::Vector3d::UnitZ();
+  }
+  const TaskInput in = task_input(states, transitions, 0.015);
+  ASSERT_TRUE(in.transitions[1].target_position_m);
+  EXPECT_TRUE(in.transitions[1].target_position_m->isApprox(Eigen::Vector3d(0, 0, 0.061), 1e-9))
+      << in.transitions[1].target_position_m->transpose();
+}
+
 }  // namespace
 }  // namespace mitori::planner

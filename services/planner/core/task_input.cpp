@@ -47,11 +47,16 @@ TaskInput task_input(const std::vector<DemonstratedState>& states,
       continue;
     const size_t next = transitions[i + 1].to_state;
     if (transitions[i + 1].from_state != over || !states[next].pose || states[next].relation.contacts.empty()) continue;
-    Eigen::Vector3d onward = states[next].pose->translation() - *move.target_position_m;
-    if (i + 2 < transitions.size() && onward.norm() < 1e-3) onward = transitions[i + 2].plan.direction;
+    // The way the robot then goes: the next make-contact's direction, else straight there.
+    const Eigen::Vector3d across = states[next].pose->translation() - *move.target_position_m;
+    Eigen::Vector3d onward = across;
+    for (size_t k = i + 1; k < transitions.size() && k <= i + 2; ++k)
+      if (transitions[k].plan.sub_skill == contact::SubSkill::kMakeContactTranslation) {
+        onward = transitions[k].plan.direction;
+        break;
+      }
     if (onward.norm() < 1e-9) continue;
     const Eigen::Vector3d u = onward.normalized();
-    const Eigen::Vector3d across = states[next].pose->translation() - *move.target_position_m;
     *move.target_position_m += across - across.dot(u) * u;
     move.target_orientation = Eigen::Quaterniond(states[next].pose->linear());
   }
