@@ -163,7 +163,7 @@ class FingertipSignal {
       auto& f = s.fingers[i];
       for (size_t j = 0; j < robot::kFingerJoints; ++j) f.joint_position_rad[j] = kGraspRad[j];
       const robot::Wrench w = weight_[i] + push_scale * push_[i];
-      f.fingertip_wrench = {{w[0], w[1], w[2]}, {w[3], w[4], w[5]}};
+      f.fingertip_wrench = mitori::idl::wrench_to_idl(w);
       f.in_contact = true;
     }
   }
@@ -280,8 +280,7 @@ class ExecutorCycle {
     for (size_t i = 0; i < hand_.fingers.size(); ++i) {
       const auto& f = hand.fingers[i];
       for (size_t j = 0; j < robot::kFingerJoints; ++j) q_[i][j] = f.joint_position_rad[j];
-      const auto& fw = f.fingertip_wrench;
-      w_[i] << fw.force_n.x, fw.force_n.y, fw.force_n.z, fw.torque_nm.x, fw.torque_nm.y, fw.torque_nm.z;
+      w_[i] = mitori::idl::wrench_from_idl(f.fingertip_wrench);
     }
     const robot::Wrench on_fingers = robot::sum_fingertips(hand_, q_, w_);
     if (!tared_) {  // the first reading, free: the grasped object's weight

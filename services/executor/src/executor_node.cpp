@@ -96,8 +96,7 @@ std::optional<Measurement> ExecutorNode::measure() {
     for (size_t i = 0; i < hand_.fingers.size(); ++i) {
       const auto& f = hand_sample_.fingers[i];
       for (size_t j = 0; j < robot::kFingerJoints; ++j) q[i][j] = f.joint_position_rad[j];
-      w[i] << f.fingertip_wrench.force_n.x, f.fingertip_wrench.force_n.y, f.fingertip_wrench.force_n.z,
-          f.fingertip_wrench.torque_nm.x, f.fingertip_wrench.torque_nm.y, f.fingertip_wrench.torque_nm.z;
+      w[i] = idl::wrench_from_idl(f.fingertip_wrench);
     }
     on_fingers_ = robot::sum_fingertips(hand_, q, w);
     m.contact_wrench = robot::on_task_axes(on_fingers_ - tare_, m.task_T_tcp.linear());

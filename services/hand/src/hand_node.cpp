@@ -81,8 +81,7 @@ void HandNode::take_touch() {
   std::array<robot::Wrench, kMaxFingers> wrenches{};
   std::array<bool, kMaxFingers> touching{};
   for (size_t i = 0; i < controller_.fingers() && i < touch_sample_.finger_count; ++i) {
-    const auto& w = touch_sample_.fingertip_wrench[i];
-    wrenches[i] << w.force_n.x, w.force_n.y, w.force_n.z, w.torque_nm.x, w.torque_nm.y, w.torque_nm.z;
+    wrenches[i] = idl::wrench_from_idl(touch_sample_.fingertip_wrench[i]);
     if (!wrenches[i].allFinite()) wrenches[i].setZero();  // a broken simulation must not reach the executor
     touching[i] = touch_sample_.in_contact[i];
   }
@@ -112,8 +111,7 @@ void HandNode::tick(std::chrono::steady_clock::time_point) {
   for (size_t i = 0; i < controller_.fingers(); ++i) {
     auto& f = state_.fingers[i];
     for (size_t j = 0; j < robot::kFingerJoints; ++j) f.joint_position_rad[j] = now.q_rad[i][j];
-    const auto& w = now.fingertip_wrench[i];
-    f.fingertip_wrench = {{w[0], w[1], w[2]}, {w[3], w[4], w[5]}};
+    f.fingertip_wrench = idl::wrench_to_idl(now.fingertip_wrench[i]);
     f.in_contact = now.in_contact[i];
   }
   actuator::report_safety(state_, r.flags, controller_.following_seq(), controller_.guard());

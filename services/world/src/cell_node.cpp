@@ -19,8 +19,7 @@ constexpr uint64_t kLogEverySteps = 500;  // a second of 2 ms arm cycles
 
 bool moved(const PegPlacement& a, const PegPlacement& b) {
   return std::abs(a.depth_error_m - b.depth_error_m) > kLogStepM ||
-         std::abs(a.lateral_error_m - b.lateral_error_m) > kLogStepM || std::abs(a.tilt_rad - b.tilt_rad) > kLogTurnRad ||
-         a.at_bottom != b.at_bottom;
+         std::abs(a.lateral_error_m - b.lateral_error_m) > kLogStepM || std::abs(a.tilt_rad - b.tilt_rad) > kLogTurnRad;
 }
 
 }  // namespace
@@ -55,8 +54,7 @@ CellNode::CellNode(CellConfig config)
       world_T_base_(Eigen::Translation3d(config_.world_p_arm_base_m)),
       hand_(config_.hand_id == 0 ? robot::HandModel::right() : robot::HandModel::left()),
       physics_(models_, world_T_block_, config_.physics),
-      fingers_(hand_.fingers.size()),
-      fingertips_(hand_.fingers.size()) {
+      fingers_(hand_.fingers.size()) {
   touch_.hand_id = config_.hand_id;
   touch_.finger_count = static_cast<uint8_t>(hand_.fingers.size());
   hand_sample_.hand_id = config_.hand_id;
@@ -122,8 +120,7 @@ void CellNode::on_arm_state(const mitori_control_ArmState& s) {
     for (size_t i = 0; i < hand_.fingers.size(); ++i)
       for (size_t j = 0; j < robot::kFingerJoints; ++j) fingers_[i][j] = hand_sample_.fingers[i].joint_position_rad[j];
     // The sensors feel the peg pushing on the fingers.
-    fingertips_ = robot::share_among_fingertips(hand_, fingers_, -step.grasp_wrench_hand);
-    publish_touch();
+    publish_touch(robot::share_among_fingertips(hand_, fingers_, -step.grasp_wrench_hand));
   }
   // Logged when it reaches or leaves the bottom, and at most once a second while it moves.
   const bool changed = !logged_any_ || placement_.at_bottom != logged_.at_bottom;
@@ -135,12 +132,11 @@ void CellNode::on_arm_state(const mitori_control_ArmState& s) {
   }
 }
 
-void CellNode::publish_touch() {
+void CellNode::publish_touch(const std::vector<robot::Wrench>& fingertips) {
   touch_.stamp.stamp_ns = dds_time();
   ++touch_.stamp.seq;
   for (size_t i = 0; i < hand_.fingers.size(); ++i) {
-    const auto& w = fingertips_[i];
-    touch_.fingertip_wrench[i] = {{w[0], w[1], w[2]}, {w[3], w[4], w[5]}};
+    touch_.fingertip_wrench[i] = idl::wrench_to_idl(fingertips[i]);
     touch_.in_contact[i] = physics_.grasped();
   }
   if (auto st = touch_writer_->write(touch_); !st && write_failures_++ == 0)

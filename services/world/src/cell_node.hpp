@@ -57,7 +57,7 @@ class CellNode final : public runtime::Service {
 
  private:
   void on_arm_state(const mitori_control_ArmState& state);
-  void publish_touch();
+  void publish_touch(const std::vector<robot::Wrench>& fingertips);  // in each fingertip's frame
   std::string summary() const;
 
   CellConfig config_;
@@ -77,7 +77,6 @@ class CellNode final : public runtime::Service {
   mitori_control_HandState hand_sample_{};
   bool have_hand_ = false;
   std::vector<robot::FingerJoints> fingers_;
-  std::vector<robot::Wrench> fingertips_;
   int64_t last_stamp_ns_ = 0;
   bool grasped_once_ = false;
   uint64_t steps_ = 0;

@@ -17,10 +17,7 @@ void judge(Cell& cell, const ExecutionOptions& o, ExecutionResult& r) {
     cell.cycle(nullptr);
     r.settle_peak_force_n = std::max(r.settle_peak_force_n, cell.reading().true_contact_force_n);
   }
-  world::PlacementTolerance tolerance;
-  tolerance.depth_m = o.depth_tolerance_m;
-  tolerance.tilt_rad = o.tilt_tolerance_rad;
-  const world::PegPlacement end = world::placement(cell.geometry(), cell.reading().true_block_T_peg, tolerance);
+  const world::PegPlacement end = world::placement(cell.geometry(), cell.reading().true_block_T_peg, o.at_bottom);
   r.depth_error_m = end.depth_error_m;
   r.lateral_error_m = end.lateral_error_m;
   r.tilt_rad = end.tilt_rad;

@@ -1,4 +1,4 @@
-// Poses and vectors between the data model and Eigen, and the check a pose from the network
+// Poses, vectors and wrenches between the data model and Eigen, and the check a pose from the network
 // must pass before anything uses it (a NaN or a non-unit quaternion is rejected, not repaired).
 #pragma once
 
@@ -14,6 +14,17 @@ namespace mitori::idl {
 
 inline mitori_common_Vec3 to_idl(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 inline Eigen::Vector3d from_idl(const mitori_common_Vec3& v) { return {v.x, v.y, v.z}; }
+
+// A wrench as force (N), then torque (N m): libs/robot's order. Named apart from to_idl: an
+// Eigen expression (a pose's translation) would match both a Vector3d and a 6-vector.
+inline mitori_common_Wrench wrench_to_idl(const Eigen::Matrix<double, 6, 1>& w) {
+  return {{w[0], w[1], w[2]}, {w[3], w[4], w[5]}};
+}
+inline Eigen::Matrix<double, 6, 1> wrench_from_idl(const mitori_common_Wrench& w) {
+  Eigen::Matrix<double, 6, 1> out;
+  out << w.force_n.x, w.force_n.y, w.force_n.z, w.torque_nm.x, w.torque_nm.y, w.torque_nm.z;
+  return out;
+}
 
 inline mitori_common_Pose to_idl(const Eigen::Isometry3d& pose) {
   const Eigen::Quaterniond q(pose.linear());

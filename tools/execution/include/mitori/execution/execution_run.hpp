@@ -25,8 +25,7 @@ struct ExecutionOptions {
   executor::RunnerOptions runner;
   double approach_m = 0.015;        // the start: this far back along the first make-contact's direction
   double settle_s = 0.3;            // after the release, before the peg is judged
-  double depth_tolerance_m = 0.001; // the peg's bottom this close to the hole's bottom
-  double tilt_tolerance_rad = 2.0 * M_PI / 180.0;
+  world::PlacementTolerance at_bottom;  // how close to the hole's bottom, how upright, is there
 };
 
 // What the planner gets from a task model (its states and transitions, in the block frame: the
