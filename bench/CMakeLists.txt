@@ -7,7 +7,7 @@ mitori_target_defaults(mitori-bench-transport)
 # arm's real cores (bench/control_path_vs_ddsperf.sh runs it).
 add_executable(mitori-bench-control-path control_path_bench.cpp)
 target_link_libraries(mitori-bench-control-path PRIVATE
-  mitori::mesh mitori::executor_core mitori::arm_core mitori::robot CLI11::CLI11)
+  mitori::mesh mitori::executor_core mitori::arm_core mitori::bridge mitori::robot CLI11::CLI11)
 mitori_target_defaults(mitori-bench-control-path)
 
 add_executable(mitori-bench-contact contact_bench.cpp)

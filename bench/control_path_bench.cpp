@@ -38,7 +38,8 @@
 #include "mitori/arm/arm_driver.hpp"
 #include "mitori/executor/skill_runner.hpp"
 #include "mitori/idl/control.h"
-#include "mitori/idl/geometry.hpp"
+#include "mitori/bridge/control.hpp"
+#include "mitori/bridge/geometry.hpp"
 #include "mitori/mesh/dynamic.hpp"
 #include "mitori/mesh/mesh.hpp"
 #include "mitori/robot/hand_model.hpp"
@@ -49,6 +50,7 @@ namespace {
 using namespace std::chrono_literals;
 namespace mesh = mitori::mesh;
 namespace robot = mitori::robot;
+namespace spatial = mitori::spatial;
 namespace executor = mitori::executor;
 namespace arm = mitori::arm;
 using HandState = mitori_control_HandState;
@@ -145,10 +147,10 @@ class FingertipSignal {
  public:
   FingertipSignal(const robot::HandModel& hand, double rate_hz) : hand_(hand), rate_hz_(rate_hz) {
     const std::vector<robot::FingerJoints> q(hand.fingers.size(), kGraspRad);
-    robot::Wrench weight = robot::Wrench::Zero();
-    weight[2] = 0.2 * 9.81;  // 200 g, along the hand's z (the hand points down)
-    robot::Wrench push = robot::Wrench::Zero();
-    push[0] = 1.0;
+    spatial::Wrench weight = spatial::Wrench::zero();
+    weight.force_n.z() = 0.2 * 9.81;  // 200 g, along the hand's z (the hand points down)
+    spatial::Wrench push = spatial::Wrench::zero();
+    push.force_n.x() = 1.0;
     // share_among_fingertips is linear in the wrench: the per-cycle readings are
     // weight + s * push without calling it (and allocating) in the loop.
     weight_ = robot::share_among_fingertips(hand, q, weight);
@@ -162,8 +164,8 @@ class FingertipSignal {
     for (size_t i = 0; i < hand_.fingers.size(); ++i) {
       auto& f = s.fingers[i];
       for (size_t j = 0; j < robot::kFingerJoints; ++j) f.joint_position_rad[j] = kGraspRad[j];
-      const robot::Wrench w = weight_[i] + push_scale * push_[i];
-      f.fingertip_wrench = mitori::idl::wrench_to_idl(w);
+      const spatial::Wrench w = weight_[i] + push_scale * push_[i];
+      f.fingertip_wrench = mitori::bridge::to_idl(w);
       f.in_contact = true;
     }
   }
@@ -171,7 +173,7 @@ class FingertipSignal {
  private:
   const robot::HandModel& hand_;
   double rate_hz_;
-  std::vector<robot::Wrench> weight_, push_;
+  std::vector<spatial::Wrench> weight_, push_;
 };
 
 int run_hand(const mesh::Participant& pp, const Options& o) {
@@ -226,11 +228,12 @@ int run_hand(const mesh::Participant& pp, const Options& o) {
 // A sub-skill that lasts the whole run: every axis force-controlled to a zero wrench (the hand
 // gives way to whatever the fingertips feel), every end condition off. The runner does the
 // same arithmetic per cycle as for a real press or slide.
-mitori::planner::SkillCommand compliant_hold() {
-  mitori::planner::SkillCommand c;
+mitori::skill::SkillCommand compliant_hold() {
+  mitori::skill::SkillCommand c;
   c.kind = mitori::contact::SubSkill::kMakeContactTranslation;
   c.direction = Eigen::Vector3d(0, 0, -1);
-  c.axes.force_controlled.fill(true);
+  c.axes.force_controlled.rotation.fill(true);
+  c.axes.force_controlled.translation.fill(true);
   c.speed_m_s = 0.01;
   c.timeout_s = 1e9;
   return c;
@@ -252,7 +255,7 @@ class ExecutorCycle {
 
   // The tool pose the arm reports (the executor's task frame is the world's here).
   void see_arm(const ArmState& s) {
-    task_T_tcp_ = Eigen::Translation3d(kWorldPArmBaseM) * mitori::idl::from_idl(s.base_T_tcp);
+    task_T_tcp_ = Eigen::Translation3d(kWorldPArmBaseM) * mitori::bridge::from_idl(s.base_T_tcp);
   }
 
   const ArmSetpoint& step(const HandState& hand, int64_t period_ns) {
@@ -267,7 +270,7 @@ class ExecutorCycle {
       runner_.reset();
       ++restarts_;
     }
-    setpoint_.base_T_tcp = mitori::idl::to_idl(Eigen::Translation3d(-kWorldPArmBaseM) * out.task_T_tcp_setpoint);
+    setpoint_.base_T_tcp = mitori::bridge::to_idl(Eigen::Translation3d(-kWorldPArmBaseM) * out.task_T_tcp_setpoint);
     setpoint_.stamp = hand.stamp;
     setpoint_.valid_until_ns = hand.stamp.stamp_ns + 2 * period_ns;
     return setpoint_;
@@ -280,30 +283,28 @@ class ExecutorCycle {
     for (size_t i = 0; i < hand_.fingers.size(); ++i) {
       const auto& f = hand.fingers[i];
       for (size_t j = 0; j < robot::kFingerJoints; ++j) q_[i][j] = f.joint_position_rad[j];
-      w_[i] = mitori::idl::wrench_from_idl(f.fingertip_wrench);
+      w_[i] = mitori::bridge::from_idl(f.fingertip_wrench);
     }
-    const robot::Wrench on_fingers = robot::sum_fingertips(hand_, q_, w_);
+    const spatial::Wrench on_fingers = robot::sum_fingertips(hand_, q_, w_);
     if (!tared_) {  // the first reading, free: the grasped object's weight
       tare_ = on_fingers;
       tared_ = true;
     }
-    const robot::Wrench contact = on_fingers - tare_;
+    const spatial::Wrench contact = on_fingers - tare_;
     executor::Measurement m;
     m.task_T_tcp = task_T_tcp_;
-    const Eigen::Matrix3d R = m.task_T_tcp.linear();
-    m.contact_wrench.head<3>() = R * contact.tail<3>();
-    m.contact_wrench.tail<3>() = R * contact.head<3>();
+    m.contact_wrench = contact.rotated(m.task_T_tcp.linear());
     return m;
   }
 
   robot::HandModel hand_;
   std::vector<robot::FingerJoints> q_;  // sized once: the loop only assigns
-  std::vector<robot::Wrench> w_;
+  std::vector<spatial::Wrench> w_;
   executor::RunnerOptions options_;
   Eigen::Isometry3d tcp_T_object_;
   Eigen::Isometry3d task_T_tcp_;
   std::optional<executor::SkillRunner> runner_;
-  robot::Wrench tare_ = robot::Wrench::Zero();
+  spatial::Wrench tare_ = spatial::Wrench::zero();
   bool tared_ = false;
   uint64_t restarts_ = 0;
   ArmSetpoint setpoint_{};
@@ -391,28 +392,6 @@ int run_executor(const mesh::Participant& pp, const Options& o) {
 
 // ---- arm --------------------------------------------------------------------------------------
 
-arm::Mode mode_of(mitori_control_ArmMode m) {
-  switch (m) {
-    case mitori_control_ARM_HOLD: return arm::Mode::kHold;
-    case mitori_control_ARM_JOINT_POSITION: return arm::Mode::kJointPosition;
-    case mitori_control_ARM_CARTESIAN_POSE: return arm::Mode::kCartesianPose;
-  }
-  return arm::Mode::kUnknown;
-}
-
-arm::Setpoint from_idl(const ArmSetpoint& s) {
-  arm::Setpoint out;
-  out.seq = s.stamp.seq;
-  out.stamp_ns = s.stamp.stamp_ns;
-  out.valid_until_ns = s.valid_until_ns;
-  out.mode = mode_of(s.mode);
-  for (int i = 0; i < robot::kJoints; ++i) out.q_rad[i] = s.joint_position_rad[i];
-  out.base_p_tcp_m = mitori::idl::from_idl(s.base_T_tcp.position_m);
-  const auto& q = s.base_T_tcp.orientation;
-  out.base_q_tcp_wxyz = Eigen::Vector4d(q.w, q.x, q.y, q.z);
-  return out;
-}
-
 // One cycle of the arm service (ArmNode::tick) on one setpoint: the controller's checks and
 // step, the simulated servo, and the arm_state sample it publishes afterwards.
 class ArmCycle {
@@ -425,7 +404,7 @@ class ArmCycle {
 
   // True when the setpoint was accepted and the step sent to the servo.
   bool apply(const ArmSetpoint& s) {
-    const arm::Setpoint setpoint = from_idl(s);
+    const arm::Setpoint setpoint = mitori::bridge::from_idl(s);
     const arm::CycleResult r = controller_.cycle(&setpoint, dds_time(), why_);
     driver_.write(r.command);
     flags_ = r.flags;
@@ -441,7 +420,7 @@ class ArmCycle {
       state_.joint_position_rad[i] = measured.q_rad[i];
       state_.joint_velocity_rad_s[i] = measured.v_rad_s[i];
     }
-    state_.base_T_tcp = mitori::idl::to_idl(robot::forward(controller_.model(), measured.q_rad));
+    state_.base_T_tcp = mitori::bridge::to_idl(robot::forward(controller_.model(), measured.q_rad));
     state_.limit_flags = flags_;
     state_.last_setpoint_seq = controller_.following_seq();
     state_.setpoints_rejected = controller_.guard().rejected();

@@ -1,6 +1,8 @@
 add_subdirectory(qos)
 add_subdirectory(contact)
+add_subdirectory(spatial)
 add_subdirectory(robot)
+add_subdirectory(skill)
 add_subdirectory(mesh)
 add_subdirectory(mcap)
 add_subdirectory(dyntype)

@@ -161,8 +161,8 @@ mitori_add_test(robot_unit_test LABEL unit
   SOURCES unit/robot_test.cpp unit/arm_controller_test.cpp unit/hand_test.cpp
   LIBS mitori::robot mitori::arm_core mitori::hand_core)
 mitori_add_test(planner_unit_test LABEL unit
-  SOURCES unit/planner_test.cpp unit/skill_runner_test.cpp unit/skill_idl_test.cpp
-  LIBS mitori::planner_core mitori::executor_core mitori::skill_idl)
+  SOURCES unit/planner_test.cpp unit/skill_runner_test.cpp unit/bridge_test.cpp unit/skill_conditions_test.cpp
+  LIBS mitori::planner_core mitori::executor_core mitori::bridge mitori::skill)
 target_compile_definitions(planner_unit_test PRIVATE MITORI_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 mitori_add_test(world_unit_test LABEL unit
   SOURCES unit/world_test.cpp unit/contact_physics_test.cpp
@@ -192,7 +192,7 @@ add_dependencies(executor_faults_system_test mitori-arm mitori-executor)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 mitori_add_test(observation_system_test LABEL system TIMEOUT 180
   SOURCES system/observation_test.cpp
-  LIBS mitori::mesh mitori::observation Eigen3::Eigen)
+  LIBS mitori::mesh mitori::observation mitori::bridge Eigen3::Eigen)
 target_compile_definitions(observation_system_test PRIVATE MITORI_CLI_BIN="$<TARGET_FILE:mitori>"
   MITORI_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 add_dependencies(observation_system_test mitori mitori-world mitori-depth-camera mitori-perception mitori-task-recognition)
@@ -204,7 +204,7 @@ set_tests_properties(observation_system_test PROPERTIES PROCESSORS 2)
 # process: rejected, counted on health, logged, and the service runs on.
 mitori_add_test(observation_bad_input_system_test LABEL system TIMEOUT 120
   SOURCES system/observation_bad_input_test.cpp
-  LIBS mitori::mesh Eigen3::Eigen)
+  LIBS mitori::mesh mitori::bridge Eigen3::Eigen)
 target_compile_definitions(observation_bad_input_system_test PRIVATE
   MITORI_PERCEPTION_BIN="$<TARGET_FILE:mitori-perception>"
   MITORI_TASK_RECOGNITION_BIN="$<TARGET_FILE:mitori-task-recognition>"

@@ -3,4 +3,4 @@
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 mitori_library(mitori_robot ALIAS mitori::robot
   SOURCES src/arm_model.cpp src/kinematics.cpp src/joint_motion.cpp src/setpoint_guard.cpp src/hand_model.cpp src/grasp.cpp
-  PUBLIC Eigen3::Eigen)
+  PUBLIC Eigen3::Eigen mitori::spatial)

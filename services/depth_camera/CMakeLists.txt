@@ -13,6 +13,6 @@ mitori_library(mitori_depth_camera_folder ALIAS mitori::depth_camera_folder
   PRIVATE opencv_core opencv_imgcodecs yaml-cpp)
 
 add_executable(mitori-depth-camera src/main.cpp src/depth_camera_node.cpp)
-target_link_libraries(mitori-depth-camera PRIVATE mitori::depth_camera_core mitori::depth_camera_folder mitori::runtime)
+target_link_libraries(mitori-depth-camera PRIVATE mitori::depth_camera_core mitori::depth_camera_folder mitori::bridge mitori::runtime)
 mitori_target_defaults(mitori-depth-camera)
 install(TARGETS mitori-depth-camera RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -2,10 +2,10 @@
 # force/position loop of eq. 5.2 with its end conditions and error checks.
 mitori_library(mitori_executor_core ALIAS mitori::executor_core
   SOURCES core/skill_runner.cpp
-  PUBLIC mitori::planner_core)
+  PUBLIC mitori::skill)
 
 # The service around it: skill_command in, skill_status and arm_setpoint out, arm/hand state read.
 add_executable(mitori-executor src/main.cpp src/executor_node.cpp)
-target_link_libraries(mitori-executor PRIVATE mitori::executor_core mitori::skill_idl mitori::robot mitori::runtime)
+target_link_libraries(mitori-executor PRIVATE mitori::executor_core mitori::bridge mitori::robot mitori::runtime)
 mitori_target_defaults(mitori-executor)
 install(TARGETS mitori-executor RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

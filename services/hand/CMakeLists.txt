@@ -5,6 +5,6 @@ mitori_library(mitori_hand_core ALIAS mitori::hand_core
   PUBLIC mitori::robot)
 
 add_executable(mitori-hand src/main.cpp src/hand_node.cpp)
-target_link_libraries(mitori-hand PRIVATE mitori::hand_core mitori::actuator_node)
+target_link_libraries(mitori-hand PRIVATE mitori::hand_core mitori::bridge mitori::actuator_node)
 mitori_target_defaults(mitori-hand)
 install(TARGETS mitori-hand RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

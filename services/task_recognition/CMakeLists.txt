@@ -4,7 +4,7 @@ mitori_library(mitori_task_recognition_core ALIAS mitori::task_recognition_core
   PUBLIC mitori::contact)
 
 # The service around it: object poses in, contact states and the task model out.
-add_executable(mitori-task-recognition src/main.cpp src/task_recognition_node.cpp src/task_model_idl.cpp)
-target_link_libraries(mitori-task-recognition PRIVATE mitori::task_recognition_core mitori::runtime)
+add_executable(mitori-task-recognition src/main.cpp src/task_recognition_node.cpp)
+target_link_libraries(mitori-task-recognition PRIVATE mitori::task_recognition_core mitori::bridge mitori::runtime)
 mitori_target_defaults(mitori-task-recognition)
 install(TARGETS mitori-task-recognition RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

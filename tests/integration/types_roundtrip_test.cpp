@@ -76,11 +76,13 @@ static bool operator==(const mitori_skill_SubSkillCommand& a, const mitori_skill
          a.transition_index == b.transition_index && a.kind == b.kind && a.direction == b.direction &&
          a.rotation_axis == b.rotation_axis && a.axis_point_m == b.axis_point_m &&
          same(a.force_controlled, b.force_controlled) && same(a.desired_wrench, b.desired_wrench) &&
-         a.speed_m_s == b.speed_m_s && a.end_force_n == b.end_force_n && a.end_drag_n == b.end_drag_n &&
-         a.timeout_s == b.timeout_s && a.has_target_position == b.has_target_position &&
+         a.speed_m_s == b.speed_m_s && a.timeout_s == b.timeout_s && a.condition_count == b.condition_count &&
+         std::equal(a.conditions, a.conditions + mitori_skill_MAX_CONDITIONS, b.conditions,
+                    [](const auto& x, const auto& y) { return x.kind == y.kind && x.value == y.value; }) &&
+         a.has_target_position == b.has_target_position &&
          a.target_position_m == b.target_position_m && a.has_target_orientation == b.has_target_orientation &&
          a.target_orientation == b.target_orientation && a.expected_distance_m == b.expected_distance_m &&
-         a.end_distance_m == b.end_distance_m && a.starts_free == b.starts_free;
+         a.starts_free == b.starts_free;
 }
 
 
@@ -264,15 +266,16 @@ TEST_F(TypesRoundTrip, SubSkillCommandAndStatus) {
     cmd.desired_wrench[i] = v_.d();
   }
   cmd.speed_m_s = v_.d();
-  cmd.end_force_n = v_.d();
-  cmd.end_drag_n = v_.d();
   cmd.timeout_s = v_.d();
+  cmd.conditions[0] = {mitori_skill_END_COUNTER_FORCE, v_.d()};
+  cmd.conditions[1] = {mitori_skill_END_TRAVELLED, v_.d()};
+  cmd.conditions[2] = {mitori_skill_FAIL_AGAINST_MOTION, v_.d()};
+  cmd.condition_count = 3;
   cmd.has_target_position = true;
   cmd.target_position_m = v_.v3();
   cmd.has_target_orientation = true;
   cmd.target_orientation = v_.pose().orientation;
   cmd.expected_distance_m = v_.d();
-  cmd.end_distance_m = v_.d();
   cmd.starts_free = true;
   const auto& c = round_trip("skill_command", cmd);
   EXPECT_EQ(c.command_id, 42u);
@@ -286,8 +289,9 @@ TEST_F(TypesRoundTrip, SubSkillCommandAndStatus) {
   EXPECT_TRUE(same(c.force_controlled, cmd.force_controlled));
   EXPECT_TRUE(same(c.desired_wrench, cmd.desired_wrench));
   EXPECT_EQ(c.speed_m_s, cmd.speed_m_s);
-  EXPECT_EQ(c.end_force_n, cmd.end_force_n);
-  EXPECT_EQ(c.end_drag_n, cmd.end_drag_n);
+  EXPECT_EQ(c.condition_count, 3);
+  EXPECT_EQ(c.conditions[2].kind, mitori_skill_FAIL_AGAINST_MOTION);
+  EXPECT_EQ(c.conditions[2].value, cmd.conditions[2].value);
   EXPECT_EQ(c.timeout_s, cmd.timeout_s);
   EXPECT_TRUE(c == cmd);  // every field, the ones above and the demonstrated target's
 

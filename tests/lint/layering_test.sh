@@ -2,8 +2,9 @@
 # The house rules that a compiler does not check:
 #  - QoS policies are set in one place only (libs/mesh/src/qos.cpp); everything else names a
 #    profile;
-#  - pure libraries (libs/qos, the service cores in services/*/core and services/*/include)
-#    never include Cyclone headers or the mesh layer.
+#  - pure libraries (every libs/* but the mesh, the service cores in services/*/core and
+#    services/*/include) never include Cyclone headers, the generated types or the mesh layer;
+#    the IDL bridge (services/bridge) and the runtime are the service layer's, not pure.
 #   layering_test.sh <source dir>
 set -uo pipefail
 cd "$1"
@@ -14,9 +15,12 @@ if [ -n "$inline" ]; then
   echo "QoS set inline outside libs/mesh/src/qos.cpp:"; echo "$inline"; status=1
 fi
 # A service keeps its pure core in core/ and include/; src/ holds the DDS node and main.
-pure_dirs=(libs/qos libs/deploy)
+pure_dirs=()
+for d in libs/*; do
+  case "$d" in libs/mesh) ;; *) [ -d "$d" ] && pure_dirs+=("$d") ;; esac
+done
 for d in services/*/core services/*/include; do
-  case "$d" in services/runtime/*) ;; *) [ -d "$d" ] && pure_dirs+=("$d") ;; esac
+  case "$d" in services/runtime/* | services/bridge/*) ;; *) [ -d "$d" ] && pure_dirs+=("$d") ;; esac
 done
 dds=$(grep -rnE '#include *[<"](dds/|mitori/mesh/|mitori/idl/)' "${pure_dirs[@]}")
 if [ -n "$dds" ]; then

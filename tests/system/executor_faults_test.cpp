@@ -71,7 +71,8 @@ class ExecutorFaults : public ::testing::Test {
     c.kind = mitori_task_SKILL_MAKE_CONTACT_TRANSLATION;
     c.direction = {0, 0, -1};
     c.speed_m_s = 0.01;
-    c.end_force_n = 4.0;
+    c.conditions[0] = {mitori_skill_END_COUNTER_FORCE, 4.0};
+    c.condition_count = 1;
     c.timeout_s = 30.0;
     ASSERT_TRUE(commands_.wait_for_readers(1, 15s));
     ASSERT_TRUE(commands_.write(c));

@@ -19,7 +19,7 @@
 #include <span>
 #include <vector>
 
-#include "mitori/idl/geometry.hpp"
+#include "mitori/bridge/geometry.hpp"
 #include "mitori/mesh/mesh.hpp"
 #include "support/process_group.hpp"
 #include "support/scratch_dir.hpp"
@@ -80,7 +80,7 @@ mitori_perception_ObjectPose object_pose(const std::string& id, uint64_t seq, co
   p.role = id == "peg" ? mitori_perception_ROLE_GRASPED : mitori_perception_ROLE_ENVIRONMENT;
   Eigen::Isometry3d world_T_object = Eigen::Isometry3d::Identity();
   world_T_object.translation() = position_m;
-  p.world_T_object = idl::to_idl(world_T_object);
+  p.world_T_object = bridge::to_idl(world_T_object);
   p.fit_error_m = 0.0005;
   p.inlier_count = 200;
   return p;

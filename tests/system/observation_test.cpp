@@ -13,7 +13,7 @@
 #include <fstream>
 #include <map>
 
-#include "mitori/idl/geometry.hpp"
+#include "mitori/bridge/geometry.hpp"
 #include "mitori/mesh/mesh.hpp"
 #include "mitori/observation/offline_run.hpp"
 #include "support/launch_status.hpp"
@@ -107,7 +107,7 @@ TEST(ObservationPipeline, ProducesPosesAndATaskModelAndSurvivesAPerceptionCrash)
       if (s.valid())
         for (uint32_t i = 0; i < s.data.objects._length; ++i)
           if (std::string(s.data.objects._buffer[i].object_id) == "holed_block" && s.data.objects._buffer[i].in_view) {
-            block_truth = idl::from_idl(s.data.objects._buffer[i].world_T_object);
+            block_truth = bridge::from_idl(s.data.objects._buffer[i].world_T_object);
             have_truth = true;
           }
     for (const auto& s : poses.take(50ms)) {
@@ -116,7 +116,7 @@ TEST(ObservationPipeline, ProducesPosesAndATaskModelAndSurvivesAPerceptionCrash)
       if (id == "peg") last_peg_seq = std::max(last_peg_seq, s.data.header.seq);
       if (id == "holed_block" && have_truth)
         block_errors_mm.push_back(
-            (idl::from_idl(s.data.world_T_object).translation() - block_truth.translation()).norm() * 1000);
+            (bridge::from_idl(s.data.world_T_object).translation() - block_truth.translation()).norm() * 1000);
     }
   };
   // The peg is seen once the demonstrator comes in.

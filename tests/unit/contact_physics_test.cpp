@@ -129,18 +129,18 @@ TEST(ContactPhysicsTest, RestsOnTheTopFaceWithTheSpringsForce) {
   drive(physics, hand_for(start), hand_for(pressed), 0.010, 1.0);
 
   const PhysicsStep& s = physics.step(hand_for(pressed), kDtS);
-  const double force_n = s.contact_wrench_world.z();
+  const double force_n = s.contact_wrench_world.force_n.z();
   EXPECT_NEAR(force_n, 3000 * 0.005 + kWeightN, 0.02 * (3000 * 0.005 + kWeightN));
   EXPECT_NEAR(force_n, 3000 * (0.005 - s.max_depth_m) + kWeightN, 1e-3);  // the spring less the penetration
-  EXPECT_NEAR(s.contact_wrench_world.head<2>().norm(), 0.0, 1e-3);
+  EXPECT_NEAR(s.contact_wrench_world.force_n.head<2>().norm(), 0.0, 1e-3);
   EXPECT_GT(s.max_depth_m, 0.0);  // the contact's spring alone: the clearance widens only the hole
   EXPECT_LT(s.max_depth_m, 3e-5);
   EXPECT_NEAR(bottom_above_top_m(s), -s.max_depth_m, 1e-7);
   EXPECT_LT(tilt_rad(s.world_T_peg), 1e-5);
   for (const auto& c : s.contacts) EXPECT_GT(c.normal_world.z(), 0.999);
   // The fingers push the peg down with all of it but the weight (hand axes = world axes here).
-  EXPECT_NEAR(s.grasp_wrench_hand(2), -(force_n - kWeightN), 1e-3);
-  EXPECT_NEAR(s.grasp_wrench_hand.tail<3>().norm(), 0.0, 1e-4);
+  EXPECT_NEAR(s.grasp_wrench_hand.force_n.z(), -(force_n - kWeightN), 1e-3);
+  EXPECT_NEAR(s.grasp_wrench_hand.torque_nm.norm(), 0.0, 1e-4);
 }
 
 TEST(ContactPhysicsTest, ThePressFromFirstContactIsTheSpringsAlone) {
@@ -150,7 +150,7 @@ TEST(ContactPhysicsTest, ThePressFromFirstContactIsTheSpringsAlone) {
 
   const PhysicsStep s = press(physics, block_T_peg(kStripX, 0, 0.002), 0.005).step;
 
-  EXPECT_NEAR(s.contact_wrench_world.z(), 3000 * 0.005, 0.02 * 3000 * 0.005);
+  EXPECT_NEAR(s.contact_wrench_world.force_n.z(), 3000 * 0.005, 0.02 * 3000 * 0.005);
 }
 
 TEST(ContactPhysicsTest, AlignedPegGoesDownTheHoleFreely) {
@@ -221,8 +221,8 @@ TEST(ContactPhysicsTest, SlidingFrictionIsCoulombs) {
 
   drive(physics, hand, Eigen::Translation3d(0.020 * drag_world) * hand, 0.010, 0.0, [&](const PhysicsStep& s) {
     if (++step < 250 || step > 750) return;  // sliding steadily, between 0.5 s and 1.5 s
-    const V tangential(s.contact_wrench_world.x(), s.contact_wrench_world.y(), 0);
-    worst = std::max(worst, std::abs(tangential.norm() / s.contact_wrench_world.z() - 0.3));
+    const V tangential(s.contact_wrench_world.force_n.x(), s.contact_wrench_world.force_n.y(), 0);
+    worst = std::max(worst, std::abs(tangential.norm() / s.contact_wrench_world.force_n.z() - 0.3));
     EXPECT_LT(tangential.normalized().dot(drag_world), -0.99);
   });
 
@@ -368,7 +368,7 @@ TEST(ContactPhysicsTest, StaysStableTwistedAgainstEveryWall) {
   for (const int w : walls) EXPECT_GE(w, 4);
   EXPECT_LT(run.max_depth_m, 5e-4);
   EXPECT_LT(fastest_m_s, 1e-4);  // at rest but for friction's creep
-  EXPECT_GT(std::abs(s.grasp_wrench_hand(5)), 0.1);  // the walls hold the turn against the spring
+  EXPECT_GT(std::abs(s.grasp_wrench_hand.torque_nm.z()), 0.1);  // the walls hold the turn against the spring
 }
 
 TEST(ContactPhysicsTest, PrintsTheTimePerStep) {

@@ -34,10 +34,10 @@ TEST(HandModel, ClosingFingersMoveTowardTheCentre) {
 TEST(HandModel, AWrenchSharedAmongTheFingertipsSumsBackExactly) {
   for (const auto& h : {robot::HandModel::right(), robot::HandModel::left()}) {
     std::vector<robot::FingerJoints> q(h.fingers.size(), robot::FingerJoints{0.7, 0.5, 0.3});
-    robot::Wrench w;
-    w << 3.0, -1.5, 12.0, 0.2, -0.05, 0.01;
+    const auto w = spatial::Wrench::of({3.0, -1.5, 12.0}, {0.2, -0.05, 0.01});
     const auto shares = share_among_fingertips(h, q, w);
-    EXPECT_LT((sum_fingertips(h, q, shares) - w).norm(), 1e-12) << h.name;
+    const spatial::Wrench error = sum_fingertips(h, q, shares) - w;
+    EXPECT_LT(error.force_n.norm() + error.torque_nm.norm(), 1e-12) << h.name;
   }
 }
 

@@ -1,16 +1,20 @@
 // The planner's core on the thesis's peg-in-hole, the states made from the shipped models: the
 // position/force selection of 5.2 per state, and the plan's commands (directions, pressing
 // forces, end conditions).
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "mitori/contact/polyhedron.hpp"
 #include "mitori/planner/plan.hpp"
+#include "mitori/planner/task_input.hpp"
 
 namespace mitori::planner {
 namespace {
 
+using ::testing::HasSubstr;
 using V = Eigen::Vector3d;
-using K = AxisKind;
+using K = skill::AxisKind;
+using skill::AxisSelection;
 
 struct Scene {
   contact::Polyhedron peg = contact::Polyhedron::load(std::string(MITORI_MODELS_DIR) + "/peg.off");
@@ -40,30 +44,31 @@ const Scene& scene() {
 
 TEST(SelectAxes, OnTheTopFaceItSlidesByPositionAndPressesDown) {
   const AxisSelection s = select_axes(scene().at(V(0.032, 0, 0.06)), 5.0);
-  EXPECT_EQ(s.kinds[3], K::kMaintaining);
-  EXPECT_EQ(s.kinds[4], K::kMaintaining);
-  EXPECT_EQ(s.kinds[5], K::kDetachingPlus);
-  EXPECT_DOUBLE_EQ(s.desired_wrench[5], 5.0);  // the face pushes the peg up: it is pressed down
-  EXPECT_TRUE(s.force_controlled[0]);          // tilting lifts it off: zero torque, it sits flat
-  EXPECT_TRUE(s.force_controlled[1]);
-  EXPECT_DOUBLE_EQ(s.desired_wrench[0], 0.0);
-  EXPECT_FALSE(s.force_controlled[2]);         // turning on the face keeps the contact
+  EXPECT_EQ(s.kinds.translation[0], K::kMaintaining);
+  EXPECT_EQ(s.kinds.translation[1], K::kMaintaining);
+  EXPECT_EQ(s.kinds.translation[2], K::kDetachingPlus);
+  EXPECT_DOUBLE_EQ(s.desired.force_n.z(), 5.0);  // the face pushes the peg up: it is pressed down
+  EXPECT_TRUE(s.force_controlled.rotation[0]);   // tilting lifts it off: zero torque, it sits flat
+  EXPECT_TRUE(s.force_controlled.rotation[1]);
+  EXPECT_DOUBLE_EQ(s.desired.torque_nm.x(), 0.0);
+  EXPECT_FALSE(s.force_controlled.rotation[2]);  // turning on the face keeps the contact
 }
 
 TEST(SelectAxes, InTheHoleTheWallsGetZeroForceAndTheBottomIsPressed) {
   const AxisSelection in_hole = select_axes(scene().at(V(0, 0, 0.04)), 5.0);
-  EXPECT_EQ(in_hole.kinds[3], K::kConstraining);
-  EXPECT_EQ(in_hole.kinds[4], K::kConstraining);
-  EXPECT_EQ(in_hole.kinds[5], K::kMaintaining);
-  EXPECT_DOUBLE_EQ(in_hole.desired_wrench[3], 0.0);
+  EXPECT_EQ(in_hole.kinds.translation[0], K::kConstraining);
+  EXPECT_EQ(in_hole.kinds.translation[1], K::kConstraining);
+  EXPECT_EQ(in_hole.kinds.translation[2], K::kMaintaining);
+  EXPECT_DOUBLE_EQ(in_hole.desired.force_n.x(), 0.0);
   const AxisSelection bottom = select_axes(scene().at(V(0, 0, 0.02)), 5.0);
-  EXPECT_EQ(bottom.kinds[5], K::kDetachingPlus);
-  EXPECT_TRUE(bottom.force_controlled[3]);
+  EXPECT_EQ(bottom.kinds.translation[2], K::kDetachingPlus);
+  EXPECT_TRUE(bottom.force_controlled.translation[0]);
 }
 
 TEST(SelectAxes, FreeEverythingIsPositionControlled) {
   const AxisSelection s = select_axes(contact::ContactRelation{}, 5.0);
-  for (bool f : s.force_controlled) EXPECT_FALSE(f);
+  for (bool f : s.force_controlled.rotation) EXPECT_FALSE(f);
+  for (bool f : s.force_controlled.translation) EXPECT_FALSE(f);
 }
 
 TEST(PlanTask, PutDownSlideAndInsertBecomeCommands) {
@@ -76,15 +81,18 @@ TEST(PlanTask, PutDownSlideAndInsertBecomeCommands) {
       transition(2, 3, contact::SubSkill::kMakeContactTranslation, V(0, 0, -1))};
   const Plan plan = plan_task(states, transitions);
   ASSERT_EQ(plan.steps.size(), 3u);
-  EXPECT_GT(plan.steps[0].end_force_n, 0.0);
-  EXPECT_GT(plan.steps[1].end_drag_n, 0.0);
-  EXPECT_FALSE(plan.steps[1].axes.force_controlled[3]);  // x: the slide's own direction
-  EXPECT_TRUE(plan.steps[1].axes.force_controlled[5]);   // z: pressed on the face
-  EXPECT_FALSE(plan.steps[2].axes.force_controlled[5]);  // z: the insertion's direction
-  EXPECT_TRUE(plan.steps[2].axes.force_controlled[3]);   // x, y: walls, zero force
-  EXPECT_EQ(describe(plan.steps[1]),
+  // Each kind's own conditions: a make-contact ends at its counter-force, a slide by its drag
+  // (or its face giving way) and fails pushed back.
+  EXPECT_EQ(plan.steps[0].ends, (std::vector<skill::EndCondition>{skill::CounterForce{4.0}}));
+  EXPECT_EQ(plan.steps[1].ends, (std::vector<skill::EndCondition>{skill::NormalDrag{2.0}, skill::PressGaveWay{0.003}}));
+  EXPECT_EQ(plan.steps[1].failures, (std::vector<skill::FailCondition>{skill::AgainstMotion{15.0}}));
+  EXPECT_FALSE(plan.steps[1].axes.force_controlled.translation[0]);  // x: the slide's own direction
+  EXPECT_TRUE(plan.steps[1].axes.force_controlled.translation[2]);   // z: pressed on the face
+  EXPECT_FALSE(plan.steps[2].axes.force_controlled.translation[2]);  // z: the insertion's direction
+  EXPECT_TRUE(plan.steps[2].axes.force_controlled.translation[0]);   // x, y: walls, zero force
+  EXPECT_EQ(skill::describe(plan.steps[1]),
             "slide in translation along (-1.00, 0.00, 0.00) at 10.0 mm/s: T x pos y pos z F+5.0 | R x F+0.0 y F+0.0 z pos; "
-            "ends below 2.0 N drag");
+            "ends at normal drag below 2.0 N, or the press giving way 3.0 mm; fails at 15.0 N against the motion");
 }
 
 // Recognised from a live demonstration: the peg seen free for a frame as it dropped into the
@@ -110,6 +118,63 @@ TEST(PlanTask, ATransitionWithoutADirectionIsRefused) {
   const std::vector<contact::ContactRelation> states(2);
   const std::vector<TaskTransition> transitions = {transition(0, 1, contact::SubSkill::kMakeContactTranslation, V::Zero())};
   EXPECT_THROW(plan_task(states, transitions), std::invalid_argument);
+}
+
+TEST(TaskInput, StartsShortOfTheFirstContactAndMovesThereFree) {
+  std::vector<DemonstratedState> states(2);
+  Eigen::Isometry3d on = Eigen::Isometry3d::Identity();
+  on.translation() = Eigen::Vector3d(0.01, 0.02, 0.06);
+  states[0].pose = Eigen::Isometry3d(Eigen::Translation3d(0.2, 0.1, 0.3));
+  states[1].pose = on;
+  contact::DetectedContact c;
+  c.element.normal = Eigen::Vector3d::UnitZ();
+  states[1].relation.contacts.push_back(c);
+  std::vector<DemonstratedTransition> transitions(1);
+  transitions[0].to_state = 1;
+  transitions[0].plan.sub_skill = contact::SubSkill::kMakeContactTranslation;
+  transitions[0].plan.direction = Eigen::Vector3d(-0.6, -0.3, -0.74).normalized();
+  const TaskInput in = task_input(states, transitions, 0.015);
+  // Straight down onto the face it touches (eq. 5.5 for a first contact), not the person's diagonal.
+  EXPECT_TRUE(in.transitions[0].direction.isApprox(-Eigen::Vector3d::UnitZ()));
+  EXPECT_TRUE(in.start_pose.translation().isApprox(Eigen::Vector3d(0.01, 0.02, 0.075)));
+  EXPECT_DOUBLE_EQ(in.transitions[0].demonstrated_distance_m, 0.015);
+  const skill::SkillCommand move = move_to(in.start_pose, in.transitions[0].direction, 0.03, 30);
+  EXPECT_TRUE(move.starts_free);
+  EXPECT_EQ(move.kind, contact::SubSkill::kNone);
+  EXPECT_THAT(skill::describe(move), HasSubstr("to (10.0, 20.0, 75.0) mm; ends at the demonstrated end"));
+  states[1].pose.reset();
+  EXPECT_THROW(task_input(states, transitions, 0.015), std::invalid_argument);
+  EXPECT_THROW(task_input(states, {}, 0.015), std::invalid_argument);
+}
+
+// Over the hole the peg touches nothing, so its pose is the camera's alone; in the hole its
+// contacts corrected it. The move over the hole aims across the insertion where the peg then
+// stood in the hole, at the height it was demonstrated.
+TEST(TaskInput, AMoveOverTheHoleAimsWhereThePegThenStoodInIt) {
+  const auto at = [](double x, double y, double z) {
+    return std::optional<Eigen::Isometry3d>(Eigen::Isometry3d(Eigen::Translation3d(x, y, z)));
+  };
+  contact::DetectedContact c;
+  c.element.normal = Eigen::Vector3d::UnitZ();
+  const std::vector<DemonstratedState> states = {
+      {{}, at(0.03, 0, 0.1)},                                  // free, above the block
+      {contact::ContactRelation{{c}}, at(0.03, 0, 0.06)},      // on the top face
+      {{}, at(0.005, 0.001, 0.061)},                           // over the hole, seen 5 mm off
+      {contact::ContactRelation{{c, c}}, at(0, 0, 0.058)},     // in its mouth
+      {contact::ContactRelation{{c, c, c}}, at(0, 0, 0.02)}};  // at the bottom
+  std::vector<DemonstratedTransition> transitions(4);
+  for (size_t i = 0; i < 4; ++i) {
+    transitions[i].from_state = i;
+    transitions[i].to_state = i + 1;
+  }
+  for (size_t i : {0u, 3u}) {
+    transitions[i].plan.sub_skill = contact::SubSkill::kMakeContactTranslation;
+    transitions[i].plan.direction = -Eigen::Vector3d::UnitZ();
+  }
+  const TaskInput in = task_input(states, transitions, 0.015);
+  ASSERT_TRUE(in.transitions[1].target_position_m);
+  EXPECT_TRUE(in.transitions[1].target_position_m->isApprox(Eigen::Vector3d(0, 0, 0.061), 1e-9))
+      << in.transitions[1].target_position_m->transpose();
 }
 
 }  // namespace

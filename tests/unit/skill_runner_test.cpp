@@ -23,13 +23,13 @@ struct Floor {
     Measurement m;
     m.task_T_tcp = tcp;
     const V p = tcp.translation();
-    if (p.z() < 0 && p.x() > edge_x) m.contact_wrench[5] = -kStiffness * p.z();
+    if (p.z() < 0 && p.x() > edge_x) m.contact_wrench.force_n.z() = -kStiffness * p.z();
     return m;
   }
 };
 
-planner::SkillCommand command(contact::SubSkill kind, const V& direction) {
-  planner::SkillCommand c;
+skill::SkillCommand command(contact::SubSkill kind, const V& direction) {
+  skill::SkillCommand c;
   c.kind = kind;
   c.direction = direction;
   c.speed_m_s = 0.01;
@@ -58,7 +58,7 @@ RunResult run(SkillRunner& r, const World& floor, Eigen::Isometry3d tcp, int max
 
 TEST(SkillRunner, AMakeContactEndsAtItsCounterForce) {
   auto c = command(contact::SubSkill::kMakeContactTranslation, V(0, 0, -1));
-  c.end_force_n = 4.0;
+  c.ends = {skill::CounterForce{4.0}};
   SkillRunner r(c, {});
   Eigen::Isometry3d start = Eigen::Isometry3d::Identity();
   start.translation() = V(0, 0, 0.005);
@@ -70,9 +70,9 @@ TEST(SkillRunner, AMakeContactEndsAtItsCounterForce) {
 
 TEST(SkillRunner, ASlidePressesWithItsForceAndEndsWhenTheDragDrops) {
   auto c = command(contact::SubSkill::kSlideTranslation, V(-1, 0, 0));
-  c.axes.force_controlled[5] = true;
-  c.axes.desired_wrench[5] = 5.0;
-  c.end_drag_n = 2.0;
+  c.axes.force_controlled.translation[2] = true;
+  c.axes.desired.force_n.z() = 5.0;
+  c.ends = {skill::NormalDrag{2.0}};
   SkillRunner r(c, {});
   Floor floor;
   floor.edge_x = -0.02;
@@ -84,7 +84,7 @@ TEST(SkillRunner, ASlidePressesWithItsForceAndEndsWhenTheDragDrops) {
   int k = 0;
   for (; k < 10000 && outcome == Outcome::kRunning; ++k) {
     const Measurement m = floor.at(tcp);
-    if (std::abs(tcp.translation().x() + 0.01) < 1e-5) pressed_mid_slide = m.contact_wrench[5];
+    if (std::abs(tcp.translation().x() + 0.01) < 1e-5) pressed_mid_slide = m.contact_wrench.force_n.z();
     const CycleOutput o = r.cycle(m);
     outcome = o.outcome;
     tcp = o.task_T_tcp_setpoint;
@@ -97,7 +97,7 @@ TEST(SkillRunner, ASlidePressesWithItsForceAndEndsWhenTheDragDrops) {
 
 TEST(SkillRunner, NoContactWithinTheTimeoutFails) {
   auto c = command(contact::SubSkill::kMakeContactTranslation, V(1, 0, 0));
-  c.end_force_n = 4.0;
+  c.ends = {skill::CounterForce{4.0}};
   c.timeout_s = 0.5;
   SkillRunner r(c, {});
   Eigen::Isometry3d start = Eigen::Isometry3d::Identity();
@@ -108,7 +108,7 @@ TEST(SkillRunner, NoContactWithinTheTimeoutFails) {
 
 TEST(SkillRunner, AForceAboveTheLimitFails) {
   auto c = command(contact::SubSkill::kMakeContactTranslation, V(0, 0, -1));
-  c.end_force_n = 90.0;  // never reached before the 60 N limit
+  c.ends = {skill::CounterForce{90.0}};  // never reached before the 60 N limit
   RunnerOptions pushing;
   pushing.press_limit_n = 200.0;  // a make-contact otherwise stops advancing at 10 N
   SkillRunner r(c, pushing);
@@ -128,18 +128,19 @@ struct RimBesideAHole {
     double up = 0;
     if (p.y() > 0.003 && p.z() < 0) up = -kStiffness * p.z();     // on the rim
     if (p.z() < -0.040) up = -kStiffness * (p.z() + 0.040);       // at the bottom
-    m.contact_wrench[5] = up;
-    if (p.y() > 0.003) m.contact_wrench.head<3>() = V(0, 0.012, 0).cross(V(0, 0, up));
+    m.contact_wrench.force_n.z() = up;
+    if (p.y() > 0.003) m.contact_wrench.torque_nm = V(0, 0.012, 0).cross(V(0, 0, up));
     return m;
   }
 };
 
-planner::SkillCommand insertion() {
+skill::SkillCommand insertion() {
   auto c = command(contact::SubSkill::kMakeContactTranslation, V(0, 0, -1));
-  c.end_force_n = 4.0;
+  c.ends = {skill::CounterForce{4.0}};
+  c.failures = {skill::EarlyContact{25.0}};
   c.expected_distance_m = 0.040;
   c.timeout_s = 20;
-  c.axes.force_controlled[3] = c.axes.force_controlled[4] = true;  // the walls: zero force
+  c.axes.force_controlled.translation[0] = c.axes.force_controlled.translation[1] = true;  // the walls: zero force
   return c;
 }
 
@@ -154,7 +155,7 @@ TEST(SkillRunner, PressedEarlyAMakeContactPushesNoHarderThanItsLimit) {
   double most = 0;
   for (int k = 0; k < 2000; ++k) {
     const Measurement m = rim.at(tcp);
-    most = std::max(most, m.contact_wrench[5]);
+    most = std::max(most, m.contact_wrench.force_n.z());
     const CycleOutput out = r.cycle(m);
     ASSERT_EQ(out.outcome, Outcome::kRunning) << r.reason();
     tcp = out.task_T_tcp_setpoint;

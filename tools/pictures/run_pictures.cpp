@@ -21,7 +21,7 @@
 #include <string>
 #include <vector>
 
-#include "mitori/idl/geometry.hpp"
+#include "mitori/bridge/geometry.hpp"
 #include "mitori/mesh/mesh.hpp"
 #include "mitori/runtime/data_files.hpp"
 #include "mitori/world/geometry.hpp"
@@ -162,10 +162,10 @@ int main(int argc, char** argv) {
         std::optional<Eigen::Isometry3d> peg;
         for (uint32_t i = 0; i < s.data.objects._length; ++i) {
           const auto& o = s.data.objects._buffer[i];
-          if (!o.in_view || mitori::idl::pose_problem(o.world_T_object)) continue;
+          if (!o.in_view || mitori::bridge::pose_problem(o.world_T_object)) continue;
           const std::string id = o.object_id;
-          if (id == "holed_block") path.world_T_block = mitori::idl::from_idl(o.world_T_object);
-          if (id == "peg") peg = mitori::idl::from_idl(o.world_T_object);
+          if (id == "holed_block") path.world_T_block = mitori::bridge::from_idl(o.world_T_object);
+          if (id == "peg") peg = mitori::bridge::from_idl(o.world_T_object);
         }
         if (peg) {
           path.block_T_peg.push_back(path.world_T_block.inverse() * *peg);

@@ -11,11 +11,4 @@ Eigen::Isometry3d nominal_tcp_T_object(double depth_m) {
   return t;
 }
 
-Eigen::Matrix<double, 6, 1> on_task_axes(const Wrench& w, const Eigen::Matrix3d& task_R_hand) {
-  Eigen::Matrix<double, 6, 1> out;
-  out.head<3>() = task_R_hand * w.tail<3>();
-  out.tail<3>() = task_R_hand * w.head<3>();
-  return out;
-}
-
 }  // namespace mitori::robot

@@ -56,12 +56,11 @@ bool HandModel::within_limits(const FingerJoints& q) const {
 }
 
 Wrench sum_fingertips(const HandModel& hand, const std::vector<FingerJoints>& q, const std::vector<Wrench>& w) {
-  Wrench total = Wrench::Zero();
+  Wrench total;
   for (size_t i = 0; i < hand.fingers.size() && i < q.size() && i < w.size(); ++i) {
     const Eigen::Isometry3d T = hand.hand_T_fingertip(i, q[i]);
-    const Eigen::Vector3d f = T.linear() * w[i].head<3>();
-    total.head<3>() += f;
-    total.tail<3>() += T.linear() * w[i].tail<3>() + T.translation().cross(f);
+    // In the hand frame, its torque about the hand's origin, where the tip is at T's translation.
+    total += w[i].rotated(T.linear()).about(-T.translation());
   }
   return total;
 }
@@ -70,16 +69,15 @@ std::vector<Wrench> share_among_fingertips(const HandModel& hand, const std::vec
                                            const Wrench& hand_wrench) {
   const size_t n = hand.fingers.size();
   std::vector<Eigen::Isometry3d> tips(n);
-  const Eigen::Vector3d f = hand_wrench.head<3>() / static_cast<double>(n);
-  Eigen::Vector3d torque_left = hand_wrench.tail<3>();
+  const Eigen::Vector3d f = hand_wrench.force_n / static_cast<double>(n);
+  Eigen::Vector3d torque_left = hand_wrench.torque_nm;
   for (size_t i = 0; i < n; ++i) {
     tips[i] = hand.hand_T_fingertip(i, q.at(i));
     torque_left -= tips[i].translation().cross(f);
   }
   std::vector<Wrench> out(n);
   for (size_t i = 0; i < n; ++i) {
-    out[i].head<3>() = tips[i].linear().transpose() * f;
-    out[i].tail<3>() = tips[i].linear().transpose() * (torque_left / static_cast<double>(n));
+    out[i] = Wrench::of(f, torque_left / static_cast<double>(n)).rotated(tips[i].linear().transpose());
   }
   return out;
 }

@@ -3,44 +3,11 @@
 #include <cmath>
 #include <cstdio>
 
-#include "mitori/idl/geometry.hpp"
+#include "mitori/bridge/control.hpp"
+#include "mitori/bridge/geometry.hpp"
 #include "mitori/robot/kinematics.hpp"
 
 namespace mitori::arm {
-
-namespace {
-
-Mode from_idl(mitori_control_ArmMode m) {
-  switch (m) {
-    case mitori_control_ARM_HOLD: return Mode::kHold;
-    case mitori_control_ARM_JOINT_POSITION: return Mode::kJointPosition;
-    case mitori_control_ARM_CARTESIAN_POSE: return Mode::kCartesianPose;
-  }
-  return Mode::kUnknown;  // a value no enumerator has, from a foreign writer
-}
-
-mitori_control_ArmMode to_idl(Mode m) {
-  switch (m) {
-    case Mode::kJointPosition: return mitori_control_ARM_JOINT_POSITION;
-    case Mode::kCartesianPose: return mitori_control_ARM_CARTESIAN_POSE;
-    default: return mitori_control_ARM_HOLD;
-  }
-}
-
-Setpoint from_idl(const mitori_control_ArmSetpoint& s) {
-  Setpoint out;
-  out.seq = s.stamp.seq;
-  out.stamp_ns = s.stamp.stamp_ns;
-  out.valid_until_ns = s.valid_until_ns;
-  out.mode = from_idl(s.mode);
-  for (int i = 0; i < robot::kJoints; ++i) out.q_rad[i] = s.joint_position_rad[i];
-  out.base_p_tcp_m = idl::from_idl(s.base_T_tcp.position_m);
-  const auto& q = s.base_T_tcp.orientation;
-  out.base_q_tcp_wxyz = Eigen::Vector4d(q.w, q.x, q.y, q.z);
-  return out;
-}
-
-}  // namespace
 
 ArmConfig ArmConfig::from(runtime::ConfigMap& m) {
   ArmConfig c;
@@ -96,7 +63,7 @@ void ArmNode::tick(std::chrono::steady_clock::time_point) {
   mesh::SampleInfo info{};
   const bool got = setpoints_->take_latest_into(received_, info);
   Setpoint setpoint;
-  if (got) setpoint = from_idl(received_);
+  if (got) setpoint = bridge::from_idl(received_);
   const int64_t now_ns = dds_time();
   const CycleResult r = controller_.cycle(got ? &setpoint : nullptr, now_ns, why_);
   if (r.rejection != robot::Rejection::kNone)
@@ -109,12 +76,12 @@ void ArmNode::tick(std::chrono::steady_clock::time_point) {
 
   state_.stamp.stamp_ns = now_ns;
   ++state_.stamp.seq;
-  state_.mode = to_idl(r.mode);
+  state_.mode = bridge::to_idl(r.mode);
   for (int i = 0; i < robot::kJoints; ++i) {
     state_.joint_position_rad[i] = measured.q_rad[i];
     state_.joint_velocity_rad_s[i] = measured.v_rad_s[i];
   }
-  state_.base_T_tcp = idl::to_idl(robot::forward(controller_.model(), measured.q_rad));
+  state_.base_T_tcp = bridge::to_idl(robot::forward(controller_.model(), measured.q_rad));
   actuator::report_safety(state_, r.flags, controller_.following_seq(), controller_.guard());
   if (auto st = states_->write(state_); !st && write_failures_++ == 0)
     log_->warn("arm state write failed: {}", st.message());

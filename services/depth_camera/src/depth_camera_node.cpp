@@ -4,7 +4,7 @@
 #include <filesystem>
 
 #include "mitori/depth_camera/shapes.hpp"
-#include "mitori/idl/geometry.hpp"
+#include "mitori/bridge/geometry.hpp"
 #include "mitori/runtime/data_files.hpp"
 
 namespace mitori::depth_camera {
@@ -127,26 +127,26 @@ void DepthCameraNode::on_truth(const mitori_sim_WorldTruth& t) {
   Scene s;
   for (uint32_t i = 0; i < t.objects._length; ++i) {
     const auto& o = t.objects._buffer[i];
-    if (const auto why = idl::pose_problem(o.world_T_object)) {
+    if (const auto why = bridge::pose_problem(o.world_T_object)) {
       if (truth_rejected_++ % 100 == 0)
         log_->warn("world_truth rejected ({} so far): {} has {}", truth_rejected_, o.object_id, *why);
       return;
     }
     const std::string id = o.object_id;
     if (id == "peg") {
-      s.peg = idl::from_idl(o.world_T_object);
+      s.peg = bridge::from_idl(o.world_T_object);
       s.peg_in_view = o.in_view;
     } else if (id == "holed_block") {
-      s.block = idl::from_idl(o.world_T_object);
+      s.block = bridge::from_idl(o.world_T_object);
       s.block_in_view = o.in_view;
     }
   }
-  if (idl::pose_problem(t.world_T_occluder)) {
+  if (bridge::pose_problem(t.world_T_occluder)) {
     ++truth_rejected_;
     return;
   }
-  s.occluder = idl::from_idl(t.world_T_occluder);
-  s.occluder_size = idl::from_idl(t.occluder_size_m);
+  s.occluder = bridge::from_idl(t.world_T_occluder);
+  s.occluder_size = bridge::from_idl(t.occluder_size_m);
   s.occluder_in_view = t.occluder_in_view && s.occluder_size.minCoeff() > 0;
   s.known = true;
   const std::lock_guard lock(scene_mutex_);

@@ -2,10 +2,10 @@
 
 #include <cmath>
 
-#include "mitori/idl/geometry.hpp"
+#include "mitori/bridge/geometry.hpp"
+#include "mitori/bridge/skill.hpp"
 #include "mitori/idl/traits.hpp"
 #include "mitori/robot/grasp.hpp"
-#include "skill_command_idl.hpp"
 
 namespace mitori::executor {
 
@@ -53,7 +53,7 @@ void ExecutorNode::configure(runtime::Context& ctx) {
   statuses_.emplace(ctx.participant, "skill_status");
   ctx.dispatcher.on_data<mitori_skill_SubSkillCommand>(*commands_, [this](const auto& c, const auto&) {
     Pending p{c.command_id, {}, Clock::now()};
-    if (const auto why = planner::from_idl(c, p.command)) {
+    if (const auto why = bridge::from_idl(c, p.command)) {
       report(c.command_id, mitori_skill_SKILL_FAILED, "rejected: " + *why);
       return;
     }
@@ -88,7 +88,7 @@ std::optional<Measurement> ExecutorNode::measure() {
   if (hand_states_->take_latest_into(hand_sample_, info, &hand_sample_)) have_hand_ = true;
   if (!have_arm_) return std::nullopt;
   Measurement m;
-  const Eigen::Isometry3d world_T_tcp = Eigen::Translation3d(config_.world_p_arm_base_m) * idl::from_idl(arm_.base_T_tcp);
+  const Eigen::Isometry3d world_T_tcp = Eigen::Translation3d(config_.world_p_arm_base_m) * bridge::from_idl(arm_.base_T_tcp);
   m.task_T_tcp = config_.world_T_task.inverse() * world_T_tcp;
   if (have_hand_) {
     auto& q = finger_q_;
@@ -96,10 +96,10 @@ std::optional<Measurement> ExecutorNode::measure() {
     for (size_t i = 0; i < hand_.fingers.size(); ++i) {
       const auto& f = hand_sample_.fingers[i];
       for (size_t j = 0; j < robot::kFingerJoints; ++j) q[i][j] = f.joint_position_rad[j];
-      w[i] = idl::wrench_from_idl(f.fingertip_wrench);
+      w[i] = bridge::from_idl(f.fingertip_wrench);
     }
     on_fingers_ = robot::sum_fingertips(hand_, q, w);
-    m.contact_wrench = robot::on_task_axes(on_fingers_ - tare_, m.task_T_tcp.linear());
+    m.contact_wrench = (on_fingers_ - tare_).rotated(m.task_T_tcp.linear());
   }
   return m;
 }
@@ -128,7 +128,7 @@ void ExecutorNode::tick(std::chrono::steady_clock::time_point now) {
       // Touching nothing, the fingertips feel the object's weight alone: that is the tare.
       tare_ = on_fingers_;
       tared_ = true;
-      m->contact_wrench.setZero();
+      m->contact_wrench = spatial::Wrench::zero();
     }
     running_.emplace(next->command, config_.runner, tcp_T_object_);
     running_->start(*m);
@@ -149,7 +149,7 @@ void ExecutorNode::tick(std::chrono::steady_clock::time_point now) {
   const CycleOutput out = running_->cycle(*m);
   const Eigen::Isometry3d base_T_tcp =
       Eigen::Translation3d(-config_.world_p_arm_base_m) * config_.world_T_task * out.task_T_tcp_setpoint;
-  setpoint_.base_T_tcp = idl::to_idl(base_T_tcp);
+  setpoint_.base_T_tcp = bridge::to_idl(base_T_tcp);
   ++setpoint_.stamp.seq;
   setpoint_.stamp.stamp_ns = dds_time();
   setpoint_.valid_until_ns = setpoint_.stamp.stamp_ns + 2 * static_cast<int64_t>(config_.period_ms * 1e6);

@@ -51,7 +51,7 @@ class ExecutorNode final : public runtime::Service {
  private:
   struct Pending {
     uint64_t id;
-    planner::SkillCommand command;
+    skill::SkillCommand command;
     std::chrono::steady_clock::time_point accepted{};
   };
   void report(uint64_t id, mitori_skill_SkillState state, const std::string& reason);
@@ -74,10 +74,10 @@ class ExecutorNode final : public runtime::Service {
   mitori_control_HandState hand_sample_{};
   std::chrono::steady_clock::time_point arm_seen_{};
   bool have_arm_ = false, have_hand_ = false, tared_ = false;
-  robot::Wrench tare_ = robot::Wrench::Zero();      // the grasped object's weight, hand frame
-  robot::Wrench on_fingers_ = robot::Wrench::Zero(); // the fingertips summed, last reading
+  spatial::Wrench tare_ = spatial::Wrench::zero();      // the grasped object's weight, hand frame
+  spatial::Wrench on_fingers_ = spatial::Wrench::zero(); // the fingertips summed, last reading
   std::vector<robot::FingerJoints> finger_q_;
-  std::vector<robot::Wrench> finger_w_;
+  std::vector<spatial::Wrench> finger_w_;
   std::optional<SkillRunner> running_;
   uint64_t running_id_ = 0;
   mitori_control_ArmSetpoint setpoint_{};

@@ -2,45 +2,10 @@
 
 #include <cmath>
 
-#include "mitori/idl/geometry.hpp"
+#include "mitori/bridge/control.hpp"
+#include "mitori/bridge/geometry.hpp"
 
 namespace mitori::hand {
-
-namespace {
-
-Mode from_idl(mitori_control_HandMode m) {
-  switch (m) {
-    case mitori_control_HAND_HOLD: return Mode::kHold;
-    case mitori_control_HAND_POSITION: return Mode::kPosition;
-    case mitori_control_HAND_GRASP: return Mode::kGrasp;
-    case mitori_control_HAND_RELEASE: return Mode::kRelease;
-  }
-  return Mode::kUnknown;
-}
-
-mitori_control_HandMode to_idl(Mode m) {
-  switch (m) {
-    case Mode::kPosition: return mitori_control_HAND_POSITION;
-    case Mode::kGrasp: return mitori_control_HAND_GRASP;
-    case Mode::kRelease: return mitori_control_HAND_RELEASE;
-    default: return mitori_control_HAND_HOLD;
-  }
-}
-
-Setpoint from_idl(const mitori_control_HandSetpoint& s) {
-  Setpoint out;
-  out.seq = s.stamp.seq;
-  out.stamp_ns = s.stamp.stamp_ns;
-  out.valid_until_ns = s.valid_until_ns;
-  out.mode = from_idl(s.mode);
-  out.finger_count = s.finger_count;
-  for (size_t i = 0; i < kMaxFingers; ++i)
-    for (size_t j = 0; j < robot::kFingerJoints; ++j) out.q_rad[i][j] = s.fingers[i].joint_position_rad[j];
-  out.grasp_force_n = s.grasp_force_n;
-  return out;
-}
-
-}  // namespace
 
 HandConfig HandConfig::from(runtime::ConfigMap& m) {
   HandConfig c;
@@ -78,11 +43,11 @@ void HandNode::take_touch() {
   mesh::SampleInfo info{};
   // Keyed by hand: only this hand's fingertips.
   if (!touch_->take_latest_into(touch_sample_, info, &touch_sample_)) return;
-  std::array<robot::Wrench, kMaxFingers> wrenches{};
+  std::array<spatial::Wrench, kMaxFingers> wrenches{};
   std::array<bool, kMaxFingers> touching{};
   for (size_t i = 0; i < controller_.fingers() && i < touch_sample_.finger_count; ++i) {
-    wrenches[i] = idl::wrench_from_idl(touch_sample_.fingertip_wrench[i]);
-    if (!wrenches[i].allFinite()) wrenches[i].setZero();  // a broken simulation must not reach the executor
+    wrenches[i] = bridge::from_idl(touch_sample_.fingertip_wrench[i]);
+    if (!wrenches[i].all_finite()) wrenches[i] = spatial::Wrench::zero();  // a broken simulation must not reach the executor
     touching[i] = touch_sample_.in_contact[i];
   }
   driver_->feel(wrenches, touching);
@@ -94,7 +59,7 @@ void HandNode::tick(std::chrono::steady_clock::time_point) {
   received_.hand_id = config_.hand_id;
   const bool got = setpoints_->take_latest_into(received_, info, &received_);
   Setpoint setpoint;
-  if (got) setpoint = from_idl(received_);
+  if (got) setpoint = bridge::from_idl(received_);
   const int64_t now_ns = dds_time();
   const HandReading before = driver_->read();
   const CycleResult r = controller_.cycle(got ? &setpoint : nullptr, now_ns, before.in_contact, why_);
@@ -107,11 +72,11 @@ void HandNode::tick(std::chrono::steady_clock::time_point) {
 
   state_.stamp.stamp_ns = now_ns;
   ++state_.stamp.seq;
-  state_.mode = to_idl(r.mode);
+  state_.mode = bridge::to_idl(r.mode);
   for (size_t i = 0; i < controller_.fingers(); ++i) {
     auto& f = state_.fingers[i];
     for (size_t j = 0; j < robot::kFingerJoints; ++j) f.joint_position_rad[j] = now.q_rad[i][j];
-    f.fingertip_wrench = idl::wrench_to_idl(now.fingertip_wrench[i]);
+    f.fingertip_wrench = bridge::to_idl(now.fingertip_wrench[i]);
     f.in_contact = now.in_contact[i];
   }
   actuator::report_safety(state_, r.flags, controller_.following_seq(), controller_.guard());

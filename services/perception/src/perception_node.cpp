@@ -6,7 +6,7 @@
 
 #include "mitori/depth_camera/camera.hpp"
 #include "mitori/depth_camera/cell.hpp"
-#include "mitori/idl/geometry.hpp"
+#include "mitori/bridge/geometry.hpp"
 #include "mitori/runtime/data_files.hpp"
 
 namespace mitori::perception {
@@ -162,7 +162,7 @@ void PerceptionNode::publish(const mitori_sensing_DepthFrame& f, const std::stri
   p.header.seq = f.header.seq;  // pairs the objects of one frame
   idl::copy_bounded(p.header.frame_id, "world");
   p.role = role;
-  p.world_T_object = idl::to_idl(fit.world_T_model);
+  p.world_T_object = bridge::to_idl(fit.world_T_model);
   p.fit_error_m = fit.fit_error_m;
   p.inlier_count = static_cast<uint32_t>(fit.inliers);
   if (auto st = writer_->write(p); !st) log_->warn("pose write failed: {}", st.message());

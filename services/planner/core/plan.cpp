@@ -13,6 +13,8 @@ namespace {
 // Allowed motion u for row a: a . u >= 0. Below this a component counts as zero.
 constexpr double kEps = 1e-6;
 
+using skill::AxisKind;
+
 AxisKind classify(const std::vector<Eigen::Vector3d>& rows, const Eigen::Vector3d& axis) {
   bool involved = false, plus = true, minus = true;
   for (const auto& a : rows) {
@@ -30,16 +32,9 @@ AxisKind classify(const std::vector<Eigen::Vector3d>& rows, const Eigen::Vector3
 // Directions within this of each other are one way.
 constexpr double kSameWayRad = 20.0 * M_PI / 180.0;
 
-bool is_translation(contact::SubSkill k) {
-  using contact::SubSkill;
-  return k == SubSkill::kMakeContactTranslation || k == SubSkill::kSlideTranslation || k == SubSkill::kDetach ||
-         k == SubSkill::kSingularMaintainingToConstraining || k == SubSkill::kSingularDetachingToConstraining ||
-         k == SubSkill::kSingularMaintainingToDetaching;
-}
-
 }  // namespace
 
-AxisSelection select_axes(const contact::ContactRelation& state, double press_force_n) {
+skill::AxisSelection select_axes(const contact::ContactRelation& state, double press_force_n) {
   std::vector<Eigen::Vector3d> translation, rotation;
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   for (const auto& c : state.contacts) centroid += c.element.point;
@@ -51,18 +46,18 @@ AxisSelection select_axes(const contact::ContactRelation& state, double press_fo
     // The rotation row about the centroid: (p - c) x n = p x n - c x n.
     rotation.push_back(row.head<3>().transpose() - centroid.cross(n));
   }
-  AxisSelection s;
+  skill::AxisSelection s;
   for (int k = 0; k < 3; ++k) {
     const Eigen::Vector3d axis = Eigen::Vector3d::Unit(k);
     const AxisKind r = classify(rotation, axis);
     const AxisKind t = classify(translation, axis);
-    const auto ri = static_cast<size_t>(k), ti = static_cast<size_t>(k + 3);
-    s.kinds[ri] = r;
-    s.kinds[ti] = t;
-    s.force_controlled[ri] = r != AxisKind::kMaintaining;
-    s.force_controlled[ti] = t != AxisKind::kMaintaining;
-    s.desired_wrench[ri] = 0.0;
-    s.desired_wrench[ti] = t == AxisKind::kDetachingPlus ? press_force_n
+    const auto i = static_cast<size_t>(k);
+    s.kinds.rotation[i] = r;
+    s.kinds.translation[i] = t;
+    s.force_controlled.rotation[i] = r != AxisKind::kMaintaining;
+    s.force_controlled.translation[i] = t != AxisKind::kMaintaining;
+    s.desired.torque_nm[k] = 0.0;
+    s.desired.force_n[k] = t == AxisKind::kDetachingPlus ? press_force_n
                            : t == AxisKind::kDetachingMinus ? -press_force_n
                                                             : 0.0;
   }
@@ -82,6 +77,9 @@ std::string PlannerOptions::problem() const {
 Plan plan_task(const std::vector<contact::ContactRelation>& states, const std::vector<TaskTransition>& transitions,
                const PlannerOptions& o) {
   if (const auto p = o.problem(); !p.empty()) throw std::invalid_argument("planner options: " + p);
+  skill::Thresholds thresholds = o.thresholds;
+  thresholds.end_force_n = o.end_force_n;
+  thresholds.end_drag_n = o.end_drag_fraction * o.press_force_n;
   Plan plan;
   double carried_m = 0;  // demonstrated travel of moves the next make-contact makes as well
   for (size_t i = 0; i < transitions.size(); ++i) {
@@ -104,9 +102,10 @@ Plan plan_task(const std::vector<contact::ContactRelation>& states, const std::v
       carried_m += t.demonstrated_distance_m;
       continue;
     }
-    if (!demonstrated_move && !is_translation(t.kind)) throw std::invalid_argument(where + ": rotation sub-skills are not executed yet");
+    const skill::KindDefinition& kind = skill::definition(t.kind);
+    if (kind.motion == skill::Motion::kRotation) throw std::invalid_argument(where + ": rotation sub-skills are not executed yet");
     if (!(std::abs(t.direction.norm() - 1.0) < 1e-6)) throw std::invalid_argument(where + ": no translation direction");
-    SkillCommand c;
+    skill::SkillCommand c;
     c.transition_index = i;
     c.from_state = t.from_state;
     c.to_state = t.to_state;
@@ -120,57 +119,19 @@ Plan plan_task(const std::vector<contact::ContactRelation>& states, const std::v
     // The commanded direction moves by position: it is the motion the sub-skill makes.
     for (int k = 0; k < 3; ++k)
       if (std::abs(t.direction[k]) > 0.5) {
-        c.axes.force_controlled[static_cast<size_t>(k + 3)] = false;
-        c.axes.desired_wrench[static_cast<size_t>(k + 3)] = 0.0;
+        c.axes.force_controlled.translation[static_cast<size_t>(k)] = false;
+        c.axes.desired.force_n[k] = 0.0;
       }
     c.speed_m_s = o.speed_m_s;
     c.timeout_s = o.timeout_s;
     c.starts_free = start.contacts.empty();
-    if (t.kind == contact::SubSkill::kSlideTranslation) {
-      c.end_drag_n = o.end_drag_fraction * o.press_force_n;
-      c.end_distance_m = t.demonstrated_distance_m;
-      c.target_position_m = t.target_position_m;
-    } else if (demonstrated_move) {
-      c.end_distance_m = t.demonstrated_distance_m;
-      c.target_position_m = t.target_position_m;
-    } else if (t.kind != contact::SubSkill::kDetach) {
-      c.end_force_n = o.end_force_n;
-      c.expected_distance_m = t.demonstrated_distance_m + carried_m;
-    }
+    if (kind.runs_to_target) c.target_position_m = t.target_position_m;
+    c.expected_distance_m = t.demonstrated_distance_m + carried_m;
+    kind.conditions(thresholds, c);
     plan.steps.push_back(c);
     carried_m = 0;
   }
   return plan;
-}
-
-std::string describe(const SkillCommand& c) {
-  static const char* kAxis[] = {"x", "y", "z"};
-  std::string s = c.kind == contact::SubSkill::kNone ? std::string(c.starts_free ? "move" : "move as demonstrated")
-                                                     : std::string(contact::to_string(c.kind));
-  char buf[128];
-  std::snprintf(buf, sizeof buf, " along (%.2f, %.2f, %.2f) at %.1f mm/s: T", c.direction.x(), c.direction.y(),
-                c.direction.z(), c.speed_m_s * 1e3);
-  s += buf;
-  for (int part = 1; part >= 0; --part) {
-    if (part == 0) s += " | R";
-    for (int k = 0; k < 3; ++k) {
-      const auto i = static_cast<size_t>(part * 3 + k);
-      if (c.axes.force_controlled[i]) std::snprintf(buf, sizeof buf, " %s F%+.1f", kAxis[k], c.axes.desired_wrench[i]);
-      else std::snprintf(buf, sizeof buf, " %s pos", kAxis[k]);
-      s += buf;
-    }
-  }
-  if (c.end_force_n > 0) std::snprintf(buf, sizeof buf, "; ends at %.1f N counter-force", c.end_force_n);
-  else if (c.end_drag_n > 0 && c.end_distance_m > 0)
-    std::snprintf(buf, sizeof buf, "; ends below %.1f N drag or after %.1f mm", c.end_drag_n, c.end_distance_m * 1e3);
-  else if (c.end_drag_n > 0) std::snprintf(buf, sizeof buf, "; ends below %.1f N drag", c.end_drag_n);
-  else if (c.end_distance_m > 0) std::snprintf(buf, sizeof buf, "; ends after %.1f mm, as demonstrated", c.end_distance_m * 1e3);
-  else if (c.target_position_m)
-    std::snprintf(buf, sizeof buf, "; ends at (%.1f, %.1f, %.1f) mm", c.target_position_m->x() * 1e3,
-                  c.target_position_m->y() * 1e3, c.target_position_m->z() * 1e3);
-  else std::snprintf(buf, sizeof buf, "; ends when the contact is gone");
-  s += buf;
-  return s;
 }
 
 }  // namespace mitori::planner

@@ -76,9 +76,9 @@ TaskInput task_input(const std::vector<DemonstratedState>& states,
   return in;
 }
 
-SkillCommand move_to(const Eigen::Isometry3d& target, const Eigen::Vector3d& direction, double speed_m_s,
+skill::SkillCommand move_to(const Eigen::Isometry3d& target, const Eigen::Vector3d& direction, double speed_m_s,
                      double timeout_s) {
-  SkillCommand c;
+  skill::SkillCommand c;
   c.kind = contact::SubSkill::kNone;
   c.direction = direction.normalized();
   c.target_position_m = target.translation();
@@ -86,6 +86,7 @@ SkillCommand move_to(const Eigen::Isometry3d& target, const Eigen::Vector3d& dir
   c.speed_m_s = speed_m_s;
   c.timeout_s = timeout_s;
   c.starts_free = true;
+  skill::definition(c.kind).conditions(skill::Thresholds{}, c);
   return c;
 }
 

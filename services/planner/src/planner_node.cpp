@@ -3,11 +3,10 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include "mitori/idl/geometry.hpp"
+#include "mitori/bridge/skill.hpp"
+#include "mitori/bridge/task.hpp"
 #include "mitori/idl/traits.hpp"
 #include "mitori/planner/task_input.hpp"
-#include "skill_command_idl.hpp"
-#include "task_model_from_idl.hpp"
 
 namespace mitori::planner {
 
@@ -84,8 +83,8 @@ void PlannerNode::on_model(const mitori_task_TaskModel& model) {
                stage_ == Stage::kRunning || stage_ == Stage::kWaitingForExecutor ? "running" : "done");
     return;
   }
-  const DemonstratedTask task = from_idl(model);
-  std::vector<SkillCommand> steps;
+  const DemonstratedTask task = bridge::from_idl(model);
+  std::vector<skill::SkillCommand> steps;
   try {
     if (const auto why = model_problem(task)) throw std::invalid_argument(*why);
     const TaskInput input = task_input(task.states, task.transitions, config_.approach_m);
@@ -108,12 +107,12 @@ void PlannerNode::on_model(const mitori_task_TaskModel& model) {
     idl::copy_bounded(c.task_id, task_id_);
     idl::copy_bounded(c.header.frame_id, model.environment_object_id);
     c.header.seq = i + 1;
-    to_idl(steps_[i], c);
+    bridge::to_idl(steps_[i], c);
   }
   log_->info("task model {}: {} states, {} transitions; plan of {} sub-skills:", id, model.states._length,
              model.transitions._length, steps_.size());
   for (size_t i = 0; i < steps_.size(); ++i)
-    log_->info("  {}. {}", i + 1, i == 0 ? "to the start, free: " + describe(steps_[i]) : describe(steps_[i]));
+    log_->info("  {}. {}", i + 1, i == 0 ? "to the start, free: " + skill::describe(steps_[i]) : skill::describe(steps_[i]));
   mitori_skill_SkillPlan plan{};
   idl::copy_bounded(plan.task_id, task_id_);
   plan.header.stamp_ns = dds_time();

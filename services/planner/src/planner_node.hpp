@@ -61,7 +61,7 @@ class PlannerNode final : public runtime::Service {
   mutable std::mutex mutex_;  // the dispatcher's handlers and the tick
   Stage stage_ = Stage::kWaitingForModel;
   std::string task_id_;
-  std::vector<SkillCommand> steps_;
+  std::vector<skill::SkillCommand> steps_;
   std::vector<mitori_skill_SubSkillCommand> sent_;  // the steps as sent (skill_plan borrows them)
   size_t current_ = 0;
   std::chrono::steady_clock::time_point sent_at_{}, started_at_{};

@@ -5,11 +5,11 @@
 #include <cstdio>
 
 #include "mitori/contact/transitions.hpp"
-#include "mitori/idl/geometry.hpp"
+#include "mitori/bridge/geometry.hpp"
 #include "mitori/runtime/data_files.hpp"
 #include "mitori/task_recognition/pose_correction.hpp"
 #include "mitori/task_recognition/task_model.hpp"
-#include "task_model_idl.hpp"
+#include "mitori/bridge/task.hpp"
 
 namespace mitori::task_recognition {
 
@@ -108,7 +108,7 @@ void TaskRecognitionNode::on_pose(const mitori_perception_ObjectPose& p) {
   const std::string id = p.object_id;
   const bool grasped = id == config_.grasped_object;
   if (!grasped && id != config_.environment_object) return reject("unknown object id '" + id + "'");
-  if (const auto why = idl::pose_problem(p.world_T_object))
+  if (const auto why = bridge::pose_problem(p.world_T_object))
     return reject(id + " seq " + std::to_string(p.header.seq) + " has " + *why);
   if (!std::isfinite(p.fit_error_m) || p.fit_error_m < 0)
     return reject(id + " seq " + std::to_string(p.header.seq) + " has fit error " + std::to_string(p.fit_error_m));
@@ -118,7 +118,7 @@ void TaskRecognitionNode::on_pose(const mitori_perception_ObjectPose& p) {
   std::erase_if(pending_, [&](const auto& e) { return now - e.second.arrived > kPairTimeout; });
   auto [it, inserted] = pending_.try_emplace(p.header.seq);
   if (inserted) it->second.arrived = now;
-  (grasped ? it->second.grasped : it->second.environment) = idl::from_idl(p.world_T_object);
+  (grasped ? it->second.grasped : it->second.environment) = bridge::from_idl(p.world_T_object);
   it->second.stamp_ns = p.header.stamp_ns;
   if (it->second.grasped && it->second.environment) {
     const uint64_t seq = it->first;
@@ -169,8 +169,8 @@ void TaskRecognitionNode::on_new_state(const AcceptedState& state, uint64_t bega
   msg.header.seq = began_seq;
   idl::copy_bounded(msg.header.frame_id, config_.environment_object);  // the recognizer's frame
   msg.state_index = static_cast<uint32_t>(index);
-  AnalysisStorage storage;
-  if (!to_idl(state.relation, analysis, storage, msg.analysis))
+  bridge::AnalysisStorage storage;
+  if (!bridge::to_idl(state.relation, analysis, storage, msg.analysis))
     log_->warn("state {}: only the first {} of {} contacts published", index, storage.elements.size(),
                state.relation.contacts.size());
   if (auto st = state_writer_->write(msg); !st) {
@@ -194,9 +194,9 @@ void TaskRecognitionNode::publish_model(const std::string& why) {
   msg.header.stamp_ns = dds_time();
   msg.header.seq = models_published_ + 1;
   idl::copy_bounded(msg.header.frame_id, config_.environment_object);  // the recognizer's frame
-  TaskModelStorage storage;
-  if (!to_idl(model, storage, msg)) log_->warn("task model truncated to the IDL bounds");
-  msg.world_T_environment = idl::to_idl(world_T_environment_);
+  bridge::TaskModelStorage storage;
+  if (!bridge::to_idl(model, storage, msg)) log_->warn("task model truncated to the IDL bounds");
+  msg.world_T_environment = bridge::to_idl(world_T_environment_);
   log_->info("{}: task model {} with {} states", why, config_.task_id, model.states.size());
   for (const auto& t : model.transitions) {
     const auto& p = t.plan;

@@ -194,14 +194,15 @@ void ContactPhysics::report(const Eigen::Isometry3d& world_T_hand, const Vector6
   step_.world_T_peg = world_T_peg();
   step_.contacts = contacts_->contacts();  // reuses the vector's storage
   const Vector6d& contact = contacts_->wrench();
-  step_.contact_wrench_world << contact.head<3>(),
-      contact.tail<3>() + (centre_world_m_ - step_.world_T_peg.translation()).cross(contact.head<3>());
-  step_.grasp_wrench_hand.setZero();
+  step_.contact_wrench_world = spatial::Wrench::of(contact.head<3>(), contact.tail<3>())
+                                   .about(step_.world_T_peg.translation() - centre_world_m_);
+  step_.grasp_wrench_hand = spatial::Wrench::zero();
   if (!grasped_) return;
   const GraspLoad grasp = grasp_load(world_T_hand, hand_velocity);
   const Eigen::Matrix3d hand_R_world = world_T_hand.linear().transpose();
-  step_.grasp_wrench_hand << hand_R_world * grasp.force,
-      hand_R_world * (grasp.couple + (grasp.point - world_T_hand.translation()).cross(grasp.force));
+  step_.grasp_wrench_hand = spatial::Wrench::of(grasp.force, grasp.couple)
+                                 .about(world_T_hand.translation() - grasp.point)
+                                 .rotated(hand_R_world);
 }
 
 }  // namespace mitori::world

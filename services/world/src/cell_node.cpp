@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "mitori/idl/geometry.hpp"
+#include "mitori/bridge/geometry.hpp"
 #include "mitori/idl/traits.hpp"
 #include "mitori/robot/grasp.hpp"
 #include "mitori/runtime/data_files.hpp"
@@ -64,7 +64,7 @@ CellNode::CellNode(CellConfig config)
   truth_.phase = mitori_sim_PHASE_WAITING;
   idl::copy_bounded(objects_[0].object_id, "peg");
   idl::copy_bounded(objects_[1].object_id, "holed_block");
-  objects_[1].world_T_object = idl::to_idl(world_T_block_);
+  objects_[1].world_T_object = bridge::to_idl(world_T_block_);
   objects_[0].in_view = objects_[1].in_view = true;
   truth_.objects._buffer = objects_;
   truth_.objects._length = truth_.objects._maximum = 2;
@@ -91,13 +91,13 @@ void CellNode::on_arm_state(const mitori_control_ArmState& s) {
   if (s.arm_id != config_.arm_id) return;
   const auto now = runtime::RejectionLog::Clock::now();
   const std::lock_guard lock(mutex_);
-  if (const auto why = idl::pose_problem(s.base_T_tcp)) {
+  if (const auto why = bridge::pose_problem(s.base_T_tcp)) {
     rejections_.report(*log_, "arm_state", "tool pose: " + *why, now);
     return;
   }
   mesh::SampleInfo info{};
   if (hand_states_->take_latest_into(hand_sample_, info, &hand_sample_)) have_hand_ = true;
-  const Eigen::Isometry3d world_T_tcp = world_T_base_ * idl::from_idl(s.base_T_tcp);
+  const Eigen::Isometry3d world_T_tcp = world_T_base_ * bridge::from_idl(s.base_T_tcp);
   if (!grasped_once_) {
     physics_.grasp(world_T_tcp, robot::nominal_tcp_T_object(config_.grasp_depth_m) * scenario_.grasp_error());
     grasped_once_ = true;
@@ -132,11 +132,11 @@ void CellNode::on_arm_state(const mitori_control_ArmState& s) {
   }
 }
 
-void CellNode::publish_touch(const std::vector<robot::Wrench>& fingertips) {
+void CellNode::publish_touch(const std::vector<spatial::Wrench>& fingertips) {
   touch_.stamp.stamp_ns = dds_time();
   ++touch_.stamp.seq;
   for (size_t i = 0; i < hand_.fingers.size(); ++i) {
-    touch_.fingertip_wrench[i] = idl::wrench_to_idl(fingertips[i]);
+    touch_.fingertip_wrench[i] = bridge::to_idl(fingertips[i]);
     touch_.in_contact[i] = physics_.grasped();
   }
   if (auto st = touch_writer_->write(touch_); !st && write_failures_++ == 0)
@@ -147,7 +147,7 @@ void CellNode::tick(std::chrono::steady_clock::time_point) {
   const std::lock_guard lock(mutex_);
   truth_.header.stamp_ns = dds_time();
   ++truth_.header.seq;
-  objects_[0].world_T_object = idl::to_idl(physics_.world_T_peg());
+  objects_[0].world_T_object = bridge::to_idl(physics_.world_T_peg());
   objects_[0].grasped = physics_.grasped();
   if (auto st = truth_writer_->write(truth_); !st && write_failures_++ == 0)
     log_->warn("truth write failed: {}", st.message());

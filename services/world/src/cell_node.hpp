@@ -57,7 +57,7 @@ class CellNode final : public runtime::Service {
 
  private:
   void on_arm_state(const mitori_control_ArmState& state);
-  void publish_touch(const std::vector<robot::Wrench>& fingertips);  // in each fingertip's frame
+  void publish_touch(const std::vector<spatial::Wrench>& fingertips);  // in each fingertip's frame
   std::string summary() const;
 
   CellConfig config_;

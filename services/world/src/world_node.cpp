@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "mitori/idl/geometry.hpp"
+#include "mitori/bridge/geometry.hpp"
 #include "mitori/runtime/data_files.hpp"
 
 namespace mitori::world {
@@ -104,14 +104,14 @@ void WorldNode::tick(std::chrono::steady_clock::time_point now) {
   ++truth_.header.seq;
   truth_.demonstration_time_s = t;
   truth_.phase = waiting ? mitori_sim_PHASE_WAITING : done ? mitori_sim_PHASE_DONE : to_idl(s.phase);
-  objects_[0].world_T_object = idl::to_idl(s.world_T_peg);
+  objects_[0].world_T_object = bridge::to_idl(s.world_T_peg);
   objects_[0].grasped = s.grasped && !waiting;
   objects_[0].in_view = !waiting;
-  objects_[1].world_T_object = idl::to_idl(s.world_T_block);
+  objects_[1].world_T_object = bridge::to_idl(s.world_T_block);
   objects_[1].grasped = false;
   objects_[1].in_view = !empty_table;
-  truth_.world_T_occluder = idl::to_idl(s.hand.world_T_box);
-  truth_.occluder_size_m = idl::to_idl(s.hand.size_m);
+  truth_.world_T_occluder = bridge::to_idl(s.hand.world_T_box);
+  truth_.occluder_size_m = bridge::to_idl(s.hand.size_m);
   truth_.occluder_in_view = config_.show_hand && !waiting && !done;
   if (auto st = truth_writer_->write(truth_); !st) {
     if (write_failures_++ == 0) log_->warn("truth write failed: {}", st.message());

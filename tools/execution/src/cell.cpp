@@ -38,7 +38,7 @@ Cell::Cell(const world::PegInHoleModels& models, const Scenario& scenario, const
   sense();
 }
 
-robot::Wrench Cell::on_fingers() const {
+spatial::Wrench Cell::on_fingers() const {
   // The sensors feel the peg pushing on the fingers; summed back at the grasp centre.
   return robot::sum_fingertips(hand_, fingers_,
                                robot::share_among_fingertips(hand_, fingers_, -last_->grasp_wrench_hand));
@@ -48,10 +48,10 @@ void Cell::sense() {
   const world::PhysicsStep& s = *last_;
   const Eigen::Isometry3d world_T_tcp = world_T_base_ * robot::forward(arm_.model(), q_);
   // Quasi-static: what the environment does to the peg is what the fingers feel, less the weight.
-  const robot::Wrench contact_hand = on_fingers() - tare_;
+  const spatial::Wrench contact_hand = on_fingers() - tare_;
   executor::Measurement m;
   m.task_T_tcp = world_T_tcp;  // believed block frame = world
-  m.contact_wrench = robot::on_task_axes(contact_hand, world_T_tcp.linear());
+  m.contact_wrench = contact_hand.rotated(world_T_tcp.linear());
   sensed_.push_back(m);
   while (sensed_.size() > static_cast<size_t>(options_.sensor_delay_cycles) + 1) sensed_.pop_front();
   reading_.measurement = sensed_.front();

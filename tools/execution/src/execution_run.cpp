@@ -51,7 +51,7 @@ ExecutionResult execute_plan(const world::PegInHoleModels& models, const planner
   r.success = true;
   executor::RunnerOptions runner = o.runner;
   runner.period_s = o.cell.period_s;
-  for (const planner::SkillCommand& command : plan.steps) {
+  for (const skill::SkillCommand& command : plan.steps) {
     executor::SkillRunner skill(command, runner, cell.tcp_T_peg_believed());
     skill.start(cell.reading().measurement);
     executor::CycleOutput out;
@@ -65,7 +65,7 @@ ExecutionResult execute_plan(const world::PegInHoleModels& models, const planner
       }
       if (trace) trace(r.skills.size(), cell, out.task_T_tcp_setpoint);
     } while (out.outcome == executor::Outcome::kRunning);
-    r.skills.push_back({planner::describe(command), out.outcome, skill.reason(), skill.elapsed_s(), skill.peak_force_n()});
+    r.skills.push_back({skill::describe(command), out.outcome, skill.reason(), skill.elapsed_s(), skill.peak_force_n()});
     r.sensed_peak_force_n = std::max(r.sensed_peak_force_n, skill.peak_force_n());
     if (out.outcome == executor::Outcome::kFailed) {
       r.success = false;

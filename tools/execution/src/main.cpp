@@ -106,7 +106,7 @@ int main(int argc, char** argv) {
     const auto task = execution::planned_task(model, recognised ? 15.0 : kFps, options.approach_m);
     const planner::Plan plan = planner::plan_task(task.states, task.transitions, options.planner);
     std::printf("plan:\n");
-    for (const auto& c : plan.steps) std::printf("  %zu. %s\n", c.transition_index + 1, planner::describe(c).c_str());
+    for (const auto& c : plan.steps) std::printf("  %zu. %s\n", c.transition_index + 1, skill::describe(c).c_str());
     const world::Demonstration demonstration(world::DemonstrationConfig{}, demonstration_seed, models.geometry);
 
     Tally hybrid, replay;
@@ -123,7 +123,7 @@ int main(int argc, char** argv) {
           const auto& f = m.measurement.contact_wrench;
           std::printf("  t %6.3f skill %zu  peg (%7.2f %7.2f %7.2f) mm tilt %5.2f  F (%6.2f %6.2f %6.2f) T (%6.3f %6.3f %6.3f)  "
                       "sp (%7.2f %7.2f %7.2f)  true %5.1f N\n",
-                      cell.time_s(), skill + 1, p.x(), p.y(), p.z(), tilt, f[3], f[4], f[5], f[0], f[1], f[2],
+                      cell.time_s(), skill + 1, p.x(), p.y(), p.z(), tilt, f.force_n.x(), f.force_n.y(), f.force_n.z(), f.torque_nm.x(), f.torque_nm.y(), f.torque_nm.z(),
                       sp.translation().x() * 1e3, sp.translation().y() * 1e3, sp.translation().z() * 1e3,
                       m.true_contact_force_n);
         };

@@ -14,8 +14,5 @@ namespace mitori::robot {
 // hand's.
 Eigen::Isometry3d nominal_tcp_T_object(double depth_m);
 
-// A wrench at the hand origin in the hand frame (force, then torque) on the task frame's axes
-// in the executor's twist order: torque x, y, z, then force x, y, z.
-Eigen::Matrix<double, 6, 1> on_task_axes(const Wrench& hand_wrench, const Eigen::Matrix3d& task_R_hand);
 
 }  // namespace mitori::robot

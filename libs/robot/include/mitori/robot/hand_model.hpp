@@ -18,11 +18,13 @@
 #include <string>
 #include <vector>
 
+#include "mitori/spatial/spatial.hpp"
+
 namespace mitori::robot {
 
 inline constexpr int kFingerJoints = 3;
 using FingerJoints = std::array<double, kFingerJoints>;
-using Wrench = Eigen::Matrix<double, 6, 1>;  // force (N), then torque (N m)
+using spatial::Wrench;
 
 struct FingerModel {
   Eigen::Isometry3d hand_T_base = Eigen::Isometry3d::Identity();

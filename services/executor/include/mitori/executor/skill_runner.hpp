@@ -8,14 +8,14 @@
 // sliding peg, and integrating it as eq. 5.2 does turned the hand, and the peg, without end. f is the wrench the environment exerts on the grasped object, measured through
 // the fingertip sensors: when it falls short of f_d on a pressed axis the hand moves in, when it
 // exceeds it the hand gives way; the fingers' low stiffness is the spring between (5.1).
-// It ends the sub-skill by its condition (5.5 counter-force, 5.6 normal drag, or the contact
-// gone for a detach) and fails it on the errors of 5.7 it can see by force: a pressed contact
-// lost, an unexpected counter-force against a slide, a force above the safety limit, a timeout.
+// It ends the sub-skill by the command's own end conditions (libs/skill: 5.5 counter-force, 5.6
+// normal drag, the demonstrated end, the contact gone, ...) and fails it by the command's
+// failure conditions (5.7: a pressed contact lost, an unexpected counter-force) and by the
+// executor's own: a force above the safety limit, a timeout.
 // Pure: Eigen only; no clock (the period is given), no allocation in a cycle that goes on.
 //
 // Frames: the task frame is the environment object's (the plan's); poses are of the tool centre
-// point (the grasp centre); torques are about it. Axis order: rotation x, y, z, translation x,
-// y, z (the plan's).
+// point (the grasp centre); torques are about it.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -23,11 +23,11 @@
 #include <optional>
 #include <string>
 
-#include "mitori/planner/plan.hpp"
+#include "mitori/skill/command.hpp"
+#include "mitori/skill/conditions.hpp"
+#include "mitori/spatial/spatial.hpp"
 
 namespace mitori::executor {
-
-using Vector6 = Eigen::Matrix<double, 6, 1>;  // torque (or rotation) x, y, z, then force (or translation)
 
 struct RunnerOptions {
   double period_s = 0.002;
@@ -42,17 +42,7 @@ struct RunnerOptions {
   double max_step_m = 0.0002;          // per cycle (0.1 m/s), whatever the force error says
   double turn_rate_rad_s = 0.3;        // toward the command's target orientation, position-controlled axes
   double max_force_n = 60.0;           // above it the sub-skill fails and the hand stops
-  double lost_fraction = 0.2;          // a pressed contact below this share of its force is lost
   int confirm_cycles = 5;              // an end or an error must hold this long (sensor noise)
-  double detach_force_n = 0.5;         // below it, a detach has left its contact
-  // A slide pushed back harder than this has run into something (friction on the face at the
-  // press force is a third of it; the grasp's spring left loaded by the make-contact adds more).
-  double against_slide_n = 15.0;
-  // A slide also ends when the pressed axis has followed its contact down this far: the press is
-  // held by force control, so the drag of 5.6 does not fall, the hand goes in after it.
-  double slide_drop_m = 0.003;
-  // A make-contact meeting this counter-force before half of its demonstrated travel fails.
-  double early_contact_n = 25.0;
   // A make-contact slows as its counter-force grows and stops advancing at this one.
   double press_limit_n = 10.0;
   // Per cycle, the sideways step per N m of torque about the compliance centre on zero-force axes.
@@ -63,7 +53,7 @@ struct RunnerOptions {
 
 struct Measurement {
   Eigen::Isometry3d task_T_tcp = Eigen::Isometry3d::Identity();
-  Vector6 contact_wrench = Vector6::Zero();  // task frame, torque about the tcp
+  spatial::Wrench contact_wrench;  // on the grasped object; task frame, torque about the tcp
 };
 
 enum class Outcome { kRunning, kSucceeded, kFailed };
@@ -72,6 +62,7 @@ struct CycleOutput {
   Eigen::Isometry3d task_T_tcp_setpoint = Eigen::Isometry3d::Identity();
   Outcome outcome = Outcome::kRunning;
   double travelled_m = 0;              // along the direction, by the ideal trajectory
+  double progress = 0;                 // 0..1: of the demonstrated travel, or of the way to the target
 };
 
 class SkillRunner {
@@ -81,7 +72,7 @@ class SkillRunner {
   // peg's bottom face, where it meets the hole), not at the grasp: a remote centre of compliance,
   // so that a sideways force at the tip moves the tip sideways instead of swinging the peg about
   // it in the fingers (Whitney's answer to jamming and wedging).
-  SkillRunner(planner::SkillCommand command, RunnerOptions options,
+  SkillRunner(skill::SkillCommand command, RunnerOptions options,
               const Eigen::Isometry3d& tcp_T_object = Eigen::Isometry3d::Identity());
 
   // The ideal trajectory starts where the hand is.
@@ -89,16 +80,18 @@ class SkillRunner {
   CycleOutput cycle(const Measurement& m);
 
   const std::string& reason() const { return reason_; }  // why it failed, or how it ended
-  const planner::SkillCommand& command() const { return command_; }
+  const skill::SkillCommand& command() const { return command_; }
   double elapsed_s() const { return static_cast<double>(cycles_) * options_.period_s; }
   double peak_force_n() const { return peak_force_n_; }
 
  private:
   bool confirmed(bool condition, int& counter) const;
   Outcome fail(std::string why);
+  double progress() const;
 
-  planner::SkillCommand command_;
+  skill::SkillCommand command_;
   RunnerOptions options_;
+  skill::ConditionMonitor monitor_;
   std::optional<Eigen::Matrix3d> target_tcp_rotation_;
   Eigen::Vector3d tcp_p_control_ = Eigen::Vector3d::Zero();  // the compliance centre, tcp frame
   Eigen::Isometry3d setpoint_ = Eigen::Isometry3d::Identity();  // of the compliance centre (tcp axes)
@@ -106,9 +99,11 @@ class SkillRunner {
   double pressed_in_m_ = 0;  // how far the pressed axes have moved into their contacts
   long cycles_ = 0;
   bool pressed_established_ = false;
-  bool free_of_start_contact_ = false;
   bool at_target_ = false;
-  int end_count_ = 0, lost_count_ = 0, against_count_ = 0, over_count_ = 0, settle_count_ = 0;
+  double target_tolerance_m_ = skill::AtTarget{}.tolerance_m;
+  double start_to_target_m_ = 0;
+  double to_target_m_ = 0;
+  int over_count_ = 0, settle_count_ = 0;
   double peak_force_n_ = 0;
   std::string reason_;
 };

@@ -13,7 +13,7 @@ namespace mitori::hand {
 
 struct HandReading {
   FingerArray q_rad{};
-  std::array<robot::Wrench, kMaxFingers> fingertip_wrench{};  // each in its fingertip frame
+  std::array<spatial::Wrench, kMaxFingers> fingertip_wrench{};  // each in its fingertip frame
   std::array<bool, kMaxFingers> in_contact{};
 };
 
@@ -39,7 +39,7 @@ class SimulatedHandDriver final : public HandDriver {
   std::string describe() const override { return "simulated (fingertips from the world's contact physics)"; }
 
   // What the fingertips feel now; until the world says otherwise, nothing.
-  void feel(const std::array<robot::Wrench, kMaxFingers>& wrenches, const std::array<bool, kMaxFingers>& touching) {
+  void feel(const std::array<spatial::Wrench, kMaxFingers>& wrenches, const std::array<bool, kMaxFingers>& touching) {
     reading_.fingertip_wrench = wrenches;
     reading_.in_contact = touching;
   }

@@ -26,22 +26,13 @@
 
 #include "mitori/contact/detection.hpp"
 #include "mitori/contact/transitions.hpp"
+#include "mitori/skill/command.hpp"
+#include "mitori/skill/kinds.hpp"
 
 namespace mitori::planner {
 
-using Axes = std::array<bool, 6>;
-using Wrench6 = std::array<double, 6>;
-
-enum class AxisKind { kMaintaining, kDetachingPlus, kDetachingMinus, kConstraining };
-
-struct AxisSelection {
-  std::array<AxisKind, 6> kinds{};
-  Axes force_controlled{};
-  Wrench6 desired_wrench{};  // N on translation axes, N m on rotation axes
-};
-
 // The selection for a state given by its contacts (environment frame).
-AxisSelection select_axes(const contact::ContactRelation& state, double press_force_n);
+skill::AxisSelection select_axes(const contact::ContactRelation& state, double press_force_n);
 
 // One transition of the task model, as the planner needs it.
 struct TaskTransition {
@@ -68,6 +59,8 @@ struct PlannerOptions {
   double speed_m_s = 0.01;           // along the direction, position-controlled
   double end_force_n = 4.0;          // make-contact ends at this counter-force (5.5)
   double end_drag_fraction = 0.4;    // a slide ends when the normal drag falls below this share of the press force (5.6)
+  // The other conditions' thresholds (end_force_n and the drag above set theirs).
+  skill::Thresholds thresholds;
   double timeout_s = 20.0;
   // A transition without a sub-skill becomes a move as demonstrated when the demonstration moved
   // at least this far in it.
@@ -76,49 +69,16 @@ struct PlannerOptions {
   std::string problem() const;
 };
 
-struct SkillCommand {
-  size_t transition_index = 0;
-  size_t from_state = 0;
-  size_t to_state = 0;
-  contact::SubSkill kind = contact::SubSkill::kNone;
-  Eigen::Vector3d direction = Eigen::Vector3d::Zero();
-  Eigen::Vector3d rotation_axis = Eigen::Vector3d::Zero();
-  Eigen::Vector3d axis_point_m = Eigen::Vector3d::Zero();
-  std::optional<Eigen::Quaterniond> target_orientation;  // of the grasped object, task frame
-  AxisSelection axes;
-  double speed_m_s = 0;
-  double end_force_n = 0;            // 0: not this sub-skill's end condition
-  double end_drag_n = 0;             // 0: not this sub-skill's end condition
-  // A slide also ends where the demonstrated one did (0: no such end): with a hole a few
-  // millimetres from where it is believed, the peg then rests on a narrow strip of the face and
-  // tips into the hole under the press, which 5.6's drag alone does not see.
-  double end_distance_m = 0;
-  // For slides and demonstrated moves: the ideal trajectory runs to this position of the grasped
-  // object's origin (task frame) on the position-controlled axes, and the sub-skill ends there.
-  // Relative moves would add up every error of the ends before them.
-  std::optional<Eigen::Vector3d> target_position_m;
-  // How far the demonstration moved in this sub-skill (0: unknown). A make-contact whose
-  // counter-force comes before half of it met something else than the contact it was to make
-  // (5.7: an unexpected contact transition), such as the face beside a hole it missed.
-  double expected_distance_m = 0;
-  double timeout_s = 0;
-  // The grasped object touches nothing at the start (its state has no contact): what the
-  // fingertips feel then is its weight, the executor's tare.
-  bool starts_free = false;
-};
-
 struct Plan {
-  std::vector<SkillCommand> steps;
+  std::vector<skill::SkillCommand> steps;
 };
 
+// Each command's end and failure conditions come from its kind's definition (libs/skill).
 // A transition without a sub-skill (contact::SubSkill::kNone) becomes a move along the
 // demonstrated displacement, as far, when that is known and long enough, else no command: the
 // next one passes through its state. Throws std::invalid_argument naming the transition that cannot be planned (no direction for
 // a translation sub-skill, a state index out of range, a rotation sub-skill: not executed yet).
 Plan plan_task(const std::vector<contact::ContactRelation>& states, const std::vector<TaskTransition>& transitions,
                const PlannerOptions& options = {});
-
-// "slide in translation along (-1, 0, 0): T x pos, y pos, z F+5.0 | R x F0, y F0, z pos; ends below 2.0 N drag"
-std::string describe(const SkillCommand& c);
 
 }  // namespace mitori::planner

@@ -28,6 +28,12 @@ struct DemonstratedTransition {
   contact::TransitionPlan plan;
 };
 
+// A task model as the planner's core takes it, wherever it came from.
+struct DemonstratedTask {
+  std::vector<DemonstratedState> states;
+  std::vector<DemonstratedTransition> transitions;
+};
+
 struct TaskInput {
   std::vector<contact::ContactRelation> states;
   std::vector<TaskTransition> transitions;
@@ -45,7 +51,7 @@ TaskInput task_input(const std::vector<DemonstratedState>& states,
 // A free-space move of the grasped object to `target` (task frame) on position control alone,
 // at `speed_m_s`, the grasped object touching nothing at its start: how the robot gets to the
 // plan's start pose from wherever it is.
-SkillCommand move_to(const Eigen::Isometry3d& target, const Eigen::Vector3d& direction, double speed_m_s,
+skill::SkillCommand move_to(const Eigen::Isometry3d& target, const Eigen::Vector3d& direction, double speed_m_s,
                      double timeout_s);
 
 }  // namespace mitori::planner

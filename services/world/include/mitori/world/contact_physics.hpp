@@ -24,6 +24,7 @@
 #include <memory>
 #include <vector>
 
+#include "mitori/spatial/spatial.hpp"
 #include "mitori/world/geometry.hpp"
 
 namespace mitori::world {
@@ -91,10 +92,10 @@ struct PhysicsStep {
   // What the fingers exert ON the peg: force (N), then torque (N m) about the hand frame's
   // origin, both in the hand frame; zero when not grasped. A wrist force sensor reads minus
   // this (plus the hand's own weight).
-  Vector6d grasp_wrench_hand = Vector6d::Zero();
+  spatial::Wrench grasp_wrench_hand;
   // The sum of the contact forces on the peg: force (N), then torque (N m) about the peg's
   // origin, world frame.
-  Vector6d contact_wrench_world = Vector6d::Zero();
+  spatial::Wrench contact_wrench_world;
   // Over the step's substeps: the largest magnitude of the summed contact force, and the
   // deepest penetration of any contact point.
   double peak_contact_force_n = 0;

@@ -68,7 +68,7 @@ class Cell {
 
  private:
   void sense();
-  robot::Wrench on_fingers() const;
+  spatial::Wrench on_fingers() const;
 
   CellOptions options_;
   world::PegInHoleGeometry geometry_;
@@ -81,7 +81,7 @@ class Cell {
   std::unique_ptr<world::ContactPhysics> physics_;
   const world::PhysicsStep* last_ = nullptr;     // valid until the next step
   robot::Joints q_ = robot::Joints::Zero();
-  robot::Wrench tare_ = robot::Wrench::Zero();   // the fingertips' sum while free: the peg's weight
+  spatial::Wrench tare_ = spatial::Wrench::zero();   // the fingertips' sum while free: the peg's weight
   CellReading reading_;
   std::deque<executor::Measurement> sensed_;  // the last sensor_delay_cycles + 1 measurements, newest last
   uint64_t cycles_ = 0;

@@ -1,4 +1,4 @@
-// Poses, vectors and wrenches between the data model and Eigen, and the check a pose from the network
+// Vectors, quaternions, poses and wrenches between the data model and Eigen / libs/spatial, and the check a pose from the network
 // must pass before anything uses it (a NaN or a non-unit quaternion is rejected, not repaired).
 #pragma once
 
@@ -9,22 +9,19 @@
 #include <string>
 
 #include "mitori/idl/common.h"
+#include "mitori/spatial/spatial.hpp"
 
-namespace mitori::idl {
+namespace mitori::bridge {
 
 inline mitori_common_Vec3 to_idl(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 inline Eigen::Vector3d from_idl(const mitori_common_Vec3& v) { return {v.x, v.y, v.z}; }
 
-// A wrench as force (N), then torque (N m): libs/robot's order. Named apart from to_idl: an
-// Eigen expression (a pose's translation) would match both a Vector3d and a 6-vector.
-inline mitori_common_Wrench wrench_to_idl(const Eigen::Matrix<double, 6, 1>& w) {
-  return {{w[0], w[1], w[2]}, {w[3], w[4], w[5]}};
-}
-inline Eigen::Matrix<double, 6, 1> wrench_from_idl(const mitori_common_Wrench& w) {
-  Eigen::Matrix<double, 6, 1> out;
-  out << w.force_n.x, w.force_n.y, w.force_n.z, w.torque_nm.x, w.torque_nm.y, w.torque_nm.z;
-  return out;
-}
+inline mitori_common_Wrench to_idl(const spatial::Wrench& w) { return {to_idl(w.force_n), to_idl(w.torque_nm)}; }
+inline spatial::Wrench from_idl(const mitori_common_Wrench& w) { return {from_idl(w.force_n), from_idl(w.torque_nm)}; }
+
+inline mitori_common_Quaternion to_idl(const Eigen::Quaterniond& q) { return {q.w(), q.x(), q.y(), q.z()}; }
+// As sent, not normalised: a command's check must see a sender's non-unit quaternion.
+inline Eigen::Quaterniond from_idl(const mitori_common_Quaternion& q) { return {q.w, q.x, q.y, q.z}; }
 
 inline mitori_common_Pose to_idl(const Eigen::Isometry3d& pose) {
   const Eigen::Quaterniond q(pose.linear());
@@ -53,4 +50,4 @@ inline std::optional<std::string> pose_problem(const mitori_common_Pose& p, doub
   return std::nullopt;
 }
 
-}  // namespace mitori::idl
+}  // namespace mitori::bridge

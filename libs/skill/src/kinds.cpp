@@ -1,0 +1,80 @@
+#include "mitori/skill/kinds.hpp"
+
+#include <stdexcept>
+#include <string>
+
+namespace mitori::skill {
+
+namespace {
+
+using contact::SubSkill;
+
+// A command whose selection presses a face fails when that face is gone.
+void fail_if_press_lost(const Thresholds& t, SkillCommand& c) {
+  if (c.axes.wanted_n() > 0) c.failures.push_back(PressLost{t.press_lost_fraction});
+}
+
+// To the demonstrated end: its position when known, else as far as the demonstration went.
+void end_as_demonstrated(SkillCommand& c, double demonstrated_m) {
+  if (c.target_position_m) c.ends.push_back(AtTarget{});
+  else if (demonstrated_m > 0) c.ends.push_back(Travelled{demonstrated_m});
+}
+
+void make_contact(const Thresholds& t, SkillCommand& c) {
+  c.ends.push_back(CounterForce{t.end_force_n});
+  if (c.expected_distance_m > 0) c.failures.push_back(EarlyContact{t.early_contact_n});
+  fail_if_press_lost(t, c);
+}
+
+void slide(const Thresholds& t, SkillCommand& c) {
+  // At a known target the slide ends there; otherwise by 5.6's drag, by the pressed face giving
+  // way, or where the demonstrated one ended: with a hole a few millimetres from where it is
+  // believed, the peg then rests on a narrow strip of the face and tips in, which the drag
+  // alone does not see.
+  if (c.target_position_m) {
+    c.ends.push_back(AtTarget{});
+  } else {
+    if (c.expected_distance_m > 0) c.ends.push_back(Travelled{c.expected_distance_m});
+    c.ends.push_back(NormalDrag{t.end_drag_n});
+    c.ends.push_back(PressGaveWay{t.press_gave_way_m});
+  }
+  c.failures.push_back(AgainstMotion{t.against_motion_n});
+}
+
+void detach(const Thresholds& t, SkillCommand& c) {
+  c.ends.push_back(ContactLeft{t.contact_left_n});
+  fail_if_press_lost(t, c);
+}
+
+void as_demonstrated(const Thresholds& t, SkillCommand& c) {
+  end_as_demonstrated(c, c.expected_distance_m);
+  fail_if_press_lost(t, c);
+}
+
+void not_executed(const Thresholds&, SkillCommand&) {}
+
+constexpr KindDefinition kKinds[] = {
+    {SubSkill::kNone, Motion::kAsDemonstrated, true, as_demonstrated},
+    {SubSkill::kMakeContactTranslation, Motion::kTranslation, false, make_contact},
+    {SubSkill::kMakeContactRotation, Motion::kRotation, false, not_executed},
+    {SubSkill::kSlideTranslation, Motion::kTranslation, true, slide},
+    {SubSkill::kSlideRotation, Motion::kRotation, false, not_executed},
+    // The singular transitions make their contact as a make-contact does: along the direction
+    // until the counter-force of the state they reach.
+    {SubSkill::kSingularMaintainingToConstraining, Motion::kTranslation, false, make_contact},
+    {SubSkill::kSingularDetachingToConstraining, Motion::kTranslation, false, make_contact},
+    {SubSkill::kSingularMaintainingToDetaching, Motion::kTranslation, false, make_contact},
+    {SubSkill::kDetach, Motion::kTranslation, false, detach},
+};
+
+}  // namespace
+
+std::span<const KindDefinition> kinds() { return kKinds; }
+
+const KindDefinition& definition(contact::SubSkill kind) {
+  for (const auto& k : kKinds)
+    if (k.kind == kind) return k;
+  throw std::logic_error("sub-skill kind " + std::to_string(static_cast<int>(kind)) + " has no definition");
+}
+
+}  // namespace mitori::skill
