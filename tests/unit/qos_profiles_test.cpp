@@ -2,7 +2,9 @@
 #include <gtest/gtest.h>
 
 #include "mitori/qos/catalogue.hpp"
+#include "mitori/qos/policy_table.hpp"
 #include "mitori/qos/profiles.hpp"
+#include "support/every_policy.hpp"
 
 namespace mitori::qos {
 namespace {
@@ -289,6 +291,44 @@ TEST(QosProfiles, CompatibilityFollowsRequestedOffered) {
   for (const auto& i : bad) names.push_back(i.policy);
   EXPECT_THAT(names, ::testing::UnorderedElementsAre("reliability", "durability", "deadline",
                                                      "ownership"));
+}
+
+TEST(QosPolicyTable, EveryPolicyReadsBackFromItsText) {
+  const Policies set = parse(::mitori::testing::kEveryPolicyYaml)
+                           .resolve(::mitori::testing::kEveryPolicyProfile, Role::kWriter);
+  const Policies defaults = default_policies(Role::kWriter);
+  for (const auto& policy : kPolicies) {
+    EXPECT_FALSE(same_policy(policy.id, set, defaults)) << policy.key << " is not set by the test profile";
+    Policies back = defaults;
+    set_policy_from_text(policy.id, policy_text(policy.id, set), "test", back);
+    EXPECT_TRUE(same_policy(policy.id, back, set))
+        << policy.key << ": " << policy_text(policy.id, set) << " read back as " << policy_text(policy.id, back);
+  }
+}
+
+TEST(QosPolicyTable, WriterPoliciesAreRefusedInTheReaderSectionAndDefaultOnReaders) {
+  const ProfileSet set = parse(::mitori::testing::kEveryPolicyYaml);
+  const Policies reader_defaults = default_policies(Role::kReader);
+  for (const auto& policy : kPolicies) {
+    if (!policy.writer_only) continue;
+    const std::string key(policy.key);
+    EXPECT_TRUE(same_policy(policy.id, set.resolve(::mitori::testing::kEveryPolicyProfile, Role::kReader),
+                            reader_defaults))
+        << key;
+    expect_config_error([&] { parse("profiles:\n  p:\n    reader: {" + key + ": 1}\n"); },
+                        {"reader." + key, "writer policy"});
+  }
+}
+
+TEST(QosPolicyTable, RecordedTextKeepsWhatAProfileRefuses) {
+  Policies p = default_policies(Role::kWriter);
+  set_policy_from_text(PolicyId::kDurability, "transient", "recording", p);
+  EXPECT_EQ(p.durability, Durability::kTransient);
+}
+
+TEST(QosPolicyTable, WholeNanosecondsAreExact) {
+  const Policies p = parse("profiles:\n  p: {deadline: 123456789012345678ns}\n").resolve("p", Role::kWriter);
+  EXPECT_EQ(p.deadline.count(), 123456789012345678);
 }
 
 }  // namespace

@@ -15,9 +15,11 @@ struct Context {
   std::string source;
   std::string owner;
   std::string field;
+  // A profile is held to what Cyclone can honour; a recording keeps whatever a writer had.
+  bool profile_rules = true;
 
   Context child(const std::string& name) const {
-    return {source, owner, field.empty() ? name : field + "." + name};
+    return {source, owner, field.empty() ? name : field + "." + name, profile_rules};
   }
 };
 
@@ -41,6 +43,11 @@ inline std::string location(const Context& c, const YAML::Node& n) {
   if (!c.field.empty()) msg += "field '" + c.field + "', ";
   msg += "value '" + node_text(n) + "': " + why;
   throw ConfigError(msg);
+}
+
+inline const YAML::Node& require_scalar(const Context& c, const YAML::Node& n) {
+  if (!n.IsScalar()) fail(c, n, "expected a single value");
+  return n;
 }
 
 // Parses text or a file, turning yaml-cpp's syntax errors into ConfigError with the file.

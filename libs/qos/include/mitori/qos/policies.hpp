@@ -5,7 +5,9 @@
 #include <chrono>
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace mitori::qos {
@@ -21,6 +23,31 @@ enum class Durability { kVolatile, kTransientLocal, kTransient, kPersistent };
 enum class Liveliness { kAutomatic, kManualByParticipant, kManualByTopic };
 enum class Ownership { kShared, kExclusive };
 enum class DestinationOrder { kByReceptionTimestamp, kBySourceTimestamp };
+
+// The names of an enum's values in profile files, recordings and messages, weakest first.
+template <class E>
+struct EnumName {
+  std::string_view name;
+  E value;
+};
+inline constexpr EnumName<Reliability> kReliabilityNames[] = {
+    {"best_effort", Reliability::kBestEffort}, {"reliable", Reliability::kReliable}};
+inline constexpr EnumName<HistoryKind> kHistoryKindNames[] = {
+    {"keep_last", HistoryKind::kKeepLast}, {"keep_all", HistoryKind::kKeepAll}};
+inline constexpr EnumName<Durability> kDurabilityNames[] = {
+    {"volatile", Durability::kVolatile},
+    {"transient_local", Durability::kTransientLocal},
+    {"transient", Durability::kTransient},
+    {"persistent", Durability::kPersistent}};
+inline constexpr EnumName<Liveliness> kLivelinessNames[] = {
+    {"automatic", Liveliness::kAutomatic},
+    {"manual_by_participant", Liveliness::kManualByParticipant},
+    {"manual_by_topic", Liveliness::kManualByTopic}};
+inline constexpr EnumName<Ownership> kOwnershipNames[] = {{"shared", Ownership::kShared},
+                                                          {"exclusive", Ownership::kExclusive}};
+inline constexpr EnumName<DestinationOrder> kDestinationOrderNames[] = {
+    {"by_reception_timestamp", DestinationOrder::kByReceptionTimestamp},
+    {"by_source_timestamp", DestinationOrder::kBySourceTimestamp}};
 
 struct History {
   HistoryKind kind = HistoryKind::kKeepLast;
@@ -88,7 +115,7 @@ std::string to_string(Liveliness v);
 std::string to_string(Ownership v);
 std::string to_string(DestinationOrder v);
 
-// A human-readable one-policy-per-line dump, for logs and tools.
+// A human-readable one-policy-per-line dump in the profile syntax, for logs and tools.
 std::string describe(const Policies& p);
 
 }  // namespace mitori::qos

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <optional>
 #include <stdexcept>
@@ -19,44 +20,12 @@ class ConfigError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// The limits a profile section sets, field by field: an override of one limit keeps the
-// others.
-struct ResourceLimitsPatch {
-  std::optional<int32_t> max_samples;
-  std::optional<int32_t> max_instances;
-  std::optional<int32_t> max_samples_per_instance;
-  void merge(const ResourceLimitsPatch& later);
-  void apply_to(ResourceLimits& r) const;
-};
-
-struct DurabilityServicePatch {
-  std::optional<Duration> service_cleanup_delay;
-  std::optional<History> history;
-  ResourceLimitsPatch resource_limits;
-  void merge(const DurabilityServicePatch& later);
-  void apply_to(DurabilityService& d) const;
-};
-
-// The policies a profile section sets; unset fields inherit.
+// The policies a profile section sets, as the steps its entries name, applied in order; what
+// no step sets inherits.
 struct PolicyPatch {
-  std::optional<Reliability> reliability;
-  std::optional<Duration> max_blocking_time;
-  std::optional<History> history;
-  std::optional<Durability> durability;
-  DurabilityServicePatch durability_service;
-  std::optional<Duration> deadline;
-  std::optional<Duration> latency_budget;
-  std::optional<Duration> lifespan;
-  std::optional<Liveliness> liveliness;
-  std::optional<Duration> lease_duration;
-  std::optional<Ownership> ownership;
-  std::optional<int32_t> ownership_strength;
-  ResourceLimitsPatch resource_limits;
-  std::optional<int32_t> transport_priority;
-  std::optional<DestinationOrder> destination_order;
-  std::optional<bool> autodispose_unregistered_instances;
+  std::vector<std::function<void(Policies&)>> steps;
 
-  // Fields set in `later` replace ours.
+  // Steps of `later` run after ours, so the fields it sets replace ours.
   void merge(const PolicyPatch& later);
   void apply_to(Policies& p) const;
 };
