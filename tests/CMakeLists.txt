@@ -99,6 +99,10 @@ add_dependencies(tools_system_test mitori mitori-frame-source)
 mitori_add_test(tools_unit_test LABEL unit
   SOURCES unit/tools_unit_test.cpp
   LIBS mitori_cli)
+# Every policy of the QoS table from YAML through DDS and a recording's metadata to the replayed writer.
+mitori_add_test(qos_roundtrip_integration_test LABEL integration
+  SOURCES integration/qos_roundtrip_test.cpp
+  LIBS mitori_cli)
 
 # Files mitori records are read by the MCAP reference reader for JavaScript (@mcap/core from
 # the npm registry) with CRCs checked, and Foxglove decodes exactly what was published.

@@ -114,6 +114,29 @@ TEST(RecordedQos, PoliciesSurviveTheChannelMetadata) {
   EXPECT_TRUE(back.type.keyed);
 }
 
+TEST(RecordedQos, RecordingsFromBeforeThePolicyTableStillRestore) {
+  const auto old = nlohmann::json::parse(R"({"reliability": "reliable", "max_blocking_time_ns": 50000000,
+      "history": "keep_last", "history_depth": 64, "durability": "transient_local",
+      "durability_service_history": "keep_last", "durability_service_depth": 5, "deadline_ns": 100000000,
+      "latency_budget_ns": 0, "lifespan_ns": "infinite", "liveliness": "manual_by_topic",
+      "lease_duration_ns": 1000000000, "ownership": "exclusive", "ownership_strength": 7,
+      "destination_order": "by_source_timestamp", "transport_priority": 2})");
+  const qos::Policies p = policies_from_json(old);
+  EXPECT_EQ(p.reliability, qos::Reliability::kReliable);
+  EXPECT_EQ(p.max_blocking_time, std::chrono::milliseconds(50));
+  EXPECT_EQ(p.history, (qos::History{qos::HistoryKind::kKeepLast, 64}));
+  EXPECT_EQ(p.durability, qos::Durability::kTransientLocal);
+  EXPECT_EQ(p.durability_service.history, (qos::History{qos::HistoryKind::kKeepLast, 5}));
+  EXPECT_EQ(p.deadline, std::chrono::milliseconds(100));
+  EXPECT_EQ(p.lifespan, qos::kInfinite);
+  EXPECT_EQ(p.liveliness, qos::Liveliness::kManualByTopic);
+  EXPECT_EQ(p.lease_duration, std::chrono::seconds(1));
+  EXPECT_EQ(p.ownership, qos::Ownership::kExclusive);
+  EXPECT_EQ(p.ownership_strength, 7);
+  EXPECT_EQ(p.destination_order, qos::DestinationOrder::kBySourceTimestamp);
+  EXPECT_EQ(p.transport_priority, 2);
+}
+
 TEST(RecordedQos, Base64RoundTripsEveryLengthAndRejectsGarbage) {
   for (size_t n = 0; n < 20; ++n) {
     std::vector<std::byte> data;

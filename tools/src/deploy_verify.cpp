@@ -18,6 +18,7 @@
 #include "live.hpp"
 #include "mitori/idl/traits.hpp"
 #include "mitori/mesh/reader.hpp"
+#include "mitori/qos/policy_table.hpp"
 #include "units.hpp"
 
 namespace mitori::tools {
@@ -63,22 +64,13 @@ class TempConfig {
   std::string path_;
 };
 
-// The policies a remote writer's discovery data carries and a profile decides.
+// The policies a remote writer's discovery data carries, each as the profile would write it.
 std::vector<std::string> qos_differences(const qos::Policies& want, const qos::Policies& got) {
   std::vector<std::string> out;
-  auto check = [&](const char* name, const std::string& w, const std::string& g) {
-    if (w != g) out.push_back(std::string(name) + ": " + g + " (profile: " + w + ")");
-  };
-  check("reliability", qos::to_string(want.reliability), qos::to_string(got.reliability));
-  check("durability", qos::to_string(want.durability), qos::to_string(got.durability));
-  check("deadline", qos::to_string(want.deadline), qos::to_string(got.deadline));
-  check("latency_budget", qos::to_string(want.latency_budget), qos::to_string(got.latency_budget));
-  check("liveliness", qos::to_string(want.liveliness), qos::to_string(got.liveliness));
-  check("lease_duration", qos::to_string(want.lease_duration), qos::to_string(got.lease_duration));
-  check("lifespan", qos::to_string(want.lifespan), qos::to_string(got.lifespan));
-  check("ownership", qos::to_string(want.ownership), qos::to_string(got.ownership));
-  check("ownership_strength", std::to_string(want.ownership_strength), std::to_string(got.ownership_strength));
-  check("destination_order", qos::to_string(want.destination_order), qos::to_string(got.destination_order));
+  for (const auto& policy : qos::kPolicies)
+    if (policy.advertised && !qos::same_policy(policy.id, want, got))
+      out.push_back(std::string(policy.key) + ": " + qos::policy_text(policy.id, got) +
+                    " (profile: " + qos::policy_text(policy.id, want) + ")");
   return out;
 }
 

@@ -88,11 +88,7 @@ class Player {
     for (const auto& [id, ch] : file_.channels()) {
       if (!wanted.empty() && wanted.count(ch.topic) == 0) continue;
       const auto rec = read_channel_metadata(ch.topic, ch.metadata);
-      auto policies = rec.policies;
-      // Every sample is one instance to a raw writer: keep-all so none is replaced in the
-      // writer's history before a slow reader has it (history is not matched against readers).
-      policies.history = {qos::HistoryKind::kKeepAll, 1};
-      auto q = mesh::make_qos(policies, qos::Role::kWriter);
+      auto q = mesh::make_qos(replay_writer_policies(rec.policies), qos::Role::kWriter);
       mesh::set_partitions(q, rec.partitions);
       Output o;
       o.topic = remaps.count(ch.topic) != 0 ? remaps.at(ch.topic) : ch.topic;

@@ -3,91 +3,65 @@
 #include <array>
 
 #include "live.hpp"
+#include "mitori/qos/policy_table.hpp"
+#include "mitori/qos/profiles.hpp"
 
 namespace mitori::tools {
 namespace {
 
-nlohmann::json duration(qos::Duration d) {
-  if (d == qos::kInfinite) return "infinite";
-  return d.count();
-}
-
-qos::Duration duration_of(const nlohmann::json& j) {
+// Recordings made before the policy table kept durations as "<policy>_ns" numbers and the
+// history depths as keys of their own; they still play.
+qos::Duration legacy_duration(const nlohmann::json& j) {
   if (j.is_string() && j.get<std::string>() == "infinite") return qos::kInfinite;
   if (!j.is_number_integer()) throw ToolError("qos: a duration must be nanoseconds or \"infinite\"");
   return qos::Duration(j.get<int64_t>());
 }
 
-template <class E>
-E pick(const nlohmann::json& j, const char* field, std::initializer_list<std::pair<const char*, E>> names, E fallback) {
-  if (!j.contains(field)) return fallback;
-  const auto text = j.at(field).get<std::string>();
-  for (const auto& [n, v] : names)
-    if (text == n) return v;
-  throw ToolError(std::string("qos: unknown ") + field + " '" + text + "'");
+void read_legacy_keys(const nlohmann::json& j, qos::Policies& p) {
+  const std::pair<const char*, qos::Duration qos::Policies::*> durations[] = {
+      {"max_blocking_time_ns", &qos::Policies::max_blocking_time}, {"deadline_ns", &qos::Policies::deadline},
+      {"latency_budget_ns", &qos::Policies::latency_budget},       {"lifespan_ns", &qos::Policies::lifespan},
+      {"lease_duration_ns", &qos::Policies::lease_duration}};
+  for (const auto& [key, member] : durations)
+    if (j.contains(key)) p.*member = legacy_duration(j.at(key));
+  if (j.contains("history_depth")) p.history.depth = j.at("history_depth").get<int32_t>();
+  if (j.contains("durability_service_history"))
+    qos::set_policy_from_text(qos::PolicyId::kDurabilityService,
+                              "{history: " + j.at("durability_service_history").get<std::string>() + "}",
+                              "recording", p);
+  if (j.contains("durability_service_depth"))
+    p.durability_service.history.depth = j.at("durability_service_depth").get<int32_t>();
 }
 
 }  // namespace
 
 nlohmann::json policies_to_json(const qos::Policies& p) {
-  return {
-      {"reliability", qos::to_string(p.reliability)},
-      {"max_blocking_time_ns", duration(p.max_blocking_time)},
-      {"history", qos::to_string(p.history.kind)},
-      {"history_depth", p.history.depth},
-      {"durability", qos::to_string(p.durability)},
-      {"durability_service_history", qos::to_string(p.durability_service.history.kind)},
-      {"durability_service_depth", p.durability_service.history.depth},
-      {"deadline_ns", duration(p.deadline)},
-      {"latency_budget_ns", duration(p.latency_budget)},
-      {"lifespan_ns", duration(p.lifespan)},
-      {"liveliness", qos::to_string(p.liveliness)},
-      {"lease_duration_ns", duration(p.lease_duration)},
-      {"ownership", qos::to_string(p.ownership)},
-      {"ownership_strength", p.ownership_strength},
-      {"destination_order", qos::to_string(p.destination_order)},
-      {"transport_priority", p.transport_priority},
-  };
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& policy : qos::kPolicies) j[std::string(policy.key)] = qos::policy_text(policy.id, p);
+  return j;
 }
 
 qos::Policies policies_from_json(const nlohmann::json& j) {
   qos::Policies p = qos::default_policies(qos::Role::kWriter);
   try {
-    using namespace qos;
-    p.reliability = pick(j, "reliability", {{to_string(Reliability::kReliable).c_str(), Reliability::kReliable},
-                                            {to_string(Reliability::kBestEffort).c_str(), Reliability::kBestEffort}}, p.reliability);
-    p.history.kind = pick(j, "history", {{to_string(HistoryKind::kKeepAll).c_str(), HistoryKind::kKeepAll},
-                                         {to_string(HistoryKind::kKeepLast).c_str(), HistoryKind::kKeepLast}}, p.history.kind);
-    if (j.contains("history_depth")) p.history.depth = j.at("history_depth").get<int32_t>();
-    p.durability = pick(j, "durability", {{to_string(Durability::kVolatile).c_str(), Durability::kVolatile},
-                                          {to_string(Durability::kTransientLocal).c_str(), Durability::kTransientLocal},
-                                          {to_string(Durability::kTransient).c_str(), Durability::kTransient},
-                                          {to_string(Durability::kPersistent).c_str(), Durability::kPersistent}}, p.durability);
-    p.durability_service.history.kind =
-        pick(j, "durability_service_history", {{to_string(HistoryKind::kKeepAll).c_str(), HistoryKind::kKeepAll},
-                                               {to_string(HistoryKind::kKeepLast).c_str(), HistoryKind::kKeepLast}},
-             p.durability_service.history.kind);
-    if (j.contains("durability_service_depth"))
-      p.durability_service.history.depth = j.at("durability_service_depth").get<int32_t>();
-    if (j.contains("max_blocking_time_ns")) p.max_blocking_time = duration_of(j.at("max_blocking_time_ns"));
-    if (j.contains("deadline_ns")) p.deadline = duration_of(j.at("deadline_ns"));
-    if (j.contains("latency_budget_ns")) p.latency_budget = duration_of(j.at("latency_budget_ns"));
-    if (j.contains("lifespan_ns")) p.lifespan = duration_of(j.at("lifespan_ns"));
-    if (j.contains("lease_duration_ns")) p.lease_duration = duration_of(j.at("lease_duration_ns"));
-    p.liveliness = pick(j, "liveliness", {{to_string(Liveliness::kAutomatic).c_str(), Liveliness::kAutomatic},
-                                          {to_string(Liveliness::kManualByParticipant).c_str(), Liveliness::kManualByParticipant},
-                                          {to_string(Liveliness::kManualByTopic).c_str(), Liveliness::kManualByTopic}}, p.liveliness);
-    p.ownership = pick(j, "ownership", {{to_string(Ownership::kShared).c_str(), Ownership::kShared},
-                                        {to_string(Ownership::kExclusive).c_str(), Ownership::kExclusive}}, p.ownership);
-    if (j.contains("ownership_strength")) p.ownership_strength = j.at("ownership_strength").get<int32_t>();
-    p.destination_order = pick(j, "destination_order",
-                               {{to_string(DestinationOrder::kByReceptionTimestamp).c_str(), DestinationOrder::kByReceptionTimestamp},
-                                {to_string(DestinationOrder::kBySourceTimestamp).c_str(), DestinationOrder::kBySourceTimestamp}},
-                               p.destination_order);
-    if (j.contains("transport_priority")) p.transport_priority = j.at("transport_priority").get<int32_t>();
+    for (const auto& policy : qos::kPolicies) {
+      const std::string key(policy.key);
+      if (!j.contains(key)) continue;
+      const auto& v = j.at(key);
+      qos::set_policy_from_text(policy.id, v.is_string() ? v.get<std::string>() : v.dump(), "recording", p);
+    }
+    read_legacy_keys(j, p);
   } catch (const nlohmann::json::exception& e) {
     throw ToolError(std::string("qos: ") + e.what());
+  } catch (const qos::ConfigError& e) {
+    throw ToolError(std::string("qos: ") + e.what());
   }
+  return p;
+}
+
+qos::Policies replay_writer_policies(const qos::Policies& recorded) {
+  qos::Policies p = recorded;
+  p.history = {qos::HistoryKind::kKeepAll, 1};
   return p;
 }
 

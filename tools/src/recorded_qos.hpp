@@ -15,8 +15,14 @@
 namespace mitori::tools {
 
 nlohmann::json policies_to_json(const qos::Policies& p);
+// Each policy under its profile key, in the profile syntax (qos::policy_text).
 // Fields missing from `j` keep the writer defaults; a malformed value throws ToolError.
 qos::Policies policies_from_json(const nlohmann::json& j);
+
+// The policies `mitori play` gives the writer of a recorded channel: the recorded ones, but
+// keep-all, since every sample is one instance to a raw writer and none may be replaced in its
+// history before a slow reader has it (history is not matched against readers).
+qos::Policies replay_writer_policies(const qos::Policies& recorded);
 
 std::string base64_encode(const std::vector<std::byte>& data);
 std::vector<std::byte> base64_decode(const std::string& text);  // throws ToolError on bad input

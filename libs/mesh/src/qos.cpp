@@ -1,6 +1,10 @@
 #include "mitori/mesh/qos.hpp"
 
+#include <array>
+#include <type_traits>
+
 #include "mitori/mesh/error.hpp"
+#include "mitori/qos/policy_table.hpp"
 
 namespace mitori::mesh {
 
@@ -55,94 +59,144 @@ qos::Liveliness from_dds(dds_liveliness_kind_t l) {
   return qos::Liveliness::kAutomatic;
 }
 
+// How each policy of qos::kPolicies is set on and read from a dds_qos_t, in the table's order.
+// `get` leaves the policy as it is when the QoS object lacks it.
+struct DdsPolicy {
+  qos::PolicyId id;
+  void (*set)(dds_qos_t*, const qos::Policies&);
+  void (*get)(const dds_qos_t*, qos::Policies&);
+};
+
+using P = qos::Policies;
+
+dds_duration_t to_raw(qos::Duration d) { return d.count(); }
+int32_t to_raw(int32_t v) { return v; }
+
+// A policy of one value, set and read by a dds_qset_*/dds_qget_* pair.
+template <auto Member, auto Set, auto Get>
+constexpr DdsPolicy one_value(qos::PolicyId id) {
+  return {id, [](dds_qos_t* d, const P& p) { Set(d, to_raw(p.*Member)); },
+          [](const dds_qos_t* d, P& p) {
+            decltype(to_raw(p.*Member)) v{};
+            if (Get(d, &v)) p.*Member = std::remove_reference_t<decltype(p.*Member)>(v);
+          }};
+}
+
+constexpr std::array<DdsPolicy, qos::kPolicies.size()> kDdsPolicies{{
+    {qos::PolicyId::kReliability,
+     [](dds_qos_t* d, const P& p) {
+       dds_qset_reliability(d, p.reliability == qos::Reliability::kReliable ? DDS_RELIABILITY_RELIABLE
+                                                                            : DDS_RELIABILITY_BEST_EFFORT,
+                            p.max_blocking_time.count());
+     },
+     [](const dds_qos_t* d, P& p) {
+       dds_reliability_kind_t k{};
+       dds_duration_t t = 0;
+       if (!dds_qget_reliability(d, &k, &t)) return;
+       p.reliability = k == DDS_RELIABILITY_RELIABLE ? qos::Reliability::kReliable : qos::Reliability::kBestEffort;
+       p.max_blocking_time = qos::Duration(t);
+     }},
+    {qos::PolicyId::kHistory,
+     [](dds_qos_t* d, const P& p) { dds_qset_history(d, to_dds(p.history.kind), p.history.depth); },
+     [](const dds_qos_t* d, P& p) {
+       dds_history_kind_t k{};
+       int32_t depth = 0;
+       if (dds_qget_history(d, &k, &depth)) p.history = {from_dds(k), depth};
+     }},
+    {qos::PolicyId::kDurability, [](dds_qos_t* d, const P& p) { dds_qset_durability(d, to_dds(p.durability)); },
+     [](const dds_qos_t* d, P& p) {
+       dds_durability_kind_t k{};
+       if (dds_qget_durability(d, &k)) p.durability = from_dds(k);
+     }},
+    {qos::PolicyId::kDurabilityService,
+     [](dds_qos_t* d, const P& p) {
+       const auto& ds = p.durability_service;
+       dds_qset_durability_service(d, ds.service_cleanup_delay.count(), to_dds(ds.history.kind), ds.history.depth,
+                                   ds.resource_limits.max_samples, ds.resource_limits.max_instances,
+                                   ds.resource_limits.max_samples_per_instance);
+     },
+     [](const dds_qos_t* d, P& p) {
+       dds_duration_t t = 0;
+       dds_history_kind_t k{};
+       int32_t depth = 0, a = 0, b = 0, c = 0;
+       if (dds_qget_durability_service(d, &t, &k, &depth, &a, &b, &c))
+         p.durability_service = {qos::Duration(t), {from_dds(k), depth}, {a, b, c}};
+     }},
+    one_value<&P::deadline, dds_qset_deadline, dds_qget_deadline>(qos::PolicyId::kDeadline),
+    one_value<&P::latency_budget, dds_qset_latency_budget, dds_qget_latency_budget>(qos::PolicyId::kLatencyBudget),
+    one_value<&P::lifespan, dds_qset_lifespan, dds_qget_lifespan>(qos::PolicyId::kLifespan),
+    {qos::PolicyId::kLiveliness,
+     [](dds_qos_t* d, const P& p) { dds_qset_liveliness(d, to_dds(p.liveliness), p.lease_duration.count()); },
+     [](const dds_qos_t* d, P& p) {
+       dds_liveliness_kind_t k{};
+       dds_duration_t t = 0;
+       if (!dds_qget_liveliness(d, &k, &t)) return;
+       p.liveliness = from_dds(k);
+       p.lease_duration = qos::Duration(t);
+     }},
+    {qos::PolicyId::kOwnership,
+     [](dds_qos_t* d, const P& p) {
+       dds_qset_ownership(d, p.ownership == qos::Ownership::kExclusive ? DDS_OWNERSHIP_EXCLUSIVE : DDS_OWNERSHIP_SHARED);
+     },
+     [](const dds_qos_t* d, P& p) {
+       dds_ownership_kind_t k{};
+       if (dds_qget_ownership(d, &k))
+         p.ownership = k == DDS_OWNERSHIP_EXCLUSIVE ? qos::Ownership::kExclusive : qos::Ownership::kShared;
+     }},
+    one_value<&P::ownership_strength, dds_qset_ownership_strength, dds_qget_ownership_strength>(
+        qos::PolicyId::kOwnershipStrength),
+    {qos::PolicyId::kResourceLimits,
+     [](dds_qos_t* d, const P& p) {
+       dds_qset_resource_limits(d, p.resource_limits.max_samples, p.resource_limits.max_instances,
+                                p.resource_limits.max_samples_per_instance);
+     },
+     [](const dds_qos_t* d, P& p) {
+       int32_t a = 0, b = 0, c = 0;
+       if (dds_qget_resource_limits(d, &a, &b, &c)) p.resource_limits = {a, b, c};
+     }},
+    one_value<&P::transport_priority, dds_qset_transport_priority, dds_qget_transport_priority>(
+        qos::PolicyId::kTransportPriority),
+    {qos::PolicyId::kDestinationOrder,
+     [](dds_qos_t* d, const P& p) {
+       dds_qset_destination_order(d, p.destination_order == qos::DestinationOrder::kBySourceTimestamp
+                                         ? DDS_DESTINATIONORDER_BY_SOURCE_TIMESTAMP
+                                         : DDS_DESTINATIONORDER_BY_RECEPTION_TIMESTAMP);
+     },
+     [](const dds_qos_t* d, P& p) {
+       dds_destination_order_kind_t k{};
+       if (dds_qget_destination_order(d, &k))
+         p.destination_order = k == DDS_DESTINATIONORDER_BY_SOURCE_TIMESTAMP
+                                   ? qos::DestinationOrder::kBySourceTimestamp
+                                   : qos::DestinationOrder::kByReceptionTimestamp;
+     }},
+    {qos::PolicyId::kWriterDataLifecycle,
+     [](dds_qos_t* d, const P& p) { dds_qset_writer_data_lifecycle(d, p.autodispose_unregistered_instances); },
+     [](const dds_qos_t* d, P& p) {
+       bool autodispose = true;
+       if (dds_qget_writer_data_lifecycle(d, &autodispose)) p.autodispose_unregistered_instances = autodispose;
+     }},
+}};
+
+constexpr bool every_policy_translated() {
+  for (size_t i = 0; i < kDdsPolicies.size(); ++i)
+    if (kDdsPolicies[i].id != qos::kPolicies[i].id) return false;
+  return true;
+}
+static_assert(every_policy_translated(), "kDdsPolicies must follow qos::kPolicies entry by entry");
+
 }  // namespace
 
 Qos make_qos(const qos::Policies& p, qos::Role role) {
   Qos q;
-  dds_qos_t* d = q.get();
-  dds_qset_reliability(d,
-                       p.reliability == qos::Reliability::kReliable ? DDS_RELIABILITY_RELIABLE
-                                                                     : DDS_RELIABILITY_BEST_EFFORT,
-                       p.max_blocking_time.count());
-  dds_qset_history(d, to_dds(p.history.kind), p.history.depth);
-  dds_qset_durability(d, to_dds(p.durability));
-  dds_qset_deadline(d, p.deadline.count());
-  dds_qset_latency_budget(d, p.latency_budget.count());
-  dds_qset_liveliness(d, to_dds(p.liveliness), p.lease_duration.count());
-  dds_qset_ownership(d, p.ownership == qos::Ownership::kExclusive ? DDS_OWNERSHIP_EXCLUSIVE
-                                                                  : DDS_OWNERSHIP_SHARED);
-  dds_qset_resource_limits(d, p.resource_limits.max_samples, p.resource_limits.max_instances,
-                           p.resource_limits.max_samples_per_instance);
-  dds_qset_destination_order(d, p.destination_order == qos::DestinationOrder::kBySourceTimestamp
-                                    ? DDS_DESTINATIONORDER_BY_SOURCE_TIMESTAMP
-                                    : DDS_DESTINATIONORDER_BY_RECEPTION_TIMESTAMP);
-  if (role == qos::Role::kWriter) {
-    const auto& ds = p.durability_service;
-    dds_qset_durability_service(d, ds.service_cleanup_delay.count(), to_dds(ds.history.kind),
-                                ds.history.depth, ds.resource_limits.max_samples,
-                                ds.resource_limits.max_instances,
-                                ds.resource_limits.max_samples_per_instance);
-    dds_qset_lifespan(d, p.lifespan.count());
-    dds_qset_ownership_strength(d, p.ownership_strength);
-    dds_qset_transport_priority(d, p.transport_priority);
-    dds_qset_writer_data_lifecycle(d, p.autodispose_unregistered_instances);
-  }
+  for (const auto& policy : qos::kPolicies)
+    if (qos::applies_to(policy, role)) kDdsPolicies[static_cast<size_t>(policy.id)].set(q.get(), p);
   return q;
 }
 
 qos::Policies read_policies(const dds_qos_t* d, qos::Role role) {
   qos::Policies p = qos::default_policies(role);
-  dds_reliability_kind_t rk{};
-  dds_duration_t t = 0;
-  if (dds_qget_reliability(d, &rk, &t)) {
-    p.reliability = rk == DDS_RELIABILITY_RELIABLE ? qos::Reliability::kReliable
-                                                   : qos::Reliability::kBestEffort;
-    p.max_blocking_time = qos::Duration(t);
-  }
-  dds_history_kind_t hk{};
-  int32_t depth = 0;
-  if (dds_qget_history(d, &hk, &depth)) {
-    p.history.kind = from_dds(hk);
-    p.history.depth = depth;
-  }
-  dds_durability_kind_t dk{};
-  if (dds_qget_durability(d, &dk)) p.durability = from_dds(dk);
-  if (dds_qget_deadline(d, &t)) p.deadline = qos::Duration(t);
-  if (dds_qget_latency_budget(d, &t)) p.latency_budget = qos::Duration(t);
-  dds_liveliness_kind_t lk{};
-  if (dds_qget_liveliness(d, &lk, &t)) {
-    p.liveliness = from_dds(lk);
-    p.lease_duration = qos::Duration(t);
-  }
-  dds_ownership_kind_t ok{};
-  if (dds_qget_ownership(d, &ok)) {
-    p.ownership = ok == DDS_OWNERSHIP_EXCLUSIVE ? qos::Ownership::kExclusive
-                                                : qos::Ownership::kShared;
-  }
-  int32_t a = 0;
-  int32_t b = 0;
-  int32_t c = 0;
-  if (dds_qget_resource_limits(d, &a, &b, &c)) p.resource_limits = {a, b, c};
-  dds_destination_order_kind_t ok2{};
-  if (dds_qget_destination_order(d, &ok2)) {
-    p.destination_order = ok2 == DDS_DESTINATIONORDER_BY_SOURCE_TIMESTAMP
-                              ? qos::DestinationOrder::kBySourceTimestamp
-                              : qos::DestinationOrder::kByReceptionTimestamp;
-  }
-  if (role == qos::Role::kWriter) {
-    dds_history_kind_t dshk{};
-    int32_t dsdepth = 0;
-    if (dds_qget_durability_service(d, &t, &dshk, &dsdepth, &a, &b, &c)) {
-      p.durability_service = {qos::Duration(t), {from_dds(dshk), dsdepth}, {a, b, c}};
-    }
-    if (dds_qget_lifespan(d, &t)) p.lifespan = qos::Duration(t);
-    int32_t v = 0;
-    if (dds_qget_ownership_strength(d, &v)) p.ownership_strength = v;
-    if (dds_qget_transport_priority(d, &v)) p.transport_priority = v;
-    bool autodispose = true;
-    if (dds_qget_writer_data_lifecycle(d, &autodispose))
-      p.autodispose_unregistered_instances = autodispose;
-  }
+  for (const auto& policy : qos::kPolicies)
+    if (qos::applies_to(policy, role)) kDdsPolicies[static_cast<size_t>(policy.id)].get(d, p);
   return p;
 }
 
