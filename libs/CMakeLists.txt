@@ -1,6 +1,7 @@
 add_subdirectory(qos)
 add_subdirectory(contact)
 add_subdirectory(spatial)
+add_subdirectory(camera)
 add_subdirectory(robot)
 add_subdirectory(skill)
 add_subdirectory(mesh)

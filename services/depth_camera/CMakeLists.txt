@@ -5,8 +5,8 @@
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs)
 mitori_library(mitori_depth_camera_core ALIAS mitori::depth_camera_core
-  SOURCES core/camera.cpp core/shapes.cpp core/depth_renderer.cpp core/stereo_noise.cpp
-  PUBLIC mitori::contact Eigen3::Eigen)
+  SOURCES core/shapes.cpp core/depth_renderer.cpp core/stereo_noise.cpp
+  PUBLIC mitori::contact mitori::camera Eigen3::Eigen)
 mitori_library(mitori_depth_camera_folder ALIAS mitori::depth_camera_folder
   SOURCES core/image_folder.cpp core/intrinsics_file.cpp
   PUBLIC mitori::depth_camera_core

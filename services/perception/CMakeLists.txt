@@ -4,7 +4,7 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc)
 mitori_library(mitori_perception_core ALIAS mitori::perception_core
   SOURCES core/surface_matcher.cpp core/free_space.cpp core/segmentation.cpp core/object_tracker.cpp
     core/frame_perception.cpp core/separation.cpp
-  PUBLIC mitori::contact mitori::depth_camera_core
+  PUBLIC mitori::contact mitori::camera
   PRIVATE opencv_core opencv_imgproc)
 
 # The service: depth_frames in, object_poses out.

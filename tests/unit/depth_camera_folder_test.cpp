@@ -65,7 +65,7 @@ class ImageFolderTest : public ::testing::Test {
     write_text("intrinsics.yaml", text);
     return dir() / "intrinsics.yaml";
   }
-  Intrinsics intrinsics() const { return load_intrinsics(intrinsics_file(intrinsics_text())); }
+  camera::Intrinsics intrinsics() const { return load_intrinsics(intrinsics_file(intrinsics_text())); }
   ImageFolder folder(double depth_unit_m = 0.001, bool loop = false) const {
     return ImageFolder({dir(), depth_unit_m, loop}, intrinsics());
   }
@@ -204,7 +204,7 @@ TEST_F(ImageFolderTest, ABufferOfTheWrongSizeIsRefused) {
 // Setup errors
 
 TEST_F(ImageFolderTest, AFolderThatIsMissingOrEmptyOrAFileIsASetupError) {
-  const Intrinsics k = intrinsics();
+  const camera::Intrinsics k = intrinsics();
   EXPECT_THAT(folder_error([&] { ImageFolder({dir() / "nowhere"}, k); }),
               AllOf(HasSubstr("nowhere"), HasSubstr("no such directory")));
   write_text("frames.txt", "x");
@@ -217,16 +217,16 @@ TEST_F(ImageFolderTest, AFolderThatIsMissingOrEmptyOrAFileIsASetupError) {
 
 TEST_F(ImageFolderTest, ABadDepthUnitOrIntrinsicsAreSetupErrors) {
   write_png("a.png", ramp(1));
-  const Intrinsics k = intrinsics();
+  const camera::Intrinsics k = intrinsics();
   for (const double unit : {0.0, -0.001, std::numeric_limits<double>::quiet_NaN()})
     EXPECT_THAT(folder_error([&] { ImageFolder({dir(), unit}, k); }), HasSubstr("depth_unit_m")) << unit;
-  Intrinsics bad = k;
+  camera::Intrinsics bad = k;
   bad.fx = 0;
   EXPECT_THAT(folder_error([&] { ImageFolder({dir()}, bad); }), HasSubstr("fx"));
 }
 
 TEST_F(ImageFolderTest, TheIntrinsicsFileIsRead) {
-  const Intrinsics k = load_intrinsics(intrinsics_file("# a comment\nwidth: 6\nheight: 4\nfx: 5\nfy: 5.5\ncx: 2.5\ncy: 1.5\n"));
+  const camera::Intrinsics k = load_intrinsics(intrinsics_file("# a comment\nwidth: 6\nheight: 4\nfx: 5\nfy: 5.5\ncx: 2.5\ncy: 1.5\n"));
   EXPECT_EQ(k.width, 6u);
   EXPECT_EQ(k.height, 4u);
   EXPECT_DOUBLE_EQ(k.fx, 5.0);

@@ -85,7 +85,7 @@ TEST(StereoNoiseConfig, ProblemNamesTheFieldAtFault) {
   StereoNoiseConfig bad;
   bad.baseline_m = -1;
   EXPECT_THROW(StereoNoise(test::thesis_intrinsics(), bad, 1), std::invalid_argument);
-  Intrinsics k = test::thesis_intrinsics();
+  camera::Intrinsics k = test::thesis_intrinsics();
   k.fx = 0;
   EXPECT_THROW(StereoNoise(k, StereoNoiseConfig{}, 1), std::invalid_argument);
 }
@@ -133,7 +133,7 @@ TEST(StereoNoise, DepthIsQuantisedToDisparitySteps) {
   StereoNoiseConfig c;
   c.sigma_at_1m_m = 0;  // quantisation alone
   c.edge_width_px = 0;  // the ramp below jumps at the end of each row
-  const Intrinsics k = test::thesis_intrinsics();
+  const camera::Intrinsics k = test::thesis_intrinsics();
   StereoNoise noise(k, c, 1);
   std::vector<float> truth(k.pixel_count());
   for (size_t i = 0; i < truth.size(); ++i)  // a ramp 0.52 .. 1.0 m
@@ -154,7 +154,7 @@ TEST(StereoNoise, DepthIsQuantisedToDisparitySteps) {
 }
 
 TEST(StereoNoise, SameSeedSameFramesAnotherSeedDiffers) {
-  const Intrinsics k = test::thesis_intrinsics();
+  const camera::Intrinsics k = test::thesis_intrinsics();
   DepthRenderer renderer(k);
   test::add_experiment(renderer);
   std::vector<float> truth(k.pixel_count());
@@ -191,7 +191,7 @@ TEST(StereoNoise, SameSeedSameFramesAnotherSeedDiffers) {
 }
 
 TEST(StereoNoise, OutOfRangeAndNoReturnAreZero) {
-  const Intrinsics k = test::thesis_intrinsics();
+  const camera::Intrinsics k = test::thesis_intrinsics();
   StereoNoise noise(k, StereoNoiseConfig{}, 3);
   std::vector<uint16_t> mm(k.pixel_count());
   for (double z : {0.3, 0.45, 0.50, 1.02, 1.1, 3.0}) {
@@ -222,7 +222,7 @@ TEST(StereoNoise, OutOfRangeAndNoReturnAreZero) {
 }
 
 TEST(StereoNoise, DepthDiscontinuitiesAreInvalidated) {
-  const Intrinsics k = test::thesis_intrinsics();
+  const camera::Intrinsics k = test::thesis_intrinsics();
   // A vertical step at column 140: 0.7 m on the left, 0.9 m on the right; and a 10 mm step
   // (below the 15 mm threshold) at column 60 that must stay valid.
   std::vector<float> truth(k.pixel_count());
@@ -246,7 +246,7 @@ TEST(StereoNoise, DepthDiscontinuitiesAreInvalidated) {
   // normal is 50 degrees off the central ray and 63 degrees off the top row's.
   DepthRenderer renderer(k);
   renderer.add_object(make_box(4, 4, 0.05, "table"), test::at(0, 0, -0.05));
-  renderer.render(look_at(V(0, -0.4, 0.45), V(0, 0.366, -0.193), V::UnitZ()), truth);
+  renderer.render(camera::look_at(V(0, -0.4, 0.45), V(0, 0.366, -0.193), V::UnitZ()), truth);
   StereoNoiseConfig wide;
   wide.min_valid_m = 0.1;
   wide.max_valid_m = 5;
@@ -259,7 +259,7 @@ TEST(StereoNoise, DepthDiscontinuitiesAreInvalidated) {
 }
 
 TEST(StereoNoise, MeasuredSceneHasHolesAtObjectBordersAndTruthElsewhere) {
-  const Intrinsics k = test::thesis_intrinsics();
+  const camera::Intrinsics k = test::thesis_intrinsics();
   DepthRenderer renderer(k);
   const test::ExperimentScene scene = test::add_experiment(renderer);
   std::vector<float> truth(k.pixel_count());
@@ -292,7 +292,7 @@ TEST(StereoNoise, MeasuredSceneHasHolesAtObjectBordersAndTruthElsewhere) {
 }
 
 TEST(StereoNoise, ApplyTimes) {
-  for (const Intrinsics& k : {test::thesis_intrinsics(), test::vga_intrinsics()}) {
+  for (const camera::Intrinsics& k : {test::thesis_intrinsics(), test::vga_intrinsics()}) {
     DepthRenderer renderer(k);
     test::add_experiment(renderer);
     std::vector<float> truth(k.pixel_count());

@@ -25,7 +25,7 @@ constexpr double kPi = std::numbers::pi;
 
 // Where the centre ray of pixel (u, v) meets the world plane z = plane_z: depth along the
 // optical axis, or NaN if it does not (parallel or behind the camera).
-double ray_plane_depth(const Intrinsics& k, const Eigen::Isometry3d& world_T_camera, double u, double v,
+double ray_plane_depth(const camera::Intrinsics& k, const Eigen::Isometry3d& world_T_camera, double u, double v,
                        double plane_z) {
   const V ray_c = k.back_project(u, v, 1.0);  // z = 1
   const V dir_w = world_T_camera.linear() * ray_c;
@@ -34,7 +34,7 @@ double ray_plane_depth(const Intrinsics& k, const Eigen::Isometry3d& world_T_cam
 }
 
 // Whether the centre ray of pixel (u, v) meets the axis-aligned box [lo, hi] (object frame).
-bool ray_hits_box(const Intrinsics& k, const Eigen::Isometry3d& object_T_camera, double u, double v,
+bool ray_hits_box(const camera::Intrinsics& k, const Eigen::Isometry3d& object_T_camera, double u, double v,
                   const V& lo, const V& hi) {
   const V origin = object_T_camera.translation();
   const V dir = object_T_camera.linear() * k.back_project(u, v, 1.0);
@@ -55,10 +55,10 @@ bool ray_hits_box(const Intrinsics& k, const Eigen::Isometry3d& object_T_camera,
 }
 
 // ---------------------------------------------------------------------------------------------
-// Intrinsics, look_at, make_box
+// camera::Intrinsics, camera::look_at, make_box
 
 TEST(Intrinsics, FromFovCentresThePrincipalPointAndSpansTheFov) {
-  const Intrinsics k = Intrinsics::from_fov(280, 200, 0.8);
+  const camera::Intrinsics k = camera::Intrinsics::from_fov(280, 200, 0.8);
   EXPECT_EQ(k.problem(), "");
   EXPECT_NEAR(k.fx, 140.0 / std::tan(0.4), 1e-12);
   EXPECT_EQ(k.fx, k.fy);
@@ -73,44 +73,44 @@ TEST(Intrinsics, FromFovCentresThePrincipalPointAndSpansTheFov) {
 }
 
 TEST(Intrinsics, ProblemRejectsZeroNanNegativeAndOffImagePrincipalPoint) {
-  const Intrinsics good = test::thesis_intrinsics();
+  const camera::Intrinsics good = test::thesis_intrinsics();
   auto with = [&](auto change) {
-    Intrinsics k = good;
+    camera::Intrinsics k = good;
     change(k);
     return k.problem();
   };
-  EXPECT_THAT(with([](Intrinsics& k) { k.width = 0; }), HasSubstr("no pixels"));
-  EXPECT_THAT(with([](Intrinsics& k) { k.height = 0; }), HasSubstr("no pixels"));
-  EXPECT_THAT(with([](Intrinsics& k) { k.fx = 0; }), HasSubstr("fx"));
-  EXPECT_THAT(with([](Intrinsics& k) { k.fx = std::nan(""); }), HasSubstr("fx"));
-  EXPECT_THAT(with([](Intrinsics& k) { k.fx = std::numeric_limits<double>::infinity(); }), HasSubstr("fx"));
-  EXPECT_THAT(with([](Intrinsics& k) { k.fy = -300; }), HasSubstr("fy"));
-  EXPECT_THAT(with([](Intrinsics& k) { k.fy = std::nan(""); }), HasSubstr("fy"));
-  EXPECT_THAT(with([](Intrinsics& k) { k.cx = std::nan(""); }), HasSubstr("cx"));
-  EXPECT_THAT(with([](Intrinsics& k) { k.cx = -1; }), HasSubstr("outside the image"));
-  EXPECT_THAT(with([](Intrinsics& k) { k.cx = 280; }), HasSubstr("outside the image"));
-  EXPECT_THAT(with([](Intrinsics& k) { k.cy = 200; }), HasSubstr("cy"));
-  EXPECT_EQ(with([](Intrinsics& k) { k.cx = -0.5; k.cy = 199.5; }), "");  // the image's corner
-  EXPECT_NE(Intrinsics::from_fov(280, 200, 0).problem(), "");
-  EXPECT_NE(Intrinsics::from_fov(280, 200, kPi).problem(), "");
-  EXPECT_NE(Intrinsics::from_fov(0, 200, 0.8).problem(), "");
-  EXPECT_NE(Intrinsics::from_fov(280, 200, std::nan("")).problem(), "");
+  EXPECT_THAT(with([](camera::Intrinsics& k) { k.width = 0; }), HasSubstr("no pixels"));
+  EXPECT_THAT(with([](camera::Intrinsics& k) { k.height = 0; }), HasSubstr("no pixels"));
+  EXPECT_THAT(with([](camera::Intrinsics& k) { k.fx = 0; }), HasSubstr("fx"));
+  EXPECT_THAT(with([](camera::Intrinsics& k) { k.fx = std::nan(""); }), HasSubstr("fx"));
+  EXPECT_THAT(with([](camera::Intrinsics& k) { k.fx = std::numeric_limits<double>::infinity(); }), HasSubstr("fx"));
+  EXPECT_THAT(with([](camera::Intrinsics& k) { k.fy = -300; }), HasSubstr("fy"));
+  EXPECT_THAT(with([](camera::Intrinsics& k) { k.fy = std::nan(""); }), HasSubstr("fy"));
+  EXPECT_THAT(with([](camera::Intrinsics& k) { k.cx = std::nan(""); }), HasSubstr("cx"));
+  EXPECT_THAT(with([](camera::Intrinsics& k) { k.cx = -1; }), HasSubstr("outside the image"));
+  EXPECT_THAT(with([](camera::Intrinsics& k) { k.cx = 280; }), HasSubstr("outside the image"));
+  EXPECT_THAT(with([](camera::Intrinsics& k) { k.cy = 200; }), HasSubstr("cy"));
+  EXPECT_EQ(with([](camera::Intrinsics& k) { k.cx = -0.5; k.cy = 199.5; }), "");  // the image's corner
+  EXPECT_NE(camera::Intrinsics::from_fov(280, 200, 0).problem(), "");
+  EXPECT_NE(camera::Intrinsics::from_fov(280, 200, kPi).problem(), "");
+  EXPECT_NE(camera::Intrinsics::from_fov(0, 200, 0.8).problem(), "");
+  EXPECT_NE(camera::Intrinsics::from_fov(280, 200, std::nan("")).problem(), "");
 }
 
 TEST(LookAt, BuildsTheOpticalFrame) {
-  const Eigen::Isometry3d world_T_camera = look_at(V(0, 0, 0.8), V(0, 0, 0), V::UnitY());
+  const Eigen::Isometry3d world_T_camera = camera::look_at(V(0, 0, 0.8), V(0, 0, 0), V::UnitY());
   EXPECT_TRUE(world_T_camera.linear().col(2).isApprox(V(0, 0, -1)));   // looking down
   EXPECT_TRUE(world_T_camera.linear().col(1).isApprox(V(0, -1, 0)));   // image down = -up
   EXPECT_NEAR(world_T_camera.linear().determinant(), 1.0, 1e-12);
-  const Intrinsics k = test::thesis_intrinsics();
+  const camera::Intrinsics k = test::thesis_intrinsics();
   const V right_c = world_T_camera.inverse() * V(0.1, 0, 0);
   EXPECT_GT(k.project(right_c).x(), k.cx);  // with up = +y, world +x is to the right
   // Looking along world +x with z up: image right is world -y, image down is -z.
-  const Eigen::Isometry3d side = look_at(V(0, 0, 0), V(1, 0, 0), V::UnitZ());
+  const Eigen::Isometry3d side = camera::look_at(V(0, 0, 0), V(1, 0, 0), V::UnitZ());
   EXPECT_TRUE(side.linear().col(0).isApprox(V(0, -1, 0)));
   EXPECT_TRUE(side.linear().col(1).isApprox(V(0, 0, -1)));
-  EXPECT_THROW(look_at(V(0, 0, 1), V(0, 0, 1), V::UnitZ()), std::invalid_argument);
-  EXPECT_THROW(look_at(V(0, 0, 1), V(0, 0, 0), V::UnitZ()), std::invalid_argument);
+  EXPECT_THROW(camera::look_at(V(0, 0, 1), V(0, 0, 1), V::UnitZ()), std::invalid_argument);
+  EXPECT_THROW(camera::look_at(V(0, 0, 1), V(0, 0, 0), V::UnitZ()), std::invalid_argument);
 }
 
 TEST(MakeBox, HasItsSizeWithTheOriginAtTheBottomFace) {
@@ -136,10 +136,10 @@ TEST(MakeBox, HasItsSizeWithTheOriginAtTheBottomFace) {
 // Rendering
 
 TEST(DepthRenderer, PlaneAtKnownDistanceRendersExactDepthEverywhere) {
-  for (const Intrinsics& k : {test::thesis_intrinsics(), test::vga_intrinsics()}) {
+  for (const camera::Intrinsics& k : {test::thesis_intrinsics(), test::vga_intrinsics()}) {
     DepthRenderer renderer(k);
     const int table = renderer.add_object(make_box(3, 3, 0.05, "table"), at(0, 0, -0.05));
-    const Eigen::Isometry3d world_T_camera = look_at(V(0.1, -0.2, 0.8), V(0.1, -0.2, 0), V::UnitY());
+    const Eigen::Isometry3d world_T_camera = camera::look_at(V(0.1, -0.2, 0.8), V(0.1, -0.2, 0), V::UnitY());
     std::vector<float> depth_m(renderer.pixel_count());
     std::vector<uint16_t> depth_mm(renderer.pixel_count());
     std::vector<int32_t> ids(renderer.pixel_count());
@@ -157,11 +157,11 @@ TEST(DepthRenderer, PlaneAtKnownDistanceRendersExactDepthEverywhere) {
 }
 
 TEST(DepthRenderer, TiltedPlaneMatchesTheRayIntersectionAtEveryPixel) {
-  const Intrinsics k = test::thesis_intrinsics();
+  const camera::Intrinsics k = test::thesis_intrinsics();
   DepthRenderer renderer(k);
   renderer.add_object(make_box(4, 4, 0.05, "table"), at(0, 0, -0.05));
   // Looking down at about 50 degrees, rolled: depth is z along the optical axis, not range.
-  Eigen::Isometry3d world_T_camera = look_at(V(0.2, -0.55, 0.65), V(0, 0, 0), V(0.3, 0, 1));
+  Eigen::Isometry3d world_T_camera = camera::look_at(V(0.2, -0.55, 0.65), V(0, 0, 0), V(0.3, 0, 1));
   std::vector<float> depth_m(renderer.pixel_count());
   renderer.render(world_T_camera, depth_m);
   double worst = 0;
@@ -179,7 +179,7 @@ TEST(DepthRenderer, TiltedPlaneMatchesTheRayIntersectionAtEveryPixel) {
 }
 
 TEST(DepthRenderer, BoxSilhouetteMatchesThePinholeProjection) {
-  const Intrinsics k = test::thesis_intrinsics();
+  const camera::Intrinsics k = test::thesis_intrinsics();
   DepthRenderer renderer(k);
   // Camera frame = world frame. The box's top face (z_box = 0.04) faces the camera at z = 0.7;
   // it spans x in +-0.05, y in +-0.03. Its centre is off axis so the silhouette is asymmetric.
@@ -214,7 +214,7 @@ TEST(DepthRenderer, BoxSilhouetteMatchesThePinholeProjection) {
 }
 
 TEST(DepthRenderer, NearerObjectOccludesTheFartherWhateverTheOrder) {
-  const Intrinsics k = test::thesis_intrinsics();
+  const camera::Intrinsics k = test::thesis_intrinsics();
   for (bool near_first : {true, false}) {
     DepthRenderer renderer(k);
     // Two boxes facing the camera (the world frame): the near one at 0.6 m covers the left
@@ -261,7 +261,7 @@ TEST(DepthRenderer, NearerObjectOccludesTheFartherWhateverTheOrder) {
 }
 
 TEST(DepthRenderer, PegPixelsBackProjectOntoThePegsFaces) {
-  const Intrinsics k = test::thesis_intrinsics();
+  const camera::Intrinsics k = test::thesis_intrinsics();
   DepthRenderer renderer(k);
   const test::ExperimentScene scene = test::add_experiment(renderer);
   const Eigen::Isometry3d world_T_camera = test::experiment_camera();
@@ -320,10 +320,10 @@ TEST(DepthRenderer, NoCracksBetweenFacesOrFanTrianglesOfTheHoledBlock) {
   // Every ray that meets the block's bounding box (its convex hull) hits the block: the hole is
   // blind. Seen close, from above and rolled, so its split top face, hole walls and bottom fill
   // much of the image along slanted edges.
-  for (const Intrinsics& k : {test::thesis_intrinsics(), test::vga_intrinsics()}) {
+  for (const camera::Intrinsics& k : {test::thesis_intrinsics(), test::vga_intrinsics()}) {
     DepthRenderer renderer(k);
     const int block = renderer.add_object(test::block(), at(0.01, -0.02, 0, V::UnitZ(), 0.4));
-    const Eigen::Isometry3d world_T_camera = look_at(V(0.05, -0.1, 0.25), V(0, 0, 0.03), V(1, 1, 0.3));
+    const Eigen::Isometry3d world_T_camera = camera::look_at(V(0.05, -0.1, 0.25), V(0, 0, 0.03), V(1, 1, 0.3));
     std::vector<float> depth_m(renderer.pixel_count());
     std::vector<int32_t> ids(renderer.pixel_count());
     renderer.render(world_T_camera, depth_m, ids);
@@ -352,17 +352,17 @@ TEST(DepthRenderer, NoCracksBetweenFacesOrFanTrianglesOfTheHoledBlock) {
 
 TEST(DepthRenderer, BackFacesAreCulled) {
   // From inside a box every face turns its back on the camera: nothing is drawn.
-  const Intrinsics k = test::thesis_intrinsics();
+  const camera::Intrinsics k = test::thesis_intrinsics();
   DepthRenderer renderer(k);
   renderer.add_object(make_box(1, 1, 1), at(0, 0, -0.5));
   std::vector<float> depth_m(renderer.pixel_count());
   std::vector<int32_t> ids(renderer.pixel_count());
-  renderer.render(look_at(V(0, 0, 0), V(0.3, 0.1, -1), V::UnitZ()), depth_m, ids);
+  renderer.render(camera::look_at(V(0, 0, 0), V(0.3, 0.1, -1), V::UnitZ()), depth_m, ids);
   EXPECT_EQ(std::count(depth_m.begin(), depth_m.end(), 0.0f), static_cast<std::ptrdiff_t>(depth_m.size()));
   EXPECT_EQ(std::count(ids.begin(), ids.end(), DepthRenderer::kBackground), static_cast<std::ptrdiff_t>(ids.size()));
   // From 0.3 m above its top, the same box fills the image with its top face (depth 0.3 m),
   // not its bottom face (1.3 m) or its sides.
-  renderer.render(look_at(V(0, 0, 0.8), V(0, 0, 0), V::UnitY()), depth_m, ids);
+  renderer.render(camera::look_at(V(0, 0, 0.8), V(0, 0, 0), V::UnitY()), depth_m, ids);
   const auto [lo, hi] = std::minmax_element(depth_m.begin(), depth_m.end());
   EXPECT_NEAR(*lo, 0.3, 1e-6);
   EXPECT_NEAR(*hi, 0.3, 1e-6);
@@ -371,13 +371,13 @@ TEST(DepthRenderer, BackFacesAreCulled) {
 TEST(DepthRenderer, GeometryInFrontOfTheNearPlaneIsCutAway) {
   // A camera 2 cm above a large table, looking down at 30 degrees: the table runs from behind
   // the camera to far away, so its top face is clipped at the near plane and the image borders.
-  const Intrinsics k = test::thesis_intrinsics();
+  const camera::Intrinsics k = test::thesis_intrinsics();
   RendererConfig config;
   config.near_m = 0.05;
   DepthRenderer renderer(k, config);
   renderer.add_object(make_box(4, 4, 0.05, "table"), at(0, 0, -0.05));
   const Eigen::Isometry3d world_T_camera =
-      look_at(V(0, 0, 0.02), V(0, std::cos(kPi / 6), 0.02 - std::sin(kPi / 6)), V::UnitZ());
+      camera::look_at(V(0, 0, 0.02), V(0, std::cos(kPi / 6), 0.02 - std::sin(kPi / 6)), V::UnitZ());
   std::vector<float> depth_m(renderer.pixel_count());
   renderer.render(world_T_camera, depth_m);
   int cut = 0, drawn = 0, wrong = 0;
@@ -401,7 +401,7 @@ TEST(DepthRenderer, GeometryInFrontOfTheNearPlaneIsCutAway) {
 }
 
 TEST(DepthRenderer, HiddenObjectsAreNotDrawnAndPosesMove) {
-  const Intrinsics k = test::thesis_intrinsics();
+  const camera::Intrinsics k = test::thesis_intrinsics();
   DepthRenderer renderer(k);
   const test::ExperimentScene scene = test::add_experiment(renderer);
   std::vector<float> depth_m(renderer.pixel_count());
@@ -422,7 +422,7 @@ TEST(DepthRenderer, HiddenObjectsAreNotDrawnAndPosesMove) {
 }
 
 TEST(DepthRenderer, RejectsBadInput) {
-  Intrinsics bad = test::thesis_intrinsics();
+  camera::Intrinsics bad = test::thesis_intrinsics();
   bad.fx = std::nan("");
   EXPECT_THROW(DepthRenderer{bad}, std::invalid_argument);
   RendererConfig config;
@@ -435,7 +435,7 @@ TEST(DepthRenderer, RejectsBadInput) {
   std::vector<float> small(100);
   std::vector<float> depth_m(renderer.pixel_count());
   std::vector<int32_t> ids(10);
-  const Eigen::Isometry3d camera = look_at(V(0, 0, 2), V(0, 0, 0), V::UnitY());
+  const Eigen::Isometry3d camera = camera::look_at(V(0, 0, 2), V(0, 0, 0), V::UnitY());
   EXPECT_THROW(renderer.render(camera, small), std::invalid_argument);
   EXPECT_THROW(renderer.render(camera, depth_m, ids), std::invalid_argument);
   Eigen::Isometry3d nan_pose = Eigen::Isometry3d::Identity();
@@ -450,7 +450,7 @@ TEST(DepthRenderer, RejectsBadInput) {
 
 // Render times, printed for information only (never asserted: the machine is shared).
 TEST(DepthRenderer, RenderTimesOfTheExperimentScene) {
-  for (const Intrinsics& k : {test::thesis_intrinsics(), test::vga_intrinsics()}) {
+  for (const camera::Intrinsics& k : {test::thesis_intrinsics(), test::vga_intrinsics()}) {
     DepthRenderer renderer(k);
     const test::ExperimentScene scene = test::add_experiment(renderer);
     std::vector<uint16_t> depth_mm(renderer.pixel_count());

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "mitori/contact/polyhedron.hpp"
-#include "mitori/depth_camera/camera.hpp"
+#include "mitori/camera/pinhole.hpp"
 #include "mitori/depth_camera/depth_renderer.hpp"
 #include "mitori/depth_camera/shapes.hpp"
 #include "support/peg_in_hole.hpp"
@@ -32,8 +32,8 @@ inline Eigen::Isometry3d at(double x, double y, double z, const Eigen::Vector3d&
 }
 
 // The thesis sensor's 280 x 200 mode, about 46 degrees wide (f = 331 px).
-inline Intrinsics thesis_intrinsics() { return Intrinsics::from_fov(280, 200, 0.8); }
-inline Intrinsics vga_intrinsics() { return Intrinsics::from_fov(640, 480, 0.8); }
+inline camera::Intrinsics thesis_intrinsics() { return camera::Intrinsics::from_fov(280, 200, 0.8); }
+inline camera::Intrinsics vga_intrinsics() { return camera::Intrinsics::from_fov(640, 480, 0.8); }
 
 constexpr double kTableThickness = 0.03;
 
@@ -55,7 +55,7 @@ inline ExperimentScene add_experiment(DepthRenderer& renderer) {
 
 // The camera 0.8 m from the block, looking down at it from the side, as over a work table.
 inline Eigen::Isometry3d experiment_camera() {
-  return look_at(Eigen::Vector3d(0.25, -0.45, 0.6), Eigen::Vector3d(0, 0, 0.04), Eigen::Vector3d::UnitZ());
+  return camera::look_at(Eigen::Vector3d(0.25, -0.45, 0.6), Eigen::Vector3d(0, 0, 0.04), Eigen::Vector3d::UnitZ());
 }
 
 }  // namespace mitori::depth_camera::test

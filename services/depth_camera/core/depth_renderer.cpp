@@ -85,7 +85,7 @@ std::string RendererConfig::problem() const {
   return {};
 }
 
-DepthRenderer::DepthRenderer(const Intrinsics& intrinsics, const RendererConfig& config)
+DepthRenderer::DepthRenderer(const camera::Intrinsics& intrinsics, const RendererConfig& config)
     : intrinsics_(intrinsics), config_(config) {
   if (const auto why = intrinsics.problem(); !why.empty())
     throw std::invalid_argument("depth renderer: intrinsics: " + why);

@@ -33,7 +33,7 @@ std::vector<std::filesystem::path> list_images(const std::filesystem::path& fold
   return files;
 }
 
-ImageFolder::ImageFolder(ImageFolderConfig config, const Intrinsics& intrinsics)
+ImageFolder::ImageFolder(ImageFolderConfig config, const camera::Intrinsics& intrinsics)
     : config_(std::move(config)), intrinsics_(intrinsics), to_mm_(65536) {
   if (const auto why = config_.problem(); !why.empty()) throw FolderError("image folder: " + why);
   if (const auto why = intrinsics_.problem(); !why.empty()) throw FolderError("image folder intrinsics: " + why);

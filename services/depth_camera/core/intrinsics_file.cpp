@@ -88,7 +88,7 @@ class IntrinsicsFile {
 
 }  // namespace
 
-Intrinsics load_intrinsics(const std::filesystem::path& file) {
+camera::Intrinsics load_intrinsics(const std::filesystem::path& file) {
   std::ifstream in(file);
   if (!in) throw FolderError(file.string() + ": cannot open the intrinsics file");
   std::ostringstream text;
@@ -100,7 +100,7 @@ Intrinsics load_intrinsics(const std::filesystem::path& file) {
     throw FolderError(file.string() + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
   }
   const IntrinsicsFile f(file, root);
-  Intrinsics k;
+  camera::Intrinsics k;
   k.width = f.size("width");
   k.height = f.size("height");
   k.fx = f.number("fx");
@@ -117,7 +117,7 @@ Intrinsics load_intrinsics(const std::filesystem::path& file) {
   if (outside(k.cy, k.height))
     f.fail("cy", "must lie inside the image, -0.5 to " + text_of(k.height - 0.5) + " (height " +
                      std::to_string(k.height) + ")");
-  // The checks above are Intrinsics::problem()'s, field by field; a rule added there applies here.
+  // The checks above are camera::Intrinsics::problem()'s, field by field; a rule added there applies here.
   if (const auto why = k.problem(); !why.empty()) throw FolderError(file.string() + ": " + why);
   return k;
 }

@@ -35,7 +35,7 @@ std::string StereoNoiseConfig::problem() const {
   return why.str();
 }
 
-StereoNoise::StereoNoise(const Intrinsics& intrinsics, const StereoNoiseConfig& config, uint64_t seed)
+StereoNoise::StereoNoise(const camera::Intrinsics& intrinsics, const StereoNoiseConfig& config, uint64_t seed)
     : intrinsics_(intrinsics), config_(config), rng_(seed) {
   if (const auto why = intrinsics.problem(); !why.empty())
     throw std::invalid_argument("stereo noise: intrinsics: " + why);

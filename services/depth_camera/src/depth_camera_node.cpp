@@ -23,7 +23,7 @@ Eigen::Isometry3d centred(const Eigen::Isometry3d& world_T_centre, const Eigen::
 }
 
 // The fields of a frame that stay the same from frame to frame; depth borrows depth_mm.
-void init_frame(mitori_sensing_DepthFrame& frame, const DepthCameraConfig& config, const Intrinsics& k,
+void init_frame(mitori_sensing_DepthFrame& frame, const DepthCameraConfig& config, const camera::Intrinsics& k,
                 std::vector<uint16_t>& depth_mm) {
   idl::copy_bounded(frame.camera_id, config.camera_id);
   idl::copy_bounded(frame.header.frame_id, config.frame_id);
@@ -94,8 +94,8 @@ DepthCameraConfig DepthCameraConfig::from(runtime::ConfigMap& m) {
 
 DepthCameraNode::DepthCameraNode(DepthCameraConfig config)
     : config_(std::move(config)),
-      intrinsics_(Intrinsics::from_fov(config_.width, config_.height, config_.horizontal_fov_rad)),
-      world_T_camera_(look_at(config_.eye_m, config_.target_m, Eigen::Vector3d::UnitZ())),
+      intrinsics_(camera::Intrinsics::from_fov(config_.width, config_.height, config_.horizontal_fov_rad)),
+      world_T_camera_(camera::look_at(config_.eye_m, config_.target_m, Eigen::Vector3d::UnitZ())),
       renderer_(intrinsics_),
       noise_(intrinsics_, config_.noise, config_.seed),
       true_m_(intrinsics_.pixel_count()),
@@ -201,7 +201,7 @@ FolderPlaybackNode::FolderPlaybackNode(DepthCameraConfig config)
   } catch (const FolderError& e) {
     throw setup_error("folder", e.what());
   }
-  Intrinsics intrinsics;
+  camera::Intrinsics intrinsics;
   try {
     intrinsics = load_intrinsics(intrinsics_file_);
   } catch (const FolderError& e) {
@@ -224,7 +224,7 @@ FolderPlaybackNode::FolderPlaybackNode(DepthCameraConfig config)
 void FolderPlaybackNode::configure(runtime::Context& ctx) {
   log_ = &ctx.log;
   writer_.emplace(ctx.participant, "depth_frames");
-  const Intrinsics& k = folder_->intrinsics();
+  const camera::Intrinsics& k = folder_->intrinsics();
   ctx.log.info("playing {} images of {} ({}x{}, fx {} fy {} cx {} cy {} from {}; {} m a count) at {} Hz on "
                "depth_frames, loop {}",
                folder_->files().size(), config_.folder.folder.string(), k.width, k.height, k.fx, k.fy, k.cx, k.cy,

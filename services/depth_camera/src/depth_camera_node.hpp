@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "mitori/depth_camera/cell.hpp"
+#include "mitori/camera/default_placement.hpp"
 #include "mitori/depth_camera/depth_renderer.hpp"
 #include "mitori/depth_camera/image_folder.hpp"
 #include "mitori/depth_camera/stereo_noise.hpp"
@@ -38,8 +38,8 @@ struct DepthCameraConfig {
   uint32_t width = 280;               // thesis sensor: 280 x 200, up to 640 x 480
   uint32_t height = 200;
   double horizontal_fov_rad = 0.7;
-  Eigen::Vector3d eye_m = kDefaultEye;         // camera centre, world
-  Eigen::Vector3d target_m = kDefaultTarget;   // what it looks at
+  Eigen::Vector3d eye_m = camera::kDefaultEye;         // camera centre, world
+  Eigen::Vector3d target_m = camera::kDefaultTarget;   // what it looks at
   StereoNoiseConfig noise;            // min_valid_m and max_valid_m also label played frames
   uint64_t seed = 1;
   // source: folder. Relative paths are relative to the working directory (as models_dir).
@@ -72,7 +72,7 @@ class DepthCameraNode final : public runtime::Service {
   void on_truth(const mitori_sim_WorldTruth& truth);
 
   DepthCameraConfig config_;
-  Intrinsics intrinsics_;
+  camera::Intrinsics intrinsics_;
   Eigen::Isometry3d world_T_camera_;
   DepthRenderer renderer_;
   StereoNoise noise_;

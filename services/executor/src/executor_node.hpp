@@ -1,9 +1,9 @@
-// The skill executor service: sub-skill commands in (skill_command, one at a time), each run by
-// the SkillRunner at the arm's rate against the arm and hand services: arm_state gives the tool
-// pose, hand_state the fingertip wrenches (summed and tared for the grasped object's weight),
-// arm_setpoint takes the Cartesian setpoint (exclusive ownership: the executor is one
-// commander). skill_status reports accepted, running, succeeded or failed with the reason. A
-// running sub-skill fails when arm_state stops for 3 liveliness leases (the arm is gone).
+// The skill executor service: sub-skill commands in (skill_command, checked by the bridge and
+// queued), run one at a time by the executor's Session at the arm's rate against the arm and
+// hand services: arm_state gives the tool pose, hand_state the fingertip wrenches, arm_setpoint
+// takes the Cartesian setpoint (exclusive ownership: the executor is one commander).
+// skill_status reports accepted, running (with progress and the measured wrench), succeeded or
+// failed with the reason. The node only takes, converts and publishes; the logic is the Session's.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -14,12 +14,11 @@
 #include <string>
 #include <vector>
 
-#include "mitori/executor/skill_runner.hpp"
+#include "mitori/executor/session.hpp"
 #include "mitori/idl/control.h"
 #include "mitori/idl/skill.h"
 #include "mitori/mesh/reader.hpp"
 #include "mitori/mesh/writer.hpp"
-#include "mitori/robot/hand_model.hpp"
 #include "mitori/runtime/config.hpp"
 #include "mitori/runtime/service.hpp"
 
@@ -29,12 +28,8 @@ struct ExecutorConfig {
   uint32_t arm_id = 0;
   uint32_t hand_id = 0;
   double period_ms = 2.0;
-  Eigen::Vector3d world_p_arm_base_m{-0.55, 0.0, 0.0};
-  Eigen::Isometry3d world_T_task = Eigen::Isometry3d::Identity();  // the environment object, believed
   double grasp_depth_m = 0.055;         // the grasped object's origin beyond the grasp centre
-  double arm_lost_after_ms = 60.0;      // 3 leases of arm_state's 20 ms liveliness
-  double first_arm_state_ms = 5000.0;   // a command before any arm_state waits this long for one
-  RunnerOptions runner;
+  SessionConfig session;
 
   static ExecutorConfig from(runtime::ConfigMap& map);
 };
@@ -49,17 +44,15 @@ class ExecutorNode final : public runtime::Service {
   runtime::ServiceHealth health() const override;
 
  private:
-  struct Pending {
+  struct Accepted {
     uint64_t id;
     skill::SkillCommand command;
-    std::chrono::steady_clock::time_point accepted{};
+    Clock::time_point at;
   };
-  void report(uint64_t id, mitori_skill_SkillState state, const std::string& reason);
-  std::optional<Measurement> measure();
+  void publish(const skill::Status& status);
 
   ExecutorConfig config_;
-  robot::HandModel hand_;
-  Eigen::Isometry3d tcp_T_object_;
+  Session session_;
   std::optional<mesh::Reader<mitori_skill_SubSkillCommand>> commands_;
   std::optional<mesh::Reader<mitori_control_ArmState>> arm_states_;
   std::optional<mesh::Reader<mitori_control_HandState>> hand_states_;
@@ -67,22 +60,19 @@ class ExecutorNode final : public runtime::Service {
   std::optional<mesh::Writer<mitori_skill_SubSkillStatus>> statuses_;
   spdlog::logger* log_ = nullptr;
 
-  mutable std::mutex mutex_;            // the dispatcher's thread queues, the tick takes
-  std::deque<Pending> queue_;
+  std::mutex mutex_;                    // the dispatcher's thread queues, the tick takes
+  std::deque<Accepted> accepted_;
 
   mitori_control_ArmState arm_{};
   mitori_control_HandState hand_sample_{};
-  std::chrono::steady_clock::time_point arm_seen_{};
-  bool have_arm_ = false, have_hand_ = false, tared_ = false;
-  spatial::Wrench tare_ = spatial::Wrench::zero();      // the grasped object's weight, hand frame
-  spatial::Wrench on_fingers_ = spatial::Wrench::zero(); // the fingertips summed, last reading
   std::vector<robot::FingerJoints> finger_q_;
   std::vector<spatial::Wrench> finger_w_;
-  std::optional<SkillRunner> running_;
-  uint64_t running_id_ = 0;
   mitori_control_ArmSetpoint setpoint_{};
-  uint64_t succeeded_ = 0, failed_ = 0;
-  std::string last_outcome_ = "no sub-skill yet";
+  mitori_skill_SubSkillStatus status_{};
+  std::string summary_ = "no sub-skill yet";  // the tick's, for health from another thread
+  bool no_arm_ = true;
+  unsigned seen_ = ~0u;  // the session's arm / hand / tare flags the summary was built with
+  mutable std::mutex summary_mutex_;
 };
 
 }  // namespace mitori::executor

@@ -25,7 +25,7 @@ FramePerception::FramePerception(contact::Polyhedron grasped, contact::Polyhedro
   grasped_.keep_out_of(environment_model_);
 }
 
-FrameOutcome FramePerception::process(std::span<const uint16_t> depth, const depth_camera::Intrinsics& k,
+FrameOutcome FramePerception::process(std::span<const uint16_t> depth, const camera::Intrinsics& k,
                                       double depth_unit_m) {
   FrameOutcome out;
   const auto w = static_cast<int>(k.width), h = static_cast<int>(k.height);

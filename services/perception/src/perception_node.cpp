@@ -4,8 +4,8 @@
 #include <cmath>
 #include <fstream>
 
-#include "mitori/depth_camera/camera.hpp"
-#include "mitori/depth_camera/cell.hpp"
+#include "mitori/camera/pinhole.hpp"
+#include "mitori/camera/default_placement.hpp"
 #include "mitori/bridge/geometry.hpp"
 #include "mitori/runtime/data_files.hpp"
 
@@ -27,8 +27,8 @@ PerceptionConfig PerceptionConfig::from(runtime::ConfigMap& m) {
   c.grasped_object = m.text("grasped_object", c.grasped_object, 32);
   c.environment_object = m.text("environment_object", c.environment_object, 32);
   c.models_dir = m.text("models_dir", "", 4096);
-  c.eye_m = point(m, "eye", depth_camera::kDefaultEye);
-  c.target_m = point(m, "target", depth_camera::kDefaultTarget);
+  c.eye_m = point(m, "eye", camera::kDefaultEye);
+  c.target_m = point(m, "target", camera::kDefaultTarget);
   c.options.background_frames =
       static_cast<int>(m.integer("background_frames", c.options.background_frames, 1, 1000));
   c.options.point_stride = static_cast<int>(m.integer("point_stride", c.options.point_stride, 0, 16));
@@ -39,7 +39,7 @@ PerceptionConfig PerceptionConfig::from(runtime::ConfigMap& m) {
 
 PerceptionNode::PerceptionNode(PerceptionConfig config)
     : config_(std::move(config)),
-      world_T_camera_(depth_camera::look_at(config_.eye_m, config_.target_m, Eigen::Vector3d::UnitZ())) {}
+      world_T_camera_(camera::look_at(config_.eye_m, config_.target_m, Eigen::Vector3d::UnitZ())) {}
 
 void PerceptionNode::configure(runtime::Context& ctx) {
   log_ = &ctx.log;
@@ -93,7 +93,7 @@ std::optional<std::string> PerceptionNode::frame_problem(const mitori_sensing_De
   for (const double v : {k.fx, k.fy, k.cx, k.cy})
     if (!std::isfinite(v)) return "non-finite intrinsics";
   if (k.fx <= 0 || k.fy <= 0) return "intrinsics fx " + std::to_string(k.fx) + ", fy " + std::to_string(k.fy);
-  const depth_camera::Intrinsics intrinsics{f.width, f.height, k.fx, k.fy, k.cx, k.cy};
+  const camera::Intrinsics intrinsics{f.width, f.height, k.fx, k.fy, k.cx, k.cy};
   if (auto why = intrinsics.problem(); !why.empty()) return "intrinsics: " + why;  // e.g. the principal point
   if (!(f.depth_unit_m > 0) || !std::isfinite(f.depth_unit_m)) return "depth unit " + std::to_string(f.depth_unit_m);
   return std::nullopt;
@@ -105,7 +105,7 @@ void PerceptionNode::on_frame(const mitori_sensing_DepthFrame& f) {
   if (!ensure_models()) return reject(f.header.seq, "no model: " + model_setup_.problem());
   const auto start = std::chrono::steady_clock::now();
   ++frames_;
-  const depth_camera::Intrinsics k{f.width, f.height, f.intrinsics.fx, f.intrinsics.fy, f.intrinsics.cx, f.intrinsics.cy};
+  const camera::Intrinsics k{f.width, f.height, f.intrinsics.fx, f.intrinsics.fy, f.intrinsics.cx, f.intrinsics.cy};
   const auto out = perception_->process(std::span<const uint16_t>(f.depth._buffer, f.depth._length), k, f.depth_unit_m);
   if (out.restarted && frames_ > 1) log_->warn("frames are now {}x{}: learning the scene again", f.width, f.height);
   if (out.restarted && load_background())

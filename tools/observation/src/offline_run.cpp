@@ -4,8 +4,8 @@
 #include <chrono>
 
 #include "mitori/contact/detection.hpp"
-#include "mitori/depth_camera/camera.hpp"
-#include "mitori/depth_camera/cell.hpp"
+#include "mitori/camera/pinhole.hpp"
+#include "mitori/camera/default_placement.hpp"
 #include "mitori/depth_camera/depth_renderer.hpp"
 #include "mitori/depth_camera/shapes.hpp"
 #include "mitori/world/demonstration.hpp"
@@ -44,9 +44,9 @@ task_recognition::TaskModel true_task_model(uint64_t seed, const world::PegInHol
 RunResult run_observation(const world::PegInHoleModels& models, const RunOptions& o,
                           const std::function<void(double)>& progress, const FrameHook& on_frame) {
   const world::Demonstration demo(world::DemonstrationConfig{}, o.seed, models.geometry);
-  const auto k = depth_camera::Intrinsics::from_fov(o.width, o.height, o.horizontal_fov_rad);
+  const auto k = camera::Intrinsics::from_fov(o.width, o.height, o.horizontal_fov_rad);
   const auto world_T_camera =
-      depth_camera::look_at(depth_camera::kDefaultEye, depth_camera::kDefaultTarget, Eigen::Vector3d::UnitZ());
+      camera::look_at(camera::kDefaultEye, camera::kDefaultTarget, Eigen::Vector3d::UnitZ());
   depth_camera::DepthRenderer renderer(k);
   renderer.add_object(depth_camera::make_box(1.2, 1.2, 0.05, "table"), Eigen::Isometry3d(Eigen::Translation3d(0, 0, -0.05)));
   const int block = renderer.add_object(models.block);

@@ -20,7 +20,7 @@
 #pragma once
 
 #include "mitori/contact/polyhedron.hpp"
-#include "mitori/depth_camera/camera.hpp"
+#include "mitori/camera/pinhole.hpp"
 
 #include <Eigen/Geometry>
 
@@ -45,7 +45,7 @@ class DepthRenderer {
   static constexpr int32_t kBackground = -1;  // object id of a pixel without a return
 
   // Throws std::invalid_argument naming the problem of intrinsics or config.
-  explicit DepthRenderer(const Intrinsics& intrinsics, const RendererConfig& config = {});
+  explicit DepthRenderer(const camera::Intrinsics& intrinsics, const RendererConfig& config = {});
 
   // Adds an object to the scene; returns its id (0, 1, ... in the order added).
   // Throws std::invalid_argument if the pose is not finite.
@@ -59,7 +59,7 @@ class DepthRenderer {
   const contact::Polyhedron& model(int id) const;
   const Eigen::Isometry3d& pose(int id) const;
   bool visible(int id) const;
-  const Intrinsics& intrinsics() const { return intrinsics_; }
+  const camera::Intrinsics& intrinsics() const { return intrinsics_; }
   const RendererConfig& config() const { return config_; }
   size_t pixel_count() const { return intrinsics_.pixel_count(); }
 
@@ -96,7 +96,7 @@ class DepthRenderer {
                     double offset_c, int32_t id, std::span<float> inv_depth,
                     std::span<int32_t> object_id);
 
-  Intrinsics intrinsics_;
+  camera::Intrinsics intrinsics_;
   RendererConfig config_;
   std::vector<Object> objects_;
   std::array<Eigen::Vector4d, 5> clip_planes_;  // near, left, right, top, bottom: a . (p, 1) >= 0 inside

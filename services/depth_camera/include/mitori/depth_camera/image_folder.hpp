@@ -12,7 +12,7 @@
 //    and moves on to the following image.
 #pragma once
 
-#include "mitori/depth_camera/camera.hpp"
+#include "mitori/camera/pinhole.hpp"
 
 #include <cstddef>
 #include <cstdint>
@@ -34,7 +34,7 @@ class FolderError : public std::runtime_error {
 // Throws FolderError "<file>:<line>: field 'fx', value '-3': must be finite and positive" for
 // an unreadable file, invalid YAML, a missing, unknown or repeated key, a value that is not a
 // number, a zero/negative/NaN/infinite focal length or a principal point outside the image.
-Intrinsics load_intrinsics(const std::filesystem::path& file);
+camera::Intrinsics load_intrinsics(const std::filesystem::path& file);
 
 // The folder's *.png files (regular files, the extension in lower case), sorted by name.
 // Throws FolderError if the folder is not a directory or holds no *.png file.
@@ -68,7 +68,7 @@ class ImageFolder {
 
   // Lists the folder's images (list_images). Throws FolderError if the config or the
   // intrinsics have a problem or list_images does. The images are read only when played.
-  ImageFolder(ImageFolderConfig config, const Intrinsics& intrinsics);
+  ImageFolder(ImageFolderConfig config, const camera::Intrinsics& intrinsics);
 
   // Reads the next image into depth_mm (pixel_count() values, row-major, millimetres; 0 = no
   // measurement): each count becomes round(count * depth_unit_m / 0.001) mm, and a depth
@@ -78,7 +78,7 @@ class ImageFolder {
   [[nodiscard]] FolderStep next(std::span<uint16_t> depth_mm);
 
   const std::vector<std::filesystem::path>& files() const { return files_; }
-  const Intrinsics& intrinsics() const { return intrinsics_; }
+  const camera::Intrinsics& intrinsics() const { return intrinsics_; }
   const ImageFolderConfig& config() const { return config_; }
   size_t pixel_count() const { return intrinsics_.pixel_count(); }
   bool finished() const { return finished_; }
@@ -94,7 +94,7 @@ class ImageFolder {
   std::string read(const std::filesystem::path& file, std::span<uint16_t> depth_mm) const;
 
   ImageFolderConfig config_;
-  Intrinsics intrinsics_;
+  camera::Intrinsics intrinsics_;
   std::vector<std::filesystem::path> files_;
   std::vector<uint16_t> to_mm_;  // 65536 entries: count -> mm
   size_t next_index_ = 0;

@@ -16,7 +16,7 @@
 //  6. invalid (0) where z' lies outside [min_valid_m, max_valid_m] or nothing was hit.
 #pragma once
 
-#include "mitori/depth_camera/camera.hpp"
+#include "mitori/camera/pinhole.hpp"
 
 #include <cstdint>
 #include <random>
@@ -51,7 +51,7 @@ class StereoNoise {
  public:
   // The focal length is intrinsics.fx (a horizontal baseline). Throws std::invalid_argument
   // naming the problem of intrinsics or config.
-  StereoNoise(const Intrinsics& intrinsics, const StereoNoiseConfig& config, uint64_t seed);
+  StereoNoise(const camera::Intrinsics& intrinsics, const StereoNoiseConfig& config, uint64_t seed);
 
   // Restarts the random sequence: the frames that follow repeat those after construction
   // with the same seed.
@@ -70,7 +70,7 @@ class StereoNoise {
   // Depth step of one disparity quantum at z (0 without quantisation): z^2 / (f b s).
   double depth_step_m(double z_m) const;
   const StereoNoiseConfig& config() const { return config_; }
-  const Intrinsics& intrinsics() const { return intrinsics_; }
+  const camera::Intrinsics& intrinsics() const { return intrinsics_; }
 
  private:
   void check_sizes(size_t in, size_t out) const;
@@ -78,7 +78,7 @@ class StereoNoise {
   double normal();                                  // N(0, 1), polar method on rng_
   double measure(float true_z);                     // one pixel off an edge; 0 = invalid
 
-  Intrinsics intrinsics_;
+  camera::Intrinsics intrinsics_;
   StereoNoiseConfig config_;
   double focal_baseline_ = 0;
   double sigma_disparity_ = 0;

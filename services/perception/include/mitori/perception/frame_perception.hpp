@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "mitori/contact/polyhedron.hpp"
-#include "mitori/depth_camera/camera.hpp"
+#include "mitori/camera/pinhole.hpp"
 #include "mitori/perception/object_tracker.hpp"
 #include "mitori/perception/segmentation.hpp"
 
@@ -53,7 +53,7 @@ class FramePerception {
 
   // `depth`: row-major, k.width x k.height values in units of depth_unit_m, 0 = no return. The
   // caller has checked the size and the intrinsics.
-  FrameOutcome process(std::span<const uint16_t> depth, const depth_camera::Intrinsics& k, double depth_unit_m);
+  FrameOutcome process(std::span<const uint16_t> depth, const camera::Intrinsics& k, double depth_unit_m);
 
   // After a restart, to put back a background kept from an earlier run.
   Segmenter* segmenter() { return segmenter_.get(); }

@@ -1,4 +1,5 @@
-// The depth camera's pinhole model and frames. Pure: Eigen only.
+// A depth camera's pinhole model and frames, for the camera service that renders and the
+// perception service that back-projects. Pure: Eigen only.
 //
 // Camera (optical) frame, as in ROS and OpenCV: origin at the centre of projection, +z along
 // the optical axis (the viewing direction), +x to the right of the image, +y down the image.
@@ -17,7 +18,7 @@
 #include <cstdint>
 #include <string>
 
-namespace mitori::depth_camera {
+namespace mitori::camera {
 
 struct Intrinsics {
   uint32_t width = 0;   // pixels
@@ -55,4 +56,4 @@ struct Intrinsics {
 Eigen::Isometry3d look_at(const Eigen::Vector3d& eye_world, const Eigen::Vector3d& target_world,
                           const Eigen::Vector3d& up_world);
 
-}  // namespace mitori::depth_camera
+}  // namespace mitori::camera

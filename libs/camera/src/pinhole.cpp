@@ -1,4 +1,4 @@
-#include "mitori/depth_camera/camera.hpp"
+#include "mitori/camera/pinhole.hpp"
 
 #include <cmath>
 #include <limits>
@@ -6,7 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
-namespace mitori::depth_camera {
+namespace mitori::camera {
 
 Intrinsics Intrinsics::from_fov(uint32_t width, uint32_t height, double horizontal_fov_rad) {
   Intrinsics k;
@@ -57,4 +57,4 @@ Eigen::Isometry3d look_at(const Eigen::Vector3d& eye_world, const Eigen::Vector3
   return world_T_camera;
 }
 
-}  // namespace mitori::depth_camera
+}  // namespace mitori::camera
