@@ -1,7 +1,7 @@
 # The arm service (thesis: the PA10 component server): its pure core (the safety checks and the
 # cycle, the driver interface with the simulated driver), then its DDS node (src/).
 mitori_library(mitori_arm_core ALIAS mitori::arm_core
-  SOURCES core/arm_controller.cpp core/arm_driver.cpp
+  SOURCES core/arm_controller.cpp core/arm_session.cpp
   PUBLIC mitori::robot)
 
 add_executable(mitori-arm src/main.cpp src/arm_node.cpp)

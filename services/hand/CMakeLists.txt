@@ -1,7 +1,7 @@
 # The hand service (thesis: the finger controller): its pure core (safety checks, grasp and
 # release, the driver interface with the simulated driver), then its DDS node (src/).
 mitori_library(mitori_hand_core ALIAS mitori::hand_core
-  SOURCES core/hand_controller.cpp
+  SOURCES core/hand_controller.cpp core/hand_session.cpp
   PUBLIC mitori::robot)
 
 add_executable(mitori-hand src/main.cpp src/hand_node.cpp)

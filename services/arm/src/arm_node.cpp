@@ -13,7 +13,7 @@ ArmConfig ArmConfig::from(runtime::ConfigMap& m) {
   ArmConfig c;
   c.arm_id = static_cast<uint32_t>(m.integer("arm_id", c.arm_id, 0, 15));
   c.tool_length_m = m.number("tool_length_m", c.tool_length_m, 0.0, 0.5);
-  c.actuator = actuator::read_actuator_config(m);
+  c.actuator = actuator::read_actuator_config<ArmDriverRegistry>(m);
   const std::string posture = m.text("start_posture", "preferred", 16);
   const auto tcp = m.triple("start_tcp", {0.55, 0.0, 0.2}, -2.0, 2.0);
   if (posture == "tcp") c.start_tcp_m = Eigen::Vector3d(tcp[0], tcp[1], tcp[2]);
@@ -22,40 +22,60 @@ ArmConfig ArmConfig::from(runtime::ConfigMap& m) {
   return c;
 }
 
-ArmNode::ArmNode(ArmConfig config)
-    : config_(std::move(config)), controller_(robot::ArmModel::pa10(config_.tool_length_m), config_.actuator.timing) {
+namespace {
+
+// Where the simulated arm starts (a real driver reads where its arm is).
+robot::JointMotion start_joints(const ArmConfig& config, const robot::ArmModel& model) {
   robot::JointMotion initial;
-  initial.q_rad = controller_.model().preferred_rad;
-  if (config_.start_tcp_m) {
-    Eigen::Isometry3d base_T_tcp = Eigen::Isometry3d::Identity();
-    base_T_tcp.translation() = *config_.start_tcp_m;
-    base_T_tcp.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();  // pointing down
-    robot::IkOptions far;
-    far.max_iterations = 3000;  // from the preferred posture, not from a neighbouring setpoint
-    const robot::IkResult ik = robot::inverse(controller_.model(), base_T_tcp, initial.q_rad, far);
-    if (!ik.converged) {
-      char buf[160];
-      std::snprintf(buf, sizeof buf, "start_tcp (%.3f, %.3f, %.3f) m, pointing down, is out of the arm's reach",
-                    config_.start_tcp_m->x(), config_.start_tcp_m->y(), config_.start_tcp_m->z());
-      throw runtime::ConfigError(buf);
-    }
-    initial.q_rad = ik.q_rad;
+  initial.q_rad = model.preferred_rad;
+  if (!config.start_tcp_m) return initial;
+  Eigen::Isometry3d base_T_tcp = Eigen::Isometry3d::Identity();
+  base_T_tcp.translation() = *config.start_tcp_m;
+  base_T_tcp.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();  // pointing down
+  robot::IkOptions far;
+  far.max_iterations = 3000;  // from the preferred posture, not from a neighbouring setpoint
+  const robot::IkResult ik = robot::inverse(model, base_T_tcp, initial.q_rad, far);
+  if (!ik.converged) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "start_tcp (%.3f, %.3f, %.3f) m, pointing down, is out of the arm's reach",
+                  config.start_tcp_m->x(), config.start_tcp_m->y(), config.start_tcp_m->z());
+    throw runtime::ConfigError(buf);
   }
-  driver_ = make_arm_driver(config_.actuator.driver, initial);
+  initial.q_rad = ik.q_rad;
+  return initial;
+}
+
+ArmController make_controller(const ArmConfig& config) {
+  return ArmController(robot::ArmModel::pa10(config.tool_length_m), config.actuator.timing);
+}
+
+}  // namespace
+
+ArmNode::ArmNode(ArmConfig config)
+    : config_(std::move(config)),
+      session_(make_controller(config_),
+               make_arm_driver(config_.actuator.driver, {start_joints(config_, robot::ArmModel::pa10(config_.tool_length_m))})) {
   state_.arm_id = config_.arm_id;
 }
 
 void ArmNode::configure(runtime::Context& ctx) {
   log_ = &ctx.log;
+  session_.configure();
   setpoints_.emplace(ctx.participant, "arm_setpoint");
   states_.emplace(ctx.participant, "arm_state");
   ctx.log.info("{} arm, {} driver, {:.1f} ms cycle, holds after {} cycles without a valid setpoint, rejects "
                "setpoints older than {} cycles",
-               controller_.model().name, driver_->describe(), static_cast<double>(config_.actuator.timing.period_ns) * 1e-6,
-               config_.actuator.timing.hold_after_cycles, config_.actuator.timing.max_age_cycles);
+               session_.controller().model().name, session_.driver().describe(),
+               static_cast<double>(config_.actuator.timing.period_ns) * 1e-6, config_.actuator.timing.hold_after_cycles,
+               config_.actuator.timing.max_age_cycles);
 }
 
-void ArmNode::activate() { controller_.start(driver_->read()); }
+void ArmNode::activate() {
+  if (const DriverStatus st = session_.activate(dds_time()); !st) log_->error("arm driver fault, holding: {}", st.reason());
+}
+
+// The brakes go on before the runner stops the dispatcher and the readers go away.
+void ArmNode::deactivate() { session_.deactivate(); }
 
 std::chrono::nanoseconds ArmNode::tick_period() const { return std::chrono::nanoseconds(config_.actuator.timing.period_ns); }
 
@@ -65,31 +85,29 @@ void ArmNode::tick(std::chrono::steady_clock::time_point) {
   Setpoint setpoint;
   if (got) setpoint = bridge::from_idl(received_);
   const int64_t now_ns = dds_time();
-  const CycleResult r = controller_.cycle(got ? &setpoint : nullptr, now_ns, why_);
-  if (r.rejection != robot::Rejection::kNone)
-    rejections_.report(*log_, "setpoint", std::string(robot::to_string(r.rejection)) + ": " + why_,
+  const robot::DriverState before = session_.driver_state();
+  const ArmStep& step = session_.step(got ? &setpoint : nullptr, now_ns);
+  if (step.cycle.rejection != robot::Rejection::kNone)
+    rejections_.report(*log_, "setpoint", std::string(robot::to_string(step.cycle.rejection)) + ": " + session_.why(),
                        runtime::RejectionLog::Clock::now());
-  driver_->write(r.command);
-  const robot::JointMotion measured = driver_->read();
+  if (step.status.driver == robot::DriverState::kFault && before != robot::DriverState::kFault)
+    log_->error("arm driver fault, holding: {}", step.status.fault);
   ++cycles_;
-  if (r.flags & kFlagHolding) ++held_cycles_;
+  if (step.cycle.flags & kFlagHolding) ++held_cycles_;
 
   state_.stamp.stamp_ns = now_ns;
   ++state_.stamp.seq;
-  state_.mode = bridge::to_idl(r.mode);
-  for (int i = 0; i < robot::kJoints; ++i) {
-    state_.joint_position_rad[i] = measured.q_rad[i];
-    state_.joint_velocity_rad_s[i] = measured.v_rad_s[i];
-  }
-  state_.base_T_tcp = bridge::to_idl(robot::forward(controller_.model(), measured.q_rad));
-  actuator::report_safety(state_, r.flags, controller_.following_seq(), controller_.guard());
+  bridge::to_idl(step, state_);
   if (auto st = states_->write(state_); !st && write_failures_++ == 0)
     log_->warn("arm state write failed: {}", st.message());
 }
 
 runtime::ServiceHealth ArmNode::health() const {
-  return {write_failures_ > 0, std::to_string(cycles_) + " cycles, " + std::to_string(held_cycles_) + " holding; " +
-                                   actuator::safety_summary(controller_.guard(), controller_.following_seq(), rejections_)};
+  const ArmController& c = session_.controller();
+  return actuator::health_of({session_.driver_state(), &session_.fault(),
+                              std::to_string(cycles_) + " cycles, " + std::to_string(held_cycles_) + " holding",
+                              write_failures_},
+                             actuator::safety_summary(c.guard(), c.following_seq(), rejections_));
 }
 
 }  // namespace mitori::arm

@@ -1,7 +1,8 @@
 // The arm service (thesis: the PA10 component server): a fixed-rate loop on the runner's tick
 // (2 ms as the PA10, 1 ms allowed) that takes the newest setpoint of the one commander that
-// owns the arm (arm_setpoint has exclusive ownership), runs the ArmController's safety checks
-// and step, drives the joints through the configured driver and publishes arm_state every cycle.
+// owns the arm (arm_setpoint has exclusive ownership), steps the ArmSession (the controller's
+// safety checks and step, the configured driver) and publishes arm_state every cycle. A driver
+// fault holds the arm and makes the health degraded with the fault's reason; the process runs on.
 // Real-time loop: no allocation in a cycle with a good setpoint; the state sample is kept.
 #pragma once
 
@@ -9,8 +10,7 @@
 #include <optional>
 #include <string>
 
-#include "mitori/arm/arm_controller.hpp"
-#include "mitori/arm/arm_driver.hpp"
+#include "mitori/arm/arm_session.hpp"
 #include "mitori/actuator/actuator_node.hpp"
 #include "mitori/idl/control.h"
 #include "mitori/mesh/reader.hpp"
@@ -38,19 +38,18 @@ class ArmNode final : public runtime::Service {
 
   void configure(runtime::Context& ctx) override;
   void activate() override;
+  void deactivate() override;
   void tick(std::chrono::steady_clock::time_point now) override;
   std::chrono::nanoseconds tick_period() const override;
   runtime::ServiceHealth health() const override;
 
  private:
   ArmConfig config_;
-  ArmController controller_;
-  std::unique_ptr<ArmDriver> driver_;
+  ArmSession session_;
   std::optional<mesh::Reader<mitori_control_ArmSetpoint>> setpoints_;
   std::optional<mesh::Writer<mitori_control_ArmState>> states_;
   mitori_control_ArmSetpoint received_{};
   mitori_control_ArmState state_{};
-  std::string why_;
   runtime::RejectionLog rejections_;
   spdlog::logger* log_ = nullptr;
   uint64_t cycles_ = 0;

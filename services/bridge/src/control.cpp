@@ -11,6 +11,16 @@ namespace {
 using bridge::from_idl;
 using bridge::to_idl;
 
+// The safety fields every actuator state carries; their last_rejection enum has libs/robot's
+// Rejection order.
+template <class Step, class State>
+void safety_to_idl(const Step& step, State& out) {
+  out.limit_flags = step.cycle.flags;
+  out.last_setpoint_seq = step.status.following_seq;
+  out.setpoints_rejected = step.status.setpoints_rejected;
+  out.last_rejection = static_cast<decltype(out.last_rejection)>(step.status.last_rejection);
+}
+
 constexpr std::pair<arm::Mode, mitori_control_ArmMode> kArmModes[] = {
     {arm::Mode::kHold, mitori_control_ARM_HOLD},
     {arm::Mode::kJointPosition, mitori_control_ARM_JOINT_POSITION},
@@ -79,6 +89,27 @@ hand::Setpoint from_idl(const mitori_control_HandSetpoint& s) {
     for (size_t j = 0; j < robot::kFingerJoints; ++j) out.q_rad[i][j] = s.fingers[i].joint_position_rad[j];
   out.grasp_force_n = s.grasp_force_n;
   return out;
+}
+
+void to_idl(const arm::ArmStep& step, mitori_control_ArmState& out) {
+  out.mode = to_idl(step.cycle.mode);
+  for (int i = 0; i < robot::kJoints; ++i) {
+    out.joint_position_rad[i] = step.measured.q_rad[i];
+    out.joint_velocity_rad_s[i] = step.measured.v_rad_s[i];
+  }
+  out.base_T_tcp = to_idl(step.base_T_tcp);
+  safety_to_idl(step, out);
+}
+
+void to_idl(const hand::HandStep& step, size_t fingers, mitori_control_HandState& out) {
+  out.mode = to_idl(step.cycle.mode);
+  for (size_t i = 0; i < fingers && i < hand::kMaxFingers; ++i) {
+    auto& f = out.fingers[i];
+    for (size_t j = 0; j < robot::kFingerJoints; ++j) f.joint_position_rad[j] = step.reading.q_rad[i][j];
+    f.fingertip_wrench = to_idl(step.reading.fingertip_wrench[i]);
+    f.in_contact = step.reading.in_contact[i];
+  }
+  safety_to_idl(step, out);
 }
 
 }  // namespace mitori::bridge

@@ -1,15 +1,17 @@
 // The hand service (thesis: the VxWorks finger controller): the arm service's loop for a
 // multi-finger hand with a 6-axis force/torque sensor on each fingertip. It takes the newest
 // setpoint of the commander that owns the hand (hand_setpoint, exclusive ownership), runs the
-// HandController, drives the fingers and publishes hand_state (joints, fingertip wrenches,
-// contact) every cycle. With the simulated driver it reads the world's hand_contact.
+// HandSession (the HandController and the configured driver) and publishes hand_state (joints,
+// fingertip wrenches, contact) every cycle. Only with the simulated driver does it read the
+// world's hand_contact, which is that driver's fingertip input. A driver fault holds the
+// fingers and makes the health degraded with the fault's reason.
 #pragma once
 
 #include <memory>
 #include <optional>
 #include <string>
 
-#include "mitori/hand/hand_driver.hpp"
+#include "mitori/hand/hand_session.hpp"
 #include "mitori/actuator/actuator_node.hpp"
 #include "mitori/idl/control.h"
 #include "mitori/idl/sim.h"
@@ -34,26 +36,27 @@ class HandNode final : public runtime::Service {
 
   void configure(runtime::Context& ctx) override;
   void activate() override;
+  void deactivate() override;
   void tick(std::chrono::steady_clock::time_point now) override;
   std::chrono::nanoseconds tick_period() const override;
   runtime::ServiceHealth health() const override;
 
  private:
-  void take_touch();
+  void feed_simulated_driver();
 
   HandConfig config_;
-  HandController controller_;
-  std::unique_ptr<SimulatedHandDriver> driver_;
+  HandSession session_;
+  SimulatedHandDriver* simulated_ = nullptr;  // the session's driver when config chose it
   std::optional<mesh::Reader<mitori_control_HandSetpoint>> setpoints_;
   std::optional<mesh::Reader<mitori_sim_HandContact>> touch_;
   std::optional<mesh::Writer<mitori_control_HandState>> states_;
   mitori_control_HandSetpoint received_{};
   mitori_sim_HandContact touch_sample_{};
   mitori_control_HandState state_{};
-  std::string why_;
   runtime::RejectionLog rejections_;
   spdlog::logger* log_ = nullptr;
   uint64_t cycles_ = 0;
+  uint64_t held_cycles_ = 0;
   uint64_t write_failures_ = 0;
 };
 
