@@ -6,9 +6,9 @@
 //   executor  woken by a waitset on hand_state: one executor cycle on the newest sample (the
 //             fingertips summed into a task-frame wrench, one SkillRunner cycle, as the
 //             executor service does), then an ArmSetpoint on arm_setpoint;
-//   arm       woken by a waitset on arm_setpoint: one ArmController cycle (safety checks, IK,
-//             limited step) applied to the simulated driver, then arm_state as the arm service
-//             publishes it. It measures latency = applied - the hand sample's stamp and counts
+//   arm       woken by a waitset on arm_setpoint: one step of the arm service's own ArmSession
+//             (safety checks, IK, limited step, the simulated driver written and read), then
+//             arm_state as the arm service publishes it. It measures latency = applied - the hand sample's stamp and counts
 //             the hand cycles that were not applied within one period;
 //   cdr-size  prints the serialized size of a HandState, for ddsperf's `size`.
 //
@@ -34,8 +34,7 @@
 #include <thread>
 #include <vector>
 
-#include "mitori/arm/arm_controller.hpp"
-#include "mitori/arm/arm_driver.hpp"
+#include "mitori/arm/arm_session.hpp"
 #include "mitori/executor/skill_runner.hpp"
 #include "mitori/idl/control.h"
 #include "mitori/bridge/control.hpp"
@@ -392,57 +391,19 @@ int run_executor(const mesh::Participant& pp, const Options& o) {
 
 // ---- arm --------------------------------------------------------------------------------------
 
-// One cycle of the arm service (ArmNode::tick) on one setpoint: the controller's checks and
-// step, the simulated servo, and the arm_state sample it publishes afterwards.
-class ArmCycle {
- public:
-  explicit ArmCycle(int64_t period_ns)
-      : controller_(robot::ArmModel::pa10(kToolLengthM), robot::SetpointTiming{period_ns, 3, 2}),
-        driver_(start_posture(controller_.model())) {
-    controller_.start(driver_.read());
-  }
-
-  // True when the setpoint was accepted and the step sent to the servo.
-  bool apply(const ArmSetpoint& s) {
-    const arm::Setpoint setpoint = mitori::bridge::from_idl(s);
-    const arm::CycleResult r = controller_.cycle(&setpoint, dds_time(), why_);
-    driver_.write(r.command);
-    flags_ = r.flags;
-    return r.accepted;
-  }
-
-  const ArmState& state() {
-    const robot::JointMotion measured = driver_.read();
-    state_.stamp.stamp_ns = dds_time();
-    ++state_.stamp.seq;
-    state_.mode = mitori_control_ARM_CARTESIAN_POSE;
-    for (int i = 0; i < robot::kJoints; ++i) {
-      state_.joint_position_rad[i] = measured.q_rad[i];
-      state_.joint_velocity_rad_s[i] = measured.v_rad_s[i];
-    }
-    state_.base_T_tcp = mitori::bridge::to_idl(robot::forward(controller_.model(), measured.q_rad));
-    state_.limit_flags = flags_;
-    state_.last_setpoint_seq = controller_.following_seq();
-    state_.setpoints_rejected = controller_.guard().rejected();
-    return state_;
-  }
-
-  const robot::SetpointGuard& guard() const { return controller_.guard(); }
-  const std::string& why() const { return why_; }
-
- private:
-  static robot::JointMotion start_posture(const robot::ArmModel& model) {
-    robot::JointMotion m;
-    m.q_rad = model.preferred_rad;
-    return m;
-  }
-
-  arm::ArmController controller_;
-  arm::SimulatedArmDriver driver_;
-  ArmState state_{};
-  uint32_t flags_ = 0;
-  std::string why_;
-};
+// The arm service's own session (what ArmNode::tick steps) over the simulated driver, and the
+// arm_state sample it publishes from each step.
+std::unique_ptr<arm::ArmSession> arm_session(int64_t period_ns) {
+  const robot::ArmModel model = robot::ArmModel::pa10(kToolLengthM);
+  arm::ArmDriverSetup setup;
+  setup.initial.q_rad = model.preferred_rad;
+  auto session = std::make_unique<arm::ArmSession>(arm::ArmController(model, robot::SetpointTiming{period_ns, 3, 2}),
+                                                   arm::make_arm_driver(arm::SimulatedArmDriver::kName, setup));
+  session->configure();
+  if (const robot::DriverStatus st = session->activate(dds_time()); !st)
+    throw std::runtime_error("arm session: " + st.reason());
+  return session;
+}
 
 // What became of every measured hand cycle, by seq: applied within one period, applied late,
 // rejected by the arm's checks, or never seen (lost, skipped by the hand, or superseded).
@@ -491,7 +452,8 @@ int run_arm(const mesh::Participant& pp, const Options& o) {
   const Schedule sch = schedule_of(o);
   mesh::Reader<ArmSetpoint> setpoints(pp, "arm_setpoint");
   mesh::Writer<ArmState> states(pp, "arm_state");
-  ArmCycle cycle(sch.period_ns);
+  const std::unique_ptr<arm::ArmSession> session = arm_session(sch.period_ns);
+  ArmState state{};
   CycleLedger ledger(sch);
   std::vector<double> latency_us = reserved(sch), hop_us = reserved(sch), work_us = reserved(sch);
   ArmSetpoint sp{};
@@ -507,7 +469,9 @@ int run_arm(const mesh::Participant& pp, const Options& o) {
       sent_ns = batch[*i].info.source_timestamp;  // when the executor wrote it
     }
     const int64_t taken_ns = dds_time();
-    const bool accepted = cycle.apply(sp);
+    const arm::Setpoint setpoint = mitori::bridge::from_idl(sp);
+    const arm::ArmStep& step = session->step(&setpoint, taken_ns);
+    const bool accepted = step.cycle.accepted;
     const int64_t applied_ns = dds_time();
     ++cycles;
     const uint64_t seq = sp.stamp.seq;
@@ -520,7 +484,10 @@ int run_arm(const mesh::Participant& pp, const Options& o) {
                          : latency_ns > sch.period_ns ? CycleLedger::kLate
                                                       : CycleLedger::kOnTime);
     }
-    if (!states.write(cycle.state())) ++state_write_failures;
+    state.stamp.stamp_ns = dds_time();
+    ++state.stamp.seq;
+    mitori::bridge::to_idl(step, state);
+    if (!states.write(state)) ++state_write_failures;
     end.saw(seq, sch.last_seq());
   }
   const Spread lat = spread_of(latency_us), hop = spread_of(hop_us), work = spread_of(work_us);
@@ -535,8 +502,9 @@ int run_arm(const mesh::Participant& pp, const Options& o) {
               static_cast<unsigned long long>(m.late), static_cast<unsigned long long>(m.rejected),
               static_cast<unsigned long long>(m.longest_miss_run), static_cast<unsigned long long>(m.runs_of_3), hop.p50,
               hop.p99, hop.max, work.p50, work.p99, work.max, static_cast<unsigned long long>(state_write_failures));
-  if (cycle.guard().rejected() > 0)
-    std::printf("control-arm rejections: %s; last: %s\n", cycle.guard().summary().c_str(), cycle.why().c_str());
+  const robot::SetpointGuard& guard = session->controller().guard();
+  if (guard.rejected() > 0)
+    std::printf("control-arm rejections: %s; last: %s\n", guard.summary().c_str(), session->why().c_str());
   return cycles > 0 ? 0 : 1;
 }
 
