@@ -22,3 +22,18 @@ function(mitori_library target)
   target_link_libraries(${target} PUBLIC ${ARG_PUBLIC} PRIVATE ${ARG_PRIVATE})
   mitori_target_defaults(${target})
 endfunction()
+
+# A driver of the arm or the hand as its own target, outside the cores:
+#   mitori_driver(<target> FOR arm|hand SOURCES ... [PRIVATE <libs>])
+# An OBJECT library, so the object holding its registration (a static ArmDriverRegistry::add
+# or HandDriverRegistry::add) is linked into the service although nothing calls it by name.
+function(mitori_driver target)
+  cmake_parse_arguments(ARG "" "FOR" "SOURCES;PRIVATE" ${ARGN})
+  if(NOT ARG_FOR MATCHES "^(arm|hand)$")
+    message(FATAL_ERROR "mitori_driver(${target}): FOR arm or FOR hand")
+  endif()
+  add_library(${target} OBJECT ${ARG_SOURCES})
+  target_link_libraries(${target} PRIVATE mitori::${ARG_FOR}_core ${ARG_PRIVATE})
+  mitori_target_defaults(${target})
+  target_link_libraries(mitori-${ARG_FOR} PRIVATE ${target})
+endfunction()

@@ -11,3 +11,10 @@ add_subdirectory(hand)
 add_subdirectory(planner)
 add_subdirectory(executor)
 add_subdirectory(bridge)
+
+# Drivers a lab keeps in its own folders (services/arm/README.md): each calls mitori_driver().
+set(MITORI_DRIVER_DIRS "" CACHE STRING "Folders with arm or hand drivers to build into mitori-arm / mitori-hand")
+foreach(dir IN LISTS MITORI_DRIVER_DIRS)
+  get_filename_component(name "${dir}" NAME)
+  add_subdirectory("${dir}" "${PROJECT_BINARY_DIR}/drivers/${name}")
+endforeach()
