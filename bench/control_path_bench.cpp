@@ -35,7 +35,8 @@
 #include <vector>
 
 #include "mitori/arm/arm_session.hpp"
-#include "mitori/executor/skill_runner.hpp"
+#include "mitori/executor/session.hpp"
+#include "mitori/robot/grasp.hpp"
 #include "mitori/idl/control.h"
 #include "mitori/bridge/control.hpp"
 #include "mitori/bridge/geometry.hpp"
@@ -225,8 +226,9 @@ int run_hand(const mesh::Participant& pp, const Options& o) {
 // ---- executor ---------------------------------------------------------------------------------
 
 // A sub-skill that lasts the whole run: every axis force-controlled to a zero wrench (the hand
-// gives way to whatever the fingertips feel), every end condition off. The runner does the
-// same arithmetic per cycle as for a real press or slide.
+// gives way to whatever the fingertips feel), no end condition. The runner does the same
+// arithmetic per cycle as for a real press or slide. It starts free: the first reading is the
+// grasped object's weight, the tare.
 mitori::skill::SkillCommand compliant_hold() {
   mitori::skill::SkillCommand c;
   c.kind = mitori::contact::SubSkill::kMakeContactTranslation;
@@ -235,76 +237,71 @@ mitori::skill::SkillCommand compliant_hold() {
   c.axes.force_controlled.translation.fill(true);
   c.speed_m_s = 0.01;
   c.timeout_s = 1e9;
+  c.starts_free = true;
   return c;
 }
 
-// One cycle of the executor service's loop (ExecutorNode::measure and tick) on a hand sample.
+// The executor service's own session (what ExecutorNode::tick steps) on each hand sample, and
+// the ArmSetpoint it sends, stamped with the hand cycle it answers (the arm's side counts
+// cycles by it).
 class ExecutorCycle {
  public:
-  explicit ExecutorCycle(double period_s)
-      : hand_(robot::HandModel::right()), q_(hand_.fingers.size()), w_(hand_.fingers.size()) {
-    options_.period_s = period_s;
-    tcp_T_object_ = Eigen::Translation3d(0, 0, kGraspDepthM) * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX());
-    // Until the first arm_state: where the arm starts (its preferred posture).
-    const robot::ArmModel model = robot::ArmModel::pa10(kToolLengthM);
-    task_T_tcp_ = Eigen::Translation3d(kWorldPArmBaseM) * robot::forward(model, model.preferred_rad);
+  explicit ExecutorCycle(double period_s) : session_(config(period_s)) {
+    const size_t n = session_config_.hand.fingers.size();
+    q_.resize(n);  // sized once: the loop only assigns
+    w_.resize(n);
     setpoint_.arm_id = 0;
     setpoint_.mode = mitori_control_ARM_CARTESIAN_POSE;
+    session_.accept(1, compliant_hold(), executor::Clock::now());
   }
 
-  // The tool pose the arm reports (the executor's task frame is the world's here).
   void see_arm(const ArmState& s) {
-    task_T_tcp_ = Eigen::Translation3d(kWorldPArmBaseM) * mitori::bridge::from_idl(s.base_T_tcp);
+    base_T_tcp_ = mitori::bridge::from_idl(s.base_T_tcp);
+    have_new_arm_ = true;
   }
 
-  const ArmSetpoint& step(const HandState& hand, int64_t period_ns) {
-    const executor::Measurement m = measure(hand);
-    if (!runner_) {
-      runner_.emplace(compliant_hold(), options_, tcp_T_object_);
-      runner_->start(m);
+  // Null until the session has the arm's first state.
+  const ArmSetpoint* step(const HandState& hand, int64_t period_ns) {
+    for (size_t i = 0; i < q_.size(); ++i) {
+      const auto& f = hand.fingers[i];
+      for (size_t j = 0; j < robot::kFingerJoints; ++j) q_[i][j] = f.joint_position_rad[j];
+      w_[i] = mitori::bridge::from_idl(f.fingertip_wrench);
     }
-    const executor::CycleOutput out = runner_->cycle(m);
-    // It should never end; if it does, the next cycle starts a new one (counted).
-    if (out.outcome != executor::Outcome::kRunning) {
-      runner_.reset();
-      ++restarts_;
+    const executor::HandReading reading{q_, w_};
+    executor::SessionInputs in;
+    in.hand = &reading;
+    if (have_new_arm_) in.arm_base_T_tcp = &base_T_tcp_;
+    have_new_arm_ = false;
+    const executor::SessionOutputs& out = session_.step(in, executor::Clock::now());
+    // It should never end; if it does, a new one starts (counted).
+    if (!session_.running() && session_.has_arm()) {
+      session_.accept(++restarts_ + 1, compliant_hold(), executor::Clock::now());
     }
-    setpoint_.base_T_tcp = mitori::bridge::to_idl(Eigen::Translation3d(-kWorldPArmBaseM) * out.task_T_tcp_setpoint);
+    if (!out.base_T_tcp_setpoint) return nullptr;
+    setpoint_.base_T_tcp = mitori::bridge::to_idl(*out.base_T_tcp_setpoint);
     setpoint_.stamp = hand.stamp;
     setpoint_.valid_until_ns = hand.stamp.stamp_ns + 2 * period_ns;
-    return setpoint_;
+    return &setpoint_;
   }
 
   uint64_t restarts() const { return restarts_; }
 
  private:
-  executor::Measurement measure(const HandState& hand) {
-    for (size_t i = 0; i < hand_.fingers.size(); ++i) {
-      const auto& f = hand.fingers[i];
-      for (size_t j = 0; j < robot::kFingerJoints; ++j) q_[i][j] = f.joint_position_rad[j];
-      w_[i] = mitori::bridge::from_idl(f.fingertip_wrench);
-    }
-    const spatial::Wrench on_fingers = robot::sum_fingertips(hand_, q_, w_);
-    if (!tared_) {  // the first reading, free: the grasped object's weight
-      tare_ = on_fingers;
-      tared_ = true;
-    }
-    const spatial::Wrench contact = on_fingers - tare_;
-    executor::Measurement m;
-    m.task_T_tcp = task_T_tcp_;
-    m.contact_wrench = contact.rotated(m.task_T_tcp.linear());
-    return m;
+  executor::SessionConfig config(double period_s) {
+    session_config_.world_p_arm_base_m = kWorldPArmBaseM;
+    session_config_.tcp_T_object = mitori::robot::nominal_tcp_T_object(kGraspDepthM);
+    session_config_.runner.period_s = period_s;
+    // The arm answers every hand cycle: silence this long is the arm gone, as in the service.
+    session_config_.arm_lost_after_ms = 60.0;
+    return session_config_;
   }
 
-  robot::HandModel hand_;
-  std::vector<robot::FingerJoints> q_;  // sized once: the loop only assigns
+  executor::SessionConfig session_config_;
+  executor::Session session_;
+  std::vector<robot::FingerJoints> q_;
   std::vector<spatial::Wrench> w_;
-  executor::RunnerOptions options_;
-  Eigen::Isometry3d tcp_T_object_;
-  Eigen::Isometry3d task_T_tcp_;
-  std::optional<executor::SkillRunner> runner_;
-  spatial::Wrench tare_ = spatial::Wrench::zero();
-  bool tared_ = false;
+  Eigen::Isometry3d base_T_tcp_ = Eigen::Isometry3d::Identity();
+  bool have_new_arm_ = false;
   uint64_t restarts_ = 0;
   ArmSetpoint setpoint_{};
 };
@@ -370,8 +367,8 @@ int run_executor(const mesh::Participant& pp, const Options& o) {
     const int64_t taken_ns = dds_time();
     mesh::SampleInfo info{};
     if (arm_states.take_latest_into(arm_state, info)) cycle.see_arm(arm_state);
-    const ArmSetpoint& sp = cycle.step(hand, sch.period_ns);
-    if (!setpoints.write(sp)) ++write_failures;
+    const ArmSetpoint* sp = cycle.step(hand, sch.period_ns);
+    if (sp && !setpoints.write(*sp)) ++write_failures;
     const int64_t written_ns = dds_time();
     ++cycles;
     if (sch.measured(hand.stamp.seq)) {

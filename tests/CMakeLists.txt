@@ -165,7 +165,7 @@ mitori_add_test(robot_unit_test LABEL unit
   SOURCES unit/robot_test.cpp unit/arm_controller_test.cpp unit/hand_test.cpp unit/driver_session_test.cpp
   LIBS mitori::robot mitori::arm_core mitori::hand_core)
 mitori_add_test(planner_unit_test LABEL unit
-  SOURCES unit/planner_test.cpp unit/skill_runner_test.cpp unit/bridge_test.cpp unit/skill_conditions_test.cpp unit/executor_session_test.cpp
+  SOURCES unit/planner_test.cpp unit/skill_runner_test.cpp unit/bridge_test.cpp unit/skill_conditions_test.cpp unit/executor_session_test.cpp unit/planner_session_test.cpp
   LIBS mitori::planner_core mitori::executor_core mitori::bridge mitori::skill)
 target_compile_definitions(planner_unit_test PRIVATE MITORI_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 mitori_add_test(world_unit_test LABEL unit

@@ -1,6 +1,6 @@
 # The planner (thesis chapter 5): its pure core turns a task model into sub-skill commands.
 mitori_library(mitori_planner_core ALIAS mitori::planner_core
-  SOURCES core/plan.cpp core/task_input.cpp
+  SOURCES core/plan.cpp core/task_input.cpp core/session.cpp
   PUBLIC mitori::contact mitori::skill)
 
 # The service: task_model in, skill_plan (latched) and one skill_command at a time out.

@@ -28,17 +28,18 @@ void Session::report(uint64_t id, skill::State state, std::string reason, double
   out_.statuses.push_back({id, state, progress, measured, std::move(reason)});
 }
 
-std::optional<Measurement> Session::measure() {
-  if (!have_arm_) return std::nullopt;
-  Measurement m;
+void Session::measure() {
+  if (!have_arm_) return;
+  Measurement& m = measurement_.emplace();
   const Eigen::Isometry3d world_T_tcp = Eigen::Translation3d(config_.world_p_arm_base_m) * base_T_tcp_;
   m.task_T_tcp = config_.world_T_task.inverse() * world_T_tcp;
   if (have_hand_) m.contact_wrench = (on_fingers_ - tare_).rotated(m.task_T_tcp.linear());
-  return m;
 }
 
 void Session::finish(bool ok, std::string reason) {
   last_outcome_ = reason;
+  last_elapsed_s_ = running_->elapsed_s();
+  last_peak_force_n_ = running_->peak_force_n();
   out_.notes.push_back({!ok, "sub-skill " + std::to_string(running_id_) + (ok ? " succeeded: " : " failed: ") + reason});
   ++(ok ? succeeded_ : failed_);
 }
@@ -59,7 +60,8 @@ const SessionOutputs& Session::step(const SessionInputs& in, Clock::time_point n
     on_fingers_ = robot::sum_fingertips(config_.hand, finger_q_, finger_w_);
     have_hand_ = true;
   }
-  auto m = measure();
+  measure();
+  auto& m = measurement_;
   if (!running_) {
     if (queue_.empty()) return out_;
     // Services started together discover each other in some hundred milliseconds.

@@ -1,9 +1,10 @@
 // The planner service (thesis chapter 5): takes the task model (task_model, latched), turns it
-// into sub-skill commands with the planner's core, publishes the whole plan on skill_plan
-// (latched) and sends the commands one at a time on skill_command, each only when the executor
-// has reported the one before it succeeded (skill_status). The first command brings the
-// grasped object from wherever the robot holds it to the plan's start, just short of the first
-// contact. A failed sub-skill ends the plan: the robot does not go on from a state it is not in.
+// into sub-skill commands with the planner's session (core/session.cpp: the logic), publishes
+// the whole plan on skill_plan (latched) and sends the commands one at a time on skill_command,
+// each only when the executor has reported the one before it succeeded (skill_status). The
+// first command brings the grasped object from wherever the robot holds it to the plan's start,
+// just short of the first contact. A failed sub-skill ends the plan: the robot does not go on
+// from a state it is not in.
 #pragma once
 
 #include <chrono>
@@ -16,20 +17,14 @@
 #include "mitori/idl/task.h"
 #include "mitori/mesh/reader.hpp"
 #include "mitori/mesh/writer.hpp"
-#include "mitori/planner/plan.hpp"
+#include "mitori/planner/session.hpp"
 #include "mitori/runtime/config.hpp"
 #include "mitori/runtime/service.hpp"
 
 namespace mitori::planner {
 
 struct PlannerConfig {
-  std::string task_id;                 // the task model to plan; empty: the first one that comes
-  PlannerOptions options;
-  double approach_m = 0.015;           // the start: this far short of the first contact
-  double approach_speed_m_s = 0.03;    // the free move to the start
-  double approach_timeout_s = 30.0;
-  // Past a command's own timeout by this much without a final status, the executor is gone.
-  double status_grace_s = 5.0;
+  SessionConfig session;
 
   static PlannerConfig from(runtime::ConfigMap& map);
 };
@@ -44,29 +39,20 @@ class PlannerNode final : public runtime::Service {
   runtime::ServiceHealth health() const override;
 
  private:
-  enum class Stage { kWaitingForModel, kWaitingForExecutor, kRunning, kSucceeded, kFailed };
+  // Acts on what a step of the session says: the plan, a command, the notes.
+  void act(const SessionOutputs& out, const std::string& frame_id);
 
-  void on_model(const mitori_task_TaskModel& model);
-  void on_status(const mitori_skill_SubSkillStatus& status);
-  void send(size_t step);
-  void finish(Stage stage, const std::string& outcome);
-
-  PlannerConfig config_;
+  Session session_;
   std::optional<mesh::Reader<mitori_task_TaskModel>> models_;
   std::optional<mesh::Reader<mitori_skill_SubSkillStatus>> statuses_;
   std::optional<mesh::Writer<mitori_skill_SkillPlan>> plan_writer_;
   std::optional<mesh::Writer<mitori_skill_SubSkillCommand>> commands_;
   spdlog::logger* log_ = nullptr;
 
-  mutable std::mutex mutex_;  // the dispatcher's handlers and the tick
-  Stage stage_ = Stage::kWaitingForModel;
-  std::string task_id_;
-  std::vector<skill::SkillCommand> steps_;
+  mutable std::mutex mutex_;  // the dispatcher's handlers and the tick share the session
   std::vector<mitori_skill_SubSkillCommand> sent_;  // the steps as sent (skill_plan borrows them)
-  size_t current_ = 0;
-  std::chrono::steady_clock::time_point sent_at_{}, started_at_{};
-  bool waiting_logged_ = false;
-  std::string outcome_ = "waiting for a task model";
+  std::string frame_id_;                            // the environment object's, the commands' frame
+  bool executor_ready_ = false;
 };
 
 }  // namespace mitori::planner

@@ -9,52 +9,51 @@
 
 namespace mitori::execution {
 
+namespace {
+
+// The arm service's session on its simulated driver, the joints put where the tool centre point
+// holds the peg at its start.
+arm::ArmSession arm_session(const CellOptions& o, const Eigen::Isometry3d& base_T_tcp) {
+  const robot::ArmModel model = robot::ArmModel::pa10(o.tool_length_m);
+  robot::IkOptions far;
+  far.max_iterations = 3000;
+  const robot::IkResult ik = robot::inverse(model, base_T_tcp, model.preferred_rad, far);
+  if (!ik.converged) throw std::invalid_argument("the start pose is out of the arm's reach");
+  arm::ArmDriverSetup setup;
+  setup.initial.q_rad = ik.q_rad;
+  const robot::SetpointTiming timing{static_cast<int64_t>(std::llround(o.period_s * 1e9)), 3, 2};
+  return arm::ArmSession(arm::ArmController(model, timing), arm::make_arm_driver(arm::SimulatedArmDriver::kName, setup));
+}
+
+}  // namespace
+
 Cell::Cell(const world::PegInHoleModels& models, const Scenario& scenario, const CellOptions& options,
            const Eigen::Isometry3d& block_T_peg_start)
     : options_(options),
       geometry_(models.geometry),
       hand_(robot::HandModel::right()),
       fingers_(hand_.fingers.size(), hand_.closed_rad),
-      arm_(robot::ArmModel::pa10(options.tool_length_m),
-           robot::SetpointTiming{static_cast<int64_t>(std::llround(options.period_s * 1e9)), 3, 2}),
       world_T_base_(Eigen::Translation3d(options.arm_base_m)),
       world_T_block_true_(Eigen::Translation3d(scenario.hole_shift_m.x(), scenario.hole_shift_m.y(), 0.0)),
-      tcp_T_peg_believed_(robot::nominal_tcp_T_object(options.grasp_depth_m)) {
+      tcp_T_peg_believed_(robot::nominal_tcp_T_object(options.grasp_depth_m)),
+      arm_(arm_session(options, world_T_base_.inverse() * block_T_peg_start * tcp_T_peg_believed_.inverse())) {
   const Eigen::Isometry3d world_T_tcp = block_T_peg_start * tcp_T_peg_believed_.inverse();
-  robot::IkOptions far;
-  far.max_iterations = 3000;
-  const robot::IkResult ik = robot::inverse(arm_.model(), world_T_base_.inverse() * world_T_tcp,
-                                            arm_.model().preferred_rad, far);
-  if (!ik.converged) throw std::invalid_argument("the start pose is out of the arm's reach");
-  q_ = ik.q_rad;
-  robot::JointMotion start;
-  start.q_rad = q_;
-  arm_.start(start);
+  arm_.configure();
+  if (const robot::DriverStatus st = arm_.activate(0); !st) throw std::runtime_error("arm: " + st.reason());
   physics_ = std::make_unique<world::ContactPhysics>(models, world_T_block_true_, options.physics);
   physics_->grasp(world_T_tcp, tcp_T_peg_believed_ * scenario.grasp_error());
   last_ = &physics_->step(world_T_tcp, options.period_s);
-  // Tared while free: the sum of the fingertips is then the peg's weight alone.
-  tare_ = on_fingers();
-  sense();
+  sense(world_T_base_.inverse() * world_T_tcp);
 }
 
-spatial::Wrench Cell::on_fingers() const {
-  // The sensors feel the peg pushing on the fingers; summed back at the grasp centre.
-  return robot::sum_fingertips(hand_, fingers_,
-                               robot::share_among_fingertips(hand_, fingers_, -last_->grasp_wrench_hand));
-}
-
-void Cell::sense() {
+void Cell::sense(const Eigen::Isometry3d& base_T_tcp) {
   const world::PhysicsStep& s = *last_;
-  const Eigen::Isometry3d world_T_tcp = world_T_base_ * robot::forward(arm_.model(), q_);
-  // Quasi-static: what the environment does to the peg is what the fingers feel, less the weight.
-  const spatial::Wrench contact_hand = on_fingers() - tare_;
-  executor::Measurement m;
-  m.task_T_tcp = world_T_tcp;  // believed block frame = world
-  m.contact_wrench = contact_hand.rotated(world_T_tcp.linear());
-  sensed_.push_back(m);
+  // The sensors feel the peg pushing on the fingers, shared among the fingertips as the world's
+  // execution mode shares them for the hand service.
+  sensed_.push_back({base_T_tcp, robot::share_among_fingertips(hand_, fingers_, -s.grasp_wrench_hand)});
   while (sensed_.size() > static_cast<size_t>(options_.sensor_delay_cycles) + 1) sensed_.pop_front();
-  reading_.measurement = sensed_.front();
+  reading_.base_T_tcp = sensed_.front().base_T_tcp;
+  reading_.fingertip_wrench = sensed_.front().fingertip_wrench;
   reading_.true_contact_force_n = s.peak_contact_force_n;
   reading_.true_block_T_peg = world_T_block_true_.inverse() * s.world_T_peg;
 }
@@ -72,11 +71,10 @@ const CellReading& Cell::cycle(const Eigen::Isometry3d* task_T_tcp) {
     const Eigen::Quaterniond o(base_T_tcp.linear());
     sp.base_q_tcp_wxyz = Eigen::Vector4d(o.w(), o.x(), o.y(), o.z());
   }
-  why_.clear();
-  const arm::CycleResult r = arm_.cycle(task_T_tcp != nullptr ? &sp : nullptr, now_ns, why_);
-  q_ = r.command.q_rad;
-  last_ = &physics_->step(world_T_base_ * robot::forward(arm_.model(), q_), options_.period_s);
-  sense();
+  const arm::ArmStep& step = arm_.step(task_T_tcp != nullptr ? &sp : nullptr, now_ns);
+  why_ = arm_.why();
+  last_ = &physics_->step(world_T_base_ * step.base_T_tcp, options_.period_s);
+  sense(step.base_T_tcp);
   return reading_;
 }
 

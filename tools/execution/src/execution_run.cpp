@@ -1,6 +1,8 @@
 #include "mitori/execution/execution_run.hpp"
 
 #include <algorithm>
+#include <chrono>
+#include <optional>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -47,31 +49,53 @@ PlannedTask planned_task(const task_recognition::TaskModel& model, double frame_
 ExecutionResult execute_plan(const world::PegInHoleModels& models, const planner::Plan& plan, const PlannedTask& task,
                              const Scenario& scenario, const ExecutionOptions& o, const TraceHook& trace) {
   Cell cell(models, scenario, o.cell, task.block_T_peg_start);
+  // The executor service's own session, as it runs over DDS: its queue, its tare when a
+  // sub-skill starts free, the tool pose and fingertips of the arm and hand services (as late as
+  // the cell delivers them); the task frame is the cell's world (the believed block).
+  executor::SessionConfig sc;
+  sc.world_p_arm_base_m = cell.arm_base_m();
+  sc.tcp_T_object = cell.tcp_T_peg_believed();
+  sc.hand = robot::HandModel::right();
+  sc.runner = o.runner;
+  sc.runner.period_s = o.cell.period_s;
+  executor::Session session(sc);
+  const auto period = std::chrono::nanoseconds(static_cast<int64_t>(std::llround(o.cell.period_s * 1e9)));
+  executor::Clock::time_point now{};
+  for (size_t i = 0; i < plan.steps.size(); ++i) session.accept(i, plan.steps[i], now);
   ExecutionResult r;
   r.success = true;
-  executor::RunnerOptions runner = o.runner;
-  runner.period_s = o.cell.period_s;
-  for (const skill::SkillCommand& command : plan.steps) {
-    executor::SkillRunner skill(command, runner, cell.tcp_T_peg_believed());
-    skill.start(cell.reading().measurement);
-    executor::CycleOutput out;
-    do {
-      out = skill.cycle(cell.reading().measurement);
-      cell.cycle(&out.task_T_tcp_setpoint);
-      if (cell.reading().true_contact_force_n > r.peak_force_n) {
-        r.peak_force_n = cell.reading().true_contact_force_n;
-        r.peak_in_skill = r.skills.size();
-        r.peak_depth_m = cell.reading().true_block_T_peg.translation().z() - cell.geometry().hole_bottom_z_m;
-      }
-      if (trace) trace(r.skills.size(), cell, out.task_T_tcp_setpoint);
-    } while (out.outcome == executor::Outcome::kRunning);
-    r.skills.push_back({skill::describe(command), out.outcome, skill.reason(), skill.elapsed_s(), skill.peak_force_n()});
-    r.sensed_peak_force_n = std::max(r.sensed_peak_force_n, skill.peak_force_n());
-    if (out.outcome == executor::Outcome::kFailed) {
-      r.success = false;
-      r.verdict = std::string(contact::to_string(command.kind)) + " failed: " + skill.reason();
-      break;
+  while (r.skills.size() < plan.steps.size()) {
+    now += period;
+    const CellReading& seen = cell.reading();
+    const executor::HandReading hand{cell.fingers(), seen.fingertip_wrench};
+    executor::SessionInputs in;
+    in.arm_base_T_tcp = &seen.base_T_tcp;
+    in.hand = &hand;
+    const executor::SessionOutputs& out = session.step(in, now);
+    std::optional<Eigen::Isometry3d> task_T_tcp;
+    if (out.base_T_tcp_setpoint) task_T_tcp = Eigen::Translation3d(cell.arm_base_m()) * *out.base_T_tcp_setpoint;
+    cell.cycle(task_T_tcp ? &*task_T_tcp : nullptr);
+    if (cell.reading().true_contact_force_n > r.peak_force_n) {
+      r.peak_force_n = cell.reading().true_contact_force_n;
+      r.peak_in_skill = r.skills.size();
+      r.peak_depth_m = cell.reading().true_block_T_peg.translation().z() - cell.geometry().hole_bottom_z_m;
     }
+    if (trace && task_T_tcp) trace(r.skills.size(), cell, session, *task_T_tcp);
+    bool failed = false;
+    for (const auto& status : out.statuses) {
+      if (!skill::is_final(status.state)) continue;
+      const skill::SkillCommand& command = plan.steps.at(status.command_id);
+      const bool ok = status.state == skill::State::kSucceeded;
+      r.skills.push_back({skill::describe(command), ok ? executor::Outcome::kSucceeded : executor::Outcome::kFailed,
+                          status.reason, session.last_elapsed_s(), session.last_peak_force_n()});
+      r.sensed_peak_force_n = std::max(r.sensed_peak_force_n, session.last_peak_force_n());
+      if (!ok) {
+        r.success = false;
+        r.verdict = std::string(contact::to_string(command.kind)) + " failed: " + status.reason;
+        failed = true;
+      }
+    }
+    if (failed) break;
   }
   judge(cell, o, r);
   return r;

@@ -115,12 +115,13 @@ int main(int argc, char** argv) {
       const auto scenario = execution::draw_scenario(first_seed + static_cast<uint64_t>(i), bounds);
       execution::TraceHook trace;
       if (static_cast<int64_t>(scenario.seed) == trace_seed)
-        trace = [n = 0](size_t skill, const execution::Cell& cell, const Eigen::Isometry3d& sp) mutable {
+        trace = [n = 0](size_t skill, const execution::Cell& cell, const executor::Session& session,
+                        const Eigen::Isometry3d& sp) mutable {
           if (n++ % 10 != 0) return;
           const auto& m = cell.reading();
           const Eigen::Vector3d p = m.true_block_T_peg.translation() * 1e3;
           const double tilt = std::acos(std::clamp(m.true_block_T_peg.linear()(2, 2), -1.0, 1.0)) * 180 / M_PI;
-          const auto& f = m.measurement.contact_wrench;
+          const spatial::Wrench f = session.measurement() ? session.measurement()->contact_wrench : spatial::Wrench{};
           std::printf("  t %6.3f skill %zu  peg (%7.2f %7.2f %7.2f) mm tilt %5.2f  F (%6.2f %6.2f %6.2f) T (%6.3f %6.3f %6.3f)  "
                       "sp (%7.2f %7.2f %7.2f)  true %5.1f N\n",
                       cell.time_s(), skill + 1, p.x(), p.y(), p.z(), tilt, f.force_n.x(), f.force_n.y(), f.force_n.z(), f.torque_nm.x(), f.torque_nm.y(), f.torque_nm.z(),

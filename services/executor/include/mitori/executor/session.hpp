@@ -81,6 +81,11 @@ class Session {
   uint64_t succeeded() const { return succeeded_; }
   uint64_t failed() const { return failed_; }
   const std::string& last_outcome() const { return last_outcome_; }
+  // Of the sub-skill that ended last: how long it ran and the largest force it measured.
+  double last_elapsed_s() const { return last_elapsed_s_; }
+  double last_peak_force_n() const { return last_peak_force_n_; }
+  // What the runner saw this cycle (none before the arm's first state).
+  const std::optional<Measurement>& measurement() const { return measurement_; }
   // "2 succeeded, 0 failed; idle; last: ..."
   std::string summary() const;
 
@@ -90,7 +95,7 @@ class Session {
     skill::SkillCommand command;
     Clock::time_point accepted;
   };
-  std::optional<Measurement> measure();
+  void measure();
   void report(uint64_t id, skill::State state, std::string reason, double progress = 0,
               const spatial::Wrench& measured = {});
   void finish(bool ok, std::string reason);
@@ -109,6 +114,8 @@ class Session {
   uint64_t running_id_ = 0;
   uint64_t succeeded_ = 0, failed_ = 0;
   std::string last_outcome_ = "no sub-skill yet";
+  double last_elapsed_s_ = 0, last_peak_force_n_ = 0;
+  std::optional<Measurement> measurement_;
 };
 
 }  // namespace mitori::executor

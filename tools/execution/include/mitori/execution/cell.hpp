@@ -1,6 +1,7 @@
 // The robot cell of the thesis's execution experiment, simulated in one process without DDS: the
-// PA10 (the arm service's ArmController: safety checks, inverse kinematics, limits) carrying the
-// right hand, whose fingertip sensors read the world's contact physics (world::ContactPhysics),
+// PA10 (the arm service's own ArmSession: safety checks, inverse kinematics, limits, its
+// simulated driver) carrying the right hand, whose fingertip sensors read the world's contact
+// physics (world::ContactPhysics) as the world's execution mode shares them among the fingertips,
 // the holed block on the table and the peg in the fingers. The executor's view is kept apart
 // from the truth: it believes the block where the task model put it and the peg where the hand
 // holds it nominally; the truth has the scenario's errors (the hole shifted, the peg off in the
@@ -15,8 +16,8 @@
 #include <random>
 #include <string>
 
-#include "mitori/arm/arm_controller.hpp"
-#include "mitori/executor/skill_runner.hpp"
+#include "mitori/arm/arm_session.hpp"
+#include "mitori/spatial/spatial.hpp"
 #include "mitori/robot/hand_model.hpp"
 #include "mitori/world/contact_physics.hpp"
 #include "mitori/world/execution_scenario.hpp"
@@ -40,9 +41,11 @@ struct CellOptions {
   int sensor_delay_cycles = 3;
 };
 
-// What the executor can know in one cycle, and the truth beside it.
+// What the arm and hand services report in one cycle, as late as the executor sees them, and
+// the truth beside it.
 struct CellReading {
-  executor::Measurement measurement;             // the executor's view, task (believed block) frame, as delayed
+  Eigen::Isometry3d base_T_tcp = Eigen::Isometry3d::Identity();  // the arm's tool pose, as delayed
+  std::vector<spatial::Wrench> fingertip_wrench;  // each in its fingertip frame, as delayed
   double true_contact_force_n = 0;               // the physics' peak over the cycle
   Eigen::Isometry3d true_block_T_peg = Eigen::Isometry3d::Identity();
 };
@@ -60,30 +63,33 @@ class Cell {
   void release();
 
   const CellReading& reading() const { return reading_; }
+  const std::vector<robot::FingerJoints>& fingers() const { return fingers_; }
+  const Eigen::Vector3d& arm_base_m() const { return options_.arm_base_m; }
   const Eigen::Isometry3d& tcp_T_peg_believed() const { return tcp_T_peg_believed_; }
   const world::PegInHoleGeometry& geometry() const { return geometry_; }
   double time_s() const { return static_cast<double>(cycles_) * options_.period_s; }
   const std::string& last_rejection() const { return why_; }
-  uint64_t rejected() const { return arm_.guard().rejected(); }
+  uint64_t rejected() const { return arm_.controller().guard().rejected(); }
 
  private:
-  void sense();
-  spatial::Wrench on_fingers() const;
+  void sense(const Eigen::Isometry3d& base_T_tcp);
 
   CellOptions options_;
   world::PegInHoleGeometry geometry_;
   robot::HandModel hand_;
   std::vector<robot::FingerJoints> fingers_;
-  arm::ArmController arm_;
   Eigen::Isometry3d world_T_base_;
   Eigen::Isometry3d world_T_block_true_;
   Eigen::Isometry3d tcp_T_peg_believed_;
+  arm::ArmSession arm_;  // the arm service's own, on its simulated driver
   std::unique_ptr<world::ContactPhysics> physics_;
   const world::PhysicsStep* last_ = nullptr;     // valid until the next step
-  robot::Joints q_ = robot::Joints::Zero();
-  spatial::Wrench tare_ = spatial::Wrench::zero();   // the fingertips' sum while free: the peg's weight
   CellReading reading_;
-  std::deque<executor::Measurement> sensed_;  // the last sensor_delay_cycles + 1 measurements, newest last
+  struct Sensed {
+    Eigen::Isometry3d base_T_tcp;
+    std::vector<spatial::Wrench> fingertip_wrench;
+  };
+  std::deque<Sensed> sensed_;  // the last sensor_delay_cycles + 1 readings, newest last
   uint64_t cycles_ = 0;
   std::string why_;
 };

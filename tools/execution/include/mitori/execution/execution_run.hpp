@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "mitori/execution/cell.hpp"
+#include "mitori/executor/session.hpp"
 #include "mitori/planner/plan.hpp"
 #include "mitori/planner/task_input.hpp"
 #include "mitori/task_recognition/task_model.hpp"
@@ -60,8 +61,10 @@ struct ExecutionResult {
   uint64_t setpoints_rejected = 0;
 };
 
-// Called every cycle with the sub-skill's index, the cell's reading and the setpoint sent.
-using TraceHook = std::function<void(size_t skill, const Cell& cell, const Eigen::Isometry3d& task_T_tcp_setpoint)>;
+// Called every cycle with the sub-skill's index, the cell, the executor's session (what it
+// measured) and the setpoint sent.
+using TraceHook = std::function<void(size_t skill, const Cell& cell, const executor::Session& session,
+                                     const Eigen::Isometry3d& task_T_tcp_setpoint)>;
 
 ExecutionResult execute_plan(const world::PegInHoleModels& models, const planner::Plan& plan,
                              const PlannedTask& task, const Scenario& scenario, const ExecutionOptions& options,
