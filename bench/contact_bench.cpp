@@ -68,8 +68,8 @@ void detection(const char* models_dir) {
   using mitori::contact::Polyhedron;
   const auto peg = Polyhedron::load(std::string(models_dir) + "/peg.off");
   const auto block = Polyhedron::load(std::string(models_dir) + "/holed_block.off");
-  std::printf("\n%-36s %9s %10s %10s %8s\n", "detection: peg and holed block", "contacts", "p50 (us)",
-              "p99 (us)", "runs");
+  std::printf("\n%-36s %9s %10s %10s %8s\n", "detection: peg and holed block", "contacts", "p50 (us)", "p99 (us)",
+              "runs");
   const std::pair<const char*, V> states[] = {{"free", V(0.032, 0, 0.12)},
                                               {"on the top face", V(0.032, 0, 0.06)},
                                               {"slid to the rim (singular)", V(0.025, 0, 0.06)},
@@ -89,8 +89,7 @@ void detection(const char* models_dir) {
       us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
     }
     std::sort(us.begin(), us.end());
-    std::printf("%-36s %9zu %10.2f %10.2f %8d\n", name, contacts, us[us.size() / 2],
-                us[us.size() * 99 / 100], kRuns);
+    std::printf("%-36s %9zu %10.2f %10.2f %8d\n", name, contacts, us[us.size() / 2], us[us.size() * 99 / 100], kRuns);
   }
 }
 

@@ -93,8 +93,7 @@ int64_t monotonic_ns() {
 void sleep_until_monotonic(int64_t deadline_ns) {
   const timespec ts{static_cast<time_t>(deadline_ns / 1'000'000'000), static_cast<long>(deadline_ns % 1'000'000'000)};
   // EINTR: a stop signal; the caller's loop sees g_stop.
-  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR && !g_stop) {
-  }
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR && !g_stop) {}
 }
 
 double us(int64_t ns) { return static_cast<double>(ns) * 1e-3; }
@@ -216,10 +215,11 @@ int run_hand(const mesh::Participant& pp, const Options& o) {
   }
   const Spread j = spread_of(lateness_us);
   // Jitter counts every wake-up, also those that came too late to run their cycle.
-  std::printf("control-hand rate_hz %.0f wakeups %llu skipped %llu write_failures %llu "
-              "jitter_p50_us %.1f jitter_p99_us %.1f jitter_p999_us %.1f jitter_max_us %.1f\n",
-              o.rate_hz, static_cast<unsigned long long>(j.n), static_cast<unsigned long long>(skipped),
-              static_cast<unsigned long long>(write_failures), j.p50, j.p99, j.p999, j.max);
+  std::printf(
+      "control-hand rate_hz %.0f wakeups %llu skipped %llu write_failures %llu "
+      "jitter_p50_us %.1f jitter_p99_us %.1f jitter_p999_us %.1f jitter_max_us %.1f\n",
+      o.rate_hz, static_cast<unsigned long long>(j.n), static_cast<unsigned long long>(skipped),
+      static_cast<unsigned long long>(write_failures), j.p50, j.p99, j.p999, j.max);
   return g_stop ? 1 : 0;
 }
 
@@ -378,11 +378,11 @@ int run_executor(const mesh::Participant& pp, const Options& o) {
     end.saw(hand.stamp.seq, sch.last_seq());
   }
   const Spread hop = spread_of(hop_us), work = spread_of(work_us);
-  std::printf("control-executor rate_hz %.0f cycles %llu measured %zu write_failures %llu restarts %llu "
-              "hop_p50_us %.1f hop_p99_us %.1f hop_max_us %.1f work_p50_us %.1f work_p99_us %.1f work_max_us %.1f\n",
-              o.rate_hz, static_cast<unsigned long long>(cycles), hop.n, static_cast<unsigned long long>(write_failures),
-              static_cast<unsigned long long>(cycle.restarts()), hop.p50, hop.p99, hop.max, work.p50, work.p99,
-              work.max);
+  std::printf(
+      "control-executor rate_hz %.0f cycles %llu measured %zu write_failures %llu restarts %llu "
+      "hop_p50_us %.1f hop_p99_us %.1f hop_max_us %.1f work_p50_us %.1f work_p99_us %.1f work_max_us %.1f\n",
+      o.rate_hz, static_cast<unsigned long long>(cycles), hop.n, static_cast<unsigned long long>(write_failures),
+      static_cast<unsigned long long>(cycle.restarts()), hop.p50, hop.p99, hop.max, work.p50, work.p99, work.max);
   return cycles > 0 ? 0 : 1;
 }
 
@@ -477,7 +477,7 @@ int run_arm(const mesh::Participant& pp, const Options& o) {
       latency_us.push_back(us(latency_ns));
       hop_us.push_back(us(taken_ns - sent_ns));
       work_us.push_back(us(applied_ns - taken_ns));
-      ledger.record(seq, !accepted                     ? CycleLedger::kRejected
+      ledger.record(seq, !accepted                    ? CycleLedger::kRejected
                          : latency_ns > sch.period_ns ? CycleLedger::kLate
                                                       : CycleLedger::kOnTime);
     }
@@ -489,16 +489,17 @@ int run_arm(const mesh::Participant& pp, const Options& o) {
   }
   const Spread lat = spread_of(latency_us), hop = spread_of(hop_us), work = spread_of(work_us);
   const CycleLedger::Summary m = ledger.summary();
-  std::printf("control-arm rate_hz %.0f period_us %.0f samples %llu applied %llu latency_p50_us %.1f latency_p99_us %.1f "
-              "latency_p999_us %.1f latency_max_us %.1f missed %llu never_seen %llu late %llu rejected %llu "
-              "longest_miss_run %llu runs3 %llu hop_p50_us %.1f hop_p99_us %.1f hop_max_us %.1f work_p50_us %.1f "
-              "work_p99_us %.1f work_max_us %.1f state_write_failures %llu\n",
-              o.rate_hz, us(sch.period_ns), static_cast<unsigned long long>(sch.measured_cycles),
-              static_cast<unsigned long long>(lat.n), lat.p50, lat.p99, lat.p999, lat.max,
-              static_cast<unsigned long long>(m.missed()), static_cast<unsigned long long>(m.never_seen),
-              static_cast<unsigned long long>(m.late), static_cast<unsigned long long>(m.rejected),
-              static_cast<unsigned long long>(m.longest_miss_run), static_cast<unsigned long long>(m.runs_of_3), hop.p50,
-              hop.p99, hop.max, work.p50, work.p99, work.max, static_cast<unsigned long long>(state_write_failures));
+  std::printf(
+      "control-arm rate_hz %.0f period_us %.0f samples %llu applied %llu latency_p50_us %.1f latency_p99_us %.1f "
+      "latency_p999_us %.1f latency_max_us %.1f missed %llu never_seen %llu late %llu rejected %llu "
+      "longest_miss_run %llu runs3 %llu hop_p50_us %.1f hop_p99_us %.1f hop_max_us %.1f work_p50_us %.1f "
+      "work_p99_us %.1f work_max_us %.1f state_write_failures %llu\n",
+      o.rate_hz, us(sch.period_ns), static_cast<unsigned long long>(sch.measured_cycles),
+      static_cast<unsigned long long>(lat.n), lat.p50, lat.p99, lat.p999, lat.max,
+      static_cast<unsigned long long>(m.missed()), static_cast<unsigned long long>(m.never_seen),
+      static_cast<unsigned long long>(m.late), static_cast<unsigned long long>(m.rejected),
+      static_cast<unsigned long long>(m.longest_miss_run), static_cast<unsigned long long>(m.runs_of_3), hop.p50,
+      hop.p99, hop.max, work.p50, work.p99, work.max, static_cast<unsigned long long>(state_write_failures));
   const robot::SetpointGuard& guard = session->controller().guard();
   if (guard.rejected() > 0)
     std::printf("control-arm rejections: %s; last: %s\n", guard.summary().c_str(), session->why().c_str());
@@ -550,14 +551,18 @@ int run_cdr_size(const mitori::qos::QosConfig& qos, const Options& o) {
 
 int main(int argc, char** argv) {
   Options o;
-  CLI::App app{"The control path hand -> executor -> arm over DDS, one role per process "
-               "(bench/control_path_vs_ddsperf.sh runs them)"};
+  CLI::App app{
+      "The control path hand -> executor -> arm over DDS, one role per process "
+      "(bench/control_path_vs_ddsperf.sh runs them)"};
   app.add_option("--role", o.role, "hand, executor, arm, or cdr-size")
       ->required()
       ->check(CLI::IsMember({"hand", "executor", "arm", "cdr-size"}));
-  app.add_option("--rate-hz", o.rate_hz, "hand cycles per second")->check(CLI::Range(1.0, 10000.0))->capture_default_str();
+  app.add_option("--rate-hz", o.rate_hz, "hand cycles per second")
+      ->check(CLI::Range(1.0, 10000.0))
+      ->capture_default_str();
   app.add_option("--duration", o.duration_s, "measured seconds")->check(CLI::PositiveNumber)->capture_default_str();
-  app.add_option("--warmup", o.warmup_s, "seconds of cycles before measuring")->check(CLI::NonNegativeNumber)
+  app.add_option("--warmup", o.warmup_s, "seconds of cycles before measuring")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   app.add_option("--domain", o.domain, "DDS domain id")->check(CLI::Range(0, 232))->capture_default_str();
   CLI11_PARSE(app, argc, argv);

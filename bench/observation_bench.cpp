@@ -54,14 +54,15 @@ int main(int argc, char** argv) {
   }
   const auto time = observation::percentiles(frame_ms);
   const auto recognition = observation::percentiles(recognition_ms);
-  std::printf("perception at %ux%u, %.0f fps, seed %llu, fingers %s: %zu frames, time per frame p50 %.2f ms p99 %.2f ms; "
-              "task recognition p50 %.3f ms p99 %.3f ms\n",
-              options.width, options.height, options.fps, static_cast<unsigned long long>(options.seed),
-              options.fingers ? "on" : "off", time.count, time.p50, time.p99, recognition.p50, recognition.p99);
+  std::printf(
+      "perception at %ux%u, %.0f fps, seed %llu, fingers %s: %zu frames, time per frame p50 %.2f ms p99 %.2f ms; "
+      "task recognition p50 %.3f ms p99 %.3f ms\n",
+      options.width, options.height, options.fps, static_cast<unsigned long long>(options.seed),
+      options.fingers ? "on" : "off", time.count, time.p50, time.p99, recognition.p50, recognition.p99);
   // Segmentation: of the pixels labelled grasped, how many are the peg's (precision), and of
   // the peg's valid pixels, how many are labelled grasped (recall), medians per phase.
-  std::printf("%-10s %7s %10s %12s %12s %12s %10s %10s %9s\n", "phase", "frames", "peg seen", "peg mm p50", "peg mm p90",
-              "block mm p50", "seg prec", "seg recall", "ms p50");
+  std::printf("%-10s %7s %10s %12s %12s %12s %10s %10s %9s\n", "phase", "frames", "peg seen", "peg mm p50",
+              "peg mm p90", "block mm p50", "seg prec", "seg recall", "ms p50");
   const auto pct = [](std::vector<double> v, double p) {
     if (v.empty()) return 0.0;
     std::sort(v.begin(), v.end());

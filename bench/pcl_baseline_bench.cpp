@@ -225,16 +225,18 @@ struct PhaseStats {
 };
 
 void print_accuracy(const char* object, const std::vector<PhaseStats>& phases, ObjectStats PhaseStats::*member) {
-  std::printf("\n%s: frames, those with a pose from mitori, from PCL and from both; over the last, position "
-              "error (mm) p50 and p90, angle error (deg) p50; PCL's re-initialisations\n", object);
+  std::printf(
+      "\n%s: frames, those with a pose from mitori, from PCL and from both; over the last, position "
+      "error (mm) p50 and p90, angle error (deg) p50; PCL's re-initialisations\n",
+      object);
   std::printf("%-10s %6s %6s %6s %6s | %8s %8s %8s | %8s %8s %8s | %7s\n", "phase", "frames", "mitori", "pcl", "both",
               "mit p50", "mit p90", "mit deg", "pcl p50", "pcl p90", "pcl deg", "reinit");
   for (const auto& ph : phases) {
     const ObjectStats& s = ph.*member;
-    std::printf("%-10s %6d %6d %6d %6d | %8s %8s %8s | %8s %8s %8s | %7d\n", ph.phase.c_str(), ph.frames,
-                s.mitori_seen, s.pcl_posed, s.both, quantile(s.mitori_mm, 0.5).c_str(),
-                quantile(s.mitori_mm, 0.9).c_str(), quantile(s.mitori_deg, 0.5).c_str(), quantile(s.pcl_mm, 0.5).c_str(),
-                quantile(s.pcl_mm, 0.9).c_str(), quantile(s.pcl_deg, 0.5).c_str(), s.reinits);
+    std::printf("%-10s %6d %6d %6d %6d | %8s %8s %8s | %8s %8s %8s | %7d\n", ph.phase.c_str(), ph.frames, s.mitori_seen,
+                s.pcl_posed, s.both, quantile(s.mitori_mm, 0.5).c_str(), quantile(s.mitori_mm, 0.9).c_str(),
+                quantile(s.mitori_deg, 0.5).c_str(), quantile(s.pcl_mm, 0.5).c_str(), quantile(s.pcl_mm, 0.9).c_str(),
+                quantile(s.pcl_deg, 0.5).c_str(), s.reinits);
   }
 }
 
@@ -279,7 +281,9 @@ int main(int argc, char** argv) {
     if (trace && peg_step) {
       const auto e = observation::pose_error(peg_step->world_T_model, r.true_peg, peg_same);
       const std::string mitori_mm =
-          r.peg ? cell(observation::pose_error(r.peg->fit.world_T_model, r.true_peg, peg_same).position_mm, true) + " mm" : "-";
+          r.peg
+              ? cell(observation::pose_error(r.peg->fit.world_T_model, r.true_peg, peg_same).position_mm, true) + " mm"
+              : "-";
       std::fprintf(stderr,
                    "%-9s t %6.2f s  points %4zu, model %5zu  pcl: fitness %5.2f mm rms, error %6.2f mm %5.1f deg, "
                    "%7.1f ms%s  mitori: %s\n",
@@ -304,23 +308,26 @@ int main(int argc, char** argv) {
   };
   observation::run_observation(models, options, {}, frame);
 
-  std::printf("PCL %s IterativeClosestPoint<PointXYZ> (point to point, SVD; %d iterations at most, correspondences "
-              "within %.1f mm, step epsilon %.0e m^2) vs mitori's weighted matcher, on the same frames and points, "
-              "at %ux%u, %.0f fps, seed %llu, fingers %s\n",
-              PCL_VERSION_PRETTY, icp.max_iterations, icp.max_correspondence_m * 1e3, icp.transformation_epsilon,
-              options.width, options.height, options.fps, static_cast<unsigned long long>(options.seed),
-              options.fingers ? "on" : "off");
-  std::printf("PCL's model cloud: %s on a %.1f mm grid (peg %zu points, block %zu on all faces); PCL starts from "
-              "mitori's pose on the first frame each object is seen (the same global answer), then tracks from its "
-              "own last result; re-initialised from mitori's pose when it diverges: its fitness score (all model "
-              "samples to their nearest frame point) above %.0f mm rms, or a move of more than %.0f mm in a frame\n",
-              icp.all_faces ? "every face" : "the faces turned toward the camera", icp.grid_m * 1e3, peg.samples(),
-              block.samples(), std::sqrt(icp.max_fitness_m2) * 1e3, icp.max_jump_m * 1e3);
-  print_accuracy("peg (grasped; errors up to its 8 motions onto itself: quarter turns, end for end)", phases, &PhaseStats::peg);
+  std::printf(
+      "PCL %s IterativeClosestPoint<PointXYZ> (point to point, SVD; %d iterations at most, correspondences "
+      "within %.1f mm, step epsilon %.0e m^2) vs mitori's weighted matcher, on the same frames and points, "
+      "at %ux%u, %.0f fps, seed %llu, fingers %s\n",
+      PCL_VERSION_PRETTY, icp.max_iterations, icp.max_correspondence_m * 1e3, icp.transformation_epsilon, options.width,
+      options.height, options.fps, static_cast<unsigned long long>(options.seed), options.fingers ? "on" : "off");
+  std::printf(
+      "PCL's model cloud: %s on a %.1f mm grid (peg %zu points, block %zu on all faces); PCL starts from "
+      "mitori's pose on the first frame each object is seen (the same global answer), then tracks from its "
+      "own last result; re-initialised from mitori's pose when it diverges: its fitness score (all model "
+      "samples to their nearest frame point) above %.0f mm rms, or a move of more than %.0f mm in a frame\n",
+      icp.all_faces ? "every face" : "the faces turned toward the camera", icp.grid_m * 1e3, peg.samples(),
+      block.samples(), std::sqrt(icp.max_fitness_m2) * 1e3, icp.max_jump_m * 1e3);
+  print_accuracy("peg (grasped; errors up to its 8 motions onto itself: quarter turns, end for end)", phases,
+                 &PhaseStats::peg);
   print_accuracy("block (environment; errors up to its 4 quarter turns)", phases, &PhaseStats::block);
 
-  std::printf("\ntime per frame (ms): mitori's perception (segmentation + both objects' trackers) vs PCL's "
-              "alignments only (peg, block, and both)\n");
+  std::printf(
+      "\ntime per frame (ms): mitori's perception (segmentation + both objects' trackers) vs PCL's "
+      "alignments only (peg, block, and both)\n");
   std::printf("%-10s %6s | %8s %8s | %8s %8s | %8s %8s | %8s %8s\n", "phase", "frames", "mit p50", "mit p99", "peg p50",
               "peg p99", "blk p50", "blk p99", "pcl p50", "pcl p99");
   for (const auto& ph : phases) {

@@ -23,10 +23,10 @@ extern "C" void on_signal(int) { g_stop = true; }
 
 struct Options {
   int domain = 0;
-  size_t size = 1024;        // bytes on the wire, as ddsperf's "size"
+  size_t size = 1024;  // bytes on the wire, as ddsperf's "size"
   double duration_s = 10;
   double warmup_s = 1;
-  size_t batch = 64;         // samples per take (sub)
+  size_t batch = 64;  // samples per take (sub)
 };
 
 // The payload bytes after key, seq, stamp and the sequence length, so `size` compares with
@@ -67,8 +67,8 @@ int run_ping(const mesh::Participant& pp, const Options& o) {
     const double p90 = percentile(window_us, 0.90);
     const double p99 = percentile(window_us, 0.99);
     // One-way latency (RTT/2, as ddsperf reports it), microseconds.
-    std::printf("mesh-ping size %zu 50%% %.3fus 90%% %.3fus 99%% %.3fus max %.3fus cnt %zu\n",
-                o.size, p50, p90, p99, max, n);
+    std::printf("mesh-ping size %zu 50%% %.3fus 90%% %.3fus 99%% %.3fus max %.3fus cnt %zu\n", o.size, p50, p90, p99,
+                max, n);
     total += n;
     window_us.clear();
   };
@@ -90,12 +90,10 @@ int run_ping(const mesh::Participant& pp, const Options& o) {
       flush();
       window_end += 1s;
     }
-    if (answered && t0 >= warm)
-      window_us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count() / 2);
+    if (answered && t0 >= warm) window_us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count() / 2);
   }
   flush();
-  std::printf("mesh-ping size %zu total %zu timeouts %llu\n", o.size, total,
-              static_cast<unsigned long long>(timeouts));
+  std::printf("mesh-ping size %zu total %zu timeouts %llu\n", o.size, total, static_cast<unsigned long long>(timeouts));
   return total > 0 ? 0 : 1;
 }
 
@@ -126,8 +124,8 @@ int run_pub(const mesh::Participant& pp, const Options& o) {
     ++sample.seq;
     if (!w.write(sample)) ++failed;
   }
-  std::printf("mesh-pub size %zu written %llu failed %llu\n", o.size,
-              static_cast<unsigned long long>(sample.seq), static_cast<unsigned long long>(failed));
+  std::printf("mesh-pub size %zu written %llu failed %llu\n", o.size, static_cast<unsigned long long>(sample.seq),
+              static_cast<unsigned long long>(failed));
   return 0;
 }
 
@@ -181,7 +179,8 @@ int main(int argc, char** argv) {
   Options o;
   std::string role;
   CLI::App app{"Round-trip latency and throughput through libs/mesh (one role per process)"};
-  app.add_option("role", role, "ping, pong, pub or sub")->required()
+  app.add_option("role", role, "ping, pong, pub or sub")
+      ->required()
       ->check(CLI::IsMember({"ping", "pong", "pub", "sub"}));
   app.add_option("--domain", o.domain, "DDS domain id")->check(CLI::Range(0, 232));
   app.add_option("--size", o.size, "sample size in bytes (as ddsperf's size)")->capture_default_str();

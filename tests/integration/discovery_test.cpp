@@ -76,7 +76,8 @@ TEST(Discovery, SeesAnotherParticipantsWriterWithItsQosAndType) {
   ASSERT_NE(who, nullptr);
   EXPECT_NE(who->pid, "?");
   // The tool's own endpoints are left out unless asked for.
-  EXPECT_TRUE(std::find(discovery.topics().begin(), discovery.topics().end(), "object_poses") != discovery.topics().end());
+  EXPECT_TRUE(std::find(discovery.topics().begin(), discovery.topics().end(), "object_poses") !=
+              discovery.topics().end());
 
   const auto type = DynamicType::resolve(tool, info, 5s);
   dds_free_typeinfo(info);

@@ -40,8 +40,10 @@ TEST(ExecutionOffline, TheForceControlledPlanSucceedsUnderInitialErrors) {
   for (uint64_t seed = 1; seed <= 20; ++seed) {
     const auto r = execute_plan(s.models, s.plan, s.task, draw_scenario(seed, ErrorBounds{}), s.options);
     successes += r.success ? 1 : 0;
-    if (r.success) EXPECT_LT(r.sensed_peak_force_n, s.options.runner.max_force_n) << "seed " << seed;
-    else std::printf("seed %llu failed: %s\n", static_cast<unsigned long long>(seed), r.verdict.c_str());
+    if (r.success)
+      EXPECT_LT(r.sensed_peak_force_n, s.options.runner.max_force_n) << "seed " << seed;
+    else
+      std::printf("seed %llu failed: %s\n", static_cast<unsigned long long>(seed), r.verdict.c_str());
   }
   EXPECT_GE(successes, 19);
 }
@@ -50,7 +52,8 @@ TEST(ExecutionOffline, ThePositionOnlyReplayJamsWithLargeForces) {
   const auto& s = setup();
   int successes = 0, large = 0;
   for (uint64_t seed = 1; seed <= 10; ++seed) {
-    const auto r = replay_position_only(s.models, s.demonstration, s.task, draw_scenario(seed, ErrorBounds{}), s.options);
+    const auto r =
+        replay_position_only(s.models, s.demonstration, s.task, draw_scenario(seed, ErrorBounds{}), s.options);
     successes += r.success ? 1 : 0;
     large += r.peak_force_n > 50.0 ? 1 : 0;
   }

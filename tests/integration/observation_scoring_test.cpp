@@ -26,14 +26,16 @@ TEST(ObservationScoring, TwentyDemonstrationsAgainstTheirTruth) {
     all.add(score);
     EXPECT_GT(score.contact_frames, 40u) << "seed " << seed << ": too few frames in contact to score";
     EXPECT_GT(score.peg_seen, 0.8) << "seed " << seed;
-    std::printf("seed %2llu: %s, %zu states (truth %zu), in contact perceived %.2f mm %.2f deg, corrected %.2f mm %.2f deg\n",
-                static_cast<unsigned long long>(seed), score.states_match ? "recognised" : "NOT recognised",
-                score.recognised_states.size(), score.true_states.size(), score.raw.position_mm, score.raw.angle_deg,
-                score.corrected.position_mm, score.corrected.angle_deg);
+    std::printf(
+        "seed %2llu: %s, %zu states (truth %zu), in contact perceived %.2f mm %.2f deg, corrected %.2f mm %.2f deg\n",
+        static_cast<unsigned long long>(seed), score.states_match ? "recognised" : "NOT recognised",
+        score.recognised_states.size(), score.true_states.size(), score.raw.position_mm, score.raw.angle_deg,
+        score.corrected.position_mm, score.corrected.angle_deg);
   }
   std::printf("FIGURE recognised as the truth (states and sub-skills): %d of 20\n", all.matches);
-  std::printf("FIGURE peg error in contact, median over the runs: perceived %.2f mm %.2f deg, corrected %.2f mm %.2f deg\n",
-              median(all.raw_mm), median(all.raw_deg), median(all.corrected_mm), median(all.corrected_deg));
+  std::printf(
+      "FIGURE peg error in contact, median over the runs: perceived %.2f mm %.2f deg, corrected %.2f mm %.2f deg\n",
+      median(all.raw_mm), median(all.raw_deg), median(all.corrected_mm), median(all.corrected_deg));
   std::printf("FIGURE perception p50 per frame, median over the runs: %.1f ms\n", median(all.perception_p50));
   EXPECT_LE(median(all.corrected_mm), 1.0);
   EXPECT_LE(median(all.corrected_deg), 0.5);

@@ -24,14 +24,11 @@ TEST_P(QosReadback, EntityQosEqualsProfile) {
   const auto& want_r = shipped_qos().profiles.resolve(profile, qos::Role::kReader);
   const auto got_w = mesh::entity_policies(w.handle(), qos::Role::kWriter);
   const auto got_r = mesh::entity_policies(r.handle(), qos::Role::kReader);
-  EXPECT_EQ(got_w, want_w) << "writer applied:\n" << qos::describe(got_w) << "profile:\n"
-                           << qos::describe(want_w);
-  EXPECT_EQ(got_r, want_r) << "reader applied:\n" << qos::describe(got_r) << "profile:\n"
-                           << qos::describe(want_r);
+  EXPECT_EQ(got_w, want_w) << "writer applied:\n" << qos::describe(got_w) << "profile:\n" << qos::describe(want_w);
+  EXPECT_EQ(got_r, want_r) << "reader applied:\n" << qos::describe(got_r) << "profile:\n" << qos::describe(want_r);
 }
 
-INSTANTIATE_TEST_SUITE_P(EveryProfile, QosReadback,
-                         ::testing::ValuesIn(shipped_qos().profiles.names()),
+INSTANTIATE_TEST_SUITE_P(EveryProfile, QosReadback, ::testing::ValuesIn(shipped_qos().profiles.names()),
                          [](const auto& p) { return p.param; });
 
 TEST(QosReadbackCatalogue, EveryCatalogueTopicGetsItsProfile) {
@@ -52,16 +49,15 @@ TEST(QosReadbackCatalogue, EveryCatalogueTopicGetsItsProfile) {
         mesh::Reader<mitori_control_ArmSetpoint>(pp, "arm_setpoint"), "arm_setpoint");
   check(mesh::Writer<mitori_skill_SubSkillCommand>(pp, "skill_command"),
         mesh::Reader<mitori_skill_SubSkillCommand>(pp, "skill_command"), "skill_command");
-  check(mesh::Writer<mitori_task_TaskModel>(pp, "task_model"),
-        mesh::Reader<mitori_task_TaskModel>(pp, "task_model"), "task_model");
-  check(mesh::Writer<mitori_system_Health>(pp, "health"),
-        mesh::Reader<mitori_system_Health>(pp, "health"), "health");
+  check(mesh::Writer<mitori_task_TaskModel>(pp, "task_model"), mesh::Reader<mitori_task_TaskModel>(pp, "task_model"),
+        "task_model");
+  check(mesh::Writer<mitori_system_Health>(pp, "health"), mesh::Reader<mitori_system_Health>(pp, "health"), "health");
 }
 
 TEST(QosReadbackOverrides, AnOverrideFileReachesTheEntity) {
   auto config = qos::QosConfig::load_default();
-  config.profiles.apply_overrides_text(
-      "profiles:\n  control_command:\n    writer: {ownership_strength: 42}\n", "site.yaml");
+  config.profiles.apply_overrides_text("profiles:\n  control_command:\n    writer: {ownership_strength: 42}\n",
+                                       "site.yaml");
   const mesh::Participant pp(test_domain(), config);
   const mesh::Writer<mitori_control_ArmSetpoint> w(pp, "arm_setpoint");
   EXPECT_EQ(mesh::entity_policies(w.handle(), qos::Role::kWriter).ownership_strength, 42);

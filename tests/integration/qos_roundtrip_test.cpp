@@ -26,7 +26,8 @@ TEST(QosRoundTrip, EveryPolicyGoesFromYamlThroughDdsAndTheRecordingToTheReplayed
 
   const qos::Policies applied = mesh::entity_policies(writer.handle(), qos::Role::kWriter);
   mesh::Discovery discovery(pp);
-  ASSERT_TRUE(discovery.wait_for([](const mesh::Discovery& d) { return !d.writers("bench_stream", true).empty(); }, 5s));
+  ASSERT_TRUE(
+      discovery.wait_for([](const mesh::Discovery& d) { return !d.writers("bench_stream", true).empty(); }, 5s));
   const qos::Policies discovered = discovery.writers("bench_stream", true).front().policies;
   const auto blobs = mesh::DynamicType::blobs_of(idl::TopicType<mitori_bench_Payload>::descriptor());
   const auto recorded = tools::read_channel_metadata("bench_stream", tools::channel_metadata(discovered, {}, blobs));

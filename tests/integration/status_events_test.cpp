@@ -24,8 +24,7 @@ using testing::test_domain;
 // A writer and a reader of one topic in two participants, their status events collected.
 template <class T>
 struct WatchedPair {
-  WatchedPair(const std::string& topic, const std::string& writer_profile = "",
-              const std::string& reader_profile = "")
+  WatchedPair(const std::string& topic, const std::string& writer_profile = "", const std::string& reader_profile = "")
       : w(a, topic, {writer_profile}), r(b, topic, {reader_profile}) {
     da.on_status(w, writer_events.handler());
     db.on_status(r, reader_events.handler());
@@ -85,8 +84,8 @@ TEST(StatusEvents, SilenceAfterSamplesRaisesDeadlineMissedOnBothSides) {
 
   // control_stream liveliness is asserted by writing (manual_by_topic, 20 ms lease): the
   // silent writer is reported as not alive, and the writer learns it lost its liveliness.
-  const auto not_alive = reader_events.wait_for<mesh::LivelinessChangedEvent>(
-      2s, [](const auto& e) { return e.not_alive_change > 0; });
+  const auto not_alive =
+      reader_events.wait_for<mesh::LivelinessChangedEvent>(2s, [](const auto& e) { return e.not_alive_change > 0; });
   ASSERT_TRUE(not_alive.has_value());
   EXPECT_TRUE(writer_events.wait_for<mesh::LivelinessLostEvent>(2s).has_value());
 }
@@ -133,12 +132,11 @@ TEST(StatusEvents, MatchAndWriterDeletionAreReported) {
   db.start();
   {
     mesh::Writer<mitori_system_Health> w(a, "health");
-    const auto matched = reader_events.wait_for<mesh::MatchedEvent>(
-        5s, [](const auto& e) { return e.current == 1; });
+    const auto matched = reader_events.wait_for<mesh::MatchedEvent>(5s, [](const auto& e) { return e.current == 1; });
     ASSERT_TRUE(matched.has_value());
     EXPECT_EQ(matched->current_change, 1);
-    const auto alive = reader_events.wait_for<mesh::LivelinessChangedEvent>(
-        5s, [](const auto& e) { return e.alive == 1; });
+    const auto alive =
+        reader_events.wait_for<mesh::LivelinessChangedEvent>(5s, [](const auto& e) { return e.alive == 1; });
     ASSERT_TRUE(alive.has_value());
   }
   const auto unmatched = reader_events.wait_for<mesh::MatchedEvent>(
@@ -263,7 +261,7 @@ TEST(Reader, ReadWaitsForSamplesNotReadBefore) {
   const auto t0 = std::chrono::steady_clock::now();
   EXPECT_TRUE(r.read(100ms).empty());  // the sample is still there, but already read
   EXPECT_GE(std::chrono::steady_clock::now() - t0, 90ms);
-  EXPECT_EQ(r.take().size(), 1u);       // and take still gets it
+  EXPECT_EQ(r.take().size(), 1u);  // and take still gets it
 }
 
 TEST(Reader, TakeLatestIntoCanTakeOneInstance) {
@@ -315,8 +313,7 @@ TEST(Errors, TopicsOutsideTheCatalogueOrOfTheWrongTypeAreRefused) {
   const mesh::Participant pp(test_domain(), shipped_qos());
   EXPECT_THROW(mesh::Writer<mitori_bench_Payload>(pp, "no_such_topic"), mesh::SetupError);
   EXPECT_THROW(mesh::Writer<mitori_bench_Payload>(pp, "depth_frames"), mesh::SetupError);
-  EXPECT_THROW(mesh::Reader<mitori_bench_Payload>(pp, "bench_stream", {"no_such_profile"}),
-               qos::ConfigError);
+  EXPECT_THROW(mesh::Reader<mitori_bench_Payload>(pp, "bench_stream", {"no_such_profile"}), qos::ConfigError);
 }
 
 }  // namespace

@@ -30,8 +30,7 @@ static bool operator==(const mitori_common_Stamp& a, const mitori_common_Stamp& 
   return a.stamp_ns == b.stamp_ns && a.seq == b.seq;
 }
 static bool operator==(const mitori_common_Header& a, const mitori_common_Header& b) {
-  return a.stamp_ns == b.stamp_ns && a.seq == b.seq &&
-         std::string_view(a.frame_id) == std::string_view(b.frame_id);
+  return a.stamp_ns == b.stamp_ns && a.seq == b.seq && std::string_view(a.frame_id) == std::string_view(b.frame_id);
 }
 template <class T, size_t N>
 static bool same(const T (&a)[N], const T (&b)[N]) {
@@ -42,30 +41,27 @@ static bool same_seq(const Seq& a, const Seq& b) {
   return a._length == b._length && std::equal(a._buffer, a._buffer + a._length, b._buffer);
 }
 static bool operator==(const mitori_task_DofCounts& a, const mitori_task_DofCounts& b) {
-  return a.maintaining == b.maintaining && a.detaching == b.detaching &&
-         a.constraining == b.constraining;
+  return a.maintaining == b.maintaining && a.detaching == b.detaching && a.constraining == b.constraining;
 }
 static bool operator==(const mitori_task_ContactElement& a, const mitori_task_ContactElement& b) {
   return a.type == b.type && a.grasped_feature_id == b.grasped_feature_id &&
-         a.environment_feature_id == b.environment_feature_id && a.point_m == b.point_m &&
-         a.normal == b.normal && a.edge_grasped == b.edge_grasped &&
-         a.edge_environment == b.edge_environment;
+         a.environment_feature_id == b.environment_feature_id && a.point_m == b.point_m && a.normal == b.normal &&
+         a.edge_grasped == b.edge_grasped && a.edge_environment == b.edge_environment;
 }
 static bool operator==(const mitori_task_ContactAnalysis& a, const mitori_task_ContactAnalysis& b) {
-  return same_seq(a.elements, b.elements) && a.translation == b.translation &&
-         a.rotation == b.rotation && a.motion == b.motion && a.singular == b.singular;
+  return same_seq(a.elements, b.elements) && a.translation == b.translation && a.rotation == b.rotation &&
+         a.motion == b.motion && a.singular == b.singular;
 }
 static bool operator==(const mitori_task_Transition& a, const mitori_task_Transition& b) {
   return a.from_state == b.from_state && a.to_state == b.to_state && a.sub_skill == b.sub_skill &&
-         a.direction == b.direction && a.rotation_axis == b.rotation_axis &&
-         a.axis_point_m == b.axis_point_m;
+         a.direction == b.direction && a.rotation_axis == b.rotation_axis && a.axis_point_m == b.axis_point_m;
 }
 static bool operator==(const mitori_control_FingerSetpoint& a, const mitori_control_FingerSetpoint& b) {
   return same(a.joint_position_rad, b.joint_position_rad);
 }
 static bool operator==(const mitori_control_FingerState& a, const mitori_control_FingerState& b) {
-  return same(a.joint_position_rad, b.joint_position_rad) &&
-         a.fingertip_wrench == b.fingertip_wrench && a.in_contact == b.in_contact;
+  return same(a.joint_position_rad, b.joint_position_rad) && a.fingertip_wrench == b.fingertip_wrench &&
+         a.in_contact == b.in_contact;
 }
 static bool eq(std::string_view a, std::string_view b) { return a == b; }
 static bool operator==(const mitori_task_StatePose& a, const mitori_task_StatePose& b) {
@@ -79,12 +75,10 @@ static bool operator==(const mitori_skill_SubSkillCommand& a, const mitori_skill
          a.speed_m_s == b.speed_m_s && a.timeout_s == b.timeout_s && a.condition_count == b.condition_count &&
          std::equal(a.conditions, a.conditions + mitori_skill_MAX_CONDITIONS, b.conditions,
                     [](const auto& x, const auto& y) { return x.kind == y.kind && x.value == y.value; }) &&
-         a.has_target_position == b.has_target_position &&
-         a.target_position_m == b.target_position_m && a.has_target_orientation == b.has_target_orientation &&
-         a.target_orientation == b.target_orientation && a.expected_distance_m == b.expected_distance_m &&
-         a.starts_free == b.starts_free;
+         a.has_target_position == b.has_target_position && a.target_position_m == b.target_position_m &&
+         a.has_target_orientation == b.has_target_orientation && a.target_orientation == b.target_orientation &&
+         a.expected_distance_m == b.expected_distance_m && a.starts_free == b.starts_free;
 }
-
 
 namespace mitori {
 namespace {
@@ -193,8 +187,7 @@ TEST_F(TypesRoundTrip, ObjectPose) {
 
 mitori_task_ContactAnalysis analysis(Values& v, std::vector<mitori_task_ContactElement>& store) {
   store.clear();
-  for (auto type : {mitori_task_CONTACT_VERTEX_FACE, mitori_task_CONTACT_FACE_VERTEX,
-                    mitori_task_CONTACT_EDGE_EDGE}) {
+  for (auto type : {mitori_task_CONTACT_VERTEX_FACE, mitori_task_CONTACT_FACE_VERTEX, mitori_task_CONTACT_EDGE_EDGE}) {
     store.push_back({type, v.u(), v.u(), v.v3(), v.v3(), v.v3(), v.v3()});
   }
   mitori_task_ContactAnalysis a{};

@@ -30,15 +30,24 @@ struct Options {
 bool parse(int argc, char** argv, Options& o) {
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string k = argv[i], v = argv[i + 1];
-    if (k == "--domain") o.domain = static_cast<dds_domainid_t>(std::stoul(v));
-    else if (k == "--qos-overrides") o.overrides = v;
-    else if (k == "--joint") o.joint = std::stoi(v);
-    else if (k == "--offset-rad") o.offset_rad = std::stod(v);
-    else if (k == "--amplitude-rad") o.amplitude_rad = std::stod(v);
-    else if (k == "--frequency-hz") o.frequency_hz = std::stod(v);
-    else if (k == "--rate-hz") o.rate_hz = std::stod(v);
-    else if (k == "--bad") o.bad = v;
-    else return false;
+    if (k == "--domain")
+      o.domain = static_cast<dds_domainid_t>(std::stoul(v));
+    else if (k == "--qos-overrides")
+      o.overrides = v;
+    else if (k == "--joint")
+      o.joint = std::stoi(v);
+    else if (k == "--offset-rad")
+      o.offset_rad = std::stod(v);
+    else if (k == "--amplitude-rad")
+      o.amplitude_rad = std::stod(v);
+    else if (k == "--frequency-hz")
+      o.frequency_hz = std::stod(v);
+    else if (k == "--rate-hz")
+      o.rate_hz = std::stod(v);
+    else if (k == "--bad")
+      o.bad = v;
+    else
+      return false;
   }
   return (argc % 2) == 1 && o.joint >= 0 && o.joint < mitori::robot::kJoints;
 }
@@ -49,8 +58,10 @@ int main(int argc, char** argv) {
   using namespace mitori;
   Options o;
   if (!parse(argc, argv, o)) {
-    std::fprintf(stderr, "usage: %s [--domain N] [--qos-overrides F] [--joint J] [--offset-rad X] "
-                 "[--amplitude-rad A] [--frequency-hz F] [--rate-hz R] [--bad stale|nan|limit]\n", argv[0]);
+    std::fprintf(stderr,
+                 "usage: %s [--domain N] [--qos-overrides F] [--joint J] [--offset-rad X] "
+                 "[--amplitude-rad A] [--frequency-hz F] [--rate-hz R] [--bad stale|nan|limit]\n",
+                 argv[0]);
     return 2;
   }
   const qos::QosConfig qos = qos::QosConfig::load_default(o.overrides);

@@ -26,8 +26,8 @@ class EventLog {
 
   // The first event of type E that satisfies `pred`, waiting up to `timeout`.
   template <class E>
-  std::optional<E> wait_for(std::chrono::milliseconds timeout,
-                            const std::function<bool(const E&)>& pred = [](const E&) { return true; }) {
+  std::optional<E> wait_for(
+      std::chrono::milliseconds timeout, const std::function<bool(const E&)>& pred = [](const E&) { return true; }) {
     std::unique_lock lock(mutex_);
     std::optional<E> found;
     cv_.wait_for(lock, timeout, [&] {

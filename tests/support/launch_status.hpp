@@ -45,9 +45,8 @@ inline std::map<std::string, LaunchedService> read_launch_status(const std::file
 
 // Polls the status file until `pred` holds for it.
 template <class Pred>
-std::optional<std::map<std::string, LaunchedService>> wait_launch_status(const std::filesystem::path& file,
-                                                                        Pred pred,
-                                                                        std::chrono::milliseconds timeout) {
+std::optional<std::map<std::string, LaunchedService>> wait_launch_status(const std::filesystem::path& file, Pred pred,
+                                                                         std::chrono::milliseconds timeout) {
   const auto end = std::chrono::steady_clock::now() + timeout;
   while (std::chrono::steady_clock::now() < end) {
     auto s = read_launch_status(file);

@@ -82,7 +82,9 @@ class MockArmDriver final : public MockDriver<arm::ArmDriver> {
 
 class MockHandDriver final : public MockDriver<hand::HandDriver> {
  public:
-  MockHandDriver(DriverScript& script, const hand::FingerArray& initial) : MockDriver(script) { reading_.q_rad = initial; }
+  MockHandDriver(DriverScript& script, const hand::FingerArray& initial) : MockDriver(script) {
+    reading_.q_rad = initial;
+  }
   robot::DriverStatus write(int64_t, int64_t, const hand::HandCommand& command) override {
     robot::DriverStatus st = call("write");
     if (st) {

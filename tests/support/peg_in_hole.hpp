@@ -20,7 +20,8 @@ inline const contact::Polyhedron& block_model() {
   return b;
 }
 
-inline Eigen::Isometry3d pose(const Eigen::Vector3d& position, const Eigen::Vector3d& rotation_vector = Eigen::Vector3d::Zero()) {
+inline Eigen::Isometry3d pose(const Eigen::Vector3d& position,
+                              const Eigen::Vector3d& rotation_vector = Eigen::Vector3d::Zero()) {
   Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
   if (rotation_vector.norm() > 0)
     p.linear() = Eigen::AngleAxisd(rotation_vector.norm(), rotation_vector.normalized()).toRotationMatrix();

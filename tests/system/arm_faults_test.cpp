@@ -59,8 +59,8 @@ class ArmFaults : public ::testing::Test {
     std::vector<std::string> argv{MITORI_ARM_COMMANDER_BIN, "--domain", std::to_string(testing::test_domain())};
     if (strength != 0) {
       const auto file = scratch_.path() / (name + "-qos.yaml");
-      std::ofstream(file) << "version: 1\nprofiles:\n  control_command:\n    writer: {ownership_strength: "
-                          << strength << "}\n";
+      std::ofstream(file) << "version: 1\nprofiles:\n  control_command:\n    writer: {ownership_strength: " << strength
+                          << "}\n";
       argv.insert(argv.end(), {"--qos-overrides", file.string()});
     }
     argv.insert(argv.end(), args.begin(), args.end());
@@ -109,7 +109,8 @@ class ArmFaults : public ::testing::Test {
 TEST_F(ArmFaults, ACommanderKilledMidMotionMakesTheArmHoldWithinThreeCycles) {
   start_arm();
   const pid_t commander = start_commander("commander", {"--amplitude-rad", "0.1", "--frequency-hz", "1"});
-  ASSERT_TRUE(wait_for([](const auto& s) { return !(s.limit_flags & kHolding) && std::abs(s.joint_velocity_rad_s[0]) > 0.2; }, 15s))
+  ASSERT_TRUE(wait_for(
+      [](const auto& s) { return !(s.limit_flags & kHolding) && std::abs(s.joint_velocity_rad_s[0]) > 0.2; }, 15s))
       << "the arm never moved";
   const uint64_t before = latest().stamp.seq;
   kill_now(commander);

@@ -41,7 +41,8 @@ class DepthCameraFolder : public ::testing::Test {
       ASSERT_TRUE(cv::imwrite((folder / ("frame_" + std::to_string(i) + ".png")).string(), image));
     }
     // Sorted between frame_2 and frame_3; the wrong size, so it is skipped.
-    ASSERT_TRUE(cv::imwrite((folder / "frame_2_small.png").string(), cv::Mat(kHeight - 1, kWidth, CV_16UC1, cv::Scalar(9))));
+    ASSERT_TRUE(
+        cv::imwrite((folder / "frame_2_small.png").string(), cv::Mat(kHeight - 1, kWidth, CV_16UC1, cv::Scalar(9))));
     std::ofstream(folder / "intrinsics.yaml") << "width: 16\nheight: 12\nfx: 20\nfy: 21\ncx: 7.5\ncy: 5.5\n";
   }
 
@@ -94,7 +95,13 @@ TEST_F(DepthCameraFolder, PlaysTheImagesOnceSkipsABadOneAndReportsTheEnd) {
   const auto finished = [&] {
     return last_health && std::string(last_health->detail).find("end of the folder") != std::string::npos;
   };
-  ASSERT_TRUE(mesh::wait_until([&] { drain(); return finished(); }, 20s)) << processes_.log_of("camera");
+  ASSERT_TRUE(mesh::wait_until(
+      [&] {
+        drain();
+        return finished();
+      },
+      20s))
+      << processes_.log_of("camera");
 
   // The last images at least came through (the first may go before the probe is matched), each
   // in millimetres: 1000 * (i + 1) counts of 0.5 mm; the bad image never.
@@ -125,15 +132,18 @@ TEST_F(DepthCameraFolder, LoopPlaysTheFolderAgain) {
   // More frames than the folder holds, the first image among the later ones.
   uint64_t max_seq = 0;
   bool first_after_a_pass = false;
-  ASSERT_TRUE(mesh::wait_until([&] {
-    for (const auto& s : frames.take(20ms)) {
-      if (!s.valid()) continue;
-      max_seq = std::max(max_seq, s.data.header.seq);
-      // depth_unit_m defaults to 0.001: counts are millimetres.
-      if (s.data.header.seq > kGoodImages && s.data.depth._buffer[0] == 1000) first_after_a_pass = true;
-    }
-    return first_after_a_pass && max_seq > 2 * kGoodImages;
-  }, 20s)) << processes_.log_of("camera");
+  ASSERT_TRUE(mesh::wait_until(
+      [&] {
+        for (const auto& s : frames.take(20ms)) {
+          if (!s.valid()) continue;
+          max_seq = std::max(max_seq, s.data.header.seq);
+          // depth_unit_m defaults to 0.001: counts are millimetres.
+          if (s.data.header.seq > kGoodImages && s.data.depth._buffer[0] == 1000) first_after_a_pass = true;
+        }
+        return first_after_a_pass && max_seq > 2 * kGoodImages;
+      },
+      20s))
+      << processes_.log_of("camera");
   processes_.signal(camera, SIGTERM);
   EXPECT_EQ(processes_.wait_exit(camera, 5s), 0) << processes_.log_of("camera");
 }
@@ -153,8 +163,8 @@ TEST_F(DepthCameraFolder, SetupErrorsExitWithTwoAndNameTheFieldAndValue) {
   std::filesystem::create_directories(scratch_.path() / "empty");
   expect_setup_error("source: folder\nfolder: " + (scratch_.path() / "empty").string() + "\n", "no *.png images");
   std::ofstream(scratch_.path() / "bad_intrinsics.yaml") << "width: 16\nheight: 12\nfx: 0\nfy: 21\ncx: 7.5\ncy: 5.5\n";
-  expect_setup_error("source: folder\nfolder: " + folder.string() + "\nintrinsics_file: " +
-                         (scratch_.path() / "bad_intrinsics.yaml").string() + "\n",
+  expect_setup_error("source: folder\nfolder: " + folder.string() +
+                         "\nintrinsics_file: " + (scratch_.path() / "bad_intrinsics.yaml").string() + "\n",
                      "bad_intrinsics.yaml:3: field 'fx', value '0'");
 }
 

@@ -39,9 +39,9 @@ struct JobRun {
 
 JobRun run_main_job(testing::ProcessGroup& processes, const std::filesystem::path& run, const std::string& seed) {
   const std::string name = "main-job-" + seed;
-  const pid_t job = processes.spawn(
-      name, {MITORI_MAIN_JOB, "--build", MITORI_BUILD_DIR, "--out", run.string(), "--seed", seed, "--domain",
-             std::to_string(testing::test_domain()), "--timeout", "200"});
+  const pid_t job =
+      processes.spawn(name, {MITORI_MAIN_JOB, "--build", MITORI_BUILD_DIR, "--out", run.string(), "--seed", seed,
+                             "--domain", std::to_string(testing::test_domain()), "--timeout", "200"});
   JobRun r;
   r.code = processes.wait_exit(job, 240s);
   r.out = processes.log_of(name);
@@ -91,7 +91,8 @@ TEST(EndToEnd, TheMainJobWatchesPlansAndPutsThePegAtTheBottom) {
   const pid_t info = processes.spawn("bag-info", {MITORI_CLI_BIN, "bag", "info", (run / "run.mcap").string()});
   ASSERT_EQ(processes.wait_exit(info, 30s), 0);
   const std::string bag = processes.log_of("bag-info");
-  for (const char* topic : {"skill_plan", "skill_command", "skill_status", "arm_setpoint", "hand_contact", "task_model"})
+  for (const char* topic :
+       {"skill_plan", "skill_command", "skill_status", "arm_setpoint", "hand_contact", "task_model"})
     EXPECT_THAT(bag, HasSubstr(topic)) << bag;
 }
 

@@ -49,7 +49,8 @@ class ExecutorFaults : public ::testing::Test {
 
   void TearDown() override {
     if (HasFailure())
-      for (const auto& name : {"arm", "executor"}) std::cerr << "---- " << name << " log ----\n" << processes_.log_of(name);
+      for (const auto& name : {"arm", "executor"})
+        std::cerr << "---- " << name << " log ----\n" << processes_.log_of(name);
   }
 
   // With the shipped config, so that a field the service does not know fails here.

@@ -48,8 +48,8 @@ class Launch : public ::testing::Test {
   std::filesystem::path status_file() const { return log_dir() / "status"; }
 
   pid_t launch(const std::filesystem::path& file) {
-    return processes_.spawn("launch", {kMitori, "launch", file.string(), "--host", "local", "--log-dir",
-                                       log_dir().string(), "--no-color"});
+    return processes_.spawn(
+        "launch", {kMitori, "launch", file.string(), "--host", "local", "--log-dir", log_dir().string(), "--no-color"});
   }
 
   static bool all_running(const StatusMap& s, const std::set<std::string>& names) {
@@ -90,8 +90,8 @@ TEST_F(Launch, CheckReportsEveryProblemWithItsPlace) {
 
 TEST_F(Launch, DryRunNamesTheGeneratedDdsConfig) {
   const auto file = write_deployment(kCameraAndMonitor);
-  const auto r = run_command(kMitori + " launch " + file.string() + " --host local --dry-run --log-dir " +
-                             log_dir().string());
+  const auto r =
+      run_command(kMitori + " launch " + file.string() + " --host local --dry-run --log-dir " + log_dir().string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto xml = log_dir() / "cyclone-local.xml";
   EXPECT_THAT(r.output, HasSubstr("--dds-config " + xml.string()));
@@ -116,7 +116,12 @@ TEST_F(Launch, RestartsAKilledServiceAndStopsEverythingOnSigint) {
   mesh::Reader<mitori_system_Health> health(participant, "health");
   const pid_t launcher = launch(file);
 
-  const auto up = wait_launch_status(status_file(), [](const StatusMap& s) { return all_running(s, {"camera", "monitor"}); }, 20s);
+  const auto up = wait_launch_status(
+      status_file(),
+      [](const StatusMap& s) {
+        return all_running(s, {"camera", "monitor"});
+      },
+      20s);
   ASSERT_TRUE(up) << processes_.log_of("launch");
   const pid_t first_monitor = up->at("monitor").pid;
   const pid_t camera = up->at("camera").pid;
@@ -127,22 +132,36 @@ TEST_F(Launch, RestartsAKilledServiceAndStopsEverythingOnSigint) {
     for (const auto& s : health.take(100ms))
       if (s.valid()) pids_on_health[s.data.service].insert(s.data.pid);
   };
-  ASSERT_TRUE(mesh::wait_until([&] { collect(); return pids_on_health["camera"].count(camera) && pids_on_health["monitor"].count(first_monitor); }, 20s));
+  ASSERT_TRUE(mesh::wait_until(
+      [&] {
+        collect();
+        return pids_on_health["camera"].count(camera) && pids_on_health["monitor"].count(first_monitor);
+      },
+      20s));
 
   ASSERT_EQ(kill(first_monitor, SIGKILL), 0);
-  const auto again = wait_launch_status(status_file(), [&](const StatusMap& s) {
-    const auto it = s.find("monitor");
-    return it != s.end() && it->second.state == "running" && it->second.pid != first_monitor;
-  }, 20s);
+  const auto again = wait_launch_status(
+      status_file(),
+      [&](const StatusMap& s) {
+        const auto it = s.find("monitor");
+        return it != s.end() && it->second.state == "running" && it->second.pid != first_monitor;
+      },
+      20s);
   ASSERT_TRUE(again) << processes_.log_of("launch");
   const pid_t second_monitor = again->at("monitor").pid;
   EXPECT_EQ(again->at("monitor").restarts, 1);
   EXPECT_THAT(again->at("monitor").last_exit, HasSubstr("SIGKILL"));
   EXPECT_EQ(again->at("camera").pid, camera) << "a peer's crash must not touch the others";
-  ASSERT_TRUE(mesh::wait_until([&] { collect(); return pids_on_health["monitor"].count(second_monitor) > 0; }, 20s));
+  ASSERT_TRUE(mesh::wait_until(
+      [&] {
+        collect();
+        return pids_on_health["monitor"].count(second_monitor) > 0;
+      },
+      20s));
 
   // A second launcher for the same host and folder would start every service twice.
-  const auto second = run_command(kMitori + " launch " + file.string() + " --host local --log-dir " + log_dir().string());
+  const auto second =
+      run_command(kMitori + " launch " + file.string() + " --host local --log-dir " + log_dir().string());
   EXPECT_EQ(second.exit_code, 1) << second.output;
   EXPECT_THAT(second.output, HasSubstr("another mitori launch already runs host 'local'"));
 
@@ -150,7 +169,8 @@ TEST_F(Launch, RestartsAKilledServiceAndStopsEverythingOnSigint) {
   kill(launcher, SIGUSR1);
   ASSERT_TRUE(mesh::wait_until([&] { return processes_.log_of("launch").find("SERVICE") != std::string::npos; }, 10s))
       << "no status table after SIGUSR1";
-  const auto table = run_command(kMitori + " launch " + file.string() + " --host local --status --log-dir " + log_dir().string());
+  const auto table =
+      run_command(kMitori + " launch " + file.string() + " --host local --status --log-dir " + log_dir().string());
   EXPECT_EQ(table.exit_code, 0) << table.output;
   EXPECT_THAT(table.output, HasSubstr("monitor"));
   EXPECT_THAT(table.output, HasSubstr("running"));
@@ -191,7 +211,12 @@ TEST_F(Launch, GivesUpOnAServiceThatKeepsCrashing) {
 TEST_F(Launch, KilledLauncherLeavesNoOrphans) {
   const auto file = write_deployment(kCameraAndMonitor);
   const pid_t launcher = launch(file);
-  const auto up = wait_launch_status(status_file(), [](const StatusMap& s) { return all_running(s, {"camera", "monitor"}); }, 20s);
+  const auto up = wait_launch_status(
+      status_file(),
+      [](const StatusMap& s) {
+        return all_running(s, {"camera", "monitor"});
+      },
+      20s);
   ASSERT_TRUE(up) << processes_.log_of("launch");
   processes_.signal(launcher, SIGKILL);
   ASSERT_TRUE(processes_.wait_exit(launcher, 5s).has_value());

@@ -41,11 +41,14 @@ struct LabHost {
   std::string address;
   bool multicast;
 };
-const std::vector<LabHost> kHosts = {
-    {"vision", "10.77.0.1", false}, {"arm", "10.77.0.2", true}, {"hand", "10.77.0.3", true}, {"laptop", "10.77.0.4", true}};
+const std::vector<LabHost> kHosts = {{"vision", "10.77.0.1", false},
+                                     {"arm", "10.77.0.2", true},
+                                     {"hand", "10.77.0.3", true},
+                                     {"laptop", "10.77.0.4", true}};
 
 int64_t wall_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+      .count();
 }
 
 std::string find_tool(const std::string& name) {
@@ -92,15 +95,16 @@ class NetnsLab {
       const std::string n = ns(h.name);
       if (auto e = step("ip netns add " + n); !e.empty()) return e;
       made_.push_back(n);
-      std::vector<std::string> cmds = {
-          in(n) + "ip link set lo up",
-          // Made inside the switch namespace, the far end moved straight into the host's.
-          in(sw) + "ip link add " + port(h.name) + " type veth peer name eth0 netns " + n,
-          in(sw) + "ip link set " + port(h.name) + " master br0 up",
-          in(n) + "ip addr add " + h.address + "/24 dev eth0",
-          in(n) + "ip link set eth0 up"};
-      if (h.multicast) cmds.push_back(in(n) + "ip route add 224.0.0.0/4 dev eth0");
-      else cmds.push_back(in(n) + "ip link set eth0 multicast off");
+      std::vector<std::string> cmds = {in(n) + "ip link set lo up",
+                                       // Made inside the switch namespace, the far end moved straight into the host's.
+                                       in(sw) + "ip link add " + port(h.name) + " type veth peer name eth0 netns " + n,
+                                       in(sw) + "ip link set " + port(h.name) + " master br0 up",
+                                       in(n) + "ip addr add " + h.address + "/24 dev eth0",
+                                       in(n) + "ip link set eth0 up"};
+      if (h.multicast)
+        cmds.push_back(in(n) + "ip route add 224.0.0.0/4 dev eth0");
+      else
+        cmds.push_back(in(n) + "ip link set eth0 multicast off");
       for (const auto& c : cmds)
         if (auto e = step(c); !e.empty()) return e;
     }
@@ -119,7 +123,12 @@ class NetnsLab {
 
   // argv that runs `command` in the host's namespace under the host's own hostname.
   std::vector<std::string> in_host(const std::string& host, const std::string& command) const {
-    return {find_tool("nsenter"), "--net=/run/netns/" + ns(host), find_tool("unshare"), "--uts", "/bin/sh", "-c",
+    return {find_tool("nsenter"),
+            "--net=/run/netns/" + ns(host),
+            find_tool("unshare"),
+            "--uts",
+            "/bin/sh",
+            "-c",
             "hostname " + host + " && exec " + command};
   }
 
@@ -137,12 +146,12 @@ class MultiHost : public ::testing::Test {
   MultiHost() : scratch_("multihost"), processes_(scratch_.path() / "processes") {}
 
   void SetUp() override {
-    if (geteuid() != 0) GTEST_SKIP() << "network namespaces need root; run the test as root to cover multi-host deployments";
+    if (geteuid() != 0)
+      GTEST_SKIP() << "network namespaces need root; run the test as root to cover multi-host deployments";
     if (find_tool("ip").empty() || find_tool("unshare").empty() || find_tool("nsenter").empty())
       GTEST_SKIP() << "ip (iproute2), or unshare and nsenter (util-linux), are not installed";
     NetnsLab::remove_stale();
-    if (const auto why = lab_.build(); !why.empty())
-      GTEST_SKIP() << "cannot make network namespaces here: " << why;
+    if (const auto why = lab_.build(); !why.empty()) GTEST_SKIP() << "cannot make network namespaces here: " << why;
   }
 
   std::filesystem::path write_deployment() {
@@ -208,15 +217,17 @@ TEST_F(MultiHost, TopicsCrossHostsAndSurviveLinkCutsAndCrashes) {
   for (const auto& h : kHosts) {
     if (h.name == "laptop") continue;
     // No --host: each namespace's hostname picks its part of the file.
-    launchers[h.name] = processes_.spawn("launch-" + h.name,
-        lab_.in_host(h.name, kMitori + " launch " + file.string() + " --no-color --log-dir " + log_dir(h.name).string()));
+    launchers[h.name] = processes_.spawn(
+        "launch-" + h.name, lab_.in_host(h.name, kMitori + " launch " + file.string() + " --no-color --log-dir " +
+                                                     log_dir(h.name).string()));
   }
   const auto laptop_xml = scratch_.path() / "laptop.xml";
   ASSERT_EQ(mitori_in("laptop", "deploy config " + file.string() + " -o " + laptop_xml.string()).exit_code, 0);
   const auto bag = scratch_.path() / "everything.mcap";
-  const pid_t recorder = processes_.spawn("record", lab_.in_host("laptop",
-      kMitori + " record --all --quiet --flush 0.5 -o " + bag.string() + " --domain " +
-      std::to_string(testing::test_domain()) + " --dds-config " + laptop_xml.string()));
+  const pid_t recorder = processes_.spawn(
+      "record",
+      lab_.in_host("laptop", kMitori + " record --all --quiet --flush 0.5 -o " + bag.string() + " --domain " +
+                                 std::to_string(testing::test_domain()) + " --dds-config " + laptop_xml.string()));
 
   // 1. Every service alive on its host; every topic reaching the laptop with its profile's QoS.
   const auto verify = mitori_in("laptop", "deploy verify " + file.string() + " --json --timeout 40 --listen 3");
@@ -257,9 +268,12 @@ TEST_F(MultiHost, TopicsCrossHostsAndSurviveLinkCutsAndCrashes) {
   const pid_t killed = before.at("hand_monitor").pid;
   const int64_t kill_ns = wall_ns();
   ASSERT_EQ(kill(killed, SIGKILL), 0);
-  const auto after = testing::wait_launch_status(hand_status, [&](const StatusMap& s) {
-    return s.count("hand_monitor") && s.at("hand_monitor").state == "running" && s.at("hand_monitor").pid != killed;
-  }, 20s);
+  const auto after = testing::wait_launch_status(
+      hand_status,
+      [&](const StatusMap& s) {
+        return s.count("hand_monitor") && s.at("hand_monitor").state == "running" && s.at("hand_monitor").pid != killed;
+      },
+      20s);
   ASSERT_TRUE(after) << processes_.log_of("launch-hand");
   std::this_thread::sleep_for(4s);
 
@@ -273,7 +287,8 @@ TEST_F(MultiHost, TopicsCrossHostsAndSurviveLinkCutsAndCrashes) {
     ASSERT_TRUE(code.has_value()) << host << "'s launcher did not stop";
     EXPECT_EQ(*code, 0) << processes_.log_of("launch-" + host);
   }
-  for (const pid_t pid : services) EXPECT_FALSE(process_alive(pid)) << "service pid " << pid << " outlived its launcher";
+  for (const pid_t pid : services)
+    EXPECT_FALSE(process_alive(pid)) << "service pid " << pid << " outlived its launcher";
   processes_.signal(recorder, SIGINT);
   ASSERT_TRUE(processes_.wait_exit(recorder, 20s).has_value());
 
@@ -300,7 +315,8 @@ TEST_F(MultiHost, TopicsCrossHostsAndSurviveLinkCutsAndCrashes) {
     }
   ASSERT_GE(seq_after.size(), 10u) << "camera's health did not resume after the link came back";
   std::sort(seq_after.begin(), seq_after.end());
-  EXPECT_EQ(seq_after.back() - seq_after.front() + 1, seq_after.size()) << "a reliable sample written after the link came back was lost";
+  EXPECT_EQ(seq_after.back() - seq_after.front() + 1, seq_after.size())
+      << "a reliable sample written after the link came back was lost";
   auto first_after = [&](const std::string& topic, const std::string& service, int64_t from_ns) -> int64_t {
     for (const auto& m : messages)
       if (m.topic == topic && m.log_ns >= from_ns && (service.empty() || m.data.value("service", "") == service))
@@ -323,21 +339,27 @@ TEST_F(MultiHost, TopicsCrossHostsAndSurviveLinkCutsAndCrashes) {
   // Crash: the restarted monitor is back on health, with its new pid, running.
   int64_t back_on_health = 0;
   for (const auto* m : health_of("hand_monitor"))
-    if (m->data["pid"].get<int>() == after->at("hand_monitor").pid && m->data["state"] == "SERVICE_RUNNING" && back_on_health == 0)
+    if (m->data["pid"].get<int>() == after->at("hand_monitor").pid && m->data["state"] == "SERVICE_RUNNING" &&
+        back_on_health == 0)
       back_on_health = m->log_ns;
   ASSERT_GT(back_on_health, 0) << "the laptop never saw the restarted hand_monitor running";
 
   const double frames_back = seconds_between(restored_ns, first_frame_after);
   const double health_back = seconds_between(restored_ns, first_health_after);
   const double restart_seen = seconds_between(kill_ns, back_on_health);
-  std::printf("FIGURE link cut 2 s: first depth frame at the laptop %.3f s after the link came back, "
-              "first reliable health sample %.3f s after\n", frames_back, health_back);
+  std::printf(
+      "FIGURE link cut 2 s: first depth frame at the laptop %.3f s after the link came back, "
+      "first reliable health sample %.3f s after\n",
+      frames_back, health_back);
   const double frames_rediscovered = seconds_between(long_restored_ns, frame_after_long);
   const double health_rediscovered = seconds_between(long_restored_ns, health_after_long);
-  std::printf("FIGURE link cut 7 s (lease 5 s, peers forgotten): first depth frame %.3f s, first health %.3f s "
-              "after the link came back\n", frames_rediscovered, health_rediscovered);
+  std::printf(
+      "FIGURE link cut 7 s (lease 5 s, peers forgotten): first depth frame %.3f s, first health %.3f s "
+      "after the link came back\n",
+      frames_rediscovered, health_rediscovered);
   RecordProperty("frames_rediscovered_after_long_cut_s", std::to_string(frames_rediscovered));
-  std::printf("FIGURE killed service: restarted and RUNNING on health at the laptop %.3f s after SIGKILL\n", restart_seen);
+  std::printf("FIGURE killed service: restarted and RUNNING on health at the laptop %.3f s after SIGKILL\n",
+              restart_seen);
   RecordProperty("frames_back_after_link_s", std::to_string(frames_back));
   RecordProperty("health_back_after_link_s", std::to_string(health_back));
   RecordProperty("restart_seen_after_kill_s", std::to_string(restart_seen));

@@ -124,7 +124,8 @@ class ObservationBadInput : public ::testing::Test {
     std::ofstream(dir / file, std::ios::trunc) << "this is not a model\n";
     const BrokenModel broken{start(binary, service, "models_dir: " + dir.string() + "\n"), dir, file,
                              (dir / file).string() + ":1: expected the OFF header"};
-    EXPECT_TRUE(wait_health(service, [](const auto& h) { return h.state == mitori_system_SERVICE_DEGRADED; }, 15s))
+    EXPECT_TRUE(wait_health(
+        service, [](const auto& h) { return h.state == mitori_system_SERVICE_DEGRADED; }, 15s))
         << "not up and degraded: " << detail(service);
     EXPECT_THAT(detail(service), StartsWith("no model: " + broken.problem + "; "));
     EXPECT_THAT(processes_.log_of(service), HasSubstr(broken.problem + " ("));
@@ -133,8 +134,8 @@ class ObservationBadInput : public ::testing::Test {
 
   // Puts the shipped file back in one step (rename, so the service never reads half of it) and
   // expects the service to load it within its retry period (5 s) without a restart.
-  void repair_and_expect_reload(const std::string& service, const BrokenModel& broken,
-                                const std::function<void()>& meanwhile = [] {}) {
+  void repair_and_expect_reload(
+      const std::string& service, const BrokenModel& broken, const std::function<void()>& meanwhile = [] {}) {
     const auto tmp = broken.dir / (broken.file + ".tmp");
     std::filesystem::copy_file(std::filesystem::path(MITORI_MODELS_DIR) / broken.file, tmp);
     std::filesystem::rename(tmp, broken.dir / broken.file);
@@ -152,8 +153,9 @@ class ObservationBadInput : public ::testing::Test {
 
   // Waits until the newest health sample of `service` satisfies `pred`, calling `meanwhile`
   // between looks (to keep input coming); false on timeout.
-  bool wait_health(const std::string& service, const std::function<bool(const mitori_system_Health&)>& pred,
-                   std::chrono::milliseconds timeout, const std::function<void()>& meanwhile = [] {}) {
+  bool wait_health(
+      const std::string& service, const std::function<bool(const mitori_system_Health&)>& pred,
+      std::chrono::milliseconds timeout, const std::function<void()>& meanwhile = [] {}) {
     const auto deadline = Clock::now() + timeout;
     for (;;) {
       for (const auto& s : health_.take(20ms))
@@ -169,27 +171,34 @@ class ObservationBadInput : public ::testing::Test {
 
   // Up (past configuring) and reporting.
   bool wait_up(const std::string& service) {
-    return wait_health(service, [](const auto& h) {
-      return h.state == mitori_system_SERVICE_RUNNING || h.state == mitori_system_SERVICE_DEGRADED;
-    }, 15s);
+    return wait_health(
+        service,
+        [](const auto& h) {
+          return h.state == mitori_system_SERVICE_RUNNING || h.state == mitori_system_SERVICE_DEGRADED;
+        },
+        15s);
   }
 
   // Until the rejections are `count` with `last` the last reason; at least `count` when
   // `repeat` keeps sending the input.
   bool wait_rejected(const std::string& service, long count, const std::string& last,
                      const std::function<void()>& repeat = nullptr) {
-    return wait_health(service, [&](const auto& h) {
-      const std::string d = h.detail;
-      const long n = count_of(d, "rejected");
-      return (repeat ? n >= count : n == count) && d.find("(last: " + last + ")") != std::string::npos;
-    }, 10s, repeat ? repeat : [] {});
+    return wait_health(
+        service,
+        [&](const auto& h) {
+          const std::string d = h.detail;
+          const long n = count_of(d, "rejected");
+          return (repeat ? n >= count : n == count) && d.find("(last: " + last + ")") != std::string::npos;
+        },
+        10s, repeat ? repeat : [] {});
   }
 
   // The process is alive and still publishes health (three more heartbeats).
   void expect_running_on(pid_t pid, const std::string& service) {
     EXPECT_TRUE(processes_.running(pid)) << service << " exited";
     const uint64_t seq = newest_[service].header.seq;
-    EXPECT_TRUE(wait_health(service, [&](const auto& h) { return h.header.seq >= seq + 3; }, 5s))
+    EXPECT_TRUE(wait_health(
+        service, [&](const auto& h) { return h.header.seq >= seq + 3; }, 5s))
         << service << " stopped reporting";
   }
 
@@ -233,8 +242,8 @@ TEST_F(ObservationBadInput, PerceptionRejectsCountsAndLogsBadFramesAndRunsOn) {
   mesh::Writer<mitori_sensing_DepthFrame> frames(participant_, "depth_frames");
   ASSERT_TRUE(frames.wait_for_readers(1, 10s));
   // Good frames first, until one is processed: from then on every frame reaches the service.
-  ASSERT_TRUE(wait_health("perception", [](const auto& h) { return count_of(h.detail, "frames") >= 1; }, 10s,
-                          good_frames(frames, 100)))
+  ASSERT_TRUE(wait_health(
+      "perception", [](const auto& h) { return count_of(h.detail, "frames") >= 1; }, 10s, good_frames(frames, 100)))
       << detail("perception");
 
   struct Case {
@@ -265,8 +274,9 @@ TEST_F(ObservationBadInput, PerceptionRejectsCountsAndLogsBadFramesAndRunsOn) {
   expect_running_on(perception, "perception");
 
   // Good frames are processed again, and none is rejected.
-  EXPECT_TRUE(wait_health("perception", [&](const auto& h) { return count_of(h.detail, "frames") >= processed + 3; },
-                          10s, good_frames(frames, 200)))
+  EXPECT_TRUE(wait_health(
+      "perception", [&](const auto& h) { return count_of(h.detail, "frames") >= processed + 3; }, 10s,
+      good_frames(frames, 200)))
       << detail("perception");
   EXPECT_EQ(count_of(detail("perception"), "rejected"), 4) << detail("perception");
   expect_running_on_then_clean_stop(perception, "perception");
@@ -288,7 +298,8 @@ TEST_F(ObservationBadInput, PerceptionRunsOnWithoutAModelAndLoadsItOnceFixed) {
 
   // Fixed in place: loaded, and the frames are processed.
   repair_and_expect_reload("perception", broken, good);
-  EXPECT_TRUE(wait_health("perception", [](const auto& h) { return count_of(h.detail, "frames") >= 1; }, 10s, good))
+  EXPECT_TRUE(wait_health(
+      "perception", [](const auto& h) { return count_of(h.detail, "frames") >= 1; }, 10s, good))
       << detail("perception");
   expect_running_on_then_clean_stop(broken.pid, "perception");
 }
@@ -306,8 +317,9 @@ TEST_F(ObservationBadInput, TaskRecognitionRejectsCountsAndLogsBadPosesAndRunsOn
     };
   };
   // A good pair first, until it is used: from then on every pose reaches the service.
-  ASSERT_TRUE(wait_health("task_recognition", [](const auto& h) { return count_of(h.detail, "pose pairs") >= 1; },
-                          10s, every(1s, pair_of_frame(1))))
+  ASSERT_TRUE(wait_health(
+      "task_recognition", [](const auto& h) { return count_of(h.detail, "pose pairs") >= 1; }, 10s,
+      every(1s, pair_of_frame(1))))
       << detail("task_recognition");
 
   struct Case {
@@ -337,8 +349,8 @@ TEST_F(ObservationBadInput, TaskRecognitionRejectsCountsAndLogsBadPosesAndRunsOn
 
   // A good pair of one frame is used again.
   pair_of_frame(10)();
-  EXPECT_TRUE(wait_health("task_recognition",
-                          [&](const auto& h) { return count_of(h.detail, "pose pairs") == pairs + 1; }, 10s))
+  EXPECT_TRUE(wait_health(
+      "task_recognition", [&](const auto& h) { return count_of(h.detail, "pose pairs") == pairs + 1; }, 10s))
       << detail("task_recognition");
   EXPECT_EQ(count_of(detail("task_recognition"), "rejected"), 4) << detail("task_recognition");
   expect_running_on_then_clean_stop(recognition, "task_recognition");
@@ -363,7 +375,8 @@ TEST_F(ObservationBadInput, TaskRecognitionRunsOnWithoutAModelAndLoadsItOnceFixe
   repair_and_expect_reload("task_recognition", broken);
   ASSERT_TRUE(poses.write(object_pose("peg", 2, {0, 0, 0.2})));
   ASSERT_TRUE(poses.write(object_pose("holed_block", 2, Eigen::Vector3d::Zero())));
-  EXPECT_TRUE(wait_health("task_recognition", [](const auto& h) { return count_of(h.detail, "pose pairs") == 1; }, 10s))
+  EXPECT_TRUE(wait_health(
+      "task_recognition", [](const auto& h) { return count_of(h.detail, "pose pairs") == 1; }, 10s))
       << detail("task_recognition");
   expect_running_on_then_clean_stop(broken.pid, "task_recognition");
 }

@@ -29,7 +29,8 @@ using StatusMap = std::map<std::string, testing::LaunchedService>;
 
 // The four services on this host over loopback, on the test's domain: the world (world.yaml in
 // `dir`), the camera and perception as `middle` lists them, task recognition.
-std::filesystem::path write_deployment(const std::filesystem::path& dir, const std::string& name, const std::string& middle) {
+std::filesystem::path write_deployment(const std::filesystem::path& dir, const std::string& name,
+                                       const std::string& middle) {
   const auto file = dir / "observation.yaml";
   std::ofstream(file) << "mitori_deployment: 1\nname: " << name << "\ndomain: " << testing::test_domain()
                       << "\nhosts:\n  - name: local\n    interface: lo\n    address: 127.0.0.1\n    multicast: false\n"
@@ -61,7 +62,8 @@ std::vector<std::string> outline(const mitori_task_TaskModel& m) {
                            a.rotation.maintaining, a.rotation.detaching, a.rotation.constraining},
                           a.singular));
   }
-  for (uint32_t i = 0; i < m.transitions._length; ++i) out.push_back("skill " + std::to_string(m.transitions._buffer[i].sub_skill));
+  for (uint32_t i = 0; i < m.transitions._length; ++i)
+    out.push_back("skill " + std::to_string(m.transitions._buffer[i].sub_skill));
   return out;
 }
 
@@ -72,7 +74,8 @@ std::vector<std::string> outline(const task_recognition::TaskModel& m) {
     for (const auto& c : s.relation.contacts) ++n[static_cast<int>(c.element.type)];
     const auto& t = s.analysis.dofs.translation;
     const auto& r = s.analysis.dofs.rotation;
-    out.push_back(outline(n[0], n[1], n[2], {t.maintaining, t.detaching, t.constraining, r.maintaining, r.detaching, r.constraining},
+    out.push_back(outline(n[0], n[1], n[2],
+                          {t.maintaining, t.detaching, t.constraining, r.maintaining, r.detaching, r.constraining},
                           s.analysis.singular));
   }
   // The IDL's SubSkillKind lists the sub-skills in contact::SubSkill's order.
@@ -120,14 +123,26 @@ TEST(ObservationPipeline, ProducesPosesAndATaskModelAndSurvivesAPerceptionCrash)
     }
   };
   // The peg is seen once the demonstrator comes in.
-  ASSERT_TRUE(mesh::wait_until([&] { drain(); return last_peg_seq > 0; }, 30s)) << processes.log_of("launch");
+  ASSERT_TRUE(mesh::wait_until(
+      [&] {
+        drain();
+        return last_peg_seq > 0;
+      },
+      30s))
+      << processes.log_of("launch");
   const auto before = testing::read_launch_status(logs / "status");
   ASSERT_TRUE(before.count("perception") && before.count("world") && before.count("depth_camera"));
   const uint64_t seq_at_kill = last_peg_seq;
   ASSERT_EQ(kill(before.at("perception").pid, SIGKILL), 0);
   // Restarted by the launcher; the peg's poses come back from later frames.
-  ASSERT_TRUE(mesh::wait_until([&] { drain(); return last_peg_seq > seq_at_kill + 15; }, 20s))
-      << "the pose stream did not recover\n" << processes.log_of("launch");
+  ASSERT_TRUE(mesh::wait_until(
+      [&] {
+        drain();
+        return last_peg_seq > seq_at_kill + 15;
+      },
+      20s))
+      << "the pose stream did not recover\n"
+      << processes.log_of("launch");
   const auto after = testing::read_launch_status(logs / "status");
   EXPECT_EQ(after.at("perception").restarts, 1);
   EXPECT_EQ(after.at("world").pid, before.at("world").pid) << "the world must run on";
@@ -136,12 +151,15 @@ TEST(ObservationPipeline, ProducesPosesAndATaskModelAndSurvivesAPerceptionCrash)
 
   // The demonstration ends: task recognition publishes the task model (latched).
   std::optional<size_t> states;
-  ASSERT_TRUE(mesh::wait_until([&] {
-    drain();
-    for (const auto& s : models.take(0ms))
-      if (s.valid()) states = s.data.states._length;
-    return states.has_value();
-  }, 40s)) << processes.log_of("launch");
+  ASSERT_TRUE(mesh::wait_until(
+      [&] {
+        drain();
+        for (const auto& s : models.take(0ms))
+          if (s.valid()) states = s.data.states._length;
+        return states.has_value();
+      },
+      40s))
+      << processes.log_of("launch");
   // Perception restarted mid-demonstration learns each pixel's depth history again with the
   // peg in view, so the states around the restart may be lost: only that a model with a
   // transition comes is checked here (the undisturbed test below checks more).
@@ -177,12 +195,16 @@ TEST(ObservationPipeline, AnUndisturbedDemonstrationGivesTheTruthsTaskModel) {
   const pid_t launcher = processes.spawn(
       "launch", {MITORI_CLI_BIN, "launch", file.string(), "--host", "local", "--log-dir", logs.string(), "--no-color"});
   std::optional<std::vector<std::string>> recognised;
-  ASSERT_TRUE(mesh::wait_until([&] {
-    for (const auto& s : models.take(0ms))
-      if (s.valid()) recognised = outline(s.data);
-    return recognised.has_value();
-  }, 60s)) << processes.log_of("launch");
-  const auto truth = outline(observation::true_task_model(kSeed, world::PegInHoleModels::load(MITORI_MODELS_DIR), 15.0));
+  ASSERT_TRUE(mesh::wait_until(
+      [&] {
+        for (const auto& s : models.take(0ms))
+          if (s.valid()) recognised = outline(s.data);
+        return recognised.has_value();
+      },
+      60s))
+      << processes.log_of("launch");
+  const auto truth =
+      outline(observation::true_task_model(kSeed, world::PegInHoleModels::load(MITORI_MODELS_DIR), 15.0));
   const auto states = [](const std::vector<std::string>& v) {
     return std::count_if(v.begin(), v.end(), [](const std::string& s) { return s.rfind("skill", 0) != 0; });
   };

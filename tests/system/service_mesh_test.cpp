@@ -45,8 +45,7 @@ class Probe {
     dispatcher_.start();
   }
 
-  bool wait_state(const std::string& service, mitori_system_ServiceState state,
-                  std::chrono::milliseconds timeout) {
+  bool wait_state(const std::string& service, mitori_system_ServiceState state, std::chrono::milliseconds timeout) {
     std::unique_lock lock(mutex_);
     return cv_.wait_for(lock, timeout, [&] {
       auto it = health_by_service_.find(service);
@@ -55,11 +54,9 @@ class Probe {
   }
 
   std::optional<mitori_system_StreamStats> wait_stats(
-      std::chrono::milliseconds timeout,
-      const std::function<bool(const mitori_system_StreamStats&)>& pred) {
+      std::chrono::milliseconds timeout, const std::function<bool(const mitori_system_StreamStats&)>& pred) {
     std::unique_lock lock(mutex_);
-    if (!cv_.wait_for(lock, timeout, [&] { return last_stats_ && pred(*last_stats_); }))
-      return std::nullopt;
+    if (!cv_.wait_for(lock, timeout, [&] { return last_stats_ && pred(*last_stats_); })) return std::nullopt;
     return last_stats_;
   }
 
@@ -110,7 +107,7 @@ class ServiceMesh : public ::testing::Test {
   }
 
   std::filesystem::path logs_;
-  Probe probe_;                // outlives the processes it observes
+  Probe probe_;  // outlives the processes it observes
   ProcessGroup processes_;
 };
 
@@ -168,10 +165,9 @@ TEST_F(ServiceMesh, AKilledServiceLosesLivelinessWithinTheLeaseAndTheOtherRunsOn
       [](const auto& e) { return e.not_alive_change > 0; });
   const auto detected_after = std::chrono::steady_clock::now() - killed_at;
   ASSERT_TRUE(lost.has_value()) << "no liveliness loss within the lease";
-  std::cout << "liveliness loss seen "
-            << std::chrono::duration_cast<std::chrono::milliseconds>(detected_after).count()
-            << " ms after kill -9 (lease "
-            << std::chrono::duration_cast<std::chrono::milliseconds>(lease).count() << " ms)\n";
+  std::cout << "liveliness loss seen " << std::chrono::duration_cast<std::chrono::milliseconds>(detected_after).count()
+            << " ms after kill -9 (lease " << std::chrono::duration_cast<std::chrono::milliseconds>(lease).count()
+            << " ms)\n";
   EXPECT_EQ(lost->alive, 1u);
   EXPECT_EQ(processes_.wait_exit(source, 1000ms), 128 + SIGKILL);
 
@@ -200,8 +196,7 @@ TEST_F(ServiceMesh, UsageAndConfigErrorsExitWithTwoAndSayWhy) {
   const std::string bad_config = (logs_ / "bad.yaml").string();
   std::ofstream(bad_config) << "rate_hz: 15\nrat_hz: 30\n";
   const pid_t bad = processes_.spawn(
-      "source", {MITORI_FRAME_SOURCE_BIN, "--domain", std::to_string(test_domain()), "--config",
-                 bad_config});
+      "source", {MITORI_FRAME_SOURCE_BIN, "--domain", std::to_string(test_domain()), "--config", bad_config});
   EXPECT_EQ(processes_.wait_exit(bad, 5000ms), 2);
   EXPECT_THAT(processes_.log_of("source"), ::testing::HasSubstr("rat_hz"));
 
@@ -212,8 +207,7 @@ TEST_F(ServiceMesh, UsageAndConfigErrorsExitWithTwoAndSayWhy) {
   const std::string other_domain = (logs_ / "other-domain.xml").string();
   std::ofstream(other_domain) << "<CycloneDDS><Domain id=\"231\"></Domain></CycloneDDS>\n";
   const pid_t wrong = processes_.spawn(
-      "source", {MITORI_FRAME_SOURCE_BIN, "--domain", std::to_string(test_domain()), "--dds-config",
-                 other_domain});
+      "source", {MITORI_FRAME_SOURCE_BIN, "--domain", std::to_string(test_domain()), "--dds-config", other_domain});
   EXPECT_EQ(processes_.wait_exit(wrong, 5000ms), 2);
   EXPECT_THAT(processes_.log_of("source"), ::testing::HasSubstr("would ignore this file"));
 

@@ -43,8 +43,7 @@ class RawCollector {
   size_t poll() {
     while (reader_.take([&](std::span<const std::byte> b, const mesh::RawSampleInfo& info) {
       if (info.valid_data) samples_.emplace_back(b.begin(), b.end());
-    }) > 0) {
-    }
+    }) > 0) {}
     return samples_.size();
   }
   bool wait_for(size_t n, std::chrono::milliseconds timeout) {
@@ -216,11 +215,13 @@ TEST_F(Tools, PubPublishesJsonThatATypedReaderReceives) {
                                "--count", "3", "--rate", "50"});
   ASSERT_EQ(rc, 0) << out;
   std::vector<mitori_perception_ObjectPose> got;
-  mesh::wait_until([&] {
-    for (auto s : reader.take())
-      if (s.valid()) got.push_back(s.data);
-    return got.size() >= 3;
-  }, 5s);
+  mesh::wait_until(
+      [&] {
+        for (auto s : reader.take())
+          if (s.valid()) got.push_back(s.data);
+        return got.size() >= 3;
+      },
+      5s);
   ASSERT_EQ(got.size(), 3u);
   EXPECT_STREQ(got[0].object_id, "peg");
   EXPECT_EQ(got[0].header.seq, 7u);
@@ -248,8 +249,8 @@ TEST_F(Tools, ARecordingReplaysByteIdenticalSamplesInOrder) {
   EXPECT_EQ(lines[5]["data"]["object_id"], "holed_block");
 
   RawCollector replayed(participant_, "poses_replay");
-  auto [play_rc, play] = run("play", {"play", bag, "--remap", "object_poses:=poses_replay",
-                                      "--wait-subscribers", "1", "--no-keyboard"});
+  auto [play_rc, play] =
+      run("play", {"play", bag, "--remap", "object_poses:=poses_replay", "--wait-subscribers", "1", "--no-keyboard"});
   ASSERT_EQ(play_rc, 0) << play;
   ASSERT_TRUE(replayed.wait_for(300, 10s));
   EXPECT_TRUE(replayed.samples() == original) << "replayed bytes or order differ";
@@ -261,12 +262,14 @@ TEST_F(Tools, ARecordingReplaysByteIdenticalSamplesInOrder) {
   auto [play2_rc, play2] = run("play2", {"play", bag, "--wait-subscribers", "1", "--no-keyboard"});
   ASSERT_EQ(play2_rc, 0) << play2;
   std::map<std::string, std::vector<uint64_t>> by_object;
-  mesh::wait_until([&] {
-    for (auto s : typed.take())
-      if (s.valid()) by_object[s.data.object_id].push_back(s.data.header.seq);
-    return by_object["peg"].size() > 0 && by_object["peg"].back() == 298 &&
-           by_object["holed_block"].size() > 0 && by_object["holed_block"].back() == 299;
-  }, 10s);
+  mesh::wait_until(
+      [&] {
+        for (auto s : typed.take())
+          if (s.valid()) by_object[s.data.object_id].push_back(s.data.header.seq);
+        return by_object["peg"].size() > 0 && by_object["peg"].back() == 298 && by_object["holed_block"].size() > 0 &&
+               by_object["holed_block"].back() == 299;
+      },
+      10s);
   ASSERT_EQ(by_object.size(), 2u);
   for (const auto& [object, seqs] : by_object) {
     EXPECT_TRUE(std::is_sorted(seqs.begin(), seqs.end())) << object;
@@ -297,8 +300,8 @@ TEST_F(Tools, PlaybackIsDrivenFromTheControlTopicAndLockstepWaitsForEveryAck) {
   // Paused at start, stepped once, then resumed, all over play_control.
   RawCollector second(participant_, "poses2");
   mesh::Writer<mitori_playback_PlaybackControl> control(participant_, "play_control");
-  const pid_t paused = start("paused", {"play", bag, "--start-paused", "--name", "p1", "--remap",
-                                        "object_poses:=poses2", "--no-keyboard"});
+  const pid_t paused = start(
+      "paused", {"play", bag, "--start-paused", "--name", "p1", "--remap", "object_poses:=poses2", "--no-keyboard"});
   ASSERT_TRUE(control.wait_for_readers(1, 10s));
   EXPECT_FALSE(second.wait_for(1, 700ms)) << "a paused player published";
   auto command = [&](mitori_playback_PlaybackCommand c, const char* who) {
@@ -355,7 +358,8 @@ TEST_F(Tools, LossIsCountedFromSequenceGapsAndFailsTheRecordingWhenAsked) {
   EXPECT_THAT(processes_.log_of("record"), HasSubstr("lost 3"));
   processes_.signal(rec, SIGINT);
   EXPECT_EQ(processes_.wait_exit(rec, 10s), 3) << processes_.log_of("record");
-  EXPECT_THAT(processes_.log_of("record"), HasSubstr("LOST 3 sample(s): object_poses 3 (0 by DDS status, 3 by sequence gaps)"));
+  EXPECT_THAT(processes_.log_of("record"),
+              HasSubstr("LOST 3 sample(s): object_poses 3 (0 by DDS status, 3 by sequence gaps)"));
   auto [info_rc, info] = run("bag_info", {"bag", "info", bag, "--json"});
   ASSERT_EQ(info_rc, 0) << info;
   const auto j = nlohmann::json::parse(info);
@@ -366,8 +370,8 @@ TEST_F(Tools, LossIsCountedFromSequenceGapsAndFailsTheRecordingWhenAsked) {
 TEST_F(Tools, RecordingsSplitBySizeIntoFilesThatAreEachComplete) {
   mesh::Writer<mitori_perception_ObjectPose> writer(participant_, "object_poses");
   const std::string bag = file("split.mcap");
-  const pid_t rec = start("record", {"record", "-o", bag, "object_poses", "--split-size", "20000",
-                                     "--chunk-size", "4096", "--compression", "none"});
+  const pid_t rec = start("record", {"record", "-o", bag, "object_poses", "--split-size", "20000", "--chunk-size",
+                                     "4096", "--compression", "none"});
   wait_recorder_matched("record", "object_poses");
   // About 60 KB of samples in two halves; the second is written once the first has made the
   // recorder start a new file, so the split is seen whatever the batching.
@@ -380,7 +384,9 @@ TEST_F(Tools, RecordingsSplitBySizeIntoFilesThatAreEachComplete) {
   ASSERT_EQ(processes_.wait_exit(rec, 10s), 0) << processes_.log_of("record");
   uint64_t total = 0;
   int files = 0;
-  for (int i = 0; std::filesystem::exists(file("split_" + std::string(i < 10 ? "000" : "00") + std::to_string(i) + ".mcap")); ++i) {
+  for (int i = 0;
+       std::filesystem::exists(file("split_" + std::string(i < 10 ? "000" : "00") + std::to_string(i) + ".mcap"));
+       ++i) {
     mcap::Reader r(file("split_" + std::string(i < 10 ? "000" : "00") + std::to_string(i) + ".mcap"));
     EXPECT_TRUE(r.indexed()) << i;
     ASSERT_TRUE(r.statistics());

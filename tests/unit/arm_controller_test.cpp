@@ -143,8 +143,8 @@ TEST_F(ArmControllerTest, BadSetpointsMoveNothingAndAreCountedByReason) {
     bad.emplace_back(s, Rejection::kNonFinite);
   }
   for (auto& [s, expected] : bad) {
-    const bool keeps_stamp = expected == Rejection::kStale || expected == Rejection::kFromTheFuture ||
-                             expected == Rejection::kExpired;
+    const bool keeps_stamp =
+        expected == Rejection::kStale || expected == Rejection::kFromTheFuture || expected == Rejection::kExpired;
     if (keeps_stamp) {  // relative to the time of the cycle that takes it
       s.stamp_ns += now_ + kPeriod;
       if (s.valid_until_ns != 0) s.valid_until_ns += now_ + kPeriod;

@@ -83,8 +83,8 @@ TEST(BridgeSkillCommand, ComesBackFieldForField) {
 // Every condition of the model, each kind with its value, in their order.
 TEST(BridgeSkillCommand, EveryConditionKindComesBack) {
   skill::SkillCommand in = slide();
-  in.ends = {skill::CounterForce{4.5}, skill::NormalDrag{2.5}, skill::PressGaveWay{0.004}, skill::AtTarget{2e-5},
-             skill::Travelled{0.007}, skill::ContactLeft{0.6}};
+  in.ends = {skill::CounterForce{4.5}, skill::NormalDrag{2.5},  skill::PressGaveWay{0.004},
+             skill::AtTarget{2e-5},    skill::Travelled{0.007}, skill::ContactLeft{0.6}};
   in.failures = {skill::EarlyContact{26}, skill::PressLost{0.25}};
   ASSERT_LE(in.ends.size() + in.failures.size(), mitori_skill_MAX_CONDITIONS);
   mitori_skill_SubSkillCommand wire{};
@@ -197,7 +197,7 @@ TEST(BridgeGeometry, VectorsPosesQuaternionsAndWrenchesComeBack) {
   EXPECT_EQ(from_idl(to_idl(q)).coeffs(), q.coeffs());
   const auto w = spatial::Wrench::of(V(1, 2, 3), V(4, 5, 6));
   const mitori_common_Wrench wire = to_idl(w);
-  EXPECT_EQ(wire.force_n.z, 3.0);   // the data model names the halves as the type does
+  EXPECT_EQ(wire.force_n.z, 3.0);  // the data model names the halves as the type does
   EXPECT_EQ(wire.torque_nm.x, 4.0);
   EXPECT_EQ(from_idl(wire), w);
 }
@@ -274,7 +274,8 @@ TEST(BridgeTaskModel, WhatRecognitionWritesThePlannerReadsBack) {
   model.states[2].relation.contacts = {on_face, crossing};
   model.states[2].analysis.singular = true;
   for (size_t i = 0; i < 3; ++i) {
-    model.states[i].world_T_grasped = Eigen::Translation3d(0.01 * double(i), 0, 0.1) * Eigen::AngleAxisd(0.1 * double(i), V::UnitZ());
+    model.states[i].world_T_grasped =
+        Eigen::Translation3d(0.01 * double(i), 0, 0.1) * Eigen::AngleAxisd(0.1 * double(i), V::UnitZ());
     model.states[i].first_frame = 10 * i;
   }
   model.transitions.resize(2);

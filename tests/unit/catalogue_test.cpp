@@ -30,8 +30,8 @@ TEST(Catalogue, WriterAndReaderOfEveryTopicMatch) {
     const auto& w = config.profiles.resolve(entry.profile, Role::kWriter);
     const auto& r = config.profiles.resolve(entry.profile, Role::kReader);
     for (const auto& bad : incompatibilities(w, r)) {
-      ADD_FAILURE() << "topic " << name << " (profile " << entry.profile << "): " << bad.policy
-                    << " writer " << bad.writer_value << " vs reader " << bad.reader_value;
+      ADD_FAILURE() << "topic " << name << " (profile " << entry.profile << "): " << bad.policy << " writer "
+                    << bad.writer_value << " vs reader " << bad.reader_value;
     }
   }
 }
@@ -61,8 +61,7 @@ TEST(Catalogue, ControlPathKeepsItsInvariants) {
     const auto& e = config.catalogue.topic(topic);
     EXPECT_EQ(config.profiles.resolve(e.profile, Role::kReader).ownership, Ownership::kExclusive);
   }
-  const auto& frames = config.profiles.resolve(config.catalogue.topic("depth_frames").profile,
-                                               Role::kWriter);
+  const auto& frames = config.profiles.resolve(config.catalogue.topic("depth_frames").profile, Role::kWriter);
   EXPECT_EQ(frames.reliability, Reliability::kBestEffort);
   EXPECT_EQ(frames.history.depth, 1);
 }
@@ -83,12 +82,9 @@ TEST(Catalogue, UnknownProfileIsAnError) {
 TEST(Catalogue, MissingTypeAndBadNamesAreErrors) {
   const ProfileSet profiles = ProfileSet::parse("profiles:\n  p: {}\n", "p.yaml");
   EXPECT_THROW(Catalogue::parse("topics:\n  t: {profile: p}\n", "x", profiles), ConfigError);
-  EXPECT_THROW(Catalogue::parse("topics:\n  t: {type: Bad, profile: p}\n", "x", profiles),
-               ConfigError);
-  EXPECT_THROW(Catalogue::parse("topics:\n  9t: {type: a::B, profile: p}\n", "x", profiles),
-               ConfigError);
-  EXPECT_THROW(Catalogue::parse("topics:\n  t: {type: a::B, profile: p, qos: x}\n", "x", profiles),
-               ConfigError);
+  EXPECT_THROW(Catalogue::parse("topics:\n  t: {type: Bad, profile: p}\n", "x", profiles), ConfigError);
+  EXPECT_THROW(Catalogue::parse("topics:\n  9t: {type: a::B, profile: p}\n", "x", profiles), ConfigError);
+  EXPECT_THROW(Catalogue::parse("topics:\n  t: {type: a::B, profile: p, qos: x}\n", "x", profiles), ConfigError);
 }
 
 TEST(Catalogue, LookupOfAnUnknownTopicNamesIt) {

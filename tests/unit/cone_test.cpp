@@ -20,9 +20,9 @@ TEST(Cone, UnitBoxLpFindsTheOptimum) {
 
 TEST(Cone, ImplicitEqualitiesFromAPositiveCombination) {
   Eigen::MatrixXd a(4, 3);
-  a << 1, 0, 0,  //
-      0, 1, 0,   //
-      -1, -1, 0, //
+  a << 1, 0, 0,   //
+      0, 1, 0,    //
+      -1, -1, 0,  //
       0, 0, 1;
   const auto eq = implicit_equalities(a);
   EXPECT_TRUE(eq[0]);

@@ -83,7 +83,7 @@ TEST(RejectionLog, EachKindAtOnceThenOncePerPeriod) {
   const auto t0 = RejectionLog::Clock::time_point{} + std::chrono::hours(1);
   EXPECT_TRUE(log.note("frame 12: 4x3 but 10 values", t0));
   EXPECT_FALSE(log.note("frame 13: 4x3 but 10 values", t0 + std::chrono::milliseconds(100)));  // the same kind
-  EXPECT_TRUE(log.note("fx -1.5 must be > 0", t0 + std::chrono::milliseconds(200)));          // a new kind: at once
+  EXPECT_TRUE(log.note("fx -1.5 must be > 0", t0 + std::chrono::milliseconds(200)));           // a new kind: at once
   EXPECT_FALSE(log.note("frame 14: 5x3 but 10 values", t0 + std::chrono::seconds(1)));
   EXPECT_TRUE(log.note("frame 15: 4x3 but 11 values", t0 + std::chrono::milliseconds(2100)));
   EXPECT_EQ(log.unlogged(), 2u);

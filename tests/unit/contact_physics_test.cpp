@@ -253,9 +253,9 @@ TEST(ContactPhysicsTest, SameInputsGiveBitIdenticalRuns) {
 TEST(ContactPhysicsTest, TwoHundredNewtonsDoNotPushThrough) {
   const double press_m = 200.0 / 3000;
   const double bottom_m = -geometry().hole_depth_m();
-  for (const auto& [name, start] : {std::pair{"on the face", block_T_peg(kStripX, 0, 0.002)},
-                                    std::pair{"on the rim", block_T_peg(0.002, 0, 0.002)},
-                                    std::pair{"at the bottom", block_T_peg(0, 0, bottom_m + 0.002)}}) {
+  for (const auto& [name, start] :
+       {std::pair{"on the face", block_T_peg(kStripX, 0, 0.002)}, std::pair{"on the rim", block_T_peg(0.002, 0, 0.002)},
+        std::pair{"at the bottom", block_T_peg(0, 0, bottom_m + 0.002)}}) {
     SCOPED_TRACE(name);
     auto physics = grasped_at(start);
     const Eigen::Isometry3d pressed = Eigen::Translation3d(0, 0, -press_m - 0.002) * hand_for(start);
@@ -339,8 +339,8 @@ TEST(ContactPhysicsTest, ContactStiffnessDoesNotDependOnTheSpacing) {
 Eigen::Isometry3d twisted_in_the_hole(ContactPhysics& physics) {
   const auto held = block_T_peg(0, 0, -0.020);
   physics.grasp(hand_for(held), hand_T_peg());
-  const Eigen::Isometry3d twisted = hand_for(Eigen::Translation3d(0.0005, 0, 0) * held *
-                                             Eigen::AngleAxisd(5 * std::numbers::pi / 180, V::UnitZ()));
+  const Eigen::Isometry3d twisted =
+      hand_for(Eigen::Translation3d(0.0005, 0, 0) * held * Eigen::AngleAxisd(5 * std::numbers::pi / 180, V::UnitZ()));
   drive(physics, hand_for(held), twisted, 0.005, 0.0);
   return twisted;
 }
@@ -367,7 +367,7 @@ TEST(ContactPhysicsTest, StaysStableTwistedAgainstEveryWall) {
   }
   for (const int w : walls) EXPECT_GE(w, 4);
   EXPECT_LT(run.max_depth_m, 5e-4);
-  EXPECT_LT(fastest_m_s, 1e-4);  // at rest but for friction's creep
+  EXPECT_LT(fastest_m_s, 1e-4);                                 // at rest but for friction's creep
   EXPECT_GT(std::abs(s.grasp_wrench_hand.torque_nm.z()), 0.1);  // the walls hold the turn against the spring
 }
 

@@ -49,28 +49,25 @@ const V ex = V::UnitX(), ey = V::UnitY(), ez = V::UnitZ();
 
 INSTANTIATE_TEST_SUITE_P(
     EveryRow, Table21,
-    ::testing::Values(
-        TranslationRow{"rank0_3", {}, dofs(3, 0, 0)},
-        TranslationRow{"rank1_2", {ez, -ez}, dofs(2, 0, 1)},
-        TranslationRow{"rank1_23", {ez}, dofs(2, 1, 0)},
-        TranslationRow{"rank2_1", {ez, -ez, ex, -ex}, dofs(1, 0, 2)},
-        TranslationRow{"rank2_12", {ez, -ez, ex}, dofs(1, 1, 1)},
-        TranslationRow{"rank2_123", {ez, ex}, dofs(1, 2, 0)},
-        TranslationRow{"rank3_0", {ex, -ex, ey, -ey, ez, -ez}, dofs(0, 0, 3)},
-        TranslationRow{"rank3_01", {ex, -ex, ey, -ey, ez}, dofs(0, 1, 2)},
-        TranslationRow{"rank3_012", {ex, -ex, ey, ez}, dofs(0, 2, 1)},
-        TranslationRow{"rank3_0123", {ex, ey, ez}, dofs(0, 3, 0)},
-        // Step 3 of the face-dimension algorithm: a positive combination of three normals
-        // cancels, so all three are equalities although no two are opposite.
-        TranslationRow{"rank2_1_by_positive_combination", {ex, ey, -(ex + ey)}, dofs(1, 0, 2)}),
+    ::testing::Values(TranslationRow{"rank0_3", {}, dofs(3, 0, 0)}, TranslationRow{"rank1_2", {ez, -ez}, dofs(2, 0, 1)},
+                      TranslationRow{"rank1_23", {ez}, dofs(2, 1, 0)},
+                      TranslationRow{"rank2_1", {ez, -ez, ex, -ex}, dofs(1, 0, 2)},
+                      TranslationRow{"rank2_12", {ez, -ez, ex}, dofs(1, 1, 1)},
+                      TranslationRow{"rank2_123", {ez, ex}, dofs(1, 2, 0)},
+                      TranslationRow{"rank3_0", {ex, -ex, ey, -ey, ez, -ez}, dofs(0, 0, 3)},
+                      TranslationRow{"rank3_01", {ex, -ex, ey, -ey, ez}, dofs(0, 1, 2)},
+                      TranslationRow{"rank3_012", {ex, -ex, ey, ez}, dofs(0, 2, 1)},
+                      TranslationRow{"rank3_0123", {ex, ey, ez}, dofs(0, 3, 0)},
+                      // Step 3 of the face-dimension algorithm: a positive combination of three normals
+                      // cancels, so all three are equalities although no two are opposite.
+                      TranslationRow{"rank2_1_by_positive_combination", {ex, ey, -(ex + ey)}, dofs(1, 0, 2)}),
     [](const auto& p) { return std::string(p.param.name); });
 
 // ---- Table 2.2: all motion DOFs -----------------------------------------------------------
 
 // Six linearly independent contact lines (vertex-face rows [p x n, n]).
 const std::vector<std::pair<V, V>> kLines = {
-    {V(0, 0, 0), ex}, {V(0, 0, 0), ey}, {V(0, 0, 0), ez},
-    {V(0, 1, 0), ex}, {V(0, 0, 1), ey}, {V(1, 0, 0), ez},
+    {V(0, 0, 0), ex}, {V(0, 0, 0), ey}, {V(0, 0, 0), ez}, {V(0, 1, 0), ex}, {V(0, 0, 1), ey}, {V(1, 0, 0), ez},
 };
 
 struct MotionRow {
@@ -100,11 +97,9 @@ std::vector<MotionRow> all_motion_rows() {
   return rows;  // 28 rows, as Table 2.2
 }
 
-INSTANTIATE_TEST_SUITE_P(EveryRow, Table22, ::testing::ValuesIn(all_motion_rows()),
-                         [](const auto& p) {
-                           return "rank" + std::to_string(p.param.rank) + "_eq" +
-                                  std::to_string(p.param.constraining);
-                         });
+INSTANTIATE_TEST_SUITE_P(EveryRow, Table22, ::testing::ValuesIn(all_motion_rows()), [](const auto& p) {
+  return "rank" + std::to_string(p.param.rank) + "_eq" + std::to_string(p.param.constraining);
+});
 
 TEST(Table22, HasAllTwentyEightRows) { EXPECT_EQ(all_motion_rows().size(), 28u); }
 
@@ -154,32 +149,33 @@ TEST_P(Table23, AxisTypes) {
   EXPECT_EQ(analyze_motion(GetParam().contacts).axes, GetParam().expected) << GetParam().name;
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    EveryRow, Table23,
-    ::testing::Values(
-        // Rank 0: a vertex on a plane; translation makes up for any rotation.
-        AxisRow{"rank0_point_on_plane", {vf(V(0.1, 0.2, 0), ez)}, {3, 0, 0}},
-        // Rank 1 {2}: the clamped edge turns about x and z, never about y.
-        AxisRow{"rank1_clamped_edge", clamped_edge(), {2, 0, 1}},
-        // Rank 1 {2,3}: a bar pushed up at x=1 and down at x=-1 turns about y one way only.
-        AxisRow{"rank1_one_couple", couple(V(1, 0, 0), ez), {2, 1, 0}},
-        // Rank 2 {1}: a cube between two plates turns about z only.
-        AxisRow{"rank2_between_plates", plates_clamp_z(), {1, 0, 2}},
-        // Rank 2 {1,2}: the clamped edge plus an x couple: z one way only, x both, y never.
-        AxisRow{"rank2_edge_and_couple", clamped_edge() + couple(V(0, 1, 0), ex), {1, 1, 1}},
-        // Rank 2 {1,2,3}: two couples: y and x one way each, z both ways.
-        AxisRow{"rank2_two_couples", couple(V(1, 0, 0), ez) + couple(V(0, 1, 0), ez), {1, 2, 0}},
-        // Rank 3 {0}: a cube held on all six faces.
-        AxisRow{"rank3_boxed", walls(ex) + walls(ey) + walls(ez), {0, 0, 3}},
-        // Rank 3 {0,1}: between plates plus an x couple: z one way, x and y never.
-        AxisRow{"rank3_plates_and_couple", plates_clamp_z() + couple(V(0, 1, 0), ex), {0, 1, 2}},
-        // Rank 3 {0,1,2}: clamped edge plus two couples: x and z one way, y never.
-        AxisRow{"rank3_edge_and_two_couples",
-                clamped_edge() + couple(V(0, 1, 0), ex) + couple(V(0, 0, 1), ey), {0, 2, 1}},
-        // Rank 3 {0,1,2,3}: three couples: every axis one way only.
-        AxisRow{"rank3_three_couples",
-                couple(V(1, 0, 0), ez) + couple(V(0, 1, 0), ez) + couple(V(0, 1, 0), ex), {0, 3, 0}}),
-    [](const auto& p) { return std::string(p.param.name); });
+INSTANTIATE_TEST_SUITE_P(EveryRow, Table23,
+                         ::testing::Values(
+                             // Rank 0: a vertex on a plane; translation makes up for any rotation.
+                             AxisRow{"rank0_point_on_plane", {vf(V(0.1, 0.2, 0), ez)}, {3, 0, 0}},
+                             // Rank 1 {2}: the clamped edge turns about x and z, never about y.
+                             AxisRow{"rank1_clamped_edge", clamped_edge(), {2, 0, 1}},
+                             // Rank 1 {2,3}: a bar pushed up at x=1 and down at x=-1 turns about y one way only.
+                             AxisRow{"rank1_one_couple", couple(V(1, 0, 0), ez), {2, 1, 0}},
+                             // Rank 2 {1}: a cube between two plates turns about z only.
+                             AxisRow{"rank2_between_plates", plates_clamp_z(), {1, 0, 2}},
+                             // Rank 2 {1,2}: the clamped edge plus an x couple: z one way only, x both, y never.
+                             AxisRow{"rank2_edge_and_couple", clamped_edge() + couple(V(0, 1, 0), ex), {1, 1, 1}},
+                             // Rank 2 {1,2,3}: two couples: y and x one way each, z both ways.
+                             AxisRow{"rank2_two_couples", couple(V(1, 0, 0), ez) + couple(V(0, 1, 0), ez), {1, 2, 0}},
+                             // Rank 3 {0}: a cube held on all six faces.
+                             AxisRow{"rank3_boxed", walls(ex) + walls(ey) + walls(ez), {0, 0, 3}},
+                             // Rank 3 {0,1}: between plates plus an x couple: z one way, x and y never.
+                             AxisRow{"rank3_plates_and_couple", plates_clamp_z() + couple(V(0, 1, 0), ex), {0, 1, 2}},
+                             // Rank 3 {0,1,2}: clamped edge plus two couples: x and z one way, y never.
+                             AxisRow{"rank3_edge_and_two_couples",
+                                     clamped_edge() + couple(V(0, 1, 0), ex) + couple(V(0, 0, 1), ey),
+                                     {0, 2, 1}},
+                             // Rank 3 {0,1,2,3}: three couples: every axis one way only.
+                             AxisRow{"rank3_three_couples",
+                                     couple(V(1, 0, 0), ez) + couple(V(0, 1, 0), ez) + couple(V(0, 1, 0), ex),
+                                     {0, 3, 0}}),
+                         [](const auto& p) { return std::string(p.param.name); });
 
 // ---- Hand-derived physical states ------------------------------------------------------------
 
@@ -196,7 +192,7 @@ TEST(PhysicalStates, BlockOnATable) {
 
 TEST(PhysicalStates, BlockInACorner) {
   // A block's bottom on the floor and two side faces against two walls (x and y).
-  std::vector<ContactElement> c = {vf(V(0, 0, 0), ez),   vf(V(1, 0, 0), ez), vf(V(0, 1, 0), ez),
+  std::vector<ContactElement> c = {vf(V(0, 0, 0), ez),   vf(V(1, 0, 0), ez),   vf(V(0, 1, 0), ez),
                                    vf(V(1, 1, 0), ez),   vf(V(0, 0, 0.5), ex), vf(V(0, 1, 0.5), ex),
                                    vf(V(0, 0, 0.2), ey), vf(V(1, 0, 0.2), ey)};
   const auto m = analyze_motion(c);
@@ -253,8 +249,14 @@ TEST(PhysicalStates, BadElementsAreRejectedWithTheReason) {
 std::vector<ContactElement> random_relation(std::mt19937& rng) {
   std::uniform_int_distribution<int> pick(0, 9);
   std::vector<std::vector<ContactElement>> library = {
-      plates_clamp_z(), clamped_edge(), couple(V(1, 0, 0), ez), couple(V(0, 1, 0), ex),
-      walls(ex), walls(ey), {vf(V(0.3, 0.1, 0), ez)}, {fv(V(0.2, -0.4, 0.1), ey)},
+      plates_clamp_z(),
+      clamped_edge(),
+      couple(V(1, 0, 0), ez),
+      couple(V(0, 1, 0), ex),
+      walls(ex),
+      walls(ey),
+      {vf(V(0.3, 0.1, 0), ez)},
+      {fv(V(0.2, -0.4, 0.1), ey)},
       {ContactElement{ContactType::kEdgeEdge, V(0.1, 0.1, 0.1), ez, ex, ey}},
       {vf(V(0, 0, 0), ex), vf(V(0, 0, 0), ey), vf(V(0, 0, 0), -(ex + ey).normalized())}};
   std::vector<ContactElement> out;

@@ -51,8 +51,8 @@ TEST_F(DeployErrors, TopLevelMustBeAMap) {
 TEST_F(DeployErrors, SchemaVersionIsRequiredAndMustBeOne) {
   expect_problem(problems("name: lab\nhosts: [{name: here}]\n"), "mitori_deployment", 0,
                  {"required", "mitori_deployment"});
-  expect_problem(problems("mitori_deployment: 2\nname: lab\nhosts: [{name: here}]\n"),
-                 "mitori_deployment", 1, {"'2'", "version 1"});
+  expect_problem(problems("mitori_deployment: 2\nname: lab\nhosts: [{name: here}]\n"), "mitori_deployment", 1,
+                 {"'2'", "version 1"});
 }
 
 TEST_F(DeployErrors, RequiredKeysAreReportedAtTheMapMissingThem) {
@@ -95,8 +95,8 @@ hosts:
 }
 
 TEST_F(DeployErrors, RepeatedKeysAreReported) {
-  expect_problem(problems("mitori_deployment: 1\nname: lab\nname: lab2\nhosts: [{name: h}]\n"),
-                 "name", 3, {"twice", "line 2"});
+  expect_problem(problems("mitori_deployment: 1\nname: lab\nname: lab2\nhosts: [{name: h}]\n"), "name", 3,
+                 {"twice", "line 2"});
 }
 
 TEST_F(DeployErrors, WrongTypesAreReported) {
@@ -118,10 +118,8 @@ hosts:
   expect_problem(found, "hosts[0].multicast", 7, {"'maybe'", "true or false"});
   expect_problem(found, "hosts[0].services", 8, {"expected a list", "map"});
   expect_problem(found, "hosts[1].services[0]", 11, {"expected a map", "list"});
-  expect_problem(problems("mitori_deployment: 1\nname: lab\nhosts: {name: here}\n"), "hosts", 3,
-                 {"expected a list"});
-  expect_problem(problems("mitori_deployment: 1\nname: lab\nhosts: []\n"), "hosts", 3,
-                 {"at least one host"});
+  expect_problem(problems("mitori_deployment: 1\nname: lab\nhosts: {name: here}\n"), "hosts", 3, {"expected a list"});
+  expect_problem(problems("mitori_deployment: 1\nname: lab\nhosts: []\n"), "hosts", 3, {"at least one host"});
 }
 
 TEST_F(DeployErrors, NamesFollowTheirPatterns) {
@@ -141,19 +139,16 @@ hosts:
   expect_problem(found, "hosts[0].services[0].name", 6, {"'camera.front'", "1 to 48"});
   expect_problem(found, "hosts[0].services[1].name", 8, {"1 to 48"});
   EXPECT_EQ(found.size(), 4u) << test::listing(found);  // arm.lab-3 is a fine host name
-  expect_problem(
-      problems("mitori_deployment: 1\nname: " + std::string(33, 'a') + "\nhosts: [{name: h}]\n"),
-      "name", 2, {"1 to 32"});
+  expect_problem(problems("mitori_deployment: 1\nname: " + std::string(33, 'a') + "\nhosts: [{name: h}]\n"), "name", 2,
+                 {"1 to 32"});
 }
 
 TEST_F(DeployErrors, DomainIsBetween0And232) {
-  expect_problem(problems("mitori_deployment: 1\nname: lab\ndomain: 233\nhosts: [{name: h}]\n"),
-                 "domain", 3, {"'233'", "between 0 and 232"});
-  expect_problem(problems("mitori_deployment: 1\nname: lab\ndomain: -1\nhosts: [{name: h}]\n"),
-                 "domain", 3, {"between 0 and 232"});
-  EXPECT_EQ(
-      files_.parse("mitori_deployment: 1\nname: lab\ndomain: 232\nhosts: [{name: h}]\n").domain,
-      232);
+  expect_problem(problems("mitori_deployment: 1\nname: lab\ndomain: 233\nhosts: [{name: h}]\n"), "domain", 3,
+                 {"'233'", "between 0 and 232"});
+  expect_problem(problems("mitori_deployment: 1\nname: lab\ndomain: -1\nhosts: [{name: h}]\n"), "domain", 3,
+                 {"between 0 and 232"});
+  EXPECT_EQ(files_.parse("mitori_deployment: 1\nname: lab\ndomain: 232\nhosts: [{name: h}]\n").domain, 232);
 }
 
 TEST_F(DeployErrors, DuplicateNamesPointAtTheFirstUse) {
@@ -168,16 +163,14 @@ hosts:
       - {name: camera, program: frame_monitor}
   - name: vision
 )");
-  expect_problem(found, "hosts[1].services[0].name", 9,
-                 {"'camera'", "already used by hosts[0].services[0]", "line 6"});
+  expect_problem(found, "hosts[1].services[0].name", 9, {"'camera'", "already used by hosts[0].services[0]", "line 6"});
   expect_problem(found, "hosts[2].name", 10, {"'vision'", "already used by hosts[0]", "line 4"});
 }
 
 TEST_F(DeployErrors, UnknownProgramListsTheKnownOnes) {
   expect_problem(problems("mitori_deployment: 1\nname: lab\nhosts:\n  - name: here\n"
                           "    services: [{name: camera, program: frame_sauce}]\n"),
-                 "hosts[0].services[0].program", 5,
-                 {"'frame_sauce'", "frame_monitor, frame_source"});
+                 "hosts[0].services[0].program", 5, {"'frame_sauce'", "frame_monitor, frame_source"});
 }
 
 TEST_F(DeployErrors, ReferencedFilesMustExist) {
@@ -192,21 +185,17 @@ hosts:
         config: config/nope.yaml
         qos_overrides: config
 )");
-  expect_problem(found, "qos_overrides", 3,
-                 {"no such file", (files_.dir() / "qos-missing.yaml").string()});
-  expect_problem(
-      found, "hosts[0].services[0].config", 9,
-      {"'config/nope.yaml'", "no such file", (files_.dir() / "config/nope.yaml").string()});
+  expect_problem(found, "qos_overrides", 3, {"no such file", (files_.dir() / "qos-missing.yaml").string()});
+  expect_problem(found, "hosts[0].services[0].config", 9,
+                 {"'config/nope.yaml'", "no such file", (files_.dir() / "config/nope.yaml").string()});
   expect_problem(found, "hosts[0].services[0].qos_overrides", 10, {"not a file"});
 }
 
 TEST_F(DeployErrors, InterfaceNamesFollowLinuxRules) {
   const auto interface = [&](const std::string& name) {
-    return problems("mitori_deployment: 1\nname: lab\nhosts:\n  - name: here\n    interface: '" +
-                    name + "'\n");
+    return problems("mitori_deployment: 1\nname: lab\nhosts:\n  - name: here\n    interface: '" + name + "'\n");
   };
-  expect_problem(interface("192.168.10.11"), "hosts[0].interface", 5,
-                 {"looks like an address", "address:"});
+  expect_problem(interface("192.168.10.11"), "hosts[0].interface", 5, {"looks like an address", "address:"});
   expect_problem(interface("fe80::1"), "hosts[0].interface", 5, {"looks like an address"});
   expect_problem(interface("enp3s0f0np0-long"), "hosts[0].interface", 5, {"1 to 15"});
   expect_problem(interface(""), "hosts[0].interface", 5, {"1 to 15"});
@@ -253,12 +242,10 @@ hosts:
 }
 
 TEST_F(DeployErrors, ServiceEnumsAreChecked) {
-  auto found =
-      service_problems("        log_level: verbose\n        restart: {policy: sometimes}\n");
+  auto found = service_problems("        log_level: verbose\n        restart: {policy: sometimes}\n");
   expect_problem(found, "hosts[0].services[0].log_level", 7,
                  {"'verbose'", "trace, debug, info, warn, error, critical, off"});
-  expect_problem(found, "hosts[0].services[0].restart.policy", 8,
-                 {"'sometimes'", "never, on-failure, always"});
+  expect_problem(found, "hosts[0].services[0].restart.policy", 8, {"'sometimes'", "never, on-failure, always"});
 }
 
 TEST_F(DeployErrors, RestartDelaysArePositiveAndOrdered) {
@@ -285,15 +272,14 @@ TEST_F(DeployErrors, SchedulingFieldsAreInRange) {
         realtime_priority: 100
         stop_timeout_s: 0
 )");
-  expect_problem(found, "hosts[0].services[0].cpu_affinity[1]", 7,
-                 {"'1024'", "between 0 and 1023"});
+  expect_problem(found, "hosts[0].services[0].cpu_affinity[1]", 7, {"'1024'", "between 0 and 1023"});
   expect_problem(found, "hosts[0].services[0].cpu_affinity[3]", 7, {"CPU 3 is listed twice"});
   expect_problem(found, "hosts[0].services[0].realtime_priority", 8, {"between 0 and 99"});
   expect_problem(found, "hosts[0].services[0].stop_timeout_s", 9, {"more than 0"});
-  expect_problem(service_problems("        realtime_priority: 1.5\n"),
-                 "hosts[0].services[0].realtime_priority", 7, {"whole number"});
-  expect_problem(service_problems("        cpu_affinity: 2\n"), "hosts[0].services[0].cpu_affinity",
-                 7, {"expected a list"});
+  expect_problem(service_problems("        realtime_priority: 1.5\n"), "hosts[0].services[0].realtime_priority", 7,
+                 {"whole number"});
+  expect_problem(service_problems("        cpu_affinity: 2\n"), "hosts[0].services[0].cpu_affinity", 7,
+                 {"expected a list"});
 }
 
 TEST_F(DeployErrors, EnvAndArgsHoldSingleValues) {
@@ -310,10 +296,8 @@ TEST_F(DeployErrors, EnvAndArgsHoldSingleValues) {
   expect_problem(found, "hosts[0].services[0].args[1]", 12, {"single value"});
   expect_problem(found, "hosts[0].services[0].args[2]", 12, {"single value"});
   EXPECT_EQ(found.size(), 5u) << test::listing(found);
-  expect_problem(service_problems("        env: [A]\n"), "hosts[0].services[0].env", 7,
-                 {"expected a map"});
-  expect_problem(service_problems("        args: {a: 1}\n"), "hosts[0].services[0].args", 7,
-                 {"expected a list"});
+  expect_problem(service_problems("        env: [A]\n"), "hosts[0].services[0].env", 7, {"expected a map"});
+  expect_problem(service_problems("        args: {a: 1}\n"), "hosts[0].services[0].args", 7, {"expected a list"});
 }
 
 TEST_F(DeployErrors, EnvCannotOverrideWhatLaunchSets) {
@@ -337,20 +321,17 @@ TEST_F(DeployErrors, DdsSizesTakeCyclonesUnits) {
                  {"between 1B and 2147483647B"});
   expect_problem(found, "dds.fragment_size", 7, {"between 1B and 65535B"});
   for (const char* bad : {"MB", "1.2.3MB", "1,5MB", "-1MB", "2 TiB", "10 MB "})
-    expect_problem(dds_problems("  socket_send_buffer: '" + std::string(bad) + "'\n"),
-                   "dds.socket_send_buffer", 4, {"expected a size"});
+    expect_problem(dds_problems("  socket_send_buffer: '" + std::string(bad) + "'\n"), "dds.socket_send_buffer", 4,
+                   {"expected a size"});
   for (const char* good : {"10MB", "65500B", "2 MiB", "512kB", "64KiB", "1GB", "1.5MB", ".5MB"})
-    EXPECT_NO_THROW(files_.parse(
-        "mitori_deployment: 1\nname: lab\ndds:\n  socket_receive_buffer: " + std::string(good) +
-        "\nhosts: [{name: here}]\n"))
+    EXPECT_NO_THROW(files_.parse("mitori_deployment: 1\nname: lab\ndds:\n  socket_receive_buffer: " +
+                                 std::string(good) + "\nhosts: [{name: here}]\n"))
         << good;
 }
 
 TEST_F(DeployErrors, FragmentMustFitInAMessage) {
-  expect_problem(dds_problems("  fragment_size: 65100B\n"), "dds.fragment_size", 4,
-                 {"65100B", "65500B", "minus 500B"});
-  expect_problem(dds_problems("  max_message_size: 32kB\n"), "dds.max_message_size", 4,
-                 {"fragment_size (62000B)"});
+  expect_problem(dds_problems("  fragment_size: 65100B\n"), "dds.fragment_size", 4, {"65100B", "65500B", "minus 500B"});
+  expect_problem(dds_problems("  max_message_size: 32kB\n"), "dds.max_message_size", 4, {"fragment_size (62000B)"});
   EXPECT_NO_THROW(
       files_.parse("mitori_deployment: 1\nname: lab\ndds: {fragment_size: 65000B}\n"
                    "hosts: [{name: here}]\n"));
@@ -360,8 +341,7 @@ TEST_F(DeployErrors, DdsNumbersAreInRange) {
   auto found = dds_problems("  max_participants: 0\n  lease_duration_s: 0\n");
   expect_problem(found, "dds.max_participants", 4, {"between 1 and 120"});
   expect_problem(found, "dds.lease_duration_s", 5, {"more than 0"});
-  expect_problem(dds_problems("  max_participants: 121\n"), "dds.max_participants", 4,
-                 {"between 1 and 120"});
+  expect_problem(dds_problems("  max_participants: 121\n"), "dds.max_participants", 4, {"between 1 and 120"});
   expect_problem(dds_problems("  lease_duration_s: .inf\n"), "dds.lease_duration_s", 4, {"number"});
 }
 

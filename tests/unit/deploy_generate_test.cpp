@@ -44,8 +44,7 @@ std::string tag_balance_problem(const std::string& xml) {
     if (xml.compare(at, 4, "<!--") == 0) {
       const auto end = xml.find("-->", at + 4);
       if (end == std::string::npos) return "unterminated comment";
-      if (xml.substr(at + 4, end - at - 4).find("--") != std::string::npos)
-        return "'--' inside a comment";
+      if (xml.substr(at + 4, end - at - 4).find("--") != std::string::npos) return "'--' inside a comment";
       at = end + 3;
       continue;
     }
@@ -87,16 +86,14 @@ TEST_F(DeployGenerate, UnicastHostListsEveryHostAsPeerItselfIncluded) {
             "<Peers><Peer Address=\"192.168.10.11\"/><Peer Address=\"192.168.10.12\"/>"
             "<Peer Address=\"192.168.10.13\"/><Peer Address=\"192.168.10.50\"/></Peers>");
   // No interface name: Cyclone picks the interface by the host's address.
-  EXPECT_THAT(xml,
-              HasSubstr("<Interfaces><NetworkInterface address=\"192.168.10.12\"/></Interfaces>"));
+  EXPECT_THAT(xml, HasSubstr("<Interfaces><NetworkInterface address=\"192.168.10.12\"/></Interfaces>"));
 }
 
 TEST_F(DeployGenerate, MulticastHostListsOnlyTheUnicastHosts) {
   const std::string xml = cyclone_xml(lab_, "vision");
   EXPECT_EQ(tag_balance_problem(xml), "");
   EXPECT_THAT(xml, HasSubstr("<AllowMulticast>true</AllowMulticast>"));
-  EXPECT_EQ(peers_of(xml),
-            "<Peers><Peer Address=\"192.168.10.12\"/><Peer Address=\"192.168.10.13\"/></Peers>");
+  EXPECT_EQ(peers_of(xml), "<Peers><Peer Address=\"192.168.10.12\"/><Peer Address=\"192.168.10.13\"/></Peers>");
   EXPECT_THAT(xml, HasSubstr("<Interfaces><NetworkInterface name=\"enp3s0\"/></Interfaces>"));
 }
 
@@ -116,16 +113,13 @@ TEST_F(DeployGenerate, XmlCarriesTheDeploymentsSettings) {
   EXPECT_THAT(xml, HasSubstr("<LeaseDuration>2.5 s</LeaseDuration>"));
   EXPECT_THAT(xml, HasSubstr("<SocketReceiveBufferSize min=\"default\" max=\"10MB\"/>"));
   EXPECT_THAT(xml, HasSubstr("<SocketSendBufferSize min=\"default\" max=\"4 MiB\"/>"));
-  EXPECT_THAT(
-      xml,
-      HasSubstr("<SynchronousDeliveryPriorityThreshold>1</SynchronousDeliveryPriorityThreshold>"));
+  EXPECT_THAT(xml, HasSubstr("<SynchronousDeliveryPriorityThreshold>1</SynchronousDeliveryPriorityThreshold>"));
   EXPECT_THAT(xml, HasSubstr("<WriterLingerDuration>200 ms</WriterLingerDuration>"));
   EXPECT_EQ(tag_balance_problem(xml), "");
 }
 
 TEST_F(DeployGenerate, AllMulticastNeedsNoPeersAndNoInterface) {
-  const Deployment d =
-      files_.parse("mitori_deployment: 1\nname: lab\nhosts: [{name: a}, {name: b}]\n");
+  const Deployment d = files_.parse("mitori_deployment: 1\nname: lab\nhosts: [{name: a}, {name: b}]\n");
   const std::string xml = cyclone_xml(d, "a");
   EXPECT_EQ(peers_of(xml), "");
   EXPECT_THAT(xml, Not(HasSubstr("<Interfaces>")));
@@ -160,10 +154,9 @@ TEST_F(DeployGenerate, SystemdUnitLaunchesTheHost) {
   EXPECT_THAT(unit, HasSubstr("\nExecStart=/usr/local/bin/mitori launch " + lab_.file.string() +
                               " --host vision --log-dir /var/log/mitori/lab/vision --no-color\n"));
   for (const char* line :
-       {"[Unit]\n", "Description=mitori deployment lab on host vision\n",
-        "Wants=network-online.target\n", "After=network-online.target\n", "[Service]\n",
-        "Type=simple\n", "KillMode=mixed\n", "KillSignal=SIGTERM\n", "Restart=on-failure\n",
-        "RestartSec=2\n", "StartLimitIntervalSec=0\n", "LogsDirectory=mitori/lab/vision\n",
+       {"[Unit]\n", "Description=mitori deployment lab on host vision\n", "Wants=network-online.target\n",
+        "After=network-online.target\n", "[Service]\n", "Type=simple\n", "KillMode=mixed\n", "KillSignal=SIGTERM\n",
+        "Restart=on-failure\n", "RestartSec=2\n", "StartLimitIntervalSec=0\n", "LogsDirectory=mitori/lab/vision\n",
         "LimitNOFILE=65536\n", "[Install]\n", "WantedBy=multi-user.target\n"})
     EXPECT_THAT(unit, HasSubstr(line));
   EXPECT_LT(unit.find("[Unit]"), unit.find("[Service]"));
@@ -198,8 +191,7 @@ TEST_F(DeployGenerate, SystemdUnitSetsUserAndQuotesPaths) {
 TEST_F(DeployGenerate, SystemdUnitKeepsTheFilesOwnLogDir) {
   Deployment d = lab_;
   d.log_dir = "/data/logs/lab";
-  EXPECT_THAT(systemd_unit(d, "vision", options_),
-              HasSubstr(" --log-dir /data/logs/lab/vision --no-color\n"));
+  EXPECT_THAT(systemd_unit(d, "vision", options_), HasSubstr(" --log-dir /data/logs/lab/vision --no-color\n"));
 }
 
 }  // namespace

@@ -86,8 +86,7 @@ TEST_F(DeployParse, ReadsEveryFieldOfAValidFile) {
   EXPECT_EQ(camera.program, "frame_source");
   EXPECT_EQ(camera.config, files_.dir() / "config" / "frame_source.yaml");
   EXPECT_THAT(camera.args, ElementsAre("--rate", "30"));
-  EXPECT_EQ(camera.env,
-            (std::map<std::string, std::string>{{"SPDLOG_LEVEL", "debug"}, {"MITORI_X", "1"}}));
+  EXPECT_EQ(camera.env, (std::map<std::string, std::string>{{"SPDLOG_LEVEL", "debug"}, {"MITORI_X", "1"}}));
   EXPECT_THAT(camera.cpu_affinity, ElementsAre(2, 3));
 
   const Restart& restart = vision.services[1].restart;

@@ -60,8 +60,7 @@ inline void expect_problem(const std::vector<Problem>& problems, const std::stri
     ++found;
     EXPECT_EQ(p.line, line) << p.to_string();
     for (const auto& part : parts)
-      EXPECT_NE(p.message.find(part), std::string::npos)
-          << "'" << part << "' not in: " << p.to_string();
+      EXPECT_NE(p.message.find(part), std::string::npos) << "'" << part << "' not in: " << p.to_string();
   }
   EXPECT_EQ(found, 1) << "problems at " << path << " in:\n" << listing(problems);
 }

@@ -32,8 +32,7 @@ constexpr uint32_t kHeight = 4;
 cv::Mat ramp(uint16_t first, uint32_t width = kWidth, uint32_t height = kHeight) {
   cv::Mat image(static_cast<int>(height), static_cast<int>(width), CV_16UC1);
   for (int v = 0; v < image.rows; ++v)
-    for (int u = 0; u < image.cols; ++u)
-      image.at<uint16_t>(v, u) = static_cast<uint16_t>(first + v * image.cols + u);
+    for (int u = 0; u < image.cols; ++u) image.at<uint16_t>(v, u) = static_cast<uint16_t>(first + v * image.cols + u);
   return image;
 }
 
@@ -128,15 +127,15 @@ TEST_F(ImageFolderTest, CountsAreConvertedToMillimetres) {
 
   // Millimetres already: the values as they are, the whole range.
   auto mm = folder(0.001);
-  for (uint32_t count = 0; count <= 65535; ++count)
-    ASSERT_EQ(mm.to_mm(static_cast<uint16_t>(count)), count);
+  for (uint32_t count = 0; count <= 65535; ++count) ASSERT_EQ(mm.to_mm(static_cast<uint16_t>(count)), count);
 }
 
 TEST_F(ImageFolderTest, UnusableImagesAreSkippedCountedAndNamedAndPlaybackGoesOn) {
   write_png("0_good.png", ramp(100));
   write_png("1_small.png", ramp(100, kWidth - 1, kHeight));
   write_png("2_eight_bit.png", cv::Mat(static_cast<int>(kHeight), static_cast<int>(kWidth), CV_8UC1, cv::Scalar(7)));
-  write_png("3_colour.png", cv::Mat(static_cast<int>(kHeight), static_cast<int>(kWidth), CV_16UC3, cv::Scalar(1, 2, 3)));
+  write_png("3_colour.png",
+            cv::Mat(static_cast<int>(kHeight), static_cast<int>(kWidth), CV_16UC3, cv::Scalar(1, 2, 3)));
   write_text("4_damaged.png", "this is not a PNG");
   write_png("5_good.png", ramp(300));
   auto f = folder();
@@ -226,7 +225,8 @@ TEST_F(ImageFolderTest, ABadDepthUnitOrIntrinsicsAreSetupErrors) {
 }
 
 TEST_F(ImageFolderTest, TheIntrinsicsFileIsRead) {
-  const camera::Intrinsics k = load_intrinsics(intrinsics_file("# a comment\nwidth: 6\nheight: 4\nfx: 5\nfy: 5.5\ncx: 2.5\ncy: 1.5\n"));
+  const camera::Intrinsics k =
+      load_intrinsics(intrinsics_file("# a comment\nwidth: 6\nheight: 4\nfx: 5\nfy: 5.5\ncx: 2.5\ncy: 1.5\n"));
   EXPECT_EQ(k.width, 6u);
   EXPECT_EQ(k.height, 4u);
   EXPECT_DOUBLE_EQ(k.fx, 5.0);
@@ -255,7 +255,8 @@ TEST_F(ImageFolderTest, BadIntrinsicsNameTheFileLineFieldAndValue) {
   EXPECT_THAT(error_of("width: 0\nheight: 4\nfx: 5\nfy: 5\ncx: 2\ncy: 1\n"), HasSubstr("field 'width', value '0'"));
   EXPECT_THAT(error_of("width: 6.5\nheight: 4\nfx: 5\nfy: 5\ncx: 2\ncy: 1\n"), HasSubstr("field 'width', value '6.5'"));
   EXPECT_THAT(error_of("width: 6\nheight: 4\nfx: 5\nfy: 5\ncx: 2\n"), HasSubstr("field 'cy' is missing"));
-  EXPECT_THAT(error_of(intrinsics_text() + "fz: 3\n"), AllOf(HasSubstr(file + ":7:"), HasSubstr("field 'fz': unknown")));
+  EXPECT_THAT(error_of(intrinsics_text() + "fz: 3\n"),
+              AllOf(HasSubstr(file + ":7:"), HasSubstr("field 'fz': unknown")));
   EXPECT_THAT(error_of(intrinsics_text() + "fx: 3\n"), HasSubstr("field 'fx': given twice"));
   EXPECT_THAT(error_of("width: [6\n"), HasSubstr("not valid YAML"));
   EXPECT_THAT(error_of("- 6\n- 4\n"), HasSubstr("a map of width, height, fx, fy, cx, cy"));

@@ -81,7 +81,12 @@ TEST(StereoNoiseConfig, ProblemNamesTheFieldAtFault) {
   EXPECT_THAT(with([](StereoNoiseConfig& c) { c.min_valid_m = 1.1; }), HasSubstr("valid range"));
   EXPECT_THAT(with([](StereoNoiseConfig& c) { c.min_valid_m = 0; }), HasSubstr("valid range"));
   EXPECT_THAT(with([](StereoNoiseConfig& c) { c.max_valid_m = 70; }), HasSubstr("16-bit"));
-  EXPECT_EQ(with([](StereoNoiseConfig& c) { c.sigma_at_1m_m = 0; c.disparity_subpixel = 0; c.edge_width_px = 0; }), "");
+  EXPECT_EQ(with([](StereoNoiseConfig& c) {
+              c.sigma_at_1m_m = 0;
+              c.disparity_subpixel = 0;
+              c.edge_width_px = 0;
+            }),
+            "");
   StereoNoiseConfig bad;
   bad.baseline_m = -1;
   EXPECT_THROW(StereoNoise(test::thesis_intrinsics(), bad, 1), std::invalid_argument);
@@ -101,7 +106,7 @@ TEST(StereoNoise, NoiseGrowsWithTheSquareOfDepth) {
     EXPECT_EQ(s.n, 4 * noise.intrinsics().pixel_count());  // a plane inside the range: all valid
     EXPECT_NEAR(s.sd, noise.sigma_m(z), 0.15 * noise.sigma_m(z));
     EXPECT_NEAR(s.sd, noise.sigma_m(z), 0.03 * noise.sigma_m(z));  // 224000 samples: tighter
-    EXPECT_NEAR(s.mean, z, 0.05 * noise.sigma_m(z));                // unbiased
+    EXPECT_NEAR(s.mean, z, 0.05 * noise.sigma_m(z));               // unbiased
     std::printf("[ info     ] z = %.1f m: sd %.4f mm, sigma(z) %.4f mm\n", z, s.sd * 1e3, noise.sigma_m(z) * 1e3);
   }
 }
@@ -123,9 +128,10 @@ TEST(StereoNoise, TheFullModelMatchesSigmaPlusItsQuantisation) {
     const double expected_mm = std::sqrt(sigma * sigma + step * step / 12 + 1e-6 / 12);
     EXPECT_NEAR(mm.sd, expected_mm, 0.05 * expected_mm);
     EXPECT_NEAR(mm.mean, z, 0.5e-3);
-    std::printf("[ info     ] z = %.1f m, default model: sd %.4f mm (metres out), %.4f mm (mm out); "
-                "sigma(z) %.4f mm, with roundings %.4f / %.4f mm\n",
-                z, metres.sd * 1e3, mm.sd * 1e3, sigma * 1e3, expected_m * 1e3, expected_mm * 1e3);
+    std::printf(
+        "[ info     ] z = %.1f m, default model: sd %.4f mm (metres out), %.4f mm (mm out); "
+        "sigma(z) %.4f mm, with roundings %.4f / %.4f mm\n",
+        z, metres.sd * 1e3, mm.sd * 1e3, sigma * 1e3, expected_m * 1e3, expected_mm * 1e3);
   }
 }
 
@@ -175,8 +181,10 @@ TEST(StereoNoise, SameSeedSameFramesAnotherSeedDiffers) {
     }
     EXPECT_GT(valid, fa.size() / 2);
     EXPECT_GT(differ, valid / 3) << "frame " << frame;
-    if (frame == 0) first = fa;
-    else EXPECT_NE(fa, first);  // fresh noise every frame
+    if (frame == 0)
+      first = fa;
+    else
+      EXPECT_NE(fa, first);  // fresh noise every frame
   }
   a.reseed(1234);
   a.apply(truth, std::span<uint16_t>(fa));
@@ -227,8 +235,7 @@ TEST(StereoNoise, DepthDiscontinuitiesAreInvalidated) {
   // (below the 15 mm threshold) at column 60 that must stay valid.
   std::vector<float> truth(k.pixel_count());
   for (uint32_t v = 0; v < k.height; ++v)
-    for (uint32_t u = 0; u < k.width; ++u)
-      truth[v * k.width + u] = u < 60 ? 0.69f : u < 140 ? 0.7f : 0.9f;
+    for (uint32_t u = 0; u < k.width; ++u) truth[v * k.width + u] = u < 60 ? 0.69f : u < 140 ? 0.7f : 0.9f;
   for (int width : {1, 2, 3}) {
     StereoNoiseConfig c;
     c.edge_width_px = width;

@@ -17,8 +17,8 @@
 namespace mitori::depth_camera {
 namespace {
 
-using ::testing::HasSubstr;
 using test::at;
+using ::testing::HasSubstr;
 using V = Eigen::Vector3d;
 
 constexpr double kPi = std::numbers::pi;
@@ -90,7 +90,11 @@ TEST(Intrinsics, ProblemRejectsZeroNanNegativeAndOffImagePrincipalPoint) {
   EXPECT_THAT(with([](camera::Intrinsics& k) { k.cx = -1; }), HasSubstr("outside the image"));
   EXPECT_THAT(with([](camera::Intrinsics& k) { k.cx = 280; }), HasSubstr("outside the image"));
   EXPECT_THAT(with([](camera::Intrinsics& k) { k.cy = 200; }), HasSubstr("cy"));
-  EXPECT_EQ(with([](camera::Intrinsics& k) { k.cx = -0.5; k.cy = 199.5; }), "");  // the image's corner
+  EXPECT_EQ(with([](camera::Intrinsics& k) {
+              k.cx = -0.5;
+              k.cy = 199.5;
+            }),
+            "");  // the image's corner
   EXPECT_NE(camera::Intrinsics::from_fov(280, 200, 0).problem(), "");
   EXPECT_NE(camera::Intrinsics::from_fov(280, 200, kPi).problem(), "");
   EXPECT_NE(camera::Intrinsics::from_fov(0, 200, 0.8).problem(), "");
@@ -99,8 +103,8 @@ TEST(Intrinsics, ProblemRejectsZeroNanNegativeAndOffImagePrincipalPoint) {
 
 TEST(LookAt, BuildsTheOpticalFrame) {
   const Eigen::Isometry3d world_T_camera = camera::look_at(V(0, 0, 0.8), V(0, 0, 0), V::UnitY());
-  EXPECT_TRUE(world_T_camera.linear().col(2).isApprox(V(0, 0, -1)));   // looking down
-  EXPECT_TRUE(world_T_camera.linear().col(1).isApprox(V(0, -1, 0)));   // image down = -up
+  EXPECT_TRUE(world_T_camera.linear().col(2).isApprox(V(0, 0, -1)));  // looking down
+  EXPECT_TRUE(world_T_camera.linear().col(1).isApprox(V(0, -1, 0)));  // image down = -up
   EXPECT_NEAR(world_T_camera.linear().determinant(), 1.0, 1e-12);
   const camera::Intrinsics k = test::thesis_intrinsics();
   const V right_c = world_T_camera.inverse() * V(0.1, 0, 0);
@@ -184,8 +188,8 @@ TEST(DepthRenderer, BoxSilhouetteMatchesThePinholeProjection) {
   // Camera frame = world frame. The box's top face (z_box = 0.04) faces the camera at z = 0.7;
   // it spans x in +-0.05, y in +-0.03. Its centre is off axis so the silhouette is asymmetric.
   const double half_x = 0.05, half_y = 0.03, z = 0.7, off_x = 0.031, off_y = -0.017;
-  const int box = renderer.add_object(make_box(2 * half_x, 2 * half_y, 0.04),
-                                      at(off_x, off_y, z + 0.04, V::UnitX(), kPi));
+  const int box =
+      renderer.add_object(make_box(2 * half_x, 2 * half_y, 0.04), at(off_x, off_y, z + 0.04, V::UnitX(), kPi));
   std::vector<float> depth_m(renderer.pixel_count());
   std::vector<int32_t> ids(renderer.pixel_count());
   renderer.render(Eigen::Isometry3d::Identity(), depth_m, ids);
@@ -467,8 +471,8 @@ TEST(DepthRenderer, RenderTimesOfTheExperimentScene) {
       best_ms = std::min(best_ms, ms);
       total_ms += ms;
     }
-    std::printf("[ info     ] render %ux%u table+block+peg (depth mm + ids): mean %.3f ms, best %.3f ms\n",
-                k.width, k.height, total_ms / kFrames, best_ms);
+    std::printf("[ info     ] render %ux%u table+block+peg (depth mm + ids): mean %.3f ms, best %.3f ms\n", k.width,
+                k.height, total_ms / kFrames, best_ms);
     EXPECT_EQ(depth_mm, first);  // rendering is a pure function of the scene
     EXPECT_GT(std::count(ids.begin(), ids.end(), scene.peg), 0);
   }

@@ -18,7 +18,6 @@ namespace mitori::depth_camera::test {
 inline const contact::Polyhedron& peg() { return testing::peg_model(); }
 inline const contact::Polyhedron& block() { return testing::block_model(); }
 
-
 inline Eigen::Isometry3d at(double x, double y, double z) {
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
   t.translation() = Eigen::Vector3d(x, y, z);

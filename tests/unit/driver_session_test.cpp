@@ -15,9 +15,9 @@
 namespace mitori {
 namespace {
 
-using ::testing::ElementsAre;
 using robot::DriverState;
 using testing::DriverScript;
+using ::testing::ElementsAre;
 constexpr int64_t kPeriod = 2'000'000;
 
 class ArmSessionTest : public ::testing::Test {
@@ -27,8 +27,8 @@ class ArmSessionTest : public ::testing::Test {
   std::unique_ptr<arm::ArmSession> make() {
     auto driver = std::make_unique<testing::MockArmDriver>(script_, start_);
     mock_ = driver.get();
-    return std::make_unique<arm::ArmSession>(
-        arm::ArmController(robot::ArmModel::pa10(0.15), robot::SetpointTiming{}), std::move(driver));
+    return std::make_unique<arm::ArmSession>(arm::ArmController(robot::ArmModel::pa10(0.15), robot::SetpointTiming{}),
+                                             std::move(driver));
   }
   std::unique_ptr<arm::ArmSession> active() {
     auto s = make();
@@ -198,7 +198,8 @@ class HandSessionTest : public ::testing::Test {
   std::unique_ptr<hand::HandSession> make() {
     auto driver = std::make_unique<testing::MockHandDriver>(script_, open_);
     mock_ = driver.get();
-    return std::make_unique<hand::HandSession>(hand::HandController(model_, robot::SetpointTiming{}), std::move(driver));
+    return std::make_unique<hand::HandSession>(hand::HandController(model_, robot::SetpointTiming{}),
+                                               std::move(driver));
   }
   std::unique_ptr<hand::HandSession> active() {
     auto s = make();

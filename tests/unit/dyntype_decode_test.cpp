@@ -21,9 +21,7 @@ TEST(DyntypeDecode, CycloneFinalStructXcdr1) {
   EXPECT_EQ(r.bytes_used, 24u);
 }
 
-TypeRef aligned_type() {
-  return struct_type("A", {{"a", primitive(Kind::Octet)}, {"b", i64}, {"c", u16}, {"d", i32}});
-}
+TypeRef aligned_type() { return struct_type("A", {{"a", primitive(Kind::Octet)}, {"b", i64}, {"c", u16}, {"d", i32}}); }
 
 TEST(DyntypeDecode, Xcdr1AlignsEightBytePrimitivesToEightXcdr2ToFour) {
   const json expected = {{"a", 1}, {"b", -2}, {"c", 3}, {"d", 4}};
@@ -116,7 +114,9 @@ TEST(DyntypeDecode, BoundedStrings) {
   // Invalid UTF-8 is replaced, so the JSON can always be printed.
   const auto u = decode(*struct_type("S", {{"s", string_type()}}), hex("00 01 00 00  03 00 00 00 ff 41 00"));
   ASSERT_TRUE(u.ok());
-  EXPECT_EQ(u.value["s"], "\xef\xbf\xbd" "A");
+  EXPECT_EQ(u.value["s"],
+            "\xef\xbf\xbd"
+            "A");
   EXPECT_NO_THROW((void)u.value.dump());
 }
 
@@ -139,9 +139,7 @@ TEST(DyntypeDecode, BooleansAndChars) {
   EXPECT_EQ(r.error, "b: boolean value 2 is neither 0 nor 1 at offset 0");
 }
 
-TypeRef appendable() {
-  return struct_type("AP", {{"a", u32}, {"b", u16}}, Extensibility::Appendable);
-}
+TypeRef appendable() { return struct_type("AP", {{"a", u32}, {"b", u16}}, Extensibility::Appendable); }
 
 TEST(DyntypeDecode, AppendableStructsHaveADheader) {
   auto outer = struct_type("O", {{"ap", appendable()}, {"z", u8}});
@@ -286,8 +284,9 @@ TEST(DyntypeDecode, ErrorsNameThePathAndOffset) {
 TEST(DyntypeDecode, ReadUnsignedFieldWalksOnlyAsFarAsNeeded) {
   auto frame = struct_type("F", {{"camera_id", string_type(32)}, {"header", h_type()}, {"depth", sequence_of(u16)}});
   // The depth sequence is truncated: reading header.seq must not care.
-  const auto bytes = hex("00 01 00 00  04 00 00 00 63 61 6d 00  08 07 06 05 04 03 02 01  2a 00 00 00"
-                         "  01 00 00 00 00 00 00 00  ff ff 00 00");
+  const auto bytes =
+      hex("00 01 00 00  04 00 00 00 63 61 6d 00  08 07 06 05 04 03 02 01  2a 00 00 00"
+          "  01 00 00 00 00 00 00 00  ff ff 00 00");
   EXPECT_EQ(read_unsigned_field(*frame, bytes, "header.seq"), 42u);
   EXPECT_EQ(read_unsigned_field(*frame, bytes, "header.stamp_ns"), 0x0102030405060708u);
   EXPECT_EQ(read_unsigned_field(*frame, bytes, "header.frame_id"), std::nullopt);  // not an integer

@@ -16,8 +16,8 @@ using json = nlohmann::ordered_json;
 using namespace test;
 
 TEST(DyntypeEncode, MatchesCycloneXcdr1Bytes) {
-  const auto r = encode(*h_type(), {{"stamp_ns", 0x0102030405060708}, {"seq", 42}, {"frame_id", "map"}},
-                        Encoding::Xcdr1);
+  const auto r =
+      encode(*h_type(), {{"stamp_ns", 0x0102030405060708}, {"seq", 42}, {"frame_id", "map"}}, Encoding::Xcdr1);
   ASSERT_TRUE(r.ok()) << r.error;
   EXPECT_EQ(r.bytes, hex("00 01 00 00  08 07 06 05 04 03 02 01  2a 00 00 00  04 00 00 00 6d 61 70 00"));
   EXPECT_EQ(default_encoding(*h_type()), Encoding::Xcdr1);
@@ -73,27 +73,26 @@ TEST(DyntypeEncode, RoundTripsEveryKindInBothEncodings) {
   auto inner = struct_type("m::In", {{"v", array_of(f32, {2, 2})}, {"t", sequence_of(string_type(4), 3)}},
                            Extensibility::Appendable);
   Member opt{"opt", f64, false, true};
-  auto t = struct_type("m::All",
-                       {{"b", primitive(Kind::Bool)},
-                        {"o", primitive(Kind::Octet)},
-                        {"c", primitive(Kind::Char8)},
-                        {"i8", primitive(Kind::Int8)},
-                        {"u8", u8},
-                        {"i16", primitive(Kind::Int16)},
-                        {"u16", u16},
-                        {"i32", i32},
-                        {"u32", u32},
-                        {"i64", i64},
-                        {"u64", primitive(Kind::UInt64)},
-                        {"f", f32},
-                        {"d", f64},
-                        {"s", string_type()},
-                        {"e", e},
-                        {"in", inner},
-                        {"ins", sequence_of(inner)},
-                        {"aa", array_of(array_of(u16, {2}), {2})},
-                        {"es", sequence_of(e)},
-                        opt});
+  auto t = struct_type("m::All", {{"b", primitive(Kind::Bool)},
+                                  {"o", primitive(Kind::Octet)},
+                                  {"c", primitive(Kind::Char8)},
+                                  {"i8", primitive(Kind::Int8)},
+                                  {"u8", u8},
+                                  {"i16", primitive(Kind::Int16)},
+                                  {"u16", u16},
+                                  {"i32", i32},
+                                  {"u32", u32},
+                                  {"i64", i64},
+                                  {"u64", primitive(Kind::UInt64)},
+                                  {"f", f32},
+                                  {"d", f64},
+                                  {"s", string_type()},
+                                  {"e", e},
+                                  {"in", inner},
+                                  {"ins", sequence_of(inner)},
+                                  {"aa", array_of(array_of(u16, {2}), {2})},
+                                  {"es", sequence_of(e)},
+                                  opt});
   const json v = json::parse(R"({"b":true,"o":255,"c":"é","i8":-128,"u8":200,"i16":-32768,"u16":65535,
       "i32":-2147483648,"u32":4294967295,"i64":-9223372036854775808,"u64":18446744073709551615,
       "f":1.5,"d":-2.25,"s":"héllo","e":"B","in":{"v":[[1,2],[3,4]],"t":["ab","cdef"]},
@@ -136,14 +135,21 @@ void expect_encode_error(const Type& t, const json& v, const std::string& error)
 TEST(DyntypeEncode, ErrorsNameThePath) {
   auto e = enum_type("E", {{"A", 0}, {"B", 1}});
   auto inner = struct_type("In", {{"frame_id", string_type(4)}, {"j", array_of(f64, {3})}});
-  auto t = struct_type("T", {{"header", inner}, {"u", u8}, {"e", e}, {"q", sequence_of(u8, 2)},
-                             {"f", f32}, {"c", primitive(Kind::Char8)}, {"b", primitive(Kind::Bool)}});
+  auto t = struct_type("T", {{"header", inner},
+                             {"u", u8},
+                             {"e", e},
+                             {"q", sequence_of(u8, 2)},
+                             {"f", f32},
+                             {"c", primitive(Kind::Char8)},
+                             {"b", primitive(Kind::Bool)}});
   expect_encode_error(*t, {{"nope", 1}}, "nope: no such member in T");
   expect_encode_error(*t, {{"header", {{"x", 1}}}}, "header.x: no such member in In");
-  expect_encode_error(*t, {{"header", {{"frame_id", "toolong"}}}}, "header.frame_id: string of 7 bytes exceeds its bound 4");
+  expect_encode_error(*t, {{"header", {{"frame_id", "toolong"}}}},
+                      "header.frame_id: string of 7 bytes exceeds its bound 4");
   expect_encode_error(*t, {{"header", {{"frame_id", 3}}}}, "header.frame_id: expected a string, got an integer");
   expect_encode_error(*t, {{"header", {{"j", {1, 2}}}}}, "header.j: expected 3 elements, got 2");
-  expect_encode_error(*t, {{"header", {{"j", {1, "x", 3}}}}}, "header.j[1]: expected a number (or \"nan\", \"inf\", \"-inf\"), got \"x\"");
+  expect_encode_error(*t, {{"header", {{"j", {1, "x", 3}}}}},
+                      "header.j[1]: expected a number (or \"nan\", \"inf\", \"-inf\"), got \"x\"");
   expect_encode_error(*t, {{"u", 256}}, "u: 256 is out of the uint8 range");
   expect_encode_error(*t, {{"u", -1}}, "u: -1 is out of the uint8 range");
   expect_encode_error(*t, {{"u", 1.5}}, "u: expected an integer, got 1.5");
@@ -171,7 +177,9 @@ TEST(DyntypeEncode, ProjectTypesFromTheirIdl) {
   const TypeRef frame = parse_omgidl(idl, "mitori::sensing::DepthFrame");
   const json v = {{"camera_id", "cam0"},
                   {"header", {{"stamp_ns", 1700000000000000000}, {"seq", 7}, {"frame_id", "optical"}}},
-                  {"width", 2}, {"height", 1}, {"depth", {1000, 1001}}};
+                  {"width", 2},
+                  {"height", 1},
+                  {"depth", {1000, 1001}}};
   const auto r = encode(*frame, v, Encoding::Xcdr1);
   ASSERT_TRUE(r.ok()) << r.error;
   EXPECT_EQ(read_unsigned_field(*frame, r.bytes, "header.seq"), 7u);

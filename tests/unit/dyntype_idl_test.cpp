@@ -27,39 +27,52 @@ TypeRef pose() {
 }
 
 TypeRef arm_setpoint() {
-  auto mode = enum_type("mitori::control::ArmMode",
-                        {{"ARM_HOLD", 0}, {"ARM_JOINT_POSITION", 1}, {"ARM_CARTESIAN_POSE", 2}});
-  return struct_type("mitori::control::ArmSetpoint",
-                     {key("arm_id", u32), {"stamp", stamp()}, {"mode", mode},
-                      {"joint_position_rad", array_of(f64, {7})}, {"base_T_tcp", pose()},
-                      {"valid_until_ns", i64}});
+  auto mode =
+      enum_type("mitori::control::ArmMode", {{"ARM_HOLD", 0}, {"ARM_JOINT_POSITION", 1}, {"ARM_CARTESIAN_POSE", 2}});
+  return struct_type("mitori::control::ArmSetpoint", {key("arm_id", u32),
+                                                      {"stamp", stamp()},
+                                                      {"mode", mode},
+                                                      {"joint_position_rad", array_of(f64, {7})},
+                                                      {"base_T_tcp", pose()},
+                                                      {"valid_until_ns", i64}});
 }
 
 TypeRef depth_frame() {
   auto intr = struct_type("mitori::sensing::PinholeIntrinsics", {{"fx", f64}, {"fy", f64}, {"cx", f64}, {"cy", f64}});
   const TypeRef f32 = primitive(Kind::Float32);
-  return struct_type("mitori::sensing::DepthFrame",
-                     {key("camera_id", string_type(32)), {"header", header()}, {"width", u32}, {"height", u32},
-                      {"intrinsics", intr}, {"depth_unit_m", f32}, {"min_valid_m", f32}, {"max_valid_m", f32},
-                      {"depth", sequence_of(primitive(Kind::UInt16), 1228800)}});
+  return struct_type("mitori::sensing::DepthFrame", {key("camera_id", string_type(32)),
+                                                     {"header", header()},
+                                                     {"width", u32},
+                                                     {"height", u32},
+                                                     {"intrinsics", intr},
+                                                     {"depth_unit_m", f32},
+                                                     {"min_valid_m", f32},
+                                                     {"max_valid_m", f32},
+                                                     {"depth", sequence_of(primitive(Kind::UInt16), 1228800)}});
 }
 
 TypeRef contact_state() {
   auto ctype = enum_type("mitori::task::ContactType",
                          {{"CONTACT_VERTEX_FACE", 0}, {"CONTACT_FACE_VERTEX", 1}, {"CONTACT_EDGE_EDGE", 2}});
-  auto element = struct_type("mitori::task::ContactElement",
-                             {{"type", ctype}, {"grasped_feature_id", u32}, {"environment_feature_id", u32},
-                              {"point_m", vec3()}, {"normal", vec3()}, {"edge_grasped", vec3()},
-                              {"edge_environment", vec3()}});
+  auto element = struct_type("mitori::task::ContactElement", {{"type", ctype},
+                                                              {"grasped_feature_id", u32},
+                                                              {"environment_feature_id", u32},
+                                                              {"point_m", vec3()},
+                                                              {"normal", vec3()},
+                                                              {"edge_grasped", vec3()},
+                                                              {"edge_environment", vec3()}});
   const TypeRef u8 = primitive(Kind::UInt8);
   auto dofs = struct_type("mitori::task::DofCounts", {{"maintaining", u8}, {"detaching", u8}, {"constraining", u8}});
   auto analysis = struct_type("mitori::task::ContactAnalysis", {{"elements", sequence_of(element, 64)},
-                                                                {"translation", dofs}, {"rotation", dofs},
+                                                                {"translation", dofs},
+                                                                {"rotation", dofs},
                                                                 {"motion", dofs},
                                                                 {"singular", primitive(Kind::Bool)}});
-  return struct_type("mitori::task::ContactState",
-                     {key("grasped_object_id", string_type(32)), key("environment_object_id", string_type(32)),
-                      {"header", header()}, {"state_index", u32}, {"analysis", analysis}});
+  return struct_type("mitori::task::ContactState", {key("grasped_object_id", string_type(32)),
+                                                    key("environment_object_id", string_type(32)),
+                                                    {"header", header()},
+                                                    {"state_index", u32},
+                                                    {"analysis", analysis}});
 }
 
 std::string read(const std::filesystem::path& p) {
@@ -90,10 +103,9 @@ TEST(DyntypeIdl, ParsesTheProjectIdl) {
   // Every topic type parses and survives the writer.
   for (const char* name : {"mitori::sensing::DepthFrame", "mitori::perception::ObjectPose",
                            "mitori::task::ContactState", "mitori::task::TaskModel", "mitori::skill::SubSkillCommand",
-                           "mitori::skill::SubSkillStatus", "mitori::control::ArmSetpoint",
-                           "mitori::control::ArmState", "mitori::control::HandSetpoint",
-                           "mitori::control::HandState", "mitori::system::Health", "mitori::system::StreamStats",
-                           "mitori::bench::Payload"}) {
+                           "mitori::skill::SubSkillStatus", "mitori::control::ArmSetpoint", "mitori::control::ArmState",
+                           "mitori::control::HandSetpoint", "mitori::control::HandState", "mitori::system::Health",
+                           "mitori::system::StreamStats", "mitori::bench::Payload"}) {
     SCOPED_TRACE(name);
     const TypeRef t = parse_omgidl(idl, name);
     ASSERT_EQ(t->kind, Kind::Struct);

@@ -42,8 +42,7 @@ TEST(DyntypeModel, EqualIsStructural) {
   EXPECT_TRUE(equal(*make(8, Extensibility::Final), *make(8, Extensibility::Final)));
   EXPECT_FALSE(equal(*make(8, Extensibility::Final), *make(9, Extensibility::Final)));
   EXPECT_FALSE(equal(*make(8, Extensibility::Final), *make(8, Extensibility::Appendable)));
-  EXPECT_FALSE(equal(*array_of(primitive(Kind::Int8), {2, 3}),
-                     *array_of(array_of(primitive(Kind::Int8), {3}), {2})));
+  EXPECT_FALSE(equal(*array_of(primitive(Kind::Int8), {2, 3}), *array_of(array_of(primitive(Kind::Int8), {3}), {2})));
   // Ids matter on the wire of mutable structs only.
   Member a{"a", primitive(Kind::Int8)};
   a.id = 5;

@@ -17,20 +17,27 @@ using json = nlohmann::ordered_json;
 
 std::vector<TypeRef> sample_types() {
   auto e = enum_type("m::E", {{"A", 0}, {"B", 7}}, 16);
-  auto inner = struct_type("m::In", {{"v", array_of(primitive(Kind::Float32), {2, 2})},
-                                     {"t", sequence_of(string_type(4), 3)}},
-                           Extensibility::Appendable);
+  auto inner =
+      struct_type("m::In", {{"v", array_of(primitive(Kind::Float32), {2, 2})}, {"t", sequence_of(string_type(4), 3)}},
+                  Extensibility::Appendable);
   Member opt{"opt", primitive(Kind::Float64), false, true};
   Member mid{"mid", primitive(Kind::UInt32)};
   mid.id = 3;
   Member ms{"ms", sequence_of(inner)};
   ms.id = 9;
   auto mut = struct_type("m::Mu", {mid, ms}, Extensibility::Mutable);
-  auto all = struct_type("m::All", {{"b", primitive(Kind::Bool)}, {"c", primitive(Kind::Char8)},
-                                    {"i64", primitive(Kind::Int64)}, {"s", string_type()}, {"e", e},
-                                    {"in", inner}, {"ins", sequence_of(inner)}, {"mu", mut},
+  auto all = struct_type("m::All", {{"b", primitive(Kind::Bool)},
+                                    {"c", primitive(Kind::Char8)},
+                                    {"i64", primitive(Kind::Int64)},
+                                    {"s", string_type()},
+                                    {"e", e},
+                                    {"in", inner},
+                                    {"ins", sequence_of(inner)},
+                                    {"mu", mut},
                                     {"aa", array_of(array_of(primitive(Kind::UInt16), {2}), {2})},
-                                    {"es", sequence_of(e)}, opt, {"empty", sequence_of(struct_type("m::Z", {}))}});
+                                    {"es", sequence_of(e)},
+                                    opt,
+                                    {"empty", sequence_of(struct_type("m::Z", {}))}});
   return {all, mut};
 }
 
@@ -111,7 +118,7 @@ TEST(DyntypeRobustness, RandomAndMutatedBytesNeverCrash) {
 TEST(DyntypeRobustness, HugeLengthsAreRejectedBeforeAllocating) {
   // A sequence of empty structs takes no bytes per element: its count is capped instead.
   auto z = struct_type("S", {{"z", sequence_of(struct_type("Z", {}))}});
-  const std::vector<std::byte> b = {std::byte{0}, std::byte{1}, std::byte{0}, std::byte{0},
+  const std::vector<std::byte> b = {std::byte{0},    std::byte{1},    std::byte{0},    std::byte{0},
                                     std::byte{0xff}, std::byte{0xff}, std::byte{0xff}, std::byte{0xff}};
   const auto r = decode(*z, b);
   EXPECT_NE(r.error.find("4294967295 elements of a type that takes no bytes"), std::string::npos) << r.error;
@@ -143,8 +150,7 @@ TEST(DyntypeRobustness, GarbageIdlThrowsParseErrorOnly) {
     for (std::size_t i = 0; i < n; ++i) text += alphabet[rng() % alphabet.size()];
     try {
       (void)parse_omgidl(text, "x");
-    } catch (const ParseError&) {
-    }
+    } catch (const ParseError&) {}
   }
 }
 

@@ -31,8 +31,6 @@ inline const TypeRef f64 = primitive(Kind::Float64);
 
 // Cyclone's own layout of this type (XCDR1 little endian) is the ground truth of both the
 // decoder and the encoder tests.
-inline TypeRef h_type() {
-  return struct_type("H", {{"stamp_ns", i64}, {"seq", u32}, {"frame_id", string_type()}});
-}
+inline TypeRef h_type() { return struct_type("H", {{"stamp_ns", i64}, {"seq", u32}, {"frame_id", string_type()}}); }
 
 }  // namespace mitori::dyn::test

@@ -114,7 +114,8 @@ TEST_F(ExecutorSession, CommandsRunOneAfterAnother) {
   run();
   std::vector<uint64_t> order;
   for (const auto& s : statuses_)
-    if (s.state != skill::State::kRunning || order.empty() || order.back() != s.command_id) order.push_back(s.command_id);
+    if (s.state != skill::State::kRunning || order.empty() || order.back() != s.command_id)
+      order.push_back(s.command_id);
   EXPECT_EQ(order, (std::vector<uint64_t>{1, 1, 2, 2}));  // running, succeeded, running, succeeded
   EXPECT_EQ(session_.succeeded(), 2u);
 }

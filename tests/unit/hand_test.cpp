@@ -120,8 +120,10 @@ TEST_F(HandControllerTest, BadSetpointsAreRefusedByReason) {
   Setpoint unknown;
   unknown.mode = Mode::kUnknown;
   const std::pair<Setpoint, Rejection> cases[] = {
-      {nan_joint, Rejection::kNonFinite},          {too_far, Rejection::kOutOfLimits},
-      {wrong_count, Rejection::kOutOfLimits},      {grasp(400.0), Rejection::kOutOfLimits},
+      {nan_joint, Rejection::kNonFinite},
+      {too_far, Rejection::kOutOfLimits},
+      {wrong_count, Rejection::kOutOfLimits},
+      {grasp(400.0), Rejection::kOutOfLimits},
       {grasp(std::numeric_limits<double>::infinity()), Rejection::kNonFinite},
       {unknown, Rejection::kUnknownMode}};
   for (const auto& [s, expected] : cases) {

@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -29,7 +28,6 @@ struct CliRun {
 
 class BagCli : public ::testing::Test {
  protected:
-
   // 10 s of /camera at 30 Hz (300 frames) and /pose at 100 Hz, in chunks of ~20 messages.
   fs::path record(bool finish) {
     const auto path = dir_ / "run.mcap";

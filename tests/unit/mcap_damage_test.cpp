@@ -27,7 +27,6 @@ constexpr int kPerChunk = 10;
 
 class McapDamage : public ::testing::Test {
  protected:
-
   // kChunks chunks of kPerChunk messages each, chunk k on log times 100k.., plus metadata.
   fs::path write_sample(Compression c, const std::string& name = "sample.mcap") {
     const auto path = dir_ / name;
@@ -157,13 +156,19 @@ TEST_F(McapDamage, TruncatedFilesReadAndRecoverExactlyTheCompleteChunks) {
       return static_cast<std::size_t>(chunks[static_cast<std::size_t>(k)].chunk_start_offset);
     };
     const std::vector<Cut> cuts = {
-        {start_of(0), 0},          {start_of(0) + 5, 0},  {start_of(0) + 100, 0},
-        {end_of(0) - 3, 1},        {end_of(0), 1},        {start_of(3) + 40, 3},
-        {end_of(kChunks - 1), kChunks}, {b.size() - 1, kChunks}, {b.size() - 100, kChunks},
+        {start_of(0), 0},
+        {start_of(0) + 5, 0},
+        {start_of(0) + 100, 0},
+        {end_of(0) - 3, 1},
+        {end_of(0), 1},
+        {start_of(3) + 40, 3},
+        {end_of(kChunks - 1), kChunks},
+        {b.size() - 1, kChunks},
+        {b.size() - 100, kChunks},
     };
     for (const Cut& cut : cuts) {
-      SCOPED_TRACE("compression " + std::string(compression_name(c)) + ", cut at " +
-                   std::to_string(cut.at) + " of " + std::to_string(b.size()));
+      SCOPED_TRACE("compression " + std::string(compression_name(c)) + ", cut at " + std::to_string(cut.at) + " of " +
+                   std::to_string(b.size()));
       const auto cut_path = write_bytes("cut.mcap", b, cut.at);
       const Reader r(cut_path);
       EXPECT_FALSE(r.indexed());

@@ -2,7 +2,6 @@
 // summary (statistics, chunk indexes, metadata) telling the truth about the data.
 #include <gtest/gtest.h>
 
-
 #include <cstring>
 #include <filesystem>
 #include <string>
@@ -273,8 +272,7 @@ TEST_F(McapRoundTrip, FiftyMegabytesOf600KiBSamples) {
       const auto ch = w.add_channel(s, "/camera/image", "cdr", {});
       for (int i = 0; i < count; ++i) {
         const auto t = static_cast<std::uint64_t>(i) * 33'000'000;
-        ASSERT_TRUE(w.write({ch, static_cast<std::uint32_t>(i), t, t,
-                             samples[static_cast<std::size_t>(i) % 3]}));
+        ASSERT_TRUE(w.write({ch, static_cast<std::uint32_t>(i), t, t, samples[static_cast<std::size_t>(i) % 3]}));
       }
       ASSERT_TRUE(w.close());
     }

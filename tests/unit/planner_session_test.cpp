@@ -94,7 +94,8 @@ TEST_F(PlannerSession, NoFinalStatusLongPastTheTimeoutEndsThePlan) {
   const ModelInput model = put_down();
   step(&model);
   const double limit_s = session_.steps()[0].timeout_s + session_.config().status_grace_s;
-  EXPECT_FALSE(step(nullptr, nullptr, true, std::chrono::milliseconds(static_cast<int>(limit_s * 1000) - 100)).finished);
+  EXPECT_FALSE(
+      step(nullptr, nullptr, true, std::chrono::milliseconds(static_cast<int>(limit_s * 1000) - 100)).finished);
   EXPECT_TRUE(step(nullptr, nullptr, true, 200ms).finished);
   EXPECT_THAT(session_.outcome(), HasSubstr("no final status for sub-skill 1/2"));
 }

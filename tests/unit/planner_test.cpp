@@ -90,9 +90,10 @@ TEST(PlanTask, PutDownSlideAndInsertBecomeCommands) {
   EXPECT_TRUE(plan.steps[1].axes.force_controlled.translation[2]);   // z: pressed on the face
   EXPECT_FALSE(plan.steps[2].axes.force_controlled.translation[2]);  // z: the insertion's direction
   EXPECT_TRUE(plan.steps[2].axes.force_controlled.translation[0]);   // x, y: walls, zero force
-  EXPECT_EQ(skill::describe(plan.steps[1]),
-            "slide in translation along (-1.00, 0.00, 0.00) at 10.0 mm/s: T x pos y pos z F+5.0 | R x F+0.0 y F+0.0 z pos; "
-            "ends at normal drag below 2.0 N, or the press giving way 3.0 mm; fails at 15.0 N against the motion");
+  EXPECT_EQ(
+      skill::describe(plan.steps[1]),
+      "slide in translation along (-1.00, 0.00, 0.00) at 10.0 mm/s: T x pos y pos z F+5.0 | R x F+0.0 y F+0.0 z pos; "
+      "ends at normal drag below 2.0 N, or the press giving way 3.0 mm; fails at 15.0 N against the motion");
 }
 
 // Recognised from a live demonstration: the peg seen free for a frame as it dropped into the
@@ -116,7 +117,8 @@ TEST(PlanTask, AMoveStraightOnIntoAMakeContactIsPartOfIt) {
 
 TEST(PlanTask, ATransitionWithoutADirectionIsRefused) {
   const std::vector<contact::ContactRelation> states(2);
-  const std::vector<TaskTransition> transitions = {transition(0, 1, contact::SubSkill::kMakeContactTranslation, V::Zero())};
+  const std::vector<TaskTransition> transitions = {
+      transition(0, 1, contact::SubSkill::kMakeContactTranslation, V::Zero())};
   EXPECT_THROW(plan_task(states, transitions), std::invalid_argument);
 }
 

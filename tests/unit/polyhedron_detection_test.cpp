@@ -38,9 +38,9 @@ TEST(Polyhedron, ShippedModelsHaveTheirDimensions) {
     concave += e.kind == EdgeKind::kConcave;
     flat += e.kind == EdgeKind::kFlat;
   }
-  EXPECT_EQ(convex, 16);   // the outer box and the hole's rim
-  EXPECT_EQ(concave, 8);   // the hole's vertical corners and its bottom
-  EXPECT_EQ(flat, 4);      // between the four pieces of the top face
+  EXPECT_EQ(convex, 16);  // the outer box and the hole's rim
+  EXPECT_EQ(concave, 8);  // the hole's vertical corners and its bottom
+  EXPECT_EQ(flat, 4);     // between the four pieces of the top face
   for (bool c : peg().convex_vertex) EXPECT_TRUE(c);
 }
 

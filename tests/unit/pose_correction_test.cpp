@@ -20,7 +20,6 @@ using testing::pose;
 const Polyhedron& peg() { return testing::peg_model(); }
 const Polyhedron& block() { return testing::block_model(); }
 
-
 Eigen::Isometry3d world_T_block() { return pose(V(0.6, -0.1, 0.75), V(0, 0, 0.4)); }
 // Peg poses of the thesis's states, in the block's frame (see transitions_test.cpp).
 Eigen::Isometry3d on_top_face() { return world_T_block() * pose(V(0.032, 0, 0.06)); }
@@ -51,9 +50,8 @@ void expect_row_is_derivative(const DetectedContact& c, const Eigen::Isometry3d&
 
 TEST(PoseCorrection, EachResidualsRowIsItsDerivative) {
   // One contact of each type, in poses where detection finds them.
-  const auto relations = {
-      contact::detect_contacts(peg(), on_top_face(), block(), world_T_block(), 1e-4),
-      contact::detect_contacts(peg(), at_the_bottom(), block(), world_T_block(), 1e-4)};
+  const auto relations = {contact::detect_contacts(peg(), on_top_face(), block(), world_T_block(), 1e-4),
+                          contact::detect_contacts(peg(), at_the_bottom(), block(), world_T_block(), 1e-4)};
   std::set<ContactType> seen;
   // A tilted, shifted peg as the linearisation point, so no term vanishes by symmetry.
   const Eigen::Isometry3d at = pose(V(0.001, -0.002, 0.0015), V(0.01, -0.02, 0.015)) * on_top_face();
@@ -95,8 +93,8 @@ TEST(PoseCorrection, APegOnTheTopFaceIsPutBackOnItAndKeepsItsFreeMotion) {
   std::mt19937_64 rng(7);
   std::normal_distribution<double> mm(0.0, 0.001), deg(0.0, 1.0 * M_PI / 180.0);
   for (int trial = 0; trial < 20; ++trial) {
-    const Eigen::Matrix<double, 6, 1> error = (Eigen::Matrix<double, 6, 1>() << mm(rng), mm(rng), mm(rng), deg(rng),
-                                               deg(rng), deg(rng)).finished();
+    const Eigen::Matrix<double, 6, 1> error =
+        (Eigen::Matrix<double, 6, 1>() << mm(rng), mm(rng), mm(rng), deg(rng), deg(rng), deg(rng)).finished();
     const Eigen::Isometry3d measured = moved(on_top_face(), error);
     const auto result = correct_pose(relation, peg(), measured, block(), world_T_block());
     ASSERT_TRUE(result.converged) << trial;
@@ -121,8 +119,8 @@ TEST(PoseCorrection, APegAtTheBottomOfTheHoleIsFullyRecovered) {
   std::mt19937_64 rng(11);
   std::normal_distribution<double> mm(0.0, 0.001), deg(0.0, 1.0 * M_PI / 180.0);
   for (int trial = 0; trial < 20; ++trial) {
-    const Eigen::Matrix<double, 6, 1> error = (Eigen::Matrix<double, 6, 1>() << mm(rng), mm(rng), mm(rng), deg(rng),
-                                               deg(rng), deg(rng)).finished();
+    const Eigen::Matrix<double, 6, 1> error =
+        (Eigen::Matrix<double, 6, 1>() << mm(rng), mm(rng), mm(rng), deg(rng), deg(rng), deg(rng)).finished();
     const auto result = correct_pose(relation, peg(), moved(at_the_bottom(), error), block(), world_T_block());
     ASSERT_TRUE(result.converged) << trial;
     EXPECT_EQ(result.rank, 6) << "a zero-clearance hole with a bottom leaves no motion";

@@ -28,8 +28,8 @@ ProfileSet parse(const std::string& text) { return ProfileSet::parse(text, "test
 
 TEST(QosProfiles, ShippedProfilesLoad) {
   const ProfileSet set = ProfileSet::load(default_qos_dir() / "profiles.yaml");
-  for (const char* name : {"sensor_stream", "state_stream", "latched_state", "command_event",
-                           "control_stream", "control_command", "health"}) {
+  for (const char* name : {"sensor_stream", "state_stream", "latched_state", "command_event", "control_stream",
+                           "control_command", "health"}) {
     EXPECT_TRUE(set.contains(name)) << name;
   }
 }
@@ -128,7 +128,7 @@ profiles:
                            "site.yaml");
   const Policies& p = set.resolve("p", Role::kReader);
   EXPECT_EQ(p.deadline, 3s);
-  EXPECT_EQ(p.history.depth, 4);  // untouched fields stay
+  EXPECT_EQ(p.history.depth, 4);                                // untouched fields stay
   EXPECT_EQ(set.resolve("child", Role::kReader).deadline, 3s);  // inheritors see the change
   EXPECT_TRUE(set.contains("extra"));
 }
@@ -162,8 +162,9 @@ TEST(QosProfiles, DurabilityServiceIsAWriterPolicy) {
                       {"reader.durability_service", "writer policy"});
   expect_config_error(
       [] {
-        parse("profiles:\n  p:\n    durability_service: {history: {kind: keep_last, depth: 9},"
-              " resource_limits: {max_samples_per_instance: 2}}\n");
+        parse(
+            "profiles:\n  p:\n    durability_service: {history: {kind: keep_last, depth: 9},"
+            " resource_limits: {max_samples_per_instance: 2}}\n");
       },
       {"durability_service.history.depth 9", "max_samples_per_instance 2"});
 }
@@ -179,9 +180,8 @@ TEST(QosProfiles, UnknownPolicyNamesFileLineProfileAndField) {
 }
 
 TEST(QosProfiles, UnknownNestedFieldIsAnError) {
-  expect_config_error(
-      [] { parse("profiles:\n  p:\n    history: {kind: keep_last, deep: 3}\n"); },
-      {"profile 'p'", "field 'history.deep'", "unknown field"});
+  expect_config_error([] { parse("profiles:\n  p:\n    history: {kind: keep_last, deep: 3}\n"); },
+                      {"profile 'p'", "field 'history.deep'", "unknown field"});
 }
 
 TEST(QosProfiles, WrongEnumValueListsTheChoices) {
@@ -192,18 +192,15 @@ TEST(QosProfiles, WrongEnumValueListsTheChoices) {
 TEST(QosProfiles, BadDurationIsAnError) {
   expect_config_error([] { parse("profiles:\n  p:\n    deadline: soon\n"); },
                       {"field 'deadline'", "value 'soon'", "duration"});
-  expect_config_error([] { parse("profiles:\n  p:\n    deadline: 15\n"); },
-                      {"field 'deadline'", "value '15'", "unit"});
-  expect_config_error([] { parse("profiles:\n  p:\n    deadline: -5ms\n"); },
-                      {"field 'deadline'", "value '-5ms'"});
+  expect_config_error([] { parse("profiles:\n  p:\n    deadline: 15\n"); }, {"field 'deadline'", "value '15'", "unit"});
+  expect_config_error([] { parse("profiles:\n  p:\n    deadline: -5ms\n"); }, {"field 'deadline'", "value '-5ms'"});
 }
 
 TEST(QosProfiles, NonPositiveDepthIsAnError) {
   expect_config_error([] { parse("profiles:\n  p:\n    history: {kind: keep_last, depth: 0}\n"); },
                       {"field 'history.depth'", "value '0'", "between 1"});
-  expect_config_error(
-      [] { parse("profiles:\n  p:\n    history: {kind: keep_last, depth: many}\n"); },
-      {"field 'history.depth'", "value 'many'", "integer"});
+  expect_config_error([] { parse("profiles:\n  p:\n    history: {kind: keep_last, depth: many}\n"); },
+                      {"field 'history.depth'", "value 'many'", "integer"});
 }
 
 TEST(QosProfiles, KeepAllWithDepthIsAnError) {
@@ -242,8 +239,7 @@ TEST(QosProfiles, ManualLivelinessWithoutLeaseIsAnError) {
 TEST(QosProfiles, UnknownBaseAndCyclesAreErrors) {
   expect_config_error([] { parse("profiles:\n  p: {base: ghost}\n"); },
                       {"profile 'p'", "field 'base'", "ghost", "no such profile"});
-  expect_config_error([] { parse("profiles:\n  a: {base: b}\n  b: {base: a}\n"); },
-                      {"inheritance cycle"});
+  expect_config_error([] { parse("profiles:\n  a: {base: b}\n  b: {base: a}\n"); }, {"inheritance cycle"});
 }
 
 TEST(QosProfiles, DuplicateProfileIsAnError) {
@@ -251,8 +247,7 @@ TEST(QosProfiles, DuplicateProfileIsAnError) {
 }
 
 TEST(QosProfiles, SyntaxErrorNamesFileAndLine) {
-  expect_config_error([] { parse("profiles:\n  p: {reliability: [\n"); },
-                      {"test.yaml:", "not valid YAML"});
+  expect_config_error([] { parse("profiles:\n  p: {reliability: [\n"); }, {"test.yaml:", "not valid YAML"});
 }
 
 TEST(QosProfiles, MissingFileIsAnError) {
@@ -270,8 +265,7 @@ TEST(QosProfiles, OverrideErrorsNameTheOverrideFile) {
     set.apply_overrides_text("profiles:\n  p: {deadline: never}\n", "site.yaml");
     FAIL() << "expected a ConfigError";
   } catch (const ConfigError& e) {
-    EXPECT_THAT(e.what(), AllOf(HasSubstr("site.yaml:2"), HasSubstr("deadline"),
-                                HasSubstr("never")));
+    EXPECT_THAT(e.what(), AllOf(HasSubstr("site.yaml:2"), HasSubstr("deadline"), HasSubstr("never")));
   }
 }
 
@@ -289,13 +283,12 @@ TEST(QosProfiles, CompatibilityFollowsRequestedOffered) {
   const auto bad = incompatibilities(w, r);
   std::vector<std::string> names;
   for (const auto& i : bad) names.push_back(i.policy);
-  EXPECT_THAT(names, ::testing::UnorderedElementsAre("reliability", "durability", "deadline",
-                                                     "ownership"));
+  EXPECT_THAT(names, ::testing::UnorderedElementsAre("reliability", "durability", "deadline", "ownership"));
 }
 
 TEST(QosPolicyTable, EveryPolicyReadsBackFromItsText) {
-  const Policies set = parse(::mitori::testing::kEveryPolicyYaml)
-                           .resolve(::mitori::testing::kEveryPolicyProfile, Role::kWriter);
+  const Policies set =
+      parse(::mitori::testing::kEveryPolicyYaml).resolve(::mitori::testing::kEveryPolicyProfile, Role::kWriter);
   const Policies defaults = default_policies(Role::kWriter);
   for (const auto& policy : kPolicies) {
     EXPECT_FALSE(same_policy(policy.id, set, defaults)) << policy.key << " is not set by the test profile";
@@ -312,8 +305,8 @@ TEST(QosPolicyTable, WriterPoliciesAreRefusedInTheReaderSectionAndDefaultOnReade
   for (const auto& policy : kPolicies) {
     if (!policy.writer_only) continue;
     const std::string key(policy.key);
-    EXPECT_TRUE(same_policy(policy.id, set.resolve(::mitori::testing::kEveryPolicyProfile, Role::kReader),
-                            reader_defaults))
+    EXPECT_TRUE(
+        same_policy(policy.id, set.resolve(::mitori::testing::kEveryPolicyProfile, Role::kReader), reader_defaults))
         << key;
     expect_config_error([&] { parse("profiles:\n  p:\n    reader: {" + key + ": 1}\n"); },
                         {"reader." + key, "writer policy"});

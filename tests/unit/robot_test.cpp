@@ -128,8 +128,8 @@ TEST(JointMotion, AFarTargetIsApproachedWithinVelocityAndAcceleration) {
     const LimitedStep s = step_toward(m.limits, now, target, dt);
     seen |= s.limited;
     EXPECT_TRUE((s.next.v_rad_s.cwiseAbs().array() <= m.limits.velocity_rad_s.array() + 1e-12).all());
-    EXPECT_TRUE(((s.next.v_rad_s - now.v_rad_s).cwiseAbs().array() <=
-                 m.limits.acceleration_rad_s2.array() * dt + 1e-12).all());
+    EXPECT_TRUE(
+        ((s.next.v_rad_s - now.v_rad_s).cwiseAbs().array() <= m.limits.acceleration_rad_s2.array() * dt + 1e-12).all());
     now = s.next;
   }
   EXPECT_NEAR((now.q_rad - target).norm(), 0, 1e-9);  // got there and stopped

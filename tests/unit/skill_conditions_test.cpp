@@ -133,7 +133,8 @@ TEST(SubSkillKinds, EachKindGivesItsCommandItsConditions) {
   SkillCommand make = pressing(contact::SubSkill::kMakeContactTranslation);
   definition(make.kind).conditions(t, make);
   EXPECT_EQ(make.ends, std::vector<EndCondition>{CounterForce{t.end_force_n}});
-  EXPECT_EQ(make.failures, (std::vector<FailCondition>{EarlyContact{t.early_contact_n}, PressLost{t.press_lost_fraction}}));
+  EXPECT_EQ(make.failures,
+            (std::vector<FailCondition>{EarlyContact{t.early_contact_n}, PressLost{t.press_lost_fraction}}));
   EXPECT_TRUE(make.presses_into_contact());
 
   SkillCommand slide = pressing(contact::SubSkill::kSlideTranslation);

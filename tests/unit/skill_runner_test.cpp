@@ -126,8 +126,8 @@ struct RimBesideAHole {
     m.task_T_tcp = tcp;
     const V p = tcp.translation();
     double up = 0;
-    if (p.y() > 0.003 && p.z() < 0) up = -kStiffness * p.z();     // on the rim
-    if (p.z() < -0.040) up = -kStiffness * (p.z() + 0.040);       // at the bottom
+    if (p.y() > 0.003 && p.z() < 0) up = -kStiffness * p.z();  // on the rim
+    if (p.z() < -0.040) up = -kStiffness * (p.z() + 0.040);    // at the bottom
     m.contact_wrench.force_n.z() = up;
     if (p.y() > 0.003) m.contact_wrench.torque_nm = V(0, 0.012, 0).cross(V(0, 0, up));
     return m;

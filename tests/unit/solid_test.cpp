@@ -29,10 +29,10 @@ TEST(Solid, ClosestSurfacePointOfAPointInsideIsOnTheNearestWall) {
 
 TEST(Solid, TheHoleIsNotInsideTheBlock) {
   EXPECT_TRUE(contains(block(), V(0.03, 0.03, 0.03)));
-  EXPECT_TRUE(contains(block(), V(0.0, 0.0, 0.01)));     // under the hole's bottom
-  EXPECT_FALSE(contains(block(), V(0.0, 0.0, 0.03)));    // in the hole
-  EXPECT_FALSE(contains(block(), V(0.0, 0.0, 0.07)));    // above it
-  EXPECT_FALSE(contains(block(), V(0.06, 0.0, 0.03)));   // beside the block
+  EXPECT_TRUE(contains(block(), V(0.0, 0.0, 0.01)));    // under the hole's bottom
+  EXPECT_FALSE(contains(block(), V(0.0, 0.0, 0.03)));   // in the hole
+  EXPECT_FALSE(contains(block(), V(0.0, 0.0, 0.07)));   // above it
+  EXPECT_FALSE(contains(block(), V(0.06, 0.0, 0.03)));  // beside the block
   EXPECT_TRUE(contains(peg(), V(0.0, 0.0, 0.04)));
   EXPECT_FALSE(contains(peg(), V(0.0, 0.0, 0.081)));
 }

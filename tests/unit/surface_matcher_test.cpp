@@ -15,11 +15,10 @@ using V = Eigen::Vector3d;
 using testing::pose;
 const Polyhedron& peg() { return testing::peg_model(); }
 
-
 // Points on the faces of `model` at `truth` that face `camera`, about `spacing` apart, with
 // Gaussian noise along the line of sight.
-std::vector<V> visible_points(const Polyhedron& model, const Eigen::Isometry3d& truth, const V& camera,
-                              double spacing, double noise_m, std::mt19937_64& rng) {
+std::vector<V> visible_points(const Polyhedron& model, const Eigen::Isometry3d& truth, const V& camera, double spacing,
+                              double noise_m, std::mt19937_64& rng) {
   std::normal_distribution<double> noise(0.0, noise_m);
   std::vector<V> out;
   for (const auto& f : model.faces) {

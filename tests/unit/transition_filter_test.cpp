@@ -41,11 +41,11 @@ TEST(TransitionFilter, FlickerAndImpossibleJumpsDoNotBecomeStates) {
   const ContactRelation bottom = relation_at(V(0, 0, 0.02));
   TransitionFilter filter({3, 8, 5, 12});
   const FrameRun runs[] = {
-      {&free, 5},     {&top, 1},       // a one-frame touch: flicker
-      {&free, 4},     {&top, 6},       // the peg put down
-      {&bottom, 2},                    // two frames of nonsense: impossible and too short
-      {&top, 3},      {&rim, 5},       // slid to the rim
-      {&entering, 12},                 // the aligned state at the mouth was too short to see
+      {&free, 5},      {&top, 1},  // a one-frame touch: flicker
+      {&free, 4},      {&top, 6},  // the peg put down
+      {&bottom, 2},                // two frames of nonsense: impossible and too short
+      {&top, 3},       {&rim, 5},  // slid to the rim
+      {&entering, 12},             // the aligned state at the mouth was too short to see
       {&bottom, 5},
   };
   for (const auto& r : runs)
@@ -107,7 +107,8 @@ TEST(TaskModel, TheThesisDemonstrationGivesTheThesisSubSkills) {
                                SubSkill::kSingularMaintainingToConstraining, SubSkill::kMakeContactTranslation};
   const V directions[] = {V(0, 0, -1), V(-1, 0, 0), V(0, 0, -1), V(0, 0, -1)};
   for (size_t i = 0; i < 4; ++i) {
-    EXPECT_EQ(model.transitions[i].plan.sub_skill, expected[i]) << i << ": " << contact::to_string(model.transitions[i].plan.sub_skill);
+    EXPECT_EQ(model.transitions[i].plan.sub_skill, expected[i])
+        << i << ": " << contact::to_string(model.transitions[i].plan.sub_skill);
     EXPECT_NEAR((model.transitions[i].plan.direction - directions[i]).norm(), 0.0, 1e-9) << i;
   }
   EXPECT_TRUE(model.states[2].analysis.singular);
@@ -180,7 +181,8 @@ TEST(TaskModel, NestedStatesWithTheSameMotionsAreOneState) {
   const auto a = contact::state_dofs(contact::analyze_relation(partly_seen));
   const auto b = contact::state_dofs(contact::analyze_relation(entering));
   ASSERT_TRUE(a.translation == b.translation && a.rotation == b.rotation);
-  const std::vector<AcceptedState> states{{free, 0, false, false}, {partly_seen, 10, false, false}, {entering, 14, false, false}};
+  const std::vector<AcceptedState> states{
+      {free, 0, false, false}, {partly_seen, 10, false, false}, {entering, 14, false, false}};
   const auto model = build_task_model(states, {at(V(0.032, 0, 0.12)), at(V(0, 0, 0.045)), at(V(0, 0, 0.04))});
   ASSERT_EQ(model.states.size(), 2u);
   EXPECT_EQ(TransitionFilter::signature(model.states[1].relation), TransitionFilter::signature(entering));

@@ -51,8 +51,7 @@ TEST(DofTransitions, EachPossibleTransitionGivesItsSubSkill) {
 
 TEST(DofTransitions, ImpossibleDirectChangesAreNotPaired) {
   // Maintaining straight to constraining is not one of the eight transitions (Figure 2.14).
-  const auto changes =
-      dof_changes(k({{Dof::kMaintaining, 3}}), k({{Dof::kMaintaining, 2}, {Dof::kConstraining, 1}}));
+  const auto changes = dof_changes(k({{Dof::kMaintaining, 3}}), k({{Dof::kMaintaining, 2}, {Dof::kConstraining, 1}}));
   EXPECT_TRUE(changes.empty());
   EXPECT_EQ(sub_skill_for(changes, false), SubSkill::kNone);
 }
@@ -116,11 +115,11 @@ TEST(PegInHoleTask, TheDemonstrationYieldsTheThesisSubSkills) {
     V direction_in_block;
   };
   const Expected expected[] = {
-      {true, SubSkill::kMakeContactTranslation, V(0, 0, -1)},             // put it down
-      {true, SubSkill::kSlideTranslation, V(-1, 0, 0)},                   // slide toward the hole
+      {true, SubSkill::kMakeContactTranslation, V(0, 0, -1)},  // put it down
+      {true, SubSkill::kSlideTranslation, V(-1, 0, 0)},        // slide toward the hole
       // Not a direct transition: the peg passes through the aligned state at the hole's mouth.
-      {false, SubSkill::kSingularMaintainingToConstraining, V(0, 0, -1)}, // insert
-      {true, SubSkill::kMakeContactTranslation, V(0, 0, -1)},             // push to the bottom
+      {false, SubSkill::kSingularMaintainingToConstraining, V(0, 0, -1)},  // insert
+      {true, SubSkill::kMakeContactTranslation, V(0, 0, -1)},              // push to the bottom
   };
   for (size_t i = 0; i + 1 < relations.size(); ++i) {
     const auto plan = plan_transition(relations[i], analyses[i], relations[i + 1], analyses[i + 1],

@@ -103,10 +103,10 @@ Eigen::Isometry3d at(double x, double y, double z, double tilt_about_x = 0) {
 
 TEST(PenetrationTest, KnownPosesGiveTheirDepth) {
   const auto& g = geometry();
-  EXPECT_EQ(peg_penetration_m(g, at(0, 0.2, 0.2)), 0.0);           // free
-  EXPECT_LT(peg_penetration_m(g, at(0.032, 0, 0.06)), 1e-12);      // standing on the top face
-  EXPECT_LT(peg_penetration_m(g, at(0, 0, 0.04)), 1e-12);          // in the hole, touching its walls
-  EXPECT_LT(peg_penetration_m(g, at(0, 0, 0.02)), 1e-12);          // at the bottom
+  EXPECT_EQ(peg_penetration_m(g, at(0, 0.2, 0.2)), 0.0);                // free
+  EXPECT_LT(peg_penetration_m(g, at(0.032, 0, 0.06)), 1e-12);           // standing on the top face
+  EXPECT_LT(peg_penetration_m(g, at(0, 0, 0.04)), 1e-12);               // in the hole, touching its walls
+  EXPECT_LT(peg_penetration_m(g, at(0, 0, 0.02)), 1e-12);               // at the bottom
   EXPECT_NEAR(peg_penetration_m(g, at(0.032, 0, 0.059)), 1e-3, 1e-12);  // 1 mm into the top face
   EXPECT_NEAR(peg_penetration_m(g, at(0.0005, 0, 0.03)), 5e-4, 1e-12);  // 0.5 mm into a wall
   EXPECT_NEAR(peg_penetration_m(g, at(0, 0, 0.0195)), 5e-4, 1e-12);     // through the bottom
@@ -275,8 +275,8 @@ TEST(DemonstrationTest, WithTremorTheJerkStaysWithinTheTremorsBound) {
                                 in_contact.speed * jw * w * w + std::sqrt(3.0) * c.tremor_peak_m * w * w * w);
     EXPECT_LT(m.jerk, bound) << "seed " << seed;
     EXPECT_GT(m.jerk, n.jerk) << "the tremor is there";
-    EXPECT_LT(m.acceleration,
-              1.2 * (std::pow(1 + jw, 2) * n.acceleration + in_contact.speed * jw * w + std::sqrt(3.0) * c.tremor_peak_m * w * w));
+    EXPECT_LT(m.acceleration, 1.2 * (std::pow(1 + jw, 2) * n.acceleration + in_contact.speed * jw * w +
+                                     std::sqrt(3.0) * c.tremor_peak_m * w * w));
   }
 }
 
@@ -315,7 +315,8 @@ TEST(DemonstrationTest, NeverPenetratesAndKeepsItsContactsOverTwentySeeds) {
       deepest = std::max(deepest, peg_penetration_m(g, p));
       if (t >= slide && t < insert) {
         // Sliding: the bottom face stays on the top face (its four corners at its height).
-        for (int i = 0; i < 4; ++i) off_face = std::max(off_face, std::abs(peg_corners(p)[static_cast<size_t>(i)].z() - g.top_z_m()));
+        for (int i = 0; i < 4; ++i)
+          off_face = std::max(off_face, std::abs(peg_corners(p)[static_cast<size_t>(i)].z() - g.top_z_m()));
       }
       if (t >= insert && t < release) {
         // Inserting: on the hole's axis and square to it (a zero-clearance fit).
@@ -442,7 +443,9 @@ TEST(TruthContactSequenceTest, RejectsABadFrameRate) {
 
 // ---- seeds ----------------------------------------------------------------------------------------
 
-bool same(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) { return (a.matrix().array() == b.matrix().array()).all(); }
+bool same(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+  return (a.matrix().array() == b.matrix().array()).all();
+}
 
 TEST(DemonstrationSeedTest, TheSameSeedGivesIdenticalSamples) {
   const Demonstration a(turned_scene(), 42, geometry());
@@ -575,7 +578,8 @@ TEST(TremorTest, InContactTheTremorOnlyMovesTheWayTheContactAllows) {
   // Sliding sideways on the top face: the tremor moves the peg within the face and turns it
   // about the face's normal, and does move it.
   double along_face = 0;
-  for (double t = starts[static_cast<size_t>(Phase::kSlide)]; t < starts[static_cast<size_t>(Phase::kSlide)] + 0.5; t += kDt) {
+  for (double t = starts[static_cast<size_t>(Phase::kSlide)]; t < starts[static_cast<size_t>(Phase::kSlide)] + 0.5;
+       t += kDt) {
     const Eigen::Isometry3d a = block_T_peg(with.at(t));
     const Eigen::Isometry3d n = smooth.nominal_block_T_peg(t);
     EXPECT_NEAR(a.translation().z(), n.translation().z(), 1e-12);
@@ -588,7 +592,8 @@ TEST(TremorTest, InContactTheTremorOnlyMovesTheWayTheContactAllows) {
   }
   EXPECT_GT(along_face, 0.05e-3);
   // Inserting: only along the hole's axis.
-  for (double t = starts[static_cast<size_t>(Phase::kInsert)]; t < starts[static_cast<size_t>(Phase::kRelease)]; t += kDt) {
+  for (double t = starts[static_cast<size_t>(Phase::kInsert)]; t < starts[static_cast<size_t>(Phase::kRelease)];
+       t += kDt) {
     const Eigen::Isometry3d a = block_T_peg(with.at(t));
     EXPECT_LT(a.translation().head<2>().norm(), 1e-12);
     EXPECT_TRUE(a.linear().isIdentity(1e-12));

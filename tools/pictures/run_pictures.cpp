@@ -62,7 +62,8 @@ class Panel {
       : x0_(x0), y0_(y0), size_(size), lo_(lo), scale_(size / std::max(hi.x() - lo.x(), hi.y() - lo.y())) {}
   std::string point(const Eigen::Vector2d& p) const {
     char buf[48];
-    std::snprintf(buf, sizeof buf, "%.1f,%.1f", x0_ + (p.x() - lo_.x()) * scale_, y0_ + size_ - (p.y() - lo_.y()) * scale_);
+    std::snprintf(buf, sizeof buf, "%.1f,%.1f", x0_ + (p.x() - lo_.x()) * scale_,
+                  y0_ + size_ - (p.y() - lo_.y()) * scale_);
     return buf;
   }
   std::string polygon(const std::vector<Eigen::Vector2d>& ps, const char* style) const {
@@ -89,9 +90,12 @@ std::string path_svg(const std::string& world_id, const Path& path, const world:
   for (const auto& p : path.block_T_peg) low = low.cwiseMin(p.translation() - Eigen::Vector3d::Constant(0.01));
   const Panel top(20, 40, 360, {low.x(), low.y()}, {hi.x(), hi.y()});
   const Panel side(420, 40, 360, {low.x(), low.z()}, {hi.x(), hi.z()});
-  std::string s = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"800\" height=\"440\" font-family=\"sans-serif\" font-size=\"13\">\n"
-                  "<rect width=\"800\" height=\"440\" fill=\"white\"/>\n";
-  s += "<text x=\"20\" y=\"22\">" + world_id + ": the peg's bottom centre in the block's frame, from above (x, y) and from the side (x, z); " +
+  std::string s =
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"800\" height=\"440\" font-family=\"sans-serif\" "
+      "font-size=\"13\">\n"
+      "<rect width=\"800\" height=\"440\" fill=\"white\"/>\n";
+  s += "<text x=\"20\" y=\"22\">" + world_id +
+       ": the peg's bottom centre in the block's frame, from above (x, y) and from the side (x, z); " +
        std::to_string(path.block_T_peg.size()) + " poses, red: the end</text>\n";
   const char* block_style = "fill:#ddd;stroke:#555";
   const char* hole_style = "fill:#fff;stroke:#555";
@@ -112,15 +116,16 @@ std::string path_svg(const std::string& world_id, const Path& path, const world:
     // The peg where it ended, as its outline seen from the side.
     const Eigen::Isometry3d& end = path.block_T_peg.back();
     std::vector<Eigen::Vector2d> outline;
-    for (const auto& c : {Eigen::Vector3d(-g.peg_half_x_m, 0, 0), Eigen::Vector3d(g.peg_half_x_m, 0, 0),
-                          Eigen::Vector3d(g.peg_half_x_m, 0, g.peg_length_m), Eigen::Vector3d(-g.peg_half_x_m, 0, g.peg_length_m)}) {
+    for (const auto& c :
+         {Eigen::Vector3d(-g.peg_half_x_m, 0, 0), Eigen::Vector3d(g.peg_half_x_m, 0, 0),
+          Eigen::Vector3d(g.peg_half_x_m, 0, g.peg_length_m), Eigen::Vector3d(-g.peg_half_x_m, 0, g.peg_length_m)}) {
       const Eigen::Vector3d w = end * c;
       outline.emplace_back(w.x(), w.z());
     }
     s += side.polygon(outline, "fill:none;stroke:#c00;stroke-width:1.5");
     const Eigen::Vector2d e = end.translation().head<2>();
-    s += top.box(e - Eigen::Vector2d(g.peg_half_x_m, g.peg_half_y_m), e + Eigen::Vector2d(g.peg_half_x_m, g.peg_half_y_m),
-                 "fill:none;stroke:#c00;stroke-width:1.5");
+    s += top.box(e - Eigen::Vector2d(g.peg_half_x_m, g.peg_half_y_m),
+                 e + Eigen::Vector2d(g.peg_half_x_m, g.peg_half_y_m), "fill:none;stroke:#c00;stroke-width:1.5");
   }
   return s + "</svg>\n";
 }
@@ -135,7 +140,9 @@ int main(int argc, char** argv) {
   size_t max_frames = 60;
   app.add_option("-o,--out", out, "the folder to write into (made if missing)")->required();
   app.add_option("--domain", domain, "DDS domain id (default $MITORI_DOMAIN or 0)")->check(CLI::Range(0, 232));
-  app.add_option("--every", every_s, "seconds between saved depth frames")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--every", every_s, "seconds between saved depth frames")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app.add_option("--max-frames", max_frames, "depth frames saved at most")->capture_default_str();
   app.add_option("--duration", duration_s, "stop after S seconds (0: at Ctrl-C or SIGTERM)")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
@@ -145,14 +152,16 @@ int main(int argc, char** argv) {
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
     const auto qos = mitori::qos::QosConfig::load_default();
-    const mesh::Participant participant(static_cast<dds_domainid_t>(domain >= 0 ? domain : mesh::default_domain()), qos);
+    const mesh::Participant participant(static_cast<dds_domainid_t>(domain >= 0 ? domain : mesh::default_domain()),
+                                        qos);
     mesh::Reader<mitori_sensing_DepthFrame> frames(participant, "depth_frames");
     mesh::Reader<mitori_sim_WorldTruth> truths(participant, "world_truth");
     std::map<std::string, Path> paths;
     size_t saved = 0;
     const auto start = Clock::now();
     auto next_frame = start;
-    std::printf("run pictures into %s: a depth frame every %.1f s, the peg's path of every world at the end\n", out.c_str(), every_s);
+    std::printf("run pictures into %s: a depth frame every %.1f s, the peg's path of every world at the end\n",
+                out.c_str(), every_s);
     std::fflush(stdout);
     while (!g_stop && (duration_s <= 0 || Clock::now() - start < std::chrono::duration<double>(duration_s))) {
       for (const auto& s : truths.take(50ms)) {
@@ -179,7 +188,8 @@ int main(int argc, char** argv) {
           std::snprintf(name, sizeof name, "depth_%03zu_%05.1fs.png", saved + 1,
                         std::chrono::duration<double>(Clock::now() - start).count());
           if (write_depth_png(f.data, std::filesystem::path(out) / name)) ++saved;
-          next_frame = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(every_s));
+          next_frame =
+              Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(every_s));
           break;
         }
     }

@@ -55,8 +55,7 @@ contact::ContactElement element(const json& c, const std::string& path) {
   } else if (t == "edge-edge") {
     e.type = contact::ContactType::kEdgeEdge;
   } else {
-    throw InputError(path + ".type: unknown contact type '" + t +
-                     "' (vertex-face, face-vertex, edge-edge)");
+    throw InputError(path + ".type: unknown contact type '" + t + "' (vertex-face, face-vertex, edge-edge)");
   }
   e.point = vec3(field(c, "point", path), path + ".point");
   e.normal = vec3(field(c, "normal", path), path + ".normal");
@@ -165,14 +164,12 @@ struct State {
 State read_state(const json& s, const std::string& path, const Models& models, double tol) {
   State st;
   if (s.contains("poses")) {
-    if (!models.grasped || !models.environment)
-      throw InputError(path + ".poses: needs \"models\" (at the top level)");
+    if (!models.grasped || !models.environment) throw InputError(path + ".poses: needs \"models\" (at the top level)");
     const auto& poses = s["poses"];
     const auto world_T_grasped = pose(field(poses, "grasped", path + ".poses"), path + ".poses.grasped");
-    const auto world_T_environment =
-        pose(field(poses, "environment", path + ".poses"), path + ".poses.environment");
-    st.relation = contact::detect_contacts(*models.grasped, world_T_grasped, *models.environment,
-                                           world_T_environment, tol);
+    const auto world_T_environment = pose(field(poses, "environment", path + ".poses"), path + ".poses.environment");
+    st.relation =
+        contact::detect_contacts(*models.grasped, world_T_grasped, *models.environment, world_T_environment, tol);
     st.world_T_grasped = world_T_grasped;
   } else {
     const auto& contacts = field(s, "contacts", path);
@@ -205,8 +202,10 @@ json state_json(const State& st, bool with_contacts) {
   if (!with_contacts) return out;
   json contacts = json::array();
   for (const auto& c : st.relation.contacts) {
-    json e = {{"type", type_name(c.element.type)}, {"point", vec_json(c.element.point)},
-              {"normal", vec_json(c.element.normal)}, {"grasped_feature", c.grasped_feature},
+    json e = {{"type", type_name(c.element.type)},
+              {"point", vec_json(c.element.point)},
+              {"normal", vec_json(c.element.normal)},
+              {"grasped_feature", c.grasped_feature},
               {"environment_feature", c.environment_feature}};
     if (c.element.type == contact::ContactType::kEdgeEdge) {
       e["edge1"] = vec_json(c.element.edge_grasped);

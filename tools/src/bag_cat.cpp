@@ -54,8 +54,10 @@ int bag_cat(const BagCatOptions& options, std::ostream& out, std::ostream& err) 
     decode.array_summary_threshold = options.summary_threshold;
     uint64_t printed = 0, failed = 0;
     reader.read_messages(ro, [&](const mcap::MessageView& m) {
-      nlohmann::ordered_json line = {{"topic", m.channel->topic}, {"sequence", m.sequence},
-                             {"log_time", m.log_time}, {"publish_time", m.publish_time}};
+      nlohmann::ordered_json line = {{"topic", m.channel->topic},
+                                     {"sequence", m.sequence},
+                                     {"log_time", m.log_time},
+                                     {"publish_time", m.publish_time}};
       auto t = types.find(m.channel->id);
       if (t == types.end()) {
         line["bytes"] = m.data.size();

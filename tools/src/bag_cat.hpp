@@ -14,8 +14,8 @@ struct BagCatOptions {
   std::vector<std::string> topics;  // empty = all
   bool full = false;                // large arrays in full
   std::size_t summary_threshold = 64;
-  std::string field;                // only this member of each sample
-  std::uint64_t limit = 0;          // 0 = every message
+  std::string field;        // only this member of each sample
+  std::uint64_t limit = 0;  // 0 = every message
 };
 int bag_cat(const BagCatOptions& options, std::ostream& out, std::ostream& err);
 

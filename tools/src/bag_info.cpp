@@ -29,9 +29,8 @@ std::string iso_time(std::uint64_t ns) {
   std::tm tm{};
   gmtime_r(&secs, &tm);
   char buf[64];
-  std::snprintf(buf, sizeof buf, "%04d-%02d-%02dT%02d:%02d:%02d.%09lluZ", tm.tm_year + 1900,
-                tm.tm_mon + 1, tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec,
-                static_cast<unsigned long long>(ns % 1'000'000'000u));
+  std::snprintf(buf, sizeof buf, "%04d-%02d-%02dT%02d:%02d:%02d.%09lluZ", tm.tm_year + 1900, tm.tm_mon + 1, tm.tm_mday,
+                tm.tm_hour, tm.tm_min, tm.tm_sec, static_cast<unsigned long long>(ns % 1'000'000'000u));
   return buf;
 }
 
@@ -124,8 +123,8 @@ void print_json(const std::filesystem::path& file, const Summary& s, std::ostrea
   j["compression"] = codecs;
   json channels = json::array();
   for (const auto& r : s.rows) {
-    json c = {{"id", r.id},         {"topic", r.topic}, {"schema", r.schema},
-              {"message_encoding", r.message_encoding}, {"count", r.count}, {"rate_hz", r.rate_hz}};
+    json c = {{"id", r.id},       {"topic", r.topic},    {"schema", r.schema}, {"message_encoding", r.message_encoding},
+              {"count", r.count}, {"rate_hz", r.rate_hz}};
     if (r.lost) c["lost"] = *r.lost;
     channels.push_back(c);
   }
@@ -144,8 +143,8 @@ void print_text(const std::filesystem::path& file, const Summary& s, std::ostrea
   if (s.indexed) {
     out << "indexed:     yes\n";
   } else {
-    out << "indexed:     no, " << s.chunks << " complete chunks (" << s.scan_problem
-        << "); run `mitori bag recover " << file.string() << "`\n";
+    out << "indexed:     no, " << s.chunks << " complete chunks (" << s.scan_problem << "); run `mitori bag recover "
+        << file.string() << "`\n";
   }
   out << "start:       " << iso_time(s.start) << " (" << std::fixed << std::setprecision(9)
       << static_cast<double>(s.start) * 1e-9 << " s)\n"
@@ -154,9 +153,9 @@ void print_text(const std::filesystem::path& file, const Summary& s, std::ostrea
       << "messages:    " << s.messages << '\n'
       << "chunks:      " << s.chunks << '\n';
   for (const auto& [name, c] : s.codecs) {
-    out << "compression: " << name << ": " << c.chunks << " chunks, " << human_bytes(static_cast<double>(c.uncompressed))
-        << " -> " << human_bytes(static_cast<double>(c.compressed)) << " (ratio " << std::setprecision(2) << c.ratio()
-        << ")\n";
+    out << "compression: " << name << ": " << c.chunks << " chunks, "
+        << human_bytes(static_cast<double>(c.uncompressed)) << " -> " << human_bytes(static_cast<double>(c.compressed))
+        << " (ratio " << std::setprecision(2) << c.ratio() << ")\n";
   }
   bool any_lost = false;
   std::size_t topic_w = 5, schema_w = 6, enc_w = 8;
@@ -166,17 +165,17 @@ void print_text(const std::filesystem::path& file, const Summary& s, std::ostrea
     schema_w = std::max(schema_w, r.schema.size());
     enc_w = std::max(enc_w, r.message_encoding.size());
   }
-  out << "channels:\n" << std::left << "  " << std::setw(4) << "id" << ' '
-      << std::setw(static_cast<int>(topic_w)) << "topic" << ' ' << std::setw(static_cast<int>(schema_w))
-      << "schema" << ' ' << std::setw(static_cast<int>(enc_w)) << "encoding" << std::right << ' '
-      << std::setw(10) << "count" << ' ' << std::setw(10) << "rate_hz";
+  out << "channels:\n"
+      << std::left << "  " << std::setw(4) << "id" << ' ' << std::setw(static_cast<int>(topic_w)) << "topic" << ' '
+      << std::setw(static_cast<int>(schema_w)) << "schema" << ' ' << std::setw(static_cast<int>(enc_w)) << "encoding"
+      << std::right << ' ' << std::setw(10) << "count" << ' ' << std::setw(10) << "rate_hz";
   if (any_lost) out << ' ' << std::setw(8) << "lost";
   out << '\n';
   for (const auto& r : s.rows) {
-    out << std::left << "  " << std::setw(4) << r.id << ' ' << std::setw(static_cast<int>(topic_w))
-        << r.topic << ' ' << std::setw(static_cast<int>(schema_w)) << r.schema << ' '
-        << std::setw(static_cast<int>(enc_w)) << r.message_encoding << std::right << ' '
-        << std::setw(10) << r.count << ' ' << std::setw(10) << std::setprecision(2) << r.rate_hz;
+    out << std::left << "  " << std::setw(4) << r.id << ' ' << std::setw(static_cast<int>(topic_w)) << r.topic << ' '
+        << std::setw(static_cast<int>(schema_w)) << r.schema << ' ' << std::setw(static_cast<int>(enc_w))
+        << r.message_encoding << std::right << ' ' << std::setw(10) << r.count << ' ' << std::setw(10)
+        << std::setprecision(2) << r.rate_hz;
     if (any_lost) out << ' ' << std::setw(8) << r.lost.value_or("-");
     out << '\n';
   }

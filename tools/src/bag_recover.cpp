@@ -15,8 +15,8 @@ std::filesystem::path default_recover_output(const std::filesystem::path& in) {
   return out;
 }
 
-int bag_recover(const std::filesystem::path& in, const std::filesystem::path& out,
-                std::ostream& out_stream, std::ostream& err) {
+int bag_recover(const std::filesystem::path& in, const std::filesystem::path& out, std::ostream& out_stream,
+                std::ostream& err) {
   std::error_code ec;
   if (std::filesystem::equivalent(in, out, ec)) {
     err << "mitori bag recover: the output " << out.string() << " is the input\n";
@@ -31,8 +31,8 @@ int bag_recover(const std::filesystem::path& in, const std::filesystem::path& ou
     return 1;
   }
   if (r.was_complete) {
-    out_stream << in.string() << " was complete; copied all " << r.messages_recovered
-               << " messages in " << r.chunks_recovered << " chunks to " << out.string() << '\n';
+    out_stream << in.string() << " was complete; copied all " << r.messages_recovered << " messages in "
+               << r.chunks_recovered << " chunks to " << out.string() << '\n';
     return 0;
   }
   out_stream << "recovered " << r.messages_recovered << " messages in " << r.chunks_recovered

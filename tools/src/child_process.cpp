@@ -80,7 +80,7 @@ pid_t spawn_child(const ChildCommand& command, int output_fd, const sigset_t& ch
     child_report(STDERR_FILENO, "SCHED_FIFO not set, running with the normal scheduler", errno);
   // Ignored signals stay ignored across exec: whatever the launcher ignores (SIGPIPE) or
   // inherited ignored (nohup, `&`) must not reach the service that way.
-  struct sigaction default_action{};
+  struct sigaction default_action {};
   default_action.sa_handler = SIG_DFL;
   for (const int s : {SIGPIPE, SIGINT, SIGQUIT, SIGTERM, SIGHUP, SIGTTIN, SIGTTOU, SIGCHLD})
     sigaction(s, &default_action, nullptr);

@@ -11,11 +11,11 @@
 namespace mitori::tools {
 
 struct ChildCommand {
-  std::string executable;              // absolute path
-  std::vector<std::string> argv;       // argv[0] included
-  std::vector<std::string> env;        // the whole environment, "KEY=value"
-  std::vector<int> cpu_affinity;       // empty: inherit
-  int realtime_priority = 0;           // SCHED_FIFO priority; 0: normal scheduler
+  std::string executable;         // absolute path
+  std::vector<std::string> argv;  // argv[0] included
+  std::vector<std::string> env;   // the whole environment, "KEY=value"
+  std::vector<int> cpu_affinity;  // empty: inherit
+  int realtime_priority = 0;      // SCHED_FIFO priority; 0: normal scheduler
 };
 
 // Forks and execs `command` with stdout and stderr on `output_fd` and stdin on /dev/null.

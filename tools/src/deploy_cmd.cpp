@@ -29,12 +29,11 @@ int deploy_check(const DeployOptions& o, std::ostream& out, std::ostream& err) {
     const deploy::Deployment d = load_deployment(o.file);
     size_t services = 0;
     for (const auto& h : d.hosts) services += h.services.size();
-    out << d.file.string() << ": ok: deployment '" << d.name << "', domain " << d.domain << ", "
-        << d.hosts.size() << " host(s), " << services << " service(s)\n";
+    out << d.file.string() << ": ok: deployment '" << d.name << "', domain " << d.domain << ", " << d.hosts.size()
+        << " host(s), " << services << " service(s)\n";
     for (const auto& h : d.hosts) {
       out << "  " << h.name << " (" << (h.interface.empty() ? "any interface" : h.interface)
-          << (h.address.empty() ? "" : ", " + h.address) << ", multicast "
-          << (h.multicast ? "on" : "off") << "):";
+          << (h.address.empty() ? "" : ", " + h.address) << ", multicast " << (h.multicast ? "on" : "off") << "):";
       if (h.services.empty()) out << " no services";
       for (const auto& s : h.services) out << " " << s.name << (s.name == s.program ? "" : "[" + s.program + "]");
       out << "\n";

@@ -9,9 +9,9 @@ namespace mitori::tools {
 
 struct DeployOptions {
   std::string file;
-  std::string host;         // empty: this machine's hostname
-  std::string output;       // -o: write here instead of stdout
-  std::string user;         // systemd: User=
+  std::string host;                         // empty: this machine's hostname
+  std::string output;                       // -o: write here instead of stdout
+  std::string user;                         // systemd: User=
   std::string log_dir = "/var/log/mitori";  // systemd: parent of the unit's log folder
 };
 
@@ -21,11 +21,11 @@ int deploy_systemd(const DeployOptions& options, std::ostream& out, std::ostream
 
 struct VerifyOptions {
   std::string file;
-  std::string host;          // the host this probe runs on; empty: hostname
-  std::string dds_config;    // empty: the XML generated for --host
-  int domain = -1;           // >= 0: instead of the file's
-  double timeout_s = 20.0;   // for every service to report on health
-  double listen_s = 3.0;     // samples counted per topic after that
+  std::string host;         // the host this probe runs on; empty: hostname
+  std::string dds_config;   // empty: the XML generated for --host
+  int domain = -1;          // >= 0: instead of the file's
+  double timeout_s = 20.0;  // for every service to report on health
+  double listen_s = 3.0;    // samples counted per topic after that
   bool json = false;
 };
 // Exit 0 when every service is alive on its host and every topic its services write reaches

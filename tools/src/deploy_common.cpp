@@ -39,10 +39,12 @@ std::filesystem::path host_log_dir(const deploy::Deployment& deployment, const d
   if (!override_dir.empty()) return std::filesystem::absolute(override_dir);
   if (!deployment.log_dir.empty()) return deployment.log_dir / host.name;
   std::filesystem::path state;
-  if (const char* xdg = std::getenv("XDG_STATE_HOME"); xdg != nullptr && *xdg != '\0') state = xdg;
+  if (const char* xdg = std::getenv("XDG_STATE_HOME"); xdg != nullptr && *xdg != '\0')
+    state = xdg;
   else if (const char* home = std::getenv("HOME"); home != nullptr && *home != '\0')
     state = std::filesystem::path(home) / ".local" / "state";
-  else state = std::filesystem::temp_directory_path();
+  else
+    state = std::filesystem::temp_directory_path();
   return state / "mitori" / deployment.name / host.name;
 }
 

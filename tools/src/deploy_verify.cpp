@@ -29,7 +29,7 @@ using Clock = std::chrono::steady_clock;
 using nlohmann::ordered_json;
 
 struct SeenService {
-  std::string host;        // as the service reports it (the deployment's name when launched)
+  std::string host;  // as the service reports it (the deployment's name when launched)
   int32_t pid = 0;
   std::string state;
   std::string writer_key;  // its health writer: ties the service to its DDS participant
@@ -130,7 +130,8 @@ void service_problems(const Expected& expected, const std::map<std::string, Seen
                       std::vector<std::string>& problems) {
   for (const auto& [name, host] : expected.host_of) {
     const auto it = seen.find(name);
-    if (it == seen.end()) problems.push_back("service " + name + " (host " + host + ") never reported on health");
+    if (it == seen.end())
+      problems.push_back("service " + name + " (host " + host + ") never reported on health");
     else if (it->second.host != host)
       problems.push_back("service " + name + " reports from host " + it->second.host + ", not " + host);
     else if (!alive(it->second))
@@ -173,7 +174,8 @@ std::map<std::string, TopicReport> service_writers(Session& session, const deplo
     if (const auto* entry = session.qos_config().catalogue.find(e.topic)) {
       t.profile = entry->profile;
       const auto* spec = expected.spec_of.at(owner->second);
-      const auto config = qos::QosConfig::load_default(spec->qos_overrides.empty() ? d.qos_overrides : spec->qos_overrides);
+      const auto config =
+          qos::QosConfig::load_default(spec->qos_overrides.empty() ? d.qos_overrides : spec->qos_overrides);
       w.qos_mismatches = qos_differences(config.profiles.resolve(entry->profile, qos::Role::kWriter), e.policies);
     } else {
       w.qos_mismatches.push_back("topic not in the catalogue (qos/topics.yaml)");
@@ -191,8 +193,8 @@ void count_samples(Session& session, std::map<std::string, TopicReport>& topics,
   DataWait wait(session.participant());
   for (const auto& [topic, t] : topics) {
     const auto matching = mesh::reader_qos_matching(t.endpoints);
-    readers.push_back(std::make_unique<mesh::RawReader>(session.participant(), t.endpoints.front().type_name,
-                                                        true, topic, matching.qos));
+    readers.push_back(std::make_unique<mesh::RawReader>(session.participant(), t.endpoints.front().type_name, true,
+                                                        topic, matching.qos));
     wait.add(*readers.back());
   }
   std::map<dds_instance_handle_t, std::string> writer_key_of;
@@ -204,8 +206,10 @@ void count_samples(Session& session, std::map<std::string, TopicReport>& topics,
         if (!info.valid_data) return;
         auto key = writer_key_of.find(info.publication_handle);
         if (key == writer_key_of.end())
-          key = writer_key_of.emplace(info.publication_handle,
-                                      mesh::matched_writer_key(r->handle(), info.publication_handle).value_or("")).first;
+          key = writer_key_of
+                    .emplace(info.publication_handle,
+                             mesh::matched_writer_key(r->handle(), info.publication_handle).value_or(""))
+                    .first;
         for (auto& w : topics[r->topic()].writers)
           if (w.key == key->second) ++w.samples;
       });
@@ -216,7 +220,8 @@ void topic_problems(const std::map<std::string, TopicReport>& topics, const std:
                     std::vector<std::string>& problems) {
   for (const auto& [topic, t] : topics)
     for (const auto& w : t.writers) {
-      if (w.samples == 0) problems.push_back(topic + " from " + w.service + "@" + w.host + ": no sample reached " + here);
+      if (w.samples == 0)
+        problems.push_back(topic + " from " + w.service + "@" + w.host + ": no sample reached " + here);
       for (const auto& m : w.qos_mismatches) problems.push_back(topic + " from " + w.service + "@" + w.host + ": " + m);
     }
 }
@@ -240,15 +245,21 @@ void print_json(const Verdict& v, std::ostream& out) {
   for (const auto& [name, host] : v.expected.host_of) {
     const auto it = v.seen.find(name);
     const bool found = it != v.seen.end();
-    j["services"].push_back({{"name", name}, {"host", host}, {"seen_host", found ? it->second.host : ""},
-                             {"pid", found ? it->second.pid : 0}, {"state", found ? it->second.state : "missing"}});
+    j["services"].push_back({{"name", name},
+                             {"host", host},
+                             {"seen_host", found ? it->second.host : ""},
+                             {"pid", found ? it->second.pid : 0},
+                             {"state", found ? it->second.state : "missing"}});
   }
   j["topics"] = ordered_json::array();
   for (const auto& [topic, t] : v.topics) {
     ordered_json jt{{"topic", topic}, {"profile", t.profile}, {"writers", ordered_json::array()}};
     for (const auto& w : t.writers)
-      jt["writers"].push_back({{"service", w.service}, {"host", w.host}, {"samples", w.samples},
-                               {"qos_ok", w.qos_mismatches.empty()}, {"qos_mismatches", w.qos_mismatches}});
+      jt["writers"].push_back({{"service", w.service},
+                               {"host", w.host},
+                               {"samples", w.samples},
+                               {"qos_ok", w.qos_mismatches.empty()},
+                               {"qos_mismatches", w.qos_mismatches}});
     jt["reader_hosts"] = t.reader_hosts;
     j["topics"].push_back(jt);
   }
@@ -257,8 +268,8 @@ void print_json(const Verdict& v, std::ostream& out) {
 }
 
 void print_text(const Verdict& v, std::ostream& out) {
-  out << "deployment " << v.deployment.name << ", probed from host " << v.here << " (domain "
-      << v.deployment.domain << ")\nservices:\n";
+  out << "deployment " << v.deployment.name << ", probed from host " << v.here << " (domain " << v.deployment.domain
+      << ")\nservices:\n";
   for (const auto& [name, host] : v.expected.host_of) {
     const auto it = v.seen.find(name);
     std::string state = "MISSING";
@@ -307,8 +318,10 @@ int deploy_verify(const VerifyOptions& o, std::ostream& out, std::ostream& err) 
     count_samples(session, topics, o.listen_s);
     topic_problems(topics, here.name, problems);
     const Verdict verdict{d, here.name, expected, seen, topics, problems, o.listen_s};
-    if (o.json) print_json(verdict, out);
-    else print_text(verdict, out);
+    if (o.json)
+      print_json(verdict, out);
+    else
+      print_text(verdict, out);
     return problems.empty() ? 0 : 1;
   });
 }

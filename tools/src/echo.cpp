@@ -18,8 +18,8 @@ int echo(const EchoOptions& options, std::ostream& out, std::ostream& err) {
     if (options.show_type) out << dyn::to_omgidl(*type->type()) << std::flush;
     const auto matching = mesh::reader_qos_matching(writers);
     print_downgrades(matching, err);
-    mesh::RawReader reader(session.participant(), writers.front().type_name, type->blobs().keyed,
-                           options.topic, matching.qos);
+    mesh::RawReader reader(session.participant(), writers.front().type_name, type->blobs().keyed, options.topic,
+                           matching.qos);
     DataWait wait(session.participant());
     wait.add(reader);
 
@@ -36,8 +36,8 @@ int echo(const EchoOptions& options, std::ostream& out, std::ostream& err) {
         err << "mitori echo: sample " << (printed + rejected) << " rejected: " << r.error << "\n";
         return;
       }
-      nlohmann::ordered_json value = options.field.empty() ? std::move(r.value)
-                                                   : dyn::select_field(r.value, options.field);
+      nlohmann::ordered_json value =
+          options.field.empty() ? std::move(r.value) : dyn::select_field(r.value, options.field);
       if (options.with_info)
         value = {{"source_timestamp_ns", info.source_timestamp_ns}, {"bytes", cdr.size()}, {"data", value}};
       out << value.dump() << "\n" << std::flush;
@@ -45,11 +45,9 @@ int echo(const EchoOptions& options, std::ostream& out, std::ostream& err) {
     };
     while (!stop_requested() && (options.count == 0 || printed < options.count)) {
       wait.wait(std::chrono::milliseconds(100));
-      while (reader.take(on_sample) > 0 && (options.count == 0 || printed < options.count)) {
-      }
+      while (reader.take(on_sample) > 0 && (options.count == 0 || printed < options.count)) {}
       mesh::take_status_events(reader.handle(), mesh::Side::kReader, [&](const mesh::StatusEvent& e) {
-        if (std::holds_alternative<mesh::SampleLostEvent>(e) ||
-            std::holds_alternative<mesh::SampleRejectedEvent>(e) ||
+        if (std::holds_alternative<mesh::SampleLostEvent>(e) || std::holds_alternative<mesh::SampleRejectedEvent>(e) ||
             std::holds_alternative<mesh::IncompatibleQosEvent>(e))
           err << "mitori echo: " << mesh::describe(e) << "\n";
       });

@@ -36,7 +36,8 @@ std::vector<LocalInterface> local_interfaces() {
       inet_ntop(AF_INET, &reinterpret_cast<sockaddr_in*>(a->ifa_addr)->sin_addr, text, sizeof text);
     else if (a->ifa_addr->sa_family == AF_INET6)
       inet_ntop(AF_INET6, &reinterpret_cast<sockaddr_in6*>(a->ifa_addr)->sin6_addr, text, sizeof text);
-    else continue;
+    else
+      continue;
     entry->addresses.emplace_back(text);
   }
   freeifaddrs(list);
@@ -85,8 +86,8 @@ NetworkCheck check_host_network(const deploy::HostSpec& host, const deploy::DdsS
       check.errors.push_back("host '" + host.name + "': address " + host.address +
                              " is not one of this machine's; it has: " + describe(interfaces));
     else if (chosen != nullptr && owner != chosen)
-      check.errors.push_back("host '" + host.name + "': address " + host.address + " is on " +
-                             owner->name + ", not on interface " + host.interface);
+      check.errors.push_back("host '" + host.name + "': address " + host.address + " is on " + owner->name +
+                             ", not on interface " + host.interface);
     if (chosen == nullptr) chosen = owner;
   }
   if (chosen != nullptr && host.multicast && (chosen->flags & IFF_MULTICAST) == 0)
@@ -98,10 +99,11 @@ NetworkCheck check_host_network(const deploy::HostSpec& host, const deploy::DdsS
   const auto wanted = deploy::memsize_bytes(dds.socket_receive_buffer).value_or(0);
   const uint64_t rmem_max = read_sysctl("/proc/sys/net/core/rmem_max");
   if (rmem_max > 0 && rmem_max < static_cast<uint64_t>(wanted))
-    check.warnings.push_back("net.core.rmem_max is " + std::to_string(rmem_max) +
-                             " bytes, below the " + dds.socket_receive_buffer +
+    check.warnings.push_back("net.core.rmem_max is " + std::to_string(rmem_max) + " bytes, below the " +
+                             dds.socket_receive_buffer +
                              " receive buffer asked for: large depth frames may be dropped "
-                             "(sysctl -w net.core.rmem_max=" + std::to_string(wanted) + ")");
+                             "(sysctl -w net.core.rmem_max=" +
+                             std::to_string(wanted) + ")");
   return check;
 }
 

@@ -59,19 +59,21 @@ int topics(const TopicsOptions& options, std::ostream& out, std::ostream& err) {
     if (options.json) {
       nlohmann::json j = nlohmann::json::array();
       for (const auto& [topic, r] : rows)
-        j.push_back({{"topic", topic}, {"types", r.types}, {"writers", r.writers}, {"readers", r.readers},
-                     {"writer_processes", r.writer_procs}, {"reader_processes", r.reader_procs}});
+        j.push_back({{"topic", topic},
+                     {"types", r.types},
+                     {"writers", r.writers},
+                     {"readers", r.readers},
+                     {"writer_processes", r.writer_procs},
+                     {"reader_processes", r.reader_procs}});
       out << j.dump(2) << "\n";
       return 0;
     }
     if (rows.empty()) {
-      err << "no topics on domain " << options.live.domain << " (nothing discovered in "
-          << options.settle_s << " s)\n";
+      err << "no topics on domain " << options.live.domain << " (nothing discovered in " << options.settle_s << " s)\n";
       return 0;
     }
     for (const auto& [topic, r] : rows) {
-      out << topic << "  [" << join(r.types) << "]  " << r.writers << " writer(s), " << r.readers
-          << " reader(s)\n";
+      out << topic << "  [" << join(r.types) << "]  " << r.writers << " writer(s), " << r.readers << " reader(s)\n";
       if (r.types.size() > 1) out << "    warning: more than one type on this topic\n";
       if (!r.writer_procs.empty()) out << "    published by:  " << join(r.writer_procs) << "\n";
       if (!r.reader_procs.empty()) out << "    subscribed by: " << join(r.reader_procs) << "\n";
@@ -95,11 +97,10 @@ int info(const InfoOptions& options, std::ostream& out, std::ostream& err) {
     if (all.empty()) throw ToolError("no writer or reader on topic '" + options.topic + "'");
     std::vector<mesh::EndpointInfo> writers, readers;
     for (const auto& e : all) (e.side == mesh::Side::kWriter ? writers : readers).push_back(e);
-    out << "topic " << options.topic << ": " << writers.size() << " writer(s), " << readers.size()
-        << " reader(s)\n";
+    out << "topic " << options.topic << ": " << writers.size() << " writer(s), " << readers.size() << " reader(s)\n";
     auto print = [&](const char* what, const mesh::EndpointInfo& e) {
-      out << "\n" << what << " " << e.key << "\n  process:    " << session.who(e)
-          << "\n  type:       " << e.type_name
+      out << "\n"
+          << what << " " << e.key << "\n  process:    " << session.who(e) << "\n  type:       " << e.type_name
           << (e.type_info ? "  (type information: yes)" : "  (type information: none)")
           << "\n  partitions: " << partitions_text(e.partitions) << "\n";
       std::istringstream lines(qos::describe(e.policies));
@@ -112,25 +113,23 @@ int info(const InfoOptions& options, std::ostream& out, std::ostream& err) {
       for (const auto& r : readers) {
         const std::string pair = "writer " + session.who(w) + " -> reader " + session.who(r);
         if (w.type_name != r.type_name) {
-          out << "\nWARNING " << pair << ": type differs (writer " << w.type_name << ", reader "
-              << r.type_name << ")\n";
+          out << "\nWARNING " << pair << ": type differs (writer " << w.type_name << ", reader " << r.type_name
+              << ")\n";
           ++problems;
         }
         if (!partitions_match(w.partitions, r.partitions)) {
-          out << "\nWARNING " << pair << ": no common partition (writer "
-              << partitions_text(w.partitions) << ", reader " << partitions_text(r.partitions) << ")\n";
+          out << "\nWARNING " << pair << ": no common partition (writer " << partitions_text(w.partitions)
+              << ", reader " << partitions_text(r.partitions) << ")\n";
           ++problems;
         }
         for (const auto& inc : qos::incompatibilities(w.policies, r.policies)) {
-          out << "\nWARNING " << pair << ": incompatible " << inc.policy << ": the writer offers "
-              << inc.writer_value << ", the reader requests " << inc.reader_value
-              << " -- they will not communicate\n";
+          out << "\nWARNING " << pair << ": incompatible " << inc.policy << ": the writer offers " << inc.writer_value
+              << ", the reader requests " << inc.reader_value << " -- they will not communicate\n";
           ++problems;
         }
       }
     }
-    if (problems == 0 && !writers.empty() && !readers.empty())
-      out << "\nevery writer/reader pair is compatible\n";
+    if (problems == 0 && !writers.empty() && !readers.empty()) out << "\nevery writer/reader pair is compatible\n";
     return 0;
   });
 }

@@ -12,7 +12,7 @@ struct TopicsOptions {
   LiveOptions live;
   double settle_s = 1.0;  // discovery of a running domain takes a few hundred ms
   bool json = false;
-  bool verbose = false;   // list every endpoint's process
+  bool verbose = false;  // list every endpoint's process
 };
 int topics(const TopicsOptions& options, std::ostream& out, std::ostream& err);
 

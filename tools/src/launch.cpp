@@ -63,16 +63,15 @@ std::vector<std::string> child_environment(const deploy::ServiceSpec& service, c
   return env;
 }
 
-SupervisedService supervised(const deploy::Deployment& d, const deploy::HostSpec& host,
-                             const deploy::ServiceSpec& s, const fs::path& xml, const fs::path& log_dir,
-                             const std::string& bin_dir) {
+SupervisedService supervised(const deploy::Deployment& d, const deploy::HostSpec& host, const deploy::ServiceSpec& s,
+                             const fs::path& xml, const fs::path& log_dir, const std::string& bin_dir) {
   SupervisedService out;
   out.name = s.name;
   out.program = s.program;
   out.command.executable = find_program(deploy::known_programs().at(s.program), bin_dir).string();
   auto& argv = out.command.argv;
-  argv = {out.command.executable, "--name", s.name, "--domain", std::to_string(d.domain),
-          "--dds-config", xml.string(), "--log-level", s.log_level};
+  argv = {out.command.executable, "--name",     s.name,        "--domain", std::to_string(d.domain),
+          "--dds-config",         xml.string(), "--log-level", s.log_level};
   if (!s.config.empty()) argv.insert(argv.end(), {"--config", s.config.string()});
   const fs::path qos = s.qos_overrides.empty() ? d.qos_overrides : s.qos_overrides;
   if (!qos.empty()) argv.insert(argv.end(), {"--qos-overrides", qos.string()});
@@ -96,8 +95,7 @@ void check_scheduling(const deploy::HostSpec& host, std::vector<std::string>& er
         errors.push_back("service '" + s.name + "': cpu_affinity names CPU " + std::to_string(cpu) +
                          ", which this process cannot use (usable: " + std::to_string(cpus.size()) + " CPUs)");
     if (s.realtime_priority > 0 && !realtime_allowed(s.realtime_priority))
-      warnings.push_back("service '" + s.name + "': realtime_priority " +
-                         std::to_string(s.realtime_priority) +
+      warnings.push_back("service '" + s.name + "': realtime_priority " + std::to_string(s.realtime_priority) +
                          " is not permitted here (run as root, or raise RLIMIT_RTPRIO: the systemd "
                          "unit sets LimitRTPRIO); it runs with the normal scheduler");
   }
@@ -157,8 +155,8 @@ int run_launch(const LaunchOptions& o) {
   for (const auto& s : host.services) services.push_back(supervised(d, host, s, xml, log_dir, o.bin_dir));
 
   if (o.dry_run) {
-    std::cout << "host " << host.name << " of " << d.file.string() << " (domain " << d.domain
-              << "), DDS config " << xml.string() << ", logs in " << log_dir.string() << "\n";
+    std::cout << "host " << host.name << " of " << d.file.string() << " (domain " << d.domain << "), DDS config "
+              << xml.string() << ", logs in " << log_dir.string() << "\n";
     for (const auto& s : services) {
       std::cout << s.name << ": " << quoted(s.command.argv) << "\n";
       if (!s.command.cpu_affinity.empty()) {
@@ -166,15 +164,14 @@ int run_launch(const LaunchOptions& o) {
         for (const int c : s.command.cpu_affinity) std::cout << " " << c;
         std::cout << "\n";
       }
-      if (s.command.realtime_priority > 0)
-        std::cout << "  SCHED_FIFO priority " << s.command.realtime_priority << "\n";
+      if (s.command.realtime_priority > 0) std::cout << "  SCHED_FIFO priority " << s.command.realtime_priority << "\n";
       std::cout << "  restart " << deploy::to_string(s.restart.policy) << ", log " << s.log_file.string() << "\n";
     }
     return 0;
   }
   if (services.empty()) {
-    std::cout << "host " << host.name << " runs no services in " << d.file.string()
-              << "; its DDS config for tools is " << xml.string() << "\n";
+    std::cout << "host " << host.name << " runs no services in " << d.file.string() << "; its DDS config for tools is "
+              << xml.string() << "\n";
     return 0;
   }
   // One launcher per host and folder: a second would start every service twice. The lock is
@@ -182,19 +179,20 @@ int run_launch(const LaunchOptions& o) {
   const int lock_fd = open((log_dir / "launch.lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (lock_fd < 0 || flock(lock_fd, LOCK_EX | LOCK_NB) != 0)
     throw ToolError("another mitori launch already runs host '" + host.name + "' with " + log_dir.string() +
-                    " (see `mitori launch " + o.file + " --host " + host.name + " --log-dir " +
-                    log_dir.string() + " --status`)");
+                    " (see `mitori launch " + o.file + " --host " + host.name + " --log-dir " + log_dir.string() +
+                    " --status`)");
   SupervisorOptions so;
   so.colour = !o.no_colour && isatty(STDOUT_FILENO) && std::getenv("NO_COLOR") == nullptr;
   so.keyboard = isatty(STDIN_FILENO);
   so.status_file = status_file;
   so.launcher_log = log_dir / "launch.log";
   Supervisor supervisor(std::move(services), so);
-  std::printf("launch | host %s of %s: %zu service(s) on domain %d; logs and DDS config in %s\n"
-              "launch | Ctrl-C stops them; %s`kill -USR1 %d` or `mitori launch %s --host %s --log-dir %s --status` "
-              "shows status\n",
-              host.name.c_str(), d.file.c_str(), host.services.size(), d.domain, log_dir.c_str(),
-              so.keyboard ? "Enter, " : "", getpid(), d.file.c_str(), host.name.c_str(), log_dir.c_str());
+  std::printf(
+      "launch | host %s of %s: %zu service(s) on domain %d; logs and DDS config in %s\n"
+      "launch | Ctrl-C stops them; %s`kill -USR1 %d` or `mitori launch %s --host %s --log-dir %s --status` "
+      "shows status\n",
+      host.name.c_str(), d.file.c_str(), host.services.size(), d.domain, log_dir.c_str(), so.keyboard ? "Enter, " : "",
+      getpid(), d.file.c_str(), host.name.c_str(), log_dir.c_str());
   std::fflush(stdout);
   return supervisor.run();
 }

@@ -8,7 +8,6 @@
 #include <termios.h>
 #include <unistd.h>
 
-
 namespace mitori::tools {
 namespace {
 
@@ -38,13 +37,10 @@ std::string read_file(const std::string& path) {
 
 void add_live_options(CLI::App& app, LiveOptions& options) {
   options.domain = mesh::default_domain();
-  app.add_option("--domain", options.domain, "DDS domain id (default $MITORI_DOMAIN or 0)")
-      ->check(CLI::Range(0, 232));
-  app.add_option("--dds-config", options.dds_config,
-                 "Cyclone DDS XML config file (default: $CYCLONEDDS_URI)")
+  app.add_option("--domain", options.domain, "DDS domain id (default $MITORI_DOMAIN or 0)")->check(CLI::Range(0, 232));
+  app.add_option("--dds-config", options.dds_config, "Cyclone DDS XML config file (default: $CYCLONEDDS_URI)")
       ->check(CLI::ExistingFile);
-  app.add_option("--wait", options.wait_s, "seconds to wait for the topic's writers to appear")
-      ->capture_default_str();
+  app.add_option("--wait", options.wait_s, "seconds to wait for the topic's writers to appear")->capture_default_str();
 }
 
 void restore_terminal_on_exit(const ::termios& saved) {
@@ -63,8 +59,7 @@ void install_stop_handlers() {
 bool stop_requested() { return g_stop != 0; }
 void request_stop() { g_stop = 1; }
 
-Session::Session(const LiveOptions& options)
-    : options_(options), qos_config_(qos::QosConfig::load_default()) {
+Session::Session(const LiveOptions& options) : options_(options), qos_config_(qos::QosConfig::load_default()) {
   mesh::ParticipantOptions po;
   if (!options.dds_config.empty()) po.cyclone_config = read_file(options.dds_config);
   participant_ = std::make_unique<mesh::Participant>(options.domain, qos_config_, po);
@@ -79,16 +74,15 @@ std::vector<mesh::EndpointInfo> Session::find_writers(const std::string& topic) 
   if (writers.empty()) {
     std::string seen;
     for (const auto& t : discovery_->topics()) seen += (seen.empty() ? "" : ", ") + t;
-    throw ToolError("no writer on topic '" + topic + "' on domain " + std::to_string(options_.domain) +
-                    " after " + std::to_string(options_.wait_s) + " s" +
-                    (seen.empty() ? " (no topics seen at all: wrong --domain or network?)"
-                                  : "; topics with endpoints: " + seen));
+    throw ToolError(
+        "no writer on topic '" + topic + "' on domain " + std::to_string(options_.domain) + " after " +
+        std::to_string(options_.wait_s) + " s" +
+        (seen.empty() ? " (no topics seen at all: wrong --domain or network?)" : "; topics with endpoints: " + seen));
   }
   return writers;
 }
 
-std::shared_ptr<const mesh::DynamicType> Session::resolve_type(
-    const std::vector<mesh::EndpointInfo>& writers) {
+std::shared_ptr<const mesh::DynamicType> Session::resolve_type(const std::vector<mesh::EndpointInfo>& writers) {
   const mesh::EndpointInfo* with_info = nullptr;
   for (const auto& w : writers) {
     if (w.type_info != nullptr) {
@@ -122,9 +116,7 @@ void DataWait::add(const mesh::RawReader& reader) {
   MITORI_DDS(dds_waitset_attach(waitset_.get(), cond, 0));
 }
 
-void DataWait::wait(std::chrono::nanoseconds timeout) {
-  dds_waitset_wait(waitset_.get(), nullptr, 0, timeout.count());
-}
+void DataWait::wait(std::chrono::nanoseconds timeout) { dds_waitset_wait(waitset_.get(), nullptr, 0, timeout.count()); }
 
 void print_downgrades(const mesh::MatchingQos& m, std::ostream& err) {
   for (const auto& d : m.downgrades) err << "note: " << d << "\n";

@@ -24,8 +24,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   std::string analyze_file;
-  auto* analyze = app.add_subcommand(
-      "analyze", "Motion-DOF analysis of a contact relation (thesis ch. 2), JSON in and out");
+  auto* analyze =
+      app.add_subcommand("analyze", "Motion-DOF analysis of a contact relation (thesis ch. 2), JSON in and out");
   analyze->add_option("file", analyze_file, "JSON: {\"contacts\": [{\"type\", \"point\", \"normal\", ...}]}")
       ->required();
 
@@ -85,13 +85,15 @@ int main(int argc, char** argv) {
   std::string rec_compression = "zstd";
   auto* rec = app.add_subcommand("record", "Record live topics (raw CDR) into MCAP");
   tools::add_live_options(*rec, rec_o.live);
-  rec->get_option("--wait")->description("seconds for each named topic's writers to appear before giving up (0: wait for ever)");
+  rec->get_option("--wait")->description(
+      "seconds for each named topic's writers to appear before giving up (0: wait for ever)");
   rec->add_option("topics", rec_o.topics, "topics to record");
   rec->add_option("-o,--output", rec_o.output, "the .mcap file")->required();
   rec->add_option("-e,--regex", rec_o.regex, "record topics matching this regular expression");
   rec->add_flag("-a,--all", rec_o.all, "record every topic");
   rec->add_option("-x,--exclude", rec_o.exclude, "do not record topics matching this");
-  rec->add_option("--compression", rec_compression, "none, zstd or lz4")->capture_default_str()
+  rec->add_option("--compression", rec_compression, "none, zstd or lz4")
+      ->capture_default_str()
       ->check(CLI::IsMember({"none", "zstd", "lz4"}));
   rec->add_option("--compression-level", rec_o.compression_level, "codec level")->capture_default_str();
   rec->add_option("--chunk-size", rec_o.chunk_size, "bytes per chunk")->capture_default_str();
@@ -145,16 +147,23 @@ int main(int argc, char** argv) {
 
   tools::LaunchOptions launch_o;
   auto* launch = app.add_subcommand("launch", "Start and supervise this host's services of a deployment file");
-  launch->add_option("file", launch_o.file, "the deployment file (deploy/*.yaml)")->required()->check(CLI::ExistingFile);
+  launch->add_option("file", launch_o.file, "the deployment file (deploy/*.yaml)")
+      ->required()
+      ->check(CLI::ExistingFile);
   launch->add_option("--host", launch_o.host, "which host of the file this machine is (default: its hostname)");
-  launch->add_option("--log-dir", launch_o.log_dir, "per-service logs, status and DDS config (default: the file's log_dir, else ~/.local/state/mitori/NAME/HOST)");
-  launch->add_option("--bin-dir", launch_o.bin_dir, "where the service programs are (default: $MITORI_BIN_DIR, next to mitori, PATH)");
+  launch->add_option(
+      "--log-dir", launch_o.log_dir,
+      "per-service logs, status and DDS config (default: the file's log_dir, else ~/.local/state/mitori/NAME/HOST)");
+  launch->add_option("--bin-dir", launch_o.bin_dir,
+                     "where the service programs are (default: $MITORI_BIN_DIR, next to mitori, PATH)");
   launch->add_option("--domain", launch_o.domain, "DDS domain instead of the file's")->check(CLI::Range(0, 232));
   launch->add_flag("--no-color", launch_o.no_colour, "no colours in the console output");
   launch->add_flag("--dry-run", launch_o.dry_run, "print what would start, start nothing");
-  launch->add_flag("--status", launch_o.show_status, "print the status table of the launcher running with this log folder");
+  launch->add_flag("--status", launch_o.show_status,
+                   "print the status table of the launcher running with this log folder");
 
-  auto* dep = app.add_subcommand("deploy", "Check a deployment file; per-host DDS config and systemd unit; verify a live mesh");
+  auto* dep =
+      app.add_subcommand("deploy", "Check a deployment file; per-host DDS config and systemd unit; verify a live mesh");
   dep->require_subcommand(1);
   tools::DeployOptions dep_o;
   auto add_deploy = [&](const char* name, const char* what, bool with_host) {
@@ -172,7 +181,8 @@ int main(int argc, char** argv) {
   dep_systemd->add_option("--user", dep_o.user, "run the services as this user (default: root)");
   dep_systemd->add_option("--log-dir", dep_o.log_dir, "parent of the unit's log folder")->capture_default_str();
   tools::VerifyOptions verify_o;
-  auto* dep_verify = dep->add_subcommand("verify", "From this host: every service alive, every topic reaching here with its profiled QoS");
+  auto* dep_verify = dep->add_subcommand(
+      "verify", "From this host: every service alive, every topic reaching here with its profiled QoS");
   dep_verify->add_option("file", verify_o.file, "the deployment file")->required();
   dep_verify->add_option("--host", verify_o.host, "the host this runs on (default: hostname); its DDS config is used");
   dep_verify->add_option("--dds-config", verify_o.dds_config, "a Cyclone XML file instead of the host's generated one");
@@ -215,7 +225,8 @@ int main(int argc, char** argv) {
   if (*bag_cat) return tools::bag_cat(cat_o, out, err);
   if (*bag_recover) {
     std::filesystem::path in = bag_file;
-    const std::filesystem::path o = recover_out.empty() ? tools::default_recover_output(in) : std::filesystem::path(recover_out);
+    const std::filesystem::path o =
+        recover_out.empty() ? tools::default_recover_output(in) : std::filesystem::path(recover_out);
     return tools::bag_recover(in, o, out, err);
   }
   return 2;

@@ -66,8 +66,13 @@ std::map<std::string, std::string> parse_remaps(const std::vector<std::string>& 
 class Player {
  public:
   Player(const PlayOptions& options, std::ostream& out, std::ostream& err)
-      : options_(options), out_(out), err_(err), file_(options.file), session_(options.live),
-        keyboard_(options.keyboard), paused_(options.start_paused) {
+      : options_(options),
+        out_(out),
+        err_(err),
+        file_(options.file),
+        session_(options.live),
+        keyboard_(options.keyboard),
+        paused_(options.start_paused) {
     if (options.rate <= 0) throw ToolError("--rate must be > 0");
     control_ = std::make_unique<mesh::Reader<mitori_playback_PlaybackControl>>(session_.participant(), "play_control");
     if (!options.lockstep.empty())
@@ -111,8 +116,7 @@ class Player {
     const auto until = Clock::now() + std::chrono::seconds(2);
     for (auto& [id, o] : outputs_) {
       while (!stop_requested() && Clock::now() < until &&
-             dds_wait_for_acks(o.writer->handle(), DDS_MSECS(50)) == DDS_RETCODE_TIMEOUT) {
-      }
+             dds_wait_for_acks(o.writer->handle(), DDS_MSECS(50)) == DDS_RETCODE_TIMEOUT) {}
     }
     return 0;
   }
@@ -121,13 +125,17 @@ class Player {
   void wait_for_subscribers() {
     if (options_.wait_subscribers == 0 && options_.lockstep.empty()) return;
     const auto need = std::max<unsigned>(options_.wait_subscribers, options_.lockstep.empty() ? 0u : 1u);
-    const bool ok = mesh::wait_until([&] {
-      if (stop_requested()) return true;
-      for (const auto& [id, o] : outputs_)
-        if (o.writer->matched_readers() < need) return false;
-      return true;
-    }, seconds(options_.live.wait_s));
-    if (!ok) err_ << "note: not every topic has " << need << " subscriber(s) after " << options_.live.wait_s << " s; playing anyway\n";
+    const bool ok = mesh::wait_until(
+        [&] {
+          if (stop_requested()) return true;
+          for (const auto& [id, o] : outputs_)
+            if (o.writer->matched_readers() < need) return false;
+          return true;
+        },
+        seconds(options_.live.wait_s));
+    if (!ok)
+      err_ << "note: not every topic has " << need << " subscriber(s) after " << options_.live.wait_s
+           << " s; playing anyway\n";
     // The writer sees a reader before that reader has seen the writer, and a volatile Cyclone
     // reader ignores what arrives in between: give discovery the other half of its handshake.
     std::this_thread::sleep_for(seconds(options_.settle_s));
@@ -136,17 +144,24 @@ class Player {
   // Commands from the keyboard and the control topic; returns false to stop.
   void poll_commands() {
     while (auto k = keyboard_.key()) {
-      if (*k == ' ') toggle();
-      else if (*k == 's') step_ = true;
-      else if (*k == 'q') stopped_ = true;
+      if (*k == ' ')
+        toggle();
+      else if (*k == 's')
+        step_ = true;
+      else if (*k == 'q')
+        stopped_ = true;
     }
     for (auto s : control_->take()) {
       if (!s.valid()) continue;
       const std::string target = s.data.player;
       if (!target.empty() && target != options_.name) continue;
       switch (s.data.command) {
-        case mitori_playback_PLAYBACK_PAUSE: if (!paused_) toggle(); break;
-        case mitori_playback_PLAYBACK_RESUME: if (paused_) toggle(); break;
+        case mitori_playback_PLAYBACK_PAUSE:
+          if (!paused_) toggle();
+          break;
+        case mitori_playback_PLAYBACK_RESUME:
+          if (paused_) toggle();
+          break;
         case mitori_playback_PLAYBACK_TOGGLE: toggle(); break;
         case mitori_playback_PLAYBACK_STEP: step_ = true; break;
         case mitori_playback_PLAYBACK_STOP: stopped_ = true; break;
@@ -156,8 +171,10 @@ class Player {
 
   void toggle() {
     paused_ = !paused_;
-    if (paused_) paused_at_ = Clock::now();
-    else wall_start_ += Clock::now() - paused_at_;  // the schedule resumes where it stopped
+    if (paused_)
+      paused_at_ = Clock::now();
+    else
+      wall_start_ += Clock::now() - paused_at_;  // the schedule resumes where it stopped
     if (!options_.quiet) err_ << (paused_ ? "paused\n" : "resumed\n");
   }
 
@@ -185,8 +202,10 @@ class Player {
       // Short sleeps keep commands responsive; the last stretch is spun, because a sleeping
       // thread on a busy machine wakes up to a millisecond late.
       constexpr auto kSpin = std::chrono::microseconds(300);
-      if (due - now > kSpin) std::this_thread::sleep_until(std::min(due - kSpin, now + std::chrono::milliseconds(20)));
-      else std::this_thread::yield();
+      if (due - now > kSpin)
+        std::this_thread::sleep_until(std::min(due - kSpin, now + std::chrono::milliseconds(20)));
+      else
+        std::this_thread::yield();
     }
   }
 
@@ -222,7 +241,8 @@ class Player {
         origin = m.log_time;
         have_origin = true;
       }
-      const auto offset = std::chrono::nanoseconds(static_cast<int64_t>(static_cast<double>(m.log_time - origin) / options_.rate));
+      const auto offset =
+          std::chrono::nanoseconds(static_cast<int64_t>(static_cast<double>(m.log_time - origin) / options_.rate));
       if (!wait_turn(wall_start_ + std::chrono::duration_cast<Clock::duration>(offset))) {
         ok = false;
         return false;

@@ -33,8 +33,7 @@ int pub(const PubOptions& options, std::ostream& out, std::ostream& err) {
     }
     const auto blobs = mesh::DynamicType::blobs_of(*desc);
     const auto policies = session.qos_config().profiles.resolve(entry->profile, qos::Role::kWriter);
-    mesh::RawWriter writer(session.participant(), blobs, options.topic,
-                           mesh::make_qos(policies, qos::Role::kWriter));
+    mesh::RawWriter writer(session.participant(), blobs, options.topic, mesh::make_qos(policies, qos::Role::kWriter));
     const auto type = mesh::DynamicType::from_blobs(session.participant(), blobs, std::chrono::seconds(2));
     const auto& t = *type->type();
     // Samples are numbered and stamped like a service's (header or stamp: seq from 1, source
@@ -42,11 +41,14 @@ int pub(const PubOptions& options, std::ostream& out, std::ostream& err) {
     std::string stamp_member;
     for (const char* m : {"header", "stamp"}) {
       const auto* member = dyn::find_member(t, m);
-      if (member != nullptr && member->type->kind == dyn::Kind::Struct && dyn::find_member(*member->type, "seq") != nullptr)
+      if (member != nullptr && member->type->kind == dyn::Kind::Struct &&
+          dyn::find_member(*member->type, "seq") != nullptr)
         stamp_member = m;
     }
-    const bool auto_seq = !stamp_member.empty() && !(value.contains(stamp_member) && value[stamp_member].contains("seq"));
-    const bool auto_time = !stamp_member.empty() && !(value.contains(stamp_member) && value[stamp_member].contains("stamp_ns"));
+    const bool auto_seq =
+        !stamp_member.empty() && !(value.contains(stamp_member) && value[stamp_member].contains("seq"));
+    const bool auto_time =
+        !stamp_member.empty() && !(value.contains(stamp_member) && value[stamp_member].contains("stamp_ns"));
     auto encode_sample = [&](uint64_t index) {
       if (auto_seq) value[stamp_member]["seq"] = index + 1;
       if (auto_time) value[stamp_member]["stamp_ns"] = dds_time();
@@ -56,17 +58,14 @@ int pub(const PubOptions& options, std::ostream& out, std::ostream& err) {
     };
     auto bytes = encode_sample(0);
 
-    mesh::wait_until([&] { return writer.matched_readers() > 0 || stop_requested(); },
-                     seconds(options.wait_matched_s));
+    mesh::wait_until([&] { return writer.matched_readers() > 0 || stop_requested(); }, seconds(options.wait_matched_s));
     if (!options.quiet)
-      err << "publishing " << entry->type_name << " on " << options.topic << " (profile "
-          << entry->profile << ", " << writer.matched_readers() << " reader(s) matched)\n";
+      err << "publishing " << entry->type_name << " on " << options.topic << " (profile " << entry->profile << ", "
+          << writer.matched_readers() << " reader(s) matched)\n";
     using Clock = std::chrono::steady_clock;
     const auto started = Clock::now();
     auto next = started;
-    const auto period = options.rate_hz > 0
-        ? seconds(1.0 / options.rate_hz)
-        : Clock::duration::zero();
+    const auto period = options.rate_hz > 0 ? seconds(1.0 / options.rate_hz) : Clock::duration::zero();
     uint64_t sent = 0;
     while (!stop_requested() && (options.count == 0 || sent < options.count)) {
       if (sent > 0 && (auto_seq || auto_time)) bytes = encode_sample(sent);

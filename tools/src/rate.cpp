@@ -16,8 +16,8 @@ std::string line(RateMode mode, const RateStats& s, uint64_t total, uint64_t los
   if (mode == RateMode::kHz) {
     std::snprintf(buf, sizeof buf,
                   "rate %.3f Hz  period min %.3f ms max %.3f ms std %.3f ms  window %zu  total %llu  lost %llu",
-                  s.rate_hz, s.period_min_s * 1e3, s.period_max_s * 1e3, s.period_std_s * 1e3,
-                  s.samples, static_cast<unsigned long long>(total), static_cast<unsigned long long>(lost));
+                  s.rate_hz, s.period_min_s * 1e3, s.period_max_s * 1e3, s.period_std_s * 1e3, s.samples,
+                  static_cast<unsigned long long>(total), static_cast<unsigned long long>(lost));
   } else {
     std::snprintf(buf, sizeof buf, "%s/s  size mean %s min %s max %s  window %zu  total %llu  lost %llu",
                   human_bytes(s.bytes_per_s).c_str(), human_bytes(s.size_mean).c_str(),
@@ -38,8 +38,7 @@ int rate(RateMode mode, const RateOptions& options, std::ostream& out, std::ostr
     const auto matching = mesh::reader_qos_matching(writers);
     print_downgrades(matching, err);
     // Nothing is decoded, so no type is needed: writers without type information count too.
-    mesh::RawReader reader(session.participant(), writers.front().type_name, true, options.topic,
-                           matching.qos);
+    mesh::RawReader reader(session.participant(), writers.front().type_name, true, options.topic, matching.qos);
     DataWait wait(session.participant());
     wait.add(reader);
 
@@ -56,10 +55,15 @@ int rate(RateMode mode, const RateOptions& options, std::ostream& out, std::ostr
     auto report = [&] {
       const auto s = window.stats();
       if (options.json) {
-        out << nlohmann::json{{"rate_hz", s.rate_hz}, {"period_min_s", s.period_min_s},
-                              {"period_max_s", s.period_max_s}, {"period_std_s", s.period_std_s},
-                              {"bytes_per_s", s.bytes_per_s}, {"size_mean", s.size_mean},
-                              {"window", s.samples}, {"total", window.total()}, {"lost", lost}}
+        out << nlohmann::json{{"rate_hz", s.rate_hz},
+                              {"period_min_s", s.period_min_s},
+                              {"period_max_s", s.period_max_s},
+                              {"period_std_s", s.period_std_s},
+                              {"bytes_per_s", s.bytes_per_s},
+                              {"size_mean", s.size_mean},
+                              {"window", s.samples},
+                              {"total", window.total()},
+                              {"lost", lost}}
                    .dump()
             << "\n";
       } else if (s.samples < 2) {
@@ -72,10 +76,10 @@ int rate(RateMode mode, const RateOptions& options, std::ostream& out, std::ostr
     while (!stop_requested()) {
       const auto now = Clock::now();
       if (options.duration_s > 0 && now - start >= seconds(options.duration_s)) break;
-      const auto until = std::min(next_report - now, std::chrono::duration_cast<Clock::duration>(std::chrono::milliseconds(100)));
+      const auto until =
+          std::min(next_report - now, std::chrono::duration_cast<Clock::duration>(std::chrono::milliseconds(100)));
       wait.wait(std::max<std::chrono::nanoseconds>(until, std::chrono::nanoseconds(0)));
-      while (reader.take(on_sample, 64) > 0) {
-      }
+      while (reader.take(on_sample, 64) > 0) {}
       mesh::take_status_events(reader.handle(), mesh::Side::kReader, [&](const mesh::StatusEvent& e) {
         if (const auto* l = std::get_if<mesh::SampleLostEvent>(&e)) lost += static_cast<uint64_t>(l->change);
         if (const auto* r = std::get_if<mesh::SampleRejectedEvent>(&e)) lost += static_cast<uint64_t>(r->change);

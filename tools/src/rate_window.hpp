@@ -9,10 +9,10 @@
 namespace mitori::tools {
 
 struct RateStats {
-  std::size_t samples = 0;       // in the window
-  double rate_hz = 0;            // (samples - 1) / span
+  std::size_t samples = 0;  // in the window
+  double rate_hz = 0;       // (samples - 1) / span
   double period_min_s = 0, period_max_s = 0, period_mean_s = 0, period_std_s = 0;
-  double bytes_per_s = 0;        // bytes of the samples after the first / span
+  double bytes_per_s = 0;  // bytes of the samples after the first / span
   double size_mean = 0;
   std::uint64_t size_min = 0, size_max = 0;
   double span_s = 0;

@@ -32,12 +32,12 @@ struct Track {
   // Read by the sink thread when it closes a file, so atomics.
   std::atomic<uint64_t> received{0};
   std::atomic<uint64_t> bytes{0};
-  std::atomic<uint64_t> lost_status{0};  // SAMPLE_LOST + SAMPLE_REJECTED
-  std::atomic<uint64_t> seq_gaps{0};     // samples missing between sequence numbers
-  std::atomic<uint64_t> duplicates{0};   // dropped: a writer's number and source time seen before
+  std::atomic<uint64_t> lost_status{0};              // SAMPLE_LOST + SAMPLE_REJECTED
+  std::atomic<uint64_t> seq_gaps{0};                 // samples missing between sequence numbers
+  std::atomic<uint64_t> duplicates{0};               // dropped: a writer's number and source time seen before
   std::map<dds_instance_handle_t, SeqTracker> seqs;  // per writer
-  std::shared_ptr<const mesh::DynamicType> type;  // null when the writers advertise none
-  std::optional<dyn::FieldPath> seq_path;  // into `type`: the writers' own sequence number
+  std::shared_ptr<const mesh::DynamicType> type;     // null when the writers advertise none
+  std::optional<dyn::FieldPath> seq_path;            // into `type`: the writers' own sequence number
   uint64_t lost() const { return lost_status + seq_gaps; }
   void update_gaps() {
     uint64_t gaps = 0, dups = 0;
@@ -144,8 +144,8 @@ class Recorder {
       err_ << "mitori record: LOST " << lost << " sample(s):";
       for (const auto& t : tracks_)
         if (t->lost() > 0)
-          err_ << " " << t->topic << " " << t->lost() << " (" << t->lost_status << " by DDS status, "
-               << t->seq_gaps << " by sequence gaps)";
+          err_ << " " << t->topic << " " << t->lost() << " (" << t->lost_status << " by DDS status, " << t->seq_gaps
+               << " by sequence gaps)";
       err_ << "\n";
       if (options_.fail_on_loss && rc == 0) rc = 3;
     }
@@ -207,8 +207,8 @@ class Recorder {
     }
     const auto matching = mesh::reader_qos_matching(writers);
     for (const auto& d : matching.downgrades) err_ << "\nnote: " << topic << ": " << d << "\n";
-    t->reader = std::make_unique<mesh::RawReader>(session_.participant(), blobs.type_name, blobs.keyed,
-                                                  topic, matching.qos);
+    t->reader =
+        std::make_unique<mesh::RawReader>(session_.participant(), blobs.type_name, blobs.keyed, topic, matching.qos);
     wait_.add(*t->reader);
     t->channel = sink_->add_channel(blobs.type_name, schema, topic,
                                     channel_metadata(writers.front().policies, writers.front().partitions, blobs));
@@ -237,12 +237,13 @@ class Recorder {
         ++track.received;
         track.bytes += cdr.size();
         ok = sink_->push(track.channel, log_time, static_cast<uint64_t>(info.source_timestamp_ns), std::move(sample));
-      }) > 0) {
-      }
+      }) > 0) {}
       if (!ok) return false;
       mesh::take_status_events(track.reader->handle(), mesh::Side::kReader, [&](const mesh::StatusEvent& e) {
-        if (const auto* l = std::get_if<mesh::SampleLostEvent>(&e)) track.lost_status += static_cast<uint64_t>(l->change);
-        if (const auto* r = std::get_if<mesh::SampleRejectedEvent>(&e)) track.lost_status += static_cast<uint64_t>(r->change);
+        if (const auto* l = std::get_if<mesh::SampleLostEvent>(&e))
+          track.lost_status += static_cast<uint64_t>(l->change);
+        if (const auto* r = std::get_if<mesh::SampleRejectedEvent>(&e))
+          track.lost_status += static_cast<uint64_t>(r->change);
         if (std::holds_alternative<mesh::IncompatibleQosEvent>(e)) {
           std::lock_guard lock(print_mutex_);
           err_ << "\nmitori record: " << track.topic << ": " << mesh::describe(e) << "\n";
@@ -286,14 +287,17 @@ class Recorder {
     }
     const double elapsed = std::chrono::duration<double>(Clock::now() - started_).count();
     char buf[256];
-    std::snprintf(buf, sizeof buf, "[record] %.1f s  %zu topic(s)  %llu msgs  %s  (%s/s)  lost %llu  file %s",
-                  elapsed, tracks_.size(), static_cast<unsigned long long>(msgs), human_bytes(static_cast<double>(bytes)).c_str(),
+    std::snprintf(buf, sizeof buf, "[record] %.1f s  %zu topic(s)  %llu msgs  %s  (%s/s)  lost %llu  file %s", elapsed,
+                  tracks_.size(), static_cast<unsigned long long>(msgs),
+                  human_bytes(static_cast<double>(bytes)).c_str(),
                   human_bytes(elapsed > 0 ? static_cast<double>(bytes) / elapsed : 0).c_str(),
                   static_cast<unsigned long long>(total_lost()), sink_->current_file().filename().string().c_str());
     std::lock_guard lock(print_mutex_);
     // On a terminal the line rewrites itself; in a log each status is a line of its own.
-    if (isatty(STDERR_FILENO) && !final_line) err_ << "\r" << buf << "\033[K" << std::flush;
-    else err_ << buf << "\n" << std::flush;
+    if (isatty(STDERR_FILENO) && !final_line)
+      err_ << "\r" << buf << "\033[K" << std::flush;
+    else
+      err_ << buf << "\n" << std::flush;
   }
 
   const RecordOptions& options_;

@@ -22,11 +22,11 @@ struct RecordOptions {
   mcap::Compression compression = mcap::Compression::Zstd;
   int compression_level = 1;
   std::uint64_t chunk_size = 4 * 1024 * 1024;
-  std::uint64_t split_size = 0;     // bytes; 0 = no split
-  double split_duration_s = 0;      // 0 = no split
-  double duration_s = 0;            // 0 = until Ctrl-C
+  std::uint64_t split_size = 0;  // bytes; 0 = no split
+  double split_duration_s = 0;   // 0 = no split
+  double duration_s = 0;         // 0 = until Ctrl-C
   bool fail_on_loss = false;
-  double flush_s = 1.0;             // a chunk is closed at least this often (what kill -9 can lose)
+  double flush_s = 1.0;                // a chunk is closed at least this often (what kill -9 can lose)
   std::size_t queue_bytes = 1u << 30;  // samples waiting for the disk; DDS takes wait beyond this
   bool quiet = false;
 };

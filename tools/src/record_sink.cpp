@@ -19,7 +19,9 @@ struct RecordSink::WriterState {
 };
 
 RecordSink::RecordSink(Options options, LossSnapshot loss, FileClosed closed)
-    : options_(std::move(options)), loss_(std::move(loss)), closed_(std::move(closed)),
+    : options_(std::move(options)),
+      loss_(std::move(loss)),
+      closed_(std::move(closed)),
       writer_(std::make_unique<WriterState>()) {
   open_file();
   thread_ = std::thread([this] { run(); });
@@ -44,8 +46,8 @@ void RecordSink::open_file() {
   current_ = path;
 }
 
-std::size_t RecordSink::add_channel(std::string schema_name, std::string schema_text,
-                                    std::string topic, std::map<std::string, std::string> metadata) {
+std::size_t RecordSink::add_channel(std::string schema_name, std::string schema_text, std::string topic,
+                                    std::map<std::string, std::string> metadata) {
   std::size_t index;
   {
     std::lock_guard lock(mutex_);
@@ -60,8 +62,7 @@ std::size_t RecordSink::add_channel(std::string schema_name, std::string schema_
   return index;
 }
 
-bool RecordSink::push(std::size_t channel, std::uint64_t log_time, std::uint64_t publish_time,
-                      mesh::RawSample sample) {
+bool RecordSink::push(std::size_t channel, std::uint64_t log_time, std::uint64_t publish_time, mesh::RawSample sample) {
   Item item;
   item.channel = channel;
   item.log_time = log_time;
@@ -97,7 +98,8 @@ bool RecordSink::write_item(Item& item) {
     spec = &channels_[item.channel];
   }
   if (w.ids[item.channel] == 0) {
-    const std::uint16_t schema = spec->schema_text.empty() ? 0 : w.file->add_schema(spec->schema_name, "omgidl", spec->schema_text);
+    const std::uint16_t schema =
+        spec->schema_text.empty() ? 0 : w.file->add_schema(spec->schema_name, "omgidl", spec->schema_text);
     w.ids[item.channel] = w.file->add_channel(schema, spec->topic, "cdr", spec->metadata);
   }
   if (item.is_channel) return true;

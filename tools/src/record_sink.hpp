@@ -27,10 +27,10 @@ class RecordSink {
   struct Options {
     std::filesystem::path output;
     mcap::WriterOptions mcap;
-    std::uint64_t split_size = 0;         // bytes; 0 = one file
-    double split_duration_s = 0;          // seconds; 0 = one file
-    double flush_s = 1.0;                 // a chunk is closed at least this often
-    std::size_t queue_bytes = 1u << 30;   // producers wait beyond this
+    std::uint64_t split_size = 0;        // bytes; 0 = one file
+    double split_duration_s = 0;         // seconds; 0 = one file
+    double flush_s = 1.0;                // a chunk is closed at least this often
+    std::size_t queue_bytes = 1u << 30;  // producers wait beyond this
   };
   using FileClosed = std::function<void(const std::filesystem::path&, bool ok)>;
   // Loss counters for the file being closed, asked for on the writer thread.
@@ -47,8 +47,7 @@ class RecordSink {
                           std::map<std::string, std::string> metadata);
   // Copies the sample into the queue (waiting while the queue is full). False once the sink
   // has failed: the caller stops recording and reports error().
-  bool push(std::size_t channel, std::uint64_t log_time, std::uint64_t publish_time,
-            mesh::RawSample sample);
+  bool push(std::size_t channel, std::uint64_t log_time, std::uint64_t publish_time, mesh::RawSample sample);
   // Writes everything queued, closes the file; true if every write succeeded.
   bool finish();
 

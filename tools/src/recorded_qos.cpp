@@ -19,16 +19,18 @@ qos::Duration legacy_duration(const nlohmann::json& j) {
 
 void read_legacy_keys(const nlohmann::json& j, qos::Policies& p) {
   const std::pair<const char*, qos::Duration qos::Policies::*> durations[] = {
-      {"max_blocking_time_ns", &qos::Policies::max_blocking_time}, {"deadline_ns", &qos::Policies::deadline},
-      {"latency_budget_ns", &qos::Policies::latency_budget},       {"lifespan_ns", &qos::Policies::lifespan},
+      {"max_blocking_time_ns", &qos::Policies::max_blocking_time},
+      {"deadline_ns", &qos::Policies::deadline},
+      {"latency_budget_ns", &qos::Policies::latency_budget},
+      {"lifespan_ns", &qos::Policies::lifespan},
       {"lease_duration_ns", &qos::Policies::lease_duration}};
   for (const auto& [key, member] : durations)
     if (j.contains(key)) p.*member = legacy_duration(j.at(key));
   if (j.contains("history_depth")) p.history.depth = j.at("history_depth").get<int32_t>();
   if (j.contains("durability_service_history"))
     qos::set_policy_from_text(qos::PolicyId::kDurabilityService,
-                              "{history: " + j.at("durability_service_history").get<std::string>() + "}",
-                              "recording", p);
+                              "{history: " + j.at("durability_service_history").get<std::string>() + "}", "recording",
+                              p);
   if (j.contains("durability_service_depth"))
     p.durability_service.history.depth = j.at("durability_service_depth").get<int32_t>();
 }
@@ -124,8 +126,7 @@ std::map<std::string, std::string> channel_metadata(const qos::Policies& writer_
   };
 }
 
-RecordedChannel read_channel_metadata(const std::string& topic,
-                                      const std::map<std::string, std::string>& metadata) {
+RecordedChannel read_channel_metadata(const std::string& topic, const std::map<std::string, std::string>& metadata) {
   auto get = [&](const char* key) -> const std::string& {
     auto it = metadata.find(key);
     if (it == metadata.end())

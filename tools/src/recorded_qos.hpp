@@ -44,7 +44,6 @@ struct RecordedChannel {
   mesh::TypeBlobs type;
 };
 // Throws ToolError naming the topic and key that is missing or malformed.
-RecordedChannel read_channel_metadata(const std::string& topic,
-                                      const std::map<std::string, std::string>& metadata);
+RecordedChannel read_channel_metadata(const std::string& topic, const std::map<std::string, std::string>& metadata);
 
 }  // namespace mitori::tools

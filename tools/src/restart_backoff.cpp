@@ -5,8 +5,7 @@
 
 namespace mitori::tools {
 
-std::optional<std::chrono::milliseconds> RestartBackoff::on_exit(bool failed,
-                                                                 std::chrono::milliseconds ran) {
+std::optional<std::chrono::milliseconds> RestartBackoff::on_exit(bool failed, std::chrono::milliseconds ran) {
   using deploy::RestartPolicy;
   if (restart_.policy == RestartPolicy::never) return std::nullopt;
   if (restart_.policy == RestartPolicy::on_failure && !failed) return std::nullopt;
@@ -17,8 +16,8 @@ std::optional<std::chrono::milliseconds> RestartBackoff::on_exit(bool failed,
     gave_up_ = true;
     return std::nullopt;
   }
-  const double delay_s = std::min(restart_.max_delay_s,
-                                  restart_.initial_delay_s * std::pow(2.0, crashes_in_a_row_ - 1));
+  const double delay_s =
+      std::min(restart_.max_delay_s, restart_.initial_delay_s * std::pow(2.0, crashes_in_a_row_ - 1));
   return std::chrono::milliseconds(static_cast<int64_t>(std::lround(delay_s * 1000.0)));
 }
 

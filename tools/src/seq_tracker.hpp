@@ -17,7 +17,7 @@ class SeqTracker {
   enum class Verdict { kNew, kDuplicate, kTooOld, kUnsequenced };
 
   Verdict add(std::uint64_t seq, std::int64_t source_timestamp);
-  std::uint64_t missing() const { return missing_; }      // gaps not (yet) filled
+  std::uint64_t missing() const { return missing_; }  // gaps not (yet) filled
   std::uint64_t duplicates() const { return duplicates_; }
   // A writer whose numbers repeat for different samples (a constant 0, numbers per key) is not
   // judged by them from then on; gaps counted before stay counted.

@@ -14,8 +14,7 @@ constexpr size_t kMaxLine = 16 * 1024;
 ServiceLog::ServiceLog(std::filesystem::path file, std::string prefix, std::FILE* console)
     : path_(std::move(file)), prefix_(std::move(prefix)), console_(console) {
   file_ = std::fopen(path_.c_str(), "ae");  // append: a restart keeps the crash's output
-  if (file_ == nullptr)
-    throw std::runtime_error(path_.string() + ": cannot open for writing: " + strerror(errno));
+  if (file_ == nullptr) throw std::runtime_error(path_.string() + ": cannot open for writing: " + strerror(errno));
 }
 
 ServiceLog::~ServiceLog() {
@@ -58,8 +57,7 @@ void ServiceLog::emit(const std::string& line) {
 
 std::string colour_for(size_t index, bool enabled) {
   if (!enabled) return "";
-  static const char* const colours[] = {"\033[36m", "\033[33m", "\033[35m",
-                                        "\033[32m", "\033[34m", "\033[31m"};
+  static const char* const colours[] = {"\033[36m", "\033[33m", "\033[35m", "\033[32m", "\033[34m", "\033[31m"};
   return colours[index % (sizeof colours / sizeof colours[0])];
 }
 

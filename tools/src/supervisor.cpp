@@ -41,9 +41,13 @@ std::string describe_exit(int wait_status) {
 std::string format_duration(std::chrono::steady_clock::duration d) {
   const auto s = std::chrono::duration_cast<std::chrono::seconds>(d).count();
   char buf[32];
-  if (s < 60) std::snprintf(buf, sizeof buf, "%llds", static_cast<long long>(s));
-  else if (s < 3600) std::snprintf(buf, sizeof buf, "%lldm%02llds", static_cast<long long>(s / 60), static_cast<long long>(s % 60));
-  else std::snprintf(buf, sizeof buf, "%lldh%02lldm", static_cast<long long>(s / 3600), static_cast<long long>((s / 60) % 60));
+  if (s < 60)
+    std::snprintf(buf, sizeof buf, "%llds", static_cast<long long>(s));
+  else if (s < 3600)
+    std::snprintf(buf, sizeof buf, "%lldm%02llds", static_cast<long long>(s / 60), static_cast<long long>(s % 60));
+  else
+    std::snprintf(buf, sizeof buf, "%lldh%02lldm", static_cast<long long>(s / 3600),
+                  static_cast<long long>((s / 60) % 60));
   return buf;
 }
 
@@ -70,9 +74,8 @@ Supervisor::Supervisor(std::vector<SupervisedService> services, SupervisorOption
   for (const auto& s : services) width = std::max(width, s.name.size());
   size_t index = 0;
   for (auto& s : services) {
-    std::string prefix = colour_for(index++, options_.colour) + s.name +
-                         std::string(width - s.name.size(), ' ') + " |" +
-                         colour_reset(options_.colour) + " ";
+    std::string prefix = colour_for(index++, options_.colour) + s.name + std::string(width - s.name.size(), ' ') +
+                         " |" + colour_reset(options_.colour) + " ";
     auto log = std::make_unique<ServiceLog>(s.log_file, std::move(prefix), options_.console);
     children_.emplace_back(std::move(s), std::move(log));
   }
@@ -102,8 +105,8 @@ Supervisor::~Supervisor() {
 
 void Supervisor::say(const std::string& text) {
   const std::string bold = options_.colour ? "\033[1m" : "";
-  std::fprintf(options_.console, "%slaunch |%s %s\n", bold.c_str(),
-               colour_reset(options_.colour).c_str(), text.c_str());
+  std::fprintf(options_.console, "%slaunch |%s %s\n", bold.c_str(), colour_reset(options_.colour).c_str(),
+               text.c_str());
   std::fflush(options_.console);
   if (launcher_log_ != nullptr) {
     std::fprintf(launcher_log_, "%s %s\n", wall_clock().c_str(), text.c_str());
@@ -238,12 +241,15 @@ void Supervisor::on_timer(Clock::time_point now) {
         c.log->note(std::string("could not restart: ") + e.what());
         const auto delay = c.backoff.on_exit(true, std::chrono::milliseconds(0));
         c.state = delay ? State::backoff : State::failed;
-        if (delay) c.next_action = now + *delay;
-        else failed_ = true;
+        if (delay)
+          c.next_action = now + *delay;
+        else
+          failed_ = true;
       }
     } else if (c.state == State::stopping && !c.killed && now >= c.next_action) {
-      c.log->note("did not stop within " + seconds_text(std::chrono::milliseconds(
-                      static_cast<int64_t>(c.spec.stop_timeout_s * 1000))) + ": SIGKILL");
+      c.log->note("did not stop within " +
+                  seconds_text(std::chrono::milliseconds(static_cast<int64_t>(c.spec.stop_timeout_s * 1000))) +
+                  ": SIGKILL");
       c.killed = signal_child(c.pid, SIGKILL);
     }
   }
@@ -296,8 +302,10 @@ int Supervisor::run() {
     if (keyboard && (fds[1].revents & (POLLIN | POLLHUP)) != 0) {
       char buf[256];
       const ssize_t n = read(STDIN_FILENO, buf, sizeof buf);
-      if (n <= 0) options_.keyboard = false;  // stdin closed: stop watching it
-      else std::fputs(status_table().c_str(), options_.console);
+      if (n <= 0)
+        options_.keyboard = false;  // stdin closed: stop watching it
+      else
+        std::fputs(status_table().c_str(), options_.console);
     }
     if ((fds[0].revents & POLLIN) != 0) {
       signalfd_siginfo info{};
@@ -346,9 +354,8 @@ std::string Supervisor::status_table() const {
   }
   std::ostringstream out;
   char line[512];
-  std::snprintf(line, sizeof line, "%-*s  %-*s  %-10s  %7s  %8s  %8s  %s\n", static_cast<int>(name_w),
-                "SERVICE", static_cast<int>(program_w), "PROGRAM", "STATE", "PID", "UPTIME",
-                "RESTARTS", "LAST EXIT");
+  std::snprintf(line, sizeof line, "%-*s  %-*s  %-10s  %7s  %8s  %8s  %s\n", static_cast<int>(name_w), "SERVICE",
+                static_cast<int>(program_w), "PROGRAM", "STATE", "PID", "UPTIME", "RESTARTS", "LAST EXIT");
   out << line;
   for (const auto& c : children_) {
     const bool up = c.pid > 0;
@@ -356,9 +363,9 @@ std::string Supervisor::status_table() const {
     if (c.state == State::backoff)
       uptime = "in " + format_duration(c.next_action - now + std::chrono::milliseconds(999));
     std::snprintf(line, sizeof line, "%-*s  %-*s  %-10s  %7s  %8s  %8d  %s\n", static_cast<int>(name_w),
-                  c.spec.name.c_str(), static_cast<int>(program_w), c.spec.program.c_str(),
-                  state_name(c.state), up ? std::to_string(c.pid).c_str() : "-", uptime.c_str(),
-                  c.restarts, c.last_exit.empty() ? "-" : c.last_exit.c_str());
+                  c.spec.name.c_str(), static_cast<int>(program_w), c.spec.program.c_str(), state_name(c.state),
+                  up ? std::to_string(c.pid).c_str() : "-", uptime.c_str(), c.restarts,
+                  c.last_exit.empty() ? "-" : c.last_exit.c_str());
     out << line;
   }
   return out.str();

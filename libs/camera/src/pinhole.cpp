@@ -13,8 +13,8 @@ Intrinsics Intrinsics::from_fov(uint32_t width, uint32_t height, double horizont
   k.width = width;
   k.height = height;
   const bool fov_ok = horizontal_fov_rad > 0 && horizontal_fov_rad < std::numbers::pi;
-  const double f = fov_ok ? (width / 2.0) / std::tan(horizontal_fov_rad / 2.0)
-                          : std::numeric_limits<double>::quiet_NaN();
+  const double f =
+      fov_ok ? (width / 2.0) / std::tan(horizontal_fov_rad / 2.0) : std::numeric_limits<double>::quiet_NaN();
   k.fx = f;
   k.fy = f;
   k.cx = (static_cast<double>(width) - 1.0) / 2.0;

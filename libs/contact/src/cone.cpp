@@ -50,8 +50,8 @@ double simplex(Eigen::MatrixXd g, Eigen::VectorXd h, const Eigen::VectorXd& c, E
     for (Eigen::Index i = 0; i < m; ++i) {
       if (t(i, enter) > kPivot) {
         const double ratio = t(i, n + m) / t(i, enter);
-        if (ratio < best - kPivot ||
-            (ratio <= best + kPivot && leave >= 0 && basis[static_cast<size_t>(i)] < basis[static_cast<size_t>(leave)])) {
+        if (ratio < best - kPivot || (ratio <= best + kPivot && leave >= 0 &&
+                                      basis[static_cast<size_t>(i)] < basis[static_cast<size_t>(leave)])) {
           best = ratio;
           leave = i;
         }

@@ -125,8 +125,7 @@ class Detector {
         const int group = singular ? next_group_++ : -1;
         for (int f : {edge.face_left, edge.face_right}) {
           // A vertex that is not convex touches only the faces its solid lies against.
-          if (!singular && edge.kind == EdgeKind::kConvex && !adjacent(a, b, f, v, (p1 - p0).normalized()))
-            continue;
+          if (!singular && edge.kind == EdgeKind::kConvex && !adjacent(a, b, f, v, (p1 - p0).normalized())) continue;
           const auto [gf, ef] = feature(f);
           add(type, v, b.normals[static_cast<size_t>(f)], gf, ef, group);
         }
@@ -146,8 +145,7 @@ class Detector {
   // points just outside f, a little way into f from the edge (or vertex) at x, lie inside
   // `owner`? Three directions within the face are tried, so a contact that covers only part of
   // the face's corner is still found.
-  bool adjacent(const WorldModel& owner, const WorldModel& other, int f, const V& x,
-                const V& edge_dir) const {
+  bool adjacent(const WorldModel& owner, const WorldModel& other, int f, const V& x, const V& edge_dir) const {
     const V& n = other.normals[static_cast<size_t>(f)];
     const auto& idx = other.model.faces[static_cast<size_t>(f)].vertices;
     V centroid = V::Zero();
@@ -174,8 +172,7 @@ class Detector {
   // Point in polyhedron by ray parity, voted over three rays in directions away from the
   // axes and diagonals, so one ray grazing an edge or a seam cannot decide it.
   static bool inside_solid(const WorldModel& w, const V& q) {
-    static const V rays[] = {V(0.2113, 0.5774, 0.7887).normalized(),
-                             V(-0.6871, 0.1423, 0.7125).normalized(),
+    static const V rays[] = {V(0.2113, 0.5774, 0.7887).normalized(), V(-0.6871, 0.1423, 0.7125).normalized(),
                              V(0.3342, -0.8817, 0.3330).normalized()};
     int inside_votes = 0;
     for (const V& ray : rays) {
@@ -228,7 +225,8 @@ class Detector {
             (pb - b1).norm() <= tol_)
           continue;
         // The normal points toward the grasped object: out of the environment's edge.
-        const V outward = e_.normals[static_cast<size_t>(ee.face_left)] + e_.normals[static_cast<size_t>(ee.face_right)];
+        const V outward =
+            e_.normals[static_cast<size_t>(ee.face_left)] + e_.normals[static_cast<size_t>(ee.face_right)];
         V n = cross.normalized();
         if (n.dot(outward) < 0) n = -n;
         ContactElement el = make(ContactType::kEdgeEdge, 0.5 * (pa + pb), n);
@@ -260,8 +258,8 @@ std::vector<ContactElement> ContactRelation::elements() const {
 }
 
 ContactRelation detect_contacts(const Polyhedron& grasped, const Eigen::Isometry3d& world_T_grasped,
-                                const Polyhedron& environment,
-                                const Eigen::Isometry3d& world_T_environment, double tolerance_m) {
+                                const Polyhedron& environment, const Eigen::Isometry3d& world_T_environment,
+                                double tolerance_m) {
   const WorldModel g(grasped, world_T_grasped);
   const WorldModel e(environment, world_T_environment);
   return Detector(g, e, tolerance_m).run();
@@ -280,9 +278,8 @@ RelationAnalysis analyze_relation(const ContactRelation& relation) {
   out.restricted_translation = numerical_rank(all.rightCols(3));
   out.true_singular_maintaining_motion =
       out.restricted_motion - out.dofs.motion.constraining - out.dofs.motion.detaching;
-  out.true_singular_maintaining_translation = out.restricted_translation -
-                                              out.dofs.translation.constraining -
-                                              out.dofs.translation.detaching;
+  out.true_singular_maintaining_translation =
+      out.restricted_translation - out.dofs.translation.constraining - out.dofs.translation.detaching;
   return out;
 }
 

@@ -16,9 +16,7 @@ namespace {
 constexpr double kPlanarity = 1e-9;
 constexpr double kFlatEdge = 1e-9;
 
-[[noreturn]] void fail(const std::string& source, const std::string& what) {
-  throw ModelError(source + ": " + what);
-}
+[[noreturn]] void fail(const std::string& source, const std::string& what) { throw ModelError(source + ": " + what); }
 
 }  // namespace
 
@@ -82,16 +80,16 @@ Polyhedron Polyhedron::from_faces(std::string name, std::vector<Eigen::Vector3d>
     for (size_t i = 0; i < idx.size(); ++i) {
       const std::pair<int, int> e{idx[i], idx[(i + 1) % idx.size()]};
       if (!directed.emplace(e, static_cast<int>(f)).second)
-        fail(src, "edge " + std::to_string(e.first) + "-" + std::to_string(e.second) +
-                      " runs the same way in faces " + std::to_string(directed[e]) + " and " +
-                      std::to_string(f) + " (inconsistent orientation or a non-manifold edge)");
+        fail(src, "edge " + std::to_string(e.first) + "-" + std::to_string(e.second) + " runs the same way in faces " +
+                      std::to_string(directed[e]) + " and " + std::to_string(f) +
+                      " (inconsistent orientation or a non-manifold edge)");
     }
   }
   for (const auto& [e, f] : directed) {
     auto twin = directed.find({e.second, e.first});
     if (twin == directed.end())
-      fail(src, "edge " + std::to_string(e.first) + "-" + std::to_string(e.second) + " of face " +
-                    std::to_string(f) + " has no neighbouring face (the model is not closed)");
+      fail(src, "edge " + std::to_string(e.first) + "-" + std::to_string(e.second) + " of face " + std::to_string(f) +
+                    " has no neighbouring face (the model is not closed)");
     if (e.first < e.second) {
       Edge edge{e.first, e.second, f, twin->second, EdgeKind::kConvex};
       const auto& nl = p.faces[static_cast<size_t>(f)].normal;
@@ -175,8 +173,8 @@ Polyhedron Polyhedron::parse_off(const std::string& text, const std::string& sou
   if (!(counts >> nv >> nf) || nv < 4 || nf < 4)
     throw ModelError(where(1) + ": expected '<vertices> <faces> <edges>' with at least 4 of each");
   if (lines.size() < static_cast<size_t>(2 + nv + nf))
-    throw ModelError(where(lines.size()) + ": file ends before " + std::to_string(nv) +
-                     " vertices and " + std::to_string(nf) + " faces");
+    throw ModelError(where(lines.size()) + ": file ends before " + std::to_string(nv) + " vertices and " +
+                     std::to_string(nf) + " faces");
   std::vector<Eigen::Vector3d> vertices;
   for (long i = 0; i < nv; ++i) {
     const size_t li = static_cast<size_t>(2 + i);

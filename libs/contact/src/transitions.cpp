@@ -58,22 +58,14 @@ DofKinds kinds(const DofCounts& c, bool singular, int true_singular_maintaining)
 
 // The possible transitions (Figure 2.15), both ways, in the order changes are paired.
 constexpr std::pair<Dof, Dof> kPossible[] = {
-    {Dof::kMaintaining, Dof::kDetaching},
-    {Dof::kMaintaining, Dof::kTrueSingularMaintaining},
-    {Dof::kMaintaining, Dof::kSingularDetaching},
-    {Dof::kTrueSingularMaintaining, Dof::kConstraining},
-    {Dof::kSingularDetaching, Dof::kConstraining},
-    {Dof::kTrueSingularMaintaining, Dof::kDetaching},
-    {Dof::kSingularDetaching, Dof::kDetaching},
-    {Dof::kSingularConstraining, Dof::kConstraining},
-    {Dof::kDetaching, Dof::kMaintaining},
-    {Dof::kTrueSingularMaintaining, Dof::kMaintaining},
-    {Dof::kSingularDetaching, Dof::kMaintaining},
-    {Dof::kConstraining, Dof::kTrueSingularMaintaining},
-    {Dof::kConstraining, Dof::kSingularDetaching},
-    {Dof::kDetaching, Dof::kTrueSingularMaintaining},
-    {Dof::kDetaching, Dof::kSingularDetaching},
-    {Dof::kConstraining, Dof::kSingularConstraining},
+    {Dof::kMaintaining, Dof::kDetaching},          {Dof::kMaintaining, Dof::kTrueSingularMaintaining},
+    {Dof::kMaintaining, Dof::kSingularDetaching},  {Dof::kTrueSingularMaintaining, Dof::kConstraining},
+    {Dof::kSingularDetaching, Dof::kConstraining}, {Dof::kTrueSingularMaintaining, Dof::kDetaching},
+    {Dof::kSingularDetaching, Dof::kDetaching},    {Dof::kSingularConstraining, Dof::kConstraining},
+    {Dof::kDetaching, Dof::kMaintaining},          {Dof::kTrueSingularMaintaining, Dof::kMaintaining},
+    {Dof::kSingularDetaching, Dof::kMaintaining},  {Dof::kConstraining, Dof::kTrueSingularMaintaining},
+    {Dof::kConstraining, Dof::kSingularDetaching}, {Dof::kDetaching, Dof::kTrueSingularMaintaining},
+    {Dof::kDetaching, Dof::kSingularDetaching},    {Dof::kConstraining, Dof::kSingularConstraining},
 };
 
 struct Key {
@@ -165,8 +157,7 @@ Eigen::Vector3d free_part(const std::vector<Eigen::Vector3d>& normals, const Eig
   return basis * (basis.transpose() * v);
 }
 
-void rotation_axis(const ContactRelation& before, const std::optional<DemonstratedMotion>& motion,
-                   TransitionPlan& p) {
+void rotation_axis(const ContactRelation& before, const std::optional<DemonstratedMotion>& motion, TransitionPlan& p) {
   if (motion) {
     // The relative motion x -> R x + t of the demonstration: its axis, and the point on the
     // axis closest to the origin, (I - R) c = t projected off the axis (least squares).
@@ -311,8 +302,8 @@ TransitionPlan plan_transition(const ContactRelation& before, const RelationAnal
       }
     }
   }
-  const bool rotation_skill = p.rotation_skill == SubSkill::kMakeContactRotation ||
-                             p.rotation_skill == SubSkill::kSlideRotation;
+  const bool rotation_skill =
+      p.rotation_skill == SubSkill::kMakeContactRotation || p.rotation_skill == SubSkill::kSlideRotation;
   if (rotation_skill) rotation_axis(before, motion, p);
   return p;
 }

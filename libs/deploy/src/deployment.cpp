@@ -30,9 +30,8 @@ const HostSpec& host_or_throw(const Deployment& deployment, const std::string& h
   if (const auto* found = deployment.find_host(host)) return *found;
   std::string known;
   for (const auto& name : deployment.host_names()) known += (known.empty() ? "" : ", ") + name;
-  throw std::invalid_argument("deployment '" + deployment.name + "' (" + deployment.file.string() +
-                              ") has no host '" + host +
-                              "'; its hosts: " + (known.empty() ? "none" : known));
+  throw std::invalid_argument("deployment '" + deployment.name + "' (" + deployment.file.string() + ") has no host '" +
+                              host + "'; its hosts: " + (known.empty() ? "none" : known));
 }
 
 }  // namespace detail

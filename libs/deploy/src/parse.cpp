@@ -25,9 +25,9 @@ class FirstUse {
   void check(const std::string& name, const Value& value, const std::string& owner_path) {
     const auto [earlier, inserted] = seen_.emplace(name, Place{owner_path, value.line()});
     if (inserted) return;
-    bad_value(problems_, value,
-              what_ + " already used by " + earlier->second.path + " (line " +
-                  std::to_string(earlier->second.line) + ")");
+    bad_value(
+        problems_, value,
+        what_ + " already used by " + earlier->second.path + " (line " + std::to_string(earlier->second.line) + ")");
   }
 
  private:
@@ -55,17 +55,14 @@ class DocumentReader {
         service_names_(problems, "service name") {}
 
   void read(const Value& root, Deployment& deployment) {
-    const Fields fields(
-        problems_, root,
-        {"mitori_deployment", "name", "domain", "qos_overrides", "log_dir", "dds", "hosts"});
+    const Fields fields(problems_, root,
+                        {"mitori_deployment", "name", "domain", "qos_overrides", "log_dir", "dds", "hosts"});
     if (const auto version = fields.require("mitori_deployment")) check_version(*version);
-    if (const auto name = fields.require("name"))
-      set_if(deployment.name, read_name(problems_, *name, kDeploymentName));
+    if (const auto name = fields.require("name")) set_if(deployment.name, read_name(problems_, *name, kDeploymentName));
     set_if(deployment.domain, fields.integer("domain", 0, kMaxDomain));
     if (const auto qos = fields.get("qos_overrides"))
       set_if(deployment.qos_overrides, read_existing_file(problems_, *qos, folder_));
-    if (const auto log_dir = fields.get("log_dir"))
-      set_if(deployment.log_dir, read_path(problems_, *log_dir, folder_));
+    if (const auto log_dir = fields.get("log_dir")) set_if(deployment.log_dir, read_path(problems_, *log_dir, folder_));
     if (const auto dds = fields.get("dds")) deployment.dds = parse_dds(problems_, *dds);
     if (const auto hosts = fields.require("hosts")) read_hosts(*hosts, deployment);
   }
@@ -75,14 +72,12 @@ class DocumentReader {
     const auto version = read_scalar(problems_, value);
     if (version && *version != std::to_string(kSchemaVersion))
       bad_value(problems_, value,
-                "unsupported schema version (this mitori reads version " +
-                    std::to_string(kSchemaVersion) + ")");
+                "unsupported schema version (this mitori reads version " + std::to_string(kSchemaVersion) + ")");
   }
 
   void read_hosts(const Value& value, Deployment& deployment) {
     const auto items = read_list(problems_, value);
-    if (value.node.IsSequence() && items.empty())
-      bad_value(problems_, value, "a deployment needs at least one host");
+    if (value.node.IsSequence() && items.empty()) bad_value(problems_, value, "a deployment needs at least one host");
     std::vector<HostPlace> places;
     for (const auto& item : items) {
       places.push_back({item, false});
@@ -93,8 +88,7 @@ class DocumentReader {
 
   HostSpec read_host(const Value& value, HostPlace& place) {
     HostSpec host;
-    const Fields fields(problems_, value,
-                        {"name", "interface", "address", "multicast", "services"});
+    const Fields fields(problems_, value, {"name", "interface", "address", "multicast", "services"});
     if (const auto name = fields.require("name")) {
       set_if(host.name, read_name(problems_, *name, kHostName));
       if (!host.name.empty()) host_names_.check(host.name, *name, value.path);
@@ -122,20 +116,17 @@ class DocumentReader {
 
   // Unicast discovery reaches a process only at an address it was told, so one host without
   // multicast needs every host's address, and every host needs to know it.
-  void check_unicast_addresses(const std::vector<HostSpec>& hosts,
-                               const std::vector<HostPlace>& places) {
+  void check_unicast_addresses(const std::vector<HostSpec>& hosts, const std::vector<HostPlace>& places) {
     std::vector<std::string> unicast_hosts;
     for (const auto& host : hosts)
       if (!host.multicast) unicast_hosts.push_back("'" + host.name + "'");
     if (unicast_hosts.empty()) return;
     const bool one = unicast_hosts.size() == 1;
-    const std::string because = std::string(one ? "host " : "hosts ") + join(unicast_hosts) +
-                                (one ? " has" : " have") +
+    const std::string because = std::string(one ? "host " : "hosts ") + join(unicast_hosts) + (one ? " has" : " have") +
                                 " multicast off, and unicast discovery needs every host's address";
     for (const auto& place : places)
       if (!place.address_given)
-        problems_.add(place.value.line(), child_path(place.value.path, "address"),
-                      "required: " + because);
+        problems_.add(place.value.line(), child_path(place.value.path, "address"), "required: " + because);
   }
 
   Problems& problems_;
@@ -161,8 +152,7 @@ Deployment parse(const std::string& yaml_text, const fs::path& file) {
   const detail::Value document{root, ""};
   if (!root.IsMap()) {
     const std::string what = root.IsNull() ? "the file is empty" : "the top level is not a map";
-    problems.add(document.line(), "",
-                 what + ": a deployment is a map with mitori_deployment, name and hosts");
+    problems.add(document.line(), "", what + ": a deployment is a map with mitori_deployment, name and hosts");
     throw DeploymentError(problems.take());
   }
   detail::DocumentReader(problems, deployment.file.parent_path()).read(document, deployment);
@@ -171,9 +161,7 @@ Deployment parse(const std::string& yaml_text, const fs::path& file) {
 }
 
 Deployment load(const fs::path& file) {
-  const auto cannot = [&](const std::string& why) {
-    return DeploymentError({Problem{file.string(), 0, "", why}});
-  };
+  const auto cannot = [&](const std::string& why) { return DeploymentError({Problem{file.string(), 0, "", why}}); };
   std::error_code error;
   if (fs::is_directory(file, error)) throw cannot("a folder, not a deployment file");
   std::ifstream in(file, std::ios::binary);

@@ -10,8 +10,7 @@ namespace {
 // DDSI headers and submessages around a fragment must still fit in one message.
 constexpr std::int64_t kMessageOverheadBytes = 500;
 
-std::optional<std::string> read_size(Problems& problems, const std::optional<Value>& value,
-                                     std::int64_t max_bytes) {
+std::optional<std::string> read_size(Problems& problems, const std::optional<Value>& value, std::int64_t max_bytes) {
   if (!value) return std::nullopt;
   const auto text = read_scalar(problems, *value);
   if (!text) return std::nullopt;
@@ -34,11 +33,10 @@ DdsSettings parse_dds(Problems& problems, const Value& value) {
   constexpr std::int64_t kMaxFragmentSize = UINT16_MAX;  // Cyclone's FragmentSize is 16 bits
   DdsSettings dds;
   const Fields fields(problems, value,
-                      {"lease_duration_s", "socket_receive_buffer", "socket_send_buffer",
-                       "max_message_size", "fragment_size", "max_participants"});
+                      {"lease_duration_s", "socket_receive_buffer", "socket_send_buffer", "max_message_size",
+                       "fragment_size", "max_participants"});
   set_if(dds.lease_duration_s, fields.positive("lease_duration_s"));
-  set_if(dds.socket_receive_buffer,
-         read_size(problems, fields.get("socket_receive_buffer"), kMaxSize));
+  set_if(dds.socket_receive_buffer, read_size(problems, fields.get("socket_receive_buffer"), kMaxSize));
   set_if(dds.socket_send_buffer, read_size(problems, fields.get("socket_send_buffer"), kMaxSize));
   set_if(dds.max_message_size, read_size(problems, fields.get("max_message_size"), kMaxDatagram));
   set_if(dds.fragment_size, read_size(problems, fields.get("fragment_size"), kMaxFragmentSize));
@@ -48,9 +46,8 @@ DdsSettings parse_dds(Problems& problems, const Value& value) {
   const auto fragment_bytes = memsize_bytes(dds.fragment_size).value_or(0);
   if (fragment_bytes > message_bytes - kMessageOverheadBytes)
     fields.report_at_first_of({"fragment_size", "max_message_size"},
-                              "fragment_size (" + dds.fragment_size +
-                                  ") must be at most max_message_size (" + dds.max_message_size +
-                                  ") minus " + std::to_string(kMessageOverheadBytes) +
+                              "fragment_size (" + dds.fragment_size + ") must be at most max_message_size (" +
+                                  dds.max_message_size + ") minus " + std::to_string(kMessageOverheadBytes) +
                                   "B for the DDSI headers");
   return dds;
 }

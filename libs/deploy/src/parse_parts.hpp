@@ -12,7 +12,6 @@ namespace mitori::deploy::detail {
 DdsSettings parse_dds(Problems& problems, const Value& dds);
 
 // Every field but the name's uniqueness, which needs the whole deployment.
-ServiceSpec parse_service(Problems& problems, const Value& service,
-                          const std::filesystem::path& folder);
+ServiceSpec parse_service(Problems& problems, const Value& service, const std::filesystem::path& folder);
 
 }  // namespace mitori::deploy::detail

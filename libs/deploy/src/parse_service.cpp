@@ -9,8 +9,7 @@ namespace mitori::deploy::detail {
 namespace {
 
 // spdlog's level names, which every service's --log-level takes.
-const std::vector<std::string> kLogLevels = {"trace", "debug",    "info", "warn",
-                                             "error", "critical", "off"};
+const std::vector<std::string> kLogLevels = {"trace", "debug", "info", "warn", "error", "critical", "off"};
 
 std::optional<std::string> program_problem(const std::string& program) {
   const auto& known = known_programs();
@@ -48,9 +47,7 @@ RestartPolicy policy_named(const std::string& name) {
 
 Restart read_restart(Problems& problems, const Value& value) {
   Restart restart;
-  const Fields fields(
-      problems, value,
-      {"policy", "initial_delay_s", "max_delay_s", "reset_after_s", "max_restarts"});
+  const Fields fields(problems, value, {"policy", "initial_delay_s", "max_delay_s", "reset_after_s", "max_restarts"});
   if (const auto policy = fields.choice("policy", {"never", "on-failure", "always"}))
     restart.policy = policy_named(*policy);
   set_if(restart.initial_delay_s, fields.positive("initial_delay_s"));
@@ -58,10 +55,9 @@ Restart read_restart(Problems& problems, const Value& value) {
   set_if(restart.reset_after_s, fields.positive("reset_after_s"));
   set_if(restart.max_restarts, fields.integer("max_restarts", 0, INT_MAX));
   if (restart.max_delay_s < restart.initial_delay_s)
-    fields.report_at_first_of({"max_delay_s", "initial_delay_s"},
-                              "max_delay_s (" + format_number(restart.max_delay_s) +
-                                  ") is less than initial_delay_s (" +
-                                  format_number(restart.initial_delay_s) + ")");
+    fields.report_at_first_of({"max_delay_s", "initial_delay_s"}, "max_delay_s (" + format_number(restart.max_delay_s) +
+                                                                      ") is less than initial_delay_s (" +
+                                                                      format_number(restart.initial_delay_s) + ")");
   return restart;
 }
 
@@ -83,27 +79,22 @@ std::vector<int> read_cpu_affinity(Problems& problems, const Value& value) {
 
 }  // namespace
 
-ServiceSpec parse_service(Problems& problems, const Value& value,
-                          const std::filesystem::path& folder) {
+ServiceSpec parse_service(Problems& problems, const Value& value, const std::filesystem::path& folder) {
   ServiceSpec service;
   const Fields fields(problems, value,
-                      {"name", "program", "config", "qos_overrides", "log_level", "args", "env",
-                       "restart", "cpu_affinity", "realtime_priority", "stop_timeout_s"});
-  if (const auto name = fields.require("name"))
-    set_if(service.name, read_name(problems, *name, kServiceName));
+                      {"name", "program", "config", "qos_overrides", "log_level", "args", "env", "restart",
+                       "cpu_affinity", "realtime_priority", "stop_timeout_s"});
+  if (const auto name = fields.require("name")) set_if(service.name, read_name(problems, *name, kServiceName));
   if (const auto program = fields.require("program"))
     set_if(service.program, read_checked(problems, *program, program_problem));
-  if (const auto config = fields.get("config"))
-    set_if(service.config, read_existing_file(problems, *config, folder));
+  if (const auto config = fields.get("config")) set_if(service.config, read_existing_file(problems, *config, folder));
   if (const auto qos = fields.get("qos_overrides"))
     set_if(service.qos_overrides, read_existing_file(problems, *qos, folder));
   set_if(service.log_level, fields.choice("log_level", kLogLevels));
   if (const auto args = fields.get("args")) service.args = read_args(problems, *args);
   if (const auto env = fields.get("env")) service.env = read_env(problems, *env);
-  if (const auto restart = fields.get("restart"))
-    service.restart = read_restart(problems, *restart);
-  if (const auto cpus = fields.get("cpu_affinity"))
-    service.cpu_affinity = read_cpu_affinity(problems, *cpus);
+  if (const auto restart = fields.get("restart")) service.restart = read_restart(problems, *restart);
+  if (const auto cpus = fields.get("cpu_affinity")) service.cpu_affinity = read_cpu_affinity(problems, *cpus);
   set_if(service.realtime_priority, fields.integer("realtime_priority", 0, 99));
   set_if(service.stop_timeout_s, fields.positive("stop_timeout_s"));
   return service;

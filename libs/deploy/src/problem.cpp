@@ -29,12 +29,9 @@ DeploymentError::DeploymentError(std::vector<Problem> problems)
 // The spelling of the deployment file, so messages and logs quote what the user wrote.
 const char* to_string(RestartPolicy policy) {
   switch (policy) {
-    case RestartPolicy::never:
-      return "never";
-    case RestartPolicy::on_failure:
-      return "on-failure";
-    case RestartPolicy::always:
-      return "always";
+    case RestartPolicy::never: return "never";
+    case RestartPolicy::on_failure: return "on-failure";
+    case RestartPolicy::always: return "always";
   }
   return "?";
 }

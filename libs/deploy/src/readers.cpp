@@ -17,8 +17,7 @@ std::optional<std::string> read_checked(Problems& problems, const Value& value, 
 }
 
 std::optional<std::string> read_name(Problems& problems, const Value& value, const NameRule& rule) {
-  return read_checked(problems, value,
-                      [&rule](const std::string& name) { return name_problem(name, rule); });
+  return read_checked(problems, value, [&rule](const std::string& name) { return name_problem(name, rule); });
 }
 
 fs::path resolve_path(const fs::path& folder, const std::string& text) {
@@ -36,8 +35,7 @@ std::optional<fs::path> read_path(Problems& problems, const Value& value, const 
   return resolve_path(folder, *text);
 }
 
-std::optional<fs::path> read_existing_file(Problems& problems, const Value& value,
-                                           const fs::path& folder) {
+std::optional<fs::path> read_existing_file(Problems& problems, const Value& value, const fs::path& folder) {
   const auto path = read_path(problems, value, folder);
   if (!path) return std::nullopt;
   std::error_code error;

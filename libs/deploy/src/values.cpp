@@ -42,8 +42,7 @@ std::optional<std::string> env_name_problem(const std::string& name) {
 
 bool is_ip_address(const std::string& text) {
   unsigned char buffer[sizeof(struct in6_addr)];
-  return inet_pton(AF_INET, text.c_str(), buffer) == 1 ||
-         inet_pton(AF_INET6, text.c_str(), buffer) == 1;
+  return inet_pton(AF_INET, text.c_str(), buffer) == 1 || inet_pton(AF_INET6, text.c_str(), buffer) == 1;
 }
 
 std::optional<std::string> address_problem(const std::string& text) {
@@ -95,8 +94,7 @@ std::optional<std::int64_t> memsize_bytes(const std::string& text) {
   while (!unit.empty() && unit.front() == ' ') unit.remove_prefix(1);
   for (const auto& known : kUnits) {
     // Saturated, so an absurd size still reaches the caller's range check as a number.
-    if (unit == known.name)
-      return static_cast<std::int64_t>(std::min(std::round(value * known.bytes), 9.0e18));
+    if (unit == known.name) return static_cast<std::int64_t>(std::min(std::round(value * known.bytes), 9.0e18));
   }
   return std::nullopt;
 }

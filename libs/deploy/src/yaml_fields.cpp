@@ -88,9 +88,8 @@ std::optional<int> read_int(Problems& problems, const Value& value, int min, int
   }
   if (*number < min || *number > max) {
     bad_value(problems, value,
-              max == INT_MAX
-                  ? "must be " + std::to_string(min) + " or more"
-                  : "must be between " + std::to_string(min) + " and " + std::to_string(max));
+              max == INT_MAX ? "must be " + std::to_string(min) + " or more"
+                             : "must be between " + std::to_string(min) + " and " + std::to_string(max));
     return std::nullopt;
   }
   return static_cast<int>(*number);
@@ -149,8 +148,7 @@ Fields::Fields(Problems& problems, const Value& map, std::vector<std::string> al
 
 Fields::Fields(Problems& problems, const Value& map) : Fields(problems, map, std::nullopt) {}
 
-Fields::Fields(Problems& problems, const Value& map,
-               std::optional<std::vector<std::string>> allowed)
+Fields::Fields(Problems& problems, const Value& map, std::optional<std::vector<std::string>> allowed)
     : problems_(problems), map_(map) {
   if (map.node.IsNull()) {
     is_map_ = true;
@@ -204,8 +202,7 @@ std::optional<Value> Fields::require(const std::string& key) const {
   return value;
 }
 
-void Fields::report_at_first_of(const std::vector<std::string>& keys,
-                                const std::string& message) const {
+void Fields::report_at_first_of(const std::vector<std::string>& keys, const std::string& message) const {
   for (const auto& key : keys) {
     if (const auto value = get(key)) {
       problems_.add(value->line(), value->path, message);
@@ -235,8 +232,7 @@ std::optional<bool> Fields::boolean(const std::string& key) const {
   return value ? read_bool(problems_, *value) : std::nullopt;
 }
 
-std::optional<std::string> Fields::choice(const std::string& key,
-                                          const std::vector<std::string>& choices) const {
+std::optional<std::string> Fields::choice(const std::string& key, const std::vector<std::string>& choices) const {
   const auto value = get(key);
   return value ? read_choice(problems_, *value, choices) : std::nullopt;
 }

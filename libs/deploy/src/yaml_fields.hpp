@@ -48,8 +48,7 @@ std::optional<std::string> read_scalar(Problems& problems, const Value& value);
 std::optional<int> read_int(Problems& problems, const Value& value, int min, int max);
 std::optional<double> read_positive(Problems& problems, const Value& value);
 std::optional<bool> read_bool(Problems& problems, const Value& value);
-std::optional<std::string> read_choice(Problems& problems, const Value& value,
-                                       const std::vector<std::string>& choices);
+std::optional<std::string> read_choice(Problems& problems, const Value& value, const std::vector<std::string>& choices);
 // The items of a list; none for null (`args:` with nothing after it), a problem for anything else.
 std::vector<Value> read_list(Problems& problems, const Value& value);
 
@@ -76,8 +75,7 @@ class Fields {
   std::optional<int> integer(const std::string& key, int min, int max) const;
   std::optional<double> positive(const std::string& key) const;
   std::optional<bool> boolean(const std::string& key) const;
-  std::optional<std::string> choice(const std::string& key,
-                                    const std::vector<std::string>& choices) const;
+  std::optional<std::string> choice(const std::string& key, const std::vector<std::string>& choices) const;
 
  private:
   Fields(Problems& problems, const Value& map, std::optional<std::vector<std::string>> allowed);

@@ -52,8 +52,8 @@ std::string sanitize_utf8(const char* p, std::size_t n) {
       ok = cp >= 0x800 && (cp < 0xd800 || cp > 0xdfff);
     }
     if (ok && len == 4) {
-      const unsigned cp = ((c & 0x7u) << 18) | ((u(i + 1) & 0x3fu) << 12) | ((u(i + 2) & 0x3fu) << 6) |
-                          (u(i + 3) & 0x3fu);
+      const unsigned cp =
+          ((c & 0x7u) << 18) | ((u(i + 1) & 0x3fu) << 12) | ((u(i + 2) & 0x3fu) << 6) | (u(i + 3) & 0x3fu);
       ok = cp >= 0x10000 && cp <= 0x10ffff;
     }
     if (ok) {
@@ -87,8 +87,11 @@ struct PathSeg {
 class Reader {
  public:
   Reader(const std::byte* body, std::size_t size, bool little, bool xcdr2, const DecodeOptions& options)
-      : p_(body), end_(size), swap_(little != (std::endian::native == std::endian::little)),
-        v2_(xcdr2), opt_(options),
+      : p_(body),
+        end_(size),
+        swap_(little != (std::endian::native == std::endian::little)),
+        v2_(xcdr2),
+        opt_(options),
         default_budget_(std::max<std::size_t>(std::size_t{1} << 16, sat_mul(size, 16))) {}
 
   std::size_t pos() const { return pos_; }
@@ -174,8 +177,8 @@ class Reader {
   std::size_t left() const { return end_ > pos_ ? end_ - pos_ : 0; }
   bool need(std::size_t n, const char* what) {
     if (n <= left()) return true;
-    return fail(std::string(what) + " of " + std::to_string(n) + " bytes exceeds the " +
-                std::to_string(left()) + " bytes left" + at());
+    return fail(std::string(what) + " of " + std::to_string(n) + " bytes exceeds the " + std::to_string(left()) +
+                " bytes left" + at());
   }
 
   struct PathGuard {
@@ -239,9 +242,7 @@ class Reader {
   }
 
   // ---- plain values ---------------------------------------------------------------------------
-  static bool numeric(Kind k) {
-    return k != Kind::Bool && k != Kind::Char8 && k != Kind::Enum && is_primitive(k);
-  }
+  static bool numeric(Kind k) { return k != Kind::Bool && k != Kind::Char8 && k != Kind::Enum && is_primitive(k); }
 
   template <typename T>
   json number_at(std::size_t i) const {
@@ -290,9 +291,12 @@ class Reader {
 
   template <typename T>
   static json number_of(T v) {
-    if constexpr (std::is_floating_point_v<T>) return json(static_cast<double>(v));
-    else if constexpr (std::is_signed_v<T>) return json(static_cast<std::int64_t>(v));
-    else return json(static_cast<std::uint64_t>(v));
+    if constexpr (std::is_floating_point_v<T>)
+      return json(static_cast<double>(v));
+    else if constexpr (std::is_signed_v<T>)
+      return json(static_cast<std::int64_t>(v));
+    else
+      return json(static_cast<std::uint64_t>(v));
   }
 
   bool one_plain(const Type& t, std::size_t i, json& out) {
@@ -306,9 +310,7 @@ class Reader {
         out = b == 1;
         return true;
       }
-      case Kind::Char8:
-        out = char_json(std::to_integer<unsigned char>(p_[pos_ + i]));
-        return true;
+      case Kind::Char8: out = char_json(std::to_integer<unsigned char>(p_[pos_ + i])); return true;
       case Kind::Enum: {
         std::int32_t v = 0;
         switch (wire_size(t)) {
@@ -316,12 +318,13 @@ class Reader {
           case 2: v = number_at<std::int16_t>(i).get<std::int32_t>(); break;
           default: v = number_at<std::int32_t>(i).get<std::int32_t>(); break;
         }
-        if (const Enumerator* e = find_enumerator(t, v)) out = e->name;
-        else out = v;
+        if (const Enumerator* e = find_enumerator(t, v))
+          out = e->name;
+        else
+          out = v;
         return true;
       }
-      default:
-        return false;
+      default: return false;
     }
   }
 
@@ -346,7 +349,8 @@ class Reader {
         if (!scalar(t, *out)) return false;
       } else if (numeric(t.kind)) {
         switch (t.kind) {
-          case Kind::Octet: case Kind::UInt8: numbers<std::uint8_t>(n, *out, summary); break;
+          case Kind::Octet:
+          case Kind::UInt8: numbers<std::uint8_t>(n, *out, summary); break;
           case Kind::Int8: numbers<std::int8_t>(n, *out, summary); break;
           case Kind::Int16: numbers<std::int16_t>(n, *out, summary); break;
           case Kind::UInt16: numbers<std::uint16_t>(n, *out, summary); break;
@@ -366,8 +370,10 @@ class Reader {
           if (!one_plain(t, i, v)) return false;
           if (i < built) arr.push_back(std::move(v));
         }
-        if (summary) *out = {{"length", n}, {"head", std::move(arr)}};
-        else *out = std::move(arr);
+        if (summary)
+          *out = {{"length", n}, {"head", std::move(arr)}};
+        else
+          *out = std::move(arr);
       }
     } else if (t.kind == Kind::Bool) {
       json ignored;
@@ -381,7 +387,8 @@ class Reader {
 
   bool scalar(const Type& t, json& out) {
     switch (t.kind) {
-      case Kind::Octet: case Kind::UInt8: out = number_at<std::uint8_t>(0); return true;
+      case Kind::Octet:
+      case Kind::UInt8: out = number_at<std::uint8_t>(0); return true;
       case Kind::Int8: out = number_at<std::int8_t>(0); return true;
       case Kind::Int16: out = number_at<std::int16_t>(0); return true;
       case Kind::UInt16: out = number_at<std::uint16_t>(0); return true;
@@ -484,8 +491,10 @@ class Reader {
       }
     }
     if (out) {
-      if (summary) *out = {{"length", n}, {"head", std::move(arr)}};
-      else *out = std::move(arr);
+      if (summary)
+        *out = {{"length", n}, {"head", std::move(arr)}};
+      else
+        *out = std::move(arr);
     }
     return true;
   }
@@ -552,8 +561,10 @@ class Reader {
       if (build) arr.push_back(std::move(v));
     }
     if (out) {
-      if (summary) *out = {{"length", n}, {"head", std::move(arr)}};
-      else *out = std::move(arr);
+      if (summary)
+        *out = {{"length", n}, {"head", std::move(arr)}};
+      else
+        *out = std::move(arr);
     }
     return true;
   }
@@ -577,12 +588,15 @@ class Reader {
     switch (t.kind) {
       case Kind::Bool: out = false; return true;
       case Kind::Char8: out = std::string(1, '\0'); return true;
-      case Kind::Float32: case Kind::Float64: out = 0.0; return true;
+      case Kind::Float32:
+      case Kind::Float64: out = 0.0; return true;
       case Kind::String: out = ""; return true;
       case Kind::Sequence: out = json::array(); return true;
       case Kind::Enum:
-        if (t.enumerators.empty()) out = 0;
-        else out = t.enumerators.front().name;
+        if (t.enumerators.empty())
+          out = 0;
+        else
+          out = t.enumerators.front().name;
         return true;
       case Kind::Struct:
         out = json::object();
@@ -594,8 +608,7 @@ class Reader {
           if (!default_of(*m.type, out[m.name], depth + 1)) return false;
         }
         return true;
-      case Kind::Array:
-        return t.element && default_array(t, 0, out, depth);
+      case Kind::Array: return t.element && default_array(t, 0, out, depth);
       default: out = 0; return true;
     }
   }
@@ -607,8 +620,8 @@ class Reader {
     json arr = json::array();
     for (std::size_t i = 0; i < (summary ? kHeadCount : n); ++i) {
       json v;
-      const bool ok = level + 1 == t.dims.size() ? default_of(*t.element, v, depth + 1)
-                                                 : default_array(t, level + 1, v, depth);
+      const bool ok =
+          level + 1 == t.dims.size() ? default_of(*t.element, v, depth + 1) : default_array(t, level + 1, v, depth);
       if (!ok) return false;
       arr.push_back(std::move(v));
     }
@@ -642,8 +655,9 @@ class Reader {
     if (!param_header(id, len, end_marker)) return false;
     (void)m;
     if (end_marker) return fail("unexpected parameter list end" + at());
-    if (len > left()) return fail("member length " + std::to_string(len) + " exceeds the " + std::to_string(left()) +
-                                  " bytes left" + at());
+    if (len > left())
+      return fail("member length " + std::to_string(len) + " exceeds the " + std::to_string(left()) + " bytes left" +
+                  at());
     present = len != 0;
     origin_ = pos_;
     end_ = pos_ + len;
@@ -673,7 +687,8 @@ class Reader {
   bool structure(const Type& t, json* out, int depth) {
     if (out) *out = json::object();
     if (t.extensibility == Extensibility::Mutable) {
-      const bool ok = v2_ ? mutable2(t, out, depth, kSaturated, nullptr) : param_list(t, out, depth, kSaturated, nullptr);
+      const bool ok =
+          v2_ ? mutable2(t, out, depth, kSaturated, nullptr) : param_list(t, out, depth, kSaturated, nullptr);
       // Members come in the writer's order; people read them in the declared order.
       if (ok && out) {
         json ordered = json::object();
@@ -762,7 +777,8 @@ class Reader {
       if (!m) {
         if (must) {
           pos_ = start;
-          return fail("unknown must-understand member id " + std::to_string(id) + " (EMHEADER " + hex32(em) + ")" + at());
+          return fail("unknown must-understand member id " + std::to_string(id) + " (EMHEADER " + hex32(em) + ")" +
+                      at());
         }
         pos_ = start + len;
         continue;

@@ -27,7 +27,8 @@ struct Range {
 
 Range range_of(Kind k) {
   switch (k) {
-    case Kind::Octet: case Kind::UInt8: return {0, 0xffu};
+    case Kind::Octet:
+    case Kind::UInt8: return {0, 0xffu};
     case Kind::Int8: return {-128, 127};
     case Kind::Int16: return {-32768, 32767};
     case Kind::UInt16: return {0, 0xffffu};
@@ -57,7 +58,8 @@ class Writer {
         put(j && j->get<bool>() ? 1u : 0u, 1);
         return true;
       case Kind::Char8: return character(j);
-      case Kind::Float32: case Kind::Float64: return floating(t.kind, j);
+      case Kind::Float32:
+      case Kind::Float64: return floating(t.kind, j);
       case Kind::String: return string(t, j);
       case Kind::Enum: return enumeration(t, j);
       case Kind::Struct: return structure(t, j, depth);
@@ -167,10 +169,14 @@ class Writer {
         d = j->get<double>();
       } else if (j->is_string()) {
         const auto& s = j->get_ref<const std::string&>();
-        if (s == "nan" || s == "NaN") d = std::numeric_limits<double>::quiet_NaN();
-        else if (s == "inf" || s == "Infinity") d = std::numeric_limits<double>::infinity();
-        else if (s == "-inf" || s == "-Infinity") d = -std::numeric_limits<double>::infinity();
-        else return fail("expected a number (or \"nan\", \"inf\", \"-inf\"), got \"" + s + "\"");
+        if (s == "nan" || s == "NaN")
+          d = std::numeric_limits<double>::quiet_NaN();
+        else if (s == "inf" || s == "Infinity")
+          d = std::numeric_limits<double>::infinity();
+        else if (s == "-inf" || s == "-Infinity")
+          d = -std::numeric_limits<double>::infinity();
+        else
+          return fail("expected a number (or \"nan\", \"inf\", \"-inf\"), got \"" + s + "\"");
       } else {
         return wrong("a number", *j);
       }
@@ -200,10 +206,12 @@ class Writer {
       } else if (j->is_string()) {
         const auto& s = j->get_ref<const std::string&>();
         const auto b = [&](std::size_t i) { return static_cast<unsigned char>(s[i]); };
-        if (s.size() == 1 && b(0) < 0x80) code = b(0);
+        if (s.size() == 1 && b(0) < 0x80)
+          code = b(0);
         else if (s.size() == 2 && (b(0) == 0xc2 || b(0) == 0xc3) && (b(1) & 0xc0) == 0x80)
           code = ((b(0) & 0x1fu) << 6) | (b(1) & 0x3fu);
-        else return fail("expected one character of Latin-1, got \"" + s + "\"");
+        else
+          return fail("expected one character of Latin-1, got \"" + s + "\"");
       } else {
         return wrong("a one-character string", *j);
       }
@@ -235,9 +243,10 @@ class Writer {
         if (!e) return fail("'" + j->get<std::string>() + "' is not an enumerator of " + t.name);
         v = e->value;
       } else if (j->is_number_integer() || j->is_number_unsigned()) {
-        const bool fits = j->is_number_integer() ? j->get<std::int64_t>() >= std::numeric_limits<std::int32_t>::min() &&
-                                                       j->get<std::int64_t>() <= std::numeric_limits<std::int32_t>::max()
-                                                 : j->get<std::uint64_t>() <= 0x7fffffffu;
+        const bool fits = j->is_number_integer()
+                              ? j->get<std::int64_t>() >= std::numeric_limits<std::int32_t>::min() &&
+                                    j->get<std::int64_t>() <= std::numeric_limits<std::int32_t>::max()
+                              : j->get<std::uint64_t>() <= 0x7fffffffu;
         if (!fits || !find_enumerator(t, static_cast<std::int32_t>(j->get<std::int64_t>())))
           return fail(j->dump() + " is not a value of " + t.name);
         v = static_cast<std::int32_t>(j->get<std::int64_t>());
@@ -294,7 +303,8 @@ class Writer {
     for (std::size_t i = 0; i < n; ++i) {
       PathGuard g(path_, nullptr, i);
       const json* e = j ? &(*j)[i] : nullptr;
-      const bool ok = level + 1 == t.dims.size() ? value(*t.element, e, depth + 1) : array_level(t, level + 1, e, depth);
+      const bool ok =
+          level + 1 == t.dims.size() ? value(*t.element, e, depth + 1) : array_level(t, level + 1, e, depth);
       if (!ok) return false;
     }
     return true;
@@ -368,7 +378,8 @@ class Writer {
     if (extended) {
       patch4(len_at, len);
     } else {
-      if (len > 0xffffu) return fail("member of " + std::to_string(len) + " bytes does not fit an XCDR1 parameter; use XCDR2");
+      if (len > 0xffffu)
+        return fail("member of " + std::to_string(len) + " bytes does not fit an XCDR1 parameter; use XCDR2");
       patch2(len_at, static_cast<std::uint16_t>(len));
     }
     return true;

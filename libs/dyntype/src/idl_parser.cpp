@@ -12,7 +12,8 @@ namespace mitori::dyn {
 
 ParseError::ParseError(const std::string& message, std::size_t line, std::size_t column)
     : std::runtime_error(std::to_string(line) + ":" + std::to_string(column) + ": " + message),
-      line_(line), column_(column) {}
+      line_(line),
+      column_(column) {}
 
 namespace {
 
@@ -53,8 +54,7 @@ class Lexer {
       const char c = s_[i_];
       if (std::isalpha(static_cast<unsigned char>(c)) || c == '_') {
         t.kind = Tok::Ident;
-        while (i_ < s_.size() && (std::isalnum(static_cast<unsigned char>(s_[i_])) || s_[i_] == '_'))
-          t.text += take();
+        while (i_ < s_.size() && (std::isalnum(static_cast<unsigned char>(s_[i_])) || s_[i_] == '_')) t.text += take();
       } else if (std::isdigit(static_cast<unsigned char>(c))) {
         number(t);
       } else if (c == '"' || c == '\'') {
@@ -154,8 +154,7 @@ class Lexer {
       if (std::isdigit(static_cast<unsigned char>(c))) {
         digits += take();
       } else if (c == '.' || c == 'e' || c == 'E' ||
-                 ((c == '+' || c == '-') && !digits.empty() &&
-                  (digits.back() == 'e' || digits.back() == 'E'))) {
+                 ((c == '+' || c == '-') && !digits.empty() && (digits.back() == 'e' || digits.back() == 'E'))) {
         is_float = true;
         digits += take();
       } else {
@@ -242,16 +241,14 @@ class Parser {
     }
     if (matches == 1) return found;
     const Token& e = t_.back();
-    throw ParseError("type '" + std::string(name) + "' is not defined" +
-                         (known.empty() ? std::string(" (the text defines no struct or enum)")
-                                        : " (defined: " + known + ")"),
-                     e.line, e.column);
+    throw ParseError(
+        "type '" + std::string(name) + "' is not defined" +
+            (known.empty() ? std::string(" (the text defines no struct or enum)") : " (defined: " + known + ")"),
+        e.line, e.column);
   }
 
  private:
-  const Token& peek(std::size_t ahead = 0) const {
-    return t_[std::min(pos_ + ahead, t_.size() - 1)];
-  }
+  const Token& peek(std::size_t ahead = 0) const { return t_[std::min(pos_ + ahead, t_.size() - 1)]; }
   bool at_end() const { return peek().kind == Tok::End; }
   const Token& next() {
     const Token& t = peek();
@@ -267,9 +264,7 @@ class Parser {
     next();
     return true;
   }
-  [[noreturn]] void fail_at(const Token& t, const std::string& what) const {
-    throw ParseError(what, t.line, t.column);
-  }
+  [[noreturn]] void fail_at(const Token& t, const std::string& what) const { throw ParseError(what, t.line, t.column); }
   [[noreturn]] void expected(const std::string& what) const {
     fail_at(peek(), "expected " + what + ", got " + describe(peek()));
   }
@@ -282,17 +277,18 @@ class Parser {
   }
 
   static bool unsupported_keyword(const std::string& w) {
-    static const char* const words[] = {"union", "map", "bitset", "bitmask", "wchar", "wstring",
-                                        "fixed", "any", "native", "valuetype", "interface",
-                                        "exception", "Object", "ValueBase"};
+    static const char* const words[] = {"union",     "map",       "bitset", "bitmask",  "wchar",
+                                        "wstring",   "fixed",     "any",    "native",   "valuetype",
+                                        "interface", "exception", "Object", "ValueBase"};
     for (const char* k : words) {
       if (w == k) return true;
     }
     return false;
   }
   [[noreturn]] void unsupported(const Token& t) const {
-    fail_at(t, "'" + t.text + "' is not supported by mitori's run-time types (no unions, maps, "
-                              "bitsets, bitmasks, wide characters, fixed or long double)");
+    fail_at(t, "'" + t.text +
+                   "' is not supported by mitori's run-time types (no unions, maps, "
+                   "bitsets, bitmasks, wide characters, fixed or long double)");
   }
 
   void definition() {
@@ -380,10 +376,14 @@ class Parser {
         a.extensibility = Extensibility::Mutable;
       } else if (name == "extensibility") {
         const std::string v = args.size() == 1 ? args[0].text : "";
-        if (v == "FINAL") a.extensibility = Extensibility::Final;
-        else if (v == "APPENDABLE") a.extensibility = Extensibility::Appendable;
-        else if (v == "MUTABLE") a.extensibility = Extensibility::Mutable;
-        else fail_at(at, "expected @extensibility(FINAL|APPENDABLE|MUTABLE)");
+        if (v == "FINAL")
+          a.extensibility = Extensibility::Final;
+        else if (v == "APPENDABLE")
+          a.extensibility = Extensibility::Appendable;
+        else if (v == "MUTABLE")
+          a.extensibility = Extensibility::Mutable;
+        else
+          fail_at(at, "expected @extensibility(FINAL|APPENDABLE|MUTABLE)");
       }
       // Everything else (@topic, @nested, @default, @unit, @range, @verbatim, ...) does not
       // change the wire format.
@@ -511,8 +511,7 @@ class Parser {
   void const_def() {
     const Token& type_at = peek();
     bool integer = true;
-    if (is("string") || is("float") || is("double") || is("boolean") || is("char") ||
-        is("wstring") || is("wchar")) {
+    if (is("string") || is("float") || is("double") || is("boolean") || is("char") || is("wstring") || is("wchar")) {
       integer = false;
     }
     TypeRef type;
@@ -548,8 +547,8 @@ class Parser {
   std::int64_t const_expr() { return binary(0); }
 
   std::int64_t binary(int level) {
-    static const std::vector<std::vector<std::string_view>> ops = {
-        {"|"}, {"^"}, {"&"}, {"<<", ">>"}, {"+", "-"}, {"*", "/", "%"}};
+    static const std::vector<std::vector<std::string_view>> ops = {{"|"},        {"^"},      {"&"},
+                                                                   {"<<", ">>"}, {"+", "-"}, {"*", "/", "%"}};
     if (level == static_cast<int>(ops.size())) return unary();
     std::int64_t lhs = binary(level + 1);
     while (true) {
@@ -694,8 +693,7 @@ class Parser {
       return sequence_of(std::move(element), bound);
     }
     if (unsupported_keyword(w)) unsupported(t);
-    if (w == "struct" || w == "enum")
-      fail_at(t, "anonymous or inline " + w + " declarations are not supported");
+    if (w == "struct" || w == "enum") fail_at(t, "anonymous or inline " + w + " declarations are not supported");
     const auto [name, absolute] = scoped_name();
     const Symbol* s = lookup(name, absolute);
     if (!s) fail_at(t, "unknown type '" + name + "'");

@@ -33,8 +33,7 @@ class Writer {
   void emit_named(const Type& t, int depth) {
     check_depth(depth);
     if (t.name.empty()) {
-      throw std::invalid_argument("to_omgidl: a " + std::string(kind_name(t.kind)) +
-                                  " type has no name");
+      throw std::invalid_argument("to_omgidl: a " + std::string(kind_name(t.kind)) + " type has no name");
     }
     if (auto it = defined_.find(t.name); it != defined_.end()) {
       if (it->second != &t && !equal(*it->second, t)) {
@@ -65,8 +64,7 @@ class Writer {
     std::vector<std::string> open;
     for (const auto& d : decls_) {
       std::size_t common = 0;
-      while (common < open.size() && common < d.scope.size() && open[common] == d.scope[common])
-        ++common;
+      while (common < open.size() && common < d.scope.size() && open[common] == d.scope[common]) ++common;
       while (open.size() > common) {
         open.pop_back();
         out += std::string(2 * open.size(), ' ') + "};\n";
@@ -113,8 +111,7 @@ class Writer {
     return s;
   }
 
-  std::string struct_text(const Type& t, const std::string& local,
-                          const std::vector<std::string>& scope, int depth) {
+  std::string struct_text(const Type& t, const std::string& local, const std::vector<std::string>& scope, int depth) {
     std::string body;
     for (const auto& m : t.members) {
       if (!m.type) throw std::invalid_argument("to_omgidl: " + t.name + "." + m.name + " has no type");
@@ -124,8 +121,7 @@ class Writer {
       if (t.extensibility == Extensibility::Mutable) line += "@id(" + std::to_string(m.id) + ") ";
       const Type& mt = *m.type;
       if (mt.kind == Kind::Array) {
-        line += type_expr(*mt.element, t.name + "_" + m.name, scope, depth + 1) + " " + m.name +
-                dims_text(mt);
+        line += type_expr(*mt.element, t.name + "_" + m.name, scope, depth + 1) + " " + m.name + dims_text(mt);
       } else {
         line += type_expr(mt, t.name + "_" + m.name, scope, depth + 1) + " " + m.name;
       }
@@ -145,16 +141,12 @@ class Writer {
 
   // The IDL spelling of a type used as a member or element. Named types are emitted first;
   // arrays cannot appear inline as an element, so they get a typedef in the user's module.
-  std::string type_expr(const Type& t, const std::string& hint, const std::vector<std::string>& scope,
-                        int depth) {
+  std::string type_expr(const Type& t, const std::string& hint, const std::vector<std::string>& scope, int depth) {
     check_depth(depth);
     switch (t.kind) {
-      case Kind::String:
-        return t.bound ? "string<" + std::to_string(t.bound) + ">" : "string";
+      case Kind::String: return t.bound ? "string<" + std::to_string(t.bound) + ">" : "string";
       case Kind::Enum:
-      case Kind::Struct:
-        emit_named(t, depth);
-        return t.name;
+      case Kind::Struct: emit_named(t, depth); return t.name;
       case Kind::Sequence: {
         if (!t.element) throw std::invalid_argument("to_omgidl: a sequence has no element type");
         std::string s = "sequence<" + type_expr(*t.element, hint, scope, depth + 1);
@@ -178,8 +170,7 @@ class Writer {
         decls_.push_back({scope, "typedef " + elem + " " + local + dims_text(t) + ";\n"});
         return full;
       }
-      default:
-        return std::string(kind_name(t.kind));
+      default: return std::string(kind_name(t.kind));
     }
   }
 

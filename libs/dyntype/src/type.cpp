@@ -8,8 +8,7 @@ namespace mitori::dyn {
 
 TypeRef primitive(Kind kind) {
   if (!is_primitive(kind)) {
-    throw std::invalid_argument("mitori::dyn::primitive: " + std::string(kind_name(kind)) +
-                                " is not a primitive kind");
+    throw std::invalid_argument("mitori::dyn::primitive: " + std::string(kind_name(kind)) + " is not a primitive kind");
   }
   // Primitives are immutable and shared, so one instance per kind serves every type tree.
   static const std::array<TypeRef, 13> cache = [] {
@@ -76,25 +75,28 @@ bool is_plain(const Type& type) { return is_primitive(type.kind) || type.kind ==
 
 std::size_t wire_size(const Type& type) {
   switch (type.kind) {
-    case Kind::Bool: case Kind::Octet: case Kind::Char8: case Kind::Int8: case Kind::UInt8:
-      return 1;
-    case Kind::Int16: case Kind::UInt16:
-      return 2;
-    case Kind::Int32: case Kind::UInt32: case Kind::Float32:
-      return 4;
-    case Kind::Int64: case Kind::UInt64: case Kind::Float64:
-      return 8;
-    case Kind::Enum:
-      return type.bit_bound <= 8 ? 1 : type.bit_bound <= 16 ? 2 : 4;
-    default:
-      return 0;
+    case Kind::Bool:
+    case Kind::Octet:
+    case Kind::Char8:
+    case Kind::Int8:
+    case Kind::UInt8: return 1;
+    case Kind::Int16:
+    case Kind::UInt16: return 2;
+    case Kind::Int32:
+    case Kind::UInt32:
+    case Kind::Float32: return 4;
+    case Kind::Int64:
+    case Kind::UInt64:
+    case Kind::Float64: return 8;
+    case Kind::Enum: return type.bit_bound <= 8 ? 1 : type.bit_bound <= 16 ? 2 : 4;
+    default: return 0;
   }
 }
 
 std::string_view kind_name(Kind kind) {
   static constexpr std::array<std::string_view, 18> names = {
-      "boolean", "octet",  "char",  "int8",   "uint8",  "int16",  "uint16",   "int32",    "uint32",
-      "int64",   "uint64", "float", "double", "string", "enum",   "struct",   "sequence", "array"};
+      "boolean", "octet",  "char",  "int8",   "uint8",  "int16", "uint16", "int32",    "uint32",
+      "int64",   "uint64", "float", "double", "string", "enum",  "struct", "sequence", "array"};
   const auto i = static_cast<std::size_t>(kind);
   return i < names.size() ? names[i] : std::string_view("?");
 }
@@ -106,22 +108,18 @@ bool equal_at(const Type& a, const Type& b, int depth) {
   if (depth > kMaxTypeDepth) return false;
   if (a.kind != b.kind) return false;
   switch (a.kind) {
-    case Kind::String:
-      return a.bound == b.bound;
+    case Kind::String: return a.bound == b.bound;
     case Kind::Enum:
       if (a.name != b.name || a.bit_bound != b.bit_bound || a.extensibility != b.extensibility ||
           a.enumerators.size() != b.enumerators.size())
         return false;
       for (std::size_t i = 0; i < a.enumerators.size(); ++i) {
-        if (a.enumerators[i].name != b.enumerators[i].name ||
-            a.enumerators[i].value != b.enumerators[i].value)
+        if (a.enumerators[i].name != b.enumerators[i].name || a.enumerators[i].value != b.enumerators[i].value)
           return false;
       }
       return true;
     case Kind::Struct:
-      if (a.name != b.name || a.extensibility != b.extensibility ||
-          a.members.size() != b.members.size())
-        return false;
+      if (a.name != b.name || a.extensibility != b.extensibility || a.members.size() != b.members.size()) return false;
       for (std::size_t i = 0; i < a.members.size(); ++i) {
         const Member& ma = a.members[i];
         const Member& mb = b.members[i];
@@ -136,8 +134,7 @@ bool equal_at(const Type& a, const Type& b, int depth) {
       if (a.bound != b.bound || a.dims != b.dims) return false;
       if (!a.element || !b.element) return a.element == b.element;
       return equal_at(*a.element, *b.element, depth + 1);
-    default:
-      return true;
+    default: return true;
   }
 }
 

@@ -7,13 +7,11 @@
 namespace mitori::mcap::chunk {
 
 void fail(const std::string& path, std::uint64_t chunk_offset, const std::string& what) {
-  throw FormatError(path + ": chunk at offset " + std::to_string(chunk_offset) + ": " + what,
-                    chunk_offset);
+  throw FormatError(path + ": chunk at offset " + std::to_string(chunk_offset) + ": " + what, chunk_offset);
 }
 
-wire::ChunkHeader open(std::span<const std::byte> file, std::uint64_t offset,
-                       const std::string& path, codec::Decompressor& d,
-                       std::vector<std::byte>& out, bool validate_crc) {
+wire::ChunkHeader open(std::span<const std::byte> file, std::uint64_t offset, const std::string& path,
+                       codec::Decompressor& d, std::vector<std::byte>& out, bool validate_crc) {
   const wire::RecordAt r = wire::record_at(file, offset);
   if (r.state != wire::RecordAt::State::Complete || r.opcode != wire::kChunk) {
     fail(path, offset, "no complete Chunk record there");
@@ -24,12 +22,10 @@ wire::ChunkHeader open(std::span<const std::byte> file, std::uint64_t offset,
   const std::string problem = d.decompress(h.compression, h.records, h.uncompressed_size, out);
   if (!problem.empty()) fail(path, offset, problem);
   if (validate_crc && h.uncompressed_crc != 0) {
-    const auto crc = static_cast<std::uint32_t>(
-        crc32_z(0, reinterpret_cast<const Bytef*>(out.data()), out.size()));
+    const auto crc = static_cast<std::uint32_t>(crc32_z(0, reinterpret_cast<const Bytef*>(out.data()), out.size()));
     if (crc != h.uncompressed_crc) {
       char buf[80];
-      std::snprintf(buf, sizeof buf, "CRC mismatch (stored 0x%08x, computed 0x%08x)",
-                    h.uncompressed_crc, crc);
+      std::snprintf(buf, sizeof buf, "CRC mismatch (stored 0x%08x, computed 0x%08x)", h.uncompressed_crc, crc);
       fail(path, offset, buf);
     }
   }

@@ -29,13 +29,12 @@ Compressor& Compressor::operator=(Compressor&&) noexcept = default;
 
 std::size_t Compressor::compress(std::span<const std::byte> in, std::vector<std::byte>& out) {
   switch (state_->compression) {
-    case Compression::None:
-      throw std::logic_error("Compressor::compress called for uncompressed chunks");
+    case Compression::None: throw std::logic_error("Compressor::compress called for uncompressed chunks");
     case Compression::Zstd: {
       const std::size_t bound = ZSTD_compressBound(in.size());
       if (out.size() < bound) out.resize(bound);
-      const std::size_t n = ZSTD_compressCCtx(state_->zstd, out.data(), out.size(), in.data(),
-                                              in.size(), state_->level);
+      const std::size_t n =
+          ZSTD_compressCCtx(state_->zstd, out.data(), out.size(), in.data(), in.size(), state_->level);
       if (ZSTD_isError(n) != 0u) {
         throw std::runtime_error(std::string("zstd compression failed: ") + ZSTD_getErrorName(n));
       }
@@ -72,13 +71,12 @@ Decompressor::~Decompressor() = default;
 Decompressor::Decompressor(Decompressor&&) noexcept = default;
 Decompressor& Decompressor::operator=(Decompressor&&) noexcept = default;
 
-std::string Decompressor::decompress(const std::string& compression, std::span<const std::byte> in,
-                                     std::size_t size, std::vector<std::byte>& out) {
+std::string Decompressor::decompress(const std::string& compression, std::span<const std::byte> in, std::size_t size,
+                                     std::vector<std::byte>& out) {
   out.resize(size);
   if (compression.empty()) {
     if (in.size() != size) {
-      return "uncompressed chunk holds " + std::to_string(in.size()) + " bytes, header says " +
-             std::to_string(size);
+      return "uncompressed chunk holds " + std::to_string(in.size()) + " bytes, header says " + std::to_string(size);
     }
     std::memcpy(out.data(), in.data(), size);
     return "";
@@ -88,8 +86,7 @@ std::string Decompressor::decompress(const std::string& compression, std::span<c
     const std::size_t n = ZSTD_decompressDCtx(state_->zstd, out.data(), size, in.data(), in.size());
     if (ZSTD_isError(n) != 0u) return std::string("zstd: ") + ZSTD_getErrorName(n);
     if (n != size) {
-      return "zstd chunk decompressed to " + std::to_string(n) + " bytes, header says " +
-             std::to_string(size);
+      return "zstd chunk decompressed to " + std::to_string(n) + " bytes, header says " + std::to_string(size);
     }
     return "";
   }
@@ -106,8 +103,8 @@ std::string Decompressor::decompress(const std::string& compression, std::span<c
     while (in_pos < in.size()) {
       std::size_t in_n = in.size() - in_pos;
       std::size_t out_n = size - out_pos;
-      const std::size_t hint = LZ4F_decompress(state_->lz4, out.data() + out_pos, &out_n,
-                                               in.data() + in_pos, &in_n, nullptr);
+      const std::size_t hint =
+          LZ4F_decompress(state_->lz4, out.data() + out_pos, &out_n, in.data() + in_pos, &in_n, nullptr);
       if (LZ4F_isError(hint) != 0u) return std::string("lz4: ") + LZ4F_getErrorName(hint);
       in_pos += in_n;
       out_pos += out_n;
@@ -115,8 +112,7 @@ std::string Decompressor::decompress(const std::string& compression, std::span<c
       if (in_n == 0 && out_n == 0) return "lz4: frame does not fit the declared size";
     }
     if (out_pos != size) {
-      return "lz4 chunk decompressed to " + std::to_string(out_pos) + " bytes, header says " +
-             std::to_string(size);
+      return "lz4 chunk decompressed to " + std::to_string(out_pos) + " bytes, header says " + std::to_string(size);
     }
     return "";
   }

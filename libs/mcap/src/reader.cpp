@@ -17,9 +17,7 @@ namespace {
 
 using State = wire::RecordAt::State;
 
-std::string at(const std::string& path, std::uint64_t offset) {
-  return path + ": offset " + std::to_string(offset);
-}
+std::string at(const std::string& path, std::uint64_t offset) { return path + ": offset " + std::to_string(offset); }
 
 }  // namespace
 
@@ -44,10 +42,8 @@ struct Reader::Impl {
   void parse_summary(std::uint64_t from, std::uint64_t to);
   void count_index_entries(ChunkInfo& c) const;
   void scan();
-  void scan_chunk(const wire::RecordAt& r, codec::Decompressor& d, std::vector<std::byte>& buf,
-                  Statistics& s);
-  std::pair<std::string, std::map<std::string, std::string>> parse_metadata(
-      const wire::RecordAt& r) const;
+  void scan_chunk(const wire::RecordAt& r, codec::Decompressor& d, std::vector<std::byte>& buf, Statistics& s);
+  std::pair<std::string, std::map<std::string, std::string>> parse_metadata(const wire::RecordAt& r) const;
 };
 
 void Reader::Impl::open() {
@@ -56,14 +52,14 @@ void Reader::Impl::open() {
   }
   const wire::RecordAt h = wire::record_at(data, wire::kMagicSize);
   if (h.state != State::Complete) {
-    throw FormatError(at(path, wire::kMagicSize) + ": truncated Header record (file is " +
-                          std::to_string(data.size()) + " bytes)",
-                      wire::kMagicSize);
+    throw FormatError(
+        at(path, wire::kMagicSize) + ": truncated Header record (file is " + std::to_string(data.size()) + " bytes)",
+        wire::kMagicSize);
   }
   if (h.opcode != wire::kHeader) {
-    throw FormatError(at(path, wire::kMagicSize) + ": expected a Header record, found opcode " +
-                          std::to_string(h.opcode),
-                      wire::kMagicSize);
+    throw FormatError(
+        at(path, wire::kMagicSize) + ": expected a Header record, found opcode " + std::to_string(h.opcode),
+        wire::kMagicSize);
   }
   wire::Cursor c(h.body, wire::kMagicSize + wire::kRecordPrefix, path + ": Header");
   profile = c.string();
@@ -85,8 +81,9 @@ bool Reader::Impl::read_summary() {
   const std::uint64_t footer = size - wire::kMagicSize - wire::kFooterRecord;
   const wire::RecordAt f = wire::record_at(data, footer);
   if (f.state != State::Complete || f.opcode != wire::kFooter || f.declared != wire::kFooterBody) {
-    throw FormatError(at(path, footer) + ": the file ends in MCAP magic but has no valid Footer "
-                                         "before it",
+    throw FormatError(at(path, footer) +
+                          ": the file ends in MCAP magic but has no valid Footer "
+                          "before it",
                       footer);
   }
   wire::Cursor c(f.body, footer + wire::kRecordPrefix, path + ": Footer");
@@ -95,8 +92,7 @@ bool Reader::Impl::read_summary() {
   const auto summary_crc = c.get<std::uint32_t>();
   if (summary_start == 0) return false;
   if (summary_start < data_start || summary_start > footer ||
-      (summary_offset_start != 0 &&
-       (summary_offset_start < summary_start || summary_offset_start > footer))) {
+      (summary_offset_start != 0 && (summary_offset_start < summary_start || summary_offset_start > footer))) {
     throw FormatError(at(path, footer) + ": Footer points outside the file (summary_start " +
                           std::to_string(summary_start) + ", summary_offset_start " +
                           std::to_string(summary_offset_start) + ")",
@@ -104,8 +100,8 @@ bool Reader::Impl::read_summary() {
   }
   if (summary_crc != 0) {
     const std::uint64_t end = footer + wire::kRecordPrefix + 16;
-    const auto crc = static_cast<std::uint32_t>(crc32_z(
-        0, reinterpret_cast<const Bytef*>(data.data() + summary_start), end - summary_start));
+    const auto crc = static_cast<std::uint32_t>(
+        crc32_z(0, reinterpret_cast<const Bytef*>(data.data() + summary_start), end - summary_start));
     if (crc != summary_crc) {
       throw FormatError(at(path, summary_start) + ": summary CRC mismatch", summary_start);
     }
@@ -161,8 +157,7 @@ void Reader::Impl::parse_summary(std::uint64_t from, std::uint64_t to) {
         ci.uncompressed_size = c.get<std::uint64_t>();
         if (ci.chunk_start_offset < data_start || ci.chunk_length > from ||
             ci.chunk_start_offset > from - ci.chunk_length) {
-          c.fail("chunk at offset " + std::to_string(ci.chunk_start_offset) +
-                 " lies outside the data section");
+          c.fail("chunk at offset " + std::to_string(ci.chunk_start_offset) + " lies outside the data section");
         }
         count_index_entries(ci);
         chunks.push_back(std::move(ci));
@@ -177,8 +172,7 @@ void Reader::Impl::parse_summary(std::uint64_t from, std::uint64_t to) {
         metadata.push_back(parse_metadata(m));
         break;
       }
-      default:
-        break;  // attachments and future records: nothing this reader needs
+      default: break;  // attachments and future records: nothing this reader needs
     }
     pos = r.next;
   }
@@ -196,8 +190,7 @@ void Reader::Impl::count_index_entries(ChunkInfo& ci) const {
   }
 }
 
-std::pair<std::string, std::map<std::string, std::string>> Reader::Impl::parse_metadata(
-    const wire::RecordAt& r) const {
+std::pair<std::string, std::map<std::string, std::string>> Reader::Impl::parse_metadata(const wire::RecordAt& r) const {
   wire::Cursor c(r.body, r.offset + wire::kRecordPrefix, at(path, r.offset) + ": Metadata");
   std::string name = c.string();
   return {std::move(name), c.string_map()};
@@ -216,18 +209,17 @@ void Reader::Impl::scan() {
       break;
     }
     if (r.state == State::Truncated) {
-      scan_problem = "truncated " +
-                     (pos + wire::kRecordPrefix <= data.size()
-                          ? std::string(wire::op_name(r.opcode)) + " record at offset " +
-                                std::to_string(pos) + " (declares " + std::to_string(r.declared) +
-                                " bytes, " + std::to_string(data.size() - pos - wire::kRecordPrefix) +
-                                " left)"
-                          : "record at offset " + std::to_string(pos));
+      scan_problem =
+          "truncated " + (pos + wire::kRecordPrefix <= data.size()
+                              ? std::string(wire::op_name(r.opcode)) + " record at offset " + std::to_string(pos) +
+                                    " (declares " + std::to_string(r.declared) + " bytes, " +
+                                    std::to_string(data.size() - pos - wire::kRecordPrefix) + " left)"
+                              : "record at offset " + std::to_string(pos));
       break;
     }
     if (r.opcode == wire::kDataEnd || r.opcode == wire::kFooter) {
-      scan_problem = "the data section is complete (" + std::string(wire::op_name(r.opcode)) +
-                     " at offset " + std::to_string(pos) + ") but the summary is missing or cut";
+      scan_problem = "the data section is complete (" + std::string(wire::op_name(r.opcode)) + " at offset " +
+                     std::to_string(pos) + ") but the summary is missing or cut";
       break;
     }
     try {
@@ -257,8 +249,8 @@ void Reader::Impl::scan() {
   stats = std::move(s);
 }
 
-void Reader::Impl::scan_chunk(const wire::RecordAt& r, codec::Decompressor& d,
-                              std::vector<std::byte>& buf, Statistics& s) {
+void Reader::Impl::scan_chunk(const wire::RecordAt& r, codec::Decompressor& d, std::vector<std::byte>& buf,
+                              Statistics& s) {
   const wire::ChunkHeader h = chunk::open(data, r.offset, path, d, buf, true);
   ChunkInfo ci;
   ci.message_start_time = h.message_start_time;
@@ -302,9 +294,7 @@ void Reader::Impl::scan_chunk(const wire::RecordAt& r, codec::Decompressor& d,
   chunks.push_back(std::move(ci));
 }
 
-Reader::Reader(const std::filesystem::path& path) : impl_(std::make_unique<Impl>(path)) {
-  impl_->open();
-}
+Reader::Reader(const std::filesystem::path& path) : impl_(std::make_unique<Impl>(path)) { impl_->open(); }
 Reader::~Reader() = default;
 Reader::Reader(Reader&&) noexcept = default;
 Reader& Reader::operator=(Reader&&) noexcept = default;
@@ -366,9 +356,8 @@ void Reader::read_messages(const ReadOptions& options,
     todo.push_back(&c);
   }
   std::sort(todo.begin(), todo.end(), [](const ChunkInfo* a, const ChunkInfo* b) {
-    return a->message_start_time != b->message_start_time
-               ? a->message_start_time < b->message_start_time
-               : a->chunk_start_offset < b->chunk_start_offset;
+    return a->message_start_time != b->message_start_time ? a->message_start_time < b->message_start_time
+                                                          : a->chunk_start_offset < b->chunk_start_offset;
   });
 
   codec::Decompressor d;
@@ -396,8 +385,7 @@ void Reader::read_messages(const ReadOptions& options,
       if (h.log_time < options.start_time || h.log_time > options.end_time) return;
       if (wanted.count(h.channel_id) == 0) {
         if (im.channels.count(h.channel_id) == 0) {
-          chunk::fail(im.path, info.chunk_start_offset,
-                      "message on unknown channel " + std::to_string(h.channel_id));
+          chunk::fail(im.path, info.chunk_start_offset, "message on unknown channel " + std::to_string(h.channel_id));
         }
         return;
       }
@@ -416,8 +404,7 @@ void Reader::read_messages(const ReadOptions& options,
   std::size_t next_chunk = 0;
   for (;;) {
     while (next_chunk < todo.size() &&
-           (heap.empty() ||
-            todo[next_chunk]->message_start_time <= heap.top()->entries[heap.top()->next].log_time)) {
+           (heap.empty() || todo[next_chunk]->message_start_time <= heap.top()->entries[heap.top()->next].log_time)) {
       load(*todo[next_chunk++]);
     }
     if (heap.empty()) break;

@@ -36,8 +36,7 @@ class IdMap {
       if (it == schemas_.end()) return false;
       sid = it->second;
     }
-    channels_[c.id] =
-        w_.add_channel(sid, std::move(c.topic), std::move(c.message_encoding), std::move(c.metadata));
+    channels_[c.id] = w_.add_channel(sid, std::move(c.topic), std::move(c.message_encoding), std::move(c.metadata));
     return true;
   }
   bool knows_channel(std::uint16_t id) const { return channels_.count(id) != 0; }
@@ -59,19 +58,16 @@ Message message_of(const wire::RecordAt& r, std::uint16_t channel_id) {
 
 }  // namespace
 
-RecoverReport recover(const std::filesystem::path& in, const std::filesystem::path& out,
-                      WriterOptions options) {
+RecoverReport recover(const std::filesystem::path& in, const std::filesystem::path& out, WriterOptions options) {
   const std::string path = in.string();
   const MappedFile file(in);
   const auto data = file.bytes();
-  if (data.size() < wire::kMagicSize ||
-      std::memcmp(data.data(), wire::kMagic, wire::kMagicSize) != 0) {
+  if (data.size() < wire::kMagicSize || std::memcmp(data.data(), wire::kMagic, wire::kMagicSize) != 0) {
     throw FormatError(path + ": not an MCAP file (no MCAP magic at offset 0)", 0);
   }
   const wire::RecordAt h = wire::record_at(data, wire::kMagicSize);
   if (h.state != State::Complete || h.opcode != wire::kHeader) {
-    throw FormatError(path + ": offset 8: no complete Header record, nothing to recover",
-                      wire::kMagicSize);
+    throw FormatError(path + ": offset 8: no complete Header record, nothing to recover", wire::kMagicSize);
   }
   wire::Cursor hc(h.body, wire::kMagicSize + wire::kRecordPrefix, path + ": Header");
   std::string profile = hc.string();
@@ -88,8 +84,7 @@ RecoverReport recover(const std::filesystem::path& in, const std::filesystem::pa
   for (;;) {
     const wire::RecordAt r = wire::record_at(data, pos);
     if (r.state == State::End) {
-      report.stopped_because = "the file ends at byte " + std::to_string(pos) +
-                               " without a DataEnd record";
+      report.stopped_because = "the file ends at byte " + std::to_string(pos) + " without a DataEnd record";
       break;
     }
     if (r.state == State::Truncated) {
@@ -106,8 +101,8 @@ RecoverReport recover(const std::filesystem::path& in, const std::filesystem::pa
           data.size() >= r.next + wire::kMagicSize &&
           std::memcmp(data.data() + data.size() - wire::kMagicSize, wire::kMagic, wire::kMagicSize) == 0;
       if (!report.was_complete) {
-        report.stopped_because = "the data section is complete but the summary after offset " +
-                                 std::to_string(r.next) + " is missing or cut";
+        report.stopped_because = "the data section is complete but the summary after offset " + std::to_string(r.next) +
+                                 " is missing or cut";
       }
       pos = data.size();
       break;
@@ -168,8 +163,7 @@ RecoverReport recover(const std::filesystem::path& in, const std::filesystem::pa
           ++report.chunks_recovered;
           break;
         }
-        default:
-          break;  // message indexes are rebuilt; attachments are not carried over
+        default: break;  // message indexes are rebuilt; attachments are not carried over
       }
     } catch (const FormatError& e) {
       report.stopped_because = e.what();

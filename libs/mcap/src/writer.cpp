@@ -24,8 +24,7 @@ namespace {
 using wire::Buffer;
 
 std::uint32_t crc_of(std::uint32_t crc, std::span<const std::byte> b) {
-  return static_cast<std::uint32_t>(
-      crc32_z(crc, reinterpret_cast<const Bytef*>(b.data()), b.size()));
+  return static_cast<std::uint32_t>(crc32_z(crc, reinterpret_cast<const Bytef*>(b.data()), b.size()));
 }
 
 // A part of one write: its bytes and, when the caller already knows it, their CRC (so the
@@ -37,7 +36,7 @@ struct Part {
 
 struct ChannelState {
   Channel channel;
-  bool emitted = false;  // its record is in the data section (inside some chunk)
+  bool emitted = false;                                        // its record is in the data section (inside some chunk)
   std::vector<std::pair<std::uint64_t, std::uint64_t>> index;  // open chunk: (log_time, offset)
 };
 
@@ -92,8 +91,8 @@ struct Writer::Impl {
 
 void Writer::Impl::fail(int err) {
   failed = true;
-  error = {false, "write to " + path + " failed: " + std::strerror(err) + " (after " +
-                      std::to_string(offset) + " bytes)"};
+  error = {false,
+           "write to " + path + " failed: " + std::strerror(err) + " (after " + std::to_string(offset) + " bytes)"};
   // Cut a partial record off so the file ends on a record boundary (and frees the space).
   const int cut = ::ftruncate(fd, static_cast<off_t>(offset));
   const off_t seek = ::lseek(fd, static_cast<off_t>(offset), SEEK_SET);
@@ -138,8 +137,8 @@ bool Writer::Impl::write_out(std::initializer_list<Part> parts) {
     }
   }
   for (std::size_t i = 0; i < n; ++i) {
-    data_crc = all[i].crc ? static_cast<std::uint32_t>(crc32_combine(
-                                data_crc, *all[i].crc, static_cast<z_off_t>(all[i].bytes.size())))
+    data_crc = all[i].crc ? static_cast<std::uint32_t>(
+                                crc32_combine(data_crc, *all[i].crc, static_cast<z_off_t>(all[i].bytes.size())))
                           : crc_of(data_crc, all[i].bytes);
   }
   offset += done;
@@ -296,8 +295,7 @@ IoStatus Writer::Impl::finish() {
   wire::put(tail, static_cast<std::uint64_t>(wire::kFooterBody));
   wire::put(tail, summary_start);
   wire::put(tail, summary_offset_start);
-  const std::uint32_t summary_crc =
-      crc_of(0, std::span<const std::byte>(tail).subspan(summary_at));
+  const std::uint32_t summary_crc = crc_of(0, std::span<const std::byte>(tail).subspan(summary_at));
   wire::put(tail, summary_crc);
   wire::put_raw(tail, wire::kMagic, wire::kMagicSize);
 
@@ -306,8 +304,7 @@ IoStatus Writer::Impl::finish() {
   return was_failed ? error : IoStatus{};
 }
 
-Writer::Writer(const std::filesystem::path& path, WriterOptions options)
-    : impl_(std::make_unique<Impl>()) {
+Writer::Writer(const std::filesystem::path& path, WriterOptions options) : impl_(std::make_unique<Impl>()) {
   impl_->path = path.string();
   impl_->options = std::move(options);
   impl_->fd = ::open(impl_->path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
@@ -317,8 +314,7 @@ Writer::Writer(const std::filesystem::path& path, WriterOptions options)
   if (impl_->options.compression != Compression::None) {
     impl_->compressor.emplace(impl_->options.compression, impl_->options.compression_level);
   }
-  impl_->chunk.reserve(
-      static_cast<std::size_t>(std::min(impl_->options.chunk_size + 64 * 1024, kMaxReserve)));
+  impl_->chunk.reserve(static_cast<std::size_t>(std::min(impl_->options.chunk_size + 64 * 1024, kMaxReserve)));
   wire::put_raw(impl_->pending, wire::kMagic, wire::kMagicSize);
   const auto at = wire::begin_record(impl_->pending, wire::kHeader);
   wire::put_string(impl_->pending, impl_->options.profile);
@@ -350,13 +346,11 @@ std::uint16_t Writer::add_schema(std::string name, std::string encoding, std::st
   return id;
 }
 
-std::uint16_t Writer::add_channel(std::uint16_t schema_id, std::string topic,
-                                  std::string message_encoding,
+std::uint16_t Writer::add_channel(std::uint16_t schema_id, std::string topic, std::string message_encoding,
                                   std::map<std::string, std::string> metadata) {
   auto& im = *impl_;
   if (schema_id > im.schemas.size()) {
-    throw std::invalid_argument("add_channel(" + topic + "): unknown schema id " +
-                                std::to_string(schema_id));
+    throw std::invalid_argument("add_channel(" + topic + "): unknown schema id " + std::to_string(schema_id));
   }
   if (im.channels.size() >= UINT16_MAX) throw std::length_error("too many MCAP channels");
   const auto id = static_cast<std::uint16_t>(im.channels.size() + 1);
@@ -447,8 +441,6 @@ IoStatus Writer::close() {
 
 std::uint64_t Writer::bytes_written() const { return impl_->offset; }
 
-std::uint64_t Writer::message_count() const {
-  return impl_->stats.message_count + impl_->chunk_messages;
-}
+std::uint64_t Writer::message_count() const { return impl_->stats.message_count + impl_->chunk_messages; }
 
 }  // namespace mitori::mcap

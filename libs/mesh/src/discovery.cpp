@@ -61,7 +61,8 @@ Discovery::Discovery(const Participant& participant) {
   const dds_entity_t pp = participant.handle();
   participant_reader_ = Entity(MITORI_DDS(dds_create_reader(pp, DDS_BUILTIN_TOPIC_DCPSPARTICIPANT, nullptr, nullptr)));
   publication_reader_ = Entity(MITORI_DDS(dds_create_reader(pp, DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr)));
-  subscription_reader_ = Entity(MITORI_DDS(dds_create_reader(pp, DDS_BUILTIN_TOPIC_DCPSSUBSCRIPTION, nullptr, nullptr)));
+  subscription_reader_ =
+      Entity(MITORI_DDS(dds_create_reader(pp, DDS_BUILTIN_TOPIC_DCPSSUBSCRIPTION, nullptr, nullptr)));
   waitset_ = Entity(MITORI_DDS(dds_create_waitset(pp)));
   for (dds_entity_t r : {participant_reader_.get(), publication_reader_.get(), subscription_reader_.get()}) {
     const dds_entity_t cond = MITORI_DDS(dds_create_readcondition(r, DDS_ANY_STATE));
@@ -88,30 +89,30 @@ bool Discovery::take_participants() {
 }
 
 bool Discovery::take_endpoints(dds_entity_t reader, Side side) {
-  return drain<dds_builtintopic_endpoint_t>(
-      reader, [this, side](const dds_builtintopic_endpoint_t& e, const dds_sample_info_t& info) {
-        const std::string key = guid_string(e.key);
-        if (info.instance_state != DDS_ALIVE_INSTANCE_STATE) {
-          endpoints_.erase(key);
-          return;
-        }
-        if (!info.valid_data) return;
-        EndpointInfo ep;
-        ep.side = side;
-        ep.key = key;
-        ep.participant_key = guid_string(e.participant_key);
-        ep.topic = e.topic_name != nullptr ? e.topic_name : "";
-        ep.type_name = e.type_name != nullptr ? e.type_name : "";
-        const auto role = side == Side::kWriter ? qos::Role::kWriter : qos::Role::kReader;
-        ep.policies = read_policies(e.qos, role);
-        ep.partitions = read_partitions(e.qos);
-        const dds_typeinfo_t* ti = nullptr;
-        // The type information points into the sample's QoS: copy it before the loan goes back.
-        if (dds_builtintopic_get_endpoint_type_info(const_cast<dds_builtintopic_endpoint_t*>(&e), &ti) == DDS_RETCODE_OK)
-          ep.type_info = copy_type_info(ti);
-        ep.own = participant_prefix(ep.participant_key) == participant_prefix(own_key_);
-        endpoints_[key] = std::move(ep);
-      });
+  return drain<dds_builtintopic_endpoint_t>(reader, [this, side](const dds_builtintopic_endpoint_t& e,
+                                                                 const dds_sample_info_t& info) {
+    const std::string key = guid_string(e.key);
+    if (info.instance_state != DDS_ALIVE_INSTANCE_STATE) {
+      endpoints_.erase(key);
+      return;
+    }
+    if (!info.valid_data) return;
+    EndpointInfo ep;
+    ep.side = side;
+    ep.key = key;
+    ep.participant_key = guid_string(e.participant_key);
+    ep.topic = e.topic_name != nullptr ? e.topic_name : "";
+    ep.type_name = e.type_name != nullptr ? e.type_name : "";
+    const auto role = side == Side::kWriter ? qos::Role::kWriter : qos::Role::kReader;
+    ep.policies = read_policies(e.qos, role);
+    ep.partitions = read_partitions(e.qos);
+    const dds_typeinfo_t* ti = nullptr;
+    // The type information points into the sample's QoS: copy it before the loan goes back.
+    if (dds_builtintopic_get_endpoint_type_info(const_cast<dds_builtintopic_endpoint_t*>(&e), &ti) == DDS_RETCODE_OK)
+      ep.type_info = copy_type_info(ti);
+    ep.own = participant_prefix(ep.participant_key) == participant_prefix(own_key_);
+    endpoints_[key] = std::move(ep);
+  });
 }
 
 bool Discovery::update() {
@@ -125,8 +126,7 @@ void Discovery::settle(std::chrono::nanoseconds settle) {
   wait_for([](const Discovery&) { return false; }, settle);
 }
 
-bool Discovery::wait_for(const std::function<bool(const Discovery&)>& condition,
-                         std::chrono::nanoseconds timeout) {
+bool Discovery::wait_for(const std::function<bool(const Discovery&)>& condition, std::chrono::nanoseconds timeout) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   update();
   while (!condition(*this)) {
@@ -214,12 +214,14 @@ MatchingQos reader_qos_matching(const std::vector<EndpointInfo>& writers) {
   }
   p.reliability = all_reliable ? qos::Reliability::kReliable : qos::Reliability::kBestEffort;
   if (any_reliable && !all_reliable)
-    m.downgrades.push_back("reliability: some writers are best-effort, so the reader is best-effort "
-                           "(samples from reliable writers may be lost under load)");
+    m.downgrades.push_back(
+        "reliability: some writers are best-effort, so the reader is best-effort "
+        "(samples from reliable writers may be lost under load)");
   p.durability = all_tl ? qos::Durability::kTransientLocal : qos::Durability::kVolatile;
   if (any_tl && !all_tl)
-    m.downgrades.push_back("durability: some writers are volatile, so the reader is volatile "
-                           "(no history from the transient-local writers)");
+    m.downgrades.push_back(
+        "durability: some writers are volatile, so the reader is volatile "
+        "(no history from the transient-local writers)");
   // The reader may ask for no more than the loosest writer offers.
   p.deadline = deadline;
   p.lease_duration = lease;
@@ -227,8 +229,9 @@ MatchingQos reader_qos_matching(const std::vector<EndpointInfo>& writers) {
     m.downgrades.push_back("ownership: writers mix shared and exclusive; matching the shared ones");
   p.ownership = any_exclusive && !any_shared ? qos::Ownership::kExclusive : qos::Ownership::kShared;
   if (p.ownership == qos::Ownership::kExclusive)
-    m.downgrades.push_back("ownership: exclusive; a raw reader sees every key as one instance, so only "
-                           "the strongest writer's samples arrive");
+    m.downgrades.push_back(
+        "ownership: exclusive; a raw reader sees every key as one instance, so only "
+        "the strongest writer's samples arrive");
   if (!partitions.empty()) {
     if (default_partition) partitions.insert("");
     m.partitions.assign(partitions.begin(), partitions.end());

@@ -71,8 +71,7 @@ std::string Dispatcher::last_handler_error() const {
 void Dispatcher::run() {
   std::array<dds_attach_t, 32> triggered{};
   while (!stopping_) {
-    const dds_return_t n =
-        dds_waitset_wait(waitset_.get(), triggered.data(), triggered.size(), DDS_INFINITY);
+    const dds_return_t n = dds_waitset_wait(waitset_.get(), triggered.data(), triggered.size(), DDS_INFINITY);
     if (n < 0) return;  // the waitset is gone: the participant was deleted under us
     for (int32_t i = 0; i < n && static_cast<size_t>(i) < triggered.size() && !stopping_; ++i) {
       const dds_attach_t key = triggered[static_cast<size_t>(i)];

@@ -56,8 +56,7 @@ std::vector<std::byte> copy_blob(const unsigned char* data, uint32_t size) {
 
 class TypeWalker {
  public:
-  TypeWalker(dds_entity_t entity, Clock::time_point deadline)
-      : entity_(entity), deadline_(deadline) {}
+  TypeWalker(dds_entity_t entity, Clock::time_point deadline) : entity_(entity), deadline_(deadline) {}
 
   dyn::TypeRef walk(const DDS_XTypes_TypeIdentifier& id, const std::string& where) {
     switch (id._d) {
@@ -78,11 +77,9 @@ class TypeWalker {
       case DDS_XTypes_TI_STRING8_SMALL: return dyn::string_type(id._u.string_sdefn.bound);
       case DDS_XTypes_TI_STRING8_LARGE: return dyn::string_type(id._u.string_ldefn.bound);
       case DDS_XTypes_TI_PLAIN_SEQUENCE_SMALL:
-        return dyn::sequence_of(walk(*id._u.seq_sdefn.element_identifier, where + "[]"),
-                                id._u.seq_sdefn.bound);
+        return dyn::sequence_of(walk(*id._u.seq_sdefn.element_identifier, where + "[]"), id._u.seq_sdefn.bound);
       case DDS_XTypes_TI_PLAIN_SEQUENCE_LARGE:
-        return dyn::sequence_of(walk(*id._u.seq_ldefn.element_identifier, where + "[]"),
-                                id._u.seq_ldefn.bound);
+        return dyn::sequence_of(walk(*id._u.seq_ldefn.element_identifier, where + "[]"), id._u.seq_ldefn.bound);
       case DDS_XTypes_TI_PLAIN_ARRAY_SMALL: {
         std::vector<uint32_t> dims;
         const auto& b = id._u.array_sdefn.array_bound_seq;
@@ -96,8 +93,7 @@ class TypeWalker {
         return dyn::array_of(walk(*id._u.array_ldefn.element_identifier, where + "[]"), dims);
       }
       case DDS_XTypes_EK_COMPLETE: return complete(id, where);
-      case DDS_XTypes_EK_MINIMAL:
-        throw SetupError(where + ": the peer offers only a MINIMAL type (no member names)");
+      case DDS_XTypes_EK_MINIMAL: throw SetupError(where + ": the peer offers only a MINIMAL type (no member names)");
       default:
         throw SetupError(where + ": type identifier kind " + std::to_string(id._d) +
                          " (wide strings, maps, unions, bitsets, float128) is not supported");
@@ -106,18 +102,15 @@ class TypeWalker {
 
  private:
   dyn::TypeRef complete(const DDS_XTypes_TypeIdentifier& id, const std::string& where) {
-    std::string hash(reinterpret_cast<const char*>(id._u.equivalence_hash),
-                     sizeof(id._u.equivalence_hash));
+    std::string hash(reinterpret_cast<const char*>(id._u.equivalence_hash), sizeof(id._u.equivalence_hash));
     if (auto it = cache_.find(hash); it != cache_.end()) return it->second;
     dds_typeobj_t* obj = nullptr;
     const dds_return_t rc = retry_until_known(deadline_, [&](dds_duration_t left) {
       return dds_get_typeobj(entity_, reinterpret_cast<const dds_typeid_t*>(&id), left, &obj);
     });
-    if (rc < 0 || obj == nullptr)
-      throw SetupError(where + ": type object not available (" + dds_strretcode(rc) + ")");
+    if (rc < 0 || obj == nullptr) throw SetupError(where + ": type object not available (" + dds_strretcode(rc) + ")");
     std::shared_ptr<dds_typeobj_t> owner(obj, [](dds_typeobj_t* o) { dds_free_typeobj(o); });
-    if (obj->x._d != DDS_XTypes_EK_COMPLETE)
-      throw SetupError(where + ": the type object is not a COMPLETE one");
+    if (obj->x._d != DDS_XTypes_EK_COMPLETE) throw SetupError(where + ": the type object is not a COMPLETE one");
     const auto& c = obj->x._u.complete;
     dyn::TypeRef out;
     switch (c._d) {
@@ -245,12 +238,10 @@ RawSerdata* new_serdata(const ddsi_sertype* type, ddsi_serdata_kind kind) {
 extern const ddsi_serdata_ops kRawSerdataOps;
 
 bool raw_eqkey(const ddsi_serdata*, const ddsi_serdata*) { return true; }
-uint32_t raw_get_size(const ddsi_serdata* d) {
-  return static_cast<uint32_t>(raw_data(d)->bytes.size());
-}
+uint32_t raw_get_size(const ddsi_serdata* d) { return static_cast<uint32_t>(raw_data(d)->bytes.size()); }
 // Received data arrives as a chain of fragments that may overlap; each byte is copied once.
-ddsi_serdata* raw_from_ser(const ddsi_sertype* type, ddsi_serdata_kind kind,
-                           const struct nn_rdata* fragchain, size_t size) {
+ddsi_serdata* raw_from_ser(const ddsi_sertype* type, ddsi_serdata_kind kind, const struct nn_rdata* fragchain,
+                           size_t size) {
   auto* d = new_serdata(type, kind);
   d->bytes.resize(size);
   uint32_t off = 0;
@@ -264,8 +255,8 @@ ddsi_serdata* raw_from_ser(const ddsi_sertype* type, ddsi_serdata_kind kind,
   d->bytes.resize(off);
   return &d->c;
 }
-ddsi_serdata* raw_from_ser_iov(const ddsi_sertype* type, ddsi_serdata_kind kind,
-                               ddsrt_msg_iovlen_t niov, const ddsrt_iovec_t* iov, size_t size) {
+ddsi_serdata* raw_from_ser_iov(const ddsi_sertype* type, ddsi_serdata_kind kind, ddsrt_msg_iovlen_t niov,
+                               const ddsrt_iovec_t* iov, size_t size) {
   auto* d = new_serdata(type, kind);
   d->bytes.resize(size);
   size_t at = 0;
@@ -276,9 +267,7 @@ ddsi_serdata* raw_from_ser_iov(const ddsi_sertype* type, ddsi_serdata_kind kind,
   }
   return &d->c;
 }
-ddsi_serdata* raw_from_keyhash(const ddsi_sertype* type, const ddsi_keyhash*) {
-  return &new_serdata(type, SDK_KEY)->c;
-}
+ddsi_serdata* raw_from_keyhash(const ddsi_sertype* type, const ddsi_keyhash*) { return &new_serdata(type, SDK_KEY)->c; }
 ddsi_serdata* raw_from_sample(const ddsi_sertype* type, ddsi_serdata_kind kind, const void* sample) {
   const auto* s = static_cast<const RawCdrSample*>(sample);
   auto* d = new_serdata(type, kind);
@@ -319,16 +308,14 @@ size_t raw_print(const ddsi_sertype*, const ddsi_serdata* d, char* buf, size_t s
   const int n = std::snprintf(buf, size, "(%zu bytes of CDR)", raw_data(d)->bytes.size());
   return n < 0 ? 0 : static_cast<size_t>(n);
 }
-void raw_get_keyhash(const ddsi_serdata*, ddsi_keyhash* buf, bool) {
-  std::memset(buf->value, 0, sizeof(buf->value));
-}
+void raw_get_keyhash(const ddsi_serdata*, ddsi_keyhash* buf, bool) { std::memset(buf->value, 0, sizeof(buf->value)); }
 
 const ddsi_serdata_ops kRawSerdataOps = {
-    raw_eqkey,    raw_get_size,      raw_from_ser,   raw_from_ser_iov,      raw_from_keyhash,
-    raw_from_sample, raw_to_ser,     raw_to_ser_ref, raw_to_ser_unref,      raw_to_sample,
-    raw_to_untyped, raw_untyped_to_sample, raw_free, raw_print,             raw_get_keyhash,
+    raw_eqkey,  raw_get_size,   raw_from_ser,     raw_from_ser_iov, raw_from_keyhash, raw_from_sample,
+    raw_to_ser, raw_to_ser_ref, raw_to_ser_unref, raw_to_sample,    raw_to_untyped,   raw_untyped_to_sample,
+    raw_free,   raw_print,      raw_get_keyhash,
 #ifdef DDS_HAS_SHM
-    nullptr,      nullptr,
+    nullptr,    nullptr,
 #endif
 };
 
@@ -355,8 +342,7 @@ void raw_free_samples(const ddsi_sertype*, void** ptrs, size_t count, dds_free_o
   if ((op & DDS_FREE_ALL_BIT) != 0) dds_free(first);
 }
 bool raw_type_equal(const ddsi_sertype* a, const ddsi_sertype* b) {
-  return std::strcmp(a->type_name, b->type_name) == 0 &&
-         raw_type(a)->type_information == raw_type(b)->type_information;
+  return std::strcmp(a->type_name, b->type_name) == 0 && raw_type(a)->type_information == raw_type(b)->type_information;
 }
 uint32_t raw_type_hash(const ddsi_sertype* t) {
   return static_cast<uint32_t>(std::hash<std::string_view>{}(t->type_name));
@@ -383,9 +369,9 @@ ddsi_typeid_t* raw_type_id(const ddsi_sertype* t, ddsi_typeid_kind_t kind) {
 }
 
 const ddsi_sertype_ops kRawSertypeOps = {
-    ddsi_sertype_v0, nullptr, raw_type_free, raw_zero_samples, raw_realloc_samples,
-    raw_free_samples, raw_type_equal, raw_type_hash, raw_type_id, raw_type_map, raw_type_info,
-    nullptr, nullptr, nullptr,
+    ddsi_sertype_v0,  nullptr,        raw_type_free, raw_zero_samples, raw_realloc_samples,
+    raw_free_samples, raw_type_equal, raw_type_hash, raw_type_id,      raw_type_map,
+    raw_type_info,    nullptr,        nullptr,       nullptr,
 };
 
 }  // namespace
@@ -427,8 +413,8 @@ std::pair<Entity, ddsi_sertype*> raw_topic(const Participant& participant, const
   }
   ddsi_sertype_init(&st->c, type_name.c_str(), &kRawSertypeOps, &kRawSerdataOps, !keyed);
   ddsi_sertype* generic = &st->c;
-  const dds_entity_t t = dds_create_topic_sertype(participant.handle(), topic.c_str(), &generic,
-                                                  nullptr, nullptr, nullptr);
+  const dds_entity_t t =
+      dds_create_topic_sertype(participant.handle(), topic.c_str(), &generic, nullptr, nullptr, nullptr);
   // On failure the sertype is not freed here: some of Cyclone's error paths have already
   // dropped (and possibly freed) it, and the caller cannot tell which. A leak is the safe side.
   if (t < 0) throw DdsError("dds_create_topic_sertype(" + topic + ")", t);
@@ -474,11 +460,9 @@ bool has_key(const dyn::Type& t) {
 
 }  // namespace
 
-std::shared_ptr<const DynamicType> DynamicType::resolve(const Participant& participant,
-                                                        const dds_typeinfo_t* type_info,
+std::shared_ptr<const DynamicType> DynamicType::resolve(const Participant& participant, const dds_typeinfo_t* type_info,
                                                         std::chrono::nanoseconds timeout) {
-  if (type_info == nullptr)
-    throw SetupError("the writer advertises no type information (built with idlc -t?)");
+  if (type_info == nullptr) throw SetupError("the writer advertises no type information (built with idlc -t?)");
   const auto deadline = Clock::now() + timeout;
   const ddsi_typeid_t* complete = ddsi_typeinfo_complete_typeid(type_info);
   if (complete == nullptr) throw SetupError("no COMPLETE type id in the type information");
@@ -507,11 +491,9 @@ std::shared_ptr<const DynamicType> DynamicType::resolve(const Participant& parti
   return t;
 }
 
-std::shared_ptr<const DynamicType> DynamicType::from_blobs(const Participant& participant,
-                                                           const TypeBlobs& blobs,
+std::shared_ptr<const DynamicType> DynamicType::from_blobs(const Participant& participant, const TypeBlobs& blobs,
                                                            std::chrono::nanoseconds timeout) {
-  if (blobs.type_information.empty())
-    throw SetupError(blobs.type_name + ": no type information recorded");
+  if (blobs.type_information.empty()) throw SetupError(blobs.type_name + ": no type information recorded");
   const auto d = cdr_data(blobs.type_information);
   ddsi_typeinfo_t* info = ddsi_typeinfo_deser(&d);
   if (info == nullptr) throw SetupError(blobs.type_name + ": malformed type information");
@@ -530,8 +512,8 @@ TypeBlobs DynamicType::blobs_of(const dds_topic_descriptor_t& descriptor) {
   return b;
 }
 
-RawReader::RawReader(const Participant& participant, const std::string& type_name, bool keyed,
-                     const std::string& topic, const Qos& qos)
+RawReader::RawReader(const Participant& participant, const std::string& type_name, bool keyed, const std::string& topic,
+                     const Qos& qos)
     : topic_name_(topic) {
   auto [t, st] = raw_topic(participant, topic, type_name, keyed, {}, {});
   topic_ = std::move(t);
@@ -539,8 +521,7 @@ RawReader::RawReader(const Participant& participant, const std::string& type_nam
   MITORI_DDS(dds_set_status_mask(reader_.get(), kReaderStatusMask));
 }
 
-size_t RawReader::take(
-    const std::function<void(std::span<const std::byte>, const RawSampleInfo&)>& fn, size_t max) {
+size_t RawReader::take(const std::function<void(std::span<const std::byte>, const RawSampleInfo&)>& fn, size_t max) {
   return take_samples([&](RawSample&& s, const RawSampleInfo& info) { fn(s.bytes(), info); }, max);
 }
 
@@ -567,20 +548,18 @@ RawSample::~RawSample() {
   held_ = nullptr;
 }
 
-size_t RawReader::take_samples(const std::function<void(RawSample&&, const RawSampleInfo&)>& fn,
-                               size_t max) {
+size_t RawReader::take_samples(const std::function<void(RawSample&&, const RawSampleInfo&)>& fn, size_t max) {
   constexpr size_t kBatch = 64;
   std::array<ddsi_serdata*, kBatch> sd{};
   std::array<dds_sample_info_t, kBatch> si{};
-  const auto n = dds_takecdr(reader_.get(), sd.data(), static_cast<uint32_t>(std::min(max, kBatch)),
-                             si.data(), DDS_ANY_STATE);
+  const auto n =
+      dds_takecdr(reader_.get(), sd.data(), static_cast<uint32_t>(std::min(max, kBatch)), si.data(), DDS_ANY_STATE);
   if (n <= 0) return 0;
   const auto count = static_cast<size_t>(n);
   size_t i = 0;
   try {
     for (; i < count; ++i) {
-      RawSampleInfo info{si[i].source_timestamp, si[i].publication_handle, si[i].instance_handle,
-                         si[i].valid_data};
+      RawSampleInfo info{si[i].source_timestamp, si[i].publication_handle, si[i].instance_handle, si[i].valid_data};
       RawSample sample;
       if (si[i].valid_data) {
         ddsrt_iovec_t ref;
@@ -599,10 +578,8 @@ size_t RawReader::take_samples(const std::function<void(RawSample&&, const RawSa
   return count;
 }
 
-RawWriter::RawWriter(const Participant& participant, const TypeBlobs& type,
-                     const std::string& topic, const Qos& qos) {
-  auto [t, st] = raw_topic(participant, topic, type.type_name, type.keyed, type.type_information,
-                           type.type_mapping);
+RawWriter::RawWriter(const Participant& participant, const TypeBlobs& type, const std::string& topic, const Qos& qos) {
+  auto [t, st] = raw_topic(participant, topic, type.type_name, type.keyed, type.type_information, type.type_mapping);
   topic_ = std::move(t);
   sertype_ = st;
   writer_ = Entity(MITORI_DDS(dds_create_writer(participant.handle(), topic_.get(), qos.get(), nullptr)));

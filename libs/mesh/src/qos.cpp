@@ -85,9 +85,9 @@ constexpr DdsPolicy one_value(qos::PolicyId id) {
 constexpr std::array<DdsPolicy, qos::kPolicies.size()> kDdsPolicies{{
     {qos::PolicyId::kReliability,
      [](dds_qos_t* d, const P& p) {
-       dds_qset_reliability(d, p.reliability == qos::Reliability::kReliable ? DDS_RELIABILITY_RELIABLE
-                                                                            : DDS_RELIABILITY_BEST_EFFORT,
-                            p.max_blocking_time.count());
+       dds_qset_reliability(
+           d, p.reliability == qos::Reliability::kReliable ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT,
+           p.max_blocking_time.count());
      },
      [](const dds_qos_t* d, P& p) {
        dds_reliability_kind_t k{};
@@ -136,7 +136,8 @@ constexpr std::array<DdsPolicy, qos::kPolicies.size()> kDdsPolicies{{
      }},
     {qos::PolicyId::kOwnership,
      [](dds_qos_t* d, const P& p) {
-       dds_qset_ownership(d, p.ownership == qos::Ownership::kExclusive ? DDS_OWNERSHIP_EXCLUSIVE : DDS_OWNERSHIP_SHARED);
+       dds_qset_ownership(d,
+                          p.ownership == qos::Ownership::kExclusive ? DDS_OWNERSHIP_EXCLUSIVE : DDS_OWNERSHIP_SHARED);
      },
      [](const dds_qos_t* d, P& p) {
        dds_ownership_kind_t k{};

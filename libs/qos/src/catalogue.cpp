@@ -13,16 +13,14 @@ Catalogue Catalogue::load(const std::filesystem::path& file, const ProfileSet& p
   return parse(detail::read_file(file.string(), "topic catalogue"), file.string(), profiles);
 }
 
-Catalogue Catalogue::parse(const std::string& yaml_text, const std::string& source_name,
-                           const ProfileSet& profiles) {
+Catalogue Catalogue::parse(const std::string& yaml_text, const std::string& source_name, const ProfileSet& profiles) {
   const YAML::Node root = detail::parse_yaml(yaml_text, source_name);
   const Context top{source_name, "", ""};
   if (!root.IsMap() || !root["topics"] || !root["topics"].IsMap())
     fail(top.child("topics"), root["topics"], "a catalogue is a map with a 'topics' map");
   for (const auto& kv : root) {
     const std::string key = kv.first.Scalar();
-    if (key != "topics" && key != "version")
-      fail(top.child(key), kv.first, "unknown top-level entry; expected topics");
+    if (key != "topics" && key != "version") fail(top.child(key), kv.first, "unknown top-level entry; expected topics");
   }
   // DDS topic names: letters, digits, '_' and '/', not starting with a digit or '/'.
   static const std::regex name_re(R"(^[A-Za-z_][A-Za-z0-9_/]*$)");
@@ -33,8 +31,7 @@ Catalogue Catalogue::parse(const std::string& yaml_text, const std::string& sour
     TopicEntry e;
     e.name = kv.first.Scalar();
     const Context c{source_name, "topic '" + e.name + "'", ""};
-    if (!std::regex_match(e.name, name_re))
-      fail(c, kv.first, "not a valid topic name (letters, digits, _ and /)");
+    if (!std::regex_match(e.name, name_re)) fail(c, kv.first, "not a valid topic name (letters, digits, _ and /)");
     if (!kv.second.IsMap()) fail(c, kv.second, "expected a map with type and profile");
     bool has_type = false;
     bool has_profile = false;
@@ -80,8 +77,7 @@ const TopicEntry& Catalogue::topic(const std::string& name) const {
   throw ConfigError(source_ + ": topic '" + name + "' is not in the catalogue");
 }
 
-QosConfig QosConfig::load(const std::filesystem::path& qos_dir,
-                          const std::filesystem::path& overrides) {
+QosConfig QosConfig::load(const std::filesystem::path& qos_dir, const std::filesystem::path& overrides) {
   ProfileSet profiles = ProfileSet::load(qos_dir / "profiles.yaml");
   if (!overrides.empty()) profiles.apply_overrides(overrides);
   Catalogue catalogue = Catalogue::load(qos_dir / "topics.yaml", profiles);

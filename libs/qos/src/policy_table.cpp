@@ -39,8 +39,7 @@ Duration parse_duration(const Context& c, const YAML::Node& n) {
   if (s == "infinite" || s == "inf") return kInfinite;
   static const std::regex re(R"(^\s*([0-9]+)(\.[0-9]+)?\s*(ns|us|ms|s)?\s*$)");
   std::smatch m;
-  if (!std::regex_match(s, m, re))
-    fail(c, n, "expected a duration such as 10ms, 1.5s, 250us or infinite");
+  if (!std::regex_match(s, m, re)) fail(c, n, "expected a duration such as 10ms, 1.5s, 250us or infinite");
   const std::string unit = m[3].str();
   const bool whole = !m[2].matched;
   if (unit.empty() && std::stod(m[1].str() + m[2].str()) != 0.0)
@@ -69,8 +68,7 @@ int32_t parse_int(const Context& c, const YAML::Node& n, int32_t min, int32_t ma
   } catch (const std::exception&) {
     fail(c, n, "integer out of range");
   }
-  if (v < min || v > max)
-    fail(c, n, "must be between " + std::to_string(min) + " and " + std::to_string(max));
+  if (v < min || v > max) fail(c, n, "must be between " + std::to_string(min) + " and " + std::to_string(max));
   return static_cast<int32_t>(v);
 }
 
@@ -122,8 +120,9 @@ Codec<Durability> durability_codec() {
             Durability d{};
             step(d);
             if (c.profile_rules && (d == Durability::kTransient || d == Durability::kPersistent))
-              fail(c, n, "Cyclone DDS 0.10 has no durability service and stores nothing for it; use "
-                         "transient_local");
+              fail(c, n,
+                   "Cyclone DDS 0.10 has no durability service and stores nothing for it; use "
+                   "transient_local");
             return step;
           },
           names.text};
@@ -145,8 +144,7 @@ struct Field {
 };
 
 template <class Owner, class M>
-Field<Owner> field(std::string_view name, M Owner::*member, Codec<M> codec,
-                   Offer offer = Offer::kUnmatched) {
+Field<Owner> field(std::string_view name, M Owner::*member, Codec<M> codec, Offer offer = Offer::kUnmatched) {
   Field<Owner> f;
   f.name = name;
   f.parse = [member, parse = codec.parse](const Context& c, const YAML::Node& n) -> Step<Owner> {
@@ -155,8 +153,7 @@ Field<Owner> field(std::string_view name, M Owner::*member, Codec<M> codec,
   f.text = [member, text = codec.text](const Owner& o) { return text(o.*member); };
   f.same = [member](const Owner& a, const Owner& b) { return a.*member == b.*member; };
   f.copy = [member](const Owner& from, Owner& to) { to.*member = from.*member; };
-  if (offer == Offer::kEqual)
-    f.matches = [member](const Owner& w, const Owner& r) { return w.*member == r.*member; };
+  if (offer == Offer::kEqual) f.matches = [member](const Owner& w, const Owner& r) { return w.*member == r.*member; };
   if constexpr (std::totally_ordered<M>) {
     if (offer == Offer::kAtLeast)
       f.matches = [member](const Owner& w, const Owner& r) { return w.*member >= r.*member; };
@@ -199,10 +196,9 @@ Codec<Owner> fields_codec(std::vector<Field<Owner>> fields, bool scalar_sets_fir
 
 // A history is replaced as a whole: an override's depth does not keep an inherited keep_all.
 Codec<History> history_codec() {
-  const Codec<History> fields = fields_codec<History>(
-      {field("kind", &History::kind, enum_codec(kHistoryKindNames)),
-       field("depth", &History::depth, int_codec(1, INT32_MAX))},
-      true);
+  const Codec<History> fields = fields_codec<History>({field("kind", &History::kind, enum_codec(kHistoryKindNames)),
+                                                       field("depth", &History::depth, int_codec(1, INT32_MAX))},
+                                                      true);
   return {[fields](const Context& c, const YAML::Node& n) {
             History h;
             fields.parse(c, n)(h);
@@ -270,8 +266,8 @@ const std::vector<PolicyDef>& definitions() {
     t.push_back(single(PolicyId::kOwnershipStrength, &P::ownership_strength, int_codec(INT32_MIN, INT32_MAX)));
     t.push_back(single(PolicyId::kResourceLimits, &P::resource_limits, resource_limits_codec()));
     t.push_back(single(PolicyId::kTransportPriority, &P::transport_priority, int_codec(INT32_MIN, INT32_MAX)));
-    t.push_back(single(PolicyId::kDestinationOrder, &P::destination_order,
-                       enum_codec(kDestinationOrderNames), Offer::kAtLeast));
+    t.push_back(single(PolicyId::kDestinationOrder, &P::destination_order, enum_codec(kDestinationOrderNames),
+                       Offer::kAtLeast));
     t.push_back(single(PolicyId::kWriterDataLifecycle, &P::autodispose_unregistered_instances, bool_codec()));
     for (size_t i = 0; i < t.size(); ++i) {
       if (t.size() != kPolicies.size() || t[i].id != kPolicies[i].id) {
@@ -290,9 +286,7 @@ const PolicyDef& definition(PolicyId id) { return definitions()[static_cast<size
 
 namespace detail {
 
-PolicyStep parse_policy(PolicyId id, const Context& c, const YAML::Node& n) {
-  return definition(id).codec.parse(c, n);
-}
+PolicyStep parse_policy(PolicyId id, const Context& c, const YAML::Node& n) { return definition(id).codec.parse(c, n); }
 
 const PolicyInfo* find_policy(std::string_view key) {
   const auto it = std::find_if(kPolicies.begin(), kPolicies.end(), [&](const auto& p) { return p.key == key; });

@@ -12,9 +12,7 @@ using detail::Context;
 using detail::fail;
 using detail::require_scalar;
 
-void PolicyPatch::merge(const PolicyPatch& later) {
-  steps.insert(steps.end(), later.steps.begin(), later.steps.end());
-}
+void PolicyPatch::merge(const PolicyPatch& later) { steps.insert(steps.end(), later.steps.begin(), later.steps.end()); }
 
 void PolicyPatch::apply_to(Policies& p) const {
   for (const auto& step : steps) step(p);
@@ -56,16 +54,15 @@ ProfileSpec parse_profile(const std::string& source, const std::string& name, co
     } else if (const PolicyInfo* policy = detail::find_policy(key)) {
       spec.common.steps.push_back(detail::parse_policy(policy->id, c.child(key), kv.second));
     } else {
-      fail(c.child(key), kv.first,
-           "unknown policy (a profile holds QoS policies, base, description, writer, reader)");
+      fail(c.child(key), kv.first, "unknown policy (a profile holds QoS policies, base, description, writer, reader)");
     }
   }
   return spec;
 }
 
 void check_consistent(const ProfileSpec& spec, Role role, const Policies& p) {
-  const std::string where = spec.source + ": profile '" + spec.name + "' (" +
-                            (role == Role::kWriter ? "writer" : "reader") + "): ";
+  const std::string where =
+      spec.source + ": profile '" + spec.name + "' (" + (role == Role::kWriter ? "writer" : "reader") + "): ";
   const auto& rl = p.resource_limits;
   if (p.history.kind == HistoryKind::kKeepLast && rl.max_samples_per_instance != kUnlimited &&
       p.history.depth > rl.max_samples_per_instance)
@@ -75,8 +72,7 @@ void check_consistent(const ProfileSpec& spec, Role role, const Policies& p) {
   if (rl.max_samples != kUnlimited && rl.max_samples_per_instance != kUnlimited &&
       rl.max_samples < rl.max_samples_per_instance)
     throw ConfigError(where + "resource_limits.max_samples " + std::to_string(rl.max_samples) +
-                      " is below max_samples_per_instance " +
-                      std::to_string(rl.max_samples_per_instance));
+                      " is below max_samples_per_instance " + std::to_string(rl.max_samples_per_instance));
   const auto& ds = p.durability_service;
   if (role == Role::kWriter && ds.history.kind == HistoryKind::kKeepLast &&
       ds.resource_limits.max_samples_per_instance != kUnlimited &&
@@ -106,14 +102,12 @@ void ProfileSet::apply_overrides(const std::filesystem::path& file) {
   apply_overrides_text(detail::read_file(file.string(), "QoS override"), file.string());
 }
 
-void ProfileSet::apply_overrides_text(const std::string& yaml_text,
-                                      const std::string& source_name) {
+void ProfileSet::apply_overrides_text(const std::string& yaml_text, const std::string& source_name) {
   add_specs(yaml_text, source_name, true);
   resolve_all();
 }
 
-void ProfileSet::add_specs(const std::string& yaml_text, const std::string& source_name,
-                           bool overriding) {
+void ProfileSet::add_specs(const std::string& yaml_text, const std::string& source_name, bool overriding) {
   const YAML::Node root = detail::parse_yaml(yaml_text, source_name);
   const Context top{source_name, "", ""};
   if (!root.IsMap()) fail(top, root, "a QoS file is a map with a 'profiles' entry");
@@ -153,16 +147,16 @@ void ProfileSet::resolve_all() {
           if (seen == spec.name) {
             std::string cycle;
             for (const auto& s : chain) cycle += s + " -> ";
-            throw ConfigError(spec.source + ": profile '" + spec.name + "', field 'base': " +
-                              "inheritance cycle " + cycle + spec.name);
+            throw ConfigError(spec.source + ": profile '" + spec.name + "', field 'base': " + "inheritance cycle " +
+                              cycle + spec.name);
           }
         }
         chain.push_back(spec.name);
         if (spec.base) {
           auto it = specs_.find(*spec.base);
           if (it == specs_.end())
-            throw ConfigError(spec.source + ": profile '" + spec.name + "', field 'base', value '" +
-                              *spec.base + "': no such profile");
+            throw ConfigError(spec.source + ": profile '" + spec.name + "', field 'base', value '" + *spec.base +
+                              "': no such profile");
           apply(it->second, role, out, chain);
         }
         spec.common.apply_to(out);

@@ -21,8 +21,13 @@ ArmModel ArmModel::pa10(double tool_length_m) {
   ArmModel m;
   m.name = "PA10-7C";
   const double h = std::numbers::pi / 2;
-  m.links = {{{0.317, 0, -h, 0}, {0, 0, h, 0}, {0.450, 0, -h, 0}, {0, 0, h, 0},
-              {0.480, 0, -h, 0}, {0, 0, h, 0}, {0.070, 0, 0, 0}}};
+  m.links = {{{0.317, 0, -h, 0},
+              {0, 0, h, 0},
+              {0.450, 0, -h, 0},
+              {0, 0, h, 0},
+              {0.480, 0, -h, 0},
+              {0, 0, h, 0},
+              {0.070, 0, 0, 0}}};
   m.limits.upper_rad = degrees({177, 91, 174, 137, 255, 165, 255});
   m.limits.lower_rad = -m.limits.upper_rad;
   m.limits.velocity_rad_s = degrees({57, 57, 114, 114, 360, 360, 360});

@@ -55,8 +55,7 @@ Twist pose_error(const Eigen::Isometry3d& from, const Eigen::Isometry3d& to) {
   return e;
 }
 
-IkResult inverse(const ArmModel& model, const Eigen::Isometry3d& target, const Joints& q_start,
-                 const IkOptions& o) {
+IkResult inverse(const ArmModel& model, const Eigen::Isometry3d& target, const Joints& q_start, const IkOptions& o) {
   IkResult r;
   r.q_rad = q_start;
   for (r.iterations = 0; r.iterations <= o.max_iterations; ++r.iterations) {

@@ -12,7 +12,8 @@ double AxisSelection::pressed_n(const spatial::Wrench& f) const {
   double pressed = 0;
   for (int k = 0; k < 3; ++k) {
     const double d = desired.force_n[k];
-    if (force_controlled.translation[static_cast<size_t>(k)] && d != 0.0) pressed += f.force_n[k] * (d > 0 ? 1.0 : -1.0);
+    if (force_controlled.translation[static_cast<size_t>(k)] && d != 0.0)
+      pressed += f.force_n[k] * (d > 0 ? 1.0 : -1.0);
   }
   return pressed;
 }
@@ -47,7 +48,8 @@ std::string SkillCommand::problem() const {
   for (const auto& f : failures)
     if (auto p = skill::problem(f); !p.empty()) return p;
   for (const auto& e : ends)
-    if (std::holds_alternative<AtTarget>(e) && !target_position_m) return "ends at its target but has no target_position_m";
+    if (std::holds_alternative<AtTarget>(e) && !target_position_m)
+      return "ends at its target but has no target_position_m";
   return {};
 }
 
@@ -64,8 +66,10 @@ std::string describe(const SkillCommand& c) {
     const auto& force = part == 1 ? c.axes.force_controlled.translation : c.axes.force_controlled.rotation;
     const Eigen::Vector3d& desired = part == 1 ? c.axes.desired.force_n : c.axes.desired.torque_nm;
     for (int k = 0; k < 3; ++k) {
-      if (force[static_cast<size_t>(k)]) std::snprintf(buf, sizeof buf, " %s F%+.1f", kAxis[k], desired[k]);
-      else std::snprintf(buf, sizeof buf, " %s pos", kAxis[k]);
+      if (force[static_cast<size_t>(k)])
+        std::snprintf(buf, sizeof buf, " %s F%+.1f", kAxis[k], desired[k]);
+      else
+        std::snprintf(buf, sizeof buf, " %s pos", kAxis[k]);
       s += buf;
     }
   }

@@ -25,15 +25,16 @@ bool positive(double v) { return std::isfinite(v) && v > 0; }
 }  // namespace
 
 std::string describe(const EndCondition& c) {
-  return std::visit(Overloaded{
-                        [](const CounterForce& x) { return format("%.1f N counter-force", x.force_n); },
-                        [](const NormalDrag& x) { return format("normal drag below %.1f N", x.force_n); },
-                        [](const PressGaveWay& x) { return format("the press giving way %.1f mm", x.distance_m * 1e3); },
-                        [](const AtTarget&) { return std::string("the demonstrated end"); },
-                        [](const Travelled& x) { return format("%.1f mm, as demonstrated", x.distance_m * 1e3); },
-                        [](const ContactLeft& x) { return format("the contact gone (below %.1f N)", x.force_n); },
-                    },
-                    c);
+  return std::visit(
+      Overloaded{
+          [](const CounterForce& x) { return format("%.1f N counter-force", x.force_n); },
+          [](const NormalDrag& x) { return format("normal drag below %.1f N", x.force_n); },
+          [](const PressGaveWay& x) { return format("the press giving way %.1f mm", x.distance_m * 1e3); },
+          [](const AtTarget&) { return std::string("the demonstrated end"); },
+          [](const Travelled& x) { return format("%.1f mm, as demonstrated", x.distance_m * 1e3); },
+          [](const ContactLeft& x) { return format("the contact gone (below %.1f N)", x.force_n); },
+      },
+      c);
 }
 
 std::string describe(const FailCondition& c) {
@@ -107,15 +108,16 @@ bool ConditionMonitor::holds(EndWatch& w, const Reading& r) {
 
 bool ConditionMonitor::holds(FailWatch& w, const Reading& r) {
   const int need = confirm_cycles_;
-  return std::visit(Overloaded{
-                        [&](const EarlyContact& x) { return confirmed(r.early && r.counter_force_n >= x.force_n, w.count, need); },
-                        [&](const PressLost& x) {
-                          return confirmed(r.pressed_established && r.wanted_n > 0 && r.pressed_n < x.fraction * r.wanted_n,
-                                           w.count, need);
-                        },
-                        [&](const AgainstMotion& x) { return confirmed(r.counter_force_n > x.force_n, w.count, need); },
-                    },
-                    w.condition);
+  return std::visit(
+      Overloaded{
+          [&](const EarlyContact& x) { return confirmed(r.early && r.counter_force_n >= x.force_n, w.count, need); },
+          [&](const PressLost& x) {
+            return confirmed(r.pressed_established && r.wanted_n > 0 && r.pressed_n < x.fraction * r.wanted_n, w.count,
+                             need);
+          },
+          [&](const AgainstMotion& x) { return confirmed(r.counter_force_n > x.force_n, w.count, need); },
+      },
+      w.condition);
 }
 
 Verdict ConditionMonitor::check(const Reading& r, std::string& reason) {
@@ -143,19 +145,20 @@ Verdict ConditionMonitor::check(const Reading& r, std::string& reason) {
     return Verdict::kSucceeded;
   }
   if (failed) {
-    reason = std::visit(Overloaded{
-                            [&](const EarlyContact&) {
-                              return format("unexpected contact: counter-force %.1f N after %.1f mm of a demonstrated %.1f mm",
-                                            r.counter_force_n, mm, r.expected_distance_m * 1e3);
-                            },
-                            [&](const PressLost&) {
-                              return format("pressed contact lost: %.1f N where %.1f N is pressed", r.pressed_n, r.wanted_n);
-                            },
-                            [&](const AgainstMotion&) {
-                              return format("unexpected contact: %.1f N against the motion after %.1f mm", r.counter_force_n, mm);
-                            },
-                        },
-                        failed->condition);
+    reason = std::visit(
+        Overloaded{
+            [&](const EarlyContact&) {
+              return format("unexpected contact: counter-force %.1f N after %.1f mm of a demonstrated %.1f mm",
+                            r.counter_force_n, mm, r.expected_distance_m * 1e3);
+            },
+            [&](const PressLost&) {
+              return format("pressed contact lost: %.1f N where %.1f N is pressed", r.pressed_n, r.wanted_n);
+            },
+            [&](const AgainstMotion&) {
+              return format("unexpected contact: %.1f N against the motion after %.1f mm", r.counter_force_n, mm);
+            },
+        },
+        failed->condition);
     return Verdict::kFailed;
   }
   return Verdict::kRunning;

@@ -16,8 +16,10 @@ void fail_if_press_lost(const Thresholds& t, SkillCommand& c) {
 
 // To the demonstrated end: its position when known, else as far as the demonstration went.
 void end_as_demonstrated(SkillCommand& c, double demonstrated_m) {
-  if (c.target_position_m) c.ends.push_back(AtTarget{});
-  else if (demonstrated_m > 0) c.ends.push_back(Travelled{demonstrated_m});
+  if (c.target_position_m)
+    c.ends.push_back(AtTarget{});
+  else if (demonstrated_m > 0)
+    c.ends.push_back(Travelled{demonstrated_m});
 }
 
 void make_contact(const Thresholds& t, SkillCommand& c) {

@@ -33,9 +33,7 @@ robot::Rejection ArmController::check(const Setpoint& s, int64_t now_ns, std::st
   if (const Rejection r = guard_.check_timing(s.stamp_ns, s.valid_until_ns, now_ns, why); r != Rejection::kNone)
     return r;
   switch (s.mode) {
-    case Mode::kHold:
-      target = command_.q_rad;
-      return Rejection::kNone;
+    case Mode::kHold: target = command_.q_rad; return Rejection::kNone;
     case Mode::kJointPosition:
       for (int i = 0; i < robot::kJoints; ++i) {
         const double q = s.q_rad[i];
@@ -65,9 +63,9 @@ robot::Rejection ArmController::check(const Setpoint& s, int64_t now_ns, std::st
       const Eigen::Vector3d& p = s.base_p_tcp_m;
       if (!model_.in_workspace(p)) {
         char buf[160];
-        std::snprintf(buf, sizeof buf, "tool at (%.4f, %.4f, %.4f) m: %.4f m from the shoulder (reach %.3f), floor %.3f",
-                      p.x(), p.y(), p.z(), (p - model_.shoulder_m()).norm(), model_.workspace.reach_m,
-                      model_.workspace.floor_z_m);
+        std::snprintf(buf, sizeof buf,
+                      "tool at (%.4f, %.4f, %.4f) m: %.4f m from the shoulder (reach %.3f), floor %.3f", p.x(), p.y(),
+                      p.z(), (p - model_.shoulder_m()).norm(), model_.workspace.reach_m, model_.workspace.floor_z_m);
         why = buf;
         return Rejection::kOutOfWorkspace;
       }
@@ -79,7 +77,8 @@ robot::Rejection ArmController::check(const Setpoint& s, int64_t now_ns, std::st
       const robot::IkResult ik = robot::inverse(model_, pose, command_.q_rad, ik_);
       if (!ik.converged) {
         char buf[160];
-        std::snprintf(buf, sizeof buf, "no joint solution within the limits for the tool at (%.4f, %.4f, %.4f) m: "
+        std::snprintf(buf, sizeof buf,
+                      "no joint solution within the limits for the tool at (%.4f, %.4f, %.4f) m: "
                       "%.2e m, %.2e rad off after %d iterations",
                       p.x(), p.y(), p.z(), ik.position_error_m, ik.rotation_error_rad, ik.iterations);
         why = buf;
@@ -88,8 +87,7 @@ robot::Rejection ArmController::check(const Setpoint& s, int64_t now_ns, std::st
       target = ik.q_rad;
       return Rejection::kNone;
     }
-    case Mode::kUnknown:
-      break;
+    case Mode::kUnknown: break;
   }
   why = "mode is not hold, joint position or Cartesian pose";
   return Rejection::kUnknownMode;

@@ -5,7 +5,9 @@
 namespace mitori::arm {
 
 ArmSession::ArmSession(ArmController controller, std::unique_ptr<ArmDriver> driver)
-    : controller_(std::move(controller)), lifecycle_(std::move(driver)), period_(controller_.guard().timing().period_ns) {
+    : controller_(std::move(controller)),
+      lifecycle_(std::move(driver)),
+      period_(controller_.guard().timing().period_ns) {
   out_.base_T_tcp = robot::forward(controller_.model(), out_.measured.q_rad);
 }
 

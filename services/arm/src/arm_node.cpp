@@ -16,9 +16,11 @@ ArmConfig ArmConfig::from(runtime::ConfigMap& m) {
   c.actuator = actuator::read_actuator_config<ArmDriverRegistry>(m);
   const std::string posture = m.text("start_posture", "preferred", 16);
   const auto tcp = m.triple("start_tcp", {0.55, 0.0, 0.2}, -2.0, 2.0);
-  if (posture == "tcp") c.start_tcp_m = Eigen::Vector3d(tcp[0], tcp[1], tcp[2]);
+  if (posture == "tcp")
+    c.start_tcp_m = Eigen::Vector3d(tcp[0], tcp[1], tcp[2]);
   else if (posture != "preferred")
-    throw runtime::ConfigError(m.source() + ": field 'start_posture', value '" + posture + "': must be preferred or tcp");
+    throw runtime::ConfigError(m.source() + ": field 'start_posture', value '" + posture +
+                               "': must be preferred or tcp");
   return c;
 }
 
@@ -54,7 +56,8 @@ ArmController make_controller(const ArmConfig& config) {
 ArmNode::ArmNode(ArmConfig config)
     : config_(std::move(config)),
       session_(make_controller(config_),
-               make_arm_driver(config_.actuator.driver, {start_joints(config_, robot::ArmModel::pa10(config_.tool_length_m))})) {
+               make_arm_driver(config_.actuator.driver,
+                               {start_joints(config_, robot::ArmModel::pa10(config_.tool_length_m))})) {
   state_.arm_id = config_.arm_id;
 }
 
@@ -63,21 +66,25 @@ void ArmNode::configure(runtime::Context& ctx) {
   session_.configure();
   setpoints_.emplace(ctx.participant, "arm_setpoint");
   states_.emplace(ctx.participant, "arm_state");
-  ctx.log.info("{} arm, {} driver, {:.1f} ms cycle, holds after {} cycles without a valid setpoint, rejects "
-               "setpoints older than {} cycles",
-               session_.controller().model().name, session_.driver().describe(),
-               static_cast<double>(config_.actuator.timing.period_ns) * 1e-6, config_.actuator.timing.hold_after_cycles,
-               config_.actuator.timing.max_age_cycles);
+  ctx.log.info(
+      "{} arm, {} driver, {:.1f} ms cycle, holds after {} cycles without a valid setpoint, rejects "
+      "setpoints older than {} cycles",
+      session_.controller().model().name, session_.driver().describe(),
+      static_cast<double>(config_.actuator.timing.period_ns) * 1e-6, config_.actuator.timing.hold_after_cycles,
+      config_.actuator.timing.max_age_cycles);
 }
 
 void ArmNode::activate() {
-  if (const DriverStatus st = session_.activate(dds_time()); !st) log_->error("arm driver fault, holding: {}", st.reason());
+  if (const DriverStatus st = session_.activate(dds_time()); !st)
+    log_->error("arm driver fault, holding: {}", st.reason());
 }
 
 // The brakes go on before the runner stops the dispatcher and the readers go away.
 void ArmNode::deactivate() { session_.deactivate(); }
 
-std::chrono::nanoseconds ArmNode::tick_period() const { return std::chrono::nanoseconds(config_.actuator.timing.period_ns); }
+std::chrono::nanoseconds ArmNode::tick_period() const {
+  return std::chrono::nanoseconds(config_.actuator.timing.period_ns);
+}
 
 void ArmNode::tick(std::chrono::steady_clock::time_point) {
   mesh::SampleInfo info{};
@@ -104,10 +111,10 @@ void ArmNode::tick(std::chrono::steady_clock::time_point) {
 
 runtime::ServiceHealth ArmNode::health() const {
   const ArmController& c = session_.controller();
-  return actuator::health_of({session_.driver_state(), &session_.fault(),
-                              std::to_string(cycles_) + " cycles, " + std::to_string(held_cycles_) + " holding",
-                              write_failures_},
-                             actuator::safety_summary(c.guard(), c.following_seq(), rejections_));
+  return actuator::health_of(
+      {session_.driver_state(), &session_.fault(),
+       std::to_string(cycles_) + " cycles, " + std::to_string(held_cycles_) + " holding", write_failures_},
+      actuator::safety_summary(c.guard(), c.following_seq(), rejections_));
 }
 
 }  // namespace mitori::arm

@@ -23,8 +23,8 @@ namespace mitori::arm {
 
 struct ArmConfig {
   uint32_t arm_id = 0;
-  double tool_length_m = 0.15;          // flange to the grasp centre of the hand
-  actuator::ActuatorConfig actuator;   // driver and setpoint timing
+  double tool_length_m = 0.15;        // flange to the grasp centre of the hand
+  actuator::ActuatorConfig actuator;  // driver and setpoint timing
   // Where the simulated arm starts: the model's preferred posture, or with the tool centre
   // point here (base frame), the hand pointing straight down.
   std::optional<Eigen::Vector3d> start_tcp_m;

@@ -4,8 +4,7 @@
 
 int main(int argc, char** argv) {
   using namespace mitori;
-  return runtime::run(argc, argv, {"arm", "Arm service: PA10-7C kinematics, limits and setpoint safety, fixed-rate loop"},
-                      [](runtime::ConfigMap& config) {
-                        return std::make_unique<arm::ArmNode>(arm::ArmConfig::from(config));
-                      });
+  return runtime::run(
+      argc, argv, {"arm", "Arm service: PA10-7C kinematics, limits and setpoint safety, fixed-rate loop"},
+      [](runtime::ConfigMap& config) { return std::make_unique<arm::ArmNode>(arm::ArmConfig::from(config)); });
 }

@@ -33,7 +33,7 @@ constexpr std::pair<SubSkill, mitori_task_SubSkillKind> kKinds[] = {
 };
 
 constexpr std::pair<skill::State, mitori_skill_SkillState> kStates[] = {
-    {skill::State::kAccepted, mitori_skill_SKILL_ACCEPTED}, {skill::State::kRunning, mitori_skill_SKILL_RUNNING},
+    {skill::State::kAccepted, mitori_skill_SKILL_ACCEPTED},   {skill::State::kRunning, mitori_skill_SKILL_RUNNING},
     {skill::State::kSucceeded, mitori_skill_SKILL_SUCCEEDED}, {skill::State::kFailed, mitori_skill_SKILL_FAILED},
     {skill::State::kAborted, mitori_skill_SKILL_ABORTED},
 };
@@ -43,12 +43,18 @@ mitori_skill_Condition to_idl(const skill::EndCondition& c) {
   return std::visit(
       [](const auto& x) -> mitori_skill_Condition {
         using T = std::decay_t<decltype(x)>;
-        if constexpr (std::is_same_v<T, skill::CounterForce>) return {mitori_skill_END_COUNTER_FORCE, x.force_n};
-        else if constexpr (std::is_same_v<T, skill::NormalDrag>) return {mitori_skill_END_NORMAL_DRAG, x.force_n};
-        else if constexpr (std::is_same_v<T, skill::PressGaveWay>) return {mitori_skill_END_PRESS_GAVE_WAY, x.distance_m};
-        else if constexpr (std::is_same_v<T, skill::AtTarget>) return {mitori_skill_END_AT_TARGET, x.tolerance_m};
-        else if constexpr (std::is_same_v<T, skill::Travelled>) return {mitori_skill_END_TRAVELLED, x.distance_m};
-        else return {mitori_skill_END_CONTACT_LEFT, x.force_n};
+        if constexpr (std::is_same_v<T, skill::CounterForce>)
+          return {mitori_skill_END_COUNTER_FORCE, x.force_n};
+        else if constexpr (std::is_same_v<T, skill::NormalDrag>)
+          return {mitori_skill_END_NORMAL_DRAG, x.force_n};
+        else if constexpr (std::is_same_v<T, skill::PressGaveWay>)
+          return {mitori_skill_END_PRESS_GAVE_WAY, x.distance_m};
+        else if constexpr (std::is_same_v<T, skill::AtTarget>)
+          return {mitori_skill_END_AT_TARGET, x.tolerance_m};
+        else if constexpr (std::is_same_v<T, skill::Travelled>)
+          return {mitori_skill_END_TRAVELLED, x.distance_m};
+        else
+          return {mitori_skill_END_CONTACT_LEFT, x.force_n};
       },
       c);
 }
@@ -57,9 +63,12 @@ mitori_skill_Condition to_idl(const skill::FailCondition& c) {
   return std::visit(
       [](const auto& x) -> mitori_skill_Condition {
         using T = std::decay_t<decltype(x)>;
-        if constexpr (std::is_same_v<T, skill::EarlyContact>) return {mitori_skill_FAIL_EARLY_CONTACT, x.force_n};
-        else if constexpr (std::is_same_v<T, skill::PressLost>) return {mitori_skill_FAIL_PRESS_LOST, x.fraction};
-        else return {mitori_skill_FAIL_AGAINST_MOTION, x.force_n};
+        if constexpr (std::is_same_v<T, skill::EarlyContact>)
+          return {mitori_skill_FAIL_EARLY_CONTACT, x.force_n};
+        else if constexpr (std::is_same_v<T, skill::PressLost>)
+          return {mitori_skill_FAIL_PRESS_LOST, x.fraction};
+        else
+          return {mitori_skill_FAIL_AGAINST_MOTION, x.force_n};
       },
       c);
 }
@@ -91,7 +100,9 @@ mitori_task_SubSkillKind to_idl(SubSkill kind) {
 
 std::optional<SubSkill> from_idl(mitori_task_SubSkillKind kind) { return core_of(kKinds, kind); }
 
-mitori_skill_SkillState to_idl(skill::State state) { return idl_of(kStates, state).value_or(mitori_skill_SKILL_ABORTED); }
+mitori_skill_SkillState to_idl(skill::State state) {
+  return idl_of(kStates, state).value_or(mitori_skill_SKILL_ABORTED);
+}
 std::optional<skill::State> from_idl(mitori_skill_SkillState state) { return core_of(kStates, state); }
 
 void to_idl(const skill::SkillCommand& c, mitori_skill_SubSkillCommand& out) {
@@ -149,13 +160,18 @@ std::optional<std::string> from_idl(const mitori_skill_SubSkillCommand& c, skill
   out.ends.clear();
   out.failures.clear();
   if (c.condition_count > mitori_skill_MAX_CONDITIONS)
-    return "condition_count " + std::to_string(c.condition_count) + " is above " + std::to_string(mitori_skill_MAX_CONDITIONS);
+    return "condition_count " + std::to_string(c.condition_count) + " is above " +
+           std::to_string(mitori_skill_MAX_CONDITIONS);
   bool failures_begun = false;
   for (size_t i = 0; i < c.condition_count; ++i) {
     const auto& cond = c.conditions[i];
-    if (!from_idl(cond, out)) return "condition " + std::to_string(i) + " has kind " + std::to_string(static_cast<int>(cond.kind)) + ", which is none";
-    if (!is_end(cond.kind)) failures_begun = true;
-    else if (failures_begun) return "condition " + std::to_string(i) + ": an end after a failure (the ends come first)";
+    if (!from_idl(cond, out))
+      return "condition " + std::to_string(i) + " has kind " + std::to_string(static_cast<int>(cond.kind)) +
+             ", which is none";
+    if (!is_end(cond.kind))
+      failures_begun = true;
+    else if (failures_begun)
+      return "condition " + std::to_string(i) + ": an end after a failure (the ends come first)";
   }
   if (auto p = out.problem(); !p.empty()) return p;
   return std::nullopt;

@@ -30,9 +30,7 @@ int64_t floor_div(int64_t a, int64_t b) {  // b > 0
 
 int64_t ceil_div(int64_t a, int64_t b) { return -floor_div(-a, b); }
 
-double plane_value(const Eigen::Vector4d& plane, const Eigen::Vector3d& p) {
-  return plane.head<3>().dot(p) + plane[3];
-}
+double plane_value(const Eigen::Vector4d& plane, const Eigen::Vector3d& p) { return plane.head<3>().dot(p) + plane[3]; }
 
 // Where segment a-b meets the plane; computed from the lexicographically smaller end so the
 // two faces sharing an edge (which run it in opposite directions) get the identical point.
@@ -47,8 +45,7 @@ Eigen::Vector3d intersect(const Eigen::Vector3d& a, double la, const Eigen::Vect
 }
 
 // Sutherland-Hodgman: the part of the convex polygon `in` with plane . (p, 1) >= 0.
-void clip(const std::vector<Eigen::Vector3d>& in, const Eigen::Vector4d& plane,
-          std::vector<Eigen::Vector3d>& out) {
+void clip(const std::vector<Eigen::Vector3d>& in, const Eigen::Vector4d& plane, std::vector<Eigen::Vector3d>& out) {
   out.clear();
   const size_t n = in.size();
   for (size_t i = 0; i < n; ++i) {
@@ -89,8 +86,7 @@ DepthRenderer::DepthRenderer(const camera::Intrinsics& intrinsics, const Rendere
     : intrinsics_(intrinsics), config_(config) {
   if (const auto why = intrinsics.problem(); !why.empty())
     throw std::invalid_argument("depth renderer: intrinsics: " + why);
-  if (const auto why = config.problem(); !why.empty())
-    throw std::invalid_argument("depth renderer: " + why);
+  if (const auto why = config.problem(); !why.empty()) throw std::invalid_argument("depth renderer: " + why);
   const auto& k = intrinsics_;
   const double u_min = -kClipMarginPx;
   const double u_max = static_cast<double>(k.width) - 1.0 + kClipMarginPx;
@@ -113,14 +109,12 @@ int DepthRenderer::add_object(contact::Polyhedron model, const Eigen::Isometry3d
 
 const DepthRenderer::Object& DepthRenderer::object(int id) const {
   if (id < 0 || id >= object_count())
-    throw std::out_of_range("depth renderer: no object " + std::to_string(id) + " (" +
-                            std::to_string(object_count()) + " in the scene)");
+    throw std::out_of_range("depth renderer: no object " + std::to_string(id) + " (" + std::to_string(object_count()) +
+                            " in the scene)");
   return objects_[static_cast<size_t>(id)];
 }
 
-DepthRenderer::Object& DepthRenderer::object(int id) {
-  return const_cast<Object&>(std::as_const(*this).object(id));
-}
+DepthRenderer::Object& DepthRenderer::object(int id) { return const_cast<Object&>(std::as_const(*this).object(id)); }
 
 void DepthRenderer::set_pose(int id, const Eigen::Isometry3d& world_T_object) {
   Object& o = object(id);
@@ -134,8 +128,7 @@ const contact::Polyhedron& DepthRenderer::model(int id) const { return object(id
 const Eigen::Isometry3d& DepthRenderer::pose(int id) const { return object(id).world_T_object; }
 bool DepthRenderer::visible(int id) const { return object(id).visible; }
 
-void DepthRenderer::check_buffers(const Eigen::Isometry3d& world_T_camera, size_t depth_size,
-                                  size_t id_size) const {
+void DepthRenderer::check_buffers(const Eigen::Isometry3d& world_T_camera, size_t depth_size, size_t id_size) const {
   if (depth_size != pixel_count())
     throw std::invalid_argument("depth renderer: the depth buffer holds " + std::to_string(depth_size) +
                                 " values, the image has " + std::to_string(pixel_count()));
@@ -213,9 +206,9 @@ void DepthRenderer::rasterize(const Eigen::Isometry3d& world_T_camera, std::span
   }
 }
 
-void DepthRenderer::draw_polygon(const std::vector<Eigen::Vector3d>& polygon,
-                                 const Eigen::Vector3d& normal_c, double offset_c, int32_t id,
-                                 std::span<float> inv_depth, std::span<int32_t> object_id) {
+void DepthRenderer::draw_polygon(const std::vector<Eigen::Vector3d>& polygon, const Eigen::Vector3d& normal_c,
+                                 double offset_c, int32_t id, std::span<float> inv_depth,
+                                 std::span<int32_t> object_id) {
   const auto& k = intrinsics_;
   const int64_t width = k.width;
   const int64_t height = k.height;

@@ -74,8 +74,8 @@ std::string ImageFolder::read(const std::filesystem::path& file, std::span<uint1
 
 FolderStep ImageFolder::next(std::span<uint16_t> depth_mm) {
   if (depth_mm.size() != pixel_count())
-    throw std::invalid_argument("ImageFolder::next: buffer of " + std::to_string(depth_mm.size()) +
-                                " values for " + std::to_string(pixel_count()) + " pixels");
+    throw std::invalid_argument("ImageFolder::next: buffer of " + std::to_string(depth_mm.size()) + " values for " +
+                                std::to_string(pixel_count()) + " pixels");
   if (finished_) return {};
   FolderStep step;
   step.file = files_[next_index_];

@@ -58,8 +58,7 @@ class IntrinsicsFile {
     const std::string text = scalar(key);
     double v = 0;
     const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), v);
-    if (error != std::errc() || end != text.data() + text.size() || text.empty())
-      fail(key, "expected a number");
+    if (error != std::errc() || end != text.data() + text.size() || text.empty()) fail(key, "expected a number");
     return v;
   }
 
@@ -112,8 +111,8 @@ camera::Intrinsics load_intrinsics(const std::filesystem::path& file) {
   // The image covers [-0.5, width - 0.5] x [-0.5, height - 0.5] (camera.hpp).
   const auto outside = [](double c, uint32_t size) { return !std::isfinite(c) || c < -0.5 || c > size - 0.5; };
   if (outside(k.cx, k.width))
-    f.fail("cx", "must lie inside the image, -0.5 to " + text_of(k.width - 0.5) + " (width " +
-                     std::to_string(k.width) + ")");
+    f.fail("cx",
+           "must lie inside the image, -0.5 to " + text_of(k.width - 0.5) + " (width " + std::to_string(k.width) + ")");
   if (outside(k.cy, k.height))
     f.fail("cy", "must lie inside the image, -0.5 to " + text_of(k.height - 0.5) + " (height " +
                      std::to_string(k.height) + ")");

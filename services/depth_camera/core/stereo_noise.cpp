@@ -27,8 +27,7 @@ std::string StereoNoiseConfig::problem() const {
   } else if (edge_width_px < 0 || edge_width_px > 64) {
     why << "edge_width_px = " << edge_width_px << " must be in [0, 64] (0: no edge invalidation)";
   } else if (!positive(min_valid_m) || !positive(max_valid_m) || !(min_valid_m < max_valid_m)) {
-    why << "valid range [" << min_valid_m << ", " << max_valid_m
-        << "] m must satisfy 0 < min_valid_m < max_valid_m";
+    why << "valid range [" << min_valid_m << ", " << max_valid_m << "] m must satisfy 0 < min_valid_m < max_valid_m";
   } else if (max_valid_m > 65.535) {
     why << "max_valid_m = " << max_valid_m << " does not fit 16-bit millimetres (<= 65.535)";
   }
@@ -39,8 +38,7 @@ StereoNoise::StereoNoise(const camera::Intrinsics& intrinsics, const StereoNoise
     : intrinsics_(intrinsics), config_(config), rng_(seed) {
   if (const auto why = intrinsics.problem(); !why.empty())
     throw std::invalid_argument("stereo noise: intrinsics: " + why);
-  if (const auto why = config.problem(); !why.empty())
-    throw std::invalid_argument("stereo noise: " + why);
+  if (const auto why = config.problem(); !why.empty()) throw std::invalid_argument("stereo noise: " + why);
   focal_baseline_ = intrinsics_.fx * config_.baseline_m;
   sigma_disparity_ = config_.sigma_at_1m_m * focal_baseline_;
 }
@@ -79,8 +77,8 @@ double StereoNoise::normal() {
 void StereoNoise::check_sizes(size_t in, size_t out) const {
   const size_t n = intrinsics_.pixel_count();
   if (in != n || out != n)
-    throw std::invalid_argument("stereo noise: buffers hold " + std::to_string(in) + " and " +
-                                std::to_string(out) + " values, the image has " + std::to_string(n));
+    throw std::invalid_argument("stereo noise: buffers hold " + std::to_string(in) + " and " + std::to_string(out) +
+                                " values, the image has " + std::to_string(n));
 }
 
 void StereoNoise::mark_edges(std::span<const float> true_m) {

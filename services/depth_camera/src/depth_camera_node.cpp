@@ -168,7 +168,8 @@ void DepthCameraNode::tick(std::chrono::steady_clock::time_point) {
   if (s.peg_in_view) renderer_.set_pose(peg_id_, s.peg);
   if (s.occluder_in_view && !s.occluder_size.isApprox(occluder_built_size_)) {
     if (occluder_id_ < 0)
-      occluder_id_ = renderer_.add_object(make_box(s.occluder_size.x(), s.occluder_size.y(), s.occluder_size.z(), "hand"));
+      occluder_id_ =
+          renderer_.add_object(make_box(s.occluder_size.x(), s.occluder_size.y(), s.occluder_size.z(), "hand"));
     occluder_built_size_ = s.occluder_size;
   }
   if (occluder_id_ >= 0) {
@@ -181,8 +182,8 @@ void DepthCameraNode::tick(std::chrono::steady_clock::time_point) {
 }
 
 runtime::ServiceHealth DepthCameraNode::health() const {
-  return {truth_rejected_ > 0, std::to_string(written_) + " frames written, " + std::to_string(truth_rejected_) +
-                                   " truth samples rejected"};
+  return {truth_rejected_ > 0,
+          std::to_string(written_) + " frames written, " + std::to_string(truth_rejected_) + " truth samples rejected"};
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -225,10 +226,11 @@ void FolderPlaybackNode::configure(runtime::Context& ctx) {
   log_ = &ctx.log;
   writer_.emplace(ctx.participant, "depth_frames");
   const camera::Intrinsics& k = folder_->intrinsics();
-  ctx.log.info("playing {} images of {} ({}x{}, fx {} fy {} cx {} cy {} from {}; {} m a count) at {} Hz on "
-               "depth_frames, loop {}",
-               folder_->files().size(), config_.folder.folder.string(), k.width, k.height, k.fx, k.fy, k.cx, k.cy,
-               intrinsics_file_.string(), config_.folder.depth_unit_m, config_.rate_hz, config_.folder.loop);
+  ctx.log.info(
+      "playing {} images of {} ({}x{}, fx {} fy {} cx {} cy {} from {}; {} m a count) at {} Hz on "
+      "depth_frames, loop {}",
+      folder_->files().size(), config_.folder.folder.string(), k.width, k.height, k.fx, k.fy, k.cx, k.cy,
+      intrinsics_file_.string(), config_.folder.depth_unit_m, config_.rate_hz, config_.folder.loop);
 }
 
 std::chrono::nanoseconds FolderPlaybackNode::tick_period() const { return period_of(config_.rate_hz); }

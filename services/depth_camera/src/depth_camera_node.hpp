@@ -28,22 +28,22 @@ namespace mitori::depth_camera {
 enum class FrameSource { kRender, kFolder };
 
 struct DepthCameraConfig {
-  std::string config_file;            // where this came from, for error messages
+  std::string config_file;  // where this came from, for error messages
   FrameSource source = FrameSource::kRender;
   std::string camera_id = "camera0";
-  std::string world_id = "sim";       // the world_truth instance it renders; empty: any
+  std::string world_id = "sim";  // the world_truth instance it renders; empty: any
   std::string frame_id = "camera0_optical";
-  std::string models_dir;             // empty: the installed or source tree's models/
-  double rate_hz = 15.0;              // thesis sensor: 15 fps, up to 30
-  uint32_t width = 280;               // thesis sensor: 280 x 200, up to 640 x 480
+  std::string models_dir;  // empty: the installed or source tree's models/
+  double rate_hz = 15.0;   // thesis sensor: 15 fps, up to 30
+  uint32_t width = 280;    // thesis sensor: 280 x 200, up to 640 x 480
   uint32_t height = 200;
   double horizontal_fov_rad = 0.7;
-  Eigen::Vector3d eye_m = camera::kDefaultEye;         // camera centre, world
-  Eigen::Vector3d target_m = camera::kDefaultTarget;   // what it looks at
-  StereoNoiseConfig noise;            // min_valid_m and max_valid_m also label played frames
+  Eigen::Vector3d eye_m = camera::kDefaultEye;        // camera centre, world
+  Eigen::Vector3d target_m = camera::kDefaultTarget;  // what it looks at
+  StereoNoiseConfig noise;                            // min_valid_m and max_valid_m also label played frames
   uint64_t seed = 1;
   // source: folder. Relative paths are relative to the working directory (as models_dir).
-  ImageFolderConfig folder;           // the images, the metres of one count, loop
+  ImageFolderConfig folder;               // the images, the metres of one count, loop
   std::filesystem::path intrinsics_file;  // empty: <folder>/intrinsics.yaml
 
   static DepthCameraConfig from(runtime::ConfigMap& map);
@@ -114,8 +114,8 @@ class FolderPlaybackNode final : public runtime::Service {
   std::optional<mesh::Writer<mitori_sensing_DepthFrame>> writer_;
   spdlog::logger* log_ = nullptr;
   uint64_t written_ = 0;
-  uint64_t announced_passes_ = 0;   // completed passes already logged
-  std::string last_problem_;         // of the last skipped image: "name: what was wrong"
+  uint64_t announced_passes_ = 0;  // completed passes already logged
+  std::string last_problem_;       // of the last skipped image: "name: what was wrong"
 };
 
 }  // namespace mitori::depth_camera

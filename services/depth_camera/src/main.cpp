@@ -5,9 +5,10 @@
 
 int main(int argc, char** argv) {
   using namespace mitori;
-  return runtime::run(argc, argv,
-                      {"depth_camera", "Depth camera: renders world_truth (or plays a folder of depth images) into depth_frames"},
-                      [](runtime::ConfigMap& config) {
-                        return depth_camera::make_node(depth_camera::DepthCameraConfig::from(config));
-                      });
+  return runtime::run(
+      argc, argv,
+      {"depth_camera", "Depth camera: renders world_truth (or plays a folder of depth images) into depth_frames"},
+      [](runtime::ConfigMap& config) {
+        return depth_camera::make_node(depth_camera::DepthCameraConfig::from(config));
+      });
 }

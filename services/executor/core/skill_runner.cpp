@@ -69,12 +69,11 @@ CycleOutput SkillRunner::cycle(const Measurement& m) {
   const double pressed = axes.pressed_n(f), wanted = axes.wanted_n();
   // The press counts as made once it has held near its force for a while: a slide that starts
   // with the spring still loaded from the make-contact must not take the first swing for its end.
-  if (wanted > 0 && !pressed_established_ &&
-      confirmed(std::abs(pressed - wanted) <= 0.3 * wanted, settle_count_) && settle_count_ >= 4 * options_.confirm_cycles)
+  if (wanted > 0 && !pressed_established_ && confirmed(std::abs(pressed - wanted) <= 0.3 * wanted, settle_count_) &&
+      settle_count_ >= 4 * options_.confirm_cycles)
     pressed_established_ = true;
-  const skill::Reading reading{force,        counter_force, pressed,       wanted,
-                               pressed_established_, early, at_target_, travelled_m_,
-                               pressed_in_m_, command_.expected_distance_m};
+  const skill::Reading reading{force, counter_force, pressed,      wanted,        pressed_established_,
+                               early, at_target_,    travelled_m_, pressed_in_m_, command_.expected_distance_m};
   std::string why;
   const skill::Verdict verdict = monitor_.check(reading, why);
   if (over) {
@@ -88,7 +87,8 @@ CycleOutput SkillRunner::cycle(const Measurement& m) {
     out.outcome = fail(std::move(why));
   } else if (elapsed_s() > command_.timeout_s) {
     char buf[96];
-    std::snprintf(buf, sizeof buf, "timeout after %.1f s, %.1f mm along the direction", elapsed_s(), travelled_m_ * 1e3);
+    std::snprintf(buf, sizeof buf, "timeout after %.1f s, %.1f mm along the direction", elapsed_s(),
+                  travelled_m_ * 1e3);
     out.outcome = fail(buf);
   }
   const Eigen::Translation3d control_T_tcp(-tcp_p_control_);
@@ -155,11 +155,13 @@ CycleOutput SkillRunner::cycle(const Measurement& m) {
     Eigen::Vector3d dr = Eigen::Vector3d::Zero();
     for (int k = 0; k < 3; ++k)
       if (!torque_axis[static_cast<size_t>(k)]) dr[k] = std::clamp(e[k], -most, most);
-    if (dr.norm() > 0) setpoint_.linear() = Eigen::AngleAxisd(dr.norm(), dr.normalized()).toRotationMatrix() * setpoint_.linear();
+    if (dr.norm() > 0)
+      setpoint_.linear() = Eigen::AngleAxisd(dr.norm(), dr.normalized()).toRotationMatrix() * setpoint_.linear();
   }
   Eigen::Isometry3d control = setpoint_;
   if (compliance.norm() > 0)
-    control.linear() = Eigen::AngleAxisd(compliance.norm(), compliance.normalized()).toRotationMatrix() * setpoint_.linear();
+    control.linear() =
+        Eigen::AngleAxisd(compliance.norm(), compliance.normalized()).toRotationMatrix() * setpoint_.linear();
   out.task_T_tcp_setpoint = control * control_T_tcp;
   out.travelled_m = travelled_m_;
   out.progress = progress();

@@ -15,7 +15,8 @@ ExecutorConfig ExecutorConfig::from(runtime::ConfigMap& m) {
   c.arm_id = static_cast<uint32_t>(m.integer("arm_id", c.arm_id, 0, 15));
   c.hand_id = static_cast<uint32_t>(m.integer("hand_id", c.hand_id, 0, 1));
   c.period_ms = m.number("period_ms", c.period_ms, 0.5, 20.0);
-  const auto base = m.triple("arm_base", {s.world_p_arm_base_m.x(), s.world_p_arm_base_m.y(), s.world_p_arm_base_m.z()}, -10, 10);
+  const auto base =
+      m.triple("arm_base", {s.world_p_arm_base_m.x(), s.world_p_arm_base_m.y(), s.world_p_arm_base_m.z()}, -10, 10);
   s.world_p_arm_base_m = Eigen::Vector3d(base[0], base[1], base[2]);
   const auto task = m.triple("environment", {0, 0, 0}, -10, 10);
   const double yaw = m.number("environment_yaw_rad", 0.0, -M_PI, M_PI);

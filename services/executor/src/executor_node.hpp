@@ -28,7 +28,7 @@ struct ExecutorConfig {
   uint32_t arm_id = 0;
   uint32_t hand_id = 0;
   double period_ms = 2.0;
-  double grasp_depth_m = 0.055;         // the grasped object's origin beyond the grasp centre
+  double grasp_depth_m = 0.055;  // the grasped object's origin beyond the grasp centre
   SessionConfig session;
 
   static ExecutorConfig from(runtime::ConfigMap& map);
@@ -60,7 +60,7 @@ class ExecutorNode final : public runtime::Service {
   std::optional<mesh::Writer<mitori_skill_SubSkillStatus>> statuses_;
   spdlog::logger* log_ = nullptr;
 
-  std::mutex mutex_;                    // the dispatcher's thread queues, the tick takes
+  std::mutex mutex_;  // the dispatcher's thread queues, the tick takes
   std::deque<Accepted> accepted_;
 
   mitori_control_ArmState arm_{};

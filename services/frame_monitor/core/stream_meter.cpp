@@ -41,8 +41,7 @@ StreamFigures StreamMeter::figures(int64_t now_ns) {
   if (window_.size() >= 2) {
     // Rate from the spacing of the arrivals in the window, not from count / window, so a
     // stream that started mid-window is not under-read.
-    const double span_s =
-        static_cast<double>(window_.back().receive_ns - window_.front().receive_ns) / 1e9;
+    const double span_s = static_cast<double>(window_.back().receive_ns - window_.front().receive_ns) / 1e9;
     f.rate_hz = span_s > 0 ? (n - 1) / span_s : 0;
     // The first arrival opens the span; its bytes came before it.
     const double span_bytes = static_cast<double>(bytes - window_.front().bytes);
@@ -70,9 +69,8 @@ std::optional<std::string> depth_frame_problem(const DepthFrameView& f) {
   if (f.width == 0 || f.height == 0) return "zero width or height";
   const uint64_t expected = static_cast<uint64_t>(f.width) * f.height;
   if (f.depth_values != expected)
-    return "holds " + std::to_string(f.depth_values) + " depth values, " +
-           std::to_string(f.width) + "x" + std::to_string(f.height) + " needs " +
-           std::to_string(expected);
+    return "holds " + std::to_string(f.depth_values) + " depth values, " + std::to_string(f.width) + "x" +
+           std::to_string(f.height) + " needs " + std::to_string(expected);
   for (double k : {f.fx, f.fy, f.cx, f.cy}) {
     if (!std::isfinite(k)) return "non-finite intrinsics";
   }

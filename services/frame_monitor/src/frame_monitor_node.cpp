@@ -13,8 +13,7 @@ FrameMonitorConfig FrameMonitorConfig::from(runtime::ConfigMap& m) {
   return c;
 }
 
-FrameMonitorNode::FrameMonitorNode(const FrameMonitorConfig& config)
-    : config_(config), meter_(config.window_s) {}
+FrameMonitorNode::FrameMonitorNode(const FrameMonitorConfig& config) : config_(config), meter_(config.window_s) {}
 
 void FrameMonitorNode::configure(runtime::Context& ctx) {
   log_ = &ctx.log;
@@ -26,8 +25,7 @@ void FrameMonitorNode::configure(runtime::Context& ctx) {
       *reader_, [this](const auto& frame, const auto& info) { on_frame(frame, info); });
   ctx.dispatcher.on_status(*reader_, [this](const mesh::StatusEvent& e) {
     if (const auto* lost = std::get_if<mesh::SampleLostEvent>(&e)) dds_lost_ += static_cast<uint64_t>(lost->change);
-    if (std::holds_alternative<mesh::IncompatibleQosEvent>(e) ||
-        std::holds_alternative<mesh::SampleLostEvent>(e)) {
+    if (std::holds_alternative<mesh::IncompatibleQosEvent>(e) || std::holds_alternative<mesh::SampleLostEvent>(e)) {
       log_->warn("{}: {}", config_.topic, mesh::describe(e));
     } else {
       log_->info("{}: {}", config_.topic, mesh::describe(e));
@@ -37,9 +35,8 @@ void FrameMonitorNode::configure(runtime::Context& ctx) {
 }
 
 void FrameMonitorNode::on_frame(const mitori_sensing_DepthFrame& f, const mesh::SampleInfo& info) {
-  const DepthFrameView view{f.width,          f.height,      f.intrinsics.fx, f.intrinsics.fy,
-                            f.intrinsics.cx,  f.intrinsics.cy, f.depth_unit_m, f.min_valid_m,
-                            f.max_valid_m,    f.depth._length};
+  const DepthFrameView view{f.width,         f.height,       f.intrinsics.fx, f.intrinsics.fy, f.intrinsics.cx,
+                            f.intrinsics.cy, f.depth_unit_m, f.min_valid_m,   f.max_valid_m,   f.depth._length};
   const auto problem = depth_frame_problem(view);
   std::lock_guard lock(mutex_);
   if (problem) {
@@ -78,21 +75,19 @@ void FrameMonitorNode::tick(std::chrono::steady_clock::time_point) {
   stats_.header.stamp_ns = dds_time();
   ++stats_.header.seq;
   if (auto st = stats_writer_->write(stats_); !st) log_->warn("stats write failed: {}", st.message());
-  log_->info("{}: {:.1f} Hz, period {:.1f}..{:.1f} ms, latency {:.2f} ms mean, {:.1f} Mb/s, "
-             "{} received, {} lost, {} rejected",
-             config_.topic, stats_.rate_hz, stats_.period_min_ms, stats_.period_max_ms,
-             stats_.latency_mean_ms, stats_.bandwidth_mbps, stats_.received, stats_.lost,
-             stats_.rejected);
+  log_->info(
+      "{}: {:.1f} Hz, period {:.1f}..{:.1f} ms, latency {:.2f} ms mean, {:.1f} Mb/s, "
+      "{} received, {} lost, {} rejected",
+      config_.topic, stats_.rate_hz, stats_.period_min_ms, stats_.period_max_ms, stats_.latency_mean_ms,
+      stats_.bandwidth_mbps, stats_.received, stats_.lost, stats_.rejected);
 }
 
 runtime::ServiceHealth FrameMonitorNode::health() const {
   std::lock_guard lock(mutex_);
   char buf[200];
-  std::snprintf(buf, sizeof buf, "%s %.1f Hz, %llu received, %llu lost, %llu rejected",
-                config_.topic.c_str(), last_figures_.rate_hz,
-                static_cast<unsigned long long>(last_figures_.received),
-                static_cast<unsigned long long>(last_figures_.lost),
-                static_cast<unsigned long long>(rejected_));
+  std::snprintf(buf, sizeof buf, "%s %.1f Hz, %llu received, %llu lost, %llu rejected", config_.topic.c_str(),
+                last_figures_.rate_hz, static_cast<unsigned long long>(last_figures_.received),
+                static_cast<unsigned long long>(last_figures_.lost), static_cast<unsigned long long>(rejected_));
   return {rejected_ > 0, buf};
 }
 

@@ -7,8 +7,7 @@
 namespace mitori::frame_source {
 
 SyntheticScene::SyntheticScene(const SceneConfig& config) : config_(config) {
-  if (config.width == 0 || config.height == 0)
-    throw std::invalid_argument("frame size must be non-zero");
+  if (config.width == 0 || config.height == 0) throw std::invalid_argument("frame size must be non-zero");
   if (!(config.min_valid_m > 0 && config.min_valid_m < config.max_valid_m))
     throw std::invalid_argument("valid range must satisfy 0 < min_valid_m < max_valid_m");
   if (!(config.horizontal_fov_rad > 0 && config.horizontal_fov_rad < std::numbers::pi))
@@ -19,8 +18,8 @@ SyntheticScene::SyntheticScene(const SceneConfig& config) : config_(config) {
 
 void SyntheticScene::render(double t_s, std::span<uint16_t> depth_mm) const {
   if (depth_mm.size() != pixel_count())
-    throw std::invalid_argument("depth buffer holds " + std::to_string(depth_mm.size()) +
-                                " values, the frame has " + std::to_string(pixel_count()));
+    throw std::invalid_argument("depth buffer holds " + std::to_string(depth_mm.size()) + " values, the frame has " +
+                                std::to_string(pixel_count()));
   const auto& c = config_;
   const double phase = 2.0 * std::numbers::pi * t_s / c.orbit_period_s;
   const double box_x = c.orbit_radius_m * std::cos(phase);

@@ -2,7 +2,6 @@
 
 #include <cmath>
 
-
 namespace mitori::frame_source {
 
 FrameSourceConfig FrameSourceConfig::from(runtime::ConfigMap& m) {
@@ -12,8 +11,7 @@ FrameSourceConfig FrameSourceConfig::from(runtime::ConfigMap& m) {
   c.rate_hz = m.number("rate_hz", c.rate_hz, 0.1, 1000.0);
   c.scene.width = static_cast<uint32_t>(m.integer("width", c.scene.width, 1, 1280));
   c.scene.height = static_cast<uint32_t>(m.integer("height", c.scene.height, 1, 960));
-  c.scene.horizontal_fov_rad =
-      m.number("horizontal_fov_rad", c.scene.horizontal_fov_rad, 0.1, 3.0);
+  c.scene.horizontal_fov_rad = m.number("horizontal_fov_rad", c.scene.horizontal_fov_rad, 0.1, 3.0);
   c.scene.min_valid_m = m.number("min_valid_m", c.scene.min_valid_m, 0.01, 100.0);
   c.scene.max_valid_m = m.number("max_valid_m", c.scene.max_valid_m, 0.01, 100.0);
   if (c.scene.min_valid_m >= c.scene.max_valid_m)
@@ -39,8 +37,7 @@ void FrameSourceNode::configure(runtime::Context& ctx) {
   log_ = &ctx.log;
   writer_.emplace(ctx.participant, "depth_frames");
   started_ = std::chrono::steady_clock::now();
-  ctx.log.info("publishing {}x{} depth frames at {} Hz on depth_frames", frame_.width,
-               frame_.height, config_.rate_hz);
+  ctx.log.info("publishing {}x{} depth frames at {} Hz on depth_frames", frame_.width, frame_.height, config_.rate_hz);
 }
 
 std::chrono::nanoseconds FrameSourceNode::tick_period() const {
@@ -61,10 +58,8 @@ void FrameSourceNode::tick(std::chrono::steady_clock::time_point now) {
 }
 
 runtime::ServiceHealth FrameSourceNode::health() const {
-  return {write_failures_ > 0,
-          std::to_string(written_) + " frames written, " + std::to_string(write_failures_) +
-              " failed, " + std::to_string(writer_ ? writer_->matched_readers() : 0) +
-              " readers"};
+  return {write_failures_ > 0, std::to_string(written_) + " frames written, " + std::to_string(write_failures_) +
+                                   " failed, " + std::to_string(writer_ ? writer_->matched_readers() : 0) + " readers"};
 }
 
 }  // namespace mitori::frame_source

@@ -28,8 +28,7 @@ robot::Rejection HandController::check(const Setpoint& s, int64_t now_ns, std::s
   char buf[160];
   switch (s.mode) {
     case Mode::kHold:
-    case Mode::kRelease:
-      return Rejection::kNone;
+    case Mode::kRelease: return Rejection::kNone;
     case Mode::kGrasp:
       if (!std::isfinite(s.grasp_force_n)) {
         why = "grasp force is not finite";
@@ -58,8 +57,7 @@ robot::Rejection HandController::check(const Setpoint& s, int64_t now_ns, std::s
           return std::isfinite(q) ? Rejection::kOutOfLimits : Rejection::kNonFinite;
         }
       return Rejection::kNone;
-    case Mode::kUnknown:
-      break;
+    case Mode::kUnknown: break;
   }
   why = "mode is not hold, position, grasp or release";
   return Rejection::kUnknownMode;

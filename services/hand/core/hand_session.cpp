@@ -3,7 +3,9 @@
 namespace mitori::hand {
 
 HandSession::HandSession(HandController controller, std::unique_ptr<HandDriver> driver)
-    : controller_(std::move(controller)), lifecycle_(std::move(driver)), period_(controller_.guard().timing().period_ns) {}
+    : controller_(std::move(controller)),
+      lifecycle_(std::move(driver)),
+      period_(controller_.guard().timing().period_ns) {}
 
 void HandSession::configure() {
   lifecycle_.configure();
@@ -46,8 +48,9 @@ const HandStep& HandSession::step(const Setpoint* received, int64_t now_ns) {
   // Read before the cycle: a grasping finger stops where its fingertip touches.
   if (!lifecycle_.read(now_ns, period_ns, out_.reading, last_good_)) return held();
   out_.cycle = controller_.cycle(received, now_ns, out_.reading.in_contact, why_);
-  if (!lifecycle_.check("write", lifecycle_.driver().write(now_ns, period_ns,
-                                                           {out_.cycle.command, out_.cycle.mode, out_.cycle.grasp_force_n})))
+  if (!lifecycle_.check("write",
+                        lifecycle_.driver().write(now_ns, period_ns,
+                                                  {out_.cycle.command, out_.cycle.mode, out_.cycle.grasp_force_n})))
     return held();
   // And after it: the state names what this cycle's command reached, as the arm's does.
   if (!lifecycle_.read(now_ns, period_ns, out_.reading, last_good_)) return held();

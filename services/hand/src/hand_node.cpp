@@ -48,16 +48,20 @@ void HandNode::configure(runtime::Context& ctx) {
   const HandController& c = session_.controller();
   ctx.log.info("{} hand (id {}), {} driver, {:.1f} ms cycle, holds after {} cycles without a valid setpoint",
                c.model().name, config_.hand_id, session_.driver().describe(),
-               static_cast<double>(config_.actuator.timing.period_ns) * 1e-6, config_.actuator.timing.hold_after_cycles);
+               static_cast<double>(config_.actuator.timing.period_ns) * 1e-6,
+               config_.actuator.timing.hold_after_cycles);
 }
 
 void HandNode::activate() {
-  if (const DriverStatus st = session_.activate(dds_time()); !st) log_->error("hand driver fault, holding: {}", st.reason());
+  if (const DriverStatus st = session_.activate(dds_time()); !st)
+    log_->error("hand driver fault, holding: {}", st.reason());
 }
 
 void HandNode::deactivate() { session_.deactivate(); }
 
-std::chrono::nanoseconds HandNode::tick_period() const { return std::chrono::nanoseconds(config_.actuator.timing.period_ns); }
+std::chrono::nanoseconds HandNode::tick_period() const {
+  return std::chrono::nanoseconds(config_.actuator.timing.period_ns);
+}
 
 void HandNode::feed_simulated_driver() {
   mesh::SampleInfo info{};
@@ -67,7 +71,8 @@ void HandNode::feed_simulated_driver() {
   std::array<bool, kMaxFingers> touching{};
   for (size_t i = 0; i < session_.controller().fingers() && i < touch_sample_.finger_count; ++i) {
     wrenches[i] = bridge::from_idl(touch_sample_.fingertip_wrench[i]);
-    if (!wrenches[i].all_finite()) wrenches[i] = spatial::Wrench::zero();  // a broken simulation must not reach the executor
+    if (!wrenches[i].all_finite())
+      wrenches[i] = spatial::Wrench::zero();  // a broken simulation must not reach the executor
     touching[i] = touch_sample_.in_contact[i];
   }
   simulated_->feel(wrenches, touching);
@@ -100,10 +105,10 @@ void HandNode::tick(std::chrono::steady_clock::time_point) {
 
 runtime::ServiceHealth HandNode::health() const {
   const HandController& c = session_.controller();
-  return actuator::health_of({session_.driver_state(), &session_.fault(),
-                              std::to_string(cycles_) + " cycles, " + std::to_string(held_cycles_) + " holding",
-                              write_failures_},
-                             actuator::safety_summary(c.guard(), c.following_seq(), rejections_));
+  return actuator::health_of(
+      {session_.driver_state(), &session_.fault(),
+       std::to_string(cycles_) + " cycles, " + std::to_string(held_cycles_) + " holding", write_failures_},
+      actuator::safety_summary(c.guard(), c.following_seq(), rejections_));
 }
 
 }  // namespace mitori::hand

@@ -24,8 +24,8 @@
 namespace mitori::hand {
 
 struct HandConfig {
-  uint32_t hand_id = 0;                 // 0 right (4 fingers), 1 left (3 fingers)
-  actuator::ActuatorConfig actuator;   // driver and setpoint timing
+  uint32_t hand_id = 0;               // 0 right (4 fingers), 1 left (3 fingers)
+  actuator::ActuatorConfig actuator;  // driver and setpoint timing
 
   static HandConfig from(runtime::ConfigMap& map);
 };

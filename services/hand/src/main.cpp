@@ -4,8 +4,7 @@
 
 int main(int argc, char** argv) {
   using namespace mitori;
-  return runtime::run(argc, argv, {"hand", "Hand service: fingers, fingertip 6-axis sensors, grasp and release"},
-                      [](runtime::ConfigMap& config) {
-                        return std::make_unique<hand::HandNode>(hand::HandConfig::from(config));
-                      });
+  return runtime::run(
+      argc, argv, {"hand", "Hand service: fingers, fingertip 6-axis sensors, grasp and release"},
+      [](runtime::ConfigMap& config) { return std::make_unique<hand::HandNode>(hand::HandConfig::from(config)); });
 }

@@ -62,9 +62,12 @@ FreeSpaceEvidence free_space_evidence(const contact::Polyhedron& model, const Ei
       continue;
     }
     const double o = offset(p, *t);
-    if (o > tolerance_m) ++(rays.entry(p, tolerance_m) ? e.seen_through : e.outside);
-    else if (o < -tolerance_m) in_front.push_back(-o);
-    else ++e.on_surface;
+    if (o > tolerance_m)
+      ++(rays.entry(p, tolerance_m) ? e.seen_through : e.outside);
+    else if (o < -tolerance_m)
+      in_front.push_back(-o);
+    else
+      ++e.on_surface;
   }
   e.occluded = static_cast<int>(in_front.size());
   if (!in_front.empty()) {

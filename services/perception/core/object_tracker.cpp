@@ -69,7 +69,8 @@ void ObjectTracker::keep_out_of(contact::Polyhedron obstacle) { separation_.empl
 
 ObjectTracker::Candidate ObjectTracker::judged(MatchResult fit, const std::vector<Eigen::Vector3d>& points,
                                                const Eigen::Vector3d& camera) const {
-  const auto evidence = free_space_evidence(model_, fit.world_T_model, camera, points, scene_, options_.ray_tolerance_m);
+  const auto evidence =
+      free_space_evidence(model_, fit.world_T_model, camera, points, scene_, options_.ray_tolerance_m);
   return {fit, evidence};
 }
 
@@ -106,8 +107,10 @@ ObjectTracker::Candidate ObjectTracker::search(const std::vector<Eigen::Vector3d
   centroid /= std::max(1, counted);
   const double model_bottom = model_box_.low.z(), model_top = model_box_.high.z();
   std::vector<double> start_heights;
-  if (options_.stands_on_table) start_heights = {-model_bottom};
-  else start_heights = {low_z - model_bottom, high_z - model_top};
+  if (options_.stands_on_table)
+    start_heights = {-model_bottom};
+  else
+    start_heights = {low_z - model_bottom, high_z - model_top};
   // The coarse stage from each start only has to come within the fine stage's reach: a few
   // hundred of the points do that as well as all of them, at a fraction of the cost.
   std::vector<Eigen::Vector3d> sparse;
@@ -123,35 +126,37 @@ ObjectTracker::Candidate ObjectTracker::search(const std::vector<Eigen::Vector3d
   closer.max_iterations = options_.coarse_iterations;
   std::optional<Candidate> best;
   for (const double start_z : start_heights)
-  for (double yaw = 0.0; yaw < M_PI / 2 - 1e-9; yaw += options_.yaw_step_rad)  // the models' 90-degree symmetry
-    for (const double tilt_x : options_.tilts_rad)
-      for (const double tilt_y : options_.tilts_rad) {
-        // The visible surface lies toward the camera from the axis: start a little behind it.
-        Eigen::Vector3d start = centroid + (centroid - camera).normalized() * 0.01;
-        start.z() = start_z;
-        Eigen::Isometry3d initial = Eigen::Isometry3d::Identity();
-        initial.linear() = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
-                            Eigen::AngleAxisd(tilt_x, Eigen::Vector3d::UnitX()) *
-                            Eigen::AngleAxisd(tilt_y, Eigen::Vector3d::UnitY()))
-                               .toRotationMatrix();
-        initial.translation() = start;
-        // Each start matched on the sparse points it could cover (the blob may hold the part
-        // and, a hand's width away, the hand that let go of it) and judged on all; the best
-        // start alone is then refined on all of them (below), shifts along the normals included.
-        const Eigen::Vector3d centre = initial * model_centre;
-        within.clear();
-        for (const auto& p : sparse)
-          if ((p - centre).squaredNorm() <= reach * reach) within.push_back(p);
-        if (within.size() < 6) continue;
-        const auto rough = match_surface(model_, within, initial, camera, coarse);
-        Candidate c = judged(match_surface(model_, within, rough.world_T_model, camera, closer, obstacle()), points, camera);
-        // A pose that passes the checks beats one that does not, however many points that has.
-        const bool better = !best || good(c) > good(*best) ||
-                            (good(c) == good(*best) &&
-                             (c.evidence.score() > best->evidence.score() ||
-                              (c.evidence.score() == best->evidence.score() && c.fit.fit_error_m < best->fit.fit_error_m)));
-        if (better) best = std::move(c);
-      }
+    for (double yaw = 0.0; yaw < M_PI / 2 - 1e-9; yaw += options_.yaw_step_rad)  // the models' 90-degree symmetry
+      for (const double tilt_x : options_.tilts_rad)
+        for (const double tilt_y : options_.tilts_rad) {
+          // The visible surface lies toward the camera from the axis: start a little behind it.
+          Eigen::Vector3d start = centroid + (centroid - camera).normalized() * 0.01;
+          start.z() = start_z;
+          Eigen::Isometry3d initial = Eigen::Isometry3d::Identity();
+          initial.linear() =
+              (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(tilt_x, Eigen::Vector3d::UnitX()) *
+               Eigen::AngleAxisd(tilt_y, Eigen::Vector3d::UnitY()))
+                  .toRotationMatrix();
+          initial.translation() = start;
+          // Each start matched on the sparse points it could cover (the blob may hold the part
+          // and, a hand's width away, the hand that let go of it) and judged on all; the best
+          // start alone is then refined on all of them (below), shifts along the normals included.
+          const Eigen::Vector3d centre = initial * model_centre;
+          within.clear();
+          for (const auto& p : sparse)
+            if ((p - centre).squaredNorm() <= reach * reach) within.push_back(p);
+          if (within.size() < 6) continue;
+          const auto rough = match_surface(model_, within, initial, camera, coarse);
+          Candidate c =
+              judged(match_surface(model_, within, rough.world_T_model, camera, closer, obstacle()), points, camera);
+          // A pose that passes the checks beats one that does not, however many points that has.
+          const bool better =
+              !best || good(c) > good(*best) ||
+              (good(c) == good(*best) &&
+               (c.evidence.score() > best->evidence.score() ||
+                (c.evidence.score() == best->evidence.score() && c.fit.fit_error_m < best->fit.fit_error_m)));
+          if (better) best = std::move(c);
+        }
   if (!best) return {};  // no start had points around it: nothing found (good() is false)
   Candidate refined = refine(points, camera, best->fit.world_T_model, options_.match);
   return good(refined) >= good(*best) ? refined : *best;
@@ -226,7 +231,8 @@ std::optional<MatchResult> ObjectTracker::update(const std::vector<Eigen::Vector
     MatchOptions medium = options_.match;
     medium.max_scale_m = options_.tracking_max_scale_m;
     medium.occluder_margin_m = options_.tracking_occluder_margin_m;
-    for (Candidate c : {refine(points, camera, predicted, medium), judged(fine(points, camera, *last_), points, camera)})
+    for (Candidate c :
+         {refine(points, camera, predicted, medium), judged(fine(points, camera, *last_), points, camera)})
       if (good(c) && (!good(tracked) || prior(c) > prior(tracked))) tracked = std::move(c);
     if (steady(tracked)) return keep(tracked);
     // A search finds the best supported pose anywhere in the blob. While the part is still

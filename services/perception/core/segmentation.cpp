@@ -10,8 +10,7 @@ namespace mitori::perception {
 
 std::string SegmentationConfig::problem() const {
   if (foreground_threshold_mm == 0) return "foreground_threshold_mm must be > 0";
-  if (min_votes < 1 || max_votes < min_votes || max_votes > 30000)
-    return "need 1 <= min_votes <= max_votes <= 30000";
+  if (min_votes < 1 || max_votes < min_votes || max_votes > 30000) return "need 1 <= min_votes <= max_votes <= 30000";
   if (warm_up_frames < min_votes) return "warm_up_frames must be at least min_votes";
   if (min_blob_pixels < 0) return "min_blob_pixels must be >= 0";
   return "";
@@ -29,8 +28,8 @@ Segmenter::Segmenter(int width, int height, SegmentationConfig config)
 
 void Segmenter::check_size(size_t n, const char* what) const {
   if (n != static_cast<size_t>(width_) * static_cast<size_t>(height_))
-    throw std::invalid_argument(std::string("segmentation: ") + what + " has " + std::to_string(n) +
-                                " pixels, not " + std::to_string(width_) + "x" + std::to_string(height_));
+    throw std::invalid_argument(std::string("segmentation: ") + what + " has " + std::to_string(n) + " pixels, not " +
+                                std::to_string(width_) + "x" + std::to_string(height_));
 }
 
 void Segmenter::add_background_frame(std::span<const uint16_t> depth_mm) {

@@ -43,8 +43,8 @@ std::vector<Overlap> Separation::overlaps(const Eigen::Isometry3d& world_T_movin
     // inward, against its own normal.
     const auto surface = contact::closest_surface_point(moving_, p);
     if (surface.distance > allowed_m)
-      out.push_back({world_T_moving * surface.point, -(world_T_moving.linear() * surface.normal),
-                     surface.distance - allowed_m});
+      out.push_back(
+          {world_T_moving * surface.point, -(world_T_moving.linear() * surface.normal), surface.distance - allowed_m});
   }
   return out;
 }

@@ -17,9 +17,9 @@ namespace {
 using V = Eigen::Vector3d;
 
 struct Correspondence {
-  V point;    // measured, world
-  V normal;   // the face's normal at the closest point, world
-  V target;   // the closest point on the model, world
+  V point;   // measured, world
+  V normal;  // the face's normal at the closest point, world
+  V target;  // the closest point on the model, world
   double residual;
 };
 
@@ -51,8 +51,8 @@ Eigen::Isometry3d moved(const Eigen::Isometry3d& pose, const Eigen::Matrix<doubl
 }
 
 std::vector<Correspondence> correspond(const contact::Polyhedron& model, const std::vector<V>& points,
-                                       const Eigen::Isometry3d& world_T_model, const V& camera,
-                                       double max_distance, double occluder_margin) {
+                                       const Eigen::Isometry3d& world_T_model, const V& camera, double max_distance,
+                                       double occluder_margin) {
   const Eigen::Isometry3d model_T_world = world_T_model.inverse();
   const RayCaster rays(model, world_T_model, camera);
   const V camera_in_model = model_T_world * camera;
@@ -98,7 +98,8 @@ MatchResult match_surface(const contact::Polyhedron& model, const std::vector<V>
   MatchResult result;
   result.world_T_model = initial;
   for (result.iterations = 1; result.iterations <= options.max_iterations; ++result.iterations) {
-    const auto pairs = correspond(model, points, result.world_T_model, camera, options.max_distance_m, options.occluder_margin_m);
+    const auto pairs =
+        correspond(model, points, result.world_T_model, camera, options.max_distance_m, options.occluder_margin_m);
     if (pairs.size() < 6) break;  // too few to fix six DOFs
     std::vector<double> magnitudes;
     magnitudes.reserve(pairs.size());
@@ -120,16 +121,15 @@ MatchResult match_surface(const contact::Polyhedron& model, const std::vector<V>
       rhs -= w * row * c.residual;
     }
     if (obstacle)
-      for (const auto& o : obstacle->separation->overlaps(result.world_T_model, obstacle->world_T_fixed,
-                                                          options.allowed_overlap_m)) {
+      for (const auto& o :
+           obstacle->separation->overlaps(result.world_T_model, obstacle->world_T_fixed, options.allowed_overlap_m)) {
         // The overlap's point moves by T + r x (x - c); along its direction that must be its depth.
         Eigen::Matrix<double, 6, 1> row;
         row << o.direction, (o.point - centre).cross(o.direction);
         normal += options.overlap_weight * row * row.transpose();
         rhs += options.overlap_weight * row * o.depth;
       }
-    const Eigen::Matrix<double, 6, 1> q =
-        normal.jacobiSvd(Eigen::ComputeFullU | Eigen::ComputeFullV).solve(rhs);
+    const Eigen::Matrix<double, 6, 1> q = normal.jacobiSvd(Eigen::ComputeFullU | Eigen::ComputeFullV).solve(rhs);
     result.world_T_model = moved(result.world_T_model, q);
     if (q.norm() < options.step_tolerance) {
       result.converged = true;
@@ -138,7 +138,8 @@ MatchResult match_surface(const contact::Polyhedron& model, const std::vector<V>
   }
   result.iterations = std::min(result.iterations, options.max_iterations);
   // The figures of the final pose.
-  const auto pairs = correspond(model, points, result.world_T_model, camera, options.max_distance_m, options.occluder_margin_m);
+  const auto pairs =
+      correspond(model, points, result.world_T_model, camera, options.max_distance_m, options.occluder_margin_m);
   std::vector<double> magnitudes;
   for (const auto& c : pairs) magnitudes.push_back(std::abs(c.residual));
   const double scale = std::clamp(1.4826 * median(magnitudes), options.min_scale_m, options.max_scale_m);

@@ -29,8 +29,7 @@ PerceptionConfig PerceptionConfig::from(runtime::ConfigMap& m) {
   c.models_dir = m.text("models_dir", "", 4096);
   c.eye_m = point(m, "eye", camera::kDefaultEye);
   c.target_m = point(m, "target", camera::kDefaultTarget);
-  c.options.background_frames =
-      static_cast<int>(m.integer("background_frames", c.options.background_frames, 1, 1000));
+  c.options.background_frames = static_cast<int>(m.integer("background_frames", c.options.background_frames, 1, 1000));
   c.options.point_stride = static_cast<int>(m.integer("point_stride", c.options.point_stride, 0, 16));
   c.background_file = m.text("background_file", "-", 4096);
   if (c.background_file == "-") c.background_file.clear();
@@ -45,11 +44,11 @@ void PerceptionNode::configure(runtime::Context& ctx) {
   log_ = &ctx.log;
   reader_.emplace(ctx.participant, "depth_frames");
   writer_.emplace(ctx.participant, "object_poses");
-  ctx.dispatcher.on_data<mitori_sensing_DepthFrame>(*reader_, [this](const mitori_sensing_DepthFrame& f,
-                                                                      const mesh::SampleInfo&) {
-    const std::lock_guard lock(mutex_);
-    on_frame(f);
-  });
+  ctx.dispatcher.on_data<mitori_sensing_DepthFrame>(
+      *reader_, [this](const mitori_sensing_DepthFrame& f, const mesh::SampleInfo&) {
+        const std::lock_guard lock(mutex_);
+        on_frame(f);
+      });
   const std::lock_guard lock(mutex_);
   ensure_models();
   ctx.log.info("matching {} (grasped) and {} (environment) in {}'s frames; the first {} frames are the empty scene",
@@ -63,20 +62,22 @@ void PerceptionNode::tick(std::chrono::steady_clock::time_point) {
 }
 
 bool PerceptionNode::ensure_models() {
-  return perception_ || model_setup_.attempt(
-                            [&] {
-                              perception_.emplace(
-                                  contact::Polyhedron::load(runtime::model_file(config_.models_dir, config_.grasped_object)),
-                                  contact::Polyhedron::load(runtime::model_file(config_.models_dir, config_.environment_object)),
-                                  world_T_camera_, config_.options);
-                            },
-                            *log_, std::chrono::steady_clock::now());
+  return perception_ ||
+         model_setup_.attempt(
+             [&] {
+               perception_.emplace(
+                   contact::Polyhedron::load(runtime::model_file(config_.models_dir, config_.grasped_object)),
+                   contact::Polyhedron::load(runtime::model_file(config_.models_dir, config_.environment_object)),
+                   world_T_camera_, config_.options);
+             },
+             *log_, std::chrono::steady_clock::now());
 }
 
 void PerceptionNode::reject(uint64_t seq, const std::string& why) {
   if (!rejections_.note(why, std::chrono::steady_clock::now())) return;
   const auto so_far = rejections_.count();
-  if (rejections_.unlogged() == 0) log_->warn("depth frame {} rejected ({} so far): {}", seq, so_far, why);
+  if (rejections_.unlogged() == 0)
+    log_->warn("depth frame {} rejected ({} so far): {}", seq, so_far, why);
   else
     log_->warn("depth frame {} rejected ({} so far, {} more like it since the last report): {}", seq, so_far,
                rejections_.unlogged(), why);
@@ -173,7 +174,8 @@ runtime::ServiceHealth PerceptionNode::health() const {
   char buf[256];
   std::snprintf(buf, sizeof buf, "%llu frames (last %.1f ms), %llu grasped and %llu environment poses, %llu rejected",
                 static_cast<unsigned long long>(frames_), last_ms_, static_cast<unsigned long long>(grasped_poses_),
-                static_cast<unsigned long long>(environment_poses_), static_cast<unsigned long long>(rejections_.count()));
+                static_cast<unsigned long long>(environment_poses_),
+                static_cast<unsigned long long>(rejections_.count()));
   // The model problem first (the detail is bounded), and named once.
   const std::string no_model = "no model: " + model_setup_.problem();
   std::string detail = model_setup_.problem().empty() ? buf : no_model + "; " + buf;

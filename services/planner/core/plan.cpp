@@ -57,7 +57,7 @@ skill::AxisSelection select_axes(const contact::ContactRelation& state, double p
     s.force_controlled.rotation[i] = r != AxisKind::kMaintaining;
     s.force_controlled.translation[i] = t != AxisKind::kMaintaining;
     s.desired.torque_nm[k] = 0.0;
-    s.desired.force_n[k] = t == AxisKind::kDetachingPlus ? press_force_n
+    s.desired.force_n[k] = t == AxisKind::kDetachingPlus    ? press_force_n
                            : t == AxisKind::kDetachingMinus ? -press_force_n
                                                             : 0.0;
   }
@@ -103,7 +103,8 @@ Plan plan_task(const std::vector<contact::ContactRelation>& states, const std::v
       continue;
     }
     const skill::KindDefinition& kind = skill::definition(t.kind);
-    if (kind.motion == skill::Motion::kRotation) throw std::invalid_argument(where + ": rotation sub-skills are not executed yet");
+    if (kind.motion == skill::Motion::kRotation)
+      throw std::invalid_argument(where + ": rotation sub-skills are not executed yet");
     if (!(std::abs(t.direction.norm() - 1.0) < 1e-6)) throw std::invalid_argument(where + ": no translation direction");
     skill::SkillCommand c;
     c.transition_index = i;

@@ -38,8 +38,9 @@ void Session::finish(Stage stage, std::string outcome) {
 void Session::on_model(const ModelInput& m) {
   if (!config_.task_id.empty() && m.task_id != config_.task_id) return;
   if (stage_ != Stage::kWaitingForModel) {
-    out_.notes.push_back({Note::kInfo, "task model " + m.task_id + " (seq " + std::to_string(m.seq) + ") ignored: a plan is " +
-                                           (stage_ == Stage::kRunning || stage_ == Stage::kWaitingForExecutor ? "running" : "done")});
+    out_.notes.push_back(
+        {Note::kInfo, "task model " + m.task_id + " (seq " + std::to_string(m.seq) + ") ignored: a plan is " +
+                          (stage_ == Stage::kRunning || stage_ == Stage::kWaitingForExecutor ? "running" : "done")});
     return;
   }
   std::vector<skill::SkillCommand> steps;
@@ -58,9 +59,9 @@ void Session::on_model(const ModelInput& m) {
   task_id_ = m.task_id;
   steps_ = std::move(steps);
   first_command_id_ = m.first_command_id;
-  out_.notes.push_back({Note::kInfo, "task model " + m.task_id + ": " + std::to_string(m.task.states.size()) + " states, " +
-                                         std::to_string(m.task.transitions.size()) + " transitions; plan of " +
-                                         std::to_string(steps_.size()) + " sub-skills:"});
+  out_.notes.push_back({Note::kInfo, "task model " + m.task_id + ": " + std::to_string(m.task.states.size()) +
+                                         " states, " + std::to_string(m.task.transitions.size()) +
+                                         " transitions; plan of " + std::to_string(steps_.size()) + " sub-skills:"});
   for (size_t i = 0; i < steps_.size(); ++i)
     out_.notes.push_back({Note::kInfo, "  " + std::to_string(i + 1) + ". " + (i == 0 ? "to the start, free: " : "") +
                                            skill::describe(steps_[i])});
@@ -81,7 +82,9 @@ void Session::on_status(const skill::Status& s, Clock::time_point now) {
   const std::string step = std::to_string(current_ + 1) + "/" + std::to_string(steps_.size());
   switch (s.state) {
     case skill::State::kAccepted:
-    case skill::State::kRunning: out_.notes.push_back({Note::kDebug, "sub-skill " + step + " " + skill::to_string(s.state)}); return;
+    case skill::State::kRunning:
+      out_.notes.push_back({Note::kDebug, "sub-skill " + step + " " + skill::to_string(s.state)});
+      return;
     case skill::State::kSucceeded: {
       char buf[64];
       std::snprintf(buf, sizeof buf, " succeeded in %.2f s: ", seconds_between(sent_at_, now));
@@ -98,8 +101,8 @@ void Session::on_status(const skill::Status& s, Clock::time_point now) {
     }
     case skill::State::kFailed:
     case skill::State::kAborted:
-      finish(Stage::kFailed, "plan finished: sub-skill " + step + " (" + contact::to_string(steps_[current_].kind) + ") " +
-                                 skill::to_string(s.state) + ": " + s.reason);
+      finish(Stage::kFailed, "plan finished: sub-skill " + step + " (" + contact::to_string(steps_[current_].kind) +
+                                 ") " + skill::to_string(s.state) + ": " + s.reason);
       return;
   }
 }
@@ -116,14 +119,16 @@ const SessionOutputs& Session::step(const SessionInputs& in, Clock::time_point n
       stage_ = Stage::kRunning;
       send(0, now);
     } else if (!waiting_noted_) {
-      out_.notes.push_back({Note::kInfo, "waiting for the executor (a reader of skill_command and a writer of skill_status)"});
+      out_.notes.push_back(
+          {Note::kInfo, "waiting for the executor (a reader of skill_command and a writer of skill_status)"});
       waiting_noted_ = true;
     }
   } else if (stage_ == Stage::kRunning && !out_.send) {
     const double waited_s = seconds_between(sent_at_, now);
     if (waited_s > steps_[current_].timeout_s + config_.status_grace_s) {
       char buf[160];
-      std::snprintf(buf, sizeof buf, "plan finished: no final status for sub-skill %zu/%zu after %.1f s (its timeout %.1f s)",
+      std::snprintf(buf, sizeof buf,
+                    "plan finished: no final status for sub-skill %zu/%zu after %.1f s (its timeout %.1f s)",
                     current_ + 1, steps_.size(), waited_s, steps_[current_].timeout_s);
       finish(Stage::kFailed, buf);
     }

@@ -77,7 +77,7 @@ TaskInput task_input(const std::vector<DemonstratedState>& states,
 }
 
 skill::SkillCommand move_to(const Eigen::Isometry3d& target, const Eigen::Vector3d& direction, double speed_m_s,
-                     double timeout_s) {
+                            double timeout_s) {
   skill::SkillCommand c;
   c.kind = contact::SubSkill::kNone;
   c.direction = direction.normalized();

@@ -58,10 +58,11 @@ void PlannerNode::configure(runtime::Context& ctx) {
     act(session_.step(inputs, Clock::now()), frame_id_);
   });
   const auto& c = session_.config();
-  ctx.log.info("planning {}: press {:.1f} N, {:.1f} mm/s, ends at {:.1f} N counter-force; start {:.0f} mm short of "
-               "the first contact, reached at {:.0f} mm/s",
-               c.task_id.empty() ? std::string("the first task model") : "task " + c.task_id, c.options.press_force_n,
-               c.options.speed_m_s * 1e3, c.options.end_force_n, c.approach_m * 1e3, c.approach_speed_m_s * 1e3);
+  ctx.log.info(
+      "planning {}: press {:.1f} N, {:.1f} mm/s, ends at {:.1f} N counter-force; start {:.0f} mm short of "
+      "the first contact, reached at {:.0f} mm/s",
+      c.task_id.empty() ? std::string("the first task model") : "task " + c.task_id, c.options.press_force_n,
+      c.options.speed_m_s * 1e3, c.options.end_force_n, c.approach_m * 1e3, c.approach_speed_m_s * 1e3);
 }
 
 void PlannerNode::act(const SessionOutputs& out, const std::string& frame_id) {
@@ -78,9 +79,12 @@ void PlannerNode::act(const SessionOutputs& out, const std::string& frame_id) {
     }
   }
   for (const auto& n : out.notes) {
-    if (n.level == Note::kDebug) log_->debug("{}", n.text);
-    else if (n.level == Note::kInfo) log_->info("{}", n.text);
-    else log_->error("{}", n.text);
+    if (n.level == Note::kDebug)
+      log_->debug("{}", n.text);
+    else if (n.level == Note::kInfo)
+      log_->info("{}", n.text);
+    else
+      log_->error("{}", n.text);
   }
   if (out.plan_ready) {
     mitori_skill_SkillPlan plan{};

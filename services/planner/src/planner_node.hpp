@@ -49,7 +49,7 @@ class PlannerNode final : public runtime::Service {
   std::optional<mesh::Writer<mitori_skill_SubSkillCommand>> commands_;
   spdlog::logger* log_ = nullptr;
 
-  mutable std::mutex mutex_;  // the dispatcher's handlers and the tick share the session
+  mutable std::mutex mutex_;                        // the dispatcher's handlers and the tick share the session
   std::vector<mitori_skill_SubSkillCommand> sent_;  // the steps as sent (skill_plan borrows them)
   std::string frame_id_;                            // the environment object's, the commands' frame
   bool executor_ready_ = false;

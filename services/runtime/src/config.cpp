@@ -28,8 +28,7 @@ ConfigMap ConfigMap::parse(const std::string& yaml_text, const std::string& sour
   try {
     root = YAML::Load(yaml_text);
   } catch (const YAML::Exception& e) {
-    throw ConfigError(source_name + ":" + std::to_string(e.mark.line + 1) +
-                      ": not valid YAML: " + e.msg);
+    throw ConfigError(source_name + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
   }
   if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
   if (!root.IsMap()) throw ConfigError(source_name + ": a config file is a map of fields");
@@ -76,8 +75,8 @@ bool parse_all(const std::string& text, Parse parse, T& out) {
 
 }  // namespace
 
-std::array<double, 3> ConfigMap::triple(const std::string& prefix, const std::array<double, 3>& fallback,
-                                        double min, double max) {
+std::array<double, 3> ConfigMap::triple(const std::string& prefix, const std::array<double, 3>& fallback, double min,
+                                        double max) {
   return {number(prefix + "_x", fallback[0], min, max), number(prefix + "_y", fallback[1], min, max),
           number(prefix + "_z", fallback[2], min, max)};
 }
@@ -86,7 +85,8 @@ double ConfigMap::number(const std::string& key, double fallback, double min, do
   const auto n = find(key);
   if (!n) return fallback;
   double v = 0;
-  if (!parse_all(*n, [](const std::string& t, size_t* used) { return std::stod(t, used); }, v))
+  if (!parse_all(
+          *n, [](const std::string& t, size_t* used) { return std::stod(t, used); }, v))
     fail(key, "expected a number");
   if (!std::isfinite(v) || v < min || v > max) {
     std::ostringstream os;
@@ -100,20 +100,18 @@ int64_t ConfigMap::integer(const std::string& key, int64_t fallback, int64_t min
   const auto n = find(key);
   if (!n) return fallback;
   int64_t v = 0;
-  if (!parse_all(*n, [](const std::string& t, size_t* used) { return std::stoll(t, used); }, v))
+  if (!parse_all(
+          *n, [](const std::string& t, size_t* used) { return std::stoll(t, used); }, v))
     fail(key, "expected an integer");
-  if (v < min || v > max)
-    fail(key, "must be between " + std::to_string(min) + " and " + std::to_string(max));
+  if (v < min || v > max) fail(key, "must be between " + std::to_string(min) + " and " + std::to_string(max));
   return v;
 }
 
-std::string ConfigMap::text(const std::string& key, const std::string& fallback,
-                            size_t max_length) {
+std::string ConfigMap::text(const std::string& key, const std::string& fallback, size_t max_length) {
   const auto n = find(key);
   if (!n) return fallback;
   const std::string v = (*n);
-  if (v.empty() || v.size() > max_length)
-    fail(key, "must be 1 to " + std::to_string(max_length) + " characters");
+  if (v.empty() || v.size() > max_length) fail(key, "must be 1 to " + std::to_string(max_length) + " characters");
   return v;
 }
 
@@ -131,8 +129,8 @@ void ConfigMap::finish() const {
     if (!used_.contains(key)) {
       std::string known;
       for (const auto& k : used_) known += known.empty() ? k : ", " + k;
-      throw ConfigError(source_ + ":" + std::to_string(kv.first.Mark().line + 1) +
-                        ": field '" + key + "': unknown field (known: " + known + ")");
+      throw ConfigError(source_ + ":" + std::to_string(kv.first.Mark().line + 1) + ": field '" + key +
+                        "': unknown field (known: " + known + ")");
     }
   }
 }

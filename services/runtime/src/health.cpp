@@ -18,9 +18,7 @@ mesh::Status HealthReporter::publish(mitori_system_ServiceState state, const std
   ++sample_.header.seq;
   sample_.state = state;
   sample_.uptime_ms = static_cast<uint64_t>(
-      std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() -
-                                                            started_)
-          .count());
+      std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - started_).count());
   idl::copy_bounded(sample_.detail, detail);
   return writer_.write(sample_);
 }

@@ -10,8 +10,7 @@ namespace mitori::runtime {
 
 class HealthReporter {
  public:
-  HealthReporter(const mesh::Participant& participant, const std::string& service,
-                 const std::string& host);
+  HealthReporter(const mesh::Participant& participant, const std::string& service, const std::string& host);
 
   // Steady-state: a failed write is returned, not thrown (the caller logs it).
   mesh::Status publish(mitori_system_ServiceState state, const std::string& detail);

@@ -10,8 +10,10 @@ std::string RejectionLog::kind_of(const std::string& why) {
   std::string kind;
   for (const char c : why) {
     const bool numeric = std::isdigit(static_cast<unsigned char>(c)) || c == '.' || c == '-';
-    if (!numeric) kind += c;
-    else if (kind.empty() || kind.back() != '#') kind += '#';
+    if (!numeric)
+      kind += c;
+    else if (kind.empty() || kind.back() != '#')
+      kind += '#';
   }
   return kind;
 }

@@ -110,8 +110,7 @@ int run_lifecycle(const CommonOptions& opt, spdlog::logger& log, std::unique_ptr
   Context ctx{participant, dispatcher, log, opt.name, host};
 
   auto report = [&](mitori_system_ServiceState state, const std::string& detail) {
-    if (auto st = health.publish(state, detail); !st)
-      log.warn("health write failed: {}", st.message());
+    if (auto st = health.publish(state, detail); !st) log.warn("health write failed: {}", st.message());
   };
 
   log.info("starting on domain {} (host {}, pid {})", opt.domain, host, getpid());
@@ -145,8 +144,7 @@ int run_lifecycle(const CommonOptions& opt, spdlog::logger& log, std::unique_ptr
       }
       if (now >= next_health) {
         const ServiceHealth h = current_health(service, dispatcher);
-        report(h.degraded ? mitori_system_SERVICE_DEGRADED : mitori_system_SERVICE_RUNNING,
-               h.detail);
+        report(h.degraded ? mitori_system_SERVICE_DEGRADED : mitori_system_SERVICE_RUNNING, h.detail);
         next_health += kHealthPeriod;
         if (next_health < now) next_health = now + kHealthPeriod;
       }
@@ -171,7 +169,7 @@ int run_lifecycle(const CommonOptions& opt, spdlog::logger& log, std::unique_ptr
     exit_code = 1;
   }
   dispatcher.stop();  // before the service's readers go away
-  owned.reset();       // and they go before the participant
+  owned.reset();      // and they go before the participant
   log.info("stopped");
   return exit_code;
 }
@@ -191,19 +189,14 @@ int run(int argc, char** argv, const ServiceInfo& info, const ServiceFactory& ma
   opt.name = info.default_name;
   CLI::App app{info.description, info.default_name};
   app.add_option("--config", opt.config, "Service config file (YAML)")->check(CLI::ExistingFile);
-  app.add_option("--domain", opt.domain, "DDS domain id (default: $MITORI_DOMAIN or 0)")
-      ->check(CLI::Range(0, 232));
-  app.add_option("--log-level", opt.log_level,
-                 "trace, debug, info, warn, error, critical or off")
+  app.add_option("--domain", opt.domain, "DDS domain id (default: $MITORI_DOMAIN or 0)")->check(CLI::Range(0, 232));
+  app.add_option("--log-level", opt.log_level, "trace, debug, info, warn, error, critical or off")
       ->capture_default_str();
   app.add_option("--log-file", opt.log_file, "Also write the log to this file");
-  app.add_option("--name", opt.name, "Service name on the health topic (unique in a mesh)")
-      ->capture_default_str();
-  app.add_option("--qos-overrides", opt.qos_overrides,
-                 "A QoS profile file layered over the shipped profiles")
+  app.add_option("--name", opt.name, "Service name on the health topic (unique in a mesh)")->capture_default_str();
+  app.add_option("--qos-overrides", opt.qos_overrides, "A QoS profile file layered over the shipped profiles")
       ->check(CLI::ExistingFile);
-  app.add_option("--dds-config", opt.dds_config,
-                 "Cyclone DDS XML config (default: $CYCLONEDDS_URI)")
+  app.add_option("--dds-config", opt.dds_config, "Cyclone DDS XML config (default: $CYCLONEDDS_URI)")
       ->check(CLI::ExistingFile);
   try {
     app.parse(argc, argv);

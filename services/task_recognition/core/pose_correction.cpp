@@ -75,8 +75,9 @@ ContactResidual edge_on_edge(const Line& grasped, const Line& environment, const
   const V g = d - m * m.dot(d);
   ContactResidual r;
   r.value = m.dot(d);
-  const V by_r = (g.dot(grasped.direction) * environment.direction - grasped.direction.dot(environment.direction) * g) / length -
-                 (grasped.point - pivot).cross(m);
+  const V by_r =
+      (g.dot(grasped.direction) * environment.direction - grasped.direction.dot(environment.direction) * g) / length -
+      (grasped.point - pivot).cross(m);
   r.row << -m.transpose(), by_r.transpose();
   return r;
 }

@@ -76,9 +76,11 @@ RecognizedFrame Recognizer::add(const Eigen::Isometry3d& world_T_grasped, const 
           ? contact::nearest_alike(world_T_environment, environment_symmetries_, *environment_reference_)
           : world_T_environment;
   Eigen::Isometry3d env_T_grasped = world_T_env.inverse() * world_T_grasped;
-  if (grasped_reference_) env_T_grasped = contact::nearest_alike(env_T_grasped, grasped_symmetries_, *grasped_reference_);
+  if (grasped_reference_)
+    env_T_grasped = contact::nearest_alike(env_T_grasped, grasped_symmetries_, *grasped_reference_);
   RecognizedFrame out;
-  out.measured = contact::detect_contacts(grasped_, env_T_grasped, environment_, identity, options_.contact_tolerance_m);
+  out.measured =
+      contact::detect_contacts(grasped_, env_T_grasped, environment_, identity, options_.contact_tolerance_m);
   // Detection within a tolerance also pairs edges that are parallel or nearly so (the peg's
   // bottom edge lying along the rim's, a fraction of a millimetre above it): such an element
   // has no well-defined contact normal, and the vertices at the edge's ends, which detection
@@ -109,7 +111,8 @@ RecognizedFrame Recognizer::add(const Eigen::Isometry3d& world_T_grasped, const 
     out.correction.rms_after_m = again.rms_after_m;
     used = std::move(grown);
   }
-  out.exact = contact::detect_contacts(grasped_, out.correction.world_T_grasped, environment_, identity, kExactToleranceM);
+  out.exact =
+      contact::detect_contacts(grasped_, out.correction.world_T_grasped, environment_, identity, kExactToleranceM);
   std::erase_if(out.exact.contacts, degenerate);
   // A correction that lost an element of the measured relation did not converge onto it: the
   // measured relation is the better guess.

@@ -11,8 +11,12 @@ TaskModel build_task_model(const std::vector<AcceptedState>& states, const std::
   TaskModel model;
   model.states.reserve(states.size());
   for (size_t i = 0; i < states.size(); ++i) {
-    RecognisedState next{states[i].relation, contact::analyze_relation(states[i].relation), poses[i],
-                         states[i].first_frame, states[i].after_impossible, states[i].implied};
+    RecognisedState next{states[i].relation,
+                         contact::analyze_relation(states[i].relation),
+                         poses[i],
+                         states[i].first_frame,
+                         states[i].after_impossible,
+                         states[i].implied};
     // One state seen less and more completely: nested relations that allow the same motions
     // (a peg entering the hole touches all four rim corners with its faces, but a tenth of a
     // degree of tilt in the pose shows only half of them for a few frames). No step of the

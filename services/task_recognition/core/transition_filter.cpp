@@ -24,13 +24,12 @@ TransitionFilter::TransitionFilter(TransitionFilterOptions options) : options_(o
   if (const auto why = options_.problem(); !why.empty()) throw std::invalid_argument("transition filter: " + why);
 }
 
-
 std::string TransitionFilter::signature(const contact::ContactRelation& relation) {
   std::vector<std::string> parts;
   parts.reserve(relation.contacts.size());
   for (const auto& c : relation.contacts)
-    parts.push_back(std::to_string(static_cast<int>(c.element.type)) + ":" + std::to_string(c.grasped_feature) +
-                    ":" + std::to_string(c.environment_feature));
+    parts.push_back(std::to_string(static_cast<int>(c.element.type)) + ":" + std::to_string(c.grasped_feature) + ":" +
+                    std::to_string(c.environment_feature));
   std::sort(parts.begin(), parts.end());
   std::string out;
   for (const auto& p : parts) out += p + ";";

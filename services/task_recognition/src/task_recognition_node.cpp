@@ -47,8 +47,8 @@ TaskRecognitionConfig TaskRecognitionConfig::from(runtime::ConfigMap& m) {
   c.task_id = m.text("task_id", c.task_id, 32);
   c.end_after_idle_s = m.number("end_after_idle_s", c.end_after_idle_s, 0.0, 3600.0);
   if (c.grasped_object == c.environment_object)
-    throw runtime::ConfigError(m.source() + ": grasped_object and environment_object are both '" +
-                               c.grasped_object + "'");
+    throw runtime::ConfigError(m.source() + ": grasped_object and environment_object are both '" + c.grasped_object +
+                               "'");
   return c;
 }
 
@@ -84,18 +84,18 @@ void TaskRecognitionNode::configure(runtime::Context& ctx) {
 }
 
 bool TaskRecognitionNode::ensure_models() {
-  return recognition_ || model_setup_.attempt(
-                             [&] {
-                               RecognizerOptions options;
-                               options.contact_tolerance_m = config_.contact_tolerance_m;
-                               options.filter = config_.filter;
-                               recognition_.emplace(
-                                   contact::Polyhedron::load(runtime::model_file(config_.models_dir, config_.grasped_object)),
-                                   contact::Polyhedron::load(
-                                       runtime::model_file(config_.models_dir, config_.environment_object)),
-                                   options);
-                             },
-                             *log_, Clock::now());
+  return recognition_ ||
+         model_setup_.attempt(
+             [&] {
+               RecognizerOptions options;
+               options.contact_tolerance_m = config_.contact_tolerance_m;
+               options.filter = config_.filter;
+               recognition_.emplace(
+                   contact::Polyhedron::load(runtime::model_file(config_.models_dir, config_.grasped_object)),
+                   contact::Polyhedron::load(runtime::model_file(config_.models_dir, config_.environment_object)),
+                   options);
+             },
+             *log_, Clock::now());
 }
 
 size_t TaskRecognitionNode::state_count() const { return recognition_ ? recognition_->recognizer.states().size() : 0; }
@@ -150,8 +150,8 @@ void TaskRecognitionNode::on_pair(uint64_t seq, const PendingPair& pair) {
 }
 
 void TaskRecognitionNode::on_new_state(const AcceptedState& state, uint64_t began_seq) {
-  const auto stamp = std::find_if(recent_stamps_.begin(), recent_stamps_.end(),
-                                  [&](const auto& r) { return r.first == began_seq; });
+  const auto stamp =
+      std::find_if(recent_stamps_.begin(), recent_stamps_.end(), [&](const auto& r) { return r.first == began_seq; });
   const int64_t began_stamp_ns = stamp != recent_stamps_.end() ? stamp->second : recent_stamps_.back().second;
   model_current_ = false;
   const auto analysis = contact::analyze_relation(state.relation);
@@ -159,8 +159,7 @@ void TaskRecognitionNode::on_new_state(const AcceptedState& state, uint64_t bega
   log_->info("state {} from frame seq {}: {} contacts{}{}, translation m/d/c {}, rotation {}, motion {}", index,
              began_seq, state.relation.contacts.size(), analysis.singular ? ", singular" : "",
              state.implied ? ", implied (not seen: the common contacts of its neighbours)" : "",
-             text(analysis.dofs.translation),
-             text(analysis.dofs.rotation), text(analysis.dofs.motion));
+             text(analysis.dofs.translation), text(analysis.dofs.rotation), text(analysis.dofs.motion));
 
   mitori_task_ContactState msg{};
   idl::copy_bounded(msg.grasped_object_id, config_.grasped_object);
@@ -258,8 +257,8 @@ runtime::ServiceHealth TaskRecognitionNode::health() const {
   const std::string last = rejections_.last() == no_model ? "no model" : rejections_.last();
   const auto rejected = rejections_.count();
   detail += std::to_string(pairs_) + " pose pairs, " + std::to_string(state_count()) + " states, " +
-            std::to_string(rejected) + " rejected" + (rejected > 0 ? " (last: " + last + ")" : "") + ", " + rms +
-            ", " + std::to_string(models_published_) + " task models published";
+            std::to_string(rejected) + " rejected" + (rejected > 0 ? " (last: " + last + ")" : "") + ", " + rms + ", " +
+            std::to_string(models_published_) + " task models published";
   if (failures_ > 0) detail += ", " + std::to_string(failures_) + " failures";
   return {rejected > 0 || failures_ > 0 || !model_setup_.problem().empty(), detail};
 }

@@ -105,10 +105,10 @@ class TaskRecognitionNode final : public runtime::Service {
   std::optional<mesh::Writer<mitori_task_TaskModel>> model_writer_;  // latched: kept alive
   spdlog::logger* log_ = nullptr;
 
-  mutable std::mutex mutex_;  // poses and events arrive on the dispatcher, tick on the runner
+  mutable std::mutex mutex_;                 // poses and events arrive on the dispatcher, tick on the runner
   std::map<uint64_t, PendingPair> pending_;  // by header.seq
   std::deque<std::pair<uint64_t, int64_t>> recent_stamps_;  // seq -> stamp, for where a state began
-  std::optional<Recognition> recognition_;  // empty while a model file does not load
+  std::optional<Recognition> recognition_;                  // empty while a model file does not load
   runtime::RetriedSetup model_setup_{"task recognition", "object poses are rejected"};
   std::optional<Clock::time_point> last_pair_;
   bool model_current_ = false;  // the published model has every state seen so far
@@ -116,8 +116,8 @@ class TaskRecognitionNode final : public runtime::Service {
   uint64_t pairs_ = 0;
   Eigen::Isometry3d world_T_environment_ = Eigen::Isometry3d::Identity();  // as last seen
   runtime::RejectionLog rejections_;  // the first of each kind logged at once, then one per 2 s
-  uint64_t failures_ = 0;  // analysis errors and failed writes
-  std::deque<double> rms_before_m_;  // recent vision errors the correction removed
+  uint64_t failures_ = 0;             // analysis errors and failed writes
+  std::deque<double> rms_before_m_;   // recent vision errors the correction removed
   uint64_t models_published_ = 0;
   uint64_t states_published_ = 0;
 };

@@ -201,8 +201,8 @@ void ContactPhysics::report(const Eigen::Isometry3d& world_T_hand, const Vector6
   const GraspLoad grasp = grasp_load(world_T_hand, hand_velocity);
   const Eigen::Matrix3d hand_R_world = world_T_hand.linear().transpose();
   step_.grasp_wrench_hand = spatial::Wrench::of(grasp.force, grasp.couple)
-                                 .about(world_T_hand.translation() - grasp.point)
-                                 .rotated(hand_R_world);
+                                .about(world_T_hand.translation() - grasp.point)
+                                .rotated(hand_R_world);
 }
 
 }  // namespace mitori::world

@@ -15,10 +15,10 @@ using V = Eigen::Vector3d;
 using Q = Eigen::Quaterniond;
 
 // Tremor channels.
-constexpr size_t kPegX = 0;         // 0..2 the peg's translation (block frame)
-constexpr size_t kPegRotX = 3;      // 3..5 its rotation (block-frame axes through its origin)
-constexpr size_t kTimeJitter = 6;   // along the motion
-constexpr size_t kHandX = 7;        // 7..9, 10..12 the hand's own, after the release
+constexpr size_t kPegX = 0;        // 0..2 the peg's translation (block frame)
+constexpr size_t kPegRotX = 3;     // 3..5 its rotation (block-frame axes through its origin)
+constexpr size_t kTimeJitter = 6;  // along the motion
+constexpr size_t kHandX = 7;       // 7..9, 10..12 the hand's own, after the release
 constexpr size_t kHandRotX = 10;
 constexpr size_t kChannels = 13;
 
@@ -105,7 +105,8 @@ std::string DemonstrationConfig::problem() const {
   };
   for (const auto& f : kTimingFields) {
     const double d = timing.*(f.member);
-    if (!(d > 0) || !std::isfinite(d)) return bad(std::string("timing.") + f.name, num(d), "must be a finite duration > 0");
+    if (!(d > 0) || !std::isfinite(d))
+      return bad(std::string("timing.") + f.name, num(d), "must be a finite duration > 0");
   }
   if (!(timing_variation >= 0 && timing_variation <= 0.5))
     return bad("timing_variation", num(timing_variation), "must be in [0, 0.5]");
@@ -127,7 +128,8 @@ std::string DemonstrationConfig::problem() const {
   };
   for (const auto& [name, value] : non_negative)
     if (!(value >= 0) || !std::isfinite(value)) return bad(name, num(value), "must be finite and >= 0");
-  if (!(start_tilt_rad >= 0 && start_tilt_rad <= 0.5)) return bad("start_tilt_rad", num(start_tilt_rad), "must be in [0, 0.5]");
+  if (!(start_tilt_rad >= 0 && start_tilt_rad <= 0.5))
+    return bad("start_tilt_rad", num(start_tilt_rad), "must be in [0, 0.5]");
   if (!(hover_height_m > 0) || !std::isfinite(hover_height_m))
     return bad("hover_height_m", num(hover_height_m), "must be finite and > 0");
   if (!(insert_depth_fraction > 0 && insert_depth_fraction < 1))
@@ -152,10 +154,7 @@ std::string DemonstrationConfig::problem() const {
 }
 
 Demonstration::Demonstration(const DemonstrationConfig& config, uint64_t seed, const PegInHoleGeometry& geometry)
-    : config_(config),
-      seed_(seed),
-      geometry_(geometry),
-      tremor_([&] {
+    : config_(config), seed_(seed), geometry_(geometry), tremor_([&] {
         if (const auto p = config.problem(); !p.empty()) throw std::invalid_argument("demonstration config: " + p);
         uint64_t s = seed ^ 0x7472656d6f72ULL;  // "tremor": its own stream, independent of the motion's
         return Tremor(splitmix64(s), kChannels, config.tremor_min_hz, config.tremor_max_hz);
@@ -169,8 +168,8 @@ Demonstration::Demonstration(const DemonstrationConfig& config, uint64_t seed, c
   DemonstrationTiming t = config_.timing;
   for (const auto& f : kTimingFields) t.*(f.member) *= 1 + sym(config_.timing_variation);
 
-  world_T_block_ = isometry(config_.block_position_m,
-                            Eigen::AngleAxisd(config_.block_yaw_rad, V::UnitZ()).toRotationMatrix());
+  world_T_block_ =
+      isometry(config_.block_position_m, Eigen::AngleAxisd(config_.block_yaw_rad, V::UnitZ()).toRotationMatrix());
   peg_T_hand_ = isometry(V(0, 0, config_.grip_height_m), Eigen::Matrix3d::Identity());
 
   // Where the peg goes, block frame.
@@ -182,16 +181,16 @@ Demonstration::Demonstration(const DemonstrationConfig& config, uint64_t seed, c
   const auto level = [](double yaw) { return Q(Eigen::AngleAxisd(yaw, V::UnitZ())); };
 
   Pose start;
-  start.p = config_.start_offset_m +
-            V(sym(config_.start_position_variation_m), sym(config_.start_position_variation_m),
-              sym(config_.start_position_variation_m));
+  start.p = config_.start_offset_m + V(sym(config_.start_position_variation_m), sym(config_.start_position_variation_m),
+                                       sym(config_.start_position_variation_m));
   const double start_yaw = config_.start_yaw_rad + sym(config_.start_yaw_variation_rad);
   const double tilt_axis = 2 * std::numbers::pi * uniform01(rng);
   const double tilt = config_.start_tilt_rad * uniform01(rng);
   start.q = Q(Eigen::AngleAxisd(tilt, V(std::cos(tilt_axis), std::sin(tilt_axis), 0))) * level(start_yaw);
 
-  const Pose set_down{V(along + sym(config_.set_down_along_range_m), hole_y + sym(config_.set_down_lateral_range_m), top),
-                      level(sym(config_.set_down_yaw_range_rad))};
+  const Pose set_down{
+      V(along + sym(config_.set_down_along_range_m), hole_y + sym(config_.set_down_lateral_range_m), top),
+      level(sym(config_.set_down_yaw_range_rad))};
   const Pose hover{set_down.p + V(0, 0, config_.hover_height_m), set_down.q};
   const Pose line_up{V(along + sym(config_.set_down_along_range_m), hole_y, top), level(0)};
   const Pose mouth{V(hole_x, hole_y, top), level(0)};
@@ -260,8 +259,9 @@ void Demonstration::check_fit() const {
   if (along - c.set_down_along_range_m - reach_x < strip_lo + kFitMarginM ||
       along + c.set_down_along_range_m + reach_x > strip_hi - kFitMarginM)
     fail("the peg, put down within set_down_along_range_m = " + num(c.set_down_along_range_m) +
-         " and set_down_yaw_range_rad = " + num(c.set_down_yaw_range_rad) + " (with its tremor), would not stay on the " +
-         num((strip_hi - strip_lo) * 1e3) + " mm strip of the top face beside the hole; reduce them");
+         " and set_down_yaw_range_rad = " + num(c.set_down_yaw_range_rad) +
+         " (with its tremor), would not stay on the " + num((strip_hi - strip_lo) * 1e3) +
+         " mm strip of the top face beside the hole; reduce them");
   const double lateral_lo = g.hole_centre_m.y() - c.set_down_lateral_range_m - reach_y;
   const double lateral_hi = g.hole_centre_m.y() + c.set_down_lateral_range_m + reach_y;
   if (lateral_lo < g.block_min_m.y() + kFitMarginM || lateral_hi > g.block_max_m.y() - kFitMarginM)
@@ -293,8 +293,8 @@ void Demonstration::check_fit() const {
 }
 
 Demonstration::Pose Demonstration::nominal(double t_s) const {
-  auto it = std::upper_bound(segments_.begin(), segments_.end(), t_s,
-                             [](double t, const Segment& s) { return t < s.t0_s; });
+  auto it =
+      std::upper_bound(segments_.begin(), segments_.end(), t_s, [](double t, const Segment& s) { return t < s.t0_s; });
   const Segment& seg = it == segments_.begin() ? segments_.front() : *std::prev(it);
   const double s = min_jerk((t_s - seg.t0_s) / seg.duration_s);
   return {seg.p0 + s * (seg.p1 - seg.p0) + std::sin(std::numbers::pi * s) * seg.bow, seg.q0.slerp(s, seg.q1)};
@@ -321,9 +321,9 @@ Eigen::Isometry3d Demonstration::tremored_block_T_peg(double t_s) const {
   const double along_face = fade_out(t_s, line_up0_s_, line_up1_s_);  // in the face, about its normal
   const V dp = c.tremor_peak_m * V(along_face * tremor_.value(kPegX, t_s), along_face * tremor_.value(kPegX + 1, t_s),
                                    across_face * tremor_.value(kPegX + 2, t_s));
-  const V dr = c.tremor_rotation_peak_rad *
-               V(across_face * tremor_.value(kPegRotX, t_s), across_face * tremor_.value(kPegRotX + 1, t_s),
-                 along_face * tremor_.value(kPegRotX + 2, t_s));
+  const V dr = c.tremor_rotation_peak_rad * V(across_face * tremor_.value(kPegRotX, t_s),
+                                              across_face * tremor_.value(kPegRotX + 1, t_s),
+                                              along_face * tremor_.value(kPegRotX + 2, t_s));
   return isometry(p.p + dp, rotation_vector(dr) * p.q.toRotationMatrix());
 }
 

@@ -35,8 +35,8 @@ std::string mm(double m) {
 
 // Exact penetration depth of two boxes by the separating-axis test: the smallest overlap of
 // their projections over the 15 candidate axes (3 + 3 face normals, 9 edge cross products).
-double box_penetration(const V& ca, const Eigen::Matrix3d& ra, const V& ha, const V& cb,
-                       const Eigen::Matrix3d& rb, const V& hb) {
+double box_penetration(const V& ca, const Eigen::Matrix3d& ra, const V& ha, const V& cb, const Eigen::Matrix3d& rb,
+                       const V& hb) {
   std::array<V, 15> axes;
   size_t n = 0;
   for (int i = 0; i < 3; ++i) axes[n++] = ra.col(i);
@@ -104,7 +104,8 @@ PegInHoleGeometry PegInHoleGeometry::from_models(const contact::Polyhedron& peg,
     fail(peg, "the peg (" + mm(size.x()) + " x " + mm(size.y()) + ") does not fit the hole (" +
                   mm(2 * g.hole_half_x_m) + " x " + mm(2 * g.hole_half_y_m) + ")");
   if (g.peg_length_m <= g.hole_depth_m())
-    fail(peg, "the peg (" + mm(g.peg_length_m) + ") must be longer than the hole is deep (" + mm(g.hole_depth_m()) + ")");
+    fail(peg,
+         "the peg (" + mm(g.peg_length_m) + ") must be longer than the hole is deep (" + mm(g.hole_depth_m()) + ")");
   return g;
 }
 
@@ -116,17 +117,17 @@ std::vector<AlignedBox> PegInHoleGeometry::block_pieces() const {
   const double hy0 = hole_centre_m.y() - hole_half_y_m, hy1 = hole_centre_m.y() + hole_half_y_m;
   const double zb = hole_bottom_z_m;
   return {
-      box(lo, V(hi.x(), hi.y(), zb)),                       // under the hole
-      box(V(lo.x(), lo.y(), zb), V(hx0, hi.y(), hi.z())),   // -x wall, full width
-      box(V(hx1, lo.y(), zb), V(hi.x(), hi.y(), hi.z())),   // +x wall, full width
-      box(V(hx0, lo.y(), zb), V(hx1, hy0, hi.z())),         // -y wall, between the others
-      box(V(hx0, hy1, zb), V(hx1, hi.y(), hi.z())),         // +y wall
+      box(lo, V(hi.x(), hi.y(), zb)),                      // under the hole
+      box(V(lo.x(), lo.y(), zb), V(hx0, hi.y(), hi.z())),  // -x wall, full width
+      box(V(hx1, lo.y(), zb), V(hi.x(), hi.y(), hi.z())),  // +x wall, full width
+      box(V(hx0, lo.y(), zb), V(hx1, hy0, hi.z())),        // -y wall, between the others
+      box(V(hx0, hy1, zb), V(hx1, hi.y(), hi.z())),        // +y wall
   };
 }
 
 PegInHoleModels PegInHoleModels::load(const std::filesystem::path& models_dir) {
-  PegInHoleModels m{contact::Polyhedron::load(models_dir / "peg.off"),
-                    contact::Polyhedron::load(models_dir / "holed_block.off"), {}};
+  PegInHoleModels m{
+      contact::Polyhedron::load(models_dir / "peg.off"), contact::Polyhedron::load(models_dir / "holed_block.off"), {}};
   m.geometry = PegInHoleGeometry::from_models(m.peg, m.block);
   return m;
 }
@@ -137,8 +138,8 @@ double peg_penetration_m(const PegInHoleGeometry& geometry, const Eigen::Isometr
   const Eigen::Matrix3d peg_axes = block_T_peg.linear();
   double depth = 0;
   for (const auto& piece : geometry.block_pieces())
-    depth = std::max(depth, box_penetration(peg_centre, peg_axes, peg_half, piece.centre_m,
-                                            Eigen::Matrix3d::Identity(), piece.half_size_m));
+    depth = std::max(depth, box_penetration(peg_centre, peg_axes, peg_half, piece.centre_m, Eigen::Matrix3d::Identity(),
+                                            piece.half_size_m));
   return depth;
 }
 

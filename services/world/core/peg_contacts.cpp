@@ -102,7 +102,8 @@ PegInHoleModels with_clearance(const PegInHoleModels& m, double c) {
   if (c <= 0) return out;
   const PegInHoleGeometry& g = m.geometry;
   constexpr double kOnPlane = 1e-9;
-  std::string off = "OFF\n" + std::to_string(m.block.vertices.size()) + " " + std::to_string(m.block.faces.size()) + " 0\n";
+  std::string off =
+      "OFF\n" + std::to_string(m.block.vertices.size()) + " " + std::to_string(m.block.faces.size()) + " 0\n";
   char buf[96];
   for (V v : m.block.vertices) {
     const double dx = v.x() - g.hole_centre_m.x(), dy = v.y() - g.hole_centre_m.y();
@@ -210,8 +211,7 @@ void PegContacts::update(const Eigen::Isometry3d& world_T_peg, const V& centre_w
   }
 }
 
-void PegContacts::push(const V& point, const V& normal, double depth_m, double length_m,
-                       ContactSource source) {
+void PegContacts::push(const V& point, const V& normal, double depth_m, double length_m, ContactSource source) {
   max_depth_m_ = std::max(max_depth_m_, depth_m);
   if (depth_m <= 0) return;
   const double k = stiffness_per_length_n_m2_ * length_m;

@@ -85,10 +85,10 @@ class PegContacts {
   double stiffness_per_length_n_m2_;
   contact::Polyhedron block_;
   std::vector<AlignedBox> block_pieces_;
-  AlignedBox block_box_;                 // around the block, block frame
-  AlignedBox peg_box_;                   // the peg, peg frame
+  AlignedBox block_box_;  // around the block, block frame
+  AlignedBox peg_box_;    // the peg, peg frame
   Eigen::Isometry3d world_T_block_;
-  std::vector<EdgeSample> peg_samples_;  // peg frame
+  std::vector<EdgeSample> peg_samples_;    // peg frame
   std::vector<EdgeSample> block_samples_;  // world frame
 
   // The current evaluation.

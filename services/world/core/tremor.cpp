@@ -14,9 +14,7 @@ uint64_t splitmix64(uint64_t& state) {
   return z ^ (z >> 31);
 }
 
-double uniform01(uint64_t& state) {
-  return static_cast<double>(splitmix64(state) >> 11) * 0x1.0p-53;
-}
+double uniform01(uint64_t& state) { return static_cast<double>(splitmix64(state) >> 11) * 0x1.0p-53; }
 
 Tremor::Tremor(uint64_t seed, size_t channels, double min_hz, double max_hz, size_t components)
     : channels_(channels), components_(components), min_hz_(min_hz), max_hz_(max_hz) {

@@ -63,8 +63,8 @@ std::vector<ContactRun> truth_contact_sequence(const Demonstration& demonstratio
     const Sample s = demonstration.at(t);
     // Detected in the block's frame: the relation depends on the relative pose only, and
     // there it does not depend on where the block stands (see truth.hpp).
-    auto relation = contact::detect_contacts(models.peg, s.block_T_peg, models.block, Eigen::Isometry3d::Identity(),
-                                             tolerance_m);
+    auto relation =
+        contact::detect_contacts(models.peg, s.block_T_peg, models.block, Eigen::Isometry3d::Identity(), tolerance_m);
     auto key = contact_key(relation);
     if (!runs.empty() && runs.back().key == key) {
       runs.back().last_s = t;

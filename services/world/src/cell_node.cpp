@@ -30,7 +30,8 @@ CellConfig CellConfig::from(runtime::ConfigMap& m) {
   c.models_dir = m.text("models_dir", "", 4096);
   c.arm_id = static_cast<uint32_t>(m.integer("arm_id", c.arm_id, 0, 15));
   c.hand_id = static_cast<uint32_t>(m.integer("hand_id", c.hand_id, 0, 1));
-  const auto base = m.triple("arm_base", {c.world_p_arm_base_m.x(), c.world_p_arm_base_m.y(), c.world_p_arm_base_m.z()}, -10, 10);
+  const auto base =
+      m.triple("arm_base", {c.world_p_arm_base_m.x(), c.world_p_arm_base_m.y(), c.world_p_arm_base_m.z()}, -10, 10);
   c.world_p_arm_base_m = Eigen::Vector3d(base[0], base[1], base[2]);
   const double x = m.number("block_x_m", 0.0, -10, 10), y = m.number("block_y_m", 0.0, -10, 10);
   const double yaw = m.number("block_yaw_rad", 0.0, -M_PI, M_PI);
@@ -38,7 +39,8 @@ CellConfig CellConfig::from(runtime::ConfigMap& m) {
   c.seed = static_cast<uint64_t>(m.integer("seed", 1, 0, INT64_MAX));
   c.errors.hole_m = m.number("hole_error_m", c.errors.hole_m, 0.0, 0.02);
   c.errors.grasp_offset_m = m.number("grasp_offset_error_m", c.errors.grasp_offset_m, 0.0, 0.02);
-  c.errors.grasp_angle_rad = m.number("grasp_angle_error_deg", c.errors.grasp_angle_rad * 180 / M_PI, 0.0, 20.0) * M_PI / 180;
+  c.errors.grasp_angle_rad =
+      m.number("grasp_angle_error_deg", c.errors.grasp_angle_rad * 180 / M_PI, 0.0, 20.0) * M_PI / 180;
   c.grasp_depth_m = m.number("grasp_depth_m", c.grasp_depth_m, 0.0, 0.3);
   c.rate_hz = m.number("rate_hz", c.rate_hz, 1.0, 1000.0);
   return c;
@@ -77,10 +79,12 @@ void CellNode::configure(runtime::Context& ctx) {
   hand_states_.emplace(ctx.participant, "hand_state");
   touch_writer_.emplace(ctx.participant, "hand_contact");
   truth_writer_.emplace(ctx.participant, "world_truth");
-  ctx.dispatcher.on_data<mitori_control_ArmState>(*arm_states_, [this](const auto& s, const auto&) { on_arm_state(s); });
-  ctx.log.info("robot cell {} (arm {}, hand {}), initial errors of seed {}: {}; the peg is grasped at the first "
-               "arm_state and stepped with every one",
-               config_.world_id, config_.arm_id, config_.hand_id, config_.seed, scenario_.describe());
+  ctx.dispatcher.on_data<mitori_control_ArmState>(*arm_states_,
+                                                  [this](const auto& s, const auto&) { on_arm_state(s); });
+  ctx.log.info(
+      "robot cell {} (arm {}, hand {}), initial errors of seed {}: {}; the peg is grasped at the first "
+      "arm_state and stepped with every one",
+      config_.world_id, config_.arm_id, config_.hand_id, config_.seed, scenario_.describe());
 }
 
 std::chrono::nanoseconds CellNode::tick_period() const {

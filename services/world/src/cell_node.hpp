@@ -36,10 +36,10 @@ struct CellConfig {
   uint32_t hand_id = 0;
   Eigen::Vector3d world_p_arm_base_m{-0.55, 0.0, 0.0};
   Eigen::Isometry3d world_T_block_believed = Eigen::Isometry3d::Identity();
-  uint64_t seed = 1;                  // of the initial errors
+  uint64_t seed = 1;  // of the initial errors
   ErrorBounds errors;
   double grasp_depth_m = 0.055;
-  double rate_hz = 60.0;              // world_truth samples per second
+  double rate_hz = 60.0;  // world_truth samples per second
   PhysicsOptions physics;
 
   static CellConfig from(runtime::ConfigMap& map);
@@ -80,7 +80,7 @@ class CellNode final : public runtime::Service {
   int64_t last_stamp_ns_ = 0;
   bool grasped_once_ = false;
   uint64_t steps_ = 0;
-  double peak_force_n_ = 0;           // the contact's, while held
+  double peak_force_n_ = 0;  // the contact's, while held
   PegPlacement placement_;
   PegPlacement logged_;
   bool logged_any_ = false;

@@ -9,7 +9,6 @@ namespace mitori::world {
 
 namespace {
 
-
 mitori_sim_DemonstrationPhase to_idl(Phase p) {
   switch (p) {
     case Phase::kApproach: return mitori_sim_PHASE_APPROACH;
@@ -62,10 +61,11 @@ void WorldNode::configure(runtime::Context& ctx) {
   log_ = &ctx.log;
   truth_writer_.emplace(ctx.participant, "world_truth");
   event_writer_.emplace(ctx.participant, "demonstration_events");
-  ctx.log.info("demonstration seed {}: {:.1f} s after {:.1f} s of empty table and {:.1f} s of the block alone, "
-               "truth at {} Hz (time x{})",
-               config_.seed, demonstration_.duration_s(), config_.empty_scene_s, config_.lead_in_s, config_.rate_hz,
-               config_.time_scale);
+  ctx.log.info(
+      "demonstration seed {}: {:.1f} s after {:.1f} s of empty table and {:.1f} s of the block alone, "
+      "truth at {} Hz (time x{})",
+      config_.seed, demonstration_.duration_s(), config_.empty_scene_s, config_.lead_in_s, config_.rate_hz,
+      config_.time_scale);
 }
 
 void WorldNode::activate() { started_ = std::chrono::steady_clock::now(); }
@@ -81,8 +81,10 @@ void WorldNode::publish_event(mitori_sim_DemonstrationEventKind kind) {
   e.header.seq = kind == mitori_sim_DEMONSTRATION_STARTED ? 1 : 2;
   idl::copy_bounded(e.header.frame_id, "world");
   e.kind = kind;
-  if (auto st = event_writer_->write(e); !st) log_->warn("demonstration event write failed: {}", st.message());
-  else log_->info("demonstration {}", kind == mitori_sim_DEMONSTRATION_STARTED ? "started" : "ended");
+  if (auto st = event_writer_->write(e); !st)
+    log_->warn("demonstration event write failed: {}", st.message());
+  else
+    log_->info("demonstration {}", kind == mitori_sim_DEMONSTRATION_STARTED ? "started" : "ended");
 }
 
 void WorldNode::tick(std::chrono::steady_clock::time_point now) {
@@ -123,7 +125,9 @@ void WorldNode::tick(std::chrono::steady_clock::time_point now) {
 runtime::ServiceHealth WorldNode::health() const {
   return {write_failures_ > 0, std::to_string(written_) + " truth samples, " + std::to_string(write_failures_) +
                                    " failed; demonstration " +
-                                   (announced_end_ ? "ended" : announced_start_ ? "running" : "in lead-in")};
+                                   (announced_end_     ? "ended"
+                                    : announced_start_ ? "running"
+                                                       : "in lead-in")};
 }
 
 }  // namespace mitori::world

@@ -20,13 +20,13 @@ namespace mitori::world {
 
 struct WorldConfig {
   std::string world_id = "sim";
-  std::filesystem::path models_dir;   // empty: the installed or source tree's models/
+  std::filesystem::path models_dir;  // empty: the installed or source tree's models/
   uint64_t seed = 1;
-  double rate_hz = 60.0;              // truth samples per second
-  double empty_scene_s = 1.0;         // nothing on the table
-  double lead_in_s = 2.5;             // then only the block in view
-  double time_scale = 1.0;            // 2: the demonstration runs twice as fast as real time
-  bool show_hand = true;              // false: no occluding fingers (to measure what they cost)
+  double rate_hz = 60.0;       // truth samples per second
+  double empty_scene_s = 1.0;  // nothing on the table
+  double lead_in_s = 2.5;      // then only the block in view
+  double time_scale = 1.0;     // 2: the demonstration runs twice as fast as real time
+  bool show_hand = true;       // false: no occluding fingers (to measure what they cost)
   DemonstrationConfig demonstration;
 
   static WorldConfig from(runtime::ConfigMap& map);

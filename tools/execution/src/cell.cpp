@@ -22,7 +22,8 @@ arm::ArmSession arm_session(const CellOptions& o, const Eigen::Isometry3d& base_
   arm::ArmDriverSetup setup;
   setup.initial.q_rad = ik.q_rad;
   const robot::SetpointTiming timing{static_cast<int64_t>(std::llround(o.period_s * 1e9)), 3, 2};
-  return arm::ArmSession(arm::ArmController(model, timing), arm::make_arm_driver(arm::SimulatedArmDriver::kName, setup));
+  return arm::ArmSession(arm::ArmController(model, timing),
+                         arm::make_arm_driver(arm::SimulatedArmDriver::kName, setup));
 }
 
 }  // namespace

@@ -23,8 +23,10 @@ void judge(Cell& cell, const ExecutionOptions& o, ExecutionResult& r) {
   r.depth_error_m = end.depth_error_m;
   r.lateral_error_m = end.lateral_error_m;
   r.tilt_rad = end.tilt_rad;
-  if (r.verdict.empty()) r.verdict = end.describe();
-  else r.verdict += "; " + end.describe();
+  if (r.verdict.empty())
+    r.verdict = end.describe();
+  else
+    r.verdict += "; " + end.describe();
   r.success = r.success && end.at_bottom;
   r.duration_s = cell.time_s();
   r.setpoints_rejected = cell.rejected();

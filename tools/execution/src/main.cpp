@@ -32,19 +32,21 @@ struct Tally {
   }
   void print(const char* name, int runs, double limit_n) const {
     const long over = std::count_if(peak_n.begin(), peak_n.end(), [&](double f) { return f > limit_n; });
-    std::printf("%-9s %3d of %3d at the bottom (%.0f%%); peak contact force p50 %.1f N, max %.1f N (%ld above %.0f N); "
-                "time per insertion p50 %.2f s, max %.2f s\n",
-                name, successes, runs, 100.0 * successes / std::max(runs, 1), quantile(peak_n, 0.5),
-                quantile(peak_n, 1.0), over, limit_n, quantile(duration_s, 0.5), quantile(duration_s, 1.0));
+    std::printf(
+        "%-9s %3d of %3d at the bottom (%.0f%%); peak contact force p50 %.1f N, max %.1f N (%ld above %.0f N); "
+        "time per insertion p50 %.2f s, max %.2f s\n",
+        name, successes, runs, 100.0 * successes / std::max(runs, 1), quantile(peak_n, 0.5), quantile(peak_n, 1.0),
+        over, limit_n, quantile(duration_s, 0.5), quantile(duration_s, 1.0));
   }
 };
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Plans and executes the peg-in-hole from a task model with random initial errors; scores against the "
-               "truth beside a position-only replay of the demonstration",
-               "mitori-execution-report"};
+  CLI::App app{
+      "Plans and executes the peg-in-hole from a task model with random initial errors; scores against the "
+      "truth beside a position-only replay of the demonstration",
+      "mitori-execution-report"};
   int runs = 20;
   uint64_t first_seed = 1, demonstration_seed = 1;
   bool recognised = false, baseline = true, verbose = false;
@@ -52,31 +54,46 @@ int main(int argc, char** argv) {
   execution::ErrorBounds bounds;
   double force_limit_n = 40.0;
   std::string models_dir;
-  app.add_option("--runs", runs, "Executions, each with its own initial errors")->check(CLI::Range(1, 100000))->capture_default_str();
+  app.add_option("--runs", runs, "Executions, each with its own initial errors")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
   app.add_option("--first-seed", first_seed, "Seed of the first run's errors (then +1 per run)")->capture_default_str();
-  app.add_option("--demonstration-seed", demonstration_seed, "The demonstration the task model is learned from")->capture_default_str();
-  app.add_flag("--recognised", recognised, "Learn the task model through the observation pipeline (perception, recognition) instead of the truth");
+  app.add_option("--demonstration-seed", demonstration_seed, "The demonstration the task model is learned from")
+      ->capture_default_str();
+  app.add_flag("--recognised", recognised,
+               "Learn the task model through the observation pipeline (perception, recognition) instead of the truth");
   app.add_flag("!--no-baseline", baseline, "Skip the position-only replay");
   app.add_option("--hole-error-m", bounds.hole_m, "Largest hole position error")->capture_default_str();
   app.add_option("--grasp-offset-m", bounds.grasp_offset_m, "Largest peg-in-grasp offset")->capture_default_str();
   app.add_option("--grasp-angle-deg", bounds.grasp_angle_rad, "Largest peg-in-grasp rotation")
       ->transform([](std::string s) { return std::to_string(std::stod(s) * M_PI / 180.0); });
-  app.add_option("--force-limit-n", force_limit_n, "The documented peak contact force limit the runs are counted against")->capture_default_str();
-  app.add_option("--models-dir", models_dir, "Where peg.off and holed_block.off are (default: the installed or source tree's)");
+  app.add_option("--force-limit-n", force_limit_n,
+                 "The documented peak contact force limit the runs are counted against")
+      ->capture_default_str();
+  app.add_option("--models-dir", models_dir,
+                 "Where peg.off and holed_block.off are (default: the installed or source tree's)");
   int delay_cycles = execution::CellOptions{}.sensor_delay_cycles;
-  app.add_option("--sensor-delay-cycles", delay_cycles, "Cycles the executor sees the sensors late (3: as over DDS; 0: in the same cycle)")
-      ->check(CLI::Range(0, 50))->capture_default_str();
+  app.add_option("--sensor-delay-cycles", delay_cycles,
+                 "Cycles the executor sees the sensors late (3: as over DDS; 0: in the same cycle)")
+      ->check(CLI::Range(0, 50))
+      ->capture_default_str();
   executor::RunnerOptions runner;
-  app.add_option("--force-gain", runner.force_gain_m_per_n, "The executor's K of eq. 5.2, m per N per cycle")->capture_default_str();
-  app.add_option("--torque-compliance", runner.torque_compliance_rad_per_nm, "rad per N m on torque-controlled axes")->capture_default_str();
-  app.add_option("--centring-gain", runner.centring_gain_m_per_nm, "m per N m per cycle while held up on a rim")->capture_default_str();
-  app.add_option("--press-limit", runner.press_limit_n, "A make-contact stops advancing at this counter-force, N")->capture_default_str();
+  app.add_option("--force-gain", runner.force_gain_m_per_n, "The executor's K of eq. 5.2, m per N per cycle")
+      ->capture_default_str();
+  app.add_option("--torque-compliance", runner.torque_compliance_rad_per_nm, "rad per N m on torque-controlled axes")
+      ->capture_default_str();
+  app.add_option("--centring-gain", runner.centring_gain_m_per_nm, "m per N m per cycle while held up on a rim")
+      ->capture_default_str();
+  app.add_option("--press-limit", runner.press_limit_n, "A make-contact stops advancing at this counter-force, N")
+      ->capture_default_str();
   app.add_flag("-v,--verbose", verbose, "Every sub-skill of every run");
-  app.add_option("--trace", trace_seed, "Print every 20th cycle of the run with this seed: true peg pose, measured wrench, setpoint");
+  app.add_option("--trace", trace_seed,
+                 "Print every 20th cycle of the run with this seed: true peg pose, measured wrench, setpoint");
   CLI11_PARSE(app, argc, argv);
 
   try {
-    const auto models = world::PegInHoleModels::load(models_dir.empty() ? runtime::models_dir() : std::filesystem::path(models_dir));
+    const auto models =
+        world::PegInHoleModels::load(models_dir.empty() ? runtime::models_dir() : std::filesystem::path(models_dir));
     constexpr double kFps = 100.0;
     task_recognition::TaskModel model;
     if (recognised) {
@@ -87,8 +104,9 @@ int main(int argc, char** argv) {
     } else {
       model = observation::true_task_model(demonstration_seed, models, kFps);
     }
-    std::printf("task model of demonstration %llu (%s): %zu states\n", static_cast<unsigned long long>(demonstration_seed),
-                recognised ? "recognised" : "truth", model.states.size());
+    std::printf("task model of demonstration %llu (%s): %zu states\n",
+                static_cast<unsigned long long>(demonstration_seed), recognised ? "recognised" : "truth",
+                model.states.size());
     for (size_t i = 0; i < model.states.size(); ++i) {
       const Eigen::Vector3d p = model.states[i].world_T_grasped.translation() * 1e3;
       std::printf("  state %zu: %zu contacts%s, begins with the peg at (%.1f, %.1f, %.1f) mm\n", i,
@@ -97,8 +115,8 @@ int main(int argc, char** argv) {
     }
     for (const auto& t : model.transitions)
       std::printf("  %zu -> %zu  %-38s direction (%+.2f, %+.2f, %+.2f)%s\n", t.from_state, t.to_state,
-                  contact::to_string(t.plan.sub_skill), t.plan.direction.x(), t.plan.direction.y(), t.plan.direction.z(),
-                  t.plan.possible ? "" : "  (not possible directly)");
+                  contact::to_string(t.plan.sub_skill), t.plan.direction.x(), t.plan.direction.y(),
+                  t.plan.direction.z(), t.plan.possible ? "" : "  (not possible directly)");
     execution::ExecutionOptions options;
     options.cell.sensor_delay_cycles = delay_cycles;
     options.runner = runner;
@@ -122,22 +140,25 @@ int main(int argc, char** argv) {
           const Eigen::Vector3d p = m.true_block_T_peg.translation() * 1e3;
           const double tilt = std::acos(std::clamp(m.true_block_T_peg.linear()(2, 2), -1.0, 1.0)) * 180 / M_PI;
           const spatial::Wrench f = session.measurement() ? session.measurement()->contact_wrench : spatial::Wrench{};
-          std::printf("  t %6.3f skill %zu  peg (%7.2f %7.2f %7.2f) mm tilt %5.2f  F (%6.2f %6.2f %6.2f) T (%6.3f %6.3f %6.3f)  "
-                      "sp (%7.2f %7.2f %7.2f)  true %5.1f N\n",
-                      cell.time_s(), skill + 1, p.x(), p.y(), p.z(), tilt, f.force_n.x(), f.force_n.y(), f.force_n.z(), f.torque_nm.x(), f.torque_nm.y(), f.torque_nm.z(),
-                      sp.translation().x() * 1e3, sp.translation().y() * 1e3, sp.translation().z() * 1e3,
-                      m.true_contact_force_n);
+          std::printf(
+              "  t %6.3f skill %zu  peg (%7.2f %7.2f %7.2f) mm tilt %5.2f  F (%6.2f %6.2f %6.2f) T (%6.3f %6.3f %6.3f) "
+              " "
+              "sp (%7.2f %7.2f %7.2f)  true %5.1f N\n",
+              cell.time_s(), skill + 1, p.x(), p.y(), p.z(), tilt, f.force_n.x(), f.force_n.y(), f.force_n.z(),
+              f.torque_nm.x(), f.torque_nm.y(), f.torque_nm.z(), sp.translation().x() * 1e3, sp.translation().y() * 1e3,
+              sp.translation().z() * 1e3, m.true_contact_force_n);
         };
       const auto r = execution::execute_plan(models, plan, task, scenario, options, trace);
       hybrid.add(r);
       std::printf("run %4llu  %-44s  hybrid %-4s %5.1f N (sensed %4.1f N, at %4.1f mm in %zu) %5.2f s  %s\n",
-                  static_cast<unsigned long long>(scenario.seed), scenario.describe().c_str(), r.success ? "ok" : "FAIL",
-                  r.peak_force_n, r.sensed_peak_force_n, r.peak_depth_m * 1e3, r.peak_in_skill + 1, r.duration_s,
-                  r.success ? "" : r.verdict.c_str());
+                  static_cast<unsigned long long>(scenario.seed), scenario.describe().c_str(),
+                  r.success ? "ok" : "FAIL", r.peak_force_n, r.sensed_peak_force_n, r.peak_depth_m * 1e3,
+                  r.peak_in_skill + 1, r.duration_s, r.success ? "" : r.verdict.c_str());
       if (verbose)
         for (const auto& s : r.skills)
-          std::printf("      %-8s %.2f s %5.1f N  %s | %s\n", s.outcome == executor::Outcome::kSucceeded ? "ended" : "failed",
-                      s.duration_s, s.peak_force_n, s.reason.c_str(), s.description.c_str());
+          std::printf("      %-8s %.2f s %5.1f N  %s | %s\n",
+                      s.outcome == executor::Outcome::kSucceeded ? "ended" : "failed", s.duration_s, s.peak_force_n,
+                      s.reason.c_str(), s.description.c_str());
       if (baseline) {
         const auto b = execution::replay_position_only(models, demonstration, task, scenario, options);
         replay.add(b);

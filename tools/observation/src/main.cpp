@@ -53,14 +53,15 @@ int main(int argc, char** argv) {
   options.fingers = !no_fingers;
 
   try {
-    const auto models = world::PegInHoleModels::load(models_dir.empty() ? runtime::models_dir() : std::filesystem::path(models_dir));
+    const auto models =
+        world::PegInHoleModels::load(models_dir.empty() ? runtime::models_dir() : std::filesystem::path(models_dir));
     std::filesystem::create_directories(out_dir);
     const auto peg_same = contact::symmetries(models.peg);
     std::printf("observation pipeline at %ux%u, %.0f fps, fingers %s, %d demonstrations from seed %llu\n",
                 options.width, options.height, options.fps, options.fingers ? "on" : "off", seeds,
                 static_cast<unsigned long long>(first_seed));
-    std::printf("%5s %6s %6s %7s | %-16s | %-16s | %8s %6s | %-15s %s\n", "seed", "match", "elems", "states", "raw mm / deg",
-                "corrected mm/deg", "block mm", "seen", "percept ms p50/99", "recog ms p50");
+    std::printf("%5s %6s %6s %7s | %-16s | %-16s | %8s %6s | %-15s %s\n", "seed", "match", "elems", "states",
+                "raw mm / deg", "corrected mm/deg", "block mm", "seen", "percept ms p50/99", "recog ms p50");
     observation::ScoreSummary all;
     std::vector<std::string> mismatches;
     for (int i = 0; i < seeds; ++i) {
@@ -71,42 +72,51 @@ int main(int argc, char** argv) {
       if (trace)
         for (const auto& f : run.frames) {
           if (f.t_s < 0) continue;
-          const auto raw = f.peg ? observation::pose_error(f.peg->fit.world_T_model, f.true_peg, peg_same) : observation::PoseError{};
+          const auto raw = f.peg ? observation::pose_error(f.peg->fit.world_T_model, f.true_peg, peg_same)
+                                 : observation::PoseError{};
           const auto& ev = f.peg ? f.peg->evidence : perception::FreeSpaceEvidence{};
-          std::printf("  t %5.2f %-9s peg %s %6.2f mm %5.2f deg (points on %d, occluded %d, seen through %d, outside %d, far %d; pixels grasped %d, of them the peg's %d, the peg's %d) | true: %s | measured: %s | filtered: %s%s\n", f.t_s,
-                      f.phase.c_str(), f.peg ? "seen" : "----", raw.position_mm, raw.angle_deg, ev.on_surface, ev.occluded, ev.seen_through, ev.outside, ev.far, f.grasped_pixels, f.grasped_on_peg, f.peg_pixels,
-                      observation::state_name(f.true_relation).c_str(),
-                      f.corrected_peg ? observation::state_name(f.measured_relation).c_str() : "-",
-                      f.corrected_peg ? (observation::state_name(f.exact_relation) + " " + task_recognition::TransitionFilter::signature(f.exact_relation)).c_str() : "-",
-                      f.recognition_error.empty() ? "" : (" | error: " + f.recognition_error).c_str());
+          std::printf(
+              "  t %5.2f %-9s peg %s %6.2f mm %5.2f deg (points on %d, occluded %d, seen through %d, outside %d, far "
+              "%d; pixels grasped %d, of them the peg's %d, the peg's %d) | true: %s | measured: %s | filtered: %s%s\n",
+              f.t_s, f.phase.c_str(), f.peg ? "seen" : "----", raw.position_mm, raw.angle_deg, ev.on_surface,
+              ev.occluded, ev.seen_through, ev.outside, ev.far, f.grasped_pixels, f.grasped_on_peg, f.peg_pixels,
+              observation::state_name(f.true_relation).c_str(),
+              f.corrected_peg ? observation::state_name(f.measured_relation).c_str() : "-",
+              f.corrected_peg ? (observation::state_name(f.exact_relation) + " " +
+                                 task_recognition::TransitionFilter::signature(f.exact_relation))
+                                    .c_str()
+                              : "-",
+              f.recognition_error.empty() ? "" : (" | error: " + f.recognition_error).c_str());
         }
       all.add(s);
       std::fprintf(stderr, "\r%40s\r", "");
       std::printf("%5llu %6s %6s %3zu/%-3zu | %7.2f / %5.2f  | %7.2f / %5.2f  | %8.2f %5.0f%% | %6.1f / %6.1f  %6.2f\n",
                   static_cast<unsigned long long>(options.seed), s.states_match ? "yes" : "NO",
-                  s.elements_match ? "yes" : "NO",
-                  s.recognised_states.size(), s.true_states.size(), s.raw.position_mm, s.raw.angle_deg,
-                  s.corrected.position_mm, s.corrected.angle_deg, s.block_mm, 100 * s.peg_seen, s.perception_ms.p50,
-                  s.perception_ms.p99, s.recognition_ms.p50);
+                  s.elements_match ? "yes" : "NO", s.recognised_states.size(), s.true_states.size(), s.raw.position_mm,
+                  s.raw.angle_deg, s.corrected.position_mm, s.corrected.angle_deg, s.block_mm, 100 * s.peg_seen,
+                  s.perception_ms.p50, s.perception_ms.p99, s.recognition_ms.p50);
       std::fflush(stdout);
       if (!s.states_match)
-        mismatches.push_back("  seed " + std::to_string(options.seed) + ":\n    recognised: " +
-                             join(s.recognised_states) + "\n      skills: " + join(s.recognised_skills) +
-                             "\n      elements: " + join(s.recognised_elements) + "\n    true:       " +
-                             join(s.true_states) + "\n      skills: " + join(s.true_skills) +
-                             "\n      elements: " + join(s.true_elements));
-      const auto svg_path = std::filesystem::path(out_dir) / ("trajectories-seed-" + std::to_string(options.seed) + ".svg");
+        mismatches.push_back(
+            "  seed " + std::to_string(options.seed) + ":\n    recognised: " + join(s.recognised_states) +
+            "\n      skills: " + join(s.recognised_skills) + "\n      elements: " + join(s.recognised_elements) +
+            "\n    true:       " + join(s.true_states) + "\n      skills: " + join(s.true_skills) +
+            "\n      elements: " + join(s.true_elements));
+      const auto svg_path =
+          std::filesystem::path(out_dir) / ("trajectories-seed-" + std::to_string(options.seed) + ".svg");
       std::ofstream(svg_path) << observation::trajectories_svg(
           run, "peg position, seed " + std::to_string(options.seed) + ": true, perceived, corrected by the contacts");
     }
-    std::printf("\nrecognised as the truth: %d of %d (states by their contact elements: %d of %d)\n", all.matches, seeds,
-                all.element_matches, seeds);
+    std::printf("\nrecognised as the truth: %d of %d (states by their contact elements: %d of %d)\n", all.matches,
+                seeds, all.element_matches, seeds);
     std::printf("peg pose error while in contact, median of the runs' medians:\n");
     std::printf("  perceived: %.2f mm, %.2f deg\n  corrected: %.2f mm, %.2f deg\n", observation::median(all.raw_mm),
-                observation::median(all.raw_deg), observation::median(all.corrected_mm), observation::median(all.corrected_deg));
-    std::printf("perception per frame: p50 %.1f ms, p99 %.1f ms (medians over the runs); task recognition p50 %.2f ms\n",
-                observation::median(all.perception_p50), observation::median(all.perception_p99),
-                observation::median(all.recognition_p50));
+                observation::median(all.raw_deg), observation::median(all.corrected_mm),
+                observation::median(all.corrected_deg));
+    std::printf(
+        "perception per frame: p50 %.1f ms, p99 %.1f ms (medians over the runs); task recognition p50 %.2f ms\n",
+        observation::median(all.perception_p50), observation::median(all.perception_p99),
+        observation::median(all.recognition_p50));
     if (!mismatches.empty()) {
       std::printf("\nnot recognised as the truth ('>' separates states; a state is its contact elements):\n");
       for (const auto& m : mismatches) std::printf("%s\n", m.c_str());

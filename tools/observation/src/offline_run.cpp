@@ -45,10 +45,10 @@ RunResult run_observation(const world::PegInHoleModels& models, const RunOptions
                           const std::function<void(double)>& progress, const FrameHook& on_frame) {
   const world::Demonstration demo(world::DemonstrationConfig{}, o.seed, models.geometry);
   const auto k = camera::Intrinsics::from_fov(o.width, o.height, o.horizontal_fov_rad);
-  const auto world_T_camera =
-      camera::look_at(camera::kDefaultEye, camera::kDefaultTarget, Eigen::Vector3d::UnitZ());
+  const auto world_T_camera = camera::look_at(camera::kDefaultEye, camera::kDefaultTarget, Eigen::Vector3d::UnitZ());
   depth_camera::DepthRenderer renderer(k);
-  renderer.add_object(depth_camera::make_box(1.2, 1.2, 0.05, "table"), Eigen::Isometry3d(Eigen::Translation3d(0, 0, -0.05)));
+  renderer.add_object(depth_camera::make_box(1.2, 1.2, 0.05, "table"),
+                      Eigen::Isometry3d(Eigen::Translation3d(0, 0, -0.05)));
   const int block = renderer.add_object(models.block);
   const int peg = renderer.add_object(models.peg);
   const auto hand_size = demo.at(0).hand.size_m;

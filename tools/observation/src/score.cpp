@@ -112,7 +112,8 @@ void describe(const task_recognition::TaskModel& model, std::vector<std::string>
 }  // namespace
 
 std::string state_name(const contact::ContactRelation& relation) {
-  return name_of(relation, relation.contacts.empty() ? contact::RelationAnalysis{} : contact::analyze_relation(relation));
+  return name_of(relation,
+                 relation.contacts.empty() ? contact::RelationAnalysis{} : contact::analyze_relation(relation));
 }
 
 double median(std::vector<double> v) {
@@ -125,8 +126,9 @@ double median(std::vector<double> v) {
 PoseError pose_error(const Eigen::Isometry3d& estimate, const Eigen::Isometry3d& truth,
                      const std::vector<Eigen::Isometry3d>& symmetries) {
   const auto error = [&](const Eigen::Isometry3d& e) {
-    return PoseError{(e.translation() - truth.translation()).norm() * 1e3,
-                     std::abs(Eigen::AngleAxisd(Eigen::Matrix3d(truth.linear().transpose() * e.linear())).angle()) * 180.0 / M_PI};
+    return PoseError{
+        (e.translation() - truth.translation()).norm() * 1e3,
+        std::abs(Eigen::AngleAxisd(Eigen::Matrix3d(truth.linear().transpose() * e.linear())).angle()) * 180.0 / M_PI};
   };
   PoseError best = error(estimate);
   for (const auto& s : symmetries) {
@@ -156,7 +158,8 @@ RunScore score_run(const RunResult& run, const world::PegInHoleModels& models) {
   // apart, so the search may settle on any; the task model is as good in each.
   const auto peg_maps = feature_maps(models.peg), block_maps = feature_maps(models.block);
   const auto same = contact::symmetries(models.peg);
-  for (const auto& st : run.truth.states) s.true_elements.push_back(comparable_signature(st.relation, nullptr, nullptr));
+  for (const auto& st : run.truth.states)
+    s.true_elements.push_back(comparable_signature(st.relation, nullptr, nullptr));
   for (size_t i = 0; i < run.recognised.states.size(); ++i) {
     const auto& relation = run.recognised.states[i].relation;
     std::string shown = comparable_signature(relation, nullptr, nullptr);

@@ -102,7 +102,8 @@ std::string trajectories_svg(const RunResult& run, const std::string& title) {
     svg += "<text x=\"" + number(x) + "\" y=\"" + number(bottom + 15) + "\" text-anchor=\"middle\">" + number(s) +
            "</text>\n";
   }
-  svg += "<text x=\"" + number(kWidth / 2) + "\" y=\"" + number(bottom + 35) + "\" text-anchor=\"middle\">t (s)</text>\n";
+  svg +=
+      "<text x=\"" + number(kWidth / 2) + "\" y=\"" + number(bottom + 35) + "\" text-anchor=\"middle\">t (s)</text>\n";
   return svg + "</svg>\n";
 }
 

@@ -23,11 +23,11 @@ namespace mitori::idl {
 template <class T>
 struct TopicType;  // specialised below for every @topic type
 
-#define MITORI_TOPIC_TYPE(c_type)                                                   \
-  template <>                                                                       \
-  struct TopicType<c_type> {                                                        \
-    static const dds_topic_descriptor_t& descriptor() { return c_type##_desc; }     \
-    static std::string_view type_name() { return c_type##_desc.m_typename; }        \
+#define MITORI_TOPIC_TYPE(c_type)                                               \
+  template <>                                                                   \
+  struct TopicType<c_type> {                                                    \
+    static const dds_topic_descriptor_t& descriptor() { return c_type##_desc; } \
+    static std::string_view type_name() { return c_type##_desc.m_typename; }    \
   }
 
 MITORI_TOPIC_TYPE(mitori_sensing_DepthFrame);
@@ -53,18 +53,20 @@ MITORI_TOPIC_TYPE(mitori_sim_HandContact);
 #undef MITORI_TOPIC_TYPE
 
 template <class T>
-concept TopicData = requires { TopicType<T>::descriptor(); };
+concept TopicData = requires {
+  TopicType<T>::descriptor();
+};
 
 // Every topic type of the data model, for tools and for the catalogue's consistency check.
 inline constexpr const dds_topic_descriptor_t* kAllTopicDescriptors[] = {
-    &mitori_sensing_DepthFrame_desc,    &mitori_perception_ObjectPose_desc,
-    &mitori_task_ContactState_desc,     &mitori_task_TaskModel_desc,
-    &mitori_skill_SubSkillCommand_desc, &mitori_skill_SubSkillStatus_desc,
-    &mitori_control_ArmSetpoint_desc,   &mitori_control_ArmState_desc,
-    &mitori_control_HandSetpoint_desc,  &mitori_control_HandState_desc,
-    &mitori_system_Health_desc,         &mitori_system_StreamStats_desc,
-    &mitori_bench_Payload_desc,         &mitori_playback_PlaybackControl_desc,
-    &mitori_playback_PlaybackAck_desc,  &mitori_sim_WorldTruth_desc,
+    &mitori_sensing_DepthFrame_desc,     &mitori_perception_ObjectPose_desc,
+    &mitori_task_ContactState_desc,      &mitori_task_TaskModel_desc,
+    &mitori_skill_SubSkillCommand_desc,  &mitori_skill_SubSkillStatus_desc,
+    &mitori_control_ArmSetpoint_desc,    &mitori_control_ArmState_desc,
+    &mitori_control_HandSetpoint_desc,   &mitori_control_HandState_desc,
+    &mitori_system_Health_desc,          &mitori_system_StreamStats_desc,
+    &mitori_bench_Payload_desc,          &mitori_playback_PlaybackControl_desc,
+    &mitori_playback_PlaybackAck_desc,   &mitori_sim_WorldTruth_desc,
     &mitori_sim_DemonstrationEvent_desc, &mitori_sim_HandContact_desc,
     &mitori_skill_SkillPlan_desc,
 };

@@ -21,11 +21,11 @@
 namespace mitori::camera {
 
 struct Intrinsics {
-  uint32_t width = 0;   // pixels
+  uint32_t width = 0;  // pixels
   uint32_t height = 0;
-  double fx = 0;        // focal lengths, pixels
+  double fx = 0;  // focal lengths, pixels
   double fy = 0;
-  double cx = 0;        // principal point, pixels (pixel centres at integers)
+  double cx = 0;  // principal point, pixels (pixel centres at integers)
   double cy = 0;
 
   // Square pixels (fx = fy) with the principal point at the image centre, the focal length

@@ -30,8 +30,8 @@ struct ContactRelation {
 
 // Features closer than `tolerance_m` are in contact. Poses map model to world coordinates.
 ContactRelation detect_contacts(const Polyhedron& grasped, const Eigen::Isometry3d& world_T_grasped,
-                                const Polyhedron& environment,
-                                const Eigen::Isometry3d& world_T_environment, double tolerance_m);
+                                const Polyhedron& environment, const Eigen::Isometry3d& world_T_environment,
+                                double tolerance_m);
 
 // The analysis of a relation, singular or not (2.19-2.21): the DOFs of the non-singular part
 // (for a singular relation, these are the singular maintaining / detaching / constraining

@@ -58,10 +58,10 @@ struct DofCounts {
 };
 
 struct MotionAnalysis {
-  DofCounts translation;   // Table 2.1, cone of eq. 2.12
-  DofCounts motion;        // Table 2.2, all six DOFs, cone of eq. 2.7
-  AxisTypes axes;          // Table 2.3, the rotation part of the motion cone
-  DofCounts rotation;      // eq. 2.15
+  DofCounts translation;  // Table 2.1, cone of eq. 2.12
+  DofCounts motion;       // Table 2.2, all six DOFs, cone of eq. 2.7
+  AxisTypes axes;         // Table 2.3, the rotation part of the motion cone
+  DofCounts rotation;     // eq. 2.15
   bool operator==(const MotionAnalysis&) const = default;
 };
 

@@ -27,15 +27,15 @@ class ModelError : public std::runtime_error {
 };
 
 struct Face {
-  std::vector<int> vertices;       // counter-clockwise seen from outside
-  Eigen::Vector3d normal;          // outward unit normal
-  double offset = 0;               // normal . x = offset on the face's plane
+  std::vector<int> vertices;  // counter-clockwise seen from outside
+  Eigen::Vector3d normal;     // outward unit normal
+  double offset = 0;          // normal . x = offset on the face's plane
 };
 
 enum class EdgeKind { kConvex, kConcave, kFlat };
 
 struct Edge {
-  int a = 0;                       // vertex indices; a -> b runs counter-clockwise in face_left
+  int a = 0;  // vertex indices; a -> b runs counter-clockwise in face_left
   int b = 0;
   int face_left = 0;
   int face_right = 0;
@@ -47,7 +47,7 @@ struct Polyhedron {
   std::vector<Eigen::Vector3d> vertices;
   std::vector<Face> faces;
   std::vector<Edge> edges;
-  std::vector<bool> convex_vertex;   // no concave edge meets the vertex
+  std::vector<bool> convex_vertex;             // no concave edge meets the vertex
   std::vector<std::vector<int>> vertex_faces;  // faces around each vertex
   // Coplanar faces joined by flat edges form one surface ("patch"); a contact's face feature
   // is its patch (the lowest face index in it), so a face split into convex pieces is still

@@ -17,10 +17,10 @@ namespace mitori::deploy {
 // "hosts[1].services[0].program") and what is wrong, with the offending value.
 struct Problem {
   std::string file;
-  int line = 0;       // 1-based; 0 when the problem has no single place (a key missing from
-                      // the top level, an unreadable file); a key missing from a nested map
-                      // is placed at that map
-  std::string path;   // "hosts[1].services[0].program"
+  int line = 0;      // 1-based; 0 when the problem has no single place (a key missing from
+                     // the top level, an unreadable file); a key missing from a nested map
+                     // is placed at that map
+  std::string path;  // "hosts[1].services[0].program"
   std::string message;
 
   std::string to_string() const;  // "lab.yaml:23: hosts[1].services[0].program: ..."
@@ -48,17 +48,17 @@ struct Restart {
 };
 
 struct ServiceSpec {
-  std::string name;      // --name on the health topic; unique in the deployment
-  std::string program;   // a known service, e.g. "frame_source" -> mitori-frame-source
+  std::string name;                     // --name on the health topic; unique in the deployment
+  std::string program;                  // a known service, e.g. "frame_source" -> mitori-frame-source
   std::filesystem::path config;         // absolute; empty: the service's defaults
   std::filesystem::path qos_overrides;  // absolute; empty: the deployment's (if any)
   std::string log_level = "info";
-  std::vector<std::string> args;        // extra command-line arguments, appended
+  std::vector<std::string> args;  // extra command-line arguments, appended
   std::map<std::string, std::string> env;
   Restart restart;
-  std::vector<int> cpu_affinity;        // empty: no pinning
-  int realtime_priority = 0;            // SCHED_FIFO 1..99; 0: the normal scheduler
-  double stop_timeout_s = 5.0;          // SIGTERM, then SIGKILL after this long
+  std::vector<int> cpu_affinity;  // empty: no pinning
+  int realtime_priority = 0;      // SCHED_FIFO 1..99; 0: the normal scheduler
+  double stop_timeout_s = 5.0;    // SIGTERM, then SIGKILL after this long
 };
 
 struct HostSpec {
@@ -71,12 +71,12 @@ struct HostSpec {
 
 // Cyclone settings shared by every host; the defaults fit depth frames on a wired LAN.
 struct DdsSettings {
-  double lease_duration_s = 5.0;        // how long a silent peer is kept (rides out link cuts)
+  double lease_duration_s = 5.0;               // how long a silent peer is kept (rides out link cuts)
   std::string socket_receive_buffer = "10MB";  // asked for; the kernel's rmem_max caps it
   std::string socket_send_buffer = "2MB";
-  std::string max_message_size = "65500B";     // UDP payload
-  std::string fragment_size = "62000B";        // DDSI fragment of a large sample
-  int max_participants = 60;            // MaxAutoParticipantIndex for unicast discovery
+  std::string max_message_size = "65500B";  // UDP payload
+  std::string fragment_size = "62000B";     // DDSI fragment of a large sample
+  int max_participants = 60;                // MaxAutoParticipantIndex for unicast discovery
 };
 
 struct Deployment {
@@ -117,7 +117,6 @@ struct SystemdOptions {
   std::filesystem::path log_dir = "/var/log/mitori";
 };
 // A systemd unit that runs `mitori launch FILE --host NAME` at boot.
-std::string systemd_unit(const Deployment& deployment, const std::string& host,
-                         const SystemdOptions& options);
+std::string systemd_unit(const Deployment& deployment, const std::string& host, const SystemdOptions& options);
 
 }  // namespace mitori::deploy

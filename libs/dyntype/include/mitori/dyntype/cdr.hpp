@@ -29,9 +29,9 @@ struct DecodeOptions {
 };
 
 struct DecodeResult {
-  nlohmann::ordered_json value;   // null when decoding failed
-  std::string error;      // "field.path: what, at offset N"; empty on success
-  std::size_t bytes_used = 0;  // including the 4-byte header
+  nlohmann::ordered_json value;  // null when decoding failed
+  std::string error;             // "field.path: what, at offset N"; empty on success
+  std::size_t bytes_used = 0;    // including the 4-byte header
   bool ok() const { return error.empty(); }
 };
 
@@ -39,8 +39,7 @@ struct DecodeResult {
 // one-character string, absent optional members to null, members a mutable or appendable
 // writer did not send to their defaults. Identifiers 0x0000..0x0003 select XCDR1, 0x0006..0x000b
 // XCDR2; the low bit is little endian. Trailing bytes (the padding Cyclone adds) are ignored.
-DecodeResult decode(const Type& type, std::span<const std::byte> payload,
-                    const DecodeOptions& options = {});
+DecodeResult decode(const Type& type, std::span<const std::byte> payload, const DecodeOptions& options = {});
 
 // A dotted path to an integer field (e.g. "header.seq"), resolved against a type once, so the
 // recorder reads it at kHz rates without string compares: the walk stops at the field and
@@ -49,8 +48,7 @@ class FieldPath {
  public:
   // nullopt when the path does not name a struct member chain ending in an integer, boolean,
   // octet or enum field; `error` says why.
-  static std::optional<FieldPath> compile(const Type& type, std::string_view dotted_path,
-                                          std::string* error = nullptr);
+  static std::optional<FieldPath> compile(const Type& type, std::string_view dotted_path, std::string* error = nullptr);
   // nullopt when the payload is malformed, the field is absent (an optional or a mutable member
   // not sent) or its value is negative.
   std::optional<std::uint64_t> read(std::span<const std::byte> payload) const;

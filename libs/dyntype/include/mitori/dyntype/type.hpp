@@ -17,8 +17,24 @@
 namespace mitori::dyn {
 
 enum class Kind {
-  Bool, Octet, Char8, Int8, UInt8, Int16, UInt16, Int32, UInt32, Int64, UInt64, Float32, Float64,
-  String, Enum, Struct, Sequence, Array
+  Bool,
+  Octet,
+  Char8,
+  Int8,
+  UInt8,
+  Int16,
+  UInt16,
+  Int32,
+  UInt32,
+  Int64,
+  UInt64,
+  Float32,
+  Float64,
+  String,
+  Enum,
+  Struct,
+  Sequence,
+  Array
 };
 enum class Extensibility { Final, Appendable, Mutable };
 
@@ -42,12 +58,12 @@ struct Type {
   Kind kind = Kind::Int32;
   std::string name;  // fully scoped ("mitori::common::Header") for Struct and Enum, else empty
   Extensibility extensibility = Extensibility::Final;  // Struct (and Enum, for the IDL only)
-  std::vector<Member> members;                          // Struct
-  std::vector<Enumerator> enumerators;                  // Enum
-  std::uint32_t bit_bound = 32;                         // Enum: 8, 16 or 32 bits on the wire
-  TypeRef element;                                      // Sequence and Array
-  std::uint32_t bound = 0;                              // Sequence and String; 0 = unbounded
-  std::vector<std::uint32_t> dims;                      // Array, outermost first
+  std::vector<Member> members;                         // Struct
+  std::vector<Enumerator> enumerators;                 // Enum
+  std::uint32_t bit_bound = 32;                        // Enum: 8, 16 or 32 bits on the wire
+  TypeRef element;                                     // Sequence and Array
+  std::uint32_t bound = 0;                             // Sequence and String; 0 = unbounded
+  std::vector<std::uint32_t> dims;                     // Array, outermost first
 };
 
 TypeRef primitive(Kind kind);  // Bool .. Float64 only; throws std::invalid_argument otherwise
@@ -56,10 +72,8 @@ TypeRef sequence_of(TypeRef element, std::uint32_t bound = 0);
 TypeRef array_of(TypeRef element, std::vector<std::uint32_t> dims);
 // Members whose ids are all 0 get sequential ids 0, 1, 2, ... (IDL's @autoid(SEQUENTIAL)), so a
 // hand-built mutable struct has distinct ids without spelling them out.
-TypeRef struct_type(std::string name, std::vector<Member> members,
-                    Extensibility extensibility = Extensibility::Final);
-TypeRef enum_type(std::string name, std::vector<Enumerator> enumerators,
-                  std::uint32_t bit_bound = 32);
+TypeRef struct_type(std::string name, std::vector<Member> members, Extensibility extensibility = Extensibility::Final);
+TypeRef enum_type(std::string name, std::vector<Enumerator> enumerators, std::uint32_t bit_bound = 32);
 
 // Bool .. Float64: the fixed-size scalars.
 bool is_primitive(Kind kind);

@@ -38,8 +38,8 @@ class Decompressor {
 
   // Decompresses a chunk's records into `out`, which is resized to exactly `size`. Returns an
   // error message ("" on success) rather than throwing, so the caller can name the chunk.
-  std::string decompress(const std::string& compression, std::span<const std::byte> in,
-                         std::size_t size, std::vector<std::byte>& out);
+  std::string decompress(const std::string& compression, std::span<const std::byte> in, std::size_t size,
+                         std::vector<std::byte>& out);
 
  private:
   struct State;

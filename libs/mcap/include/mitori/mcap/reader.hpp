@@ -21,8 +21,8 @@ namespace mitori::mcap {
 class Reader {
  public:
   struct ReadOptions {
-    std::set<std::string> topics;  // empty = all
-    std::uint64_t start_time = 0;  // inclusive
+    std::set<std::string> topics;         // empty = all
+    std::uint64_t start_time = 0;         // inclusive
     std::uint64_t end_time = UINT64_MAX;  // inclusive
     bool validate_crcs = true;
   };
@@ -51,8 +51,7 @@ class Reader {
   // chunk: memory is bounded by the chunks whose time ranges overlap, not the file. Returning
   // false from the callback stops. Throws FormatError on a CRC mismatch or a corrupt chunk,
   // naming the chunk offset.
-  void read_messages(const ReadOptions& options,
-                     const std::function<bool(const MessageView&)>& on_message) const;
+  void read_messages(const ReadOptions& options, const std::function<bool(const MessageView&)>& on_message) const;
 
  private:
   struct Impl;

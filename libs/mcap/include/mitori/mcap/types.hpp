@@ -95,8 +95,7 @@ struct MessageView {
 // what was wrong there.
 class FormatError : public std::runtime_error {
  public:
-  FormatError(const std::string& what, std::uint64_t offset)
-      : std::runtime_error(what), offset_(offset) {}
+  FormatError(const std::string& what, std::uint64_t offset) : std::runtime_error(what), offset_(offset) {}
   std::uint64_t offset() const { return offset_; }
 
  private:

@@ -17,12 +17,10 @@
 
 namespace mitori::mcap::wire {
 
-static_assert(std::endian::native == std::endian::little,
-              "the encoders copy integers as they lie in memory");
+static_assert(std::endian::native == std::endian::little, "the encoders copy integers as they lie in memory");
 
-inline constexpr std::byte kMagic[8] = {std::byte{0x89}, std::byte{'M'}, std::byte{'C'},
-                                        std::byte{'A'},  std::byte{'P'}, std::byte{'0'},
-                                        std::byte{'\r'}, std::byte{'\n'}};
+inline constexpr std::byte kMagic[8] = {std::byte{0x89}, std::byte{'M'}, std::byte{'C'},  std::byte{'A'},
+                                        std::byte{'P'},  std::byte{'0'}, std::byte{'\r'}, std::byte{'\n'}};
 inline constexpr std::size_t kMagicSize = sizeof(kMagic);
 inline constexpr std::size_t kRecordPrefix = 9;  // opcode u8 + length u64
 inline constexpr std::size_t kFooterBody = 20;

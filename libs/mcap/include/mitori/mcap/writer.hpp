@@ -28,8 +28,7 @@ class Writer {  // move-only, not thread-safe (one writer thread owns it)
 
   // Ids start at 1. Throws std::invalid_argument for an unknown schema id (0 = no schema).
   std::uint16_t add_schema(std::string name, std::string encoding, std::string data);
-  std::uint16_t add_channel(std::uint16_t schema_id, std::string topic,
-                            std::string message_encoding,
+  std::uint16_t add_channel(std::uint16_t schema_id, std::string topic, std::string message_encoding,
                             std::map<std::string, std::string> metadata);
   // Buffers into the open chunk; closes and writes the chunk when it reaches chunk_size.
   // Throws std::invalid_argument for an unknown channel id (a programming error).

@@ -39,7 +39,7 @@ struct EndpointInfo {
   qos::Policies policies;
   std::vector<std::string> partitions;
   std::shared_ptr<const dds_typeinfo_t> type_info;  // null when the endpoint sends none
-  bool own = false;                                  // belongs to this process's participant
+  bool own = false;                                 // belongs to this process's participant
 };
 
 class Discovery {
@@ -53,8 +53,7 @@ class Discovery {
   // Updates for `settle` (discovery of an existing domain takes a few hundred ms on lo).
   void settle(std::chrono::nanoseconds settle);
   // Updates until `condition` holds or `timeout` passes; returns the condition.
-  bool wait_for(const std::function<bool(const Discovery&)>& condition,
-                std::chrono::nanoseconds timeout);
+  bool wait_for(const std::function<bool(const Discovery&)>& condition, std::chrono::nanoseconds timeout);
 
   // Endpoints of other participants (own ones only with `include_own`), optionally of one topic.
   std::vector<EndpointInfo> endpoints(const std::string& topic = {}, bool include_own = false) const;

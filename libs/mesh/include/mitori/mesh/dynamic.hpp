@@ -44,13 +44,11 @@ class DynamicType {
   // sending type-lookup requests as needed and retrying until `timeout`. Throws SetupError
   // saying why when the type cannot be resolved (no type information, unsupported kinds such
   // as unions, timeout).
-  static std::shared_ptr<const DynamicType> resolve(const Participant& participant,
-                                                    const dds_typeinfo_t* type_info,
+  static std::shared_ptr<const DynamicType> resolve(const Participant& participant, const dds_typeinfo_t* type_info,
                                                     std::chrono::nanoseconds timeout);
   // The same for a type this participant already knows from its blobs (registered by a
   // RawWriter).
-  static std::shared_ptr<const DynamicType> from_blobs(const Participant& participant,
-                                                       const TypeBlobs& blobs,
+  static std::shared_ptr<const DynamicType> from_blobs(const Participant& participant, const TypeBlobs& blobs,
                                                        std::chrono::nanoseconds timeout);
   // The blobs a generated descriptor carries (idlc emits them unless run with -t).
   static TypeBlobs blobs_of(const dds_topic_descriptor_t& descriptor);
@@ -93,16 +91,15 @@ class RawReader {
  public:
   // Matches writers by type name: the reader advertises no type information, so it also
   // records writers built without any (idlc -t).
-  RawReader(const Participant& participant, const std::string& type_name, bool keyed,
-            const std::string& topic, const Qos& qos);
+  RawReader(const Participant& participant, const std::string& type_name, bool keyed, const std::string& topic,
+            const Qos& qos);
   RawReader(const RawReader&) = delete;
   RawReader& operator=(const RawReader&) = delete;
 
   dds_entity_t handle() const { return reader_.get(); }
   const std::string& topic() const { return topic_name_; }
   // Takes up to `max` samples without waiting; returns how many (invalid ones included).
-  size_t take(const std::function<void(std::span<const std::byte>, const RawSampleInfo&)>& fn,
-              size_t max = 64);
+  size_t take(const std::function<void(std::span<const std::byte>, const RawSampleInfo&)>& fn, size_t max = 64);
   // The same, handing over each valid sample without a copy.
   size_t take_samples(const std::function<void(RawSample&&, const RawSampleInfo&)>& fn, size_t max = 64);
 
@@ -117,8 +114,7 @@ class RawReader {
 // the bytes themselves.
 class RawWriter {
  public:
-  RawWriter(const Participant& participant, const TypeBlobs& type, const std::string& topic,
-            const Qos& qos);
+  RawWriter(const Participant& participant, const TypeBlobs& type, const std::string& topic, const Qos& qos);
   ~RawWriter();
   RawWriter(const RawWriter&) = delete;
   RawWriter& operator=(const RawWriter&) = delete;

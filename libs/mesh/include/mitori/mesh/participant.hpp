@@ -25,8 +25,7 @@ struct ParticipantOptions {
 class Participant {
  public:
   // The configuration must outlive the participant and everything created from it.
-  Participant(dds_domainid_t domain, const qos::QosConfig& config,
-              const ParticipantOptions& options = {});
+  Participant(dds_domainid_t domain, const qos::QosConfig& config, const ParticipantOptions& options = {});
 
   dds_entity_t handle() const { return participant_.get(); }
   dds_domainid_t domain_id() const { return domain_id_; }
@@ -42,13 +41,13 @@ class Participant {
     std::string profile;
     Qos qos;
   };
-  TopicBinding bind_topic(const std::string& topic, const dds_topic_descriptor_t& type,
-                          qos::Role role, const std::string& profile_override) const;
+  TopicBinding bind_topic(const std::string& topic, const dds_topic_descriptor_t& type, qos::Role role,
+                          const std::string& profile_override) const;
 
  private:
   dds_domainid_t domain_id_;
   const qos::QosConfig& config_;
-  Entity domain_;        // only when created with its own configuration
+  Entity domain_;  // only when created with its own configuration
   Entity participant_;
 };
 

@@ -54,8 +54,7 @@ class Samples {
     Buffers(const Buffers&) = delete;
     Buffers& operator=(const Buffers&) = delete;
     ~Buffers() {
-      for (auto& s : samples)
-        dds_sample_free(&s, &idl::TopicType<T>::descriptor(), DDS_FREE_CONTENTS);
+      for (auto& s : samples) dds_sample_free(&s, &idl::TopicType<T>::descriptor(), DDS_FREE_CONTENTS);
     }
   };
 
@@ -76,8 +75,7 @@ class Samples {
 
   Samples(const Samples&) = delete;
   Samples& operator=(const Samples&) = delete;
-  Samples(Samples&& o) noexcept
-      : buffers_(std::exchange(o.buffers_, nullptr)), count_(std::exchange(o.count_, 0)) {}
+  Samples(Samples&& o) noexcept : buffers_(std::exchange(o.buffers_, nullptr)), count_(std::exchange(o.count_, 0)) {}
   Samples& operator=(Samples&&) = delete;
   // Must not outlive the Reader it came from.
   ~Samples() {
@@ -105,15 +103,12 @@ class Samples {
 template <idl::TopicData T>
 class Reader {
  public:
-  Reader(const Participant& participant, const std::string& topic,
-         const EndpointOptions& options = {})
+  Reader(const Participant& participant, const std::string& topic, const EndpointOptions& options = {})
       : topic_name_(topic) {
-    auto b = participant.bind_topic(topic, idl::TopicType<T>::descriptor(), qos::Role::kReader,
-                                    options.profile);
+    auto b = participant.bind_topic(topic, idl::TopicType<T>::descriptor(), qos::Role::kReader, options.profile);
     profile_ = std::move(b.profile);
     topic_ = std::move(b.topic);
-    reader_ = Entity(MITORI_DDS(
-        dds_create_reader(participant.handle(), topic_.get(), b.qos.get(), nullptr)));
+    reader_ = Entity(MITORI_DDS(dds_create_reader(participant.handle(), topic_.get(), b.qos.get(), nullptr)));
     MITORI_DDS(dds_set_status_mask(reader_.get(), kReaderStatusMask));
     // The read condition and waitset are for take/read with a timeout; they are children of
     // the reader and the participant and go with them.
@@ -133,13 +128,11 @@ class Reader {
   Reader& operator=(Reader&&) = delete;
 
   // Takes up to `max` samples, waiting up to `timeout` for the first. Empty on timeout.
-  Samples<T> take(std::chrono::nanoseconds timeout = std::chrono::nanoseconds(0),
-                  size_t max = Samples<T>::kMaxBatch) {
+  Samples<T> take(std::chrono::nanoseconds timeout = std::chrono::nanoseconds(0), size_t max = Samples<T>::kMaxBatch) {
     return fetch(true, timeout, max);
   }
   // As take, but only samples not read before, and leaves them in the reader (marked read).
-  Samples<T> read(std::chrono::nanoseconds timeout = std::chrono::nanoseconds(0),
-                  size_t max = Samples<T>::kMaxBatch) {
+  Samples<T> read(std::chrono::nanoseconds timeout = std::chrono::nanoseconds(0), size_t max = Samples<T>::kMaxBatch) {
     return fetch(false, timeout, max);
   }
 
@@ -147,12 +140,10 @@ class Reader {
   // caller memory without allocating: for fixed-size types in real-time loops (the control
   // types are fixed-size for this). With `key`, only that instance is taken (the others stay,
   // e.g. the other hand's state). Returns false when there was none.
-  bool take_latest_into(T& out, SampleInfo& info, const T* key = nullptr)
-    requires std::is_trivially_copyable_v<T>
-  {
+  bool take_latest_into(T& out, SampleInfo& info, const T* key = nullptr) requires std::is_trivially_copyable_v<T> {
     if ((idl::TopicType<T>::descriptor().m_flagset & DDS_TOPIC_FIXED_SIZE) == 0)
-      throw SetupError("take_latest_into needs a fixed-size type; " +
-                       std::string(idl::TopicType<T>::type_name()) + " has sequences or strings");
+      throw SetupError("take_latest_into needs a fixed-size type; " + std::string(idl::TopicType<T>::type_name()) +
+                       " has sequences or strings");
     std::array<T, 8> buf;
     std::array<void*, 8> ptrs;
     std::array<SampleInfo, 8> infos;
@@ -188,8 +179,7 @@ class Reader {
 
   // Counted without touching the matched status, so a Dispatcher still sees every change.
   uint32_t matched_writers() const {
-    return static_cast<uint32_t>(
-        MITORI_DDS(dds_get_matched_publications(reader_.get(), nullptr, 0)));
+    return static_cast<uint32_t>(MITORI_DDS(dds_get_matched_publications(reader_.get(), nullptr, 0)));
   }
   bool wait_for_writers(uint32_t count, std::chrono::nanoseconds timeout) const {
     return wait_until([&] { return matched_writers() >= count; }, timeout);
@@ -217,10 +207,10 @@ class Reader {
     }
     const size_t n_max = std::min(max, Samples<T>::kMaxBatch);
     const auto n_max32 = static_cast<uint32_t>(n_max);
-    const dds_return_t n =
-        take ? dds_take(reader_.get(), b.ptrs.data(), b.infos.data(), n_max, n_max32)
-             : dds_read_mask(reader_.get(), b.ptrs.data(), b.infos.data(), n_max, n_max32,
-                             DDS_NOT_READ_SAMPLE_STATE | DDS_ANY_VIEW_STATE | DDS_ANY_INSTANCE_STATE);
+    const dds_return_t n = take
+                               ? dds_take(reader_.get(), b.ptrs.data(), b.infos.data(), n_max, n_max32)
+                               : dds_read_mask(reader_.get(), b.ptrs.data(), b.infos.data(), n_max, n_max32,
+                                               DDS_NOT_READ_SAMPLE_STATE | DDS_ANY_VIEW_STATE | DDS_ANY_INSTANCE_STATE);
     if (n < 0) throw DdsError(take ? "dds_take" : "dds_read_mask", n);
     lent.count_ = static_cast<size_t>(n);
     return lent;
@@ -228,13 +218,12 @@ class Reader {
 
   std::string topic_name_;
   std::string profile_;
-  Entity topic_;   // destroyed after the reader
+  Entity topic_;  // destroyed after the reader
   Entity reader_;
   Entity take_waitset_;
   Entity read_waitset_;
   // unique_ptr: the buffers are large and must not move when the Reader does.
-  std::unique_ptr<typename Samples<T>::Buffers> buffers_ =
-      std::make_unique<typename Samples<T>::Buffers>();
+  std::unique_ptr<typename Samples<T>::Buffers> buffers_ = std::make_unique<typename Samples<T>::Buffers>();
 };
 
 }  // namespace mitori::mesh

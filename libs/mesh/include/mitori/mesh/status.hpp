@@ -65,23 +65,19 @@ struct IncompatibleQosEvent {
   std::string policy;
 };
 
-using StatusEvent = std::variant<MatchedEvent, DeadlineMissedEvent, LivelinessChangedEvent,
-                                 LivelinessLostEvent, SampleLostEvent, SampleRejectedEvent,
-                                 IncompatibleQosEvent>;
+using StatusEvent = std::variant<MatchedEvent, DeadlineMissedEvent, LivelinessChangedEvent, LivelinessLostEvent,
+                                 SampleLostEvent, SampleRejectedEvent, IncompatibleQosEvent>;
 
 // The status bits a Dispatcher watches on writers and readers.
-inline constexpr uint32_t kWriterStatusMask =
-    DDS_PUBLICATION_MATCHED_STATUS | DDS_OFFERED_DEADLINE_MISSED_STATUS |
-    DDS_LIVELINESS_LOST_STATUS | DDS_OFFERED_INCOMPATIBLE_QOS_STATUS;
-inline constexpr uint32_t kReaderStatusMask =
-    DDS_SUBSCRIPTION_MATCHED_STATUS | DDS_REQUESTED_DEADLINE_MISSED_STATUS |
-    DDS_LIVELINESS_CHANGED_STATUS | DDS_SAMPLE_LOST_STATUS | DDS_SAMPLE_REJECTED_STATUS |
-    DDS_REQUESTED_INCOMPATIBLE_QOS_STATUS;
+inline constexpr uint32_t kWriterStatusMask = DDS_PUBLICATION_MATCHED_STATUS | DDS_OFFERED_DEADLINE_MISSED_STATUS |
+                                              DDS_LIVELINESS_LOST_STATUS | DDS_OFFERED_INCOMPATIBLE_QOS_STATUS;
+inline constexpr uint32_t kReaderStatusMask = DDS_SUBSCRIPTION_MATCHED_STATUS | DDS_REQUESTED_DEADLINE_MISSED_STATUS |
+                                              DDS_LIVELINESS_CHANGED_STATUS | DDS_SAMPLE_LOST_STATUS |
+                                              DDS_SAMPLE_REJECTED_STATUS | DDS_REQUESTED_INCOMPATIBLE_QOS_STATUS;
 
 // Takes (reads and resets) every changed status of `entity` in its side's mask and hands
 // each to `fn` as an event. Throws DdsError if the entity is gone.
-void take_status_events(dds_entity_t entity, Side side,
-                        const std::function<void(const StatusEvent&)>& fn);
+void take_status_events(dds_entity_t entity, Side side, const std::function<void(const StatusEvent&)>& fn);
 
 std::string describe(const StatusEvent& e);
 

@@ -21,15 +21,12 @@ struct EndpointOptions {
 template <idl::TopicData T>
 class Writer {
  public:
-  Writer(const Participant& participant, const std::string& topic,
-         const EndpointOptions& options = {})
+  Writer(const Participant& participant, const std::string& topic, const EndpointOptions& options = {})
       : topic_name_(topic) {
-    auto b = participant.bind_topic(topic, idl::TopicType<T>::descriptor(), qos::Role::kWriter,
-                                    options.profile);
+    auto b = participant.bind_topic(topic, idl::TopicType<T>::descriptor(), qos::Role::kWriter, options.profile);
     profile_ = std::move(b.profile);
     topic_ = std::move(b.topic);
-    writer_ = Entity(MITORI_DDS(
-        dds_create_writer(participant.handle(), topic_.get(), b.qos.get(), nullptr)));
+    writer_ = Entity(MITORI_DDS(dds_create_writer(participant.handle(), topic_.get(), b.qos.get(), nullptr)));
     MITORI_DDS(dds_set_status_mask(writer_.get(), kWriterStatusMask));
   }
 
@@ -45,8 +42,7 @@ class Writer {
 
   // Counted without touching the matched status, so a Dispatcher still sees every change.
   uint32_t matched_readers() const {
-    return static_cast<uint32_t>(
-        MITORI_DDS(dds_get_matched_subscriptions(writer_.get(), nullptr, 0)));
+    return static_cast<uint32_t>(MITORI_DDS(dds_get_matched_subscriptions(writer_.get(), nullptr, 0)));
   }
 
   // Waits until at least `count` readers match; false on timeout.
@@ -61,7 +57,7 @@ class Writer {
  private:
   std::string topic_name_;
   std::string profile_;
-  Entity topic_;   // declared before writer_: destroyed after it
+  Entity topic_;  // declared before writer_: destroyed after it
   Entity writer_;
 };
 

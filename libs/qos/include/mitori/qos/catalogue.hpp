@@ -12,9 +12,9 @@
 namespace mitori::qos {
 
 struct TopicEntry {
-  std::string name;          // the DDS topic name
-  std::string type_name;     // the IDL type, e.g. "mitori::sensing::DepthFrame"
-  std::string profile;       // a profile of the ProfileSet
+  std::string name;       // the DDS topic name
+  std::string type_name;  // the IDL type, e.g. "mitori::sensing::DepthFrame"
+  std::string profile;    // a profile of the ProfileSet
   std::string description;
 };
 
@@ -22,8 +22,7 @@ class Catalogue {
  public:
   // Loads the topics file and checks every profile exists in `profiles`; throws ConfigError.
   static Catalogue load(const std::filesystem::path& file, const ProfileSet& profiles);
-  static Catalogue parse(const std::string& yaml_text, const std::string& source_name,
-                         const ProfileSet& profiles);
+  static Catalogue parse(const std::string& yaml_text, const std::string& source_name, const ProfileSet& profiles);
 
   // Throws ConfigError naming the topic when it is not in the catalogue.
   const TopicEntry& topic(const std::string& name) const;
@@ -47,8 +46,7 @@ struct QosConfig {
   ProfileSet profiles;
   Catalogue catalogue;
 
-  static QosConfig load(const std::filesystem::path& qos_dir,
-                        const std::filesystem::path& overrides = {});
+  static QosConfig load(const std::filesystem::path& qos_dir, const std::filesystem::path& overrides = {});
   static QosConfig load_default(const std::filesystem::path& overrides = {}) {
     return load(default_qos_dir(), overrides);
   }

@@ -30,19 +30,17 @@ struct EnumName {
   std::string_view name;
   E value;
 };
-inline constexpr EnumName<Reliability> kReliabilityNames[] = {
-    {"best_effort", Reliability::kBestEffort}, {"reliable", Reliability::kReliable}};
-inline constexpr EnumName<HistoryKind> kHistoryKindNames[] = {
-    {"keep_last", HistoryKind::kKeepLast}, {"keep_all", HistoryKind::kKeepAll}};
-inline constexpr EnumName<Durability> kDurabilityNames[] = {
-    {"volatile", Durability::kVolatile},
-    {"transient_local", Durability::kTransientLocal},
-    {"transient", Durability::kTransient},
-    {"persistent", Durability::kPersistent}};
-inline constexpr EnumName<Liveliness> kLivelinessNames[] = {
-    {"automatic", Liveliness::kAutomatic},
-    {"manual_by_participant", Liveliness::kManualByParticipant},
-    {"manual_by_topic", Liveliness::kManualByTopic}};
+inline constexpr EnumName<Reliability> kReliabilityNames[] = {{"best_effort", Reliability::kBestEffort},
+                                                              {"reliable", Reliability::kReliable}};
+inline constexpr EnumName<HistoryKind> kHistoryKindNames[] = {{"keep_last", HistoryKind::kKeepLast},
+                                                              {"keep_all", HistoryKind::kKeepAll}};
+inline constexpr EnumName<Durability> kDurabilityNames[] = {{"volatile", Durability::kVolatile},
+                                                            {"transient_local", Durability::kTransientLocal},
+                                                            {"transient", Durability::kTransient},
+                                                            {"persistent", Durability::kPersistent}};
+inline constexpr EnumName<Liveliness> kLivelinessNames[] = {{"automatic", Liveliness::kAutomatic},
+                                                            {"manual_by_participant", Liveliness::kManualByParticipant},
+                                                            {"manual_by_topic", Liveliness::kManualByTopic}};
 inline constexpr EnumName<Ownership> kOwnershipNames[] = {{"shared", Ownership::kShared},
                                                           {"exclusive", Ownership::kExclusive}};
 inline constexpr EnumName<DestinationOrder> kDestinationOrderNames[] = {
@@ -81,13 +79,13 @@ struct Policies {
   DurabilityService durability_service;
   Duration deadline = kInfinite;
   Duration latency_budget{0};
-  Duration lifespan = kInfinite;                 // writer only
+  Duration lifespan = kInfinite;  // writer only
   Liveliness liveliness = Liveliness::kAutomatic;
   Duration lease_duration = kInfinite;
   Ownership ownership = Ownership::kShared;
-  int32_t ownership_strength = 0;                // writer only
+  int32_t ownership_strength = 0;  // writer only
   ResourceLimits resource_limits;
-  int32_t transport_priority = 0;                // writer only
+  int32_t transport_priority = 0;  // writer only
   DestinationOrder destination_order = DestinationOrder::kByReceptionTimestamp;
   bool autodispose_unregistered_instances = true;  // writer only
 

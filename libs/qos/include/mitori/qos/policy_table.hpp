@@ -68,9 +68,7 @@ static_assert(policies_in_id_order());
 
 constexpr const PolicyInfo& policy_info(PolicyId id) { return kPolicies[static_cast<size_t>(id)]; }
 
-constexpr bool applies_to(const PolicyInfo& info, Role role) {
-  return role == Role::kWriter || !info.writer_only;
-}
+constexpr bool applies_to(const PolicyInfo& info, Role role) { return role == Role::kWriter || !info.writer_only; }
 
 // One policy of `p` in the profile syntax (a YAML scalar or flow map), complete: reading it
 // back with set_policy_from_text gives the same value.
@@ -78,8 +76,7 @@ std::string policy_text(PolicyId id, const Policies& p);
 
 // Sets one policy of `p` from text in the profile syntax (as a recording keeps it). Throws
 // ConfigError naming `source`, the policy and the value.
-void set_policy_from_text(PolicyId id, const std::string& text, const std::string& source,
-                          Policies& p);
+void set_policy_from_text(PolicyId id, const std::string& text, const std::string& source, Policies& p);
 
 bool same_policy(PolicyId id, const Policies& a, const Policies& b);
 void copy_policy(PolicyId id, const Policies& from, Policies& to);

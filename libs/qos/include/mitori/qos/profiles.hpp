@@ -37,7 +37,7 @@ struct ProfileSpec {
   PolicyPatch common;
   PolicyPatch writer;
   PolicyPatch reader;
-  std::string source;               // "file:line" where it was defined, for messages
+  std::string source;  // "file:line" where it was defined, for messages
 };
 
 class ProfileSet {

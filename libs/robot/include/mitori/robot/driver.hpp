@@ -176,8 +176,7 @@ class DriverRegistry {
   // Returns true, for the static initialiser. Throws on a name registered twice: two targets
   // claiming one name is a build mistake that config could not resolve.
   static bool add(const std::string& name, Factory make) {
-    if (!factories().emplace(name, make).second)
-      throw std::logic_error("driver '" + name + "' is registered twice");
+    if (!factories().emplace(name, make).second) throw std::logic_error("driver '" + name + "' is registered twice");
     return true;
   }
   // A driver constructed from the Setup alone.

@@ -14,5 +14,4 @@ namespace mitori::robot {
 // hand's.
 Eigen::Isometry3d nominal_tcp_T_object(double depth_m);
 
-
 }  // namespace mitori::robot

@@ -34,13 +34,13 @@ struct FingerModel {
 struct HandModel {
   std::string name;
   std::vector<FingerModel> fingers;
-  double lower_rad = 0.0;            // every finger joint: open
-  double upper_rad = 1.6;            // closed
+  double lower_rad = 0.0;  // every finger joint: open
+  double upper_rad = 1.6;  // closed
   double velocity_rad_s = 2.0;
   double acceleration_rad_s2 = 40.0;
   double max_grasp_force_n = 40.0;
-  FingerJoints open_rad{};           // released
-  FingerJoints closed_rad{};         // where a grasp closes to when nothing is in the way
+  FingerJoints open_rad{};    // released
+  FingerJoints closed_rad{};  // where a grasp closes to when nothing is in the way
 
   static HandModel right();
   static HandModel left();

@@ -31,14 +31,14 @@ struct IkOptions {
   int max_iterations = 50;
   double position_tolerance_m = 1e-6;
   double rotation_tolerance_rad = 1e-6;
-  double damping = 0.02;            // lambda of the damped least squares, near singularities
-  double max_step_rad = 0.2;        // per iteration, so an iteration never jumps across a branch
-  double nullspace_gain = 0.2;      // pull toward the preferred posture, per iteration
+  double damping = 0.02;        // lambda of the damped least squares, near singularities
+  double max_step_rad = 0.2;    // per iteration, so an iteration never jumps across a branch
+  double nullspace_gain = 0.2;  // pull toward the preferred posture, per iteration
 };
 
 struct IkResult {
   Joints q_rad = Joints::Zero();
-  bool converged = false;           // within tolerance and within the joint limits
+  bool converged = false;  // within tolerance and within the joint limits
   double position_error_m = 0;
   double rotation_error_rad = 0;
   int iterations = 0;

@@ -19,11 +19,11 @@ namespace mitori::robot {
 
 enum class Rejection : uint8_t {
   kNone,
-  kNonFinite,       // a NaN or infinite value, or a rotation that is not one
-  kStale,           // stamped too long ago
-  kFromTheFuture,   // stamped ahead of this clock by more than the age limit
-  kExpired,         // past its valid_until
-  kNotNewer,        // not newer than the setpoint already accepted
+  kNonFinite,      // a NaN or infinite value, or a rotation that is not one
+  kStale,          // stamped too long ago
+  kFromTheFuture,  // stamped ahead of this clock by more than the age limit
+  kExpired,        // past its valid_until
+  kNotNewer,       // not newer than the setpoint already accepted
   kUnknownMode,
   kOutOfLimits,     // a joint target outside its range, or a force above the maximum
   kOutOfWorkspace,  // a Cartesian target out of reach, or with no joint solution

@@ -12,15 +12,15 @@ namespace mitori::skill {
 
 // What the executor measures in one cycle, in the terms the conditions are stated in.
 struct Reading {
-  double force_n = 0;            // magnitude of the contact force on the grasped object
-  double counter_force_n = 0;    // against the commanded direction
-  double pressed_n = 0;          // on the pressed axes, toward their desired force
-  double wanted_n = 0;           // what the pressed axes want in all
+  double force_n = 0;                // magnitude of the contact force on the grasped object
+  double counter_force_n = 0;        // against the commanded direction
+  double pressed_n = 0;              // on the pressed axes, toward their desired force
+  double wanted_n = 0;               // what the pressed axes want in all
   bool pressed_established = false;  // the press has held near its force for a while
-  bool early = false;            // not yet half of the demonstrated travel
-  bool at_target = false;        // the ideal trajectory is at the command's target position
-  double travelled_m = 0;        // along the direction, by the ideal trajectory
-  double pressed_in_m = 0;       // how far the pressed axes have followed their contacts in
+  bool early = false;                // not yet half of the demonstrated travel
+  bool at_target = false;            // the ideal trajectory is at the command's target position
+  double travelled_m = 0;            // along the direction, by the ideal trajectory
+  double pressed_in_m = 0;           // how far the pressed axes have followed their contacts in
   double expected_distance_m = 0;
 };
 

@@ -27,8 +27,8 @@ struct Thresholds {
 };
 
 enum class Motion {
-  kTranslation,  // along `direction`
-  kRotation,     // about `rotation_axis`: recognised, not executed yet
+  kTranslation,     // along `direction`
+  kRotation,        // about `rotation_axis`: recognised, not executed yet
   kAsDemonstrated,  // no sub-skill of its own: move as the demonstration did
 };
 

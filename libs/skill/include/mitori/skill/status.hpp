@@ -17,9 +17,9 @@ inline bool is_final(State s) { return s == State::kSucceeded || s == State::kFa
 struct Status {
   uint64_t command_id = 0;
   State state = State::kAccepted;
-  double progress = 0;               // 0..1
-  spatial::Wrench measured_wrench;   // on the grasped object, task frame, torque about the tool centre point
-  std::string reason;                // how it ended or why it failed; empty while it runs
+  double progress = 0;              // 0..1
+  spatial::Wrench measured_wrench;  // on the grasped object, task frame, torque about the tool centre point
+  std::string reason;               // how it ended or why it failed; empty while it runs
   bool operator==(const Status&) const = default;
 };
 

@@ -36,8 +36,8 @@ std::string safety_summary(const robot::SetpointGuard& guard, uint64_t following
 
 struct ActuatorHealth {
   robot::DriverState driver = robot::DriverState::kUnconfigured;
-  const std::string* fault = nullptr;    // "<call>: <reason>" when driver is kFault
-  std::string counters;                  // "N cycles, M holding"
+  const std::string* fault = nullptr;  // "<call>: <reason>" when driver is kFault
+  std::string counters;                // "N cycles, M holding"
   uint64_t write_failures = 0;
 };
 // Degraded on a driver fault (named first, with its reason: it is what an operator must act

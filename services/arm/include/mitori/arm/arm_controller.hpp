@@ -41,11 +41,11 @@ enum StateBits : uint32_t {
 };
 
 struct CycleResult {
-  robot::JointMotion command;       // for the driver
-  Mode mode = Mode::kHold;          // what the arm did this cycle
-  uint32_t flags = 0;               // StateBits
+  robot::JointMotion command;                            // for the driver
+  Mode mode = Mode::kHold;                               // what the arm did this cycle
+  uint32_t flags = 0;                                    // StateBits
   robot::Rejection rejection = robot::Rejection::kNone;  // of this cycle's setpoint
-  bool accepted = false;            // this cycle's setpoint became the target
+  bool accepted = false;                                 // this cycle's setpoint became the target
 };
 
 class ArmController {
@@ -73,7 +73,7 @@ class ArmController {
   robot::Joints target_rad_ = robot::Joints::Zero();
   uint64_t following_seq_ = 0;
   Mode following_mode_ = Mode::kHold;
-  uint32_t sticky_flags_ = 0;   // flags of the accepted setpoint that last until the next one
+  uint32_t sticky_flags_ = 0;  // flags of the accepted setpoint that last until the next one
 };
 
 }  // namespace mitori::arm

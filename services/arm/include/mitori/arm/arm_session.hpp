@@ -25,8 +25,8 @@ namespace mitori::arm {
 
 // What the node publishes after one step.
 struct ArmStep {
-  CycleResult cycle;                 // what the arm did (a hold while the driver is not active)
-  robot::JointMotion measured;       // the driver's joints after this cycle's command
+  CycleResult cycle;            // what the arm did (a hold while the driver is not active)
+  robot::JointMotion measured;  // the driver's joints after this cycle's command
   Eigen::Isometry3d base_T_tcp = Eigen::Isometry3d::Identity();  // of `measured`
   robot::SessionStatus status;
 };

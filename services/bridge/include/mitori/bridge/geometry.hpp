@@ -40,7 +40,7 @@ inline Eigen::Isometry3d from_idl(const mitori_common_Pose& p) {
 // Why a pose received from the network cannot be used, or nothing. A quaternion off unit
 // length by more than `tolerance` is a sender's bug, not rounding.
 inline std::optional<std::string> pose_problem(const mitori_common_Pose& p, double tolerance = 1e-3) {
-  const double values[] = {p.position_m.x, p.position_m.y, p.position_m.z, p.orientation.w,
+  const double values[] = {p.position_m.x,  p.position_m.y,  p.position_m.z, p.orientation.w,
                            p.orientation.x, p.orientation.y, p.orientation.z};
   for (const double v : values)
     if (!std::isfinite(v)) return std::string("a non-finite value");

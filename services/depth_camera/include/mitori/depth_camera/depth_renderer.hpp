@@ -34,7 +34,7 @@
 namespace mitori::depth_camera {
 
 struct RendererConfig {
-  double near_m = 0.01;   // near clipping plane, along the optical axis
+  double near_m = 0.01;  // near clipping plane, along the optical axis
 
   // Empty if usable; otherwise why not (near_m must be finite and positive).
   std::string problem() const;
@@ -49,8 +49,7 @@ class DepthRenderer {
 
   // Adds an object to the scene; returns its id (0, 1, ... in the order added).
   // Throws std::invalid_argument if the pose is not finite.
-  int add_object(contact::Polyhedron model,
-                 const Eigen::Isometry3d& world_T_object = Eigen::Isometry3d::Identity());
+  int add_object(contact::Polyhedron model, const Eigen::Isometry3d& world_T_object = Eigen::Isometry3d::Identity());
   // Throw std::out_of_range for an unknown id, std::invalid_argument for a non-finite pose.
   void set_pose(int id, const Eigen::Isometry3d& world_T_object);
   void set_visible(int id, bool visible);  // hidden objects are not drawn (e.g. the background alone)
@@ -67,8 +66,7 @@ class DepthRenderer {
   // object_id, if not empty, the id of the object seen at each pixel (kBackground where none).
   // Both row-major, pixel (u, v) at v * width + u, pixel_count() values. Throws
   // std::invalid_argument on a buffer of the wrong size or a non-finite camera pose.
-  void render(const Eigen::Isometry3d& world_T_camera, std::span<float> depth_m,
-              std::span<int32_t> object_id = {});
+  void render(const Eigen::Isometry3d& world_T_camera, std::span<float> depth_m, std::span<int32_t> object_id = {});
   // The same in whole millimetres (rounded; 0 = no return or beyond 65.535 m), the unit of
   // DepthFrame. No sensor range or noise: that is StereoNoise's job.
   void render_mm(const Eigen::Isometry3d& world_T_camera, std::span<uint16_t> depth_mm,
@@ -81,20 +79,17 @@ class DepthRenderer {
     bool visible = true;
   };
   struct ClipVertex {
-    Eigen::Vector3d p;          // camera frame
-    uint32_t outside = 0;       // bit k set: outside clip plane k
+    Eigen::Vector3d p;     // camera frame
+    uint32_t outside = 0;  // bit k set: outside clip plane k
   };
 
   const Object& object(int id) const;
   Object& object(int id);
-  void check_buffers(const Eigen::Isometry3d& world_T_camera, size_t depth_size,
-                     size_t id_size) const;
+  void check_buffers(const Eigen::Isometry3d& world_T_camera, size_t depth_size, size_t id_size) const;
   // Draws every object into inv_depth_ (1/z, 0 = nothing yet) and object_id.
-  void rasterize(const Eigen::Isometry3d& world_T_camera, std::span<float> inv_depth,
-                 std::span<int32_t> object_id);
-  void draw_polygon(const std::vector<Eigen::Vector3d>& polygon, const Eigen::Vector3d& normal_c,
-                    double offset_c, int32_t id, std::span<float> inv_depth,
-                    std::span<int32_t> object_id);
+  void rasterize(const Eigen::Isometry3d& world_T_camera, std::span<float> inv_depth, std::span<int32_t> object_id);
+  void draw_polygon(const std::vector<Eigen::Vector3d>& polygon, const Eigen::Vector3d& normal_c, double offset_c,
+                    int32_t id, std::span<float> inv_depth, std::span<int32_t> object_id);
 
   camera::Intrinsics intrinsics_;
   RendererConfig config_;

@@ -65,7 +65,7 @@ class StereoNoise {
   void apply(std::span<const float> true_m, std::span<uint16_t> measured_mm);
 
   double sigma_m(double z_m) const { return config_.sigma_at_1m_m * z_m * z_m; }
-  double focal_baseline_px_m() const { return focal_baseline_; }     // f * b
+  double focal_baseline_px_m() const { return focal_baseline_; }  // f * b
   double sigma_disparity_px() const { return sigma_disparity_; }
   // Depth step of one disparity quantum at z (0 without quantisation): z^2 / (f b s).
   double depth_step_m(double z_m) const;
@@ -74,9 +74,9 @@ class StereoNoise {
 
  private:
   void check_sizes(size_t in, size_t out) const;
-  void mark_edges(std::span<const float> true_m);   // fills edge_
-  double normal();                                  // N(0, 1), polar method on rng_
-  double measure(float true_z);                     // one pixel off an edge; 0 = invalid
+  void mark_edges(std::span<const float> true_m);  // fills edge_
+  double normal();                                 // N(0, 1), polar method on rng_
+  double measure(float true_z);                    // one pixel off an edge; 0 = invalid
 
   camera::Intrinsics intrinsics_;
   StereoNoiseConfig config_;
@@ -86,7 +86,7 @@ class StereoNoise {
   bool have_spare_ = false;
   double spare_ = 0;
   // Scratch, kept to avoid allocating in steady state.
-  std::vector<uint8_t> edge_;      // 1: on or near a discontinuity
+  std::vector<uint8_t> edge_;  // 1: on or near a discontinuity
   std::vector<uint8_t> dilated_;
 };
 

@@ -33,8 +33,8 @@ struct SessionConfig {
   Eigen::Isometry3d world_T_task = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d tcp_T_object = Eigen::Isometry3d::Identity();  // the grasped object, believed
   robot::HandModel hand = robot::HandModel::right();
-  double arm_lost_after_ms = 60.0;      // 3 leases of arm_state's 20 ms liveliness
-  double first_arm_state_ms = 5000.0;   // a command before any arm state waits this long for one
+  double arm_lost_after_ms = 60.0;     // 3 leases of arm_state's 20 ms liveliness
+  double first_arm_state_ms = 5000.0;  // a command before any arm state waits this long for one
   // While a sub-skill runs, its progress and measured wrench are reported this often: a tool
   // or the planner sees how far it is without the arm's 500 Hz streams.
   double progress_every_ms = 100.0;

@@ -39,10 +39,10 @@ struct RunnerOptions {
   // wedged (23 of 30 at the bottom); 0.005 is good either way (95 and 99 of seeds 31-130).
   double torque_compliance_rad_per_nm = 0.005;
   double max_compliance_rad = 0.05;
-  double max_step_m = 0.0002;          // per cycle (0.1 m/s), whatever the force error says
-  double turn_rate_rad_s = 0.3;        // toward the command's target orientation, position-controlled axes
-  double max_force_n = 60.0;           // above it the sub-skill fails and the hand stops
-  int confirm_cycles = 5;              // an end or an error must hold this long (sensor noise)
+  double max_step_m = 0.0002;    // per cycle (0.1 m/s), whatever the force error says
+  double turn_rate_rad_s = 0.3;  // toward the command's target orientation, position-controlled axes
+  double max_force_n = 60.0;     // above it the sub-skill fails and the hand stops
+  int confirm_cycles = 5;        // an end or an error must hold this long (sensor noise)
   // A make-contact slows as its counter-force grows and stops advancing at this one.
   double press_limit_n = 10.0;
   // Per cycle, the sideways step per N m of torque about the compliance centre on zero-force axes.
@@ -61,8 +61,8 @@ enum class Outcome { kRunning, kSucceeded, kFailed };
 struct CycleOutput {
   Eigen::Isometry3d task_T_tcp_setpoint = Eigen::Isometry3d::Identity();
   Outcome outcome = Outcome::kRunning;
-  double travelled_m = 0;              // along the direction, by the ideal trajectory
-  double progress = 0;                 // 0..1: of the demonstrated travel, or of the way to the target
+  double travelled_m = 0;  // along the direction, by the ideal trajectory
+  double progress = 0;     // 0..1: of the demonstrated travel, or of the way to the target
 };
 
 class SkillRunner {
@@ -93,7 +93,7 @@ class SkillRunner {
   RunnerOptions options_;
   skill::ConditionMonitor monitor_;
   std::optional<Eigen::Matrix3d> target_tcp_rotation_;
-  Eigen::Vector3d tcp_p_control_ = Eigen::Vector3d::Zero();  // the compliance centre, tcp frame
+  Eigen::Vector3d tcp_p_control_ = Eigen::Vector3d::Zero();     // the compliance centre, tcp frame
   Eigen::Isometry3d setpoint_ = Eigen::Isometry3d::Identity();  // of the compliance centre (tcp axes)
   double travelled_m_ = 0;
   double pressed_in_m_ = 0;  // how far the pressed axes have moved into their contacts

@@ -16,15 +16,15 @@ struct Intrinsics {
 };
 
 struct SceneConfig {
-  uint32_t width = 280;             // thesis sensor: 280 x 200
+  uint32_t width = 280;  // thesis sensor: 280 x 200
   uint32_t height = 200;
   double horizontal_fov_rad = 0.8;  // about 46 degrees
   double table_distance_m = 0.95;   // along the optical axis at the image centre
   double box_size_m = 0.08;
-  double box_height_m = 0.12;       // above the table
+  double box_height_m = 0.12;  // above the table
   double orbit_radius_m = 0.06;
   double orbit_period_s = 4.0;
-  double min_valid_m = 0.510;       // thesis sensor valid range
+  double min_valid_m = 0.510;  // thesis sensor valid range
   double max_valid_m = 1.010;
 };
 

@@ -87,6 +87,7 @@ inline std::unique_ptr<HandDriver> make_hand_driver(const std::string& name, con
 
 // In the header, not a source file of the static core: every program that names the registry
 // has the simulated driver, even one that links nothing else of the core.
-inline const bool kSimulatedHandDriverRegistered = HandDriverRegistry::add<SimulatedHandDriver>(SimulatedHandDriver::kName);
+inline const bool kSimulatedHandDriverRegistered =
+    HandDriverRegistry::add<SimulatedHandDriver>(SimulatedHandDriver::kName);
 
 }  // namespace mitori::hand

@@ -17,8 +17,8 @@ namespace mitori::hand {
 
 // What the node publishes after one step.
 struct HandStep {
-  CycleResult cycle;          // what the hand did (a hold while the driver is not active)
-  HandReading reading;        // the fingers and fingertips after this cycle's command
+  CycleResult cycle;    // what the hand did (a hold while the driver is not active)
+  HandReading reading;  // the fingers and fingertips after this cycle's command
   robot::SessionStatus status;
 };
 

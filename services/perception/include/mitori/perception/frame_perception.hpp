@@ -26,8 +26,8 @@ TrackerOptions environment_tracker_options();
 
 struct PerceptionOptions {
   SegmentationConfig segmentation;
-  int background_frames = 10;  // the first frames, of the empty scene
-  int point_stride = 0;        // every n-th pixel in u and v; 0: point_stride_for(width)
+  int background_frames = 10;    // the first frames, of the empty scene
+  int point_stride = 0;          // every n-th pixel in u and v; 0: point_stride_for(width)
   int grasped_point_stride = 0;  // ... of the grasped part; 0: grasped_point_stride_for(width)
   TrackerOptions grasped = grasped_tracker_options();
   TrackerOptions environment = environment_tracker_options();

@@ -21,12 +21,12 @@
 namespace mitori::perception {
 
 struct FreeSpaceEvidence {
-  int on_surface = 0;    // the object's points on the model's surface along their rays
-  int occluded = 0;      // the object's points in front of it
-  int seen_through = 0;  // points (the object's or the scene's) behind it
-  int outside = 0;       // the object's points whose rays miss the model, near it
-  int far = 0;           // the object's points farther than the reach from the model: another
-                         // thing (the hand that let go), not evidence either way
+  int on_surface = 0;             // the object's points on the model's surface along their rays
+  int occluded = 0;               // the object's points in front of it
+  int seen_through = 0;           // points (the object's or the scene's) behind it
+  int outside = 0;                // the object's points whose rays miss the model, near it
+  int far = 0;                    // the object's points farther than the reach from the model: another
+                                  // thing (the hand that let go), not evidence either way
   double occluder_depth_m = 0.0;  // how far in front of the surface the occluded points are (median)
 
   // The pose's support: points it explains, less those it contradicts, counted twice (a ray
@@ -54,9 +54,9 @@ class RayCaster {
  private:
   const contact::Polyhedron& model_;
   Eigen::Isometry3d model_T_world_;
-  Eigen::Vector3d camera_;                  // in model coordinates
-  std::vector<size_t> front_faces_;         // faces turned toward the camera
-  Eigen::Vector3d centre_;                  // the model's bounding sphere, model coordinates
+  Eigen::Vector3d camera_;           // in model coordinates
+  std::vector<size_t> front_faces_;  // faces turned toward the camera
+  Eigen::Vector3d centre_;           // the model's bounding sphere, model coordinates
   double radius_ = 0.0;
 };
 

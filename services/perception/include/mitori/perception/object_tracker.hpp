@@ -21,12 +21,12 @@
 namespace mitori::perception {
 
 struct TrackerOptions {
-  MatchOptions match;               // the coarse stage (from the last pose or a search start)
-  double fine_max_scale_m = 0.001;  // the fine stage after it: the sensor noise, not the fingers
-  double fine_occluder_margin_m = 0.002;  // and without points this far in front of the model
-  double tracking_max_scale_m = 0.003;  // the first stage when tracking from the last pose
+  MatchOptions match;                         // the coarse stage (from the last pose or a search start)
+  double fine_max_scale_m = 0.001;            // the fine stage after it: the sensor noise, not the fingers
+  double fine_occluder_margin_m = 0.002;      // and without points this far in front of the model
+  double tracking_max_scale_m = 0.003;        // the first stage when tracking from the last pose
   double tracking_occluder_margin_m = 0.004;  // (the part moves a few mm between frames)
-  int min_points = 60;             // fewer points of the object: not seen in this frame
+  int min_points = 60;                        // fewer points of the object: not seen in this frame
   int min_inliers = 40;
   // A pose that explains (on its surface or hidden behind an occluder) fewer of the object's
   // points than this is a wrong local minimum (half the part fitted, the rest left over),
@@ -55,13 +55,13 @@ struct TrackerOptions {
   double max_fit_error_m = 0.003;  // worse: lost, search again next frame
   // The global search: rotations about the vertical through the centroid in these steps,
   // combined with these tilts (radians) about two horizontal axes.
-  double yaw_step_rad = 0.2618;    // 15 degrees
-  int coarse_points = 120;         // about this many of the points in each start's coarse stage
-  int coarse_iterations = 15;      // ... and its iterations (it only has to come within the fine stage's reach)
-  double search_margin_m = 0.02;   // ... those within the model's bounding sphere and this of a start
+  double yaw_step_rad = 0.2618;   // 15 degrees
+  int coarse_points = 120;        // about this many of the points in each start's coarse stage
+  int coarse_iterations = 15;     // ... and its iterations (it only has to come within the fine stage's reach)
+  double search_margin_m = 0.02;  // ... those within the model's bounding sphere and this of a start
   std::vector<double> tilts_rad = {0.0};
-  bool stands_on_table = false;    // the environment object: its bottom at z = 0
-  double low_band_m = 0.02;        // a grasped part's search starts under its lowest points
+  bool stands_on_table = false;  // the environment object: its bottom at z = 0
+  double low_band_m = 0.02;      // a grasped part's search starts under its lowest points
 };
 
 class ObjectTracker {
@@ -115,14 +115,14 @@ class ObjectTracker {
   contact::Polyhedron model_;
   std::vector<Eigen::Isometry3d> symmetries_;  // motions of the model onto itself
   std::optional<Separation> separation_;
-  std::optional<Obstacle> obstacle_;    // this frame's
-  contact::Box model_box_;              // its bounding box, model coordinates
+  std::optional<Obstacle> obstacle_;  // this frame's
+  contact::Box model_box_;            // its bounding box, model coordinates
   TrackerOptions options_;
   std::optional<Eigen::Isometry3d> last_;
-  std::optional<Eigen::Isometry3d> remembered_;  // the last pose kept, through losses and resets
-  FreeSpaceEvidence evidence_;          // of the last pose kept
+  std::optional<Eigen::Isometry3d> remembered_;         // the last pose kept, through losses and resets
+  FreeSpaceEvidence evidence_;                          // of the last pose kept
   Eigen::Vector3d velocity_ = Eigen::Vector3d::Zero();  // its motion in the frame before
-  std::vector<Eigen::Vector3d> scene_;  // this frame's scene points near the object
+  std::vector<Eigen::Vector3d> scene_;                  // this frame's scene points near the object
   uint64_t searches_ = 0;
 };
 

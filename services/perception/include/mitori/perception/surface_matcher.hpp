@@ -19,14 +19,14 @@ namespace mitori::perception {
 
 struct MatchOptions {
   int max_iterations = 30;
-  double step_tolerance = 1e-7;     // |q| (m and rad) below which the pose stands
-  double min_scale_m = 0.0005;      // the robust scale never goes below the sensor's noise ...
+  double step_tolerance = 1e-7;  // |q| (m and rad) below which the pose stands
+  double min_scale_m = 0.0005;   // the robust scale never goes below the sensor's noise ...
   // ... nor above this: close to the answer, points further off than a few sensor sigmas (the
   // fingers around the peg, 3-10 mm off its faces) are not the model, however many they are.
   // Infinite for a coarse start far from the answer, where every residual is large.
   double max_scale_m = std::numeric_limits<double>::infinity();
-  double tukey_c = 4.685;           // Tukey's constant, in robust scales
-  double max_distance_m = 0.02;     // points farther than this from the model are ignored
+  double tukey_c = 4.685;        // Tukey's constant, in robust scales
+  double max_distance_m = 0.02;  // points farther than this from the model are ignored
   // Points this far or more in front of the model along their camera ray are occluders (the
   // fingers around the part), left out of the fit; 0 keeps every point. Only meaningful close
   // to the answer: from a start centimetres off, every point may be in front.
@@ -46,8 +46,8 @@ struct Obstacle {
 
 struct MatchResult {
   Eigen::Isometry3d world_T_model = Eigen::Isometry3d::Identity();
-  double fit_error_m = 0.0;   // RMS point-to-face distance of the inliers
-  int inliers = 0;            // points with a non-zero weight at the end
+  double fit_error_m = 0.0;  // RMS point-to-face distance of the inliers
+  int inliers = 0;           // points with a non-zero weight at the end
   int iterations = 0;
   bool converged = false;
 };

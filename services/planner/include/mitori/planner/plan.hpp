@@ -55,10 +55,10 @@ struct TaskTransition {
 };
 
 struct PlannerOptions {
-  double press_force_n = 5.0;        // pushed against a detaching direction
-  double speed_m_s = 0.01;           // along the direction, position-controlled
-  double end_force_n = 4.0;          // make-contact ends at this counter-force (5.5)
-  double end_drag_fraction = 0.4;    // a slide ends when the normal drag falls below this share of the press force (5.6)
+  double press_force_n = 5.0;      // pushed against a detaching direction
+  double speed_m_s = 0.01;         // along the direction, position-controlled
+  double end_force_n = 4.0;        // make-contact ends at this counter-force (5.5)
+  double end_drag_fraction = 0.4;  // a slide ends when the normal drag falls below this share of the press force (5.6)
   // The other conditions' thresholds (end_force_n and the drag above set theirs).
   skill::Thresholds thresholds;
   double timeout_s = 20.0;

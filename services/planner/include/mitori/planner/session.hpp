@@ -21,10 +21,10 @@ namespace mitori::planner {
 using Clock = std::chrono::steady_clock;
 
 struct SessionConfig {
-  std::string task_id;                 // the task model to plan; empty: the first one that comes
+  std::string task_id;  // the task model to plan; empty: the first one that comes
   PlannerOptions options;
-  double approach_m = 0.015;           // the start: this far short of the first contact
-  double approach_speed_m_s = 0.03;    // the free move to the start
+  double approach_m = 0.015;         // the start: this far short of the first contact
+  double approach_speed_m_s = 0.03;  // the free move to the start
   double approach_timeout_s = 30.0;
   // Past a command's own timeout by this much without a final status, the executor is gone.
   double status_grace_s = 5.0;
@@ -40,9 +40,9 @@ struct ModelInput {
 };
 
 struct SessionInputs {
-  const ModelInput* model = nullptr;    // a task model came
+  const ModelInput* model = nullptr;      // a task model came
   const skill::Status* status = nullptr;  // the executor reported
-  bool executor_ready = false;          // a reader of the commands and a writer of statuses are on the mesh
+  bool executor_ready = false;            // a reader of the commands and a writer of statuses are on the mesh
 };
 
 struct Note {
@@ -51,10 +51,10 @@ struct Note {
 };
 
 struct SessionOutputs {
-  bool plan_ready = false;              // publish the plan (steps()) now
-  std::optional<size_t> send;           // send this step now
-  bool finished = false;                // the plan ended now: stage() and outcome() say how
-  std::vector<Note> notes;              // to log
+  bool plan_ready = false;     // publish the plan (steps()) now
+  std::optional<size_t> send;  // send this step now
+  bool finished = false;       // the plan ended now: stage() and outcome() say how
+  std::vector<Note> notes;     // to log
 };
 
 class Session {

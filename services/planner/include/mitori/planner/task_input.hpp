@@ -52,6 +52,6 @@ TaskInput task_input(const std::vector<DemonstratedState>& states,
 // at `speed_m_s`, the grasped object touching nothing at its start: how the robot gets to the
 // plan's start pose from wherever it is.
 skill::SkillCommand move_to(const Eigen::Isometry3d& target, const Eigen::Vector3d& direction, double speed_m_s,
-                     double timeout_s);
+                            double timeout_s);
 
 }  // namespace mitori::planner

@@ -26,7 +26,7 @@ class RejectionLog {
   // note(), and when it says so a warning: "rejected <what>: <why> (N rejected, M more like it
   // since the last report)".
   void report(spdlog::logger& log, const char* what, const std::string& why, Clock::time_point now);
-  uint64_t count() const { return count_; }  // every rejection noted, logged or not
+  uint64_t count() const { return count_; }          // every rejection noted, logged or not
   const std::string& last() const { return last_; }  // the reason of the latest one
   uint64_t unlogged() const { return unlogged_; }
 

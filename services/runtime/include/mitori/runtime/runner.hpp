@@ -12,8 +12,8 @@
 namespace mitori::runtime {
 
 struct ServiceInfo {
-  std::string default_name;   // the --name when none is given
-  std::string description;    // the first line of --help
+  std::string default_name;  // the --name when none is given
+  std::string description;   // the first line of --help
 };
 
 // Builds the service from its parsed config file. Throws ConfigError on a bad config.

@@ -15,7 +15,7 @@ namespace mitori::runtime {
 
 struct ServiceHealth {
   bool degraded = false;
-  std::string detail;   // rates, counters, the last problem; shown by tools
+  std::string detail;  // rates, counters, the last problem; shown by tools
 };
 
 // What a service may use while it runs.

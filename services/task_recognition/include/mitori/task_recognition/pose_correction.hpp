@@ -15,15 +15,15 @@ namespace mitori::task_recognition {
 
 struct CorrectionOptions {
   int max_iterations = 20;
-  double step_tolerance = 1e-10;         // |q| (m and rad) below which the solution stands
-  double singular_value_ratio = 1e-6;    // singular values below this x the largest count as 0
+  double step_tolerance = 1e-10;       // |q| (m and rad) below which the solution stands
+  double singular_value_ratio = 1e-6;  // singular values below this x the largest count as 0
 };
 
 struct PoseCorrection {
   Eigen::Isometry3d world_T_grasped = Eigen::Isometry3d::Identity();
   int iterations = 0;
-  int rank = 0;                // contact-constrained directions of the object's motion (<= 6)
-  double rms_before_m = 0.0;   // residual of the relation's elements at the measured pose
+  int rank = 0;               // contact-constrained directions of the object's motion (<= 6)
+  double rms_before_m = 0.0;  // residual of the relation's elements at the measured pose
   double rms_after_m = 0.0;
   bool converged = false;
 };
@@ -41,8 +41,7 @@ struct ContactResidual {
 // The residual of one detected contact with the grasped object at `world_T_grasped`; the
 // features are the ones detection found (vertex, face or edge indices of either model).
 ContactResidual contact_residual(const contact::DetectedContact& contact, const contact::Polyhedron& grasped,
-                                 const Eigen::Isometry3d& world_T_grasped,
-                                 const contact::Polyhedron& environment,
+                                 const Eigen::Isometry3d& world_T_grasped, const contact::Polyhedron& environment,
                                  const Eigen::Isometry3d& world_T_environment,
                                  const Eigen::Vector3d& pivot = Eigen::Vector3d::Zero());
 
@@ -50,9 +49,7 @@ ContactResidual contact_residual(const contact::DetectedContact& contact, const 
 // vertex or an edge) is a choice of alternatives: of each singular group only the element that
 // is closest to holding takes part.
 PoseCorrection correct_pose(const contact::ContactRelation& relation, const contact::Polyhedron& grasped,
-                            const Eigen::Isometry3d& measured_world_T_grasped,
-                            const contact::Polyhedron& environment,
-                            const Eigen::Isometry3d& world_T_environment,
-                            const CorrectionOptions& options = {});
+                            const Eigen::Isometry3d& measured_world_T_grasped, const contact::Polyhedron& environment,
+                            const Eigen::Isometry3d& world_T_environment, const CorrectionOptions& options = {});
 
 }  // namespace mitori::task_recognition

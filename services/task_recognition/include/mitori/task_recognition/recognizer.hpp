@@ -44,9 +44,9 @@ struct RecognizerOptions {
 // Relations and the states are in the environment object's frame (see recognizer.cpp); the
 // corrected pose is in the world.
 struct RecognizedFrame {
-  contact::ContactRelation measured;  // at the measured pose, within the tolerance
-  contact::ContactRelation exact;     // at the corrected pose: what the filter was given
-  PoseCorrection correction;          // world_T_grasped: the corrected pose, world
+  contact::ContactRelation measured;       // at the measured pose, within the tolerance
+  contact::ContactRelation exact;          // at the corrected pose: what the filter was given
+  PoseCorrection correction;               // world_T_grasped: the corrected pose, world
   std::vector<AcceptedState> new_states;   // usually none; an implied one and the one seen at most
   std::vector<uint64_t> new_states_began;  // the caller's seq of the frame each one's vote began in
 };
@@ -54,7 +54,8 @@ struct RecognizedFrame {
 class Recognizer {
  public:
   // The models must outlive the recognizer.
-  Recognizer(const contact::Polyhedron& grasped, const contact::Polyhedron& environment, RecognizerOptions options = {});
+  Recognizer(const contact::Polyhedron& grasped, const contact::Polyhedron& environment,
+             RecognizerOptions options = {});
 
   // One frame's poses; `seq` identifies the frame to the caller. Throws what libs/contact
   // throws on a relation it cannot analyse.

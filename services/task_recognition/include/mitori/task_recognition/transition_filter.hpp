@@ -21,8 +21,8 @@
 namespace mitori::task_recognition {
 
 struct TransitionFilterOptions {
-  int min_frames = 3;        // frames of the last `window` showing a relation before a possible transition is taken
-  int override_frames = 8;   // ... of the last `override_window` before an impossible one is (0: never)
+  int min_frames = 3;       // frames of the last `window` showing a relation before a possible transition is taken
+  int override_frames = 8;  // ... of the last `override_window` before an impossible one is (0: never)
   int window = 5;
   int override_window = 12;
   // The task model leaves out excursions shorter than this many frames (0: none left out); see
@@ -33,9 +33,9 @@ struct TransitionFilterOptions {
 
 struct AcceptedState {
   contact::ContactRelation relation;
-  uint64_t first_frame = 0;        // the first frame of the vote that took it
-  bool after_impossible = false;   // reached from the state before through an implied one
-  bool implied = false;            // not seen: the common elements of its neighbours (see above)
+  uint64_t first_frame = 0;       // the first frame of the vote that took it
+  bool after_impossible = false;  // reached from the state before through an implied one
+  bool implied = false;           // not seen: the common elements of its neighbours (see above)
 };
 
 struct FilterCounts {
@@ -72,8 +72,8 @@ class TransitionFilter {
   TransitionFilterOptions options_;
   std::vector<AcceptedState> states_;
   std::string current_;
-  std::deque<Seen> recent_;    // the last max(window, override_window) frames
-  std::string run_key_;        // the relation of the current run of identical frames
+  std::deque<Seen> recent_;  // the last max(window, override_window) frames
+  std::string run_key_;      // the relation of the current run of identical frames
   int run_ = 0;
   FilterCounts counts_;
 };

@@ -67,11 +67,11 @@ struct ContactMaterial {
 struct PhysicsOptions {
   GraspCompliance grasp;
   ContactMaterial material;
-  double peg_mass_kg = 0.19;        // aluminium; the inertia is that of the model's box
+  double peg_mass_kg = 0.19;  // aluminium; the inertia is that of the model's box
   // The longest integration step a step() is divided into. The implicit step is stable at any
   // length; 1 ms and 0.1 ms gave a jam's forces within 0.5 % of each other.
   double substep_s = 5e-4;
-  double sample_spacing_m = 2e-3;   // between contact points along the edges
+  double sample_spacing_m = 2e-3;  // between contact points along the edges
   bool gravity = true;
 };
 
@@ -136,8 +136,8 @@ class ContactPhysics {
 
  private:
   struct GraspLoad {
-    Eigen::Vector3d point;   // the hand frame's origin as the peg carries it
-    Eigen::Vector3d force;   // on the peg at `point`
+    Eigen::Vector3d point;  // the hand frame's origin as the peg carries it
+    Eigen::Vector3d force;  // on the peg at `point`
     Eigen::Vector3d couple;
   };
   GraspLoad grasp_load(const Eigen::Isometry3d& world_T_hand, const Vector6d& hand_velocity) const;
@@ -147,8 +147,8 @@ class ContactPhysics {
 
   PhysicsOptions options_;
   std::unique_ptr<PegContacts> contacts_;
-  Eigen::Vector3d centre_peg_m_;      // the centre of mass, peg frame
-  Eigen::Vector3d inertia_kg_m2_;     // principal moments about it, along the peg's axes
+  Eigen::Vector3d centre_peg_m_;   // the centre of mass, peg frame
+  Eigen::Vector3d inertia_kg_m2_;  // principal moments about it, along the peg's axes
   double translation_damping_n_s_m_;
   double rotation_damping_nm_s_rad_;
 

@@ -37,21 +37,21 @@ std::string_view to_string(Phase p);
 // Nominal durations of the demonstration's moves and pauses, seconds. Each one is scaled per
 // seed by a factor drawn in [1 - timing_variation, 1 + timing_variation].
 struct DemonstrationTiming {
-  double hold_start_s = 0.4;       // still at the start pose, the peg in the fingers
-  double carry_s = 1.6;            // approach: start pose -> hover pose
-  double hover_s = 0.3;            // pause above the put-down point; the tremor across the face fades
-  double put_down_s = 0.8;         // lowering onto the top face
-  double settle_s = 0.3;           // pause on the face
-  double slide_lateral_s = 1.0;    // sideways (and turning) into line with the hole
-  double line_up_s = 0.35;         // pause in line; the tremor along the face fades
-  double slide_to_hole_s = 1.3;    // straight on to the hole's mouth
-  double mouth_s = 0.35;           // pause over the hole
-  double insert_s = 1.0;           // into the hole, to insert_depth_fraction of its depth
+  double hold_start_s = 0.4;     // still at the start pose, the peg in the fingers
+  double carry_s = 1.6;          // approach: start pose -> hover pose
+  double hover_s = 0.3;          // pause above the put-down point; the tremor across the face fades
+  double put_down_s = 0.8;       // lowering onto the top face
+  double settle_s = 0.3;         // pause on the face
+  double slide_lateral_s = 1.0;  // sideways (and turning) into line with the hole
+  double line_up_s = 0.35;       // pause in line; the tremor along the face fades
+  double slide_to_hole_s = 1.3;  // straight on to the hole's mouth
+  double mouth_s = 0.35;         // pause over the hole
+  double insert_s = 1.0;         // into the hole, to insert_depth_fraction of its depth
   double insert_pause_s = 0.15;
-  double push_s = 0.8;             // on to the bottom
+  double push_s = 0.8;  // on to the bottom
   double hold_bottom_s = 0.4;
-  double open_s = 0.25;            // the fingers open (release starts: no longer grasped)
-  double withdraw_s = 1.0;         // the hand leaves
+  double open_s = 0.25;     // the fingers open (release starts: no longer grasped)
+  double withdraw_s = 1.0;  // the hand leaves
   double hold_end_s = 0.4;
 };
 
@@ -73,7 +73,7 @@ struct DemonstrationConfig {
   // at its middle (a person's hand moves on a gentle arc, not a line).
   double carry_bow_max_m = 0.03;
   double carry_lift_max_m = 0.03;
-  double hover_height_m = 0.025;   // the peg's bottom above the top face before it is put down
+  double hover_height_m = 0.025;  // the peg's bottom above the top face before it is put down
 
   // ---- where the peg is put down on the top face (block frame) ----
   // On the strip of the top face on the hole's +x side, in the middle of the strip's width;
@@ -134,7 +134,7 @@ struct Occluder {
 struct Sample {
   double t_s = 0;
   Phase phase = Phase::kApproach;
-  bool grasped = true;   // the fingers hold the peg (false from the start of `release`)
+  bool grasped = true;  // the fingers hold the peg (false from the start of `release`)
   Eigen::Isometry3d world_T_peg = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d world_T_block = Eigen::Isometry3d::Identity();
   // The peg in the block's frame, the truth world_T_peg is made from (world_T_block *
@@ -172,7 +172,7 @@ class Demonstration {
   struct Segment {
     double t0_s;
     double duration_s;
-    Eigen::Vector3d p0, p1, bow;      // position from, to; bow: offset at mid-path (sin(pi s))
+    Eigen::Vector3d p0, p1, bow;  // position from, to; bow: offset at mid-path (sin(pi s))
     Eigen::Quaterniond q0, q1;
   };
   struct Pose {

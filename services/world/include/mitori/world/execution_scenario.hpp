@@ -22,11 +22,11 @@ struct ErrorBounds {
 
 struct Scenario {
   uint64_t seed = 0;
-  Eigen::Vector2d hole_shift_m = Eigen::Vector2d::Zero();          // the block's true x, y minus the believed
-  Eigen::Vector3d grasp_offset_m = Eigen::Vector3d::Zero();        // the peg's true place in the hand, its frame
-  Eigen::Vector3d grasp_rotation_rad = Eigen::Vector3d::Zero();    // rotation vector, peg frame
+  Eigen::Vector2d hole_shift_m = Eigen::Vector2d::Zero();        // the block's true x, y minus the believed
+  Eigen::Vector3d grasp_offset_m = Eigen::Vector3d::Zero();      // the peg's true place in the hand, its frame
+  Eigen::Vector3d grasp_rotation_rad = Eigen::Vector3d::Zero();  // rotation vector, peg frame
 
-  Eigen::Isometry3d grasp_error() const;   // true tcp_T_peg = believed * grasp_error()
+  Eigen::Isometry3d grasp_error() const;  // true tcp_T_peg = believed * grasp_error()
   std::string describe() const;
 };
 
@@ -38,7 +38,7 @@ struct PegPlacement {
   double depth_error_m = 0;    // the peg's bottom above the hole's bottom
   double lateral_error_m = 0;  // off the hole's axis
   double tilt_rad = 0;
-  bool at_bottom = false;      // within the tolerances, inside the hole
+  bool at_bottom = false;  // within the tolerances, inside the hole
 
   std::string describe() const;  // "peg 0.1 mm above the hole's bottom, 0.3 mm off its axis, tilted 0.2 deg"
 };

@@ -32,7 +32,7 @@ struct ContactRun {
   double first_s = 0;                  // time of the first and the last frame of the run
   double last_s = 0;
   size_t frames = 0;
-  Phase phase = Phase::kApproach;      // the demonstration's phase at the first frame
+  Phase phase = Phase::kApproach;  // the demonstration's phase at the first frame
 };
 
 // The DOF signature of a state, e.g. "T m2 d1 | R m1 d2" or, for a singular one,
@@ -55,8 +55,7 @@ std::string dof_signature(const contact::StateDofs& dofs, bool singular);
 // passing a vertex on its way) can fall between frames, so at camera rates the sequence is the
 // one at 1 kHz with some such brief states left out. Throws std::invalid_argument on a
 // frame rate or tolerance that is not finite and positive.
-std::vector<ContactRun> truth_contact_sequence(const Demonstration& demonstration,
-                                               const PegInHoleModels& models, double frame_rate_hz,
-                                               double tolerance_m = kContactToleranceM);
+std::vector<ContactRun> truth_contact_sequence(const Demonstration& demonstration, const PegInHoleModels& models,
+                                               double frame_rate_hz, double tolerance_m = kContactToleranceM);
 
 }  // namespace mitori::world

@@ -24,15 +24,15 @@
 
 namespace mitori::execution {
 
+using world::draw_scenario;
 using world::ErrorBounds;
 using world::Scenario;
-using world::draw_scenario;
 
 struct CellOptions {
-  double period_s = 0.002;                       // the arm's cycle
-  double tool_length_m = 0.15;                   // flange to grasp centre (the arm service's default)
-  Eigen::Vector3d arm_base_m{-0.55, 0.0, 0.0};   // world; the believed block stands at the origin
-  double grasp_depth_m = 0.055;                  // the peg's origin (bottom face) beyond the grasp centre
+  double period_s = 0.002;                      // the arm's cycle
+  double tool_length_m = 0.15;                  // flange to grasp centre (the arm service's default)
+  Eigen::Vector3d arm_base_m{-0.55, 0.0, 0.0};  // world; the believed block stands at the origin
+  double grasp_depth_m = 0.055;                 // the peg's origin (bottom face) beyond the grasp centre
   world::PhysicsOptions physics;
   double grasp_force_n = 10.0;
   // Cycles between what the arm and the fingertips sense and the executor seeing it: 0 in one
@@ -45,8 +45,8 @@ struct CellOptions {
 // the truth beside it.
 struct CellReading {
   Eigen::Isometry3d base_T_tcp = Eigen::Isometry3d::Identity();  // the arm's tool pose, as delayed
-  std::vector<spatial::Wrench> fingertip_wrench;  // each in its fingertip frame, as delayed
-  double true_contact_force_n = 0;               // the physics' peak over the cycle
+  std::vector<spatial::Wrench> fingertip_wrench;                 // each in its fingertip frame, as delayed
+  double true_contact_force_n = 0;                               // the physics' peak over the cycle
   Eigen::Isometry3d true_block_T_peg = Eigen::Isometry3d::Identity();
 };
 
@@ -83,7 +83,7 @@ class Cell {
   Eigen::Isometry3d tcp_T_peg_believed_;
   arm::ArmSession arm_;  // the arm service's own, on its simulated driver
   std::unique_ptr<world::ContactPhysics> physics_;
-  const world::PhysicsStep* last_ = nullptr;     // valid until the next step
+  const world::PhysicsStep* last_ = nullptr;  // valid until the next step
   CellReading reading_;
   struct Sensed {
     Eigen::Isometry3d base_T_tcp;

@@ -24,8 +24,8 @@ struct ExecutionOptions {
   CellOptions cell;
   planner::PlannerOptions planner;
   executor::RunnerOptions runner;
-  double approach_m = 0.015;        // the start: this far back along the first make-contact's direction
-  double settle_s = 0.3;            // after the release, before the peg is judged
+  double approach_m = 0.015;            // the start: this far back along the first make-contact's direction
+  double settle_s = 0.3;                // after the release, before the peg is judged
   world::PlacementTolerance at_bottom;  // how close to the hole's bottom, how upright, is there
 };
 
@@ -49,14 +49,14 @@ struct SkillRecord {
 
 struct ExecutionResult {
   bool success = false;
-  std::string verdict;                 // where the peg ended, or why the run stopped
+  std::string verdict;  // where the peg ended, or why the run stopped
   std::vector<SkillRecord> skills;
-  double peak_force_n = 0;             // the truth's largest contact force while the robot held the peg
-  double settle_peak_force_n = 0;      // ... after it let go (the peg settling, or falling)
-  size_t peak_in_skill = 0;            // which sub-skill the peak came in (index into skills)
-  double peak_depth_m = 0;             // the peg's height above the hole's bottom at the peak
-  double sensed_peak_force_n = 0;      // the largest contact force the fingertips measured
-  double duration_s = 0;               // simulated
+  double peak_force_n = 0;         // the truth's largest contact force while the robot held the peg
+  double settle_peak_force_n = 0;  // ... after it let go (the peg settling, or falling)
+  size_t peak_in_skill = 0;        // which sub-skill the peak came in (index into skills)
+  double peak_depth_m = 0;         // the peg's height above the hole's bottom at the peak
+  double sensed_peak_force_n = 0;  // the largest contact force the fingertips measured
+  double duration_s = 0;           // simulated
   double depth_error_m = 0, lateral_error_m = 0, tilt_rad = 0;  // the peg's end, true block frame
   uint64_t setpoints_rejected = 0;
 };
@@ -66,9 +66,8 @@ struct ExecutionResult {
 using TraceHook = std::function<void(size_t skill, const Cell& cell, const executor::Session& session,
                                      const Eigen::Isometry3d& task_T_tcp_setpoint)>;
 
-ExecutionResult execute_plan(const world::PegInHoleModels& models, const planner::Plan& plan,
-                             const PlannedTask& task, const Scenario& scenario, const ExecutionOptions& options,
-                             const TraceHook& trace = {});
+ExecutionResult execute_plan(const world::PegInHoleModels& models, const planner::Plan& plan, const PlannedTask& task,
+                             const Scenario& scenario, const ExecutionOptions& options, const TraceHook& trace = {});
 
 // The demonstration's peg poses from `task.demonstration_start_s` to the end of its push,
 // approached from the same start, sent as the arm's setpoints: position control only.

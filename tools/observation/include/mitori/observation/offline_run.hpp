@@ -22,13 +22,13 @@
 namespace mitori::observation {
 
 struct RunOptions {
-  uint64_t seed = 1;             // the demonstration's and the sensor noise's
-  uint32_t width = 280;          // the depth camera's defaults
+  uint64_t seed = 1;     // the demonstration's and the sensor noise's
+  uint32_t width = 280;  // the depth camera's defaults
   uint32_t height = 200;
   double fps = 15.0;
   double horizontal_fov_rad = 0.7;
-  bool fingers = true;           // the demonstrator's fingers occlude the peg
-  double empty_s = 1.0;          // the world service's: the empty table, then the block alone
+  bool fingers = true;   // the demonstrator's fingers occlude the peg
+  double empty_s = 1.0;  // the world service's: the empty table, then the block alone
   double lead_in_s = 2.5;
   depth_camera::StereoNoiseConfig noise;
   perception::PerceptionOptions perception;
@@ -36,11 +36,11 @@ struct RunOptions {
 };
 
 struct FrameRecord {
-  double t_s = 0;                // demonstration time (negative before the peg appears)
-  std::string phase;             // the demonstration's phase, or "empty" / "lead-in"
+  double t_s = 0;     // demonstration time (negative before the peg appears)
+  std::string phase;  // the demonstration's phase, or "empty" / "lead-in"
   Eigen::Isometry3d true_peg = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d true_block = Eigen::Isometry3d::Identity();
-  bool true_contact = false;     // the true poses touch (libs/contact at 0.1 mm)
+  bool true_contact = false;  // the true poses touch (libs/contact at 0.1 mm)
   std::optional<perception::Sighting> peg, block;
   // Where task recognition ran (both poses seen): the corrected peg pose, and whether the
   // measured relation had contacts to correct by.

@@ -49,8 +49,8 @@ struct RunScore {
   // correct by; the raw pose is the perceived one.
   size_t contact_frames = 0;
   PoseError raw, corrected;
-  double block_mm = 0;         // the environment object's median position error
-  double peg_seen = 0;         // fraction of the demonstration's frames with a peg pose
+  double block_mm = 0;  // the environment object's median position error
+  double peg_seen = 0;  // fraction of the demonstration's frames with a peg pose
   Percentiles perception_ms, recognition_ms;
 };
 // `models`: the run's, for their symmetries.
