@@ -87,6 +87,8 @@ set_tests_properties(install_relocation_test PROPERTIES LABELS system TIMEOUT 30
 
 add_test(NAME layering_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lint/layering_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(layering_test PROPERTIES LABELS unit TIMEOUT 30)
+add_test(NAME format_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lint/format_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(format_test PROPERTIES LABELS unit TIMEOUT 120 SKIP_RETURN_CODE 77)
 
 mitori_add_test(tools_system_test LABEL system TIMEOUT 240
   SOURCES system/tools_test.cpp
