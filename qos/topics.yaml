@@ -30,6 +30,10 @@ topics:
     type: mitori::skill::SubSkillStatus
     profile: command_event
     description: sub-skill status from the skill executor
+  plan_outcome:
+    type: mitori::skill::PlanOutcome
+    profile: latched_state
+    description: how the plan of a task ended (all succeeded, which step failed and why), from the planner
   arm_setpoint:
     type: mitori::control::ArmSetpoint
     profile: control_command
@@ -74,6 +78,10 @@ topics:
     type: mitori::sim::HandContact
     profile: control_stream
     description: simulation only; what the simulated fingertip sensors feel, from the world's physics
+  peg_placement:
+    type: mitori::sim::PegPlacement
+    profile: latched_state
+    description: simulation only; where the robot cell's peg stands against the hole, and where it ended
   demonstration_events:
     type: mitori::sim::DemonstrationEvent
     profile: command_event

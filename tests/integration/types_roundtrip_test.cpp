@@ -322,6 +322,54 @@ TEST_F(TypesRoundTrip, SubSkillCommandAndStatus) {
   EXPECT_TRUE(eq(s.reason, st.reason));
 }
 
+TEST_F(TypesRoundTrip, PlanOutcomeAndPegPlacement) {
+  mitori_skill_PlanOutcome o{};
+  idl::copy_bounded(o.task_id, "peg_in_hole");
+  o.header = v_.header("");
+  o.succeeded = false;
+  o.step_count = 6;
+  o.steps_succeeded = 3;
+  o.has_failed_step = true;
+  o.failed_step = 3;
+  o.failed_kind = mitori_task_SKILL_SLIDE_TRANSLATION;
+  o.duration_s = v_.d();
+  idl::copy_bounded(o.reason, "sub-skill 4/6 (slide in translation) failed: pushed back against the motion");
+  const auto& a = round_trip("plan_outcome", o);
+  EXPECT_TRUE(eq(a.task_id, "peg_in_hole"));
+  EXPECT_TRUE(a.header == o.header);
+  EXPECT_FALSE(a.succeeded);
+  EXPECT_EQ(a.step_count, 6u);
+  EXPECT_EQ(a.steps_succeeded, 3u);
+  EXPECT_TRUE(a.has_failed_step);
+  EXPECT_EQ(a.failed_step, 3u);
+  EXPECT_EQ(a.failed_kind, o.failed_kind);
+  EXPECT_EQ(a.duration_s, o.duration_s);
+  EXPECT_TRUE(eq(a.reason, o.reason));
+
+  mitori_sim_PegPlacement p{};
+  idl::copy_bounded(p.world_id, "cell");
+  p.header = v_.header("holed_block");
+  p.grasped = true;
+  p.held = false;
+  p.at_bottom = true;
+  p.height_above_bottom_m = v_.d();
+  p.off_axis_m = v_.d();
+  p.tilt_rad = v_.d();
+  p.peak_contact_force_n = v_.d();
+  p.ended = true;
+  const auto& b = round_trip("peg_placement", p);
+  EXPECT_TRUE(eq(b.world_id, "cell"));
+  EXPECT_TRUE(b.header == p.header);
+  EXPECT_TRUE(b.grasped);
+  EXPECT_FALSE(b.held);
+  EXPECT_TRUE(b.at_bottom);
+  EXPECT_EQ(b.height_above_bottom_m, p.height_above_bottom_m);
+  EXPECT_EQ(b.off_axis_m, p.off_axis_m);
+  EXPECT_EQ(b.tilt_rad, p.tilt_rad);
+  EXPECT_EQ(b.peak_contact_force_n, p.peak_contact_force_n);
+  EXPECT_TRUE(b.ended);
+}
+
 TEST_F(TypesRoundTrip, ArmSetpointAndState) {
   mitori_control_ArmSetpoint sp{};
   sp.arm_id = 7;

@@ -37,6 +37,7 @@ MITORI_TOPIC_TYPE(mitori_task_TaskModel);
 MITORI_TOPIC_TYPE(mitori_skill_SubSkillCommand);
 MITORI_TOPIC_TYPE(mitori_skill_SubSkillStatus);
 MITORI_TOPIC_TYPE(mitori_skill_SkillPlan);
+MITORI_TOPIC_TYPE(mitori_skill_PlanOutcome);
 MITORI_TOPIC_TYPE(mitori_control_ArmSetpoint);
 MITORI_TOPIC_TYPE(mitori_control_ArmState);
 MITORI_TOPIC_TYPE(mitori_control_HandSetpoint);
@@ -49,6 +50,7 @@ MITORI_TOPIC_TYPE(mitori_playback_PlaybackAck);
 MITORI_TOPIC_TYPE(mitori_sim_WorldTruth);
 MITORI_TOPIC_TYPE(mitori_sim_DemonstrationEvent);
 MITORI_TOPIC_TYPE(mitori_sim_HandContact);
+MITORI_TOPIC_TYPE(mitori_sim_PegPlacement);
 
 #undef MITORI_TOPIC_TYPE
 
@@ -66,7 +68,8 @@ inline constexpr const dds_topic_descriptor_t* kAllTopicDescriptors[] = {
     &mitori_bench_Payload_desc,         &mitori_playback_PlaybackControl_desc,
     &mitori_playback_PlaybackAck_desc,  &mitori_sim_WorldTruth_desc,
     &mitori_sim_DemonstrationEvent_desc, &mitori_sim_HandContact_desc,
-    &mitori_skill_SkillPlan_desc,
+    &mitori_skill_SkillPlan_desc,       &mitori_skill_PlanOutcome_desc,
+    &mitori_sim_PegPlacement_desc,
 };
 
 inline const dds_topic_descriptor_t* find_descriptor(std::string_view type_name) {
