@@ -65,6 +65,7 @@ void PlannerNode::configure(runtime::Context& ctx) {
   statuses_.emplace(ctx.participant, "skill_status");
   plan_writer_.emplace(ctx.participant, "skill_plan");
   commands_.emplace(ctx.participant, "skill_command");
+  outcome_writer_.emplace(ctx.participant, "plan_outcome");
   ctx.dispatcher.on_data<mitori_task_TaskModel>(*models_, [this](const auto& m, const auto&) { on_model(m); });
   ctx.dispatcher.on_data<mitori_skill_SubSkillStatus>(*statuses_, [this](const auto& s, const auto&) { on_status(s); });
   ctx.log.info("planning {}: press {:.1f} N, {:.1f} mm/s, ends at {:.1f} N counter-force; start {:.0f} mm short of "
@@ -93,6 +94,7 @@ void PlannerNode::on_model(const mitori_task_TaskModel& model) {
                             config_.approach_timeout_s));
     steps.insert(steps.end(), plan.steps.begin(), plan.steps.end());
   } catch (const std::invalid_argument& e) {
+    task_id_ = id;  // plan_outcome names the task that could not be planned
     finish(Stage::kFailed, "task model " + id + " cannot be planned: " + e.what());
     return;
   }
@@ -170,6 +172,27 @@ void PlannerNode::finish(Stage stage, const std::string& outcome) {
   stage_ = stage;
   outcome_ = outcome;
   (stage == Stage::kSucceeded ? log_->info("{}", outcome) : log_->error("{}", outcome));
+  publish_outcome(stage, outcome);
+}
+
+void PlannerNode::publish_outcome(Stage stage, const std::string& outcome) {
+  constexpr std::string_view kPrefix = "plan finished: ";
+  mitori_skill_PlanOutcome o{};
+  idl::copy_bounded(o.task_id, task_id_);
+  o.header.stamp_ns = dds_time();
+  o.header.seq = 1;
+  o.succeeded = stage == Stage::kSucceeded;
+  o.step_count = static_cast<uint32_t>(steps_.size());
+  // Steps run one after the other: the ones before the current have succeeded.
+  o.steps_succeeded = static_cast<uint32_t>(o.succeeded ? steps_.size() : current_);
+  o.has_failed_step = !o.succeeded && current_ < steps_.size();
+  if (o.has_failed_step) {
+    o.failed_step = static_cast<uint32_t>(current_);
+    o.failed_kind = bridge::to_idl(steps_[current_].kind);
+  }
+  if (started_at_ != Clock::time_point{}) o.duration_s = std::chrono::duration<double>(Clock::now() - started_at_).count();
+  idl::copy_bounded(o.reason, outcome.starts_with(kPrefix) ? std::string_view(outcome).substr(kPrefix.size()) : outcome);
+  if (auto st = outcome_writer_->write(o); !st) log_->warn("plan_outcome write failed: {}", st.message());
 }
 
 void PlannerNode::tick(std::chrono::steady_clock::time_point now) {

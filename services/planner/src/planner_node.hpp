@@ -4,6 +4,7 @@
 // has reported the one before it succeeded (skill_status). The first command brings the
 // grasped object from wherever the robot holds it to the plan's start, just short of the first
 // contact. A failed sub-skill ends the plan: the robot does not go on from a state it is not in.
+// How the plan ended goes out once on plan_outcome (latched).
 #pragma once
 
 #include <chrono>
@@ -50,12 +51,14 @@ class PlannerNode final : public runtime::Service {
   void on_status(const mitori_skill_SubSkillStatus& status);
   void send(size_t step);
   void finish(Stage stage, const std::string& outcome);
+  void publish_outcome(Stage stage, const std::string& outcome);  // on plan_outcome, latched
 
   PlannerConfig config_;
   std::optional<mesh::Reader<mitori_task_TaskModel>> models_;
   std::optional<mesh::Reader<mitori_skill_SubSkillStatus>> statuses_;
   std::optional<mesh::Writer<mitori_skill_SkillPlan>> plan_writer_;
   std::optional<mesh::Writer<mitori_skill_SubSkillCommand>> commands_;
+  std::optional<mesh::Writer<mitori_skill_PlanOutcome>> outcome_writer_;
   spdlog::logger* log_ = nullptr;
 
   mutable std::mutex mutex_;  // the dispatcher's handlers and the tick
