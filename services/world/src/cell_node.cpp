@@ -69,6 +69,8 @@ CellNode::CellNode(CellConfig config)
   truth_.objects._buffer = objects_;
   truth_.objects._length = truth_.objects._maximum = 2;
   truth_.objects._release = false;
+  idl::copy_bounded(placement_sample_.world_id, config_.world_id);
+  idl::copy_bounded(placement_sample_.header.frame_id, objects_[1].object_id);
 }
 
 void CellNode::configure(runtime::Context& ctx) {
@@ -77,6 +79,7 @@ void CellNode::configure(runtime::Context& ctx) {
   hand_states_.emplace(ctx.participant, "hand_state");
   touch_writer_.emplace(ctx.participant, "hand_contact");
   truth_writer_.emplace(ctx.participant, "world_truth");
+  placement_writer_.emplace(ctx.participant, "peg_placement");
   ctx.dispatcher.on_data<mitori_control_ArmState>(*arm_states_, [this](const auto& s, const auto&) { on_arm_state(s); });
   ctx.log.info("robot cell {} (arm {}, hand {}), initial errors of seed {}: {}; the peg is grasped at the first "
                "arm_state and stepped with every one",
@@ -122,10 +125,12 @@ void CellNode::on_arm_state(const mitori_control_ArmState& s) {
     // The sensors feel the peg pushing on the fingers.
     publish_touch(robot::share_among_fingertips(hand_, fingers_, -step.grasp_wrench_hand));
   }
-  // Logged when it reaches or leaves the bottom, and at most once a second while it moves.
+  // Logged and published when it reaches or leaves the bottom, and at most once a second while
+  // it moves.
   const bool changed = !logged_any_ || placement_.at_bottom != logged_.at_bottom;
   if (changed || (steps_ - logged_step_ >= kLogEverySteps && moved(placement_, logged_))) {
     log_->info("{}{}", placement_.describe(), placement_.at_bottom ? " (at the bottom)" : "");
+    publish_placement(false);
     logged_ = placement_;
     logged_step_ = steps_;
     logged_any_ = true;
@@ -141,6 +146,22 @@ void CellNode::publish_touch(const std::vector<spatial::Wrench>& fingertips) {
   }
   if (auto st = touch_writer_->write(touch_); !st && write_failures_++ == 0)
     log_->warn("hand_contact write failed: {}", st.message());
+}
+
+void CellNode::publish_placement(bool ended) {
+  auto& p = placement_sample_;
+  p.header.stamp_ns = dds_time();
+  ++p.header.seq;
+  p.grasped = grasped_once_;
+  p.held = physics_.grasped();
+  p.at_bottom = grasped_once_ && placement_.at_bottom;
+  p.height_above_bottom_m = placement_.depth_error_m;
+  p.off_axis_m = placement_.lateral_error_m;
+  p.tilt_rad = placement_.tilt_rad;
+  p.peak_contact_force_n = peak_force_n_;
+  p.ended = ended;
+  if (auto st = placement_writer_->write(p); !st && write_failures_++ == 0)
+    log_->warn("peg_placement write failed: {}", st.message());
 }
 
 void CellNode::tick(std::chrono::steady_clock::time_point) {
@@ -165,6 +186,7 @@ std::string CellNode::summary() const {
 void CellNode::deactivate() {
   const std::lock_guard lock(mutex_);
   log_->info("final: {}", summary());
+  publish_placement(true);
 }
 
 runtime::ServiceHealth CellNode::health() const {

@@ -4,7 +4,8 @@
 // error. Every arm_state (every arm cycle) steps the contact physics with the hand's new pose,
 // and the fingertips' feel goes out on hand_contact for the simulated hand driver to report;
 // the true poses go out on world_truth at rate_hz, and where the peg stands against the hole
-// is logged as it changes and when the service stops. HAND_RELEASE in hand_state lets it go.
+// is logged and published on peg_placement (latched) as it changes and when the service stops.
+// HAND_RELEASE in hand_state lets it go.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -58,6 +59,7 @@ class CellNode final : public runtime::Service {
  private:
   void on_arm_state(const mitori_control_ArmState& state);
   void publish_touch(const std::vector<spatial::Wrench>& fingertips);  // in each fingertip's frame
+  void publish_placement(bool ended);
   std::string summary() const;
 
   CellConfig config_;
@@ -71,6 +73,7 @@ class CellNode final : public runtime::Service {
   std::optional<mesh::Reader<mitori_control_HandState>> hand_states_;
   std::optional<mesh::Writer<mitori_sim_HandContact>> touch_writer_;
   std::optional<mesh::Writer<mitori_sim_WorldTruth>> truth_writer_;
+  std::optional<mesh::Writer<mitori_sim_PegPlacement>> placement_writer_;
   spdlog::logger* log_ = nullptr;
 
   mutable std::mutex mutex_;  // arm_state's handler steps the physics, the tick publishes the truth
@@ -89,6 +92,7 @@ class CellNode final : public runtime::Service {
   mitori_sim_HandContact touch_{};
   mitori_sim_WorldTruth truth_{};
   mitori_sim_ObjectTruth objects_[2]{};
+  mitori_sim_PegPlacement placement_sample_{};
   uint64_t write_failures_ = 0;
 };
 
