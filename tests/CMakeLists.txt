@@ -96,6 +96,10 @@ target_compile_definitions(tools_system_test PRIVATE
   MITORI_FRAME_SOURCE_BIN="$<TARGET_FILE:mitori-frame-source>"
   MITORI_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/system-logs")
 add_dependencies(tools_system_test mitori mitori-frame-source)
+# mitori outcome's verdicts against samples published in the same process.
+mitori_add_test(outcome_integration_test LABEL integration
+  SOURCES integration/outcome_cli_test.cpp
+  LIBS mitori_cli)
 mitori_add_test(tools_unit_test LABEL unit
   SOURCES unit/tools_unit_test.cpp
   LIBS mitori_cli)
@@ -219,7 +223,8 @@ add_dependencies(observation_bad_input_system_test mitori-perception mitori-task
 # the execution's five, each a process under `mitori launch`. Both cores, as the observation
 # system test: perception keeps up with 15 fps only when nothing else runs beside it.
 mitori_add_test(end_to_end_system_test LABEL system TIMEOUT 300
-  SOURCES system/end_to_end_test.cpp)
+  SOURCES system/end_to_end_test.cpp
+  LIBS mitori::mesh)
 target_compile_definitions(end_to_end_system_test PRIVATE MITORI_MAIN_JOB="${PROJECT_SOURCE_DIR}/scripts/main-job.sh"
   MITORI_BUILD_DIR="${CMAKE_BINARY_DIR}" MITORI_CLI_BIN="$<TARGET_FILE:mitori>")
 add_dependencies(end_to_end_system_test mitori mitori-run-pictures mitori-world mitori-depth-camera mitori-perception

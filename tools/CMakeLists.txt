@@ -6,10 +6,11 @@ add_library(mitori_cli STATIC
   src/recorded_qos.cpp src/seq_tracker.cpp src/record_sink.cpp src/record.cpp src/play.cpp
   src/bag_info.cpp src/bag_recover.cpp src/bag_cat.cpp
   src/deploy_common.cpp src/deploy_cmd.cpp src/deploy_verify.cpp src/host_network.cpp
-  src/child_process.cpp src/restart_backoff.cpp src/service_log.cpp src/supervisor.cpp src/launch.cpp)
+  src/child_process.cpp src/restart_backoff.cpp src/service_log.cpp src/supervisor.cpp src/launch.cpp
+  src/outcome.cpp)
 target_include_directories(mitori_cli PUBLIC src)
 target_link_libraries(mitori_cli PUBLIC mitori::contact mitori::mesh mitori::mcap mitori::dyntype mitori::deploy
-                      CLI11::CLI11 PRIVATE nlohmann_json::nlohmann_json)
+                      CLI11::CLI11 PRIVATE mitori::bridge nlohmann_json::nlohmann_json)
 mitori_target_defaults(mitori_cli)
 
 add_executable(mitori src/main.cpp)

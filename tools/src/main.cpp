@@ -12,6 +12,7 @@
 #include "echo.hpp"
 #include "launch.hpp"
 #include "introspect.hpp"
+#include "outcome.hpp"
 #include "play.hpp"
 #include "pub.hpp"
 #include "rate.hpp"
@@ -154,6 +155,25 @@ int main(int argc, char** argv) {
   launch->add_flag("--dry-run", launch_o.dry_run, "print what would start, start nothing");
   launch->add_flag("--status", launch_o.show_status, "print the status table of the launcher running with this log folder");
 
+  tools::OutcomeOptions outcome_o;
+  auto* outcome = app.add_subcommand(
+      "outcome", "Wait for a run's task model, plan or result on the mesh and print it; the exit code says how it ended");
+  tools::add_live_options(*outcome, outcome_o.live);
+  outcome->remove_option(outcome->get_option("--wait"));
+  outcome->add_flag("--task-model", outcome_o.task_model, "wait for the task model (task_model) and print its sub-skills");
+  outcome->add_flag("--plan", outcome_o.plan, "wait for the plan (skill_plan) and print its steps");
+  outcome->add_flag("--result", outcome_o.result,
+                    "wait for the plan's end (plan_outcome) and print each sub-skill's end and where the peg is "
+                    "(peg_placement); the default when nothing is asked");
+  outcome->add_option("--task", outcome_o.task_id, "only this task id (default: the first that comes)");
+  outcome->add_option("--timeout", outcome_o.timeout_s, "seconds for everything asked (0: no limit)")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
+  outcome->add_option("--settle", outcome_o.settle_s, "seconds after plan_outcome for the last statuses and placement")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
+  outcome->footer("Exit 0: everything asked came and, with --result, the plan succeeded and the peg is at the bottom "
+                  "of the hole; 3: the plan ended without that; 1: the timeout or Ctrl-C came first, or the mesh "
+                  "could not be joined; 2: a usage error.");
+
   auto* dep = app.add_subcommand("deploy", "Check a deployment file; per-host DDS config and systemd unit; verify a live mesh");
   dep->require_subcommand(1);
   tools::DeployOptions dep_o;
@@ -206,6 +226,7 @@ int main(int argc, char** argv) {
     play_o.keyboard = !no_keyboard;
     return tools::play(play_o, out, err);
   }
+  if (*outcome) return tools::outcome(outcome_o, out, err);
   if (*launch) return tools::run_tool(err, [&] { return tools::run_launch(launch_o); });
   if (*dep_check) return tools::deploy_check(dep_o, out, err);
   if (*dep_config) return tools::deploy_config(dep_o, out, err);
