@@ -55,8 +55,12 @@ class OutcomeCli : public ::testing::Test {
   int ask(const mitori_skill_PlanOutcome* o, const mitori_sim_PegPlacement* p) {
     std::optional<mesh::Writer<mitori_skill_PlanOutcome>> ow;
     std::optional<mesh::Writer<mitori_sim_PegPlacement>> pw;
-    if (o != nullptr) EXPECT_TRUE(ow.emplace(participant_, "plan_outcome").write(*o));
-    if (p != nullptr) EXPECT_TRUE(pw.emplace(participant_, "peg_placement").write(*p));
+    if (o != nullptr) {
+      EXPECT_TRUE(ow.emplace(participant_, "plan_outcome").write(*o));
+    }
+    if (p != nullptr) {
+      EXPECT_TRUE(pw.emplace(participant_, "peg_placement").write(*p));
+    }
     return outcome(options_, out_, err_);
   }
 

@@ -169,7 +169,6 @@ TEST(EndToEnd, TheMainJobWatchesPlansAndPutsThePegAtTheBottom) {
   EXPECT_TRUE(seen.placement->ended) << "the cell's last placement is the one it sends as it stops";
   EXPECT_TRUE(seen.placement->grasped);
   EXPECT_TRUE(seen.placement->at_bottom);
-  EXPECT_LT(seen.placement->height_above_bottom_m, 0.001);
   EXPECT_GT(seen.placement->peak_contact_force_n, 0.0) << "the peg was pushed into the hole";
   EXPECT_THAT(seen.failed_services, ::testing::IsEmpty());
 

@@ -167,9 +167,9 @@ int main(int argc, char** argv) {
                     "(peg_placement); the default when nothing is asked");
   outcome->add_option("--task", outcome_o.task_id, "only this task id (default: the first that comes)");
   outcome->add_option("--timeout", outcome_o.timeout_s, "seconds for everything asked (0: no limit)")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
+      ->capture_default_str()->check(CLI::Range(0.0, 86400.0));
   outcome->add_option("--settle", outcome_o.settle_s, "seconds after plan_outcome for the last statuses and placement")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
+      ->capture_default_str()->check(CLI::Range(0.0, 60.0));
   outcome->footer("Exit 0: everything asked came and, with --result, the plan succeeded and the peg is at the bottom "
                   "of the hole; 3: the plan ended without that; 1: the timeout or Ctrl-C came first, or the mesh "
                   "could not be joined; 2: a usage error.");

@@ -39,7 +39,7 @@ std::string printf_string(const char* format, ...) {
 std::string text(const mitori_common_Vec3& v) { return printf_string("(%.2f, %.2f, %.2f)", v.x, v.y, v.z); }
 
 const char* kind_name(mitori_task_SubSkillKind kind) {
-  if (kind == mitori_task_SKILL_NONE) return "free move";  // the planner's move to the start
+  if (kind == mitori_task_SKILL_NONE) return "move";  // no contact to make or keep (to the start, as demonstrated)
   const auto k = bridge::from_idl(kind);
   return k ? contact::to_string(*k) : "an unknown sub-skill";
 }
@@ -218,8 +218,9 @@ std::string describe_plan(const mitori_skill_SkillPlan& p) {
 }
 
 std::string describe_outcome(const mitori_skill_PlanOutcome& o) {
-  return printf_string("plan %s: %s (%u of %u sub-skills succeeded, %.1f s)", o.succeeded ? "succeeded" : "failed",
-                       o.reason, o.steps_succeeded, o.step_count, o.duration_s);
+  if (o.succeeded) return std::string("plan succeeded: ") + o.reason;  // the reason has the count and time
+  return printf_string("plan failed: %s (%u of %u sub-skills succeeded, %.1f s)", o.reason, o.steps_succeeded,
+                       o.step_count, o.duration_s);
 }
 
 std::string describe_placement(const mitori_sim_PegPlacement& p) {
