@@ -36,6 +36,7 @@ void PlannerNode::configure(runtime::Context& ctx) {
   statuses_.emplace(ctx.participant, "skill_status");
   plan_writer_.emplace(ctx.participant, "skill_plan");
   commands_.emplace(ctx.participant, "skill_command");
+  outcome_writer_.emplace(ctx.participant, "plan_outcome");
   ctx.dispatcher.on_data<mitori_task_TaskModel>(*models_, [this](const mitori_task_TaskModel& m, const auto&) {
     ModelInput in{m.task_id, m.header.seq, bridge::from_idl(m), static_cast<uint64_t>(dds_time())};
     const std::lock_guard lock(mutex_);
@@ -95,6 +96,7 @@ void PlannerNode::act(const SessionOutputs& out, const std::string& frame_id) {
     idl::borrow_sequence(plan.steps, std::span<mitori_skill_SubSkillCommand>(sent_));
     if (auto st = plan_writer_->write(plan); !st) log_->warn("skill_plan write failed: {}", st.message());
   }
+  if (out.finished) publish_outcome();
   if (out.send) {
     auto& c = sent_[*out.send];
     c.header.stamp_ns = dds_time();
@@ -104,6 +106,30 @@ void PlannerNode::act(const SessionOutputs& out, const std::string& frame_id) {
     }
     log_->info("sub-skill {}/{} sent (command {})", *out.send + 1, sent_.size(), c.command_id);
   }
+}
+
+void PlannerNode::publish_outcome() {
+  constexpr std::string_view kPrefix = "plan finished: ";
+  const auto& steps = session_.steps();
+  const size_t current = session_.current();
+  mitori_skill_PlanOutcome o{};
+  idl::copy_bounded(o.task_id, session_.task_id());
+  o.header.stamp_ns = dds_time();
+  o.header.seq = 1;
+  o.succeeded = session_.stage() == Stage::kSucceeded;
+  o.step_count = static_cast<uint32_t>(steps.size());
+  // Steps run one after the other: the ones before the current have succeeded.
+  o.steps_succeeded = static_cast<uint32_t>(o.succeeded ? steps.size() : current);
+  o.has_failed_step = !o.succeeded && current < steps.size();
+  if (o.has_failed_step) {
+    o.failed_step = static_cast<uint32_t>(current);
+    o.failed_kind = bridge::to_idl(steps[current].kind);
+  }
+  o.duration_s = session_.running_s(Clock::now());
+  const std::string& outcome = session_.outcome();
+  idl::copy_bounded(o.reason, outcome.starts_with(kPrefix) ? std::string_view(outcome).substr(kPrefix.size())
+                                                           : std::string_view(outcome));
+  if (auto st = outcome_writer_->write(o); !st) log_->warn("plan_outcome write failed: {}", st.message());
 }
 
 void PlannerNode::tick(std::chrono::steady_clock::time_point now) {

@@ -69,6 +69,10 @@ class Session {
   const std::vector<skill::SkillCommand>& steps() const { return steps_; }
   uint64_t command_id(size_t step) const { return first_command_id_ + step; }
   size_t current() const { return current_; }
+  // Since the first command went out; zero before.
+  double running_s(Clock::time_point now) const {
+    return started_at_ == Clock::time_point{} ? 0.0 : std::chrono::duration<double>(now - started_at_).count();
+  }
   const SessionConfig& config() const { return config_; }
 
  private:
