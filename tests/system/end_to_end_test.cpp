@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -119,6 +120,16 @@ JobRun run_main_job(testing::ProcessGroup& processes, const std::filesystem::pat
   return r;
 }
 
+// The last lines of a service's log in the run's folder, for a failure's message.
+std::string log_tail(const std::filesystem::path& run, const std::string& service_log, size_t lines = 15) {
+  std::ifstream in(run / "logs" / service_log);
+  std::vector<std::string> all;
+  for (std::string line; std::getline(in, line);) all.push_back(line);
+  std::string s = "--- " + service_log + " (last lines)\n";
+  for (size_t i = all.size() > lines ? all.size() - lines : 0; i < all.size(); ++i) s += all[i] + "\n";
+  return s;
+}
+
 // The mesh's verdict on a run: the plan succeeded and the peg ended at the bottom of the hole.
 bool mesh_says_success(const Probe::Seen& s) {
   return s.outcome && s.outcome->succeeded && s.placement && s.placement->at_bottom;
@@ -146,7 +157,10 @@ TEST(EndToEnd, TheMainJobWatchesPlansAndPutsThePegAtTheBottom) {
   EXPECT_EQ(*job.code == 0, mesh_says_success(seen)) << "the job's verdict is the mesh's\n" << out;
 
   // The task model: the demonstration's sub-skills, starting by making the contact.
-  ASSERT_FALSE(seen.sub_skills.empty()) << "no task_model on the mesh\n" << out;
+  ASSERT_FALSE(seen.sub_skills.empty()) << "no task_model on the mesh\n"
+                                        << out << log_tail(run, "observation/task_recognition.log")
+                                        << log_tail(run, "observation/perception.log")
+                                        << log_tail(run, "observation/world.log");
   EXPECT_EQ(seen.sub_skills.front(), mitori_task_SKILL_MAKE_CONTACT_TRANSLATION);
   EXPECT_NE(std::find(seen.sub_skills.begin(), seen.sub_skills.end(), mitori_task_SKILL_SLIDE_TRANSLATION),
             seen.sub_skills.end());
