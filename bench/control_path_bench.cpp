@@ -392,14 +392,9 @@ int run_executor(const mesh::Participant& pp, const Options& o) {
 // arm_state sample it publishes from each step.
 std::unique_ptr<arm::ArmSession> arm_session(int64_t period_ns) {
   const robot::ArmModel model = robot::ArmModel::pa10(kToolLengthM);
-  arm::ArmDriverSetup setup;
-  setup.initial.q_rad = model.preferred_rad;
-  auto session = std::make_unique<arm::ArmSession>(arm::ArmController(model, robot::SetpointTiming{period_ns, 3, 2}),
-                                                   arm::make_arm_driver(arm::SimulatedArmDriver::kName, setup));
-  session->configure();
-  if (const robot::DriverStatus st = session->activate(dds_time()); !st)
-    throw std::runtime_error("arm session: " + st.reason());
-  return session;
+  robot::SetpointTiming timing;
+  timing.period_ns = period_ns;
+  return arm::simulated_arm_session(model, timing, model.preferred_rad, dds_time());
 }
 
 // What became of every measured hand cycle, by seq: applied within one period, applied late,

@@ -76,16 +76,6 @@ ConditionMonitor::ConditionMonitor(const std::vector<EndCondition>& ends, const 
   for (const auto& f : failures) failures_.push_back({f});
 }
 
-namespace {
-
-// A condition that must hold `need` cycles in a row.
-bool confirmed(bool now, int& count, int need) {
-  count = now ? count + 1 : 0;
-  return count >= need;
-}
-
-}  // namespace
-
 bool ConditionMonitor::holds(EndWatch& w, const Reading& r) {
   const int need = confirm_cycles_;
   return std::visit(Overloaded{

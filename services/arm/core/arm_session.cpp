@@ -1,5 +1,7 @@
 #include "mitori/arm/arm_session.hpp"
 
+#include <stdexcept>
+
 #include "mitori/robot/kinematics.hpp"
 
 namespace mitori::arm {
@@ -57,6 +59,18 @@ const ArmStep& ArmSession::step(const Setpoint* received, int64_t now_ns) {
   if (!lifecycle_.check("write", lifecycle_.driver().write(now_ns, period_ns, out_.cycle.command))) return held();
   if (!lifecycle_.read(now_ns, period_ns, out_.measured, last_good_)) return held();
   return finish();
+}
+
+std::unique_ptr<ArmSession> simulated_arm_session(const robot::ArmModel& model, const robot::SetpointTiming& timing,
+                                                  const robot::Joints& start, int64_t now_ns) {
+  ArmDriverSetup setup;
+  setup.initial.q_rad = start;
+  auto session =
+      std::make_unique<ArmSession>(ArmController(model, timing), make_arm_driver(SimulatedArmDriver::kName, setup));
+  session->configure();
+  if (const robot::DriverStatus st = session->activate(now_ns); !st)
+    throw std::runtime_error("simulated arm: " + st.reason());
+  return session;
 }
 
 }  // namespace mitori::arm

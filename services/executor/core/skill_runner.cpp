@@ -41,11 +41,6 @@ double SkillRunner::progress() const {
   return 0.0;
 }
 
-bool SkillRunner::confirmed(bool condition, int& counter) const {
-  counter = condition ? counter + 1 : 0;
-  return counter >= options_.confirm_cycles;
-}
-
 Outcome SkillRunner::fail(std::string why) {
   reason_ = std::move(why);
   return Outcome::kFailed;
@@ -62,14 +57,15 @@ CycleOutput SkillRunner::cycle(const Measurement& m) {
   peak_force_n_ = std::max(peak_force_n_, force);
 
   // ---- the executor's safety, then the command's end and failure conditions ----
-  const bool over = confirmed(force > options_.max_force_n, over_count_);
+  const bool over = skill::confirmed(force > options_.max_force_n, over_count_, options_.confirm_cycles);
   const double counter_force = -f.force_n.dot(command_.direction);
   // Early: not yet half of the demonstrated travel, so a counter-force is not the contact aimed at.
   const bool early = travelled_m_ < 0.5 * command_.expected_distance_m;
   const double pressed = axes.pressed_n(f), wanted = axes.wanted_n();
   // The press counts as made once it has held near its force for a while: a slide that starts
   // with the spring still loaded from the make-contact must not take the first swing for its end.
-  if (wanted > 0 && !pressed_established_ && confirmed(std::abs(pressed - wanted) <= 0.3 * wanted, settle_count_) &&
+  if (wanted > 0 && !pressed_established_ &&
+      skill::confirmed(std::abs(pressed - wanted) <= 0.3 * wanted, settle_count_, options_.confirm_cycles) &&
       settle_count_ >= 4 * options_.confirm_cycles)
     pressed_established_ = true;
   const skill::Reading reading{force, counter_force, pressed,      wanted,        pressed_established_,

@@ -13,17 +13,15 @@ namespace {
 
 // The arm service's session on its simulated driver, the joints put where the tool centre point
 // holds the peg at its start.
-arm::ArmSession arm_session(const CellOptions& o, const Eigen::Isometry3d& base_T_tcp) {
+std::unique_ptr<arm::ArmSession> arm_session(const CellOptions& o, const Eigen::Isometry3d& base_T_tcp) {
   const robot::ArmModel model = robot::ArmModel::pa10(o.tool_length_m);
   robot::IkOptions far;
   far.max_iterations = 3000;
   const robot::IkResult ik = robot::inverse(model, base_T_tcp, model.preferred_rad, far);
   if (!ik.converged) throw std::invalid_argument("the start pose is out of the arm's reach");
-  arm::ArmDriverSetup setup;
-  setup.initial.q_rad = ik.q_rad;
-  const robot::SetpointTiming timing{static_cast<int64_t>(std::llround(o.period_s * 1e9)), 3, 2};
-  return arm::ArmSession(arm::ArmController(model, timing),
-                         arm::make_arm_driver(arm::SimulatedArmDriver::kName, setup));
+  robot::SetpointTiming timing;
+  timing.period_ns = static_cast<int64_t>(std::llround(o.period_s * 1e9));
+  return arm::simulated_arm_session(model, timing, ik.q_rad, 0);
 }
 
 }  // namespace
@@ -39,8 +37,6 @@ Cell::Cell(const world::PegInHoleModels& models, const Scenario& scenario, const
       tcp_T_peg_believed_(robot::nominal_tcp_T_object(options.grasp_depth_m)),
       arm_(arm_session(options, world_T_base_.inverse() * block_T_peg_start * tcp_T_peg_believed_.inverse())) {
   const Eigen::Isometry3d world_T_tcp = block_T_peg_start * tcp_T_peg_believed_.inverse();
-  arm_.configure();
-  if (const robot::DriverStatus st = arm_.activate(0); !st) throw std::runtime_error("arm: " + st.reason());
   physics_ = std::make_unique<world::ContactPhysics>(models, world_T_block_true_, options.physics);
   physics_->grasp(world_T_tcp, tcp_T_peg_believed_ * scenario.grasp_error());
   last_ = &physics_->step(world_T_tcp, options.period_s);
@@ -72,8 +68,8 @@ const CellReading& Cell::cycle(const Eigen::Isometry3d* task_T_tcp) {
     const Eigen::Quaterniond o(base_T_tcp.linear());
     sp.base_q_tcp_wxyz = Eigen::Vector4d(o.w(), o.x(), o.y(), o.z());
   }
-  const arm::ArmStep& step = arm_.step(task_T_tcp != nullptr ? &sp : nullptr, now_ns);
-  why_ = arm_.why();
+  const arm::ArmStep& step = arm_->step(task_T_tcp != nullptr ? &sp : nullptr, now_ns);
+  why_ = arm_->why();
   last_ = &physics_->step(world_T_base_ * step.base_T_tcp, options_.period_s);
   sense(step.base_T_tcp);
   return reading_;

@@ -90,6 +90,12 @@ std::string describe(const FailCondition& c);
 std::string problem(const EndCondition& c);
 std::string problem(const FailCondition& c);
 
+// A condition that must hold `need` cycles in a row: counts `now` into `count`.
+inline bool confirmed(bool now, int& count, int need) {
+  count = now ? count + 1 : 0;
+  return count >= need;
+}
+
 enum class Verdict { kRunning, kSucceeded, kFailed };
 
 // Watches one sub-skill's conditions, each with its own state. The ends are checked before the

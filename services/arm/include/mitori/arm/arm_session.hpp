@@ -67,4 +67,10 @@ class ArmSession {
   robot::CyclePeriod period_;
 };
 
+// The arm service's session on its simulated driver with the joints at `start`, configured and
+// active: what the offline execution and the control-path benchmark step. Throws
+// std::runtime_error when it cannot be activated.
+std::unique_ptr<ArmSession> simulated_arm_session(const robot::ArmModel& model, const robot::SetpointTiming& timing,
+                                                  const robot::Joints& start, int64_t now_ns);
+
 }  // namespace mitori::arm

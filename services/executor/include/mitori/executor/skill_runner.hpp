@@ -85,7 +85,6 @@ class SkillRunner {
   double peak_force_n() const { return peak_force_n_; }
 
  private:
-  bool confirmed(bool condition, int& counter) const;
   Outcome fail(std::string why);
   double progress() const;
 

@@ -69,7 +69,7 @@ class Cell {
   const world::PegInHoleGeometry& geometry() const { return geometry_; }
   double time_s() const { return static_cast<double>(cycles_) * options_.period_s; }
   const std::string& last_rejection() const { return why_; }
-  uint64_t rejected() const { return arm_.controller().guard().rejected(); }
+  uint64_t rejected() const { return arm_->controller().guard().rejected(); }
 
  private:
   void sense(const Eigen::Isometry3d& base_T_tcp);
@@ -81,7 +81,7 @@ class Cell {
   Eigen::Isometry3d world_T_base_;
   Eigen::Isometry3d world_T_block_true_;
   Eigen::Isometry3d tcp_T_peg_believed_;
-  arm::ArmSession arm_;  // the arm service's own, on its simulated driver
+  std::unique_ptr<arm::ArmSession> arm_;  // the arm service's own, on its simulated driver
   std::unique_ptr<world::ContactPhysics> physics_;
   const world::PhysicsStep* last_ = nullptr;  // valid until the next step
   CellReading reading_;
