@@ -42,10 +42,10 @@ add_subdirectory(deploy)
 
 # The libraries as a CMake package, so lab code outside this tree can use the mesh layer:
 #   find_package(mitori) + target_link_libraries(app PRIVATE mitori::mesh)
-foreach(lib idl qos dyntype mesh runtime)
+foreach(lib idl qos dyntype mesh session runtime)
   set_target_properties(mitori_${lib} PROPERTIES EXPORT_NAME ${lib})
 endforeach()
-install(TARGETS mitori_idl mitori_qos mitori_dyntype mitori_mesh mitori_runtime EXPORT mitoriTargets
+install(TARGETS mitori_idl mitori_qos mitori_dyntype mitori_mesh mitori_session mitori_runtime EXPORT mitoriTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(EXPORT mitoriTargets NAMESPACE mitori:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mitori)
 include(CMakePackageConfigHelpers)

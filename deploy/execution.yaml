@@ -12,7 +12,7 @@ hosts:
     address: 127.0.0.1
     multicast: false
     services:
-      - {name: cell, program: world, config: config/cell.yaml}
+      - {name: cell, program: sim_cell, config: config/sim_cell.yaml}
       - {name: arm, program: arm, config: config/arm.yaml}
       - {name: hand, program: hand, config: config/hand.yaml}
       - {name: executor, program: executor, config: config/executor.yaml}

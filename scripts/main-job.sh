@@ -37,7 +37,7 @@ while [ $# -gt 0 ]; do
 done
 [[ "$build" = /* ]] || build="$here/$build"
 bin="$build/bin"
-for p in mitori mitori-run-pictures mitori-world mitori-planner mitori-executor mitori-arm mitori-hand; do
+for p in mitori mitori-run-pictures mitori-world mitori-sim-cell mitori-planner mitori-executor mitori-arm mitori-hand; do
   [ -x "$bin/$p" ] || { echo "missing $bin/$p: run scripts/bootstrap.sh setup first" >&2; exit 2; }
 done
 seed=${seed:-$(( $(date +%s) % 1000000 ))}
@@ -50,7 +50,7 @@ export MITORI_QOS_DIR="$here/qos"
 # The shipped deployments and configs, with this run's seed of the initial errors.
 rm -rf "$out/deploy" && mkdir -p "$out/deploy"
 cp -r "$here/deploy/config" "$here/deploy/observation.yaml" "$here/deploy/execution.yaml" "$out/deploy/"
-sed -i "s/^seed: .*/seed: $seed                  # of this run's initial errors/" "$out/deploy/config/cell.yaml"
+sed -i "s/^seed: .*/seed: $seed                  # of this run's initial errors/" "$out/deploy/config/sim_cell.yaml"
 
 pids=()          # the recorder, the pictures and the execution's launcher
 observation=""   # the observation's launcher, stopped once the plan is made

@@ -141,7 +141,7 @@ add_dependencies(multihost_system_test mitori mitori-frame-source mitori-frame-m
 set_tests_properties(multihost_system_test PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 
 mitori_add_test(task_recognition_unit_test LABEL unit
-  SOURCES unit/pose_correction_test.cpp unit/transition_filter_test.cpp unit/recognizer_test.cpp
+  SOURCES unit/pose_correction_test.cpp unit/transition_filter_test.cpp unit/recognizer_test.cpp unit/task_recognition_session_test.cpp
   LIBS mitori::task_recognition_core)
 target_compile_definitions(task_recognition_unit_test PRIVATE MITORI_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 mitori_add_test(depth_camera_unit_test LABEL unit
@@ -175,7 +175,7 @@ mitori_add_test(planner_unit_test LABEL unit
   LIBS mitori::planner_core mitori::executor_core mitori::bridge mitori::skill)
 target_compile_definitions(planner_unit_test PRIVATE MITORI_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 mitori_add_test(world_unit_test LABEL unit
-  SOURCES unit/world_test.cpp unit/contact_physics_test.cpp
+  SOURCES unit/world_test.cpp unit/contact_physics_test.cpp unit/cell_simulation_test.cpp
   LIBS mitori::world_core)
 target_compile_definitions(world_unit_test PRIVATE MITORI_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 
@@ -229,6 +229,6 @@ mitori_add_test(end_to_end_system_test LABEL system TIMEOUT 300
   LIBS mitori::mesh)
 target_compile_definitions(end_to_end_system_test PRIVATE MITORI_MAIN_JOB="${PROJECT_SOURCE_DIR}/scripts/main-job.sh"
   MITORI_BUILD_DIR="${CMAKE_BINARY_DIR}" MITORI_CLI_BIN="$<TARGET_FILE:mitori>")
-add_dependencies(end_to_end_system_test mitori mitori-run-pictures mitori-world mitori-depth-camera mitori-perception
+add_dependencies(end_to_end_system_test mitori mitori-run-pictures mitori-world mitori-sim-cell mitori-depth-camera mitori-perception
   mitori-task-recognition mitori-planner mitori-executor mitori-arm mitori-hand)
 set_tests_properties(end_to_end_system_test PROPERTIES PROCESSORS 2)

@@ -1,7 +1,7 @@
 # The planner (thesis chapter 5): its pure core turns a task model into sub-skill commands.
 mitori_library(mitori_planner_core ALIAS mitori::planner_core
   SOURCES core/plan.cpp core/task_input.cpp core/session.cpp
-  PUBLIC mitori::contact mitori::skill)
+  PUBLIC mitori::contact mitori::skill mitori::session)
 
 # The service: task_model in, skill_plan (latched) and one skill_command at a time out.
 add_executable(mitori-planner src/main.cpp src/planner_node.cpp)

@@ -11,6 +11,7 @@ const std::map<std::string, std::string>& known_programs() {
       {"frame_source", "mitori-frame-source"},
       {"frame_monitor", "mitori-frame-monitor"},
       {"world", "mitori-world"},
+      {"sim_cell", "mitori-sim-cell"},
       {"depth_camera", "mitori-depth-camera"},
       {"perception", "mitori-perception"},
       {"task_recognition", "mitori-task-recognition"},

@@ -40,8 +40,8 @@ void Session::finish(bool ok, std::string reason) {
   last_outcome_ = reason;
   last_elapsed_s_ = running_->elapsed_s();
   last_peak_force_n_ = running_->peak_force_n();
-  out_.notes.push_back(
-      {!ok, "sub-skill " + std::to_string(running_id_) + (ok ? " succeeded: " : " failed: ") + reason});
+  out_.notes.push_back({ok ? Note::kInfo : Note::kWarn,
+                        "sub-skill " + std::to_string(running_id_) + (ok ? " succeeded: " : " failed: ") + reason});
   ++(ok ? succeeded_ : failed_);
 }
 
@@ -72,9 +72,9 @@ const SessionOutputs& Session::step(const SessionInputs& in, Clock::time_point n
     if (!m) {
       const std::string why = "no arm state: is the arm service running?";
       report(next.id, skill::State::kFailed, why);
-      out_.notes.push_back({true, "sub-skill " + std::to_string(next.id) + " failed: no arm state within " +
-                                      std::to_string(static_cast<int>(config_.first_arm_state_ms)) +
-                                      " ms of the command"});
+      out_.notes.push_back({Note::kWarn, "sub-skill " + std::to_string(next.id) + " failed: no arm state within " +
+                                             std::to_string(static_cast<int>(config_.first_arm_state_ms)) +
+                                             " ms of the command"});
       last_outcome_ = why;
       ++failed_;
       return out_;

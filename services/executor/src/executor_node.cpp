@@ -6,6 +6,7 @@
 #include "mitori/bridge/skill.hpp"
 #include "mitori/idl/traits.hpp"
 #include "mitori/robot/grasp.hpp"
+#include "mitori/runtime/logging.hpp"
 
 namespace mitori::executor {
 
@@ -107,7 +108,7 @@ void ExecutorNode::tick(Clock::time_point now) {
     if (auto st = setpoints_->write(setpoint_); !st) log_->warn("setpoint write failed: {}", st.message());
   }
   for (const auto& s : out.statuses) publish(s);
-  for (const auto& n : out.notes) (n.error ? log_->warn("{}", n.text) : log_->info("{}", n.text));
+  runtime::log_notes(*log_, out.notes);
   // Health is read from another thread: the summary is rebuilt when something it says changed.
   const unsigned seen = (session_.has_arm() ? 1u : 0u) | (session_.has_hand() ? 2u : 0u) | (session_.tared() ? 4u : 0u);
   if (!out.statuses.empty() || !out.notes.empty() || seen != seen_) {

@@ -7,6 +7,7 @@
 #include "mitori/bridge/task.hpp"
 #include "mitori/idl/traits.hpp"
 #include "mitori/planner/task_input.hpp"
+#include "mitori/runtime/logging.hpp"
 
 namespace mitori::planner {
 
@@ -79,14 +80,7 @@ void PlannerNode::act(const SessionOutputs& out, const std::string& frame_id) {
       bridge::to_idl(steps[i], c);
     }
   }
-  for (const auto& n : out.notes) {
-    if (n.level == Note::kDebug)
-      log_->debug("{}", n.text);
-    else if (n.level == Note::kInfo)
-      log_->info("{}", n.text);
-    else
-      log_->error("{}", n.text);
-  }
+  runtime::log_notes(*log_, out.notes);
   if (out.plan_ready) {
     mitori_skill_SkillPlan plan{};
     idl::copy_bounded(plan.task_id, session_.task_id());

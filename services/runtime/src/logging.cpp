@@ -25,4 +25,10 @@ std::shared_ptr<spdlog::logger> make_logger(const std::string& service, const st
   return logger;
 }
 
+void log_notes(spdlog::logger& log, std::span<const session::Note> notes) {
+  static constexpr spdlog::level::level_enum kLevels[] = {spdlog::level::debug, spdlog::level::info,
+                                                          spdlog::level::warn, spdlog::level::err};
+  for (const auto& n : notes) log.log(kLevels[n.level], "{}", n.text);
+}
+
 }  // namespace mitori::runtime

@@ -29,15 +29,10 @@
 // seconds (a lab fixes the file without restarting the mesh).
 #pragma once
 
-#include <Eigen/Geometry>
-
 #include <chrono>
-#include <deque>
-#include <map>
 #include <mutex>
 #include <optional>
 #include <string>
-#include <vector>
 
 #include "mitori/contact/polyhedron.hpp"
 #include "mitori/mesh/reader.hpp"
@@ -46,18 +41,13 @@
 #include "mitori/runtime/rejection_log.hpp"
 #include "mitori/runtime/retried_setup.hpp"
 #include "mitori/runtime/service.hpp"
-#include "mitori/task_recognition/recognizer.hpp"
+#include "mitori/task_recognition/session.hpp"
 
 namespace mitori::task_recognition {
 
 struct TaskRecognitionConfig {
   std::string models_dir;  // empty: runtime::models_dir()
-  std::string grasped_object = "peg";
-  std::string environment_object = "holed_block";
-  double contact_tolerance_m = 0.001;
-  TransitionFilterOptions filter;
-  std::string task_id = "peg_in_hole";
-  double end_after_idle_s = 3.0;
+  SessionConfig session;   // every other key
 
   static TaskRecognitionConfig from(runtime::ConfigMap& map);
 };
@@ -71,31 +61,22 @@ class TaskRecognitionNode final : public runtime::Service {
   runtime::ServiceHealth health() const override;
 
  private:
-  using Clock = std::chrono::steady_clock;
-  struct PendingPair {  // the poses of one depth frame, as they arrive
-    std::optional<Eigen::Isometry3d> grasped, environment;
-    int64_t stamp_ns = 0;
-    Clock::time_point arrived;
-  };
-
   // All below run with mutex_ held.
   void on_pose(const mitori_perception_ObjectPose& pose);
   void on_event(const mitori_sim_DemonstrationEvent& event);
-  void on_pair(uint64_t seq, const PendingPair& pair);
-  void on_new_state(const AcceptedState& state, uint64_t began_seq);
-  void publish_model(const std::string& why);
-  void reset();
+  void handle(const SessionOutputs& out);
+  void publish_state(const NewState& state);
+  void publish_model(const ModelOutput& model);
   void reject(const std::string& why);
   bool ensure_models();  // false while a model file does not load
-  size_t state_count() const;
 
-  // The two models and the recognizer that refers to them, made together and never moved.
+  // The two models and the session that refers to them, made together and never moved.
   struct Recognition {
-    Recognition(contact::Polyhedron grasped, contact::Polyhedron environment, const RecognizerOptions& options);
+    Recognition(contact::Polyhedron grasped, contact::Polyhedron environment, const SessionConfig& config);
     Recognition(const Recognition&) = delete;
     Recognition& operator=(const Recognition&) = delete;
     contact::Polyhedron grasped_model, environment_model;
-    Recognizer recognizer;
+    Session session;
   };
 
   TaskRecognitionConfig config_;
@@ -105,19 +86,11 @@ class TaskRecognitionNode final : public runtime::Service {
   std::optional<mesh::Writer<mitori_task_TaskModel>> model_writer_;  // latched: kept alive
   spdlog::logger* log_ = nullptr;
 
-  mutable std::mutex mutex_;                 // poses and events arrive on the dispatcher, tick on the runner
-  std::map<uint64_t, PendingPair> pending_;  // by header.seq
-  std::deque<std::pair<uint64_t, int64_t>> recent_stamps_;  // seq -> stamp, for where a state began
-  std::optional<Recognition> recognition_;                  // empty while a model file does not load
+  mutable std::mutex mutex_;                // poses and events arrive on the dispatcher, tick on the runner
+  std::optional<Recognition> recognition_;  // empty while a model file does not load
   runtime::RetriedSetup model_setup_{"task recognition", "object poses are rejected"};
-  std::optional<Clock::time_point> last_pair_;
-  bool model_current_ = false;  // the published model has every state seen so far
-
-  uint64_t pairs_ = 0;
-  Eigen::Isometry3d world_T_environment_ = Eigen::Isometry3d::Identity();  // as last seen
   runtime::RejectionLog rejections_;  // the first of each kind logged at once, then one per 2 s
   uint64_t failures_ = 0;             // analysis errors and failed writes
-  std::deque<double> rms_before_m_;   // recent vision errors the correction removed
   uint64_t models_published_ = 0;
   uint64_t states_published_ = 0;
 };

@@ -12,7 +12,7 @@ namespace mitori::execution {
 namespace {
 
 // Judges where the peg ended, after the hand let go and it settled.
-void judge(Cell& cell, const ExecutionOptions& o, ExecutionResult& r) {
+void judge(OfflineCell& cell, const ExecutionOptions& o, ExecutionResult& r) {
   cell.release();
   const auto settle = static_cast<int>(o.settle_s / o.cell.period_s);
   for (int i = 0; i < settle; ++i) {
@@ -50,7 +50,7 @@ PlannedTask planned_task(const task_recognition::TaskModel& model, double frame_
 
 ExecutionResult execute_plan(const world::PegInHoleModels& models, const planner::Plan& plan, const PlannedTask& task,
                              const Scenario& scenario, const ExecutionOptions& o, const TraceHook& trace) {
-  Cell cell(models, scenario, o.cell, task.block_T_peg_start);
+  OfflineCell cell(models, scenario, o.cell, task.block_T_peg_start);
   // The executor service's own session, as it runs over DDS: its queue, its tare when a
   // sub-skill starts free, the tool pose and fingertips of the arm and hand services (as late as
   // the cell delivers them); the task frame is the cell's world (the believed block).
@@ -68,7 +68,7 @@ ExecutionResult execute_plan(const world::PegInHoleModels& models, const planner
   r.success = true;
   while (r.skills.size() < plan.steps.size()) {
     now += period;
-    const CellReading& seen = cell.reading();
+    const OfflineCellReading& seen = cell.reading();
     const executor::HandReading hand{cell.fingers(), seen.fingertip_wrench};
     executor::SessionInputs in;
     in.arm_base_T_tcp = &seen.base_T_tcp;
@@ -105,7 +105,7 @@ ExecutionResult execute_plan(const world::PegInHoleModels& models, const planner
 
 ExecutionResult replay_position_only(const world::PegInHoleModels& models, const world::Demonstration& demonstration,
                                      const PlannedTask& task, const Scenario& scenario, const ExecutionOptions& o) {
-  Cell cell(models, scenario, o.cell, task.block_T_peg_start);
+  OfflineCell cell(models, scenario, o.cell, task.block_T_peg_start);
   ExecutionResult r;
   r.success = true;
   const Eigen::Isometry3d peg_T_tcp = cell.tcp_T_peg_believed().inverse();

@@ -72,7 +72,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--models-dir", models_dir,
                  "Where peg.off and holed_block.off are (default: the installed or source tree's)");
-  int delay_cycles = execution::CellOptions{}.sensor_delay_cycles;
+  int delay_cycles = execution::OfflineCellOptions{}.sensor_delay_cycles;
   app.add_option("--sensor-delay-cycles", delay_cycles,
                  "Cycles the executor sees the sensors late (3: as over DDS; 0: in the same cycle)")
       ->check(CLI::Range(0, 50))
@@ -133,7 +133,7 @@ int main(int argc, char** argv) {
       const auto scenario = execution::draw_scenario(first_seed + static_cast<uint64_t>(i), bounds);
       execution::TraceHook trace;
       if (static_cast<int64_t>(scenario.seed) == trace_seed)
-        trace = [n = 0](size_t skill, const execution::Cell& cell, const executor::Session& session,
+        trace = [n = 0](size_t skill, const execution::OfflineCell& cell, const executor::Session& session,
                         const Eigen::Isometry3d& sp) mutable {
           if (n++ % 10 != 0) return;
           const auto& m = cell.reading();

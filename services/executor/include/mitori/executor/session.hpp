@@ -20,6 +20,7 @@
 
 #include "mitori/executor/skill_runner.hpp"
 #include "mitori/robot/hand_model.hpp"
+#include "mitori/session/note.hpp"
 #include "mitori/skill/command.hpp"
 #include "mitori/skill/status.hpp"
 #include "mitori/spatial/spatial.hpp"
@@ -52,15 +53,12 @@ struct SessionInputs {
   const HandReading* hand = nullptr;                  // a new hand state this cycle
 };
 
-struct Note {
-  bool error = false;  // else information
-  std::string text;
-};
+using session::Note;
 
 struct SessionOutputs {
   std::optional<Eigen::Isometry3d> base_T_tcp_setpoint;  // for the arm, this cycle
   std::vector<skill::Status> statuses;                   // to report, in order
-  std::vector<Note> notes;                               // to log
+  session::Notes notes;                                  // to log
 };
 
 class Session {

@@ -13,6 +13,7 @@
 
 #include "mitori/planner/plan.hpp"
 #include "mitori/planner/task_input.hpp"
+#include "mitori/session/note.hpp"
 #include "mitori/skill/command.hpp"
 #include "mitori/skill/status.hpp"
 
@@ -45,16 +46,13 @@ struct SessionInputs {
   bool executor_ready = false;            // a reader of the commands and a writer of statuses are on the mesh
 };
 
-struct Note {
-  enum Level { kDebug, kInfo, kError } level = kInfo;
-  std::string text;
-};
+using session::Note;
 
 struct SessionOutputs {
   bool plan_ready = false;     // publish the plan (steps()) now
   std::optional<size_t> send;  // send this step now
   bool finished = false;       // the plan ended now: stage() and outcome() say how
-  std::vector<Note> notes;     // to log
+  session::Notes notes;        // to log
 };
 
 class Session {

@@ -11,7 +11,7 @@
 #include <utility>
 #include <vector>
 
-#include "mitori/execution/cell.hpp"
+#include "mitori/execution/offline_cell.hpp"
 #include "mitori/executor/session.hpp"
 #include "mitori/planner/plan.hpp"
 #include "mitori/planner/task_input.hpp"
@@ -21,7 +21,7 @@
 namespace mitori::execution {
 
 struct ExecutionOptions {
-  CellOptions cell;
+  OfflineCellOptions cell;
   planner::PlannerOptions planner;
   executor::RunnerOptions runner;
   double approach_m = 0.015;            // the start: this far back along the first make-contact's direction
@@ -63,7 +63,7 @@ struct ExecutionResult {
 
 // Called every cycle with the sub-skill's index, the cell, the executor's session (what it
 // measured) and the setpoint sent.
-using TraceHook = std::function<void(size_t skill, const Cell& cell, const executor::Session& session,
+using TraceHook = std::function<void(size_t skill, const OfflineCell& cell, const executor::Session& session,
                                      const Eigen::Isometry3d& task_T_tcp_setpoint)>;
 
 ExecutionResult execute_plan(const world::PegInHoleModels& models, const planner::Plan& plan, const PlannedTask& task,

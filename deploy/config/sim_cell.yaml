@@ -1,5 +1,4 @@
-# mitori-world in execution mode (the robot cell): every field, with its default.
-mode: execution                # demonstration (world.yaml) or execution
+# mitori-sim-cell (the simulated robot cell of the execution): every field, with its default.
 world_id: cell                 # key of world_truth (the demonstration world is "sim")
 # models_dir: /path/to/models   # default: the installed or source tree's models/
 arm_id: 0                      # the arm whose arm_state moves the hand

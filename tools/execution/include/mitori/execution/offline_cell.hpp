@@ -1,11 +1,11 @@
-// The robot cell of the thesis's execution experiment, simulated in one process without DDS: the
-// PA10 (the arm service's own ArmSession: safety checks, inverse kinematics, limits, its
-// simulated driver) carrying the right hand, whose fingertip sensors read the world's contact
-// physics (world::ContactPhysics) as the world's execution mode shares them among the fingertips,
-// the holed block on the table and the peg in the fingers. The executor's view is kept apart
-// from the truth: it believes the block where the task model put it and the peg where the hand
-// holds it nominally; the truth has the scenario's errors (the hole shifted, the peg off in the
-// grasp). Deterministic for a scenario, and as fast as the machine runs.
+// The robot cell of the thesis's execution experiment in one process, without DDS: the PA10 (the
+// arm service's own ArmSession: safety checks, inverse kinematics, limits, its simulated driver)
+// carrying the right hand, and the simulated cell (world::CellSimulation, what mitori-sim-cell
+// steps with every arm_state): the holed block on the table, the peg in the fingers, the contact
+// physics and what the fingertip sensors feel. The executor's view is kept apart from the truth:
+// it believes the block where the task model put it and the peg where the hand holds it
+// nominally; the truth has the scenario's errors (the hole shifted, the peg off in the grasp).
+// Deterministic for a scenario, and as fast as the machine runs.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -13,13 +13,13 @@
 #include <cstdint>
 #include <deque>
 #include <memory>
-#include <random>
 #include <string>
+#include <vector>
 
 #include "mitori/arm/arm_session.hpp"
-#include "mitori/spatial/spatial.hpp"
 #include "mitori/robot/hand_model.hpp"
-#include "mitori/world/contact_physics.hpp"
+#include "mitori/spatial/spatial.hpp"
+#include "mitori/world/cell_simulation.hpp"
 #include "mitori/world/execution_scenario.hpp"
 
 namespace mitori::execution {
@@ -28,7 +28,7 @@ using world::draw_scenario;
 using world::ErrorBounds;
 using world::Scenario;
 
-struct CellOptions {
+struct OfflineCellOptions {
   double period_s = 0.002;                      // the arm's cycle
   double tool_length_m = 0.15;                  // flange to grasp centre (the arm service's default)
   Eigen::Vector3d arm_base_m{-0.55, 0.0, 0.0};  // world; the believed block stands at the origin
@@ -43,26 +43,26 @@ struct CellOptions {
 
 // What the arm and hand services report in one cycle, as late as the executor sees them, and
 // the truth beside it.
-struct CellReading {
+struct OfflineCellReading {
   Eigen::Isometry3d base_T_tcp = Eigen::Isometry3d::Identity();  // the arm's tool pose, as delayed
   std::vector<spatial::Wrench> fingertip_wrench;                 // each in its fingertip frame, as delayed
   double true_contact_force_n = 0;                               // the physics' peak over the cycle
   Eigen::Isometry3d true_block_T_peg = Eigen::Isometry3d::Identity();
 };
 
-class Cell {
+class OfflineCell {
  public:
   // The peg starts at `block_T_peg_start` as the executor believes it (the believed block frame).
-  Cell(const world::PegInHoleModels& models, const Scenario& scenario, const CellOptions& options,
-       const Eigen::Isometry3d& block_T_peg_start);
+  OfflineCell(const world::PegInHoleModels& models, const Scenario& scenario, const OfflineCellOptions& options,
+              const Eigen::Isometry3d& block_T_peg_start);
 
   // One arm cycle: the Cartesian setpoint of the tool centre point in the believed block frame
   // goes through the arm controller (null: no setpoint this cycle, the arm's watchdog counts),
-  // the arm moves, the world steps, the fingertips are read.
-  const CellReading& cycle(const Eigen::Isometry3d* task_T_tcp_setpoint);
+  // the arm moves, the cell steps, the fingertips are read.
+  const OfflineCellReading& cycle(const Eigen::Isometry3d* task_T_tcp_setpoint);
   void release();
 
-  const CellReading& reading() const { return reading_; }
+  const OfflineCellReading& reading() const { return reading_; }
   const std::vector<robot::FingerJoints>& fingers() const { return fingers_; }
   const Eigen::Vector3d& arm_base_m() const { return options_.arm_base_m; }
   const Eigen::Isometry3d& tcp_T_peg_believed() const { return tcp_T_peg_believed_; }
@@ -72,19 +72,18 @@ class Cell {
   uint64_t rejected() const { return arm_->controller().guard().rejected(); }
 
  private:
-  void sense(const Eigen::Isometry3d& base_T_tcp);
+  void step_cell(const Eigen::Isometry3d& base_T_tcp);  // the next period of the physics
 
-  CellOptions options_;
+  OfflineCellOptions options_;
   world::PegInHoleGeometry geometry_;
   robot::HandModel hand_;
   std::vector<robot::FingerJoints> fingers_;
-  Eigen::Isometry3d world_T_base_;
-  Eigen::Isometry3d world_T_block_true_;
   Eigen::Isometry3d tcp_T_peg_believed_;
   std::unique_ptr<arm::ArmSession> arm_;  // the arm service's own, on its simulated driver
-  std::unique_ptr<world::ContactPhysics> physics_;
-  const world::PhysicsStep* last_ = nullptr;  // valid until the next step
-  CellReading reading_;
+  world::CellSimulation cell_;            // mitori-sim-cell's own
+  int64_t period_ns_;
+  int64_t cell_stamp_ns_ = 0;
+  OfflineCellReading reading_;
   struct Sensed {
     Eigen::Isometry3d base_T_tcp;
     std::vector<spatial::Wrench> fingertip_wrench;

@@ -1,17 +1,15 @@
-// The world service's execution mode: the robot cell of the thesis's execution experiment.
-// The holed block stands where the task model believes it, shifted by this run's hole error;
-// the peg is in the robot's fingers from the first arm_state on, off by this run's grasp
-// error. Every arm_state (every arm cycle) steps the contact physics with the hand's new pose,
-// and the fingertips' feel goes out on hand_contact for the simulated hand driver to report;
-// the true poses go out on world_truth at rate_hz, and where the peg stands against the hole
-// is logged and published on peg_placement (latched) as it changes and when the service stops.
-// HAND_RELEASE in hand_state lets it go.
+// mitori-sim-cell: the robot cell of the thesis's execution experiment, simulated
+// (world::CellSimulation: the block off by this run's hole error, the peg in the fingers from the
+// first arm_state on, off by this run's grasp error). Every arm_state (every arm cycle) steps the
+// contact physics with the hand's new pose, and the fingertips' feel goes out on hand_contact for
+// the simulated hand driver to report; the true poses go out on world_truth at rate_hz, and where
+// the peg stands against the hole is logged and published on peg_placement (latched) as it
+// changes and when the service stops. HAND_RELEASE in hand_state lets it go.
 #pragma once
 
 #include <Eigen/Geometry>
 
 #include <filesystem>
-#include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -25,30 +23,26 @@
 #include "mitori/runtime/config.hpp"
 #include "mitori/runtime/rejection_log.hpp"
 #include "mitori/runtime/service.hpp"
-#include "mitori/world/contact_physics.hpp"
-#include "mitori/world/execution_scenario.hpp"
+#include "mitori/world/cell_simulation.hpp"
 
 namespace mitori::world {
 
-struct CellConfig {
+struct SimCellConfig {
   std::string world_id = "cell";
   std::filesystem::path models_dir;
   uint32_t arm_id = 0;
   uint32_t hand_id = 0;
-  Eigen::Vector3d world_p_arm_base_m{-0.55, 0.0, 0.0};
-  Eigen::Isometry3d world_T_block_believed = Eigen::Isometry3d::Identity();
   uint64_t seed = 1;  // of the initial errors
   ErrorBounds errors;
-  double grasp_depth_m = 0.055;
   double rate_hz = 60.0;  // world_truth samples per second
-  PhysicsOptions physics;
+  CellSimulationConfig cell;
 
-  static CellConfig from(runtime::ConfigMap& map);
+  static SimCellConfig from(runtime::ConfigMap& map);
 };
 
-class CellNode final : public runtime::Service {
+class SimCellNode final : public runtime::Service {
  public:
-  explicit CellNode(CellConfig config);
+  explicit SimCellNode(SimCellConfig config);
 
   void configure(runtime::Context& ctx) override;
   void tick(std::chrono::steady_clock::time_point now) override;
@@ -60,15 +54,11 @@ class CellNode final : public runtime::Service {
   void on_arm_state(const mitori_control_ArmState& state);
   void publish_touch(const std::vector<spatial::Wrench>& fingertips);  // in each fingertip's frame
   void publish_placement(bool ended);
-  std::string summary() const;
 
-  CellConfig config_;
+  SimCellConfig config_;
   PegInHoleModels models_;
-  Scenario scenario_;
-  Eigen::Isometry3d world_T_block_;
-  Eigen::Isometry3d world_T_base_;
   robot::HandModel hand_;
-  ContactPhysics physics_;
+  CellSimulation cell_;
   std::optional<mesh::Reader<mitori_control_ArmState>> arm_states_;
   std::optional<mesh::Reader<mitori_control_HandState>> hand_states_;
   std::optional<mesh::Writer<mitori_sim_HandContact>> touch_writer_;
@@ -80,14 +70,6 @@ class CellNode final : public runtime::Service {
   mitori_control_HandState hand_sample_{};
   bool have_hand_ = false;
   std::vector<robot::FingerJoints> fingers_;
-  int64_t last_stamp_ns_ = 0;
-  bool grasped_once_ = false;
-  uint64_t steps_ = 0;
-  double peak_force_n_ = 0;  // the contact's, while held
-  PegPlacement placement_;
-  PegPlacement logged_;
-  bool logged_any_ = false;
-  uint64_t logged_step_ = 0;
   runtime::RejectionLog rejections_;
   mitori_sim_HandContact touch_{};
   mitori_sim_WorldTruth truth_{};
