@@ -64,7 +64,7 @@ for round in 1 2 3; do
   wait "$sub" || true
   dds_rate=$(ddsperf_rate "$tmp/dsub.txt")
   next_domain
-  "$mitori" record --domain "$domain" -o "$tmp/rec.mcap" DDSPerfRDataKS --compression none --wait 0 \
+  "$mitori" record --domain "$domain" -o "$tmp/rec.mcap" --overwrite DDSPerfRDataKS --compression none --wait 0 \
     --duration $((duration + 4)) -q > "$tmp/rec.txt" 2>&1 & rec=$!; pids+=("$rec")
   sleep 1
   ddsperf -i "$domain" -D "$duration" -k all pub size $size > "$tmp/dpub2.txt" 2>&1 || true

@@ -66,7 +66,7 @@ trap stop_all EXIT
 trap "exit 130" INT TERM   # through the EXIT trap: every process started here is stopped
 
 echo "== the thesis experiment, domain $domain, initial errors of seed $seed; the run's folder: $out"
-"$bin/mitori" record --all --wait 0 --quiet -o "$out/run.mcap" --domain "$domain" > "$out/record.log" 2>&1 &
+"$bin/mitori" record --all --wait 0 --quiet --overwrite -o "$out/run.mcap" --domain "$domain" > "$out/record.log" 2>&1 &
 pids+=($!)
 "$bin/mitori-run-pictures" -o "$out/pictures" --domain "$domain" > "$out/pictures.log" 2>&1 &
 pids+=($!)

@@ -397,6 +397,33 @@ TEST_F(Tools, RecordingsSplitBySizeIntoFilesThatAreEachComplete) {
   EXPECT_EQ(total, 400u);
 }
 
+TEST_F(Tools, RecordKeepsAnExistingRecordingAndSaysWhenItFoundNothingToRecord) {
+  const std::string kept = file("kept.mcap");
+  std::ofstream(kept) << "a lab's recording";
+  auto [rc, log] = run("record_kept", {"record", "--all", "-o", kept, "--duration", "1", "-q"});
+  EXPECT_EQ(rc, 1);
+  EXPECT_THAT(log, HasSubstr(kept + " (17 bytes) exists: --overwrite replaces it"));
+  std::string text;
+  std::getline(std::ifstream(kept), text);
+  EXPECT_EQ(text, "a lab's recording") << "refused before anything was opened";
+
+  // Asked to: replaced. Nothing on the domain: said while it looks, and at the end as a failure.
+  std::tie(rc, log) =
+      run("record_empty", {"record", "--all", "-o", kept, "--overwrite", "--wait", "0.5", "--duration", "2", "-q"});
+  EXPECT_EQ(rc, 1) << log;
+  EXPECT_THAT(log, HasSubstr("no topic to record after 0.5 s on domain " + std::to_string(test_domain())));
+  EXPECT_THAT(log, HasSubstr("nothing recorded: no topic was found"));
+  std::getline(std::ifstream(kept), text);
+  EXPECT_NE(text, "a lab's recording");
+
+  // A split recording is refused when any numbered part of that name is there.
+  std::ofstream(file("split_0003.mcap")) << "part";
+  std::tie(rc, log) =
+      run("record_split", {"record", "--all", "-o", file("split.mcap"), "--split-size", "100000", "--duration", "1"});
+  EXPECT_EQ(rc, 1);
+  EXPECT_THAT(log, HasSubstr(file("split_0003.mcap") + " (4 bytes) exists"));
+}
+
 TEST_F(Tools, BadInputGivesAClearMessageAndANonZeroExit) {
   auto [echo_rc, echo] = run("echo_unknown", {"echo", "no_such_topic", "--wait", "1"});
   EXPECT_EQ(echo_rc, 1);

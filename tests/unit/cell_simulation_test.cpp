@@ -24,12 +24,11 @@ class CellSimulationTest : public ::testing::Test {
   }
   // The arm's tool pose that holds the peg (nominally) at `block_p_peg`, upright.
   Eigen::Isometry3d tcp_holding_peg_at(const V& block_p_peg) const {
-    const Eigen::Isometry3d world_T_peg{Eigen::Translation3d(block_p_peg)};
-    return Eigen::Translation3d(-CellSimulationConfig{}.world_p_arm_base_m) * world_T_peg *
+    return Eigen::Translation3d(block_p_peg) *
            robot::nominal_tcp_T_object(CellSimulationConfig{}.grasp_depth_m).inverse();
   }
   const CellOutput& at(const V& block_p_peg, int64_t stamp_ns, bool with_fingers = true, bool release = false) {
-    return cell_.step({.base_T_tcp = tcp_holding_peg_at(block_p_peg),
+    return cell_.step({.world_T_tcp = tcp_holding_peg_at(block_p_peg),
                        .stamp_ns = stamp_ns,
                        .fingers = with_fingers ? &fingers_ : nullptr,
                        .release = release});

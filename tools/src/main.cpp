@@ -105,6 +105,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   rec->add_flag("--fail-on-loss", rec_o.fail_on_loss, "exit 3 if any sample was lost");
   rec->add_flag("-q,--quiet", rec_o.quiet, "no status line");
+  rec->add_flag("--overwrite", rec_o.overwrite,
+                "replace an existing output file (with --split-*: its numbered parts); refused without it");
 
   tools::PlayOptions play_o;
   bool no_keyboard = false;

@@ -63,24 +63,40 @@ std::optional<dyn::FieldPath> sequence_path(const dyn::Type& t) {
   return std::nullopt;
 }
 
+RecordSink::Options sink_options(const RecordOptions& options) {
+  RecordSink::Options so;
+  so.output = options.output;
+  so.mcap.compression = options.compression;
+  so.mcap.compression_level = options.compression_level;
+  so.mcap.chunk_size = options.chunk_size;
+  so.mcap.library = "mitori record";
+  so.split_size = options.split_size;
+  so.split_duration_s = options.split_duration_s;
+  so.flush_s = options.flush_s;
+  so.queue_bytes = options.queue_bytes;
+  return so;
+}
+
+// A recording is a lab's data: one is never replaced without being asked.
+void refuse_to_overwrite(const RecordOptions& options) {
+  if (options.overwrite) return;
+  const auto existing = RecordSink::existing_files(sink_options(options));
+  if (existing.empty()) return;
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(existing.front(), ec);
+  std::string what = existing.front().string() + (ec ? "" : " (" + std::to_string(size) + " bytes)");
+  if (existing.size() > 1) what += " and " + std::to_string(existing.size() - 1) + " more part(s)";
+  throw ToolError(what + " exists: --overwrite replaces it, or name another file with -o");
+}
+
 class Recorder {
  public:
   Recorder(const RecordOptions& options, std::ostream& out, std::ostream& err)
       : options_(options), out_(out), err_(err), session_(options.live), wait_(session_.participant()) {
     if (!options.regex.empty()) include_ = std::regex(options.regex);
     if (!options.exclude.empty()) exclude_ = std::regex(options.exclude);
-    RecordSink::Options so;
-    so.output = options.output;
-    so.mcap.compression = options.compression;
-    so.mcap.compression_level = options.compression_level;
-    so.mcap.chunk_size = options.chunk_size;
-    so.mcap.library = "mitori record";
-    so.split_size = options.split_size;
-    so.split_duration_s = options.split_duration_s;
-    so.flush_s = options.flush_s;
-    so.queue_bytes = options.queue_bytes;
     sink_ = std::make_unique<RecordSink>(
-        so, [this] { return loss_metadata(); },
+        sink_options(options), [this] { return loss_metadata(); },
         [this](const std::filesystem::path& path, bool ok) {
           std::lock_guard lock(print_mutex_);
           if (!options_.quiet || !ok)
@@ -95,6 +111,7 @@ class Recorder {
     auto next_status = start + std::chrono::seconds(1);
     auto next_discovery = start;
     const auto topic_deadline = start + seconds(options_.live.wait_s);
+    const auto nothing_deadline = start + seconds(options_.live.wait_s > 0 ? options_.live.wait_s : 5.0);
     bool checked_topics = false;
     int rc = 0;
     while (!stop_requested()) {
@@ -112,6 +129,13 @@ class Recorder {
           rc = 1;
           break;
         }
+      }
+      if (!warned_nothing_ && tracks_.empty() && now >= nothing_deadline) {
+        warned_nothing_ = true;
+        std::lock_guard lock(print_mutex_);
+        err_ << "\nmitori record: no topic to record after " << (options_.live.wait_s > 0 ? options_.live.wait_s : 5.0)
+             << " s on domain " << options_.live.domain
+             << " (still looking; `mitori topics` lists what this domain has)\n";
       }
       wait_.wait(std::chrono::milliseconds(20));
       if (!drain() || sink_->failed()) {
@@ -139,6 +163,11 @@ class Recorder {
     uint64_t total = 0;
     for (const auto& t : tracks_) total += t->received;
     out_ << "recorded " << total << " sample(s) of " << tracks_.size() << " topic(s)\n";
+    if (tracks_.empty() && rc == 0) {
+      err_ << "mitori record: nothing recorded: no topic " << (options_.all ? "was found" : "matched") << " on domain "
+           << options_.live.domain << "; " << options_.output.string() << " holds no samples\n";
+      rc = 1;
+    }
     const uint64_t lost = total_lost();
     if (lost > 0) {
       err_ << "mitori record: LOST " << lost << " sample(s):";
@@ -311,6 +340,7 @@ class Recorder {
   std::vector<std::unique_ptr<Track>> tracks_;
   std::set<std::string> failed_;
   std::mutex print_mutex_;
+  bool warned_nothing_ = false;       // that no topic was found yet
   std::unique_ptr<RecordSink> sink_;  // last: its thread stops before the tracks go
 };
 
@@ -324,6 +354,7 @@ int record(const RecordOptions& options, std::ostream& out, std::ostream& err) {
   return run_tool(err, [&] {
     if (options.topics.empty() && options.regex.empty() && !options.all)
       throw ToolError("say what to record: topic names, --regex RE or --all");
+    refuse_to_overwrite(options);
     Recorder recorder(options, out, err);
     return recorder.run();
   });

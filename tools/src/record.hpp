@@ -29,9 +29,10 @@ struct RecordOptions {
   double flush_s = 1.0;                // a chunk is closed at least this often (what kill -9 can lose)
   std::size_t queue_bytes = 1u << 30;  // samples waiting for the disk; DDS takes wait beyond this
   bool quiet = false;
+  bool overwrite = false;  // else an existing output (or part of a split one) is refused
 };
-// Exit codes: 0 ok, 1 error (the file so far stays readable or recoverable), 3 loss with
-// --fail-on-loss.
+// Exit codes: 0 ok, 1 error (the file so far stays readable or recoverable), an existing
+// output without --overwrite, or no topic found to record; 3 loss with --fail-on-loss.
 int record(const RecordOptions& options, std::ostream& out, std::ostream& err);
 
 }  // namespace mitori::tools

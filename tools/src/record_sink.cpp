@@ -1,6 +1,7 @@
 #include "record_sink.hpp"
 #include "units.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 
@@ -29,16 +30,42 @@ RecordSink::RecordSink(Options options, LossSnapshot loss, FileClosed closed)
 
 RecordSink::~RecordSink() { finish(); }
 
-std::filesystem::path RecordSink::file_name(int index) const {
-  if (options_.split_size == 0 && options_.split_duration_s <= 0) return options_.output;
-  auto p = options_.output;
+std::filesystem::path RecordSink::file_name(const Options& options, int index) {
+  if (!splits(options)) return options.output;
+  auto p = options.output;
   char suffix[16];
   std::snprintf(suffix, sizeof suffix, "_%04d", index);
   return p.replace_filename(p.stem().string() + suffix + p.extension().string());
 }
 
+std::vector<std::filesystem::path> RecordSink::existing_files(const Options& options) {
+  namespace fs = std::filesystem;
+  std::vector<fs::path> found;
+  std::error_code ec;
+  if (!splits(options)) {
+    // A device or a pipe (/dev/null, a FIFO to another tool) holds no data to lose.
+    if (fs::is_regular_file(options.output, ec)) found.push_back(options.output);
+    return found;
+  }
+  // Parts of any number: an earlier, longer recording may have more than this one will write.
+  const fs::path dir = options.output.parent_path().empty() ? fs::path(".") : options.output.parent_path();
+  const std::string stem = options.output.stem().string() + "_", ext = options.output.extension().string();
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.size() != stem.size() + 4 + ext.size() || name.rfind(stem, 0) != 0 ||
+        name.compare(name.size() - ext.size(), ext.size(), ext) != 0)
+      continue;
+    const std::string digits = name.substr(stem.size(), 4);
+    if (it->is_regular_file(ec) &&
+        std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
+      found.push_back(it->path());
+  }
+  std::sort(found.begin(), found.end());
+  return found;
+}
+
 void RecordSink::open_file() {
-  const auto path = file_name(writer_->index);
+  const auto path = file_name(options_, writer_->index);
   writer_->file = std::make_unique<mcap::Writer>(path, options_.mcap);
   writer_->opened = writer_->last_flush = Clock::now();
   std::lock_guard lock(mutex_);

@@ -32,6 +32,9 @@ class RecordSink {
     double flush_s = 1.0;                // a chunk is closed at least this often
     std::size_t queue_bytes = 1u << 30;  // producers wait beyond this
   };
+  // The regular files already there that a recording with these options would write over:
+  // `output`, or with a split every numbered part of it.
+  static std::vector<std::filesystem::path> existing_files(const Options& options);
   using FileClosed = std::function<void(const std::filesystem::path&, bool ok)>;
   // Loss counters for the file being closed, asked for on the writer thread.
   using LossSnapshot = std::function<std::map<std::string, std::string>()>;
@@ -75,7 +78,8 @@ class RecordSink {
   bool close_file();
   bool write_item(Item& item);
   void fail(const std::string& message);
-  std::filesystem::path file_name(int index) const;
+  static bool splits(const Options& options) { return options.split_size > 0 || options.split_duration_s > 0; }
+  static std::filesystem::path file_name(const Options& options, int index);
 
   Options options_;
   LossSnapshot loss_;

@@ -17,12 +17,11 @@ CellSimulation::CellSimulation(const PegInHoleModels& models, const Scenario& sc
       // The hole's error is where the block truly stands against where the task model has it.
       world_T_block_(Eigen::Translation3d(scenario.hole_shift_m.x(), scenario.hole_shift_m.y(), 0.0) *
                      config_.world_T_block_believed),
-      world_T_base_(Eigen::Translation3d(config_.world_p_arm_base_m)),
       physics_(models, world_T_block_, config_.physics) {}
 
 const CellOutput& CellSimulation::step(const CellInput& in) {
   out_ = {};
-  const Eigen::Isometry3d world_T_tcp = world_T_base_ * in.base_T_tcp;
+  const Eigen::Isometry3d& world_T_tcp = in.world_T_tcp;
   if (!grasped_once_) {
     physics_.grasp(world_T_tcp, robot::nominal_tcp_T_object(config_.grasp_depth_m) * scenario_.grasp_error());
     grasped_once_ = true;
@@ -30,7 +29,8 @@ const CellOutput& CellSimulation::step(const CellInput& in) {
     out_.notes.push_back({session::Note::kInfo, "the peg is in the fingers"});
     return out_;
   }
-  const double dt_s = static_cast<double>(in.stamp_ns - last_stamp_ns_) * 1e-9;
+  // Divided, not multiplied by 1e-9: a period of whole nanoseconds gives the period exactly.
+  const double dt_s = static_cast<double>(in.stamp_ns - last_stamp_ns_) / 1e9;
   if (dt_s <= 0) return out_;  // a repeated or older pose: the physics has been there
   last_stamp_ns_ = in.stamp_ns;
   if (in.release && physics_.grasped()) release();

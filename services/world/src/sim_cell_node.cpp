@@ -16,9 +16,9 @@ SimCellConfig SimCellConfig::from(runtime::ConfigMap& m) {
   c.models_dir = m.text("models_dir", "", 4096);
   c.arm_id = static_cast<uint32_t>(m.integer("arm_id", c.arm_id, 0, 15));
   c.hand_id = static_cast<uint32_t>(m.integer("hand_id", c.hand_id, 0, 1));
-  const auto base = m.triple(
-      "arm_base", {cell.world_p_arm_base_m.x(), cell.world_p_arm_base_m.y(), cell.world_p_arm_base_m.z()}, -10, 10);
-  cell.world_p_arm_base_m = Eigen::Vector3d(base[0], base[1], base[2]);
+  const auto base =
+      m.triple("arm_base", {c.world_p_arm_base_m.x(), c.world_p_arm_base_m.y(), c.world_p_arm_base_m.z()}, -10, 10);
+  c.world_p_arm_base_m = Eigen::Vector3d(base[0], base[1], base[2]);
   const double x = m.number("block_x_m", 0.0, -10, 10), y = m.number("block_y_m", 0.0, -10, 10);
   const double yaw = m.number("block_yaw_rad", 0.0, -M_PI, M_PI);
   cell.world_T_block_believed = Eigen::Translation3d(x, y, 0.0) * Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ());
@@ -36,6 +36,7 @@ SimCellNode::SimCellNode(SimCellConfig config)
     : config_(std::move(config)),
       models_(PegInHoleModels::load(config_.models_dir.empty() ? runtime::models_dir() : config_.models_dir)),
       hand_(config_.hand_id == 0 ? robot::HandModel::right() : robot::HandModel::left()),
+      world_T_base_(Eigen::Translation3d(config_.world_p_arm_base_m)),
       cell_(models_, draw_scenario(config_.seed, config_.errors), hand_, config_.cell),
       fingers_(hand_.fingers.size()) {
   touch_.hand_id = config_.hand_id;
@@ -89,7 +90,7 @@ void SimCellNode::on_arm_state(const mitori_control_ArmState& s) {
     for (size_t i = 0; i < hand_.fingers.size(); ++i)
       for (size_t j = 0; j < robot::kFingerJoints; ++j) fingers_[i][j] = hand_sample_.fingers[i].joint_position_rad[j];
   CellInput in;
-  in.base_T_tcp = bridge::from_idl(s.base_T_tcp);
+  in.world_T_tcp = world_T_base_ * bridge::from_idl(s.base_T_tcp);
   in.stamp_ns = s.stamp.stamp_ns;
   in.fingers = have_hand_ ? &fingers_ : nullptr;
   in.release = have_hand_ && hand_sample_.mode == mitori_control_HAND_RELEASE;

@@ -32,6 +32,7 @@ struct SimCellConfig {
   std::filesystem::path models_dir;
   uint32_t arm_id = 0;
   uint32_t hand_id = 0;
+  Eigen::Vector3d world_p_arm_base_m{-0.55, 0.0, 0.0};
   uint64_t seed = 1;  // of the initial errors
   ErrorBounds errors;
   double rate_hz = 60.0;  // world_truth samples per second
@@ -58,6 +59,7 @@ class SimCellNode final : public runtime::Service {
   SimCellConfig config_;
   PegInHoleModels models_;
   robot::HandModel hand_;
+  Eigen::Isometry3d world_T_base_;
   CellSimulation cell_;
   std::optional<mesh::Reader<mitori_control_ArmState>> arm_states_;
   std::optional<mesh::Reader<mitori_control_HandState>> hand_states_;

@@ -25,7 +25,6 @@ std::unique_ptr<arm::ArmSession> arm_session(const OfflineCellOptions& o, const 
 
 world::CellSimulationConfig cell_config(const OfflineCellOptions& o) {
   world::CellSimulationConfig c;  // the believed block stands at the world's origin
-  c.world_p_arm_base_m = o.arm_base_m;
   c.grasp_depth_m = o.grasp_depth_m;
   c.physics = o.physics;
   return c;
@@ -39,21 +38,21 @@ OfflineCell::OfflineCell(const world::PegInHoleModels& models, const Scenario& s
       geometry_(models.geometry),
       hand_(robot::HandModel::right()),
       fingers_(hand_.fingers.size(), hand_.closed_rad),
+      world_T_base_(Eigen::Translation3d(options.arm_base_m)),
       tcp_T_peg_believed_(robot::nominal_tcp_T_object(options.grasp_depth_m)),
-      arm_(arm_session(options,
-                       Eigen::Translation3d(-options.arm_base_m) * block_T_peg_start * tcp_T_peg_believed_.inverse())),
+      arm_(arm_session(options, world_T_base_.inverse() * block_T_peg_start * tcp_T_peg_believed_.inverse())),
       cell_(models, scenario, hand_, cell_config(options)),
       period_ns_(static_cast<int64_t>(std::llround(options.period_s * 1e9))) {
-  const Eigen::Isometry3d base_T_tcp =
-      Eigen::Translation3d(-options.arm_base_m) * block_T_peg_start * tcp_T_peg_believed_.inverse();
-  cell_.step({.base_T_tcp = base_T_tcp, .stamp_ns = cell_stamp_ns_, .fingers = &fingers_});  // the grasp
-  step_cell(base_T_tcp);  // the peg settles in the fingers for a period before the first cycle
+  const Eigen::Isometry3d world_T_tcp = block_T_peg_start * tcp_T_peg_believed_.inverse();
+  cell_.step({.world_T_tcp = world_T_tcp, .stamp_ns = cell_stamp_ns_, .fingers = &fingers_});  // the grasp
+  // The peg settles in the fingers for a period before the first cycle.
+  step_cell(world_T_tcp, world_T_base_.inverse() * world_T_tcp);
 }
 
-void OfflineCell::step_cell(const Eigen::Isometry3d& base_T_tcp) {
+void OfflineCell::step_cell(const Eigen::Isometry3d& world_T_tcp, const Eigen::Isometry3d& base_T_tcp) {
   cell_stamp_ns_ += period_ns_;
   const world::CellOutput& out =
-      cell_.step({.base_T_tcp = base_T_tcp, .stamp_ns = cell_stamp_ns_, .fingers = &fingers_});
+      cell_.step({.world_T_tcp = world_T_tcp, .stamp_ns = cell_stamp_ns_, .fingers = &fingers_});
   sensed_.push_back({base_T_tcp, *out.fingertip_wrench});
   while (sensed_.size() > static_cast<size_t>(options_.sensor_delay_cycles) + 1) sensed_.pop_front();
   reading_.base_T_tcp = sensed_.front().base_T_tcp;
@@ -67,7 +66,7 @@ const OfflineCellReading& OfflineCell::cycle(const Eigen::Isometry3d* task_T_tcp
   const auto now_ns = static_cast<int64_t>(cycles_) * period_ns_;
   arm::Setpoint sp;
   if (task_T_tcp != nullptr) {
-    const Eigen::Isometry3d base_T_tcp = Eigen::Translation3d(-options_.arm_base_m) * *task_T_tcp;
+    const Eigen::Isometry3d base_T_tcp = world_T_base_.inverse() * *task_T_tcp;
     sp.seq = cycles_;
     sp.stamp_ns = now_ns - 100'000;
     sp.mode = arm::Mode::kCartesianPose;
@@ -77,7 +76,7 @@ const OfflineCellReading& OfflineCell::cycle(const Eigen::Isometry3d* task_T_tcp
   }
   const arm::ArmStep& step = arm_->step(task_T_tcp != nullptr ? &sp : nullptr, now_ns);
   why_ = arm_->why();
-  step_cell(step.base_T_tcp);
+  step_cell(world_T_base_ * step.base_T_tcp, step.base_T_tcp);
   return reading_;
 }
 

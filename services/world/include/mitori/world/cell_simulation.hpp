@@ -23,7 +23,6 @@ namespace mitori::world {
 
 struct CellSimulationConfig {
   Eigen::Isometry3d world_T_block_believed = Eigen::Isometry3d::Identity();
-  Eigen::Vector3d world_p_arm_base_m{-0.55, 0.0, 0.0};
   double grasp_depth_m = 0.055;  // the peg's origin (bottom face) beyond the grasp centre
   PhysicsOptions physics;
   // A longer silence between tool poses (the arm restarted) is not a fast move: the hand is
@@ -38,8 +37,8 @@ struct CellSimulationConfig {
 };
 
 struct CellInput {
-  Eigen::Isometry3d base_T_tcp = Eigen::Isometry3d::Identity();  // the arm's tool pose
-  int64_t stamp_ns = 0;                                          // when the arm was there
+  Eigen::Isometry3d world_T_tcp = Eigen::Isometry3d::Identity();  // the arm's tool pose, in the world
+  int64_t stamp_ns = 0;                                           // when the arm was there
   // The hand's joints, once a hand state is known (null: the fingertips are not computed).
   const std::vector<robot::FingerJoints>* fingers = nullptr;
   bool release = false;  // the hand is opening
@@ -64,7 +63,6 @@ class CellSimulation {
   void release();  // the hand lets go now
 
   const Eigen::Isometry3d& world_T_block() const { return world_T_block_; }  // the truth
-  const Eigen::Isometry3d& world_T_base() const { return world_T_base_; }
   Eigen::Isometry3d world_T_peg() const { return physics_.world_T_peg(); }
   Eigen::Isometry3d block_T_peg() const { return world_T_block_.inverse() * physics_.world_T_peg(); }
   bool grasped() const { return physics_.grasped(); }
@@ -82,7 +80,6 @@ class CellSimulation {
   Scenario scenario_;
   robot::HandModel hand_;
   Eigen::Isometry3d world_T_block_;
-  Eigen::Isometry3d world_T_base_;
   ContactPhysics physics_;
   CellOutput out_;
   int64_t last_stamp_ns_ = 0;

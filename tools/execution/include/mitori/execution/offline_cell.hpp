@@ -72,12 +72,14 @@ class OfflineCell {
   uint64_t rejected() const { return arm_->controller().guard().rejected(); }
 
  private:
-  void step_cell(const Eigen::Isometry3d& base_T_tcp);  // the next period of the physics
+  // The next period of the cell, the tool at `world_T_tcp` (`base_T_tcp` in the arm's frame).
+  void step_cell(const Eigen::Isometry3d& world_T_tcp, const Eigen::Isometry3d& base_T_tcp);
 
   OfflineCellOptions options_;
   world::PegInHoleGeometry geometry_;
   robot::HandModel hand_;
   std::vector<robot::FingerJoints> fingers_;
+  Eigen::Isometry3d world_T_base_;
   Eigen::Isometry3d tcp_T_peg_believed_;
   std::unique_ptr<arm::ArmSession> arm_;  // the arm service's own, on its simulated driver
   world::CellSimulation cell_;            // mitori-sim-cell's own
