@@ -451,12 +451,23 @@ int run_arm(const mesh::Participant& pp, const Options& o) {
   ArmSetpoint sp{};
   int64_t sent_ns = 0;
   uint64_t cycles = 0, state_write_failures = 0;
+  const auto publish = [&](const arm::ArmStep& step) {
+    state.stamp.stamp_ns = dds_time();
+    ++state.stamp.seq;
+    mitori::bridge::to_idl(step, state);
+    if (!states.write(state)) ++state_write_failures;
+  };
   EndWatch end(o);
   while (!end.over()) {
     {
       auto batch = setpoints.take(100ms);  // the reader's waitset
       const auto i = newest(batch);
-      if (!i) continue;
+      if (!i) {
+        // No setpoint yet (or any more): hold and say where the arm is, as the service does every
+        // cycle. The executor's session starts its sub-skill only on the arm's first state.
+        publish(session->step(nullptr, dds_time()));
+        continue;
+      }
       sp = batch[*i].data;
       sent_ns = batch[*i].info.source_timestamp;  // when the executor wrote it
     }
@@ -476,10 +487,7 @@ int run_arm(const mesh::Participant& pp, const Options& o) {
                          : latency_ns > sch.period_ns ? CycleLedger::kLate
                                                       : CycleLedger::kOnTime);
     }
-    state.stamp.stamp_ns = dds_time();
-    ++state.stamp.seq;
-    mitori::bridge::to_idl(step, state);
-    if (!states.write(state)) ++state_write_failures;
+    publish(step);
     end.saw(seq, sch.last_seq());
   }
   const Spread lat = spread_of(latency_us), hop = spread_of(hop_us), work = spread_of(work_us);
