@@ -85,6 +85,16 @@ add_test(NAME install_relocation_test
 set_tests_properties(install_relocation_test PROPERTIES LABELS system TIMEOUT 300
   ENVIRONMENT "CYCLONEDDS_URI=file://${MITORI_TEST_CYCLONE_CONFIG}")
 
+# The control-path benchmark's roles together for two seconds: the arm applies the setpoints.
+set(control_smoke_domain ${MITORI_NEXT_TEST_DOMAIN})
+math(EXPR next "${control_smoke_domain} + 1")
+set(MITORI_NEXT_TEST_DOMAIN ${next} CACHE INTERNAL "")
+add_test(NAME control_path_bench_smoke_test
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bench/control_path_smoke_test.sh $<TARGET_FILE:mitori-bench-control-path>
+          ${control_smoke_domain})
+set_tests_properties(control_path_bench_smoke_test PROPERTIES LABELS integration TIMEOUT 60
+  ENVIRONMENT "CYCLONEDDS_URI=file://${MITORI_TEST_CYCLONE_CONFIG};MITORI_QOS_DIR=${PROJECT_SOURCE_DIR}/qos")
+
 add_test(NAME layering_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lint/layering_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(layering_test PROPERTIES LABELS unit TIMEOUT 30)
 add_test(NAME format_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lint/format_test.sh ${PROJECT_SOURCE_DIR})
