@@ -33,6 +33,25 @@ set(MITORI_DATA_INSTALL_DIR "${CMAKE_INSTALL_DATADIR}/mitori")
 # to itself in both.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
 
+# The version every program prints with --version: the project's, and the commit the tree was
+# configured from (a rebuild without re-running CMake keeps the older one).
+find_package(Git QUIET)
+set(MITORI_SOURCE_REVISION "")
+if(GIT_FOUND AND EXISTS "${PROJECT_SOURCE_DIR}/.git")
+  execute_process(COMMAND "${GIT_EXECUTABLE}" -C "${PROJECT_SOURCE_DIR}" describe --always --dirty --abbrev=10
+                  OUTPUT_VARIABLE MITORI_SOURCE_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+endif()
+set(MITORI_VERSION_TEXT "${PROJECT_VERSION}")
+if(MITORI_SOURCE_REVISION)
+  string(APPEND MITORI_VERSION_TEXT " (git ${MITORI_SOURCE_REVISION})")
+endif()
+configure_file(cmake/version.hpp.in "${PROJECT_BINARY_DIR}/generated/include/mitori/version.hpp" @ONLY)
+add_library(mitori_version INTERFACE)
+add_library(mitori::version ALIAS mitori_version)
+target_include_directories(mitori_version INTERFACE
+  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+install(FILES "${PROJECT_BINARY_DIR}/generated/include/mitori/version.hpp" DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/mitori)
+
 add_subdirectory(idl)
 add_subdirectory(qos)
 add_subdirectory(libs)
@@ -42,10 +61,10 @@ add_subdirectory(deploy)
 
 # The libraries as a CMake package, so lab code outside this tree can use the mesh layer:
 #   find_package(mitori) + target_link_libraries(app PRIVATE mitori::mesh)
-foreach(lib idl qos dyntype mesh session runtime)
+foreach(lib idl qos dyntype mesh session version runtime)
   set_target_properties(mitori_${lib} PROPERTIES EXPORT_NAME ${lib})
 endforeach()
-install(TARGETS mitori_idl mitori_qos mitori_dyntype mitori_mesh mitori_session mitori_runtime EXPORT mitoriTargets
+install(TARGETS mitori_idl mitori_qos mitori_dyntype mitori_mesh mitori_session mitori_version mitori_runtime EXPORT mitoriTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(EXPORT mitoriTargets NAMESPACE mitori:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mitori)
 include(CMakePackageConfigHelpers)

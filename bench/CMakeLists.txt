@@ -27,3 +27,8 @@ target_include_directories(mitori-bench-pcl-baseline SYSTEM PRIVATE ${PCL_INCLUD
 target_link_libraries(mitori-bench-pcl-baseline PRIVATE mitori::observation CLI11::CLI11 pcl_common pcl_kdtree pcl_search)
 mitori_target_defaults(mitori-bench-pcl-baseline)
 target_compile_definitions(mitori-bench-pcl-baseline PRIVATE MITORI_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+target_link_libraries(mitori-bench-transport PRIVATE mitori::version)
+target_link_libraries(mitori-bench-observation PRIVATE mitori::version)
+target_link_libraries(mitori-bench-pcl-baseline PRIVATE mitori::version)
+target_link_libraries(mitori-bench-control-path PRIVATE mitori::version)
+target_link_libraries(mitori-bench-contact PRIVATE mitori::version CLI11::CLI11)

@@ -2,6 +2,7 @@
 // relations of 1, 4, 12 and 24 contacts, and of contact detection between the shipped peg and
 // holed block; prints median and p99. Goals: <= 20 us median at 12 contacts; detection well
 // inside a 33 ms frame.
+#include <CLI/CLI.hpp>
 #include <Eigen/Geometry>
 
 #include <algorithm>
@@ -11,6 +12,7 @@
 
 #include "mitori/contact/detection.hpp"
 #include "mitori/contact/motion_dofs.hpp"
+#include "mitori/version.hpp"
 
 namespace {
 
@@ -64,10 +66,10 @@ std::vector<Case> cases() {
 }  // namespace
 
 // Contact detection between the shipped peg and holed block, in the thesis's states.
-void detection(const char* models_dir) {
+void detection(const std::string& models_dir) {
   using mitori::contact::Polyhedron;
-  const auto peg = Polyhedron::load(std::string(models_dir) + "/peg.off");
-  const auto block = Polyhedron::load(std::string(models_dir) + "/holed_block.off");
+  const auto peg = Polyhedron::load(models_dir + "/peg.off");
+  const auto block = Polyhedron::load(models_dir + "/holed_block.off");
   std::printf("\n%-36s %9s %10s %10s %8s\n", "detection: peg and holed block", "contacts", "p50 (us)", "p99 (us)",
               "runs");
   const std::pair<const char*, V> states[] = {{"free", V(0.032, 0, 0.12)},
@@ -94,6 +96,11 @@ void detection(const char* models_dir) {
 }
 
 int main(int argc, char** argv) {
+  CLI::App app{"The motion-DOF analysis (thesis ch. 2) of the relations the peg-in-hole passes through, timed"};
+  app.set_version_flag("--version", std::string("mitori-bench-contact ") + mitori::kVersionText);
+  std::string models_dir = MITORI_MODELS_DIR;
+  app.add_option("models_dir", models_dir, "the CAD models' folder")->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
   std::printf("%-36s %9s %10s %10s %8s\n", "relation", "contacts", "p50 (us)", "p99 (us)", "runs");
   for (const auto& c : cases()) {
     constexpr int kRuns = 20000;
@@ -112,5 +119,5 @@ int main(int argc, char** argv) {
                 us[us.size() * 99 / 100], kRuns);
     if (sink < 0) std::puts("");  // keeps the calls from being optimised away
   }
-  detection(argc > 1 ? argv[1] : MITORI_MODELS_DIR);
+  detection(models_dir);
 }

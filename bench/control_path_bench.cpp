@@ -44,6 +44,7 @@
 #include "mitori/mesh/mesh.hpp"
 #include "mitori/robot/hand_model.hpp"
 #include "mitori/robot/kinematics.hpp"
+#include "mitori/version.hpp"
 
 namespace {
 
@@ -557,6 +558,7 @@ int main(int argc, char** argv) {
   CLI::App app{
       "The control path hand -> executor -> arm over DDS, one role per process "
       "(bench/control_path_vs_ddsperf.sh runs them)"};
+  app.set_version_flag("--version", std::string("mitori-bench-control-path ") + mitori::kVersionText);
   app.add_option("--role", o.role, "hand, executor, arm, or cdr-size")
       ->required()
       ->check(CLI::IsMember({"hand", "executor", "arm", "cdr-size"}));

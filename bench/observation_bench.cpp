@@ -13,12 +13,14 @@
 #include "mitori/contact/solid.hpp"
 #include "mitori/observation/score.hpp"
 #include "mitori/world/demonstration.hpp"
+#include "mitori/version.hpp"
 
 int main(int argc, char** argv) {
   using namespace mitori;
   observation::RunOptions options;
   bool no_fingers = false;
   CLI::App app{"Perception accuracy and time per frame against the world's truth (no DDS)"};
+  app.set_version_flag("--version", std::string("mitori-bench-observation ") + mitori::kVersionText);
   app.add_option("--width", options.width)->capture_default_str();
   app.add_option("--height", options.height)->capture_default_str();
   app.add_option("--fps", options.fps)->capture_default_str();

@@ -38,6 +38,7 @@
 #include "mitori/contact/solid.hpp"
 #include "mitori/observation/score.hpp"
 #include "mitori/world/geometry.hpp"
+#include "mitori/version.hpp"
 
 namespace {
 
@@ -248,6 +249,7 @@ int main(int argc, char** argv) {
   bool no_fingers = false, trace = false;
   double grid_mm = icp.grid_m * 1e3, max_correspondence_mm = icp.max_correspondence_m * 1e3;
   CLI::App app{"PCL's stock ICP next to mitori's weighted matcher, on the same frames and points (no DDS)"};
+  app.set_version_flag("--version", std::string("mitori-bench-pcl-baseline ") + mitori::kVersionText);
   app.add_option("--width", options.width)->capture_default_str();
   app.add_option("--height", options.height)->capture_default_str();
   app.add_option("--fps", options.fps)->capture_default_str();

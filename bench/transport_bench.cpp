@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "mitori/mesh/mesh.hpp"
+#include "mitori/version.hpp"
 
 namespace {
 
@@ -179,6 +180,7 @@ int main(int argc, char** argv) {
   Options o;
   std::string role;
   CLI::App app{"Round-trip latency and throughput through libs/mesh (one role per process)"};
+  app.set_version_flag("--version", std::string("mitori-bench-transport ") + mitori::kVersionText);
   app.add_option("role", role, "ping, pong, pub or sub")
       ->required()
       ->check(CLI::IsMember({"ping", "pong", "pub", "sub"}));

@@ -95,6 +95,11 @@ add_test(NAME control_path_bench_smoke_test
 set_tests_properties(control_path_bench_smoke_test PROPERTIES LABELS integration TIMEOUT 60
   ENVIRONMENT "CYCLONEDDS_URI=file://${MITORI_TEST_CYCLONE_CONFIG};MITORI_QOS_DIR=${PROJECT_SOURCE_DIR}/qos")
 
+# Every program answers --version (after they are all built: the test runs what bin/ holds).
+add_test(NAME version_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/version_test.sh ${CMAKE_BINARY_DIR}/bin
+         ${PROJECT_VERSION})
+set_tests_properties(version_test PROPERTIES LABELS unit TIMEOUT 60)
+
 add_test(NAME layering_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lint/layering_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(layering_test PROPERTIES LABELS unit TIMEOUT 30)
 add_test(NAME format_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lint/format_test.sh ${PROJECT_SOURCE_DIR})

@@ -14,7 +14,7 @@ target_link_libraries(mitori_cli PUBLIC mitori::contact mitori::mesh mitori::mca
 mitori_target_defaults(mitori_cli)
 
 add_executable(mitori src/main.cpp)
-target_link_libraries(mitori PRIVATE mitori_cli CLI11::CLI11)
+target_link_libraries(mitori PRIVATE mitori_cli CLI11::CLI11 mitori::version)
 mitori_target_defaults(mitori)
 install(TARGETS mitori RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 add_subdirectory(observation)

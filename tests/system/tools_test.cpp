@@ -104,6 +104,12 @@ class Tools : public ::testing::Test {
     if (!rc) processes_.signal(pid, SIGKILL);
     return {rc.value_or(-1), processes_.log_of(name)};
   }
+  static std::vector<std::string> lines(const std::string& text) {
+    std::vector<std::string> out;
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);) out.push_back(line);
+    return out;
+  }
   static std::vector<nlohmann::json> json_lines(const std::string& text) {
     std::vector<nlohmann::json> out;
     std::istringstream in(text);
@@ -168,7 +174,13 @@ TEST_F(Tools, TopicsInfoEchoAndHzSeeAServiceWhoseTypesTheyAreNotGiven) {
   // A reader whose QoS cannot match the best-effort frames, for `info` to flag.
   mesh::Reader<mitori_sensing_DepthFrame> picky(participant_, "depth_frames", {"command_event"});
 
-  auto [topics_rc, topics] = run("topics", {"topics", "--settle", "1.5"});
+  auto [names_rc, names] = run("topics_names", {"topics", "--settle", "1.5"});
+  EXPECT_EQ(names_rc, 0) << names;
+  EXPECT_THAT(lines(names), ::testing::Contains("depth_frames")) << "one name a line";
+  auto [typed_rc, typed] = run("topics_types", {"topics", "-t", "--settle", "1.5"});
+  EXPECT_EQ(typed_rc, 0) << typed;
+  EXPECT_THAT(lines(typed), ::testing::Contains("depth_frames [mitori::sensing::DepthFrame]"));
+  auto [topics_rc, topics] = run("topics", {"topics", "-v", "--settle", "1.5"});
   EXPECT_EQ(topics_rc, 0) << topics;
   EXPECT_THAT(topics, HasSubstr("depth_frames  [mitori::sensing::DepthFrame]  1 writer(s), 1 reader(s)"));
   EXPECT_THAT(topics, HasSubstr("mitori-frame-source"));
@@ -189,6 +201,10 @@ TEST_F(Tools, TopicsInfoEchoAndHzSeeAServiceWhoseTypesTheyAreNotGiven) {
   auto [field_rc, field] = run("echo_field", {"echo", "depth_frames", "--once", "--field", "header.frame_id"});
   EXPECT_EQ(field_rc, 0);
   EXPECT_THAT(field, HasSubstr("\"camera0_optical\""));
+  auto [typo_rc, typo] = run("echo_typo", {"echo", "depth_frames", "--once", "--field", "header.frameid"});
+  EXPECT_EQ(typo_rc, 1) << "not null for ever";
+  EXPECT_THAT(typo, HasSubstr("--field header.frameid: 'mitori::sensing::DepthFrame.header' has no member 'frameid' "
+                              "(its members: stamp_ns, seq, frame_id)"));
 
   auto [hz_rc, hz] = run("hz", {"hz", "depth_frames", "--duration", "2.5", "--json"});
   EXPECT_EQ(hz_rc, 0) << hz;

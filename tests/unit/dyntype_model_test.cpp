@@ -73,5 +73,24 @@ TEST(DyntypeSelect, DottedAndBracketedPaths) {
   EXPECT_EQ(*find_field(v, ""), v);
 }
 
+TEST(DyntypeSelect, AFieldPathIsCheckedAgainstTheTypeAndAMistakeNamesWhatExists) {
+  const TypeRef header = struct_type("H", {{"stamp_ns", primitive(Kind::Int64)}, {"frame_id", string_type(32)}});
+  const TypeRef t = struct_type("T", {{"header", header},
+                                      {"fingers", array_of(array_of(primitive(Kind::Float64), {3}), {5})},
+                                      {"grid", array_of(primitive(Kind::UInt8), {2, 4})},
+                                      {"points", sequence_of(header, 8)}});
+  for (const char* good :
+       {"header", "header.frame_id", "fingers[4][2]", "fingers.4.2", "grid[1][3]", "points[7].stamp_ns"})
+    EXPECT_EQ(field_problem(*t, good), "") << good;
+  EXPECT_EQ(field_problem(*t, "header.frameid"),
+            "'T.header' has no member 'frameid' (its members: stamp_ns, frame_id)");
+  EXPECT_EQ(field_problem(*t, "fingers[5]"), "'T.fingers' has 5 elements: no index 5");
+  EXPECT_EQ(field_problem(*t, "grid[1][4]"), "'T.grid[1]' has 4 elements: no index 4");
+  EXPECT_EQ(field_problem(*t, "points[8]"), "'T.points' holds at most 8 elements: no index 8");
+  EXPECT_EQ(field_problem(*t, "points.x"), "'T.points' is a list: 'x' is not an index");
+  EXPECT_EQ(field_problem(*t, "header.stamp_ns.x"), "'T.header.stamp_ns' has no members: 'x' goes past it");
+  EXPECT_EQ(field_problem(*t, "a..b"), "'a..b' is not a field path (a.b, a.3.b, a[3].b)");
+}
+
 }  // namespace
 }  // namespace mitori::dyn

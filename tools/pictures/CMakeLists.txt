@@ -7,3 +7,4 @@ target_link_libraries(mitori-run-pictures PRIVATE mitori::mesh mitori::world_cor
                       opencv_core opencv_imgcodecs)
 mitori_target_defaults(mitori-run-pictures)
 install(TARGETS mitori-run-pictures RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+target_link_libraries(mitori-run-pictures PRIVATE mitori::version)

@@ -25,6 +25,7 @@
 #include "mitori/mesh/mesh.hpp"
 #include "mitori/runtime/data_files.hpp"
 #include "mitori/world/geometry.hpp"
+#include "mitori/version.hpp"
 
 namespace {
 
@@ -134,6 +135,7 @@ std::string path_svg(const std::string& world_id, const Path& path, const world:
 
 int main(int argc, char** argv) {
   CLI::App app{"Pictures of a live run: depth frames as PNG, each world's peg path as SVG"};
+  app.set_version_flag("--version", std::string("mitori-run-pictures ") + mitori::kVersionText);
   std::string out;
   int domain = -1;
   double every_s = 2.0, duration_s = 0;

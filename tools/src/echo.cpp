@@ -15,6 +15,9 @@ int echo(const EchoOptions& options, std::ostream& out, std::ostream& err) {
     Session session(options.live);
     const auto writers = session.find_writers(options.topic);
     const auto type = session.resolve_type(writers);
+    if (!options.field.empty())
+      if (const auto why = dyn::field_problem(*type->type(), options.field); !why.empty())
+        throw ToolError("--field " + options.field + ": " + why);
     if (options.show_type) out << dyn::to_omgidl(*type->type()) << std::flush;
     const auto matching = mesh::reader_qos_matching(writers);
     print_downgrades(matching, err);

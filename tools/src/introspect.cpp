@@ -72,6 +72,10 @@ int topics(const TopicsOptions& options, std::ostream& out, std::ostream& err) {
       err << "no topics on domain " << options.live.domain << " (nothing discovered in " << options.settle_s << " s)\n";
       return 0;
     }
+    if (!options.verbose) {  // one name a line, for scripts and completion
+      for (const auto& [topic, r] : rows) out << topic << (options.types ? " [" + join(r.types) + "]" : "") << "\n";
+      return 0;
+    }
     for (const auto& [topic, r] : rows) {
       out << topic << "  [" << join(r.types) << "]  " << r.writers << " writer(s), " << r.readers << " reader(s)\n";
       if (r.types.size() > 1) out << "    warning: more than one type on this topic\n";

@@ -12,7 +12,8 @@ struct TopicsOptions {
   LiveOptions live;
   double settle_s = 1.0;  // discovery of a running domain takes a few hundred ms
   bool json = false;
-  bool verbose = false;  // list every endpoint's process
+  bool types = false;    // each name with its type (`ros2 topic list -t`)
+  bool verbose = false;  // types, writer/reader counts, every endpoint's process, the participants
 };
 int topics(const TopicsOptions& options, std::ostream& out, std::ostream& err);
 

@@ -18,10 +18,15 @@
 #include "rate.hpp"
 #include "record.hpp"
 
+#include <dds/version.h>
+
+#include "mitori/version.hpp"
+
 namespace tools = mitori::tools;
 
 int main(int argc, char** argv) {
   CLI::App app{"mitori: tools for the mitori DDS mesh", "mitori"};
+  app.set_version_flag("--version", std::string("mitori ") + mitori::kVersionText + ", Cyclone DDS " + DDS_VERSION);
   app.require_subcommand(1);
 
   std::string analyze_file;
@@ -31,11 +36,13 @@ int main(int argc, char** argv) {
       ->required();
 
   tools::TopicsOptions topics_o;
-  auto* topics = app.add_subcommand("topics", "List live topics with types, writer/reader counts and processes");
+  auto* topics = app.add_subcommand("topics", "List the live topics' names, one a line");
   tools::add_live_options(*topics, topics_o.live);
   topics->add_option("--settle", topics_o.settle_s, "seconds of discovery before listing")->capture_default_str();
-  topics->add_flag("--json", topics_o.json, "JSON output");
-  topics->add_flag("-v,--verbose", topics_o.verbose, "also list the participants");
+  topics->add_flag("--json", topics_o.json, "JSON: types, writer/reader counts and processes of each");
+  topics->add_flag("-t,--show-types", topics_o.types, "each name with its type");
+  topics->add_flag("-v,--verbose", topics_o.verbose,
+                   "types, writer/reader counts, the processes publishing and subscribing, the participants");
 
   tools::InfoOptions info_o;
   auto* info = app.add_subcommand("info", "Writers and readers of a topic, their QoS, and incompatible pairs");

@@ -1,7 +1,9 @@
 #include "mitori/dyntype/select.hpp"
 
 #include <charconv>
+#include <optional>
 #include <string>
+#include <vector>
 
 namespace mitori::dyn {
 namespace {
@@ -31,33 +33,77 @@ const nlohmann::ordered_json* step(const nlohmann::ordered_json* v, std::string_
 
 }  // namespace
 
-const nlohmann::ordered_json* find_field(const nlohmann::ordered_json& value, std::string_view path) {
-  const nlohmann::ordered_json* v = &value;
+// The path's steps: "a.b[3].c" and "a.b.3.c" are both {a, b, 3, c}; nullopt when malformed
+// (an empty segment, a trailing '.', an unclosed '[').
+std::optional<std::vector<std::string_view>> split_path(std::string_view path) {
+  std::vector<std::string_view> steps;
+  if (path.empty()) return steps;
   std::size_t i = 0;
-  if (path.empty()) return v;
-  while (i <= path.size()) {
+  while (true) {
     // One segment: up to the next '.' or '['.
     std::size_t j = i;
     while (j < path.size() && path[j] != '.' && path[j] != '[') ++j;
-    if (j > i) {
-      v = step(v, path.substr(i, j - i));
-      if (!v) return nullptr;
-    } else if (j == i && (j >= path.size() || path[j] == '.')) {
-      return nullptr;  // an empty segment: "a..b", a trailing '.'
-    }
+    if (j > i)
+      steps.push_back(path.substr(i, j - i));
+    else if (j >= path.size() || path[j] == '.')
+      return std::nullopt;  // an empty segment: "a..b", a trailing '.'
     while (j < path.size() && path[j] == '[') {
       const auto close = path.find(']', j);
-      if (close == std::string_view::npos) return nullptr;
-      v = step(v, path.substr(j + 1, close - j - 1));
-      if (!v) return nullptr;
+      if (close == std::string_view::npos) return std::nullopt;
+      steps.push_back(path.substr(j + 1, close - j - 1));
       j = close + 1;
     }
-    if (j >= path.size()) return v;
-    if (path[j] != '.') return nullptr;
+    if (j >= path.size()) return steps;
+    if (path[j] != '.') return std::nullopt;
     i = j + 1;
-    if (i >= path.size()) return nullptr;
+    if (i >= path.size()) return std::nullopt;
   }
+}
+
+const nlohmann::ordered_json* find_field(const nlohmann::ordered_json& value, std::string_view path) {
+  const auto steps = split_path(path);
+  if (!steps) return nullptr;
+  const nlohmann::ordered_json* v = &value;
+  for (const auto s : *steps)
+    if (!(v = step(v, s))) return nullptr;
   return v;
+}
+
+std::string field_problem(const Type& type, std::string_view path) {
+  const auto steps = split_path(path);
+  if (!steps || steps->empty()) return "'" + std::string(path) + "' is not a field path (a.b, a.3.b, a[3].b)";
+  const Type* t = &type;
+  std::size_t dims_used = 0;  // of the array t, indices already taken
+  std::string at = type.name;
+  for (const auto s : *steps) {
+    if (t->kind == Kind::Struct) {
+      const Member* m = find_member(*t, s);
+      if (m == nullptr) {
+        std::string names;
+        for (const auto& member : t->members) names += (names.empty() ? "" : ", ") + member.name;
+        return "'" + at + "' has no member '" + std::string(s) + "' (its members: " + names + ")";
+      }
+      at += (at.empty() ? "" : ".") + std::string(s);
+      t = m->type.get();
+      dims_used = 0;
+    } else if (t->kind == Kind::Sequence || t->kind == Kind::Array) {
+      std::size_t index = 0;
+      if (!parse_index(s, index)) return "'" + at + "' is a list: '" + std::string(s) + "' is not an index";
+      if (t->kind == Kind::Array && index >= t->dims[dims_used])
+        return "'" + at + "' has " + std::to_string(t->dims[dims_used]) + " elements: no index " +
+               std::to_string(index);
+      if (t->kind == Kind::Sequence && t->bound > 0 && index >= t->bound)
+        return "'" + at + "' holds at most " + std::to_string(t->bound) + " elements: no index " +
+               std::to_string(index);
+      at += "[" + std::to_string(index) + "]";
+      if (t->kind == Kind::Array && ++dims_used < t->dims.size()) continue;
+      t = t->element.get();
+      dims_used = 0;
+    } else {
+      return "'" + at + "' has no members: '" + std::string(s) + "' goes past it";
+    }
+  }
+  return "";
 }
 
 nlohmann::ordered_json select_field(const nlohmann::ordered_json& value, std::string_view path) {

@@ -15,6 +15,9 @@
 #include "mitori/mesh/error.hpp"
 #include "mitori/qos/catalogue.hpp"
 #include "mitori/runtime/logging.hpp"
+#include "mitori/version.hpp"
+
+#include <dds/version.h>
 
 namespace mitori::runtime {
 
@@ -188,6 +191,8 @@ int run(int argc, char** argv, const ServiceInfo& info, const ServiceFactory& ma
   opt.domain = mesh::default_domain();
   opt.name = info.default_name;
   CLI::App app{info.description, info.default_name};
+  app.set_version_flag("--version", std::filesystem::path(argv[0]).filename().string() + " " + kVersionText +
+                                        ", Cyclone DDS " + DDS_VERSION);
   app.add_option("--config", opt.config, "Service config file (YAML)")->check(CLI::ExistingFile);
   app.add_option("--domain", opt.domain, "DDS domain id (default: $MITORI_DOMAIN or 0)")->check(CLI::Range(0, 232));
   app.add_option("--log-level", opt.log_level, "trace, debug, info, warn, error, critical or off")

@@ -12,6 +12,7 @@
 #include "mitori/execution/execution_run.hpp"
 #include "mitori/observation/offline_run.hpp"
 #include "mitori/runtime/data_files.hpp"
+#include "mitori/version.hpp"
 
 namespace {
 
@@ -47,6 +48,7 @@ int main(int argc, char** argv) {
       "Plans and executes the peg-in-hole from a task model with random initial errors; scores against the "
       "truth beside a position-only replay of the demonstration",
       "mitori-execution-report"};
+  app.set_version_flag("--version", std::string("mitori-execution-report ") + mitori::kVersionText);
   int runs = 20;
   uint64_t first_seed = 1, demonstration_seed = 1;
   bool recognised = false, baseline = true, verbose = false;

@@ -13,6 +13,7 @@
 #include "mitori/contact/solid.hpp"
 #include "mitori/observation/score.hpp"
 #include "mitori/runtime/data_files.hpp"
+#include "mitori/version.hpp"
 
 namespace {
 
@@ -34,6 +35,7 @@ int main(int argc, char** argv) {
   std::string out_dir = "observation-report";
   std::string models_dir;
   CLI::App app{"Score the observation pipeline against the world's truth on randomised demonstrations"};
+  app.set_version_flag("--version", std::string("mitori-observation-report ") + mitori::kVersionText);
   app.add_option("--seeds", seeds, "demonstrations to run")->capture_default_str()->check(CLI::Range(1, 10000));
   app.add_option("--first-seed", first_seed, "seed of the first; the others follow")->capture_default_str();
   app.add_option("--width", options.width, "depth image width")->capture_default_str()->check(CLI::Range(32, 4096));
