@@ -100,6 +100,15 @@ add_test(NAME version_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/version_te
          ${PROJECT_VERSION})
 set_tests_properties(version_test PROPERTIES LABELS unit TIMEOUT 60)
 
+# The bash completion as a shell calls it, a topic name from a live publisher included.
+set(completion_domain ${MITORI_NEXT_TEST_DOMAIN})
+math(EXPR next "${completion_domain} + 1")
+set(MITORI_NEXT_TEST_DOMAIN ${next} CACHE INTERNAL "")
+add_test(NAME completion_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/completion_test.sh ${PROJECT_SOURCE_DIR}
+         $<TARGET_FILE:mitori> ${completion_domain})
+set_tests_properties(completion_test PROPERTIES LABELS system TIMEOUT 60 SKIP_RETURN_CODE 77
+  ENVIRONMENT "CYCLONEDDS_URI=file://${MITORI_TEST_CYCLONE_CONFIG};MITORI_QOS_DIR=${PROJECT_SOURCE_DIR}/qos")
+
 add_test(NAME layering_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lint/layering_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(layering_test PROPERTIES LABELS unit TIMEOUT 30)
 add_test(NAME format_test COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/lint/format_test.sh ${PROJECT_SOURCE_DIR})

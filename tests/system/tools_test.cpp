@@ -380,7 +380,39 @@ TEST_F(Tools, LossIsCountedFromSequenceGapsAndFailsTheRecordingWhenAsked) {
   ASSERT_EQ(info_rc, 0) << info;
   const auto j = nlohmann::json::parse(info);
   EXPECT_EQ(j["channels"][0]["count"], 7);
-  EXPECT_EQ(j["channels"][0]["lost"], "3");
+  EXPECT_EQ(j["channels"][0]["lost"], 3);
+}
+
+TEST_F(Tools, AStateTopicsNumberGapsAreNotLossAndRecordAndHzAgree) {
+  // contact_state is published on change with the camera frame it began in as header.seq.
+  mesh::Writer<mitori_task_ContactState> writer(participant_, "contact_state");
+  const auto state = [](uint64_t frame) {
+    mitori_task_ContactState c{};
+    std::snprintf(c.grasped_object_id, sizeof c.grasped_object_id, "peg");
+    std::snprintf(c.environment_object_id, sizeof c.environment_object_id, "holed_block");
+    c.header.seq = frame;
+    c.header.stamp_ns = 1000 + static_cast<int64_t>(frame);
+    return c;
+  };
+  const std::string bag = file("states.mcap");
+  const pid_t rec = start("record", {"record", "-o", bag, "contact_state", "--fail-on-loss"});
+  const pid_t hz = start("hz", {"hz", "contact_state", "--json", "--report", "0.5", "--duration", "30"});
+  wait_recorder_matched("record", "contact_state");
+  ASSERT_TRUE(writer.wait_for_readers(2, 10s));
+  for (uint64_t frame : {12u, 40u, 41u, 97u, 130u, 131u}) ASSERT_TRUE(writer.write(state(frame)));
+  EXPECT_TRUE(wait_recorded("record", 6)) << processes_.log_of("record");
+  EXPECT_TRUE(wait_log("hz", "\"total\":6")) << processes_.log_of("hz");
+  processes_.signal(rec, SIGINT);
+  processes_.signal(hz, SIGINT);
+  EXPECT_EQ(processes_.wait_exit(rec, 10s), 0) << processes_.log_of("record");
+  EXPECT_EQ(processes_.wait_exit(hz, 10s), 0) << processes_.log_of("hz");
+  EXPECT_THAT(processes_.log_of("record"), ::testing::Not(HasSubstr("LOST")));
+  const auto reports = json_lines(processes_.log_of("hz"));
+  ASSERT_FALSE(reports.empty());
+  EXPECT_EQ(reports.back()["lost"], 0);
+  auto [info_rc, info] = run("bag_info", {"bag", "info", bag, "--json"});
+  ASSERT_EQ(info_rc, 0) << info;
+  EXPECT_EQ(nlohmann::json::parse(info)["channels"][0]["lost"], 0);
 }
 
 TEST_F(Tools, RecordingsSplitBySizeIntoFilesThatAreEachComplete) {

@@ -87,6 +87,27 @@ TEST(Catalogue, MissingTypeAndBadNamesAreErrors) {
   EXPECT_THROW(Catalogue::parse("topics:\n  t: {type: a::B, profile: p, qos: x}\n", "x", profiles), ConfigError);
 }
 
+TEST(Catalogue, EveryTopicHasAKindThatSaysWhatCountsAsLoss) {
+  const ProfileSet profiles = ProfileSet::parse("profiles:\n  p: {}\n", "p.yaml");
+  try {
+    Catalogue::parse("topics:\n  t: {type: a::B, profile: p}\n", "topics.yaml", profiles);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("field 'kind'"));
+    EXPECT_THAT(e.what(), HasSubstr("stream, state or event"));
+  }
+  EXPECT_THROW(Catalogue::parse("topics:\n  t: {type: a::B, profile: p, kind: sometimes}\n", "x", profiles),
+               ConfigError);
+  const auto& c = shipped().catalogue;
+  EXPECT_EQ(c.topic("depth_frames").kind, TopicKind::kStream);
+  EXPECT_EQ(c.topic("contact_state").kind, TopicKind::kState);
+  EXPECT_EQ(c.topic("skill_command").kind, TopicKind::kEvent);
+  // The contact state's header.seq is the camera frame it began in: its gaps are not loss.
+  EXPECT_FALSE(sequence_gaps_are_loss(c.find("contact_state")));
+  EXPECT_TRUE(sequence_gaps_are_loss(c.find("skill_status")));
+  EXPECT_TRUE(sequence_gaps_are_loss(nullptr)) << "a topic outside the catalogue keeps the Header's contract";
+}
+
 TEST(Catalogue, LookupOfAnUnknownTopicNamesIt) {
   try {
     shipped().catalogue.topic("no_such_topic");

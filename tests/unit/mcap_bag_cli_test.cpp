@@ -92,7 +92,7 @@ TEST_F(BagCli, InfoOfAFinishedRecording) {
   EXPECT_EQ(doc["channels"][0]["topic"], "/camera");
   EXPECT_EQ(doc["channels"][0]["count"], 300);
   EXPECT_NEAR(doc["channels"][0]["rate_hz"].get<double>(), 30.0, 1e-9);
-  EXPECT_EQ(doc["channels"][0]["lost"], "7");
+  EXPECT_EQ(doc["channels"][0]["lost"], 7) << "a number, not a string";
   EXPECT_FALSE(doc["channels"][1].contains("lost"));
   EXPECT_GT(doc["compression"]["zstd"]["ratio"].get<double>(), 1.0);
   EXPECT_EQ(doc["metadata"][0]["name"], "mitori.loss");

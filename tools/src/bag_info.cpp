@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <charconv>
 #include <cstdio>
 #include <ctime>
 #include <iomanip>
@@ -46,7 +47,7 @@ struct Row {
   std::string topic, schema, message_encoding;
   std::uint64_t count;
   double rate_hz;
-  std::optional<std::string> lost;
+  std::optional<std::uint64_t> lost;  // the recorder's count (record.cpp), when it wrote one
 };
 
 struct Summary {
@@ -92,7 +93,11 @@ Summary summarize(const mcap::Reader& r) {
       row.count = it->second;
     }
     if (s.duration_s > 0) row.rate_hz = static_cast<double>(row.count) / s.duration_s;
-    if (auto it = loss.find(ch.topic + ".lost"); it != loss.end()) row.lost = it->second;
+    if (auto it = loss.find(ch.topic + ".lost"); it != loss.end()) {
+      std::uint64_t n = 0;
+      const auto& text = it->second;
+      if (std::from_chars(text.data(), text.data() + text.size(), n).ec == std::errc()) row.lost = n;
+    }
     s.rows.push_back(std::move(row));
   }
   return s;
@@ -176,7 +181,7 @@ void print_text(const std::filesystem::path& file, const Summary& s, std::ostrea
         << std::setw(static_cast<int>(schema_w)) << r.schema << ' ' << std::setw(static_cast<int>(enc_w))
         << r.message_encoding << std::right << ' ' << std::setw(10) << r.count << ' ' << std::setw(10)
         << std::setprecision(2) << r.rate_hz;
-    if (any_lost) out << ' ' << std::setw(8) << r.lost.value_or("-");
+    if (any_lost) out << ' ' << std::setw(8) << (r.lost ? std::to_string(*r.lost) : "-");
     out << '\n';
   }
   if (!s.metadata.empty()) out << "metadata:\n";

@@ -4,9 +4,13 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
+#include <map>
+#include <memory>
+#include <optional>
 
 #include "mitori/mesh/status.hpp"
 #include "rate_window.hpp"
+#include "seq_tracker.hpp"
 
 namespace mitori::tools {
 namespace {
@@ -38,17 +42,39 @@ int rate(RateMode mode, const RateOptions& options, std::ostream& out, std::ostr
     const auto matching = mesh::reader_qos_matching(writers);
     print_downgrades(matching, err);
     // Nothing is decoded, so no type is needed: writers without type information count too.
+    // With one, the writers' own sequence numbers count the samples lost on the way, as `record`
+    // counts them (not on a state topic, whose numbers may count something else).
+    std::optional<dyn::FieldPath> seq_path;
+    std::shared_ptr<const mesh::DynamicType> type;
+    if (qos::sequence_gaps_are_loss(session.qos_config().catalogue.find(options.topic))) {
+      try {
+        type = session.resolve_type(writers);
+        seq_path = sequence_path(*type->type());
+      } catch (const ToolError& e) {
+        err << "note: loss counted from DDS statuses only: " << e.what() << "\n";
+      }
+    }
     mesh::RawReader reader(session.participant(), writers.front().type_name, true, options.topic, matching.qos);
     DataWait wait(session.participant());
     wait.add(reader);
 
     RateWindow window(options.window);
-    uint64_t lost = 0;
+    uint64_t lost_status = 0;
+    std::map<dds_instance_handle_t, SeqTracker> seqs;  // per writer
+    const auto lost = [&] {
+      uint64_t n = lost_status;
+      for (const auto& [w, t] : seqs) n += t.missing();
+      return n;
+    };
     using Clock = std::chrono::steady_clock;
     const auto start = Clock::now();
     auto next_report = start + seconds(options.report_s);
     const auto on_sample = [&](std::span<const std::byte> cdr, const mesh::RawSampleInfo& info) {
       if (!info.valid_data) return;
+      if (seq_path)
+        if (const auto seq = seq_path->read(cdr);
+            seq && seqs[info.publication_handle].add(*seq, info.source_timestamp_ns) == SeqTracker::Verdict::kDuplicate)
+          return;  // delivered twice (seq_tracker.hpp)
       const int64_t t = options.reception_time ? dds_time() : info.source_timestamp_ns;
       window.add(t, cdr.size());
     };
@@ -63,13 +89,13 @@ int rate(RateMode mode, const RateOptions& options, std::ostream& out, std::ostr
                               {"size_mean", s.size_mean},
                               {"window", s.samples},
                               {"total", window.total()},
-                              {"lost", lost}}
+                              {"lost", lost()}}
                    .dump()
             << "\n";
       } else if (s.samples < 2) {
         out << "waiting for samples (" << window.total() << " so far)\n";
       } else {
-        out << line(mode, s, window.total(), lost) << "\n";
+        out << line(mode, s, window.total(), lost()) << "\n";
       }
       out << std::flush;
     };
@@ -81,8 +107,8 @@ int rate(RateMode mode, const RateOptions& options, std::ostream& out, std::ostr
       wait.wait(std::max<std::chrono::nanoseconds>(until, std::chrono::nanoseconds(0)));
       while (reader.take(on_sample, 64) > 0) {}
       mesh::take_status_events(reader.handle(), mesh::Side::kReader, [&](const mesh::StatusEvent& e) {
-        if (const auto* l = std::get_if<mesh::SampleLostEvent>(&e)) lost += static_cast<uint64_t>(l->change);
-        if (const auto* r = std::get_if<mesh::SampleRejectedEvent>(&e)) lost += static_cast<uint64_t>(r->change);
+        if (const auto* l = std::get_if<mesh::SampleLostEvent>(&e)) lost_status += static_cast<uint64_t>(l->change);
+        if (const auto* r = std::get_if<mesh::SampleRejectedEvent>(&e)) lost_status += static_cast<uint64_t>(r->change);
       });
       if (Clock::now() >= next_report) {
         report();

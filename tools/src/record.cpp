@@ -38,7 +38,8 @@ struct Track {
   std::map<dds_instance_handle_t, SeqTracker> seqs;  // per writer
   std::shared_ptr<const mesh::DynamicType> type;     // null when the writers advertise none
   std::optional<dyn::FieldPath> seq_path;            // into `type`: the writers' own sequence number
-  uint64_t lost() const { return lost_status + seq_gaps; }
+  bool gaps_are_loss = true;                         // not for a state topic (qos::TopicKind)
+  uint64_t lost() const { return lost_status + (gaps_are_loss ? seq_gaps.load() : 0); }
   void update_gaps() {
     uint64_t gaps = 0, dups = 0;
     for (const auto& [w, t] : seqs) {
@@ -49,19 +50,6 @@ struct Track {
     duplicates = dups;
   }
 };
-
-// The writer's own sequence number, if the type carries one (mitori's Header and Stamp do).
-std::optional<dyn::FieldPath> sequence_path(const dyn::Type& t) {
-  for (const char* path : {"header.seq", "stamp.seq"}) {
-    const auto dot = std::string_view(path).find('.');
-    const auto* outer = dyn::find_member(t, std::string_view(path).substr(0, dot));
-    if (outer == nullptr || outer->type->kind != dyn::Kind::Struct) continue;
-    const auto* s = dyn::find_member(*outer->type, "seq");
-    if (s != nullptr && (s->type->kind == dyn::Kind::UInt32 || s->type->kind == dyn::Kind::UInt64))
-      return dyn::FieldPath::compile(t, path);
-  }
-  return std::nullopt;
-}
 
 RecordSink::Options sink_options(const RecordOptions& options) {
   RecordSink::Options so;
@@ -173,8 +161,8 @@ class Recorder {
       err_ << "mitori record: LOST " << lost << " sample(s):";
       for (const auto& t : tracks_)
         if (t->lost() > 0)
-          err_ << " " << t->topic << " " << t->lost() << " (" << t->lost_status << " by DDS status, " << t->seq_gaps
-               << " by sequence gaps)";
+          err_ << " " << t->topic << " " << t->lost() << " (" << t->lost_status << " by DDS status, "
+               << (t->gaps_are_loss ? t->seq_gaps.load() : 0) << " by sequence gaps)";
       err_ << "\n";
       if (options_.fail_on_loss && rc == 0) rc = 3;
     }
@@ -221,6 +209,7 @@ class Recorder {
   void add_track(const std::string& topic, const std::vector<mesh::EndpointInfo>& writers) {
     auto t = std::make_unique<Track>();
     t->topic = topic;
+    t->gaps_are_loss = qos::sequence_gaps_are_loss(session_.qos_config().catalogue.find(topic));
     mesh::TypeBlobs blobs;
     blobs.type_name = writers.front().type_name;
     blobs.keyed = true;
@@ -295,7 +284,9 @@ class Recorder {
       loss[t->topic + ".received"] = std::to_string(t->received);
       loss[t->topic + ".lost"] = std::to_string(t->lost());
       loss[t->topic + ".lost_dds_status"] = std::to_string(t->lost_status);
-      loss[t->topic + ".lost_sequence_gaps"] = std::to_string(t->seq_gaps);
+      loss[t->topic + ".lost_sequence_gaps"] = std::to_string(t->gaps_are_loss ? t->seq_gaps.load() : 0);
+      // A state topic's numbers may count something else (qos::TopicKind): gaps kept, not loss.
+      if (!t->gaps_are_loss) loss[t->topic + ".sequence_gaps_not_loss"] = std::to_string(t->seq_gaps);
       loss[t->topic + ".duplicates_dropped"] = std::to_string(t->duplicates);
     }
     return loss;

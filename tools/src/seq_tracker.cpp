@@ -1,6 +1,7 @@
 #include "seq_tracker.hpp"
 
 #include <algorithm>
+#include <string_view>
 
 namespace mitori::tools {
 
@@ -49,6 +50,18 @@ SeqTracker::Verdict SeqTracker::judge(std::uint64_t seq, std::int64_t stamp) {
   mark(seq, true);
   if (missing_ > 0) --missing_;  // a late sample fills its gap
   return Verdict::kNew;
+}
+
+std::optional<dyn::FieldPath> sequence_path(const dyn::Type& t) {
+  for (const char* path : {"header.seq", "stamp.seq"}) {
+    const auto dot = std::string_view(path).find('.');
+    const auto* outer = dyn::find_member(t, std::string_view(path).substr(0, dot));
+    if (outer == nullptr || outer->type->kind != dyn::Kind::Struct) continue;
+    const auto* s = dyn::find_member(*outer->type, "seq");
+    if (s != nullptr && (s->type->kind == dyn::Kind::UInt32 || s->type->kind == dyn::Kind::UInt64))
+      return dyn::FieldPath::compile(t, path);
+  }
+  return std::nullopt;
 }
 
 }  // namespace mitori::tools

@@ -7,7 +7,10 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <vector>
+
+#include "mitori/dyntype/cdr.hpp"
 
 namespace mitori::tools {
 
@@ -36,5 +39,9 @@ class SeqTracker {
   std::uint64_t duplicates_ = 0;
   std::vector<std::uint64_t> bits_ = std::vector<std::uint64_t>(kWindow / 64, 0);
 };
+
+// The writer's own sequence number in samples of `type`, if it carries one (mitori's Header
+// and Stamp do: header.seq, stamp.seq).
+std::optional<dyn::FieldPath> sequence_path(const dyn::Type& type);
 
 }  // namespace mitori::tools

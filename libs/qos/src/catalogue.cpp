@@ -35,6 +35,7 @@ Catalogue Catalogue::parse(const std::string& yaml_text, const std::string& sour
     if (!kv.second.IsMap()) fail(c, kv.second, "expected a map with type and profile");
     bool has_type = false;
     bool has_profile = false;
+    bool has_kind = false;
     for (const auto& f : kv.second) {
       const std::string key = f.first.Scalar();
       const Context fc = c.child(key);
@@ -53,19 +54,41 @@ Catalogue Catalogue::parse(const std::string& yaml_text, const std::string& sour
         }
         e.profile = value;
         has_profile = true;
+      } else if (key == "kind") {
+        if (value == "stream")
+          e.kind = TopicKind::kStream;
+        else if (value == "state")
+          e.kind = TopicKind::kState;
+        else if (value == "event")
+          e.kind = TopicKind::kEvent;
+        else
+          fail(fc, f.second, "expected stream, state or event");
+        has_kind = true;
       } else if (key == "description") {
         e.description = value;
       } else {
-        fail(fc, f.first, "unknown field; expected type, profile, description");
+        fail(fc, f.first, "unknown field; expected type, profile, kind, description");
       }
     }
     if (!has_type) fail(c.child("type"), kv.second, "missing");
     if (!has_profile) fail(c.child("profile"), kv.second, "missing");
+    if (!has_kind) fail(c.child("kind"), kv.second, "missing (stream, state or event)");
     if (cat.topics_.contains(e.name)) fail(c, kv.first, "listed twice");
     cat.topics_.emplace(e.name, std::move(e));
   }
   return cat;
 }
+
+const char* to_string(TopicKind kind) {
+  switch (kind) {
+    case TopicKind::kStream: return "stream";
+    case TopicKind::kState: return "state";
+    case TopicKind::kEvent: return "event";
+  }
+  return "?";
+}
+
+bool sequence_gaps_are_loss(const TopicEntry* topic) { return topic == nullptr || topic->kind != TopicKind::kState; }
 
 const TopicEntry* Catalogue::find(const std::string& name) const {
   auto it = topics_.find(name);

@@ -11,12 +11,28 @@
 
 namespace mitori::qos {
 
+// What a topic's samples are, which decides what counts as loss on it:
+//   stream: published on a clock (frames, cycles, heartbeats): a gap in a writer's header.seq is
+//           a lost sample, and a healthy topic always has samples;
+//   state:  published when it changes (contact state, task model, plan): the numbers may count
+//           something else (the camera frame a state began in), so a gap is not loss; a late
+//           reader gets the last value when the profile is latched;
+//   event:  published when something happens (a command, a status, a demonstration's start):
+//           a gap is loss, and a healthy topic may have had none yet.
+enum class TopicKind { kStream, kState, kEvent };
+const char* to_string(TopicKind kind);
+
 struct TopicEntry {
   std::string name;       // the DDS topic name
   std::string type_name;  // the IDL type, e.g. "mitori::sensing::DepthFrame"
   std::string profile;    // a profile of the ProfileSet
+  TopicKind kind = TopicKind::kStream;
   std::string description;
 };
+
+// Whether gaps in a writer's sequence numbers on `topic` are lost samples: yes but for a state
+// topic of the catalogue (a topic it does not list keeps the Header's contract: gaps are loss).
+bool sequence_gaps_are_loss(const TopicEntry* topic);
 
 class Catalogue {
  public:
