@@ -274,7 +274,7 @@ TEST(BridgeTaskModel, WhatRecognitionWritesThePlannerReadsBack) {
   model.states[2].relation.contacts = {on_face, crossing};
   model.states[2].analysis.singular = true;
   for (size_t i = 0; i < 3; ++i) {
-    model.states[i].world_T_grasped =
+    model.states[i].environment_T_grasped =
         Eigen::Translation3d(0.01 * double(i), 0, 0.1) * Eigen::AngleAxisd(0.1 * double(i), V::UnitZ());
     model.states[i].first_frame = 10 * i;
   }
@@ -315,7 +315,7 @@ TEST(BridgeTaskModel, WhatRecognitionWritesThePlannerReadsBack) {
     }
     EXPECT_EQ(out.relation.singular(), in.analysis.singular) << "state " << i;
     ASSERT_TRUE(out.pose);
-    EXPECT_TRUE(out.pose->isApprox(in.world_T_grasped, 1e-12)) << "state " << i;
+    EXPECT_TRUE(out.pose->isApprox(in.environment_T_grasped, 1e-12)) << "state " << i;
   }
   ASSERT_EQ(back.transitions.size(), model.transitions.size());
   for (size_t i = 0; i < model.transitions.size(); ++i) {

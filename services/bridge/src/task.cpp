@@ -108,7 +108,7 @@ bool to_idl(const task_recognition::TaskModel& model, TaskModelStorage& storage,
       complete = false;
   storage.poses.clear();
   for (size_t i = 0; i < n; ++i)
-    storage.poses.push_back({to_idl(model.states[i].world_T_grasped), model.states[i].first_frame});
+    storage.poses.push_back({to_idl(model.states[i].environment_T_grasped), model.states[i].first_frame});
   storage.transitions.clear();
   for (const auto& t : model.transitions)
     if (t.to_state < n) storage.transitions.push_back(to_idl(t));

@@ -133,7 +133,7 @@ RecognizedFrame Recognizer::add(const Eigen::Isometry3d& world_T_grasped, const 
     const auto began = std::find_if(recent_.begin(), recent_.end(),
                                     [&](const Recent& r) { return r.filter_frame == state.first_frame; });
     const Recent& record = began != recent_.end() ? *began : recent_.back();
-    state_poses_.push_back(record.world_T_grasped);
+    state_poses_.push_back(record.environment_T_grasped);
     out.new_states_began.push_back(record.seq);
   }
   return out;

@@ -41,7 +41,7 @@ TaskModel build_task_model(const std::vector<AcceptedState>& states, const std::
     model.transitions.push_back(
         {i, i + 1,
          contact::plan_transition(a.relation, a.analysis, b.relation, b.analysis,
-                                  contact::DemonstratedMotion{a.world_T_grasped, b.world_T_grasped})});
+                                  contact::DemonstratedMotion{a.environment_T_grasped, b.environment_T_grasped})});
   }
   return model;
 }

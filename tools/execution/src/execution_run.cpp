@@ -36,7 +36,7 @@ void judge(OfflineCell& cell, const ExecutionOptions& o, ExecutionResult& r) {
 
 PlannedTask planned_task(const task_recognition::TaskModel& model, double frame_rate_hz, double approach_m) {
   std::vector<planner::DemonstratedState> states;
-  for (const auto& s : model.states) states.push_back({s.relation, s.world_T_grasped});
+  for (const auto& s : model.states) states.push_back({s.relation, s.environment_T_grasped});
   std::vector<planner::DemonstratedTransition> transitions;
   for (const auto& tr : model.transitions) transitions.push_back({tr.from_state, tr.to_state, tr.plan});
   planner::TaskInput in = planner::task_input(states, transitions, approach_m);

@@ -110,7 +110,7 @@ int main(int argc, char** argv) {
                 static_cast<unsigned long long>(demonstration_seed), recognised ? "recognised" : "truth",
                 model.states.size());
     for (size_t i = 0; i < model.states.size(); ++i) {
-      const Eigen::Vector3d p = model.states[i].world_T_grasped.translation() * 1e3;
+      const Eigen::Vector3d p = model.states[i].environment_T_grasped.translation() * 1e3;
       std::printf("  state %zu: %zu contacts%s, begins with the peg at (%.1f, %.1f, %.1f) mm\n", i,
                   model.states[i].relation.contacts.size(), model.states[i].analysis.singular ? " (singular)" : "",
                   p.x(), p.y(), p.z());

@@ -75,7 +75,7 @@ class Recognizer {
   struct Recent {
     uint64_t filter_frame;
     uint64_t seq;
-    Eigen::Isometry3d world_T_grasped;
+    Eigen::Isometry3d environment_T_grasped;  // corrected
   };
   const contact::Polyhedron& grasped_;
   const contact::Polyhedron& environment_;

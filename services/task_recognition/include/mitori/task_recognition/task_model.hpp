@@ -16,7 +16,8 @@ namespace mitori::task_recognition {
 struct RecognisedState {
   contact::ContactRelation relation;
   contact::RelationAnalysis analysis;
-  Eigen::Isometry3d world_T_grasped = Eigen::Isometry3d::Identity();  // where the state began
+  // Where the state began, in the environment object's frame (as the relation).
+  Eigen::Isometry3d environment_T_grasped = Eigen::Isometry3d::Identity();
   uint64_t first_frame = 0;
   bool after_impossible = false;
   bool implied = false;  // not seen (transition_filter.hpp)
