@@ -87,7 +87,7 @@ class Tools : public ::testing::Test {
 
   std::vector<std::string> cli(std::vector<std::string> args) {
     args.insert(args.begin(), MITORI_CLI_BIN);
-    if (args.size() > 1 && args[1] != "bag") {
+    if (args.size() > 1 && args[1] != "bag" && args[1] != "deploy") {
       // Every live verb takes the domain; bag verbs never touch DDS.
       args.insert(args.begin() + 2, {"--domain", std::to_string(test_domain())});
     }
@@ -470,6 +470,30 @@ TEST_F(Tools, RecordKeepsAnExistingRecordingAndSaysWhenItFoundNothingToRecord) {
       run("record_split", {"record", "--all", "-o", file("split.mcap"), "--split-size", "100000", "--duration", "1"});
   EXPECT_EQ(rc, 1);
   EXPECT_THAT(log, HasSubstr(file("split_0003.mcap") + " (4 bytes) exists"));
+}
+
+TEST_F(Tools, DeployVerifyIsNotFooledByHealthThatIsNotTheServicesOwn) {
+  // What `mitori play` of an old recording (or any other program) would publish: the arm
+  // running, pid 31337, on the deployment's host. Health is latched: one sample stays.
+  const std::string file_path = file("one_arm.yaml");
+  std::ofstream(file_path) << "mitori_deployment: 1\nname: one_arm\ndomain: " << test_domain()
+                           << "\nhosts:\n  - name: local\n    interface: lo\n    address: 127.0.0.1\n"
+                              "    multicast: false\n    services:\n      - {name: arm, program: arm}\n";
+  mesh::Writer<mitori_system_Health> writer(participant_, "health");
+  mitori_system_Health h{};
+  std::snprintf(h.service, sizeof h.service, "arm");
+  std::snprintf(h.host, sizeof h.host, "local");
+  h.pid = 31337;
+  h.state = mitori_system_SERVICE_RUNNING;
+  h.header.seq = 1;
+  ASSERT_TRUE(writer.write(h));
+  std::string dds_config = std::getenv("CYCLONEDDS_URI");
+  if (dds_config.rfind("file://", 0) == 0) dds_config = dds_config.substr(7);
+  auto [rc, out] = run("verify", {"deploy", "verify", file_path, "--host", "local", "--dds-config", dds_config,
+                                  "--timeout", "3", "--listen", "0.5"});
+  EXPECT_EQ(rc, 1) << out;
+  EXPECT_THAT(out, HasSubstr("its health names pid 31337 but comes from"));
+  EXPECT_THAT(out, HasSubstr("replayed, or not the service's own"));
 }
 
 TEST_F(Tools, BadInputGivesAClearMessageAndANonZeroExit) {

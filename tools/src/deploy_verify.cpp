@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <ostream>
 #include <set>
 
@@ -33,6 +34,9 @@ struct SeenService {
   int32_t pid = 0;
   std::string state;
   std::string writer_key;  // its health writer: ties the service to its DDS participant
+  // Set when the health writer's participant is another process than the one the health names:
+  // `mitori play` replaying a recording, or another program speaking for the service.
+  std::string not_its_own;
 };
 
 std::string state_name(mitori_system_ServiceState s) {
@@ -84,6 +88,7 @@ struct WriterReport {
 
 struct TopicReport {
   std::string profile;
+  std::optional<qos::TopicKind> kind;  // when the catalogue has the topic
   std::vector<WriterReport> writers;
   std::vector<mesh::EndpointInfo> endpoints;  // the writers' discovery data
   std::set<std::string> reader_hosts;         // hosts with a reader of the topic, this one excluded
@@ -103,7 +108,20 @@ struct Expected {
   }
 };
 
-bool alive(const SeenService& s) { return s.state == "running" || s.state == "degraded"; }
+bool alive(const SeenService& s) { return s.not_its_own.empty() && (s.state == "running" || s.state == "degraded"); }
+
+// The health of a live service comes from the service's own participant: the process Cyclone
+// announces for the health writer (its __Pid) is the pid the health names.
+std::string not_its_own(const mesh::Discovery& disc, const SeenService& s) {
+  for (const auto& e : disc.endpoints()) {
+    if (e.key != s.writer_key) continue;
+    const auto* p = disc.participant(e.participant_key);
+    if (p == nullptr || p->pid.empty() || p->pid == "?" || p->pid == std::to_string(s.pid)) return "";
+    return "its health names pid " + std::to_string(s.pid) + " but comes from " + p->process + " (pid " + p->pid +
+           ") on " + p->host + ": replayed, or not the service's own";
+  }
+  return "";
+}
 
 // Health until every service of the file reports running from its own host, or the timeout.
 std::map<std::string, SeenService> wait_for_services(Session& session, const Expected& expected, double timeout_s) {
@@ -120,8 +138,10 @@ std::map<std::string, SeenService> wait_for_services(Session& session, const Exp
     for (const auto& s : health.take(std::chrono::milliseconds(100)))
       if (s.valid())
         seen[s.data.service] = {s.data.host, s.data.pid, state_name(s.data.state),
-                                mesh::matched_writer_key(health.handle(), s.info.publication_handle).value_or("")};
+                                mesh::matched_writer_key(health.handle(), s.info.publication_handle).value_or(""), ""};
     session.discovery().update();
+    for (auto& [name, s] : seen)
+      if (s.not_its_own.empty()) s.not_its_own = not_its_own(session.discovery(), s);
   }
   return seen;
 }
@@ -134,6 +154,8 @@ void service_problems(const Expected& expected, const std::map<std::string, Seen
       problems.push_back("service " + name + " (host " + host + ") never reported on health");
     else if (it->second.host != host)
       problems.push_back("service " + name + " reports from host " + it->second.host + ", not " + host);
+    else if (!it->second.not_its_own.empty())
+      problems.push_back("service " + name + ": " + it->second.not_its_own);
     else if (!alive(it->second))
       problems.push_back("service " + name + " is " + it->second.state);
   }
@@ -173,6 +195,7 @@ std::map<std::string, TopicReport> service_writers(Session& session, const deplo
     WriterReport w{owner->second, host_of(e.participant_key), e.key, 0, {}};
     if (const auto* entry = session.qos_config().catalogue.find(e.topic)) {
       t.profile = entry->profile;
+      t.kind = entry->kind;
       const auto* spec = expected.spec_of.at(owner->second);
       const auto config =
           qos::QosConfig::load_default(spec->qos_overrides.empty() ? d.qos_overrides : spec->qos_overrides);
@@ -220,7 +243,10 @@ void topic_problems(const std::map<std::string, TopicReport>& topics, const std:
                     std::vector<std::string>& problems) {
   for (const auto& [topic, t] : topics)
     for (const auto& w : t.writers) {
-      if (w.samples == 0)
+      // A stream always has samples; an event or a state may have had none yet in this phase
+      // (a demonstration not started, a plan not made), and a latched state reaches a late
+      // reader only once written.
+      if (w.samples == 0 && t.kind != qos::TopicKind::kEvent && t.kind != qos::TopicKind::kState)
         problems.push_back(topic + " from " + w.service + "@" + w.host + ": no sample reached " + here);
       for (const auto& m : w.qos_mismatches) problems.push_back(topic + " from " + w.service + "@" + w.host + ": " + m);
     }
@@ -249,11 +275,15 @@ void print_json(const Verdict& v, std::ostream& out) {
                              {"host", host},
                              {"seen_host", found ? it->second.host : ""},
                              {"pid", found ? it->second.pid : 0},
-                             {"state", found ? it->second.state : "missing"}});
+                             {"state", found ? it->second.state : "missing"},
+                             {"not_its_own", found ? it->second.not_its_own : ""}});
   }
   j["topics"] = ordered_json::array();
   for (const auto& [topic, t] : v.topics) {
-    ordered_json jt{{"topic", topic}, {"profile", t.profile}, {"writers", ordered_json::array()}};
+    ordered_json jt{{"topic", topic},
+                    {"profile", t.profile},
+                    {"kind", t.kind ? qos::to_string(*t.kind) : "?"},
+                    {"writers", ordered_json::array()}};
     for (const auto& w : t.writers)
       jt["writers"].push_back({{"service", w.service},
                                {"host", w.host},
@@ -274,8 +304,9 @@ void print_text(const Verdict& v, std::ostream& out) {
     const auto it = v.seen.find(name);
     std::string state = "MISSING";
     if (it != v.seen.end())
-      state = it->second.state + " (pid " + std::to_string(it->second.pid) +
-              (it->second.host == host ? "" : ", on " + it->second.host) + ")";
+      state = it->second.not_its_own.empty() ? it->second.state + " (pid " + std::to_string(it->second.pid) +
+                                                   (it->second.host == host ? "" : ", on " + it->second.host) + ")"
+                                             : "NOT ITS OWN (" + it->second.not_its_own + ")";
     char line[256];
     std::snprintf(line, sizeof line, "  %-20s %-16s %s\n", name.c_str(), host.c_str(), state.c_str());
     out << line;
@@ -284,7 +315,8 @@ void print_text(const Verdict& v, std::ostream& out) {
   for (const auto& [topic, t] : v.topics) {
     std::string read_on;
     for (const auto& h : t.reader_hosts) read_on += (read_on.empty() ? "" : ",") + h;
-    out << "  " << topic << " [" << t.profile << "]" << (read_on.empty() ? "" : ", read on " + read_on) << "\n";
+    out << "  " << topic << " [" << t.profile << ", " << (t.kind ? qos::to_string(*t.kind) : "?") << "]"
+        << (read_on.empty() ? "" : ", read on " + read_on) << "\n";
     for (const auto& w : t.writers)
       out << "    from " << w.service << "@" << w.host << ": " << w.samples << " samples, QoS "
           << (w.qos_mismatches.empty() ? "as profiled" : "DIFFERS") << "\n";
