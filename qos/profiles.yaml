@@ -72,6 +72,24 @@ profiles:
     # 0: synchronous writes (see control_stream).
     latency_budget: 0
 
+  # The contact state: written when it changes, at times two at once (an implied state and the
+  # one seen), read live by recorders and task-level tools, and late by a tool started after a
+  # change (`mitori echo contact_state` shows the current state, not nothing).
+  latched_changes:
+    description: every change delivered, a late joiner gets the current one
+    # As state_stream: perception's pace, never stalled long behind a slow reader.
+    reliability: {kind: reliable, max_blocking_time: 50ms}
+    # Two changes written back to back both reach a live reader: depth 1 could replace the
+    # first before it was delivered.
+    history: {kind: keep_last, depth: 64}
+    durability: transient_local
+    # What a late joiner gets (Cyclone serves it from here, not from the history above): the
+    # current state only.
+    durability_service:
+      history: {kind: keep_last, depth: 1}
+    latency_budget: 0
+    liveliness: {kind: automatic, lease_duration: 1s}
+
   # Sub-skill commands and statuses: events, none may be lost.
   command_event:
     description: reliable, none lost, ordered by the writer

@@ -16,7 +16,7 @@ topics:
     description: per-frame pose of each object, from perception
   contact_state:
     type: mitori::task::ContactState
-    profile: state_stream
+    profile: latched_changes
     kind: state
     description: the contact relation when it changes, from task recognition
   task_model:

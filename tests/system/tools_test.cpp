@@ -413,6 +413,12 @@ TEST_F(Tools, AStateTopicsNumberGapsAreNotLossAndRecordAndHzAgree) {
   auto [info_rc, info] = run("bag_info", {"bag", "info", bag, "--json"});
   ASSERT_EQ(info_rc, 0) << info;
   EXPECT_EQ(nlohmann::json::parse(info)["channels"][0]["lost"], 0);
+  // Latched: a tool started after the changes is given the current state at once.
+  auto [echo_rc, echo] = run("echo_late", {"echo", "contact_state", "--once"});
+  EXPECT_EQ(echo_rc, 0) << echo;
+  const auto late = json_lines(echo);
+  ASSERT_EQ(late.size(), 1u) << echo;
+  EXPECT_EQ(late[0]["header"]["seq"], 131);
 }
 
 TEST_F(Tools, RecordingsSplitBySizeIntoFilesThatAreEachComplete) {
