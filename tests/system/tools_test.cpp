@@ -268,6 +268,9 @@ TEST_F(Tools, ARecordingReplaysByteIdenticalSamplesInOrder) {
   auto [play_rc, play] =
       run("play", {"play", bag, "--remap", "object_poses:=poses_replay", "--wait-subscribers", "1", "--no-keyboard"});
   ASSERT_EQ(play_rc, 0) << play;
+  EXPECT_THAT(play, HasSubstr(": 1 topic(s), 300 message(s) over "));
+  EXPECT_THAT(play, HasSubstr("[play] ")) << "a progress line";
+  EXPECT_THAT(play, HasSubstr(" msgs  "));
   ASSERT_TRUE(replayed.wait_for(300, 10s));
   EXPECT_TRUE(replayed.samples() == original) << "replayed bytes or order differ";
 

@@ -5,6 +5,7 @@
 #include <termios.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <map>
 #include <optional>
 #include <thread>
@@ -104,14 +105,28 @@ class Player {
     wait_for_subscribers();
     const auto stats = file_.statistics();
     const uint64_t first = stats ? stats->message_start_time : 0;
-    if (!options_.quiet)
-      err_ << "playing " << options_.file.string() << ": " << outputs_.size() << " topic(s), "
-           << (stats ? stats->message_count : 0) << " message(s) at " << options_.rate << "x"
+    // The header counts what this run plays: the chosen topics, from the start offset on.
+    if (stats) {
+      for (const auto& [id, o] : outputs_)
+        if (const auto it = stats->channel_message_counts.find(id); it != stats->channel_message_counts.end())
+          to_play_ += it->second;
+      span_s_ = static_cast<double>(stats->message_end_time - stats->message_start_time) * 1e-9;
+    }
+    progress_on_tty_ = isatty(STDERR_FILENO) == 1;
+    if (!options_.quiet) {
+      char header[160];
+      std::snprintf(header, sizeof header, ": %zu topic(s), %llu message(s) over %.1f s, at %.2gx", outputs_.size(),
+                    static_cast<unsigned long long>(to_play_), span_s_, options_.rate);
+      err_ << "playing " << options_.file.string() << header
            << (keyboard_.active() ? "  [space: pause/resume, s: step, q: quit]" : "") << "\n";
+    }
     do {
       if (!play_once(first)) break;
     } while (options_.loop && !stop_requested() && !stopped_);
-    if (!options_.quiet) out_ << "published " << published_ << " sample(s)\n";
+    if (!options_.quiet) {
+      if (progress_on_tty_) err_ << "\n";
+      out_ << "published " << published_ << " sample(s)\n";
+    }
     // One deadline for all writers, and Ctrl-C cuts it short.
     const auto until = Clock::now() + std::chrono::seconds(2);
     for (auto& [id, o] : outputs_) {
@@ -255,6 +270,7 @@ class Player {
         return false;
       }
       ++published_;
+      progress(m.log_time - first);
       // The schedule starts once the first sample is out: a first write costs more (the
       // writer's first packet), and the samples after it must not be bunched to catch up.
       if (first_sample) {
@@ -275,6 +291,20 @@ class Player {
     return ok;
   }
 
+  // Where playback is in the file, how much it has published and at what rate: on a terminal
+  // a line rewritten 4 times a second, in a log a line every 5 s.
+  void progress(uint64_t file_offset_ns) {
+    if (options_.quiet) return;
+    const auto now = Clock::now();
+    if (now < next_progress_) return;
+    next_progress_ = now + (progress_on_tty_ ? std::chrono::milliseconds(250) : std::chrono::milliseconds(5000));
+    char line[160];
+    std::snprintf(line, sizeof line, "[play] %s %.1f / %.1f s  %llu / %llu msgs  %.2gx", paused_ ? "PAUSED " : "",
+                  static_cast<double>(file_offset_ns) * 1e-9, span_s_, static_cast<unsigned long long>(published_),
+                  static_cast<unsigned long long>(to_play_), options_.rate);
+    err_ << (progress_on_tty_ ? "\r" : "") << line << (progress_on_tty_ ? "\033[K" : "\n") << std::flush;
+  }
+
   const PlayOptions& options_;
   std::ostream& out_;
   std::ostream& err_;
@@ -290,6 +320,10 @@ class Player {
   bool stopped_ = false;
   Clock::time_point wall_start_, paused_at_;
   uint64_t published_ = 0;
+  uint64_t to_play_ = 0;  // messages of the played topics in the file
+  double span_s_ = 0;     // the file's first to last message
+  bool progress_on_tty_ = false;
+  Clock::time_point next_progress_{};
 };
 
 }  // namespace
