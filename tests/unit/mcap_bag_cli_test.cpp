@@ -37,6 +37,7 @@ class BagCli : public ::testing::Test {
     const auto s = w->add_schema("mitori_msgs/msg/Frame", "ros2msg", "");
     const auto cam = w->add_channel(s, "/camera", "cdr", {});
     const auto pose = w->add_channel(0, "/pose", "cdr", {});
+    const auto burst = w->add_channel(0, "/burst", "cdr", {});  // the last 2 s only, at 50 Hz
     std::vector<std::byte> d(2000);
     const std::uint64_t t0 = 1'700'000'000'000'000'000ull;
     for (std::uint32_t i = 0; i <= 1000; ++i) {
@@ -44,6 +45,9 @@ class BagCli : public ::testing::Test {
       EXPECT_TRUE(w->write({pose, i, t, t, std::span(d).first(100)}));
       if (i % 10 < 3 && i < 1000) {
         EXPECT_TRUE(w->write({cam, i, t, t, d}));
+      }
+      if (i >= 800 && i % 2 == 0) {
+        EXPECT_TRUE(w->write({burst, i, t, t, std::span(d).first(100)}));
       }
     }
     EXPECT_TRUE(w->add_metadata("mitori.loss", {{"/camera.lost", "7"}, {"/camera.late", "2"}}));
@@ -73,7 +77,7 @@ TEST_F(BagCli, InfoOfAFinishedRecording) {
   const CliRun r = info(path, false);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("indexed:     yes"));
-  EXPECT_THAT(r.out, HasSubstr("messages:    1301"));
+  EXPECT_THAT(r.out, HasSubstr("messages:    1402"));
   EXPECT_THAT(r.out, HasSubstr("duration:    10.000 s"));
   EXPECT_THAT(r.out, HasSubstr("2023-11-14T22:13:20.000000000Z"));
   EXPECT_THAT(r.out, HasSubstr("compression: zstd"));
@@ -85,13 +89,20 @@ TEST_F(BagCli, InfoOfAFinishedRecording) {
   const CliRun j = info(path, true);
   ASSERT_EQ(j.code, 0) << j.err;
   const auto doc = nlohmann::json::parse(j.out);
-  EXPECT_EQ(doc["message_count"], 1301);
+  EXPECT_EQ(doc["message_count"], 1402);
   EXPECT_EQ(doc["indexed"], true);
   EXPECT_NEAR(doc["duration_s"].get<double>(), 10.0, 1e-9);
-  ASSERT_EQ(doc["channels"].size(), 2u);
+  ASSERT_EQ(doc["channels"].size(), 3u);
   EXPECT_EQ(doc["channels"][0]["topic"], "/camera");
   EXPECT_EQ(doc["channels"][0]["count"], 300);
-  EXPECT_NEAR(doc["channels"][0]["rate_hz"].get<double>(), 30.0, 1e-9);
+  EXPECT_NEAR(doc["channels"][0]["rate_hz"].get<double>(), 30.0, 1.0);
+  // A topic of the last 2 s: its rate over its own span (to a chunk), not over the file's 10 s.
+  EXPECT_EQ(doc["channels"][2]["topic"], "/burst");
+  EXPECT_EQ(doc["channels"][2]["count"], 101);
+  // The chunk that holds its first message began up to a chunk (here about 0.3 s) earlier.
+  EXPECT_GE(doc["channels"][2]["active_s"].get<double>(), 2.0);
+  EXPECT_LE(doc["channels"][2]["active_s"].get<double>(), 2.6);
+  EXPECT_GT(doc["channels"][2]["rate_hz"].get<double>(), 38.0) << "not 101 over the file's 10 s";
   EXPECT_EQ(doc["channels"][0]["lost"], 7) << "a number, not a string";
   EXPECT_FALSE(doc["channels"][1].contains("lost"));
   EXPECT_GT(doc["compression"]["zstd"]["ratio"].get<double>(), 1.0);

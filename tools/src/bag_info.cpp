@@ -46,7 +46,8 @@ struct Row {
   std::uint16_t id;
   std::string topic, schema, message_encoding;
   std::uint64_t count;
-  double rate_hz;
+  double active_s;  // from the first to the last chunk holding the channel (the file's span without chunks)
+  double rate_hz;   // count over active_s: a topic that ran for a while is not diluted by the file
   std::optional<std::uint64_t> lost;  // the recorder's count (record.cpp), when it wrote one
 };
 
@@ -86,13 +87,26 @@ Summary summarize(const mcap::Reader& r) {
   for (const auto& [name, values] : s.metadata) {
     if (name == kLossRecord) loss.insert(values.begin(), values.end());
   }
+  // Each channel's active span, to the chunks' resolution (a chunk closes at least every
+  // --flush seconds of the recorder): no message needs to be read for it.
+  std::map<std::uint16_t, std::pair<std::uint64_t, std::uint64_t>> span_of;
+  for (const auto& c : chunks)
+    for (const auto& [id, n] : c.message_counts) {
+      if (n == 0) continue;
+      auto [it, fresh] = span_of.try_emplace(id, c.message_start_time, c.message_end_time);
+      if (!fresh)
+        it->second = {std::min(it->second.first, c.message_start_time),
+                      std::max(it->second.second, c.message_end_time)};
+    }
   for (const auto& [id, ch] : r.channels()) {
-    Row row{id, ch.topic, "", ch.message_encoding, 0, 0.0, std::nullopt};
+    Row row{id, ch.topic, "", ch.message_encoding, 0, s.duration_s, 0.0, std::nullopt};
     if (auto it = r.schemas().find(ch.schema_id); it != r.schemas().end()) row.schema = it->second.name;
     if (auto it = st.channel_message_counts.find(id); it != st.channel_message_counts.end()) {
       row.count = it->second;
     }
-    if (s.duration_s > 0) row.rate_hz = static_cast<double>(row.count) / s.duration_s;
+    if (const auto it = span_of.find(id); it != span_of.end())
+      row.active_s = static_cast<double>(it->second.second - it->second.first) * 1e-9;
+    if (row.active_s > 0) row.rate_hz = static_cast<double>(row.count) / row.active_s;
     if (auto it = loss.find(ch.topic + ".lost"); it != loss.end()) {
       std::uint64_t n = 0;
       const auto& text = it->second;
@@ -128,8 +142,9 @@ void print_json(const std::filesystem::path& file, const Summary& s, std::ostrea
   j["compression"] = codecs;
   json channels = json::array();
   for (const auto& r : s.rows) {
-    json c = {{"id", r.id},       {"topic", r.topic},    {"schema", r.schema}, {"message_encoding", r.message_encoding},
-              {"count", r.count}, {"rate_hz", r.rate_hz}};
+    json c = {
+        {"id", r.id},       {"topic", r.topic},       {"schema", r.schema},  {"message_encoding", r.message_encoding},
+        {"count", r.count}, {"active_s", r.active_s}, {"rate_hz", r.rate_hz}};
     if (r.lost) c["lost"] = *r.lost;
     channels.push_back(c);
   }

@@ -299,7 +299,7 @@ class Player {
     if (now < next_progress_) return;
     next_progress_ = now + (progress_on_tty_ ? std::chrono::milliseconds(250) : std::chrono::milliseconds(5000));
     char line[160];
-    std::snprintf(line, sizeof line, "[play] %s %.1f / %.1f s  %llu / %llu msgs  %.2gx", paused_ ? "PAUSED " : "",
+    std::snprintf(line, sizeof line, "[play] %s%.1f / %.1f s  %llu / %llu msgs  %.2gx", paused_ ? "PAUSED " : "",
                   static_cast<double>(file_offset_ns) * 1e-9, span_s_, static_cast<unsigned long long>(published_),
                   static_cast<unsigned long long>(to_play_), options_.rate);
     err_ << (progress_on_tty_ ? "\r" : "") << line << (progress_on_tty_ ? "\033[K" : "\n") << std::flush;
