@@ -84,7 +84,9 @@ TEST_F(BagCli, InfoOfAFinishedRecording) {
   EXPECT_THAT(r.out, HasSubstr("/camera"));
   EXPECT_THAT(r.out, HasSubstr("mitori_msgs/msg/Frame"));
   EXPECT_THAT(r.out, HasSubstr("lost"));
-  EXPECT_THAT(r.out, HasSubstr("/camera.late: 2"));
+  EXPECT_THAT(r.out, HasSubstr("loss:        7 sample(s) lost on 1 of 3 topic(s) (the recorder's count)\n"
+                               "  /camera: 7 lost (late 2)\n"));
+  EXPECT_THAT(r.out, Not(HasSubstr("/camera.late: 2"))) << "the loss record is summarised, not listed";
 
   const CliRun j = info(path, true);
   ASSERT_EQ(j.code, 0) << j.err;

@@ -60,6 +60,7 @@ struct Summary {
   std::map<std::string, Codec> codecs;
   std::vector<Row> rows;
   std::vector<std::pair<std::string, std::map<std::string, std::string>>> metadata;
+  std::map<std::string, std::string> loss;  // the recorder's mitori.loss record, "<topic>.<counter>"
 };
 
 Summary summarize(const mcap::Reader& r) {
@@ -83,7 +84,7 @@ Summary summarize(const mcap::Reader& r) {
     k.uncompressed += c.uncompressed_size;
   }
   s.metadata = r.metadata();
-  std::map<std::string, std::string> loss;
+  auto& loss = s.loss;
   for (const auto& [name, values] : s.metadata) {
     if (name == kLossRecord) loss.insert(values.begin(), values.end());
   }
@@ -155,6 +156,41 @@ void print_json(const std::filesystem::path& file, const Summary& s, std::ostrea
   out << j.dump(2) << '\n';
 }
 
+// The recorder's loss record in a few lines: the total, then each topic that lost samples with
+// its other counters (by DDS status, by sequence gaps, duplicates dropped, ...).
+void print_loss(const Summary& s, std::ostream& out) {
+  bool recorded = false;
+  std::uint64_t total = 0;
+  std::size_t topics_lost = 0;
+  for (const auto& r : s.rows) {
+    recorded = recorded || r.lost.has_value();
+    if (r.lost && *r.lost > 0) {
+      total += *r.lost;
+      ++topics_lost;
+    }
+  }
+  if (!recorded) return;
+  out << "loss:        ";
+  if (total == 0) {
+    out << "none (the recorder's count, " << s.rows.size() << " topic(s))\n";
+    return;
+  }
+  out << total << " sample(s) lost on " << topics_lost << " of " << s.rows.size()
+      << " topic(s) (the recorder's count)\n";
+  for (const auto& r : s.rows) {
+    if (!r.lost || *r.lost == 0) continue;
+    out << "  " << r.topic << ": " << *r.lost << " lost";
+    std::string more;
+    const std::string prefix = r.topic + ".";
+    for (auto it = s.loss.lower_bound(prefix); it != s.loss.end() && it->first.rfind(prefix, 0) == 0; ++it) {
+      const std::string counter = it->first.substr(prefix.size());
+      if (counter == "lost" || counter == "received") continue;
+      more += (more.empty() ? "" : ", ") + counter + " " + it->second;
+    }
+    out << (more.empty() ? "" : " (" + more + ")") << '\n';
+  }
+}
+
 void print_text(const std::filesystem::path& file, const Summary& s, std::ostream& out) {
   out << "file:        " << file.string() << '\n'
       << "size:        " << human_bytes(static_cast<double>(s.size)) << " (" << s.size << " bytes)\n"
@@ -199,8 +235,12 @@ void print_text(const std::filesystem::path& file, const Summary& s, std::ostrea
     if (any_lost) out << ' ' << std::setw(8) << (r.lost ? std::to_string(*r.lost) : "-");
     out << '\n';
   }
-  if (!s.metadata.empty()) out << "metadata:\n";
+  print_loss(s, out);
+  bool header = false;
   for (const auto& [name, values] : s.metadata) {
+    if (name == kLossRecord) continue;  // summarised above; whole in --json
+    if (!header) out << "metadata:\n";
+    header = true;
     out << "  " << name << ":\n";
     for (const auto& [k, v] : values) out << "    " << k << ": " << v << '\n';
   }
