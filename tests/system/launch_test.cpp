@@ -88,7 +88,7 @@ TEST_F(Launch, CheckReportsEveryProblemWithItsPlace) {
   EXPECT_EQ(ok.exit_code, 0) << ok.output;
 }
 
-TEST_F(Launch, DryRunNamesTheGeneratedDdsConfig) {
+TEST_F(Launch, DryRunShowsAnyHostsPlanOnAnyMachineAndLeavesNothingBehind) {
   const auto file = write_deployment(kCameraAndMonitor);
   const auto r =
       run_command(kMitori + " launch " + file.string() + " --host local --dry-run --log-dir " + log_dir().string());
@@ -96,10 +96,20 @@ TEST_F(Launch, DryRunNamesTheGeneratedDdsConfig) {
   const auto xml = log_dir() / "cyclone-local.xml";
   EXPECT_THAT(r.output, HasSubstr("--dds-config " + xml.string()));
   EXPECT_THAT(r.output, HasSubstr("--name camera"));
-  std::ifstream in(xml);
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  EXPECT_THAT(text, HasSubstr("<Peer Address=\"127.0.0.1\""));
-  EXPECT_THAT(text, HasSubstr("<AllowMulticast>false</AllowMulticast>"));
+  EXPECT_THAT(r.output, HasSubstr("dry run: nothing written"));
+  EXPECT_FALSE(std::filesystem::exists(log_dir())) << "a dry run writes no log folder or DDS config";
+  const auto config = run_command(kMitori + " deploy config " + file.string() + " --host local");
+  EXPECT_THAT(config.output, HasSubstr("<Peer Address=\"127.0.0.1\""));
+  EXPECT_THAT(config.output, HasSubstr("<AllowMulticast>false</AllowMulticast>"));
+
+  // A host of another machine (its interface is not here): the plan, and why it would not start here.
+  const auto other = scratch_.path() / "other.yaml";
+  std::ofstream(other) << "mitori_deployment: 1\nname: other\nhosts:\n  - name: arm\n    interface: ethnosuch0\n"
+                          "    address: 10.99.99.99\n    services:\n      - {name: arm, program: arm}\n";
+  const auto away = run_command(kMitori + " launch " + other.string() + " --host arm --dry-run");
+  EXPECT_EQ(away.exit_code, 0) << away.output;
+  EXPECT_THAT(away.output, HasSubstr("note: cannot launch host 'arm' here:"));
+  EXPECT_THAT(away.output, HasSubstr("--name arm"));
 }
 
 TEST_F(Launch, UnknownHostNamesTheFilesHosts) {

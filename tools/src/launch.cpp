@@ -142,11 +142,14 @@ int run_launch(const LaunchOptions& o) {
   if (!net.errors.empty()) {
     std::string text = "cannot launch host '" + host.name + "' here:";
     for (const auto& e : net.errors) text += "\n  " + e;
-    throw ToolError(text);
+    // A dry run shows any host's plan on any machine (a laptop reviewing the arm controller's),
+    // saying what would stop it here.
+    if (!o.dry_run) throw ToolError(text);
+    std::cerr << "note: " << text << "\n";
   }
-  fs::create_directories(log_dir);
   const fs::path xml = log_dir / ("cyclone-" + host.name + ".xml");
-  {
+  if (!o.dry_run) {  // a dry run leaves nothing behind
+    fs::create_directories(log_dir);
     std::ofstream out(xml, std::ios::trunc);
     out << deploy::cyclone_xml(d, host.name);
     if (!out) throw ToolError(xml.string() + ": cannot write");
@@ -156,7 +159,7 @@ int run_launch(const LaunchOptions& o) {
 
   if (o.dry_run) {
     std::cout << "host " << host.name << " of " << d.file.string() << " (domain " << d.domain << "), DDS config "
-              << xml.string() << ", logs in " << log_dir.string() << "\n";
+              << xml.string() << ", logs in " << log_dir.string() << " (dry run: nothing written)\n";
     for (const auto& s : services) {
       std::cout << s.name << ": " << quoted(s.command.argv) << "\n";
       if (!s.command.cpu_affinity.empty()) {
