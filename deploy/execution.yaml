@@ -6,6 +6,8 @@
 mitori_deployment: 1
 name: execution
 domain: 0
+# The task model comes from deploy/observation.yaml's task recognition (latched).
+external_topics: [task_model]
 hosts:
   - name: local
     interface: lo

@@ -148,7 +148,7 @@ mitori_add_test(deploy_unit_test LABEL unit
   SOURCES unit/deploy_test.cpp unit/deploy_errors_test.cpp unit/deploy_generate_test.cpp
   LIBS mitori::deploy)
 target_compile_definitions(deploy_unit_test PRIVATE
-  MITORI_DEPLOY_README="${PROJECT_SOURCE_DIR}/deploy/README.md")
+  MITORI_DEPLOY_README="${PROJECT_SOURCE_DIR}/deploy/README.md" MITORI_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy")
 
 mitori_add_test(launch_system_test LABEL system TIMEOUT 180
   SOURCES system/launch_test.cpp

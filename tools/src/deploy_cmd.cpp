@@ -27,6 +27,11 @@ void emit(const std::string& text, const std::string& output, std::ostream& out,
 int deploy_check(const DeployOptions& o, std::ostream& out, std::ostream& err) {
   return run_tool(err, [&] {
     const deploy::Deployment d = load_deployment(o.file);
+    if (const auto problems = deploy::topic_graph_problems(d); !problems.empty()) {
+      std::string text = d.file.string() + ": the topic graph is incomplete:";
+      for (const auto& p : problems) text += "\n  " + p;
+      throw ToolError(text);
+    }
     size_t services = 0;
     for (const auto& h : d.hosts) services += h.services.size();
     out << d.file.string() << ": ok: deployment '" << d.name << "', domain " << d.domain << ", " << d.hosts.size()

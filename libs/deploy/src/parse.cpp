@@ -55,8 +55,9 @@ class DocumentReader {
         service_names_(problems, "service name") {}
 
   void read(const Value& root, Deployment& deployment) {
-    const Fields fields(problems_, root,
-                        {"mitori_deployment", "name", "domain", "qos_overrides", "log_dir", "dds", "hosts"});
+    const Fields fields(
+        problems_, root,
+        {"mitori_deployment", "name", "domain", "qos_overrides", "log_dir", "dds", "hosts", "external_topics"});
     if (const auto version = fields.require("mitori_deployment")) check_version(*version);
     if (const auto name = fields.require("name")) set_if(deployment.name, read_name(problems_, *name, kDeploymentName));
     set_if(deployment.domain, fields.integer("domain", 0, kMaxDomain));
@@ -65,6 +66,9 @@ class DocumentReader {
     if (const auto log_dir = fields.get("log_dir")) set_if(deployment.log_dir, read_path(problems_, *log_dir, folder_));
     if (const auto dds = fields.get("dds")) deployment.dds = parse_dds(problems_, *dds);
     if (const auto hosts = fields.require("hosts")) read_hosts(*hosts, deployment);
+    if (const auto external = fields.get("external_topics"))
+      for (const auto& item : read_list(problems_, *external))
+        if (const auto topic = read_scalar(problems_, item)) deployment.external_topics.push_back(*topic);
   }
 
  private:

@@ -87,6 +87,9 @@ struct Deployment {
   std::filesystem::path log_dir;        // absolute, or empty: the launcher's default
   DdsSettings dds;
   std::vector<HostSpec> hosts;
+  // Topics written by programs outside this file (another deployment, a lab's own node): the
+  // topic-graph check takes them as written.
+  std::vector<std::string> external_topics;
 
   const HostSpec* find_host(const std::string& name) const;
   std::vector<std::string> host_names() const;
@@ -98,6 +101,13 @@ std::optional<int64_t> memsize_bytes(const std::string& text);
 
 // The service programs mitori ships (program name -> executable name).
 const std::map<std::string, std::string>& known_programs();
+
+// A service whose work depends on a topic nobody in the deployment writes: "service perception
+// (host vision-pc) needs depth_frames, which no service of the file writes ...". What a program
+// needs can depend on its config (a depth camera rendering the world, not playing a folder; a
+// hand on its simulated driver). Empty when every such topic has a writer in the file or is
+// listed under external_topics.
+std::vector<std::string> topic_graph_problems(const Deployment& d);
 
 // Reads and validates a file; relative paths in it are relative to the file's folder. Throws
 // DeploymentError listing every problem (unknown key, unknown program, duplicate host or
