@@ -21,10 +21,10 @@ int main(int argc, char** argv) {
   bool no_fingers = false;
   CLI::App app{"Perception accuracy and time per frame against the world's truth (no DDS)"};
   app.set_version_flag("--version", std::string("mitori-bench-observation ") + mitori::kVersionText);
-  app.add_option("--width", options.width)->capture_default_str();
-  app.add_option("--height", options.height)->capture_default_str();
-  app.add_option("--fps", options.fps)->capture_default_str();
-  app.add_option("--seed", options.seed)->capture_default_str();
+  app.add_option("--width", options.width, "depth image width (pixels)")->capture_default_str();
+  app.add_option("--height", options.height, "depth image height (pixels)")->capture_default_str();
+  app.add_option("--fps", options.fps, "depth frames per second of the demonstration")->capture_default_str();
+  app.add_option("--seed", options.seed, "the demonstration's seed")->capture_default_str();
   app.add_flag("--no-fingers", no_fingers, "without the demonstrator's fingers");
   CLI11_PARSE(app, argc, argv);
   options.fingers = !no_fingers;
