@@ -33,6 +33,9 @@ expect recover "bag's subcommands" bag re
 # A live topic: a publisher on this test's domain, then its name completes after echo.
 "$mitori" pub --domain "$domain" object_poses '{"object_id": "peg"}' --rate 20 --count 0 -q > /dev/null 2>&1 &
 pub=$!
-sleep 1
+# Wait for the publisher to be on the mesh (what completion then asks for), up to 10 s.
+for _ in $(seq 1 20); do
+  "$mitori" topics --domain "$domain" --settle 0.3 --wait 0.5 2>/dev/null | grep -qx object_poses && break
+done
 expect object_poses "a live topic's name" echo --domain "$domain" obj
 exit $status
