@@ -69,7 +69,7 @@ std::vector<Case> cases() {
 void detection(const std::string& models_dir) {
   using mitori::contact::Polyhedron;
   const auto peg = Polyhedron::load(models_dir + "/peg.off");
-  const auto block = Polyhedron::load(models_dir + "/holed_block.off");
+  const auto block = Polyhedron::load(models_dir + "/block.off");
   std::printf("\n%-36s %9s %10s %10s %8s\n", "detection: peg and holed block", "contacts", "p50 (us)", "p99 (us)",
               "runs");
   const std::pair<const char*, V> states[] = {{"free", V(0.032, 0, 0.12)},

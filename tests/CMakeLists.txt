@@ -40,7 +40,7 @@ mitori_add_test(contact_unit_test LABEL unit
   SOURCES unit/contact_tables_test.cpp unit/cone_test.cpp unit/analyze_cli_test.cpp
           unit/polyhedron_detection_test.cpp unit/transitions_test.cpp unit/solid_test.cpp
   LIBS mitori::contact mitori_cli)
-target_compile_definitions(contact_unit_test PRIVATE MITORI_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+target_compile_definitions(contact_unit_test PRIVATE MITORI_MODELS_DIR="${PROJECT_SOURCE_DIR}/models/square_peg")
 mitori_add_test(mcap_unit_test LABEL unit
   SOURCES unit/mcap_roundtrip_test.cpp unit/mcap_damage_test.cpp unit/mcap_bag_cli_test.cpp
   LIBS mitori::mcap mitori_cli)
@@ -55,14 +55,14 @@ mitori_add_test(mesh_integration_test LABEL integration
 mitori_add_test(observation_scoring_test LABEL integration TIMEOUT 600
   SOURCES integration/observation_scoring_test.cpp
   LIBS mitori::observation)
-target_compile_definitions(observation_scoring_test PRIVATE MITORI_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+target_compile_definitions(observation_scoring_test PRIVATE MITORI_MODELS_DIR="${PROJECT_SOURCE_DIR}/models/square_peg")
 
 # The execution experiment offline: the plan under random initial errors against the
 # position-only replay, in the simulated cell (a few seconds).
 mitori_add_test(execution_offline_test LABEL integration TIMEOUT 300
   SOURCES integration/execution_offline_test.cpp
   LIBS mitori::execution mitori::observation)
-target_compile_definitions(execution_offline_test PRIVATE MITORI_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+target_compile_definitions(execution_offline_test PRIVATE MITORI_MODELS_DIR="${PROJECT_SOURCE_DIR}/models/square_peg")
 
 mitori_add_test(types_integration_test LABEL integration
   SOURCES integration/types_roundtrip_test.cpp
@@ -167,11 +167,11 @@ set_tests_properties(multihost_system_test PROPERTIES SKIP_REGULAR_EXPRESSION "\
 mitori_add_test(task_recognition_unit_test LABEL unit
   SOURCES unit/pose_correction_test.cpp unit/transition_filter_test.cpp unit/recognizer_test.cpp unit/task_recognition_session_test.cpp
   LIBS mitori::task_recognition_core)
-target_compile_definitions(task_recognition_unit_test PRIVATE MITORI_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+target_compile_definitions(task_recognition_unit_test PRIVATE MITORI_MODELS_DIR="${PROJECT_SOURCE_DIR}/models/square_peg")
 mitori_add_test(depth_camera_unit_test LABEL unit
   SOURCES unit/depth_camera_test.cpp unit/depth_camera_noise_test.cpp
   LIBS mitori::depth_camera_core)
-target_compile_definitions(depth_camera_unit_test PRIVATE MITORI_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+target_compile_definitions(depth_camera_unit_test PRIVATE MITORI_MODELS_DIR="${PROJECT_SOURCE_DIR}/models/square_peg")
 # Playback of recorded images: OpenCV writes the test's PNGs (a target of its own, so the
 # renderer's tests do not pay for OpenCV).
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs)
@@ -189,7 +189,7 @@ add_dependencies(depth_camera_folder_system_test mitori-depth-camera)
 mitori_add_test(perception_unit_test LABEL unit
   SOURCES unit/surface_matcher_test.cpp unit/segmentation_test.cpp
   LIBS mitori::perception_core)
-target_compile_definitions(perception_unit_test PRIVATE MITORI_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+target_compile_definitions(perception_unit_test PRIVATE MITORI_MODELS_DIR="${PROJECT_SOURCE_DIR}/models/square_peg")
 
 mitori_add_test(robot_unit_test LABEL unit
   SOURCES unit/robot_test.cpp unit/arm_controller_test.cpp unit/hand_test.cpp unit/driver_session_test.cpp
@@ -197,11 +197,11 @@ mitori_add_test(robot_unit_test LABEL unit
 mitori_add_test(planner_unit_test LABEL unit
   SOURCES unit/planner_test.cpp unit/skill_runner_test.cpp unit/bridge_test.cpp unit/skill_conditions_test.cpp unit/executor_session_test.cpp unit/planner_session_test.cpp
   LIBS mitori::planner_core mitori::executor_core mitori::bridge mitori::skill)
-target_compile_definitions(planner_unit_test PRIVATE MITORI_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+target_compile_definitions(planner_unit_test PRIVATE MITORI_MODELS_DIR="${PROJECT_SOURCE_DIR}/models/square_peg")
 mitori_add_test(world_unit_test LABEL unit
   SOURCES unit/world_test.cpp unit/contact_physics_test.cpp unit/cell_simulation_test.cpp
   LIBS mitori::world_core)
-target_compile_definitions(world_unit_test PRIVATE MITORI_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+target_compile_definitions(world_unit_test PRIVATE MITORI_MODELS_DIR="${PROJECT_SOURCE_DIR}/models/square_peg")
 
 # The arm's safety as processes: a killed commander, bad setpoint streams, exclusive ownership.
 add_executable(mitori-test-arm-commander support/arm_commander.cpp)
@@ -228,7 +228,7 @@ mitori_add_test(observation_system_test LABEL system TIMEOUT 180
   SOURCES system/observation_test.cpp
   LIBS mitori::mesh mitori::observation mitori::bridge Eigen3::Eigen)
 target_compile_definitions(observation_system_test PRIVATE MITORI_CLI_BIN="$<TARGET_FILE:mitori>"
-  MITORI_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+  MITORI_MODELS_DIR="${PROJECT_SOURCE_DIR}/models/square_peg")
 add_dependencies(observation_system_test mitori mitori-world mitori-depth-camera mitori-perception mitori-task-recognition)
 # Four services keep up with 15 fps on this machine's two cores only when nothing else runs:
 # with another test beside it perception drops frames, and the undisturbed run's task model,
@@ -242,7 +242,7 @@ mitori_add_test(observation_bad_input_system_test LABEL system TIMEOUT 120
 target_compile_definitions(observation_bad_input_system_test PRIVATE
   MITORI_PERCEPTION_BIN="$<TARGET_FILE:mitori-perception>"
   MITORI_TASK_RECOGNITION_BIN="$<TARGET_FILE:mitori-task-recognition>"
-  MITORI_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+  MITORI_MODELS_DIR="${PROJECT_SOURCE_DIR}/models/square_peg")
 add_dependencies(observation_bad_input_system_test mitori-perception mitori-task-recognition)
 
 # The README's main job end to end (scripts/main-job.sh): the observation's four services and

@@ -10,7 +10,7 @@ source: render                 # render: simulate world_truth; folder: play reco
 camera_id: camera0             # key of the frames on depth_frames
 world_id: sim                  # the world_truth instance rendered (the demonstration world); empty: any
 frame_id: camera0_optical
-# models_dir: /path/to/models   # default: the installed or source tree's models/
+parts: square_peg             # the part pair: models/<pair>/ or a folder (a deployment's parts: wins)
 rate_hz: 15                    # thesis sensor: 15 fps (up to 30)
 width: 280                     # thesis sensor: 280 x 200 (up to 640 x 480)
 height: 200

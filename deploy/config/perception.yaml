@@ -1,8 +1,8 @@
 # mitori-perception configuration: every field, with its default.
 camera_id: camera0             # frames of other cameras are ignored
-grasped_object: peg            # <models_dir>/<name>.off
+grasped_object: peg            # object ids on object_poses (models: <parts>/peg.off, block.off)
 environment_object: holed_block
-# models_dir: /path/to/models   # default: the installed or source tree's models/
+parts: square_peg             # the part pair: models/<pair>/ or a folder (a deployment's parts: wins)
 eye_x: 0.22                    # the camera's calibration: as in depth_camera.yaml
 eye_y: -0.36
 eye_z: 0.60

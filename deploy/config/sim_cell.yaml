@@ -1,6 +1,6 @@
 # mitori-sim-cell (the simulated robot cell of the execution): every field, with its default.
 world_id: cell                 # key of world_truth (the demonstration world is "sim")
-# models_dir: /path/to/models   # default: the installed or source tree's models/
+parts: square_peg             # the part pair: models/<pair>/ or a folder (a deployment's parts: wins)
 arm_id: 0                      # the arm whose arm_state moves the hand
 hand_id: 0                     # the hand whose fingertips feel the peg (hand_contact)
 arm_base_x: -0.55              # where the arm's base stands (as executor.yaml), metres

@@ -1,7 +1,7 @@
 # mitori-task-recognition configuration: every field, with its default.
-grasped_object: peg            # <models_dir>/<name>.off
+grasped_object: peg            # object ids on object_poses (models: <parts>/peg.off, block.off)
 environment_object: holed_block
-# models_dir: /path/to/models   # default: the installed or source tree's models/
+parts: square_peg             # the part pair: models/<pair>/ or a folder (a deployment's parts: wins)
 contact_tolerance_m: 0.001     # features this close at the measured poses are in contact
 min_frames: 3                  # frames of the last `window` a new contact state must show (flicker)
 window: 5

@@ -1,6 +1,6 @@
 # mitori-world configuration: every field, with its default.
 world_id: sim                  # key of world_truth
-# models_dir: /path/to/models   # default: the installed or source tree's models/
+parts: square_peg             # the part pair: models/<pair>/ or a folder (a deployment's parts: wins)
 seed: 1                        # of the demonstration (start pose, timing, tremor)
 rate_hz: 60                    # truth samples per second
 empty_scene_s: 1.0             # the empty table first (perception learns its background)

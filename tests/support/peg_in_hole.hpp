@@ -16,7 +16,7 @@ inline const contact::Polyhedron& peg_model() {
 }
 
 inline const contact::Polyhedron& block_model() {
-  static const contact::Polyhedron b = contact::Polyhedron::load(std::string(MITORI_MODELS_DIR) + "/holed_block.off");
+  static const contact::Polyhedron b = contact::Polyhedron::load(std::string(MITORI_MODELS_DIR) + "/block.off");
   return b;
 }
 

@@ -108,8 +108,8 @@ class ObservationBadInput : public ::testing::Test {
     return pid;
   }
 
-  // A service started on <scratch>/models, the shipped models with `file` (peg.off or
-  // holed_block.off) replaced by garbage. It comes up all the same, degraded, health and log
+  // A service started on the part pair <scratch>/models, the shipped pair with `file` (peg.off or
+  // block.off) replaced by garbage. It comes up all the same, degraded, health and log
   // saying why.
   struct BrokenModel {
     pid_t pid;
@@ -119,10 +119,10 @@ class ObservationBadInput : public ::testing::Test {
   BrokenModel start_with_broken_model(const char* binary, const std::string& service, const std::string& file) {
     const auto dir = scratch_.path() / "models";
     std::filesystem::create_directories(dir);
-    for (const char* name : {"peg.off", "holed_block.off"})
+    for (const char* name : {"peg.off", "block.off"})
       std::filesystem::copy_file(std::filesystem::path(MITORI_MODELS_DIR) / name, dir / name);
     std::ofstream(dir / file, std::ios::trunc) << "this is not a model\n";
-    const BrokenModel broken{start(binary, service, "models_dir: " + dir.string() + "\n"), dir, file,
+    const BrokenModel broken{start(binary, service, "parts: " + dir.string() + "\n"), dir, file,
                              (dir / file).string() + ":1: expected the OFF header"};
     EXPECT_TRUE(wait_health(
         service, [](const auto& h) { return h.state == mitori_system_SERVICE_DEGRADED; }, 15s))
@@ -358,7 +358,7 @@ TEST_F(ObservationBadInput, TaskRecognitionRejectsCountsAndLogsBadPosesAndRunsOn
 
 TEST_F(ObservationBadInput, TaskRecognitionRunsOnWithoutAModelAndLoadsItOnceFixed) {
   // Not a setup error any more: the service comes up.
-  const auto broken = start_with_broken_model(MITORI_TASK_RECOGNITION_BIN, "task_recognition", "holed_block.off");
+  const auto broken = start_with_broken_model(MITORI_TASK_RECOGNITION_BIN, "task_recognition", "block.off");
   ASSERT_FALSE(HasFailure());
   EXPECT_THAT(processes_.log_of("task_recognition"),
               HasSubstr(broken.problem + " (object poses are rejected until it loads"));

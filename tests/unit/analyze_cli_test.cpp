@@ -115,7 +115,7 @@ TEST(AnalyzeCli, StatesGiveEachAnalysisAndEachTransition) {
 
 TEST(AnalyzeCli, ModelsAndPosesAreDetectedFirst) {
   const std::string models = std::string(R"("models": {"grasped": ")") + MITORI_MODELS_DIR +
-                             R"(/peg.off", "environment": ")" + MITORI_MODELS_DIR + R"(/holed_block.off"})";
+                             R"(/peg.off", "environment": ")" + MITORI_MODELS_DIR + R"(/block.off"})";
   const auto one = run("{" + models + R"(, "poses": {
       "grasped": {"position": [0, 0, 0.02], "orientation": [1, 0, 0, 0]},
       "environment": {"position": [0, 0, 0], "orientation": [1, 0, 0, 0]}}})");

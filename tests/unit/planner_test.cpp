@@ -18,7 +18,7 @@ using skill::AxisSelection;
 
 struct Scene {
   contact::Polyhedron peg = contact::Polyhedron::load(std::string(MITORI_MODELS_DIR) + "/peg.off");
-  contact::Polyhedron block = contact::Polyhedron::load(std::string(MITORI_MODELS_DIR) + "/holed_block.off");
+  contact::Polyhedron block = contact::Polyhedron::load(std::string(MITORI_MODELS_DIR) + "/block.off");
 
   // The peg upright with its bottom-face centre at `p` (block frame).
   contact::ContactRelation at(const V& p) const {

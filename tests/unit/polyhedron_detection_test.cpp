@@ -17,7 +17,7 @@ const Polyhedron& peg() {
   return p;
 }
 const Polyhedron& block() {
-  static const Polyhedron p = Polyhedron::load(std::string(MITORI_MODELS_DIR) + "/holed_block.off");
+  static const Polyhedron p = Polyhedron::load(std::string(MITORI_MODELS_DIR) + "/block.off");
   return p;
 }
 

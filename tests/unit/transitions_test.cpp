@@ -84,7 +84,7 @@ struct State {
 
 TEST(PegInHoleTask, TheDemonstrationYieldsTheThesisSubSkills) {
   const auto peg = Polyhedron::load(std::string(MITORI_MODELS_DIR) + "/peg.off");
-  const auto block = Polyhedron::load(std::string(MITORI_MODELS_DIR) + "/holed_block.off");
+  const auto block = Polyhedron::load(std::string(MITORI_MODELS_DIR) + "/block.off");
   // The block somewhere on the table, turned; the peg's poses are given in the block's frame.
   Eigen::Isometry3d world_T_block = Eigen::Isometry3d::Identity();
   world_T_block.linear() = Eigen::AngleAxisd(0.4, V::UnitZ()).toRotationMatrix();

@@ -147,10 +147,12 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--max-frames", max_frames, "depth frames saved at most")->capture_default_str();
   app.add_option("--duration", duration_s, "stop after S seconds (0: at Ctrl-C or SIGTERM)")->capture_default_str();
+  std::string parts = mitori::runtime::kDefaultParts;
+  app.add_option("--parts", parts, "The part pair the run used: a pair of models/ or a folder")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   try {
     std::filesystem::create_directories(out);
-    const auto models = world::PegInHoleModels::load(mitori::runtime::models_dir());
+    const auto models = world::PegInHoleModels::load(mitori::runtime::parts_dir(parts));
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
     const auto qos = mitori::qos::QosConfig::load_default();

@@ -77,7 +77,7 @@ DepthCameraConfig DepthCameraConfig::from(runtime::ConfigMap& m) {
   c.camera_id = m.text("camera_id", c.camera_id, 32);
   c.world_id = m.text("world_id", c.world_id, 32);
   c.frame_id = m.text("frame_id", c.frame_id, 32);
-  c.models_dir = m.text("models_dir", "", 4096);
+  c.parts_dir = runtime::read_parts(m);
   c.rate_hz = m.number("rate_hz", c.rate_hz, 0.1, 120.0);
   c.width = static_cast<uint32_t>(m.integer("width", c.width, 16, 1280));
   c.height = static_cast<uint32_t>(m.integer("height", c.height, 16, 960));
@@ -100,11 +100,10 @@ DepthCameraNode::DepthCameraNode(DepthCameraConfig config)
       noise_(intrinsics_, config_.noise, config_.seed),
       true_m_(intrinsics_.pixel_count()),
       depth_mm_(intrinsics_.pixel_count()) {
-  const std::filesystem::path models =
-      config_.models_dir.empty() ? runtime::models_dir() : std::filesystem::path(config_.models_dir);
+  const std::filesystem::path& models = config_.parts_dir;
   // The table the block stands on: its top at z = 0.
   renderer_.add_object(make_box(1.2, 1.2, 0.05, "table"), Eigen::Isometry3d(Eigen::Translation3d(0, 0, -0.05)));
-  block_id_ = renderer_.add_object(contact::Polyhedron::load(models / "holed_block.off"));
+  block_id_ = renderer_.add_object(contact::Polyhedron::load(models / "block.off"));
   peg_id_ = renderer_.add_object(contact::Polyhedron::load(models / "peg.off"));
   renderer_.set_visible(block_id_, false);
   renderer_.set_visible(peg_id_, false);

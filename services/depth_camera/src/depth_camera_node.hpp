@@ -33,8 +33,8 @@ struct DepthCameraConfig {
   std::string camera_id = "camera0";
   std::string world_id = "sim";  // the world_truth instance it renders; empty: any
   std::string frame_id = "camera0_optical";
-  std::string models_dir;  // empty: the installed or source tree's models/
-  double rate_hz = 15.0;   // thesis sensor: 15 fps, up to 30
+  std::filesystem::path parts_dir;  // the part pair it renders (runtime::parts_dir)
+  double rate_hz = 15.0;            // thesis sensor: 15 fps, up to 30
   uint32_t width = 280;    // thesis sensor: 280 x 200, up to 640 x 480
   uint32_t height = 200;
   double horizontal_fov_rad = 0.7;
@@ -42,7 +42,7 @@ struct DepthCameraConfig {
   Eigen::Vector3d target_m = camera::kDefaultTarget;  // what it looks at
   StereoNoiseConfig noise;                            // min_valid_m and max_valid_m also label played frames
   uint64_t seed = 1;
-  // source: folder. Relative paths are relative to the working directory (as models_dir).
+  // source: folder. Relative paths are relative to the working directory (as parts).
   ImageFolderConfig folder;               // the images, the metres of one count, loop
   std::filesystem::path intrinsics_file;  // empty: <folder>/intrinsics.yaml
 

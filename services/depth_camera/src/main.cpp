@@ -7,7 +7,7 @@ int main(int argc, char** argv) {
   using namespace mitori;
   return runtime::run(
       argc, argv,
-      {"depth_camera", "Depth camera: renders world_truth (or plays a folder of depth images) into depth_frames"},
+      {"depth_camera", "Depth camera: renders world_truth (or plays a folder of depth images) into depth_frames", true},
       [](runtime::ConfigMap& config) {
         return depth_camera::make_node(depth_camera::DepthCameraConfig::from(config));
       });

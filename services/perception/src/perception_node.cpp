@@ -26,7 +26,7 @@ PerceptionConfig PerceptionConfig::from(runtime::ConfigMap& m) {
   c.camera_id = m.text("camera_id", c.camera_id, 32);
   c.grasped_object = m.text("grasped_object", c.grasped_object, 32);
   c.environment_object = m.text("environment_object", c.environment_object, 32);
-  c.models_dir = m.text("models_dir", "", 4096);
+  c.parts_dir = runtime::read_parts(m);
   c.eye_m = point(m, "eye", camera::kDefaultEye);
   c.target_m = point(m, "target", camera::kDefaultTarget);
   c.options.background_frames = static_cast<int>(m.integer("background_frames", c.options.background_frames, 1, 1000));
@@ -66,8 +66,8 @@ bool PerceptionNode::ensure_models() {
          model_setup_.attempt(
              [&] {
                perception_.emplace(
-                   contact::Polyhedron::load(runtime::model_file(config_.models_dir, config_.grasped_object)),
-                   contact::Polyhedron::load(runtime::model_file(config_.models_dir, config_.environment_object)),
+                   contact::Polyhedron::load(config_.parts_dir / "peg.off"),
+                   contact::Polyhedron::load(config_.parts_dir / "block.off"),
                    world_T_camera_, config_.options);
              },
              *log_, std::chrono::steady_clock::now());

@@ -6,9 +6,9 @@
 //
 // Config (YAML, every key optional):
 //   camera_id: camera0            frames of other cameras are ignored
-//   grasped_object: peg           model file <models_dir>/<name>.off
-//   environment_object: holed_block
-//   models_dir: ""                default: the installed or source tree's models/
+//   parts: square_peg             the part pair: a pair of models/ or a folder (runtime::parts_dir)
+//   grasped_object: peg           object_id of the grasped part (its model: <parts>/peg.off)
+//   environment_object: holed_block  ... of the environment part (<parts>/block.off)
 //   eye_x/_y/_z, target_x/_y/_z   the camera's calibration (default: the thesis cell's)
 //   background_frames: 10         frames of the empty table learnt as background
 //   background_file: PATH         (default: none) where the learnt background is kept, so a restarted
@@ -20,6 +20,7 @@
 #pragma once
 
 #include <chrono>
+#include <filesystem>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -40,7 +41,7 @@ struct PerceptionConfig {
   std::string camera_id = "camera0";
   std::string grasped_object = "peg";
   std::string environment_object = "holed_block";
-  std::string models_dir;
+  std::filesystem::path parts_dir;
   Eigen::Vector3d eye_m, target_m;
   std::string background_file;
   PerceptionOptions options;

@@ -35,6 +35,16 @@ ConfigMap ConfigMap::parse(const std::string& yaml_text, const std::string& sour
   return ConfigMap(std::make_unique<YAML::Node>(root), source_name);
 }
 
+void ConfigMap::set(const std::string& key, const std::string& value, const std::string& origin) {
+  (*root_)[key] = value;
+  overridden_[key] = origin;
+}
+
+const std::string& ConfigMap::origin(const std::string& key) const {
+  const auto it = overridden_.find(key);
+  return it == overridden_.end() ? source_ : it->second;
+}
+
 std::optional<std::string> ConfigMap::find(const std::string& key) {
   used_.insert(key);
   for (const auto& kv : *root_) {
@@ -47,6 +57,8 @@ std::optional<std::string> ConfigMap::find(const std::string& key) {
 }
 
 void ConfigMap::fail(const std::string& key, const std::string& why) const {
+  if (const auto it = overridden_.find(key); it != overridden_.end())
+    throw ConfigError(it->second + " " + (*root_)[key].Scalar() + ": " + why);
   std::string where = source_;
   std::string value;
   for (const auto& kv : *root_) {

@@ -34,6 +34,7 @@ struct CommonOptions {
   std::string name;
   std::string qos_overrides;
   std::string dds_config;
+  std::string parts;
 };
 
 // The host a service reports on health: the deployment's name for it when `mitori launch`
@@ -203,6 +204,10 @@ int run(int argc, char** argv, const ServiceInfo& info, const ServiceFactory& ma
       ->check(CLI::ExistingFile);
   app.add_option("--dds-config", opt.dds_config, "Cyclone DDS XML config (default: $CYCLONEDDS_URI)")
       ->check(CLI::ExistingFile);
+  if (info.uses_parts)
+    app.add_option("--parts", opt.parts,
+                   "The part pair: a pair of the models/ catalogue or a folder with peg.off and block.off (wins over "
+                   "the config's parts)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -223,6 +228,7 @@ int run(int argc, char** argv, const ServiceInfo& info, const ServiceFactory& ma
 
   try {
     ConfigMap config = ConfigMap::load(opt.config);
+    if (!opt.parts.empty()) config.set("parts", opt.parts, "--parts");
     std::unique_ptr<Service> service = make_service(config);
     config.finish();
     return run_lifecycle(opt, *log, std::move(service));

@@ -5,7 +5,7 @@
 int main(int argc, char** argv) {
   using namespace mitori;
   return runtime::run(argc, argv,
-                      {"task_recognition", "Recognises contact states and the task model from object poses"},
+                      {"task_recognition", "Recognises contact states and the task model from object poses", true},
                       [](runtime::ConfigMap& config) {
                         return std::make_unique<task_recognition::TaskRecognitionNode>(
                             task_recognition::TaskRecognitionConfig::from(config));

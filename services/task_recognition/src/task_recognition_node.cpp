@@ -10,7 +10,7 @@ namespace mitori::task_recognition {
 TaskRecognitionConfig TaskRecognitionConfig::from(runtime::ConfigMap& m) {
   TaskRecognitionConfig c;
   auto& s = c.session;
-  c.models_dir = m.text("models_dir", "", 4096);
+  c.parts_dir = runtime::read_parts(m);
   s.grasped_object = m.text("grasped_object", s.grasped_object, 32);
   s.environment_object = m.text("environment_object", s.environment_object, 32);
   auto& r = s.recognizer;
@@ -68,8 +68,8 @@ bool TaskRecognitionNode::ensure_models() {
              [&] {
                const auto& s = config_.session;
                recognition_.emplace(
-                   contact::Polyhedron::load(runtime::model_file(config_.models_dir, s.grasped_object)),
-                   contact::Polyhedron::load(runtime::model_file(config_.models_dir, s.environment_object)), s);
+                   contact::Polyhedron::load(config_.parts_dir / "peg.off"),
+                   contact::Polyhedron::load(config_.parts_dir / "block.off"), s);
              },
              *log_, Clock::now());
 }

@@ -6,10 +6,10 @@
 // model, states and the sub-skill of each transition, goes out on task_model (latched).
 //
 // Config (YAML, every key optional):
-//   models_dir: ""                   # the CAD models' directory; empty: the installed or
-//                                    # source tree's models/ (<grasped>.off, <environment>.off)
-//   grasped_object: peg              # object_id of the grasped object (and its model's name)
-//   environment_object: holed_block  # object_id of the environment object
+//   parts: square_peg                # the part pair: a pair of models/ or a folder
+//                                    # (runtime::parts_dir): <parts>/peg.off, <parts>/block.off
+//   grasped_object: peg              # object_id of the grasped object (its model: peg.off)
+//   environment_object: holed_block  # object_id of the environment object (block.off)
 //   contact_tolerance_m: 0.001       # features this close at the measured poses are in contact
 //                                    # (vision is off by tenths of a mm; the correction then
 //                                    # makes the contacts exact)
@@ -30,6 +30,7 @@
 #pragma once
 
 #include <chrono>
+#include <filesystem>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -46,8 +47,8 @@
 namespace mitori::task_recognition {
 
 struct TaskRecognitionConfig {
-  std::string models_dir;  // empty: runtime::models_dir()
-  SessionConfig session;   // every other key
+  std::filesystem::path parts_dir;  // runtime::parts_dir
+  SessionConfig session;            // every other key
 
   static TaskRecognitionConfig from(runtime::ConfigMap& map);
 };

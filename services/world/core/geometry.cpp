@@ -127,7 +127,7 @@ std::vector<AlignedBox> PegInHoleGeometry::block_pieces() const {
 
 PegInHoleModels PegInHoleModels::load(const std::filesystem::path& models_dir) {
   PegInHoleModels m{
-      contact::Polyhedron::load(models_dir / "peg.off"), contact::Polyhedron::load(models_dir / "holed_block.off"), {}};
+      contact::Polyhedron::load(models_dir / "peg.off"), contact::Polyhedron::load(models_dir / "block.off"), {}};
   m.geometry = PegInHoleGeometry::from_models(m.peg, m.block);
   return m;
 }

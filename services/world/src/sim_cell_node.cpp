@@ -13,7 +13,7 @@ SimCellConfig SimCellConfig::from(runtime::ConfigMap& m) {
   SimCellConfig c;
   auto& cell = c.cell;
   c.world_id = m.text("world_id", c.world_id, 32);
-  c.models_dir = m.text("models_dir", "", 4096);
+  c.parts_dir = runtime::read_parts(m);
   c.arm_id = static_cast<uint32_t>(m.integer("arm_id", c.arm_id, 0, 15));
   c.hand_id = static_cast<uint32_t>(m.integer("hand_id", c.hand_id, 0, 1));
   const auto base =
@@ -34,7 +34,7 @@ SimCellConfig SimCellConfig::from(runtime::ConfigMap& m) {
 
 SimCellNode::SimCellNode(SimCellConfig config)
     : config_(std::move(config)),
-      models_(PegInHoleModels::load(config_.models_dir.empty() ? runtime::models_dir() : config_.models_dir)),
+      models_(PegInHoleModels::load(config_.parts_dir)),
       hand_(config_.hand_id == 0 ? robot::HandModel::right() : robot::HandModel::left()),
       world_T_base_(Eigen::Translation3d(config_.world_p_arm_base_m)),
       cell_(models_, draw_scenario(config_.seed, config_.errors), hand_, config_.cell),

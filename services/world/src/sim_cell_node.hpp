@@ -29,7 +29,7 @@ namespace mitori::world {
 
 struct SimCellConfig {
   std::string world_id = "cell";
-  std::filesystem::path models_dir;
+  std::filesystem::path parts_dir;  // the part pair (runtime::parts_dir)
   uint32_t arm_id = 0;
   uint32_t hand_id = 0;
   Eigen::Vector3d world_p_arm_base_m{-0.55, 0.0, 0.0};

@@ -26,7 +26,7 @@ mitori_sim_DemonstrationPhase to_idl(Phase p) {
 WorldConfig WorldConfig::from(runtime::ConfigMap& m) {
   WorldConfig c;
   c.world_id = m.text("world_id", c.world_id, 32);
-  c.models_dir = m.text("models_dir", "", 4096);
+  c.parts_dir = runtime::read_parts(m);
   c.seed = static_cast<uint64_t>(m.integer("seed", 1, 0, INT64_MAX));
   c.rate_hz = m.number("rate_hz", c.rate_hz, 1.0, 1000.0);
   c.empty_scene_s = m.number("empty_scene_s", c.empty_scene_s, 0.0, 60.0);
@@ -44,7 +44,7 @@ WorldConfig WorldConfig::from(runtime::ConfigMap& m) {
 
 WorldNode::WorldNode(WorldConfig config)
     : config_(std::move(config)),
-      models_(PegInHoleModels::load(config_.models_dir.empty() ? runtime::models_dir() : config_.models_dir)),
+      models_(PegInHoleModels::load(config_.parts_dir)),
       demonstration_(config_.demonstration, config_.seed, models_.geometry) {
   idl::copy_bounded(truth_.world_id, config_.world_id);
   idl::copy_bounded(truth_.header.frame_id, "world");

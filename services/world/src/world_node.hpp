@@ -20,7 +20,7 @@ namespace mitori::world {
 
 struct WorldConfig {
   std::string world_id = "sim";
-  std::filesystem::path models_dir;  // empty: the installed or source tree's models/
+  std::filesystem::path parts_dir;  // the part pair (runtime::parts_dir)
   uint64_t seed = 1;
   double rate_hz = 60.0;       // truth samples per second
   double empty_scene_s = 1.0;  // nothing on the table

@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
   int64_t trace_seed = -1;
   execution::ErrorBounds bounds;
   double force_limit_n = 40.0;
-  std::string models_dir;
+  std::string parts = mitori::runtime::kDefaultParts;
   app.add_option("--runs", runs, "Executions, each with its own initial errors")
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
@@ -72,8 +72,8 @@ int main(int argc, char** argv) {
   app.add_option("--force-limit-n", force_limit_n,
                  "The documented peak contact force limit the runs are counted against")
       ->capture_default_str();
-  app.add_option("--models-dir", models_dir,
-                 "Where peg.off and holed_block.off are (default: the installed or source tree's)");
+  app.add_option("--parts", parts, "The part pair: a pair of the models/ catalogue or a folder with peg.off and block.off")
+      ->capture_default_str();
   int delay_cycles = execution::OfflineCellOptions{}.sensor_delay_cycles;
   app.add_option("--sensor-delay-cycles", delay_cycles,
                  "Cycles the executor sees the sensors late (3: as over DDS; 0: in the same cycle)")
@@ -95,7 +95,7 @@ int main(int argc, char** argv) {
 
   try {
     const auto models =
-        world::PegInHoleModels::load(models_dir.empty() ? runtime::models_dir() : std::filesystem::path(models_dir));
+        world::PegInHoleModels::load(runtime::parts_dir(parts));
     constexpr double kFps = 100.0;
     task_recognition::TaskModel model;
     if (recognised) {

@@ -33,7 +33,7 @@ int main(int argc, char** argv) {
   bool no_fingers = false;
   int require = -1;
   std::string out_dir = "observation-report";
-  std::string models_dir;
+  std::string parts = mitori::runtime::kDefaultParts;
   CLI::App app{"Score the observation pipeline against the world's truth on randomised demonstrations"};
   app.set_version_flag("--version", std::string("mitori-observation-report ") + mitori::kVersionText);
   app.add_option("--seeds", seeds, "demonstrations to run")->capture_default_str()->check(CLI::Range(1, 10000));
@@ -46,7 +46,8 @@ int main(int argc, char** argv) {
                  "every n-th pixel becomes a point (0: about 140 columns whatever the resolution)")
       ->capture_default_str();
   app.add_option("--out", out_dir, "folder for the trajectory pictures (created)")->capture_default_str();
-  app.add_option("--models-dir", models_dir, "CAD models (default: the installed or source tree's models/)");
+  app.add_option("--parts", parts, "The part pair: a pair of the models/ catalogue or a folder with peg.off and block.off")
+      ->capture_default_str();
   bool trace = false;
   app.add_flag("--trace", trace, "print every frame: errors and the true, measured and filtered relations");
   app.add_option("--require-matches", require,
@@ -56,7 +57,7 @@ int main(int argc, char** argv) {
 
   try {
     const auto models =
-        world::PegInHoleModels::load(models_dir.empty() ? runtime::models_dir() : std::filesystem::path(models_dir));
+        world::PegInHoleModels::load(runtime::parts_dir(parts));
     std::filesystem::create_directories(out_dir);
     const auto peg_same = contact::symmetries(models.peg);
     std::printf("observation pipeline at %ux%u, %.0f fps, fingers %s, %d demonstrations from seed %llu\n",

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <optional>
 #include <set>
@@ -40,10 +41,15 @@ class ConfigMap {
   std::string text(const std::string& key, const std::string& fallback, size_t max_length);
   bool flag(const std::string& key, bool fallback);
 
+  // Sets `key` to `value` over the file's, as the command line's `origin` (errors then name it).
+  void set(const std::string& key, const std::string& value, const std::string& origin);
+
   // Throws if the file holds a key no getter asked for.
   void finish() const;
 
   const std::string& source() const { return source_; }
+  // Where `key`'s value came from: the flag that set it, else the file.
+  const std::string& origin(const std::string& key) const;
 
  private:
   ConfigMap(std::unique_ptr<YAML::Node> root, std::string source);
@@ -53,6 +59,7 @@ class ConfigMap {
   std::unique_ptr<YAML::Node> root_;
   std::string source_;
   std::set<std::string> used_;
+  std::map<std::string, std::string> overridden_;  // key -> the flag that set it
 };
 
 }  // namespace mitori::runtime

@@ -14,6 +14,9 @@ namespace mitori::runtime {
 struct ServiceInfo {
   std::string default_name;  // the --name when none is given
   std::string description;   // the first line of --help
+  // The service reads the part pair's models (config key `parts`): it takes --parts, which wins
+  // over the config file, so `mitori launch` gives every service of a deployment the same pair.
+  bool uses_parts = false;
 };
 
 // Builds the service from its parsed config file. Throws ConfigError on a bad config.

@@ -1,5 +1,5 @@
 // The geometry of the thesis's peg-in-hole (chapter 6) as the world needs it, read from the CAD
-// models themselves (models/peg.off, models/holed_block.off) rather than repeated as numbers:
+// models themselves (models/peg.off, models/block.off) rather than repeated as numbers:
 // the peg's cross-section and length, the block's outline, its top face and the blind hole.
 // Pure: Eigen and libs/contact.
 //
@@ -57,7 +57,8 @@ struct PegInHoleModels {
   contact::Polyhedron block;
   PegInHoleGeometry geometry;
 
-  // Loads peg.off and holed_block.off from `models_dir`. Throws contact::ModelError.
+  // Loads a part pair's folder (runtime::parts_dir): peg.off and block.off. Throws
+  // contact::ModelError.
   static PegInHoleModels load(const std::filesystem::path& models_dir);
 };
 
