@@ -6,6 +6,7 @@
 mitori_deployment: 1
 name: execution
 domain: 0
+parts: square_peg      # the part pair every service uses: a pair of models/ or a folder (relative to this file)
 # The task model comes from deploy/observation.yaml's task recognition (latched).
 external_topics: [task_model]
 hosts:

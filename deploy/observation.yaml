@@ -5,6 +5,7 @@
 mitori_deployment: 1
 name: observation
 domain: 0
+parts: square_peg      # the part pair every service uses: a pair of models/ or a folder (relative to this file)
 hosts:
   - name: local
     interface: lo

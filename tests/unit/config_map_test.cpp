@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "mitori/runtime/config.hpp"
+#include "mitori/runtime/data_files.hpp"
 #include "mitori/runtime/rejection_log.hpp"
 
 namespace mitori::runtime {
@@ -90,6 +91,36 @@ TEST(RejectionLog, EachKindAtOnceThenOncePerPeriod) {
   EXPECT_EQ(log.count(), 5u);
   EXPECT_EQ(log.last(), "frame 15: 4x3 but 11 values");
   EXPECT_EQ(RejectionLog::kind_of("seq 12 has fit error -0.001"), "seq # has fit error #");
+}
+
+TEST(ConfigMap, AValueSetFromTheCommandLineWinsAndErrorsNameTheFlag) {
+  ConfigMap m = ConfigMap::parse("parts: square_peg\nrate_hz: 5\n", "c.yaml");
+  m.set("parts", "no_such_pair", "--parts");
+  EXPECT_EQ(m.origin("parts"), "--parts");
+  EXPECT_EQ(m.origin("rate_hz"), "c.yaml");
+  try {
+    read_parts(m);
+    FAIL() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("--parts: parts: 'no_such_pair': no such pair"));
+    EXPECT_THAT(e.what(), HasSubstr("square_peg"));  // the catalogue, to choose from
+  }
+  m.set("rate_hz", "-1", "--rate");
+  try {
+    m.number("rate_hz", 1, 0, 10);
+    FAIL() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("--rate -1"));
+  }
+}
+
+TEST(PartsDir, APairOfTheCatalogueOrAFolderWithBothModels) {
+  EXPECT_TRUE(std::filesystem::exists(parts_dir(kDefaultParts) / "peg.off"));
+  EXPECT_THAT(catalogue_parts(), ::testing::Contains(kDefaultParts));
+  const auto shipped = parts_dir(kDefaultParts).string();
+  EXPECT_EQ(parts_dir(shipped + "/"), std::filesystem::path(shipped + "/"));
+  EXPECT_THROW(parts_dir("/nonexistent/pair"), std::invalid_argument);
+  EXPECT_THROW(parts_dir(""), std::invalid_argument);
 }
 
 }  // namespace

@@ -286,5 +286,23 @@ TEST_F(DeployParse, ATopicAServiceNeedsWithoutAWriterIsNamedWithTheService) {
               ::testing::IsEmpty());
 }
 
+// One pair for the whole deployment: a catalogue name as given, a folder of the lab's own
+// resolved against the file's folder and checked for its two models now.
+TEST_F(DeployParse, PartsNameAPairOfTheCatalogueOrAFolderWithBothModels) {
+  const std::string head = "mitori_deployment: 1\nname: t\n";
+  const std::string tail = "hosts:\n  - name: v\n    services:\n      - {name: w, program: world}\n";
+  EXPECT_EQ(files_.parse(head + tail).parts, "");
+  EXPECT_EQ(files_.parse(head + "parts: rect_peg\n" + tail).parts, "rect_peg");
+  files_.write("ours/peg.off", "OFF\n");
+  files_.write("ours/block.off", "OFF\n");
+  EXPECT_EQ(files_.parse(head + "parts: ./ours\n" + tail).parts, (files_.dir() / "ours").string());
+  files_.write("half/peg.off", "OFF\n");
+  test::expect_problem(files_.problems(head + "parts: ./half\n" + tail), "parts", 3, {"no block.off", "half"});
+  test::expect_problem(files_.problems(head + "parts: 'a pair'\n" + tail), "parts", 3,
+                       {"a pair of the models/ catalogue"});
+  EXPECT_TRUE(program_uses_parts("perception"));
+  EXPECT_FALSE(program_uses_parts("arm"));
+}
+
 }  // namespace
 }  // namespace mitori::deploy

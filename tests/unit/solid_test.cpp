@@ -59,5 +59,15 @@ TEST(Solid, TheSquarePegHasEightMotionsOntoItselfAndTheBlockFour) {
   EXPECT_EQ(symmetries(block()).size(), 4u);  // its hole has a bottom: no turning it over
 }
 
+TEST(Solid, TheYawPeriodIsTheSmallestTurnAboutTheAxis) {
+  EXPECT_NEAR(yaw_period_rad(symmetries(peg())), M_PI / 2, 1e-9);
+  EXPECT_NEAR(yaw_period_rad(symmetries(block())), M_PI / 2, 1e-9);
+  // A turn about z by 120 degrees (and one tilting the axis, which does not count).
+  const Eigen::Isometry3d third(Eigen::AngleAxisd(2 * M_PI / 3, V::UnitZ()));
+  const Eigen::Isometry3d over(Eigen::AngleAxisd(M_PI, V::UnitX()));
+  EXPECT_NEAR(yaw_period_rad({Eigen::Isometry3d::Identity(), third, third * third, over}), 2 * M_PI / 3, 1e-9);
+  EXPECT_NEAR(yaw_period_rad({Eigen::Isometry3d::Identity(), over}), 2 * M_PI, 1e-9);  // no turn about z
+}
+
 }  // namespace
 }  // namespace mitori::contact

@@ -73,6 +73,7 @@ SupervisedService supervised(const deploy::Deployment& d, const deploy::HostSpec
   argv = {out.command.executable, "--name",     s.name,        "--domain", std::to_string(d.domain),
           "--dds-config",         xml.string(), "--log-level", s.log_level};
   if (!s.config.empty()) argv.insert(argv.end(), {"--config", s.config.string()});
+  if (!d.parts.empty() && deploy::program_uses_parts(s.program)) argv.insert(argv.end(), {"--parts", d.parts});
   const fs::path qos = s.qos_overrides.empty() ? d.qos_overrides : s.qos_overrides;
   if (!qos.empty()) argv.insert(argv.end(), {"--qos-overrides", qos.string()});
   argv.insert(argv.end(), s.args.begin(), s.args.end());

@@ -154,6 +154,18 @@ std::vector<Eigen::Isometry3d> symmetries(const Polyhedron& model) {
   return out;
 }
 
+double yaw_period_rad(const std::vector<Eigen::Isometry3d>& symmetries) {
+  double period = 2 * M_PI;
+  for (const auto& s : symmetries) {
+    const Eigen::Matrix3d r = s.linear();
+    if (r(2, 2) < 1 - 1e-9) continue;  // it tilts the axis: not a turn about z
+    const double turn = std::atan2(r(1, 0), r(0, 0));
+    const double angle = turn < 0 ? turn + 2 * M_PI : turn;
+    if (angle > 1e-6 && angle < period) period = angle;
+  }
+  return period;
+}
+
 Eigen::Isometry3d nearest_alike(const Eigen::Isometry3d& pose, const std::vector<Eigen::Isometry3d>& symmetries,
                                 const Eigen::Isometry3d& reference) {
   Eigen::Isometry3d best = pose;

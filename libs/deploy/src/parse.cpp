@@ -1,3 +1,5 @@
+#include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
@@ -55,9 +57,9 @@ class DocumentReader {
         service_names_(problems, "service name") {}
 
   void read(const Value& root, Deployment& deployment) {
-    const Fields fields(
-        problems_, root,
-        {"mitori_deployment", "name", "domain", "qos_overrides", "log_dir", "dds", "hosts", "external_topics"});
+    const Fields fields(problems_, root,
+                        {"mitori_deployment", "name", "domain", "qos_overrides", "log_dir", "dds", "hosts",
+                         "external_topics", "parts"});
     if (const auto version = fields.require("mitori_deployment")) check_version(*version);
     if (const auto name = fields.require("name")) set_if(deployment.name, read_name(problems_, *name, kDeploymentName));
     set_if(deployment.domain, fields.integer("domain", 0, kMaxDomain));
@@ -66,12 +68,38 @@ class DocumentReader {
     if (const auto log_dir = fields.get("log_dir")) set_if(deployment.log_dir, read_path(problems_, *log_dir, folder_));
     if (const auto dds = fields.get("dds")) deployment.dds = parse_dds(problems_, *dds);
     if (const auto hosts = fields.require("hosts")) read_hosts(*hosts, deployment);
+    if (const auto parts = fields.get("parts")) read_parts(*parts, deployment);
     if (const auto external = fields.get("external_topics"))
       for (const auto& item : read_list(problems_, *external))
         if (const auto topic = read_scalar(problems_, item)) deployment.external_topics.push_back(*topic);
   }
 
  private:
+  // A name of the catalogue (checked by the service that loads it, against its install's
+  // models/), or a folder of the lab's own: that one must hold the two models now.
+  void read_parts(const Value& value, Deployment& deployment) {
+    const auto text = read_scalar(problems_, value);
+    if (!text) return;
+    if (text->find('/') == std::string::npos) {
+      const bool plain = !text->empty() && std::all_of(text->begin(), text->end(), [](char c) {
+        return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
+      });
+      if (!plain || *text == "." || *text == "..")
+        bad_value(problems_, value, "a pair of the models/ catalogue (letters, digits, _ - .) or a folder (with a /)");
+      else
+        deployment.parts = *text;
+      return;
+    }
+    const fs::path folder = resolve_path(folder_, *text);
+    for (const char* model : {"peg.off", "block.off"})
+      if (!fs::is_regular_file(folder / model)) {
+        bad_value(problems_, value,
+                  "the pair's folder has no " + std::string(model) + " (" + (folder / model).string() + ")");
+        return;
+      }
+    deployment.parts = folder.string();
+  }
+
   void check_version(const Value& value) {
     const auto version = read_scalar(problems_, value);
     if (version && *version != std::to_string(kSchemaVersion))

@@ -1,4 +1,5 @@
 #include <map>
+#include <set>
 #include <string>
 
 #include "mitori/deploy/deployment.hpp"
@@ -21,6 +22,11 @@ const std::map<std::string, std::string>& known_programs() {
       {"executor", "mitori-executor"},
   };
   return programs;
+}
+
+bool program_uses_parts(const std::string& program) {
+  static const std::set<std::string> readers = {"world", "sim_cell", "depth_camera", "perception", "task_recognition"};
+  return readers.count(program) > 0;
 }
 
 }  // namespace mitori::deploy

@@ -35,7 +35,7 @@ struct DepthCameraConfig {
   std::string frame_id = "camera0_optical";
   std::filesystem::path parts_dir;  // the part pair it renders (runtime::parts_dir)
   double rate_hz = 15.0;            // thesis sensor: 15 fps, up to 30
-  uint32_t width = 280;    // thesis sensor: 280 x 200, up to 640 x 480
+  uint32_t width = 280;             // thesis sensor: 280 x 200, up to 640 x 480
   uint32_t height = 200;
   double horizontal_fov_rad = 0.7;
   Eigen::Vector3d eye_m = camera::kDefaultEye;        // camera centre, world

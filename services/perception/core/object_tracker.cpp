@@ -11,6 +11,7 @@ namespace mitori::perception {
 ObjectTracker::ObjectTracker(contact::Polyhedron model, TrackerOptions options)
     : model_(std::move(model)),
       symmetries_(contact::symmetries(model_)),
+      yaw_period_rad_(contact::yaw_period_rad(symmetries_)),
       model_box_(contact::bounding_box(model_)),
       options_(std::move(options)) {}
 
@@ -126,7 +127,7 @@ ObjectTracker::Candidate ObjectTracker::search(const std::vector<Eigen::Vector3d
   closer.max_iterations = options_.coarse_iterations;
   std::optional<Candidate> best;
   for (const double start_z : start_heights)
-    for (double yaw = 0.0; yaw < M_PI / 2 - 1e-9; yaw += options_.yaw_step_rad)  // the models' 90-degree symmetry
+    for (double yaw = 0.0; yaw < yaw_period_rad_ - 1e-9; yaw += options_.yaw_step_rad)  // turns alike are one
       for (const double tilt_x : options_.tilts_rad)
         for (const double tilt_y : options_.tilts_rad) {
           // The visible surface lies toward the camera from the axis: start a little behind it.

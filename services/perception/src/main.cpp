@@ -5,7 +5,8 @@
 int main(int argc, char** argv) {
   using namespace mitori;
   return runtime::run(
-      argc, argv, {"perception", "Object poses from depth frames (background subtraction, segmentation, weighted ICP)", true},
+      argc, argv,
+      {"perception", "Object poses from depth frames (background subtraction, segmentation, weighted ICP)", true},
       [](runtime::ConfigMap& config) {
         return std::make_unique<perception::PerceptionNode>(perception::PerceptionConfig::from(config));
       });

@@ -62,15 +62,13 @@ void PerceptionNode::tick(std::chrono::steady_clock::time_point) {
 }
 
 bool PerceptionNode::ensure_models() {
-  return perception_ ||
-         model_setup_.attempt(
-             [&] {
-               perception_.emplace(
-                   contact::Polyhedron::load(config_.parts_dir / "peg.off"),
-                   contact::Polyhedron::load(config_.parts_dir / "block.off"),
-                   world_T_camera_, config_.options);
-             },
-             *log_, std::chrono::steady_clock::now());
+  return perception_ || model_setup_.attempt(
+                            [&] {
+                              perception_.emplace(contact::Polyhedron::load(config_.parts_dir / "peg.off"),
+                                                  contact::Polyhedron::load(config_.parts_dir / "block.off"),
+                                                  world_T_camera_, config_.options);
+                            },
+                            *log_, std::chrono::steady_clock::now());
 }
 
 void PerceptionNode::reject(uint64_t seq, const std::string& why) {

@@ -34,8 +34,8 @@ fs::path parts_dir(const std::string& parts) {
     return list;
   };
   if (!fs::is_directory(dir))
-    throw std::invalid_argument("parts: '" + parts + "': " + (folder ? "no such folder" : "no such pair in " +
-                                                                                          models_dir().string()) +
+    throw std::invalid_argument("parts: '" + parts +
+                                "': " + (folder ? "no such folder" : "no such pair in " + models_dir().string()) +
                                 " (the catalogue: " + known() + ")");
   for (const char* model : {"peg.off", "block.off"})
     if (!fs::exists(dir / model))

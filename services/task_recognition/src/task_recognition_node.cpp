@@ -63,15 +63,13 @@ void TaskRecognitionNode::configure(runtime::Context& ctx) {
 }
 
 bool TaskRecognitionNode::ensure_models() {
-  return recognition_ ||
-         model_setup_.attempt(
-             [&] {
-               const auto& s = config_.session;
-               recognition_.emplace(
-                   contact::Polyhedron::load(config_.parts_dir / "peg.off"),
-                   contact::Polyhedron::load(config_.parts_dir / "block.off"), s);
-             },
-             *log_, Clock::now());
+  return recognition_ || model_setup_.attempt(
+                             [&] {
+                               const auto& s = config_.session;
+                               recognition_.emplace(contact::Polyhedron::load(config_.parts_dir / "peg.off"),
+                                                    contact::Polyhedron::load(config_.parts_dir / "block.off"), s);
+                             },
+                             *log_, Clock::now());
 }
 
 void TaskRecognitionNode::reject(const std::string& why) {

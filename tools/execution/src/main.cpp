@@ -72,7 +72,8 @@ int main(int argc, char** argv) {
   app.add_option("--force-limit-n", force_limit_n,
                  "The documented peak contact force limit the runs are counted against")
       ->capture_default_str();
-  app.add_option("--parts", parts, "The part pair: a pair of the models/ catalogue or a folder with peg.off and block.off")
+  app.add_option("--parts", parts,
+                 "The part pair: a pair of the models/ catalogue or a folder with peg.off and block.off")
       ->capture_default_str();
   int delay_cycles = execution::OfflineCellOptions{}.sensor_delay_cycles;
   app.add_option("--sensor-delay-cycles", delay_cycles,
@@ -94,8 +95,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   try {
-    const auto models =
-        world::PegInHoleModels::load(runtime::parts_dir(parts));
+    const auto models = world::PegInHoleModels::load(runtime::parts_dir(parts));
     constexpr double kFps = 100.0;
     task_recognition::TaskModel model;
     if (recognised) {

@@ -55,6 +55,10 @@ std::vector<Eigen::Vector3d> edge_samples(const Polyhedron& model, double spacin
 // eight (quarter turns about its axis, each with or without turning it end for end).
 std::vector<Eigen::Isometry3d> symmetries(const Polyhedron& model);
 
+// The smallest turn about the model's z axis among `symmetries` (2 pi when none turns about
+// z): a search over the yaw of an upright part need only cover [0, it).
+double yaw_period_rad(const std::vector<Eigen::Isometry3d>& symmetries);
+
 // Of the poses `pose * S` (S in `symmetries`), in which the model looks the same, the nearest to
 // `reference`: the least turn, then the least shift (a peg turned end for end moves its origin
 // to the other end), a centimetre counted as a radian. Keeps features numbered as they were.

@@ -90,6 +90,10 @@ struct Deployment {
   // Topics written by programs outside this file (another deployment, a lab's own node): the
   // topic-graph check takes them as written.
   std::vector<std::string> external_topics;
+  // The part pair every service that reads models gets (`mitori launch` passes --parts): a
+  // pair of the models/ catalogue by name, or an absolute folder (the file gives it relative to
+  // its own folder). Empty: each service's config says.
+  std::string parts;
 
   const HostSpec* find_host(const std::string& name) const;
   std::vector<std::string> host_names() const;
@@ -101,6 +105,9 @@ std::optional<int64_t> memsize_bytes(const std::string& text);
 
 // The service programs mitori ships (program name -> executable name).
 const std::map<std::string, std::string>& known_programs();
+
+// Whether a program reads the part pair's models (and so takes --parts).
+bool program_uses_parts(const std::string& program);
 
 // A service whose work depends on a topic nobody in the deployment writes: "service perception
 // (host vision-pc) needs depth_frames, which no service of the file writes ...". What a program

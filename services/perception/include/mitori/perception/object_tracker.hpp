@@ -114,6 +114,7 @@ class ObjectTracker {
 
   contact::Polyhedron model_;
   std::vector<Eigen::Isometry3d> symmetries_;  // motions of the model onto itself
+  double yaw_period_rad_;                      // the search's yaw range (contact::yaw_period_rad)
   std::optional<Separation> separation_;
   std::optional<Obstacle> obstacle_;  // this frame's
   contact::Box model_box_;            // its bounding box, model coordinates
