@@ -1,5 +1,6 @@
 add_subdirectory(qos)
 add_subdirectory(contact)
+add_subdirectory(parts)
 add_subdirectory(spatial)
 add_subdirectory(camera)
 add_subdirectory(robot)
