@@ -41,6 +41,14 @@ mitori_add_test(contact_unit_test LABEL unit
           unit/polyhedron_detection_test.cpp unit/transitions_test.cpp unit/solid_test.cpp
   LIBS mitori::contact mitori_cli)
 target_compile_definitions(contact_unit_test PRIVATE MITORI_MODELS_DIR="${PROJECT_SOURCE_DIR}/models/square_peg")
+# The part-pair generator and its catalogue; the committed models/ are what it writes.
+mitori_add_test(parts_unit_test LABEL unit
+  SOURCES unit/parts_test.cpp
+  LIBS mitori::parts mitori_parts_cli)
+target_compile_definitions(parts_unit_test PRIVATE MITORI_MODELS_ROOT="${PROJECT_SOURCE_DIR}/models")
+add_test(NAME parts_catalogue_check_test
+  COMMAND $<TARGET_FILE:mitori-parts> catalogue --check --out ${PROJECT_SOURCE_DIR}/models)
+set_tests_properties(parts_catalogue_check_test PROPERTIES LABELS unit TIMEOUT 60)
 mitori_add_test(mcap_unit_test LABEL unit
   SOURCES unit/mcap_roundtrip_test.cpp unit/mcap_damage_test.cpp unit/mcap_bag_cli_test.cpp
   LIBS mitori::mcap mitori_cli)

@@ -1,6 +1,7 @@
 #include "mitori/parts/off.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -12,8 +13,9 @@ namespace {
 std::string coordinate(double v, bool exact) {
   char buf[40];
   if (exact) {
-    std::snprintf(buf, sizeof buf, "%.17g", v == 0 ? 0.0 : v);
-    return buf;
+    // The shortest text that reads back as exactly this double.
+    const auto end = std::to_chars(buf, buf + sizeof buf, v == 0 ? 0.0 : v).ptr;
+    return std::string(buf, end);
   }
   if (std::abs(v) < 5e-10) v = 0;  // no "-0.000"
   std::snprintf(buf, sizeof buf, "%.9f", v);

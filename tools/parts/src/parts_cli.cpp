@@ -69,7 +69,7 @@ parts::Section parse_section(const std::string& text) {
   const auto colon = text.find(':');
   const std::string kind = text.substr(0, colon);
   const std::string rest = colon == std::string::npos ? "" : text.substr(colon + 1);
-  const std::string what = "--section";
+  const std::string what = "--section " + kind + ":";
   try {
     if (kind == "rect") {
       const auto v = numbers(rest, 'x', 2, what);
@@ -84,7 +84,7 @@ parts::Section parse_section(const std::string& text) {
     if (kind == "ngon") {
       const auto v = numbers(rest, ':', 2, what);
       if (v[0] != std::floor(v[0]) || v[0] < 3 || v[0] > 1000)
-        throw UsageError(what + " '" + text + "': the number of sides must be a whole number from 3");
+        throw UsageError("--section '" + text + "': the number of sides must be a whole number from 3");
       return parts::regular_polygon(static_cast<int>(v[0]), v[1] * kMm);
     }
     if (kind == "l") {
@@ -92,9 +92,9 @@ parts::Section parse_section(const std::string& text) {
       return parts::l_section(v[0] * kMm, v[1] * kMm, v[2] * kMm);
     }
   } catch (const std::invalid_argument& e) {
-    throw UsageError(what + " '" + text + "': " + e.what());
+    throw UsageError("--section '" + text + "': " + e.what());
   }
-  throw UsageError(what + " '" + text +
+  throw UsageError("--section '" + text +
                    "': expected rect:WxH, square:S, hex:AF, tri:SIDE, ngon:N:AF or l:WXxWYxT (millimetres)");
 }
 
@@ -204,7 +204,7 @@ std::string pair_info(const fs::path& dir) {
                     mm(size.y()).c_str(), mm(size.z()).c_str(), hole.c_str());
       os << buf;
     }
-    std::snprintf(buf, sizeof buf, "; volume %.6g mm^3; %zu symmetries (proper motions onto itself)\n",
+    std::snprintf(buf, sizeof buf, "; volume %.6g mm^3; symmetries %zu (proper motions onto itself)\n",
                   m.volume() / (kMm * kMm * kMm), symmetries);
     os << buf;
   }
