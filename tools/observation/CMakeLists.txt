@@ -5,7 +5,7 @@ mitori_library(mitori_observation ALIAS mitori::observation
   PUBLIC mitori::world_core mitori::depth_camera_core mitori::perception_core mitori::task_recognition_core)
 
 add_executable(mitori-observation-report src/main.cpp)
-target_link_libraries(mitori-observation-report PRIVATE mitori::observation mitori::runtime CLI11::CLI11)
+target_link_libraries(mitori-observation-report PRIVATE mitori::observation mitori::execution mitori::runtime CLI11::CLI11)
 mitori_target_defaults(mitori-observation-report)
 install(TARGETS mitori-observation-report RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 target_link_libraries(mitori-observation-report PRIVATE mitori::version)

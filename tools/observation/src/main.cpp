@@ -12,6 +12,7 @@
 #include <iostream>
 
 #include "mitori/contact/solid.hpp"
+#include "mitori/execution/execution_run.hpp"
 #include "mitori/observation/score.hpp"
 #include "mitori/runtime/data_files.hpp"
 #include "mitori/version.hpp"
@@ -54,10 +55,47 @@ std::string join(const std::vector<std::string>& v) {
   return out;
 }
 
+// Executions of a cell's recognised task models, each with its own initial errors.
+struct ExecutionTally {
+  int runs = 0, successes = 0, over_limit = 0;
+  std::vector<double> peak_n;
+};
+
+// Run j executes the model of demonstration j (mod their number), planned as the planner
+// would, with the initial errors of scenario seed first_seed + j.
+ExecutionTally execute_cell(const mitori::world::PegInHoleModels& models,
+                            const std::vector<mitori::task_recognition::TaskModel>& recognised, int runs,
+                            uint64_t first_seed, double force_limit_n, double fps) {
+  using namespace mitori;
+  ExecutionTally t;
+  const execution::ExecutionOptions options;
+  for (int j = 0; j < runs && !recognised.empty(); ++j) {
+    const auto& model = recognised[static_cast<size_t>(j) % recognised.size()];
+    const auto task = execution::planned_task(model, fps, options.approach_m);
+    const auto plan = planner::plan_task(task.states, task.transitions, options.planner);
+    const auto scenario = execution::draw_scenario(first_seed + static_cast<uint64_t>(j), execution::ErrorBounds{});
+    std::fprintf(stderr, "\rexecution %d of %d...", j + 1, runs);
+    const auto r = execution::execute_plan(models, plan, task, scenario, options);
+    ++t.runs;
+    t.successes += r.success ? 1 : 0;
+    t.over_limit += r.peak_force_n > force_limit_n ? 1 : 0;
+    t.peak_n.push_back(r.peak_force_n);
+  }
+  std::fprintf(stderr, "\r%40s\r", "");
+  return t;
+}
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[static_cast<size_t>(q * static_cast<double>(v.size() - 1) + 0.5)];
+}
+
 // One cell of the matrix: `seeds` demonstrations of one pair at one size, printed as they run.
 mitori::observation::ScoreSummary run_cell(const std::string& pair, const mitori::world::PegInHoleModels& models,
                                            mitori::observation::RunOptions options, int seeds, uint64_t first_seed,
-                                           bool trace, const std::filesystem::path& out_dir) {
+                                           bool trace, const std::filesystem::path& out_dir,
+                                           std::vector<mitori::task_recognition::TaskModel>* recognised) {
   using namespace mitori;
   std::filesystem::create_directories(out_dir);
   const auto peg_same = contact::symmetries(models.peg);
@@ -93,6 +131,7 @@ mitori::observation::ScoreSummary run_cell(const std::string& pair, const mitori
             f.recognition_error.empty() ? "" : (" | error: " + f.recognition_error).c_str());
       }
     all.add(s);
+    recognised->push_back(run.recognised);
     std::fprintf(stderr, "\r%40s\r", "");
     std::printf("%5llu %6s %6s %3zu/%-3zu | %7.2f / %5.2f  | %7.2f / %5.2f  | %8.2f %5.0f%% | %6.1f / %6.1f  %6.2f\n",
                 static_cast<unsigned long long>(options.seed), s.states_match ? "yes" : "NO",
@@ -159,6 +198,18 @@ int main(int argc, char** argv) {
                  "every n-th pixel becomes a point (0: about 140 columns whatever the resolution)")
       ->capture_default_str();
   app.add_option("--out", out_dir, "folder for the trajectory pictures (created)")->capture_default_str();
+  int execute = 0;
+  uint64_t execution_seed = 1001;
+  double force_limit_n = 40.0;
+  app.add_option("--execute", execute,
+                 "per cell, plan and execute the recognised task models this many times in the simulated cell (2 mm / "
+                 "2 degree initial errors): the success and peak force columns")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 100000));
+  app.add_option("--execution-seed", execution_seed, "seed of the first execution's initial errors; the others follow")
+      ->capture_default_str();
+  app.add_option("--force-limit-n", force_limit_n, "peak contact force the executions are counted against")
+      ->capture_default_str();
   bool trace = false;
   app.add_flag("--trace", trace, "print every frame: errors and the true, measured and filtered relations");
   app.add_option("--require-matches", require,
@@ -179,21 +230,30 @@ int main(int argc, char** argv) {
       std::string pair;
       Resolution size;
       observation::ScoreSummary summary;
+      ExecutionTally executed;
       std::string error;  // the pair could not be set up
     };
     std::vector<Cell> cells;
     bool all_required = true;
     for (const auto& pair : pair_list)
       for (const auto& size : sizes) {
-        Cell cell{pair, size, {}, ""};
+        Cell cell{pair, size, {}, {}, ""};
         options.width = size.width;
         options.height = size.height;
         try {
           const auto models = world::PegInHoleModels::load(runtime::parts_dir(pair));
           const std::string folder = std::filesystem::path(pair).filename().string() + "-" +
                                      std::to_string(size.width) + "x" + std::to_string(size.height);
-          cell.summary =
-              run_cell(pair, models, options, seeds, first_seed, trace, std::filesystem::path(out_dir) / folder);
+          std::vector<task_recognition::TaskModel> recognised;
+          cell.summary = run_cell(pair, models, options, seeds, first_seed, trace,
+                                  std::filesystem::path(out_dir) / folder, &recognised);
+          cell.executed = execute_cell(models, recognised, execute, execution_seed, force_limit_n, options.fps);
+          if (execute > 0)
+            std::printf(
+                "executed %d times: %d at the bottom, peak contact force p50 %.1f N, max %.1f N (%d above "
+                "%.0f N)\n\n",
+                cell.executed.runs, cell.executed.successes, quantile(cell.executed.peak_n, 0.5),
+                quantile(cell.executed.peak_n, 1.0), cell.executed.over_limit, force_limit_n);
         } catch (const std::exception& e) {
           cell.error = e.what();
           std::printf("%s at %ux%u: cannot run: %s\n\n", pair.c_str(), size.width, size.height, e.what());
@@ -201,11 +261,11 @@ int main(int argc, char** argv) {
         if (require >= 0 && (!cell.error.empty() || cell.summary.matches < require)) all_required = false;
         cells.push_back(std::move(cell));
       }
-    if (cells.size() > 1) {
+    if (cells.size() > 1 || execute > 0) {
       std::printf("matrix: %d demonstrations per cell from seed %llu, %.0f fps, fingers %s\n", seeds,
                   static_cast<unsigned long long>(first_seed), options.fps, options.fingers ? "on" : "off");
-      std::printf("%-20s %-8s %-9s | %-10s | %-18s | %-18s\n", "pair", "way", "size", "recognised",
-                  "corrected mm / deg", "percept ms p50/p99");
+      std::printf("%-20s %-8s %-9s | %-10s | %-18s | %-18s | %-10s | %s\n", "pair", "way", "size", "recognised",
+                  "corrected mm / deg", "percept ms p50/p99", "executed", "peak N p50 / max");
       for (const auto& c : cells) {
         const std::string size = std::to_string(c.size.width) + "x" + std::to_string(c.size.height);
         if (!c.error.empty()) {
@@ -213,10 +273,15 @@ int main(int argc, char** argv) {
           continue;
         }
         const auto& a = c.summary;
-        std::printf("%-20s %-8s %-9s | %4d of %-3d | %7.2f / %6.2f   | %7.1f / %7.1f\n", c.pair.c_str(), "aligned",
-                    size.c_str(), a.matches, a.runs, observation::median(a.corrected_mm),
+        const auto& x = c.executed;
+        const std::string executed = x.runs == 0 ? "-" : std::to_string(x.successes) + " of " + std::to_string(x.runs);
+        char force[48] = "-";
+        if (x.runs > 0)
+          std::snprintf(force, sizeof force, "%.1f / %.1f", quantile(x.peak_n, 0.5), quantile(x.peak_n, 1.0));
+        std::printf("%-20s %-8s %-9s | %4d of %-3d | %7.2f / %6.2f   | %7.1f / %7.1f   | %-10s | %s\n", c.pair.c_str(),
+                    "aligned", size.c_str(), a.matches, a.runs, observation::median(a.corrected_mm),
                     observation::median(a.corrected_deg), observation::median(a.perception_p50),
-                    observation::median(a.perception_p99));
+                    observation::median(a.perception_p99), executed.c_str(), force);
       }
     }
     std::printf("\npictures: %s/<pair>-<size>/trajectories-seed-*.svg\n", out_dir.c_str());
