@@ -18,6 +18,7 @@
 #include "mitori/parts/catalogue.hpp"
 #include "mitori/parts/maker.hpp"
 #include "mitori/parts/off.hpp"
+#include "mitori/parts/random_pair.hpp"
 #include "mitori/parts/section.hpp"
 #include "parts_cli.hpp"
 
@@ -140,6 +141,35 @@ TEST(PartsCatalogue, HasTheListedPairsWithinTheCameraAndWithAPutDownStrip) {
     EXPECT_GE(parts::put_down_strip_m(p.block), parts::peg_width_m(p.section) + 0.005 - 1e-12);
     EXPECT_EQ(p.block.hole.section.points, p.section.points);
   }
+}
+
+// Held-out parts: every seed gives a valid pair within the same promises as the catalogue's,
+// the same pair each time, and the draws cover every kind of section and hole.
+TEST(PartsRandom, EverySeedGivesAValidPairWithinTheCataloguesPromises) {
+  std::set<size_t> corners;
+  int through = 0, chamfered = 0, turned = 0;
+  for (uint64_t seed = 1; seed <= 60; ++seed) {
+    SCOPED_TRACE(seed);
+    const PairSpec p = parts::random_pair(seed);
+    EXPECT_EQ(p.name, "random-" + std::to_string(seed));
+    EXPECT_LE(p.block.size_m.maxCoeff(), 0.120 + 1e-12);
+    EXPECT_GE(parts::put_down_strip_m(p.block), parts::peg_width_m(p.section) + 0.005 - 1e-12);
+    EXPECT_GE(p.block.hole.clearance_m, 0.05e-3 - 1e-12);
+    EXPECT_LE(p.block.hole.clearance_m, 0.5e-3 + 1e-12);
+    const auto peg = parts::make_peg(p);
+    const auto block = parts::make_block(p);
+    EXPECT_GT(peg.volume(), 0);
+    EXPECT_GT(block.volume(), 0);
+    EXPECT_EQ(parts::random_pair(seed).block.hole.centre_m, p.block.hole.centre_m);
+    corners.insert(p.section.points.size());
+    through += p.block.hole.through;
+    chamfered += p.block.hole.chamfer_m > 0;
+    turned += p.block.hole.yaw_rad != 0;
+  }
+  EXPECT_GE(corners.size(), 5u);  // triangles to octagons, rectangles, Ls
+  EXPECT_GT(through, 0);
+  EXPECT_GT(chamfered, 0);
+  EXPECT_GT(turned, 0);
 }
 
 TEST(PartsCatalogue, TheThesisPairIsTheShippedOneVertexForVertexAndFaceForFace) {

@@ -1,6 +1,6 @@
 // mitori-parts: the part pairs mitori learns with. `catalogue` writes (or checks) the shipped
-// pairs of models/, `make` a lab's own pair from a section and a few sizes, `info` describes a
-// pair's folder. Millimetres and degrees on the command line, metres in the files.
+// pairs of models/, `make` a lab's own pair from a section and a few sizes, `random` pairs
+// nobody tuned on (held-out figures), `info` describes a pair's folder. Millimetres and degrees on the command line, metres in the files.
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "mitori/parts/catalogue.hpp"
+#include "mitori/parts/random_pair.hpp"
 #include "mitori/version.hpp"
 #include "parts_cli.hpp"
 
@@ -67,6 +68,15 @@ int main(int argc, char** argv) {
   make->add_option("--name", name, "the pair's name in the files (default: the folder's name)");
   make->add_flag("--overwrite", make_overwrite, "replace files that differ");
 
+  auto* random = app.add_subcommand(
+      "random", "Pairs drawn at random (parts nobody tuned on, for held-out figures): DIR/random-<seed>/");
+  uint64_t random_seed = 1001;
+  int random_count = 1;
+  std::string random_out;
+  random->add_option("--seed", random_seed, "seed of the first pair; the others follow")->capture_default_str();
+  random->add_option("--count", random_count, "how many pairs")->capture_default_str()->check(CLI::Range(1, 10000));
+  random->add_option("--out", random_out, "folder to write the pairs' folders into (created)")->required();
+
   auto* info = app.add_subcommand("info", "Describe a pair: sizes, the hole's depth, volumes, symmetries");
   std::string info_dir;
   info->add_option("DIR", info_dir, "a pair's folder (peg.off and block.off)")->required();
@@ -86,6 +96,19 @@ int main(int argc, char** argv) {
 
   try {
     if (*cat) return catalogue_cmd(cat_out, cat_pairs, cat_overwrite, cat_check);
+    if (*random) {
+      std::vector<parts_cli::PlannedFile> files;
+      for (int i = 0; i < random_count; ++i) {
+        const auto pair = parts::random_pair(random_seed + static_cast<uint64_t>(i));
+        const auto text = parts::pair_files(
+            pair, "mitori-parts random --seed " + std::to_string(random_seed + static_cast<uint64_t>(i)));
+        const std::filesystem::path dir = std::filesystem::path(random_out) / pair.name;
+        files.push_back({dir / "peg.off", text.peg_off});
+        files.push_back({dir / "block.off", text.block_off});
+        std::printf("%s: %s\n", pair.name.c_str(), pair.description.c_str());
+      }
+      return parts_cli::write_files(files, false, false, std::cout);
+    }
     if (*info) {
       std::cout << parts_cli::pair_info(info_dir);
       return 0;
