@@ -42,17 +42,18 @@ int rate(RateMode mode, const RateOptions& options, std::ostream& out, std::ostr
     const auto matching = mesh::reader_qos_matching(writers);
     print_downgrades(matching, err);
     // Nothing is decoded, so no type is needed: writers without type information count too.
-    // With one, the writers' own sequence numbers count the samples lost on the way, as `record`
-    // counts them (not on a state topic, whose numbers may count something else).
+    // With one, the writers' own sequence numbers tell a sample delivered twice (a reader that
+    // matches while a latched writer is sending gets some as history and again live) and, on a
+    // stream, count the samples lost on the way, as `record` counts them (not on a state topic,
+    // whose numbers may count something else: there a gap is not a loss).
+    const bool gaps_are_loss = qos::sequence_gaps_are_loss(session.qos_config().catalogue.find(options.topic));
     std::optional<dyn::FieldPath> seq_path;
     std::shared_ptr<const mesh::DynamicType> type;
-    if (qos::sequence_gaps_are_loss(session.qos_config().catalogue.find(options.topic))) {
-      try {
-        type = session.resolve_type(writers);
-        seq_path = sequence_path(*type->type());
-      } catch (const ToolError& e) {
-        err << "note: loss counted from DDS statuses only: " << e.what() << "\n";
-      }
+    try {
+      type = session.resolve_type(writers);
+      seq_path = sequence_path(*type->type());
+    } catch (const ToolError& e) {
+      if (gaps_are_loss) err << "note: loss counted from DDS statuses only: " << e.what() << "\n";
     }
     mesh::RawReader reader(session.participant(), writers.front().type_name, true, options.topic, matching.qos);
     DataWait wait(session.participant());
@@ -63,7 +64,8 @@ int rate(RateMode mode, const RateOptions& options, std::ostream& out, std::ostr
     std::map<dds_instance_handle_t, SeqTracker> seqs;  // per writer
     const auto lost = [&] {
       uint64_t n = lost_status;
-      for (const auto& [w, t] : seqs) n += t.missing();
+      if (gaps_are_loss)
+        for (const auto& [w, t] : seqs) n += t.missing();
       return n;
     };
     using Clock = std::chrono::steady_clock;
