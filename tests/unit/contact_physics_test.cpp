@@ -15,6 +15,7 @@
 #include <numbers>
 
 #include "mitori/world/contact_physics.hpp"
+#include "support/prism_pairs.hpp"
 
 namespace mitori::world {
 namespace {
@@ -405,6 +406,52 @@ TEST(ContactPhysicsTest, RejectsOptionsOutOfRange) {
   }
   ContactPhysics physics(models(), world_T_block(), {});
   EXPECT_THROW(physics.step(Eigen::Isometry3d::Identity(), 0.0), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace mitori::world
+
+namespace mitori::world {
+namespace {
+
+// A 30 x 20 mm rectangular peg in a hole off the top face's centre, turned 25 degrees, with a
+// 0.1 mm clearance in the CAD.
+const PegInHoleModels& turned_hole() {
+  static const PegInHoleModels m = [] {
+    testing::PrismPair p;
+    p.peg_section = testing::rectangle(0.03, 0.02);
+    p.clearance_m = 0.1e-3;
+    p.hole_centre_m = Eigen::Vector2d(-0.012, 0.008);
+    p.hole_yaw_rad = 25 * std::numbers::pi / 180;
+    return testing::write_pair(p, std::filesystem::temp_directory_path() / "mitori_prism_pairs" / "physics_turned");
+  }();
+  return m;
+}
+
+TEST(ContactPhysicsPrismTest, APegRestingInATurnedHoleIsPushedOutOfTheWallItIsIn) {
+  const auto& g = turned_hole().geometry;
+  ContactPhysics physics(turned_hole(), world_T_block());
+  const Eigen::Matrix3d world_R_hole = world_T_block().linear() * g.block_T_hole.linear();
+  const Eigen::Isometry3d at_bottom = g.block_T_hole * Eigen::Translation3d(0, 0, -g.hole_depth_m() + 0.001);
+  // Centred, the CAD's clearance is the real one: no wall touches it.
+  physics.place(world_T_block() * at_bottom);
+  EXPECT_TRUE(physics.step(world_T_block() * at_bottom, 1e-6).contacts.empty());
+  // 0.3 mm along the hole's x, then along its y: 0.2 mm into the wall on that side.
+  for (const V& shift : {V(0.3e-3, 0, 0), V(0, -0.3e-3, 0)}) {
+    SCOPED_TRACE("shift " + std::to_string(shift.x()) + ", " + std::to_string(shift.y()));
+    const Eigen::Isometry3d into_wall = at_bottom * Eigen::Translation3d(shift);
+    physics.place(world_T_block() * into_wall);
+    const PhysicsStep& s = physics.step(world_T_block() * into_wall, 1e-6);
+    // Across the wall: the walls' normal forces (friction, as the pushed peg starts to turn, is
+    // along the wall).
+    V force = s.contact_wrench_world.force_n;
+    force.z() = 0;
+    const V out = -(world_R_hole * shift.normalized());
+    EXPECT_GT(force.dot(out), 0.999 * force.norm());
+    EXPECT_GT(force.norm(), 100.0);
+    EXPECT_NEAR(s.max_depth_m, 0.2e-3, 1e-6);
+    for (const auto& c : s.contacts) EXPECT_GT(c.normal_world.dot(out), 0.99);
+  }
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 
 #include "mitori/world/demonstration.hpp"
 #include "mitori/world/truth.hpp"
+#include "support/prism_pairs.hpp"
 
 namespace mitori::world {
 namespace {
@@ -74,10 +75,14 @@ TEST(PegInHoleGeometryTest, DimensionsComeFromTheShippedModels) {
   EXPECT_NEAR(g.hole_half_x_m, 0.015, 1e-12);  // a zero-clearance fit
   EXPECT_NEAR(g.hole_bottom_z_m, 0.020, 1e-12);
   EXPECT_NEAR(g.hole_depth_m(), 0.040, 1e-12);
-  // The convex pieces make up the block.
-  double pieces = 0;
-  for (const auto& b : g.block_pieces()) pieces += 8 * b.half_size_m.prod();
-  EXPECT_NEAR(pieces, models().block.volume(), 1e-12);
+  // A blind square hole, square to the block, without a chamfer: the box less the hole is the block.
+  EXPECT_EQ(g.peg_section_m.size(), 4u);
+  EXPECT_EQ(g.hole_yaw_rad, 0.0);
+  EXPECT_EQ(g.clearance_m, 0.0);
+  EXPECT_FALSE(g.hole_through);
+  EXPECT_EQ(g.chamfer_m, 0.0);
+  EXPECT_TRUE(g.block_T_hole.isApprox(Eigen::Isometry3d(Eigen::Translation3d(0, 0, 0.06)), 1e-12));
+  EXPECT_NEAR(0.1 * 0.1 * 0.06 - polygon_area(g.hole_section_m) * g.hole_depth_m(), models().block.volume(), 1e-12);
 }
 
 TEST(PegInHoleGeometryTest, ModelsThatAreNotAPegAndAHoledBlockAreRejected) {
@@ -597,6 +602,187 @@ TEST(TremorTest, InContactTheTremorOnlyMovesTheWayTheContactAllows) {
     const Eigen::Isometry3d a = block_T_peg(with.at(t));
     EXPECT_LT(a.translation().head<2>().norm(), 1e-12);
     EXPECT_TRUE(a.linear().isIdentity(1e-12));
+  }
+}
+
+}  // namespace
+}  // namespace mitori::world
+
+namespace mitori::world {
+namespace {
+
+// ---- prism pairs other than the shipped square one ---------------------------------------------
+
+namespace prism {
+
+using testing::PrismPair;
+
+// A hexagonal peg (32 mm across its corners) in a hole turned 10 degrees, 0.2 mm clearance.
+PrismPair hexagonal() {
+  PrismPair p;
+  p.peg_section = testing::regular_polygon(6, 0.016);
+  p.clearance_m = 0.2e-3;
+  p.hole_yaw_rad = 10 * std::numbers::pi / 180;
+  return p;
+}
+// A 30 x 20 mm rectangular peg in a hole off the top face's centre, turned 25 degrees.
+PrismPair turned_rectangle() {
+  PrismPair p;
+  p.peg_section = testing::rectangle(0.03, 0.02);
+  p.clearance_m = 0.1e-3;
+  p.hole_centre_m = Eigen::Vector2d(-0.012, 0.008);
+  p.hole_yaw_rad = 25 * std::numbers::pi / 180;
+  return p;
+}
+// A 30 mm square peg 100 mm long through a hole through the block, 0.05 mm clearance.
+PrismPair through_square() {
+  PrismPair p;
+  p.peg_section = testing::rectangle(0.03, 0.03);
+  p.peg_length_m = 0.1;
+  p.clearance_m = 0.05e-3;
+  p.through = true;
+  return p;
+}
+
+PegInHoleModels load(const PrismPair& pair, const std::string& name) {
+  return testing::write_pair(pair, std::filesystem::temp_directory_path() / "mitori_prism_pairs" / name);
+}
+
+constexpr double kDeg = std::numbers::pi / 180;
+
+}  // namespace prism
+
+TEST(PrismPairTest, AHexagonalPegsHoleIsReadWithItsClearanceAndTurn) {
+  const auto g = prism::load(prism::hexagonal(), "hexagon").geometry;
+  EXPECT_EQ(g.peg_section_m.size(), 6u);
+  EXPECT_NEAR(g.clearance_m, 0.2e-3, 1e-9);
+  // The hexagon looks the same every 60 degrees: 10 is the smallest turn that matches.
+  EXPECT_NEAR(g.hole_yaw_rad, 10 * prism::kDeg, 1e-9);
+  EXPECT_NEAR(g.hole_centre_m.norm(), 0.0, 1e-9);
+  EXPECT_NEAR(g.hole_depth_m(), 0.04, 1e-12);
+  EXPECT_FALSE(g.hole_through);
+  // The hole's section is the peg's offset by the clearance, vertex for vertex.
+  const auto offset = offset_polygon(g.peg_section_m, 0.2e-3);
+  for (size_t i = 0; i < offset.size(); ++i) EXPECT_LT((offset[i] - g.hole_section_m[i]).norm(), 1e-9) << i;
+}
+
+TEST(PrismPairTest, ATurnedOffCentreRectangularHoleIsFoundWhereItIs) {
+  const auto g = prism::load(prism::turned_rectangle(), "turned_rectangle").geometry;
+  EXPECT_NEAR(g.clearance_m, 0.1e-3, 1e-9);
+  EXPECT_NEAR(g.hole_yaw_rad, 25 * prism::kDeg, 1e-9);  // not 205: the smallest turn
+  EXPECT_TRUE(g.hole_centre_m.isApprox(Eigen::Vector2d(-0.012, 0.008), 1e-9));
+  EXPECT_NEAR(g.block_T_hole.translation().z(), 0.06, 1e-12);  // at the mouth
+  EXPECT_NEAR(g.hole_depth_m(), 0.04, 1e-12);
+  // The centred peg touches no wall; 0.15 mm along the hole's x it is 0.05 mm into one.
+  const Eigen::Isometry3d bottom = g.block_T_hole * Eigen::Translation3d(0, 0, -0.03);
+  EXPECT_EQ(peg_penetration_m(g, bottom), 0.0);
+  EXPECT_NEAR(peg_penetration_m(g, bottom * Eigen::Translation3d(0.15e-3, 0, 0)), 0.05e-3, 1e-9);
+  EXPECT_NEAR(peg_penetration_m(g, bottom * Eigen::Translation3d(0, -0.3e-3, 0)), 0.2e-3, 1e-9);
+}
+
+TEST(PrismPairTest, AThroughHoleIsReadToTheBlocksBottom) {
+  const auto g = prism::load(prism::through_square(), "through_square").geometry;
+  EXPECT_TRUE(g.hole_through);
+  EXPECT_NEAR(g.hole_bottom_z_m, 0.0, 1e-12);
+  EXPECT_NEAR(g.hole_depth_m(), 0.06, 1e-12);
+  EXPECT_NEAR(g.clearance_m, 0.05e-3, 1e-9);
+  EXPECT_EQ(g.hole_yaw_rad, 0.0);
+  // Through the hole the peg can stand on the table, below the block's bottom: no penetration.
+  EXPECT_EQ(peg_penetration_m(g, g.block_T_hole * Eigen::Translation3d(0, 0, -0.07)), 0.0);
+}
+
+TEST(PrismPairTest, APegThatIsNotThePrismOfTheHoleIsRejected) {
+  const auto hexagon = prism::load(prism::hexagonal(), "hexagon");
+  const auto rectangle = prism::load(prism::turned_rectangle(), "turned_rectangle");
+  const auto message = [](const contact::Polyhedron& peg, const contact::Polyhedron& block) -> std::string {
+    try {
+      PegInHoleGeometry::from_models(peg, block);
+    } catch (const contact::ModelError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_THAT(message(hexagon.peg, rectangle.block), HasSubstr("does not fit the hole"));
+  auto stepped = hexagon.peg;  // a vertex of the top cap half way down
+  for (auto& v : stepped.vertices)
+    if (v.z() > 0.01) {
+      v.z() = 0.04;
+      break;
+    }
+  EXPECT_THAT(message(stepped, hexagon.block), HasSubstr("neither cap"));
+  auto wide = hexagon.peg;  // 0.5 mm wider across: more than the clearance
+  for (auto& v : wide.vertices) v.head<2>() *= 1.03;
+  EXPECT_THAT(message(wide, hexagon.block), HasSubstr("does not fit the hole"));
+}
+
+TEST(PrismPairTest, TheDemonstrationNeverPenetratesAndGoesThroughContactStates) {
+  for (const auto& [name, pair] : {std::pair{"hexagon", prism::hexagonal()},
+                                   {"turned_rectangle", prism::turned_rectangle()},
+                                   {"through_square", prism::through_square()}}) {
+    const auto models = prism::load(pair, name);
+    const auto& g = models.geometry;
+    for (uint64_t seed = 1; seed <= 3; ++seed) {
+      SCOPED_TRACE(std::string(name) + " seed " + std::to_string(seed));
+      const Demonstration d(turned_scene(), seed, g);
+      double deepest = 0, lowest_hand = INFINITY;
+      for (double t = 0; t <= d.duration_s(); t += 0.01) {
+        const Sample s = d.at(t);
+        deepest = std::max(deepest, peg_penetration_m(g, s.block_T_peg));
+        for (const V& corner : box_corners(s.hand))
+          lowest_hand = std::min(lowest_hand, (s.world_T_block.inverse() * corner).z());
+      }
+      EXPECT_LT(deepest, 0.05e-3);
+      EXPECT_GT(lowest_hand, g.top_z_m()) << "the fingers stay above the block";
+      // It ends at the hole's bottom, in line with the hole.
+      const Eigen::Isometry3d end = d.at(d.duration_s()).block_T_peg;
+      EXPECT_TRUE(end.isApprox(g.block_T_hole * Eigen::Translation3d(0, 0, -g.hole_depth_m()), 1e-9));
+      // Free, then on the top face (its bottom's corners on it), over the rim, free over and in
+      // the hole (there is room around it), at its bottom.
+      const auto runs = truth_contact_sequence(d, models, 30.0);
+      ASSERT_GE(runs.size(), 4u);
+      EXPECT_TRUE(runs.front().relation.contacts.empty());
+      EXPECT_EQ(runs[1].phase, Phase::kPutDown);
+      EXPECT_FALSE(runs[1].relation.contacts.empty());
+      for (const auto& c : runs[1].relation.contacts) EXPECT_EQ(c.element.type, contact::ContactType::kVertexFace);
+      // In a blind hole the peg ends on its bottom; through one, on the table, which is not the block.
+      if (!g.hole_through) {
+        EXPECT_GE(runs.back().phase, Phase::kInsert);
+      }
+    }
+  }
+}
+
+TEST(PrismPairTest, ThePartSizedDefaultsFollowTheParts) {
+  const auto hexagon = prism::load(prism::hexagonal(), "hexagon");
+  const Demonstration square(DemonstrationConfig{}, 1, geometry());
+  const Demonstration hex(DemonstrationConfig{}, 1, hexagon.geometry);
+  // The shipped pair gets the values as they are.
+  EXPECT_EQ(square.config().hand_box_size_m, DemonstrationConfig{}.hand_box_size_m);
+  EXPECT_EQ(square.config().grip_height_m, DemonstrationConfig{}.grip_height_m);
+  // The hexagon is 32 mm across its corners, 27.7 mm across its flats.
+  EXPECT_NEAR(hex.config().hand_box_size_m.x(), 0.036 * 32 / 30, 1e-9);
+  EXPECT_NEAR(hex.config().hand_box_size_m.y(), 0.05 * 16 * std::sqrt(3.0) / 30, 1e-9);
+  // A deeper hole raises the grip, so that the fingers stay above the top face.
+  auto deep_pair = prism::hexagonal();
+  deep_pair.hole_depth_m = 0.05;
+  const auto deep = prism::load(deep_pair, "deep_hexagon");
+  EXPECT_GT(Demonstration(DemonstrationConfig{}, 1, deep.geometry).config().grip_height_m,
+            hex.config().grip_height_m + 0.009);
+  // Beside the turned, off-centre hole, on whichever side has the most room, the peg is put
+  // down clear of the hole and on the block.
+  const auto turned = prism::load(prism::turned_rectangle(), "turned_rectangle");
+  const Demonstration t(DemonstrationConfig{}, 1, turned.geometry);
+  EXPECT_EQ(peg_penetration_m(turned.geometry, t.set_down_block_T_peg()), 0.0);
+  // Where no strip is wide enough for the peg, the demonstration says so.
+  auto cramped = prism::turned_rectangle();
+  cramped.block_size_m = V(0.045, 0.045, 0.06);
+  cramped.hole_centre_m.setZero();
+  const auto small = prism::load(cramped, "cramped");
+  try {
+    Demonstration(DemonstrationConfig{}, 1, small.geometry);
+    FAIL() << "a block without room beside the hole was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), HasSubstr("strip"));
   }
 }
 

@@ -62,13 +62,36 @@ ContactPhysics::ContactPhysics(const PegInHoleModels& models, const Eigen::Isome
   contacts_ = std::make_unique<PegContacts>(models, world_T_block, options.material, options.sample_spacing_m);
   const auto& g = models.geometry;
   centre_peg_m_ = V(0, 0, g.peg_length_m / 2);
-  const V size(2 * g.peg_half_x_m, 2 * g.peg_half_y_m, g.peg_length_m);
-  const V squared = size.cwiseAbs2();
   const double m = options.peg_mass_kg;
-  inertia_kg_m2_ = m / 12 * V(squared.y() + squared.z(), squared.x() + squared.z(), squared.x() + squared.y());
+  const auto& section = g.peg_section_m;
+  const bool box = section.size() == 4 && std::abs(polygon_area(section) - 4 * g.peg_half_x_m * g.peg_half_y_m) <=
+                                              1e-12 * polygon_area(section);
+  inertia_kg_m2_.setZero();
+  if (box) {
+    const V size(2 * g.peg_half_x_m, 2 * g.peg_half_y_m, g.peg_length_m);
+    const V squared = size.cwiseAbs2();
+    inertia_kg_m2_.diagonal() =
+        m / 12 * V(squared.y() + squared.z(), squared.x() + squared.z(), squared.x() + squared.y());
+  } else {
+    // A prism: the section's second moments about its centroid (the origin), per unit area.
+    double area2 = 0, xx = 0, yy = 0, xy = 0;
+    for (size_t i = 0; i < section.size(); ++i) {
+      const Eigen::Vector2d& a = section[i];
+      const Eigen::Vector2d& b = section[(i + 1) % section.size()];
+      const double c = a.x() * b.y() - b.x() * a.y();
+      area2 += c;
+      xx += c * (a.x() * a.x() + a.x() * b.x() + b.x() * b.x());
+      yy += c * (a.y() * a.y() + a.y() * b.y() + b.y() * b.y());
+      xy += c * (a.x() * b.y() + 2 * a.x() * a.y() + 2 * b.x() * b.y() + b.x() * a.y());
+    }
+    const double area = area2 / 2;
+    const double x2 = xx / 12 / area, y2 = yy / 12 / area, xy2 = xy / 24 / area;
+    const double z2 = g.peg_length_m * g.peg_length_m / 12;
+    inertia_kg_m2_ << m * (y2 + z2), -m * xy2, 0, -m * xy2, m * (x2 + z2), 0, 0, 0, m * (x2 + y2);
+  }
   const double zeta = options.grasp.damping_ratio;
   translation_damping_n_s_m_ = 2 * zeta * std::sqrt(options.grasp.translation_n_m * m);
-  const double transverse_kg_m2 = inertia_kg_m2_.head<2>().maxCoeff();
+  const double transverse_kg_m2 = inertia_kg_m2_.diagonal().head<2>().maxCoeff();
   rotation_damping_nm_s_rad_ = 2 * zeta * std::sqrt(options.grasp.rotation_nm_rad * transverse_kg_m2);
   put_at_rest(Eigen::Isometry3d::Identity());
 }
@@ -153,7 +176,7 @@ ContactPhysics::GraspLoad ContactPhysics::grasp_load(const Eigen::Isometry3d& wo
 void ContactPhysics::substep(double h_s, const Eigen::Isometry3d& world_T_hand, const Vector6d& hand_velocity) {
   const double m = options_.peg_mass_kg;
   const Eigen::Matrix3d world_R_peg = world_q_peg_.toRotationMatrix();
-  const Eigen::Matrix3d inertia = world_R_peg * inertia_kg_m2_.asDiagonal() * world_R_peg.transpose();
+  const Eigen::Matrix3d inertia = world_R_peg * inertia_kg_m2_ * world_R_peg.transpose();
   Matrix6d mass = Matrix6d::Zero();
   mass.topLeftCorner<3, 3>().diagonal().setConstant(m);
   mass.bottomRightCorner<3, 3>() = inertia;

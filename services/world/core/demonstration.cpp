@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
@@ -153,8 +154,34 @@ std::string DemonstrationConfig::problem() const {
   return "";
 }
 
+DemonstrationConfig DemonstrationConfig::for_parts(const PegInHoleGeometry& g) const {
+  using R = ReferenceParts;
+  DemonstrationConfig c = *this;
+  c.scale_to_parts = false;
+  // Ratios to the reference parts: exactly 1 for the shipped pair, whose values are then kept.
+  const double wide = std::max(g.peg_half_x_m, g.peg_half_y_m) * 2 / R::kPegWidthM;
+  const double along_x = g.peg_half_x_m * 2 / R::kPegWidthM;
+  const double along_y = g.peg_half_y_m * 2 / R::kPegWidthM;
+  const double longer = g.peg_length_m / R::kPegLengthM;
+  c.start_offset_m += V(g.block_max_m.x() - R::kBlockHalfM, g.block_max_m.y() - R::kBlockHalfM,
+                        (g.top_z_m() - R::kTopZM) + (g.peg_length_m - R::kPegLengthM));
+  c.hover_height_m *= wide;
+  c.set_down_lateral_range_m *= wide;
+  c.hand_box_size_m = V(hand_box_size_m.x() * along_x, hand_box_size_m.y() * along_y, hand_box_size_m.z() * wide);
+  // The fingers' box, the peg at the bottom, as far above the top face as on the reference parts.
+  c.grip_height_m *= longer;
+  const double reference_gap = grip_height_m - hand_box_size_m.z() / 2 - R::kHoleDepthM;
+  const double needed = g.hole_depth_m() + c.hand_box_size_m.z() / 2 + reference_gap * wide;
+  if (needed > c.grip_height_m + 1e-9) c.grip_height_m = needed;
+  c.withdraw_m *= longer;
+  return c;
+}
+
 Demonstration::Demonstration(const DemonstrationConfig& config, uint64_t seed, const PegInHoleGeometry& geometry)
-    : config_(config), seed_(seed), geometry_(geometry), tremor_([&] {
+    : config_(config.scale_to_parts ? config.for_parts(geometry) : config),
+      seed_(seed),
+      geometry_(geometry),
+      tremor_([&] {
         if (const auto p = config.problem(); !p.empty()) throw std::invalid_argument("demonstration config: " + p);
         uint64_t s = seed ^ 0x7472656d6f72ULL;  // "tremor": its own stream, independent of the motion's
         return Tremor(splitmix64(s), kChannels, config.tremor_min_hz, config.tremor_max_hz);
@@ -172,13 +199,21 @@ Demonstration::Demonstration(const DemonstrationConfig& config, uint64_t seed, c
       isometry(config_.block_position_m, Eigen::AngleAxisd(config_.block_yaw_rad, V::UnitZ()).toRotationMatrix());
   peg_T_hand_ = isometry(V(0, 0, config_.grip_height_m), Eigen::Matrix3d::Identity());
 
-  // Where the peg goes, block frame.
+  // Where the peg goes: its position on the top face from the strip frame, heights block frame.
+  choose_strip();
+  if (config.scale_to_parts)
+    config_.set_down_lateral_range_m =
+        std::min(config_.set_down_lateral_range_m, std::max(0.0, lateral_room_m(config_.set_down_along_range_m)));
   const double top = g.top_z_m();
-  const double hole_x = g.hole_centre_m.x(), hole_y = g.hole_centre_m.y();
-  const double strip_lo = hole_x + g.hole_half_x_m + g.peg_half_x_m;  // the peg's origin on the strip
-  const double strip_hi = g.block_max_m.x() - g.peg_half_x_m;
-  const double along = 0.5 * (strip_lo + strip_hi);
+  const double hole_y = 0.0;  // strip frame
+  const double along = strip_along_m_;
+  const double hole_yaw = g.hole_yaw_rad;
   const auto level = [](double yaw) { return Q(Eigen::AngleAxisd(yaw, V::UnitZ())); };
+  const auto on_top = [&](const V& strip) {
+    const Eigen::Vector2d b = strip_to_block(strip.x(), strip.y());
+    return V(b.x(), b.y(), strip.z());
+  };
+  const Eigen::Vector2d axis = g.hole_centre_m;
 
   Pose start;
   start.p = config_.start_offset_m + V(sym(config_.start_position_variation_m), sym(config_.start_position_variation_m),
@@ -189,13 +224,13 @@ Demonstration::Demonstration(const DemonstrationConfig& config, uint64_t seed, c
   start.q = Q(Eigen::AngleAxisd(tilt, V(std::cos(tilt_axis), std::sin(tilt_axis), 0))) * level(start_yaw);
 
   const Pose set_down{
-      V(along + sym(config_.set_down_along_range_m), hole_y + sym(config_.set_down_lateral_range_m), top),
-      level(sym(config_.set_down_yaw_range_rad))};
+      on_top(V(along + sym(config_.set_down_along_range_m), hole_y + sym(config_.set_down_lateral_range_m), top)),
+      level(hole_yaw + sym(config_.set_down_yaw_range_rad))};
   const Pose hover{set_down.p + V(0, 0, config_.hover_height_m), set_down.q};
-  const Pose line_up{V(along + sym(config_.set_down_along_range_m), hole_y, top), level(0)};
-  const Pose mouth{V(hole_x, hole_y, top), level(0)};
-  const Pose inserted{V(hole_x, hole_y, top - config_.insert_depth_fraction * g.hole_depth_m()), level(0)};
-  const Pose bottom{V(hole_x, hole_y, g.hole_bottom_z_m), level(0)};
+  const Pose line_up{on_top(V(along + sym(config_.set_down_along_range_m), hole_y, top)), level(hole_yaw)};
+  const Pose mouth{V(axis.x(), axis.y(), top), level(hole_yaw)};
+  const Pose inserted{V(axis.x(), axis.y(), top - config_.insert_depth_fraction * g.hole_depth_m()), level(hole_yaw)};
+  const Pose bottom{V(axis.x(), axis.y(), g.hole_bottom_z_m), level(hole_yaw)};
 
   // The carry bows sideways (either way) and up at its middle.
   V across = V::UnitZ().cross(hover.p - start.p);
@@ -242,6 +277,92 @@ void Demonstration::add_move(double duration_s, const Pose& from, const Pose& to
   segments_.push_back({t0, duration_s, from.p, to.p, bow, from.q, to.q});
 }
 
+namespace {
+
+Eigen::Vector2d turn(double yaw, const Eigen::Vector2d& p) {
+  if (yaw == 0) return p;  // exactly
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  return {c * p.x() - s * p.y(), s * p.x() + c * p.y()};
+}
+
+// The yaws the set-down footprint is checked at: across +-range, both ends included.
+std::vector<double> yaws(double range) {
+  std::vector<double> out;
+  constexpr int kSteps = 40;
+  for (int i = 0; i <= kSteps; ++i) out.push_back(range * (2.0 * i / kSteps - 1));
+  return out;
+}
+
+}  // namespace
+
+Eigen::Vector2d Demonstration::strip_to_block(double along_m, double lateral_m) const {
+  const double c = std::cos(strip_yaw_rad_), s = std::sin(strip_yaw_rad_);
+  return geometry_.hole_centre_m + Eigen::Vector2d(c * along_m - s * lateral_m, s * along_m + c * lateral_m);
+}
+
+void Demonstration::choose_strip() {
+  const auto& g = geometry_;
+  double best_room = -std::numeric_limits<double>::infinity();
+  for (int k = 0; k < 4; ++k) {
+    const double quarter = k * std::numbers::pi / 2;
+    const double yaw = g.hole_yaw_rad + quarter;
+    Polygon2d peg(g.peg_section_m.size());
+    for (size_t i = 0; i < peg.size(); ++i) peg[i] = turn(-quarter, g.peg_section_m[i]);
+    double mouth = -std::numeric_limits<double>::infinity(), back = -mouth;
+    for (const auto& p : g.mouth_section_m()) mouth = std::max(mouth, turn(-quarter, p).x());
+    for (const auto& p : peg) back = std::min(back, p.x());
+    const double lo = mouth - back;  // the peg's origin just clear of the mouth
+    // The farthest out the peg's origin goes with the peg still on the top face.
+    const double c = std::cos(yaw), s = std::sin(yaw);
+    double hi = std::numeric_limits<double>::infinity();
+    for (const auto& p : peg) {
+      // block x = hole_x + c (a + p.x) - s p.y, block y = hole_y + s (a + p.x) + c p.y
+      if (std::abs(c) > 1e-12) {
+        const double bound = c > 0 ? g.block_max_m.x() : g.block_min_m.x();
+        hi = std::min(hi, (bound - g.hole_centre_m.x() + s * p.y()) / c - p.x());
+      }
+      if (std::abs(s) > 1e-12) {
+        const double bound = s > 0 ? g.block_max_m.y() : g.block_min_m.y();
+        hi = std::min(hi, (bound - g.hole_centre_m.y() - c * p.y()) / s - p.x());
+      }
+    }
+    if (hi - lo > best_room + 1e-9) {
+      best_room = hi - lo;
+      strip_yaw_rad_ = yaw;
+      strip_along_m_ = 0.5 * (lo + hi);
+      peg_strip_m_ = peg;
+      mouth_edge_m_ = mouth;
+    }
+  }
+  if (!(best_room > 0))
+    throw std::invalid_argument("demonstration (seed " + std::to_string(seed_) +
+                                "): no strip of the top face beside the hole is wide enough to put the peg down on "
+                                "(the widest leaves " +
+                                num(best_room * 1e3) + " mm)");
+}
+
+double Demonstration::lateral_room_m(double along_margin_m) const {
+  const auto& g = geometry_;
+  const auto& c = config_;
+  const double edge = kFitMarginM + c.tremor_peak_m;
+  const double s = std::sin(strip_yaw_rad_), co = std::cos(strip_yaw_rad_);
+  const Eigen::Vector2d sideways(-s, co);  // the strip frame's y, block frame
+  double room = std::numeric_limits<double>::infinity();
+  for (const double yaw : yaws(c.set_down_yaw_range_rad + c.tremor_rotation_peak_rad))
+    for (const double along : {strip_along_m_ - along_margin_m, strip_along_m_ + along_margin_m})
+      for (const auto& p : peg_strip_m_) {
+        const Eigen::Vector2d q = turn(yaw, p);
+        const Eigen::Vector2d b = strip_to_block(along + q.x(), q.y());
+        for (int axis = 0; axis < 2; ++axis) {
+          const double rate = std::abs(sideways(axis));
+          const double up = g.block_max_m(axis) - edge - b(axis), down = b(axis) - (g.block_min_m(axis) + edge);
+          if (std::min(up, down) < 0) return std::min(up, down);
+          if (rate > 1e-12) room = std::min(room, std::min(up, down) / rate);
+        }
+      }
+  return room;
+}
+
 void Demonstration::check_fit() const {
   const auto& g = geometry_;
   const auto& c = config_;
@@ -250,46 +371,46 @@ void Demonstration::check_fit() const {
   };
   // On the strip beside the hole, turned by up to the yaw range plus the tremor's, moved by the
   // along range and the tremor: the peg's footprint must keep clear of the hole and the edge.
-  const double yaw = c.set_down_yaw_range_rad + c.tremor_rotation_peak_rad;
-  const double reach_x = g.peg_half_x_m * std::cos(yaw) + g.peg_half_y_m * std::sin(yaw) + c.tremor_peak_m;
-  const double reach_y = g.peg_half_x_m * std::sin(yaw) + g.peg_half_y_m * std::cos(yaw) + c.tremor_peak_m;
-  const double strip_lo = g.hole_centre_m.x() + g.hole_half_x_m;
-  const double strip_hi = g.block_max_m.x();
-  const double along = 0.5 * (strip_lo + g.peg_half_x_m + strip_hi - g.peg_half_x_m);
-  if (along - c.set_down_along_range_m - reach_x < strip_lo + kFitMarginM ||
-      along + c.set_down_along_range_m + reach_x > strip_hi - kFitMarginM)
+  double back = std::numeric_limits<double>::infinity();
+  for (const double yaw : yaws(c.set_down_yaw_range_rad + c.tremor_rotation_peak_rad))
+    for (const auto& p : peg_strip_m_) back = std::min(back, turn(yaw, p).x());
+  if (strip_along_m_ - c.set_down_along_range_m + back - c.tremor_peak_m < mouth_edge_m_ + kFitMarginM ||
+      lateral_room_m(c.set_down_along_range_m) < 0)
     fail("the peg, put down within set_down_along_range_m = " + num(c.set_down_along_range_m) +
          " and set_down_yaw_range_rad = " + num(c.set_down_yaw_range_rad) +
-         " (with its tremor), would not stay on the " + num((strip_hi - strip_lo) * 1e3) +
-         " mm strip of the top face beside the hole; reduce them");
-  const double lateral_lo = g.hole_centre_m.y() - c.set_down_lateral_range_m - reach_y;
-  const double lateral_hi = g.hole_centre_m.y() + c.set_down_lateral_range_m + reach_y;
-  if (lateral_lo < g.block_min_m.y() + kFitMarginM || lateral_hi > g.block_max_m.y() - kFitMarginM)
+         " (with its tremor), would not stay on the strip of the top face beside the hole; reduce them");
+  if (lateral_room_m(c.set_down_along_range_m) < c.set_down_lateral_range_m)
     fail("set_down_lateral_range_m = " + num(c.set_down_lateral_range_m) + " puts the peg over the block's edge");
   // Carried and hovering above the top face: every vertex of the peg, moved by the tremor's
   // bound, stays above it.
-  const double radius = std::hypot(g.peg_half_x_m, g.peg_half_y_m, g.peg_length_m);
+  double reach2 = 0;
+  for (const auto& p : g.peg_section_m) reach2 = std::max(reach2, p.squaredNorm());
+  const double radius = std::hypot(std::sqrt(reach2), g.peg_length_m);
   const double tremor_drop = c.tremor_peak_m + std::sqrt(3.0) * c.tremor_rotation_peak_rad * radius;
   const double t_end = phase_starts_s_[static_cast<size_t>(Phase::kPutDown)];
   for (double t = 0; t <= t_end; t += 0.005) {
     const Pose p = nominal(t);
     const Eigen::Matrix3d r = p.q.toRotationMatrix();
-    for (double sx : {-1.0, 1.0})
-      for (double sy : {-1.0, 1.0})
-        for (double z : {0.0, g.peg_length_m}) {
-          const V corner = p.p + r * V(sx * g.peg_half_x_m, sy * g.peg_half_y_m, z);
-          if (corner.z() - tremor_drop < g.top_z_m() + kFitMarginM)
-            fail("the carried peg comes within " + num((corner.z() - g.top_z_m()) * 1e3) +
-                 " mm of the top face's height at t = " + num(t) + " s; raise start_offset_m (" +
-                 vec(c.start_offset_m) + ") or hover_height_m, or reduce start_tilt_rad");
-        }
+    for (const auto& s : g.peg_section_m)
+      for (double z : {0.0, g.peg_length_m}) {
+        const V corner = p.p + r * V(s.x(), s.y(), z);
+        if (corner.z() - tremor_drop < g.top_z_m() + kFitMarginM)
+          fail("the carried peg comes within " + num((corner.z() - g.top_z_m()) * 1e3) +
+               " mm of the top face's height at t = " + num(t) + " s; raise start_offset_m (" + vec(c.start_offset_m) +
+               ") or hover_height_m, or reduce start_tilt_rad");
+      }
   }
-  // The fingers' box, with the peg at the bottom of the hole, stays above the top face.
+  // The fingers' box, with the peg at the bottom of the hole, stays above the top face, and
+  // holds the peg.
   const double box_bottom = g.hole_bottom_z_m + c.grip_height_m - c.hand_box_size_m.z() / 2;
   if (box_bottom < g.top_z_m() + kFitMarginM)
     fail("grip_height_m = " + num(c.grip_height_m) + " with hand_box_size_m.z = " + num(c.hand_box_size_m.z()) +
          " puts the fingers into the block when the peg is at the bottom (need grip_height_m >= " +
          num(g.top_z_m() + kFitMarginM - g.hole_bottom_z_m + c.hand_box_size_m.z() / 2) + ")");
+  if (c.grip_height_m - c.hand_box_size_m.z() / 2 >= g.peg_length_m)
+    fail("grip_height_m = " + num(c.grip_height_m) + " puts the fingers above the peg's top (" + num(g.peg_length_m) +
+         "): the peg is too short to hold above the block with the fingers' box " + num(c.hand_box_size_m.z()) +
+         " high");
 }
 
 Demonstration::Pose Demonstration::nominal(double t_s) const {

@@ -12,14 +12,18 @@ namespace {
 
 using V = Eigen::Vector3d;
 
-bool contains(const AlignedBox& box, const V& p) {
-  return ((p - box.centre_m).cwiseAbs() - box.half_size_m).maxCoeff() <= 0;
-}
+using V2 = Eigen::Vector2d;
 
 // Whether two boxes overlap, the second turned by `rotation` about its centre.
-bool overlap(const AlignedBox& a, const AlignedBox& b, const Eigen::Matrix3d& rotation) {
-  const V reach = a.half_size_m + rotation.cwiseAbs() * b.half_size_m;
-  return ((b.centre_m - a.centre_m).cwiseAbs() - reach).maxCoeff() <= 0;
+bool overlap(const V& a_centre, const V& a_half, const V& b_centre, const V& b_half, const Eigen::Matrix3d& rotation) {
+  const V reach = a_half + rotation.cwiseAbs() * b_half;
+  return ((b_centre - a_centre).cwiseAbs() - reach).maxCoeff() <= 0;
+}
+
+double segment_distance(const V2& a, const V2& b, const V2& p) {
+  const V2 ab = b - a;
+  const double s = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+  return (a + s * ab - p).norm();
 }
 
 }  // namespace
@@ -61,54 +65,77 @@ std::vector<EdgeSample> convex_edge_samples(const contact::Polyhedron& model, do
     if (vertex_length[v] > 0) out.push_back({model.vertices[v], vertex_length[v], vertex_normals[v]});
   return out;
 }
-std::optional<Penetration> box_penetration(const AlignedBox& box, const V& p) {
-  const V offset = p - box.centre_m;
-  const V room = box.half_size_m - offset.cwiseAbs();  // to the nearer face, per axis
-  Eigen::Index axis = 0;
-  const double depth = room.minCoeff(&axis);
-  if (depth < 0) return std::nullopt;
-  V normal = V::Zero();
-  normal(axis) = offset(axis) >= 0 ? 1.0 : -1.0;
-  return Penetration{depth, normal};
+PegPrism::PegPrism(const PegInHoleGeometry& g) : section_(g.peg_section_m), half_length_m_(g.peg_length_m / 2) {
+  const size_t n = section_.size();
+  for (size_t i = 0; i < n; ++i) {
+    const V2 normal = edge_normal(section_, i);
+    const V2& a = section_[i];
+    const V2& b = section_[(i + 1) % n];
+    sides_.push_back({normal, normal.dot(a), a, b});
+    const V2& c = section_[(i + 2) % n];
+    if ((b - a).x() * (c - b).y() - (b - a).y() * (c - b).x() < 0) convex_ = false;
+  }
+  std::stable_sort(sides_.begin(), sides_.end(),
+                   [](const Side& l, const Side& r) { return std::abs(l.normal.x()) > std::abs(r.normal.x()); });
 }
 
-std::optional<Penetration> edge_point_penetration(const AlignedBox& box, const V& p, const std::vector<V>& face_normals,
-                                                  const Eigen::Matrix3d& box_R_normals) {
-  const auto nearest = box_penetration(box, p);
-  if (!nearest) return std::nullopt;
-  const V offset = p - box.centre_m;
-  const V room = box.half_size_m - offset.cwiseAbs();
-  std::optional<Penetration> best;
-  for (Eigen::Index axis = 0; axis < 3; ++axis) {
-    V normal = V::Zero();
-    normal(axis) = offset(axis) >= 0 ? 1.0 : -1.0;
-    // The point pushes the box inward through this face: along -normal.
+std::optional<Penetration> PegPrism::edge_point_penetration(const V& p, const std::vector<V>& face_normals,
+                                                            const Eigen::Matrix3d& peg_R_normals) const {
+  // Along the axis as a box's half length, so that a box-shaped peg gives what a box test does.
+  const double along = p.z() - half_length_m_;
+  const double cap_room = half_length_m_ - std::abs(along);
+  if (cap_room < 0) return std::nullopt;
+  const V2 q = p.head<2>();
+  if (!convex_ && !inside_polygon(section_, q)) return std::nullopt;
+  std::optional<Penetration> best, nearest;
+  const auto consider = [&](double room, const V& normal) {
+    if (!nearest || room < nearest->depth_m) nearest = Penetration{room, normal};
+    // The point pushes the peg inward through this face: along -normal.
     const bool pushable = std::any_of(face_normals.begin(), face_normals.end(),
-                                      [&](const V& n) { return (-normal).dot(box_R_normals * n) >= 0.5; });
-    if (pushable && (!best || room(axis) < best->depth_m)) best = Penetration{room(axis), normal};
+                                      [&](const V& n) { return (-normal).dot(peg_R_normals * n) >= 0.5; });
+    if (pushable && (!best || room < best->depth_m)) best = Penetration{room, normal};
+  };
+  for (const Side& side : sides_) {
+    const double room = convex_ ? side.offset_m - side.normal.dot(q) : segment_distance(side.a, side.b, q);
+    if (room < 0) return std::nullopt;                // outside a convex section
+    if (convex_ && side.normal.dot(q) < 0) continue;  // a face on the far side of the axis
+    consider(room, V(side.normal.x(), side.normal.y(), 0.0));
   }
+  consider(cap_room, V(0, 0, along >= 0 ? 1.0 : -1.0));
   return best ? best : nearest;
 }
 
 namespace {
 
-// The real parts fit with a clearance that the CAD gives as zero: the physics widens the hole by
-// it on every side (each vertex on a wall's plane moves out), rather than letting the peg sink
-// that far into every face. A peg resting on the top face then sits on it, not 0.1 mm into it;
-// were it inside, the rim's edge would be inside the peg too, and as the peg's side came over
-// the rim its nearest face would turn from the bottom to the side and hold it back.
+// The real parts fit with a clearance. Where the CAD gives it as zero (the shipped square pair),
+// the physics widens the hole by `c` on every side (each vertex of the walls and of the chamfer
+// moves out with its edges), rather than letting the peg sink that far into every face. A peg
+// resting on the top face then sits on it, not 0.1 mm into it; were it inside, the rim's edge
+// would be inside the peg too, and as the peg's side came over the rim its nearest face would
+// turn from the bottom to the side and hold it back. A clearance the CAD does give is the real
+// one, and the hole is left as it is.
 PegInHoleModels with_clearance(const PegInHoleModels& m, double c) {
   PegInHoleModels out = m;
-  if (c <= 0) return out;
   const PegInHoleGeometry& g = m.geometry;
-  constexpr double kOnPlane = 1e-9;
+  if (c <= 0 || g.clearance_m > 0) return out;
+  constexpr double kOnVertex = 1e-9;
+  const Eigen::Isometry3d hole_T_block = g.block_T_hole.inverse();
+  const Eigen::Matrix2d block_R_hole = g.block_T_hole.linear().topLeftCorner<2, 2>();
   std::string off =
       "OFF\n" + std::to_string(m.block.vertices.size()) + " " + std::to_string(m.block.faces.size()) + " 0\n";
   char buf[96];
   for (V v : m.block.vertices) {
-    const double dx = v.x() - g.hole_centre_m.x(), dy = v.y() - g.hole_centre_m.y();
-    if (std::abs(std::abs(dx) - g.hole_half_x_m) < kOnPlane) v.x() += std::copysign(c, dx);
-    if (std::abs(std::abs(dy) - g.hole_half_y_m) < kOnPlane) v.y() += std::copysign(c, dy);
+    // The hole's outline at the vertex's height, and where each of its vertices goes.
+    const double widening = std::clamp(v.z() - g.wall_top_z_m(), 0.0, g.chamfer_m);
+    const Polygon2d at = widening > 0 ? offset_polygon(g.hole_section_m, widening) : g.hole_section_m;
+    const Polygon2d moved = offset_polygon(at, 1.0);
+    const V2 q = (hole_T_block * v).head<2>();
+    if (v.z() > g.hole_bottom_z_m - kOnVertex || g.hole_through)
+      for (size_t i = 0; i < at.size(); ++i)
+        if ((q - at[i]).norm() < kOnVertex) {
+          v.head<2>() += c * (block_R_hole * (moved[i] - at[i]));
+          break;
+        }
     std::snprintf(buf, sizeof buf, "%.17g %.17g %.17g\n", v.x(), v.y(), v.z());
     off += buf;
   }
@@ -118,6 +145,8 @@ PegInHoleModels with_clearance(const PegInHoleModels& m, double c) {
     off += "\n";
   }
   out.block = contact::Polyhedron::parse_off(off, "the holed block with its hole widened by the clearance");
+  out.geometry.hole_section_m = offset_polygon(g.hole_section_m, c);
+  out.geometry.clearance_m = c;
   out.geometry.hole_half_x_m += c;
   out.geometry.hole_half_y_m += c;
   return out;
@@ -134,13 +163,23 @@ PegContacts::PegContacts(const PegInHoleModels& models, const Eigen::Isometry3d&
     : material_(material),
       stiffness_per_length_n_m2_(material.stiffness_n_m / kContactReferenceLengthM),
       block_(models.block),
-      block_pieces_(models.geometry.block_pieces()),
+      geometry_(models.geometry),
+      peg_(models.geometry),
       world_T_block_(world_T_block),
       peg_samples_(convex_edge_samples(models.peg, spacing_m)),
       block_samples_(convex_edge_samples(block_, spacing_m)) {
   const auto& g = models.geometry;
   block_box_ = {0.5 * (g.block_min_m + g.block_max_m), 0.5 * (g.block_max_m - g.block_min_m)};
-  peg_box_ = {V(0, 0, g.peg_length_m / 2), V(g.peg_half_x_m, g.peg_half_y_m, g.peg_length_m / 2)};
+  V2 lo = V2::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  double radius2 = 0;
+  for (const V2& s : g.peg_section_m) {
+    lo = lo.cwiseMin(s);
+    hi = hi.cwiseMax(s);
+    radius2 = std::max(radius2, V(s.x(), s.y(), g.peg_length_m / 2).squaredNorm());
+  }
+  peg_box_ = {V(0.5 * (lo.x() + hi.x()), 0.5 * (lo.y() + hi.y()), g.peg_length_m / 2),
+              V(0.5 * (hi.x() - lo.x()), 0.5 * (hi.y() - lo.y()), g.peg_length_m / 2)};
+  peg_radius2_m2_ = radius2;
   for (auto& s : block_samples_) {
     s.point_m = world_T_block * s.point_m;
     for (V& n : s.face_normals) n = world_T_block.linear() * n;
@@ -149,7 +188,7 @@ PegContacts::PegContacts(const PegInHoleModels& models, const Eigen::Isometry3d&
 }
 
 std::optional<Penetration> PegContacts::block_penetration(const V& p) const {
-  if (std::none_of(block_pieces_.begin(), block_pieces_.end(), [&](const AlignedBox& b) { return contains(b, p); }))
+  if ((((p - block_box_.centre_m).cwiseAbs() - block_box_.half_size_m).array() > 0).any() || geometry_.in_hole(p))
     return std::nullopt;
   // A face is at least as far as its plane: start from the face with the nearest plane, and
   // look at another only when its plane is nearer than the best point found so far (which,
@@ -189,8 +228,8 @@ void PegContacts::update(const Eigen::Isometry3d& world_T_peg, const V& centre_w
   const Eigen::Isometry3d block_T_peg = world_T_block_.inverse() * world_T_peg;
   const double table_reach_m = (world_R_peg.cwiseAbs() * peg_box_.half_size_m).z();
   const bool near_table = (world_T_peg * peg_box_.centre_m).z() < table_reach_m;
-  const bool near_block =
-      overlap(block_box_, {block_T_peg * peg_box_.centre_m, peg_box_.half_size_m}, block_T_peg.linear());
+  const bool near_block = overlap(block_box_.centre_m, block_box_.half_size_m, block_T_peg * peg_box_.centre_m,
+                                  peg_box_.half_size_m, block_T_peg.linear());
 
   if (near_table || near_block) {
     for (const auto& s : peg_samples_) {
@@ -203,10 +242,10 @@ void PegContacts::update(const Eigen::Isometry3d& world_T_peg, const V& centre_w
   }
   if (!near_block) return;
   const Eigen::Isometry3d peg_T_world = world_T_peg.inverse();
-  const double peg_radius2 = peg_box_.half_size_m.squaredNorm();
+  const double peg_radius2 = peg_radius2_m2_;
   for (const auto& s : block_samples_) {
     if ((s.point_m - centre_world).squaredNorm() > peg_radius2) continue;
-    if (const auto in = edge_point_penetration(peg_box_, peg_T_world * s.point_m, s.face_normals, peg_T_world.linear()))
+    if (const auto in = peg_.edge_point_penetration(peg_T_world * s.point_m, s.face_normals, peg_T_world.linear()))
       push(s.point_m, -(world_R_peg * in->normal), in->depth_m, s.length_m, ContactSource::kBlockInPeg);
   }
 }

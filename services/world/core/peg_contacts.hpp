@@ -38,17 +38,36 @@ struct Penetration {
   double depth_m = 0;
   Eigen::Vector3d normal;  // unit, the way out, the solid's frame
 };
-// For a point inside `box`, through its nearest face; nothing outside.
-std::optional<Penetration> box_penetration(const AlignedBox& box, const Eigen::Vector3d& p);
-// As box_penetration, for a convex edge's point with `face_normals` (box_R_normals turns them
-// into the box frame): through the
-// nearest face that the point can push, i.e. whose inward direction lies within 60 degrees of
-// one of those normals, else the nearest. A penalty contact lets the peg sink a few microns into
-// the face it slides on, so the rim it slides off stands that much above its bottom: by depth
-// alone the rim would then be nearer the peg's leading side than its bottom, and hold it back.
-std::optional<Penetration> edge_point_penetration(const AlignedBox& box, const Eigen::Vector3d& p,
-                                                  const std::vector<Eigen::Vector3d>& face_normals,
-                                                  const Eigen::Matrix3d& box_R_normals);
+
+// The peg as a prism, for the block's edge points: whether a point (peg frame) lies inside it,
+// and which face it leaves through.
+class PegPrism {
+ public:
+  explicit PegPrism(const PegInHoleGeometry& geometry);
+  // For a convex edge's point p inside the peg, with `face_normals` (peg_R_normals turns them
+  // into the peg frame): through the nearest face that the point can push, i.e. whose inward
+  // direction lies within 60 degrees of one of those normals, else the nearest; nothing outside.
+  // A penalty contact lets the peg sink a few microns into the face it slides on, so the rim it
+  // slides off stands that much above its bottom: by depth alone the rim would then be nearer
+  // the peg's leading side than its bottom, and hold it back. The faces looked at are the cap
+  // on the point's half of the length and the sides facing away from the axis towards it
+  // (normal . p >= 0; for a box, the nearer of each pair); for a non-convex section every side,
+  // the depth the distance to its edge of the section.
+  std::optional<Penetration> edge_point_penetration(const Eigen::Vector3d& p,
+                                                    const std::vector<Eigen::Vector3d>& face_normals,
+                                                    const Eigen::Matrix3d& peg_R_normals) const;
+
+ private:
+  struct Side {
+    Eigen::Vector2d normal;  // outward
+    double offset_m;         // normal . x on the side's plane
+    Eigen::Vector2d a, b;    // its edge of the section
+  };
+  std::vector<Side> sides_;  // those most along x first (a box's x faces, then its y faces)
+  Polygon2d section_;
+  bool convex_ = true;
+  double half_length_m_ = 0;
+};
 
 class PegContacts {
  public:
@@ -70,13 +89,18 @@ class PegContacts {
   const std::vector<ContactForce>& contacts() const { return contacts_; }
 
  private:
+  // An axis-aligned box.
+  struct Box {
+    Eigen::Vector3d centre_m = Eigen::Vector3d::Zero();
+    Eigen::Vector3d half_size_m = Eigen::Vector3d::Zero();
+  };
   // The models with the hole already widened by the clearance (core/peg_contacts.cpp).
   struct Widened {};
   PegContacts(const PegInHoleModels& widened, const Eigen::Isometry3d& world_T_block, const ContactMaterial& material,
               double spacing_m, Widened);
 
   // For a point inside the block (block frame), the shortest way out through the block's real
-  // surface: its convex pieces tell inside from outside, but their shared faces are not surface.
+  // surface: inside its outer box and not in the hole, out through the nearest of its faces.
   std::optional<Penetration> block_penetration(const Eigen::Vector3d& p_block) const;
   void push(const Eigen::Vector3d& point, const Eigen::Vector3d& normal, double depth_m, double length_m,
             ContactSource source);
@@ -84,9 +108,11 @@ class PegContacts {
   ContactMaterial material_;
   double stiffness_per_length_n_m2_;
   contact::Polyhedron block_;
-  std::vector<AlignedBox> block_pieces_;
-  AlignedBox block_box_;  // around the block, block frame
-  AlignedBox peg_box_;    // the peg, peg frame
+  PegInHoleGeometry geometry_;  // with the hole widened as block_ is
+  PegPrism peg_;
+  Box block_box_;              // around the block, block frame
+  Box peg_box_;                // around the peg, peg frame
+  double peg_radius2_m2_ = 0;  // squared, of the sphere around its centre of mass that holds it
   Eigen::Isometry3d world_T_block_;
   std::vector<EdgeSample> peg_samples_;    // peg frame
   std::vector<EdgeSample> block_samples_;  // world frame

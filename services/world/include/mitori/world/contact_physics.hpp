@@ -67,7 +67,7 @@ struct ContactMaterial {
 struct PhysicsOptions {
   GraspCompliance grasp;
   ContactMaterial material;
-  double peg_mass_kg = 0.19;  // aluminium; the inertia is that of the model's box
+  double peg_mass_kg = 0.19;  // aluminium; the inertia is that of the model's prism
   // The longest integration step a step() is divided into. The implicit step is stable at any
   // length; 1 ms and 0.1 ms gave a jam's forces within 0.5 % of each other.
   double substep_s = 5e-4;
@@ -148,7 +148,7 @@ class ContactPhysics {
   PhysicsOptions options_;
   std::unique_ptr<PegContacts> contacts_;
   Eigen::Vector3d centre_peg_m_;   // the centre of mass, peg frame
-  Eigen::Vector3d inertia_kg_m2_;  // principal moments about it, along the peg's axes
+  Eigen::Matrix3d inertia_kg_m2_;  // about it, peg frame
   double translation_damping_n_s_m_;
   double rotation_damping_nm_s_rad_;
 

@@ -55,13 +55,40 @@ struct DemonstrationTiming {
   double hold_end_s = 0.4;
 };
 
+// The thesis's parts, for which DemonstrationConfig's part-sized fields are given.
+struct ReferenceParts {
+  static constexpr double kPegWidthM = 0.03;  // its section's wider extent
+  static constexpr double kPegLengthM = 0.08;
+  static constexpr double kHoleDepthM = 0.04;
+  static constexpr double kTopZM = 0.06;       // the block's height
+  static constexpr double kBlockHalfM = 0.05;  // half the block's width
+};
+
 struct DemonstrationConfig {
+  // ---- the parts ----
+  // The part-sized fields below ([parts]) are given for the thesis's parts (ReferenceParts: a
+  // 30 mm square peg 80 mm long, a 40 mm deep hole in a 100 x 100 x 60 mm block). With
+  // scale_to_parts (the default) the demonstration scales them to the parts it is made with, so
+  // the defaults fit any pair and the shipped square pair gets them as they are:
+  //   start_offset_m           moved out with the block's half widths and up with its height and
+  //                            the peg's length;
+  //   hover_height_m, set_down_lateral_range_m, hand_box_size_m.z  x the peg's width ratio
+  //                            (its section's wider extent over 30 mm); the lateral range is
+  //                            also cut to what the strip beside the hole leaves;
+  //   hand_box_size_m.x, .y    x the section's extent along the peg's x, y over 30 mm;
+  //   grip_height_m            x the peg's length ratio, and raised where a deeper hole would
+  //                            bring the fingers nearer the top face, with the peg at the
+  //                            bottom, than they come on the reference parts (scaled);
+  //   withdraw_m               x the peg's length ratio.
+  // Without it they are taken as they are. Demonstration::config() gives the values used.
+  bool scale_to_parts = true;
+
   // ---- scene (world frame: z up, the table top at z = 0) ----
   Eigen::Vector3d block_position_m = Eigen::Vector3d::Zero();  // the block's bottom-face centre
   double block_yaw_rad = 0.0;                                  // about world z
 
   // ---- approach (block frame) ----
-  // The peg's start pose: its origin at block_T_peg = start_offset_m (+- the variation on each
+  // [parts] The peg's start pose: its origin at block_T_peg = start_offset_m (+- the variation on each
   // axis), turned by start_yaw_rad (+- variation) about z and tilted by up to start_tilt_rad
   // about a random horizontal axis, as a hand holds it.
   Eigen::Vector3d start_offset_m{0.20, 0.12, 0.17};
@@ -73,14 +100,16 @@ struct DemonstrationConfig {
   // at its middle (a person's hand moves on a gentle arc, not a line).
   double carry_bow_max_m = 0.03;
   double carry_lift_max_m = 0.03;
-  double hover_height_m = 0.025;  // the peg's bottom above the top face before it is put down
+  double hover_height_m = 0.025;  // [parts] the peg's bottom above the top face before it is put down
 
   // ---- where the peg is put down on the top face (block frame) ----
-  // On the strip of the top face on the hole's +x side, in the middle of the strip's width;
-  // sideways (along y) uniformly within +- set_down_lateral_range_m of the hole's axis, along x
-  // within +- set_down_along_range_m, turned within +- set_down_yaw_range_rad. The strip is
-  // only a little wider than the peg (35 mm for 30 mm on the shipped models), so the along and
-  // yaw ranges are small; the constructor checks the peg (with its tremor) stays on the strip.
+  // On the strip of the top face beside the hole on the side of the hole frame (+x, -x, +y or -y,
+  // +x on a tie) that leaves the most room, in the middle of the strip's width; sideways
+  // uniformly within +- set_down_lateral_range_m [parts] of the hole's axis, across the strip
+  // within +- set_down_along_range_m, turned within +- set_down_yaw_range_rad from the hole's
+  // orientation. The strip is only a little wider than the peg (35 mm for 30 mm on the shipped
+  // models), so the along and yaw ranges are small; the constructor checks the peg (with its
+  // tremor) stays on the strip.
   double set_down_lateral_range_m = 0.02;
   double set_down_along_range_m = 0.0005;
   double set_down_yaw_range_rad = 0.06;
@@ -112,7 +141,7 @@ struct DemonstrationConfig {
   double tremor_min_hz = 8.0;
   double tremor_max_hz = 12.0;
 
-  // ---- the demonstrator's fingers, as one occluding box (peg frame at the grasp) ----
+  // ---- [parts] the demonstrator's fingers, as one occluding box (peg frame at the grasp) ----
   // The box is centred on the peg's axis at grip_height_m above the peg's bottom, aligned with
   // the peg; it overlaps the peg's upper part (the fingers wrap around it). After the release
   // the hand moves by withdraw_m (block frame) with its own tremor.
@@ -123,6 +152,9 @@ struct DemonstrationConfig {
   // Empty when usable; otherwise the first field at fault, with its value and what it must
   // be (durations > 0, tremor >= 0, variations >= 0, frequencies 0 < min <= max, ...).
   std::string problem() const;
+  // This config with its part-sized fields scaled to the parts (see scale_to_parts; the
+  // lateral range is cut by the Demonstration, which knows the strip), scale_to_parts off.
+  DemonstrationConfig for_parts(const PegInHoleGeometry& geometry) const;
 };
 
 // The hand's occluder: a box of size_m centred at world_T_box, its edges along the box axes.
@@ -165,6 +197,7 @@ class Demonstration {
   const Eigen::Isometry3d& set_down_block_T_peg() const { return set_down_; }
   const Eigen::Isometry3d& final_block_T_peg() const { return final_; }
   const PegInHoleGeometry& geometry() const { return geometry_; }
+  // The config used: the part-sized fields scaled to the parts (DemonstrationConfig::scale_to_parts).
   const DemonstrationConfig& config() const { return config_; }
   uint64_t seed() const { return seed_; }
 
@@ -182,6 +215,13 @@ class Demonstration {
   void add_move(double duration_s, const Pose& from, const Pose& to, const Eigen::Vector3d& bow);
   Pose nominal(double t_s) const;
   Eigen::Isometry3d tremored_block_T_peg(double t_s) const;
+  // The strip the peg is put down on: the hole frame turned by strip_yaw_rad_ about z has it on
+  // its +x side; the peg's origin in the strip's middle is strip_along_m_ from the hole's axis.
+  void choose_strip();
+  // How far sideways (either way) the peg, put down with the config's ranges and tremor, stays
+  // on the top face; negative when it does not at all.
+  double lateral_room_m(double along_margin_m) const;
+  Eigen::Vector2d strip_to_block(double along_m, double lateral_m) const;
   void check_fit() const;
 
   DemonstrationConfig config_;
@@ -192,6 +232,10 @@ class Demonstration {
   Eigen::Isometry3d peg_T_hand_;
   Eigen::Isometry3d set_down_;
   Eigen::Isometry3d final_;
+  double strip_yaw_rad_ = 0;  // about z, block frame
+  double strip_along_m_ = 0;
+  Polygon2d peg_strip_m_;    // the peg's section, in line with the hole, strip frame
+  double mouth_edge_m_ = 0;  // the hole's mouth's farthest reach along the strip frame's x
   std::vector<Segment> segments_;
   std::vector<double> phase_starts_s_;
   // Times the tremor envelopes change: the across-face tremor fades (and the along-path one

@@ -1,11 +1,17 @@
-// The geometry of the thesis's peg-in-hole (chapter 6) as the world needs it, read from the CAD
-// models themselves (models/peg.off, models/block.off) rather than repeated as numbers:
-// the peg's cross-section and length, the block's outline, its top face and the blind hole.
+// The geometry of a peg-in-hole part pair as the world needs it, read from the CAD models
+// themselves (models/<pair>/peg.off, block.off) rather than repeated as numbers: a prism peg
+// (any polygonal section, convex or not) and a box-shaped block with one prism hole whose
+// section is the peg's offset outward by the fit's clearance, blind or through, possibly with a
+// 45-degree chamfer at its mouth, anywhere on the top face and turned about z.
 // Pure: Eigen and libs/contact.
 //
-// Frames (those of the models): the peg's origin is the centre of its bottom face, +z along
-// its axis; the block's origin is the centre of its bottom face, +z up, the hole opening in its
-// top face. A peg pose in the block frame is block_T_peg.
+// Frames (those of the models): the peg's origin is its section's area centroid on its bottom
+// face, +z along its axis; the block's origin is the centre of its bottom face, +z up, the hole
+// opening in its top face. A peg pose in the block frame is block_T_peg. The hole's frame
+// (block_T_hole) is the pose in which the peg sits centred in the hole with its bottom at the
+// MOUTH: its origin on the hole's axis at the top face's level, +z up, turned about z so that the
+// peg's section matches the hole's. The peg at the hole's bottom is block_T_hole * (0, 0,
+// -hole_depth_m()).
 #pragma once
 
 #include <Eigen/Geometry>
@@ -17,38 +23,73 @@
 
 namespace mitori::world {
 
-// An axis-aligned box of the block frame.
-struct AlignedBox {
-  Eigen::Vector3d centre_m = Eigen::Vector3d::Zero();
-  Eigen::Vector3d half_size_m = Eigen::Vector3d::Zero();
-};
+using Polygon2d = std::vector<Eigen::Vector2d>;  // counter-clockwise, no repeated or collinear vertices
+
+// The outward unit normal of edge i (vertex i to i + 1), exactly an axis for an edge along one.
+Eigen::Vector2d edge_normal(const Polygon2d& polygon, size_t i);
+// The polygon's signed area (> 0 counter-clockwise) and area centroid.
+double polygon_area(const Polygon2d& polygon);
+Eigen::Vector2d polygon_centroid(const Polygon2d& polygon);
+// Whether `p` lies inside (by the parity of crossings; a point on the boundary may go either way).
+bool inside_polygon(const Polygon2d& polygon, const Eigen::Vector2d& p);
+// The distance from `p` to the polygon's boundary.
+double boundary_distance(const Polygon2d& polygon, const Eigen::Vector2d& p);
+// The polygon offset outward by `distance_m` with sharp (mitred) corners: every edge moved out
+// along its normal, each vertex to where its two edges' moved lines meet.
+Polygon2d offset_polygon(const Polygon2d& polygon, double distance_m);
 
 struct PegInHoleGeometry {
-  // The peg (a rectangular prism), in its own frame.
-  double peg_half_x_m = 0;
-  double peg_half_y_m = 0;
+  // ---- the peg (a prism: `peg_section_m` extruded from z = 0 to peg_length_m), peg frame ----
+  Polygon2d peg_section_m;  // its area centroid at the origin
   double peg_length_m = 0;
-  // The block (a rectangular box with a blind rectangular hole in its top face), block frame.
+  // ---- the block (a box), block frame ----
   Eigen::Vector3d block_min_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d block_max_m = Eigen::Vector3d::Zero();
-  Eigen::Vector2d hole_centre_m = Eigen::Vector2d::Zero();  // x, y of the hole's axis
-  double hole_half_x_m = 0;
+  // ---- the hole ----
+  Eigen::Isometry3d block_T_hole = Eigen::Isometry3d::Identity();  // at the mouth (above)
+  double hole_yaw_rad = 0;  // block_T_hole's turn about z: the smallest that matches the sections
+  // The walls' section, hole frame: vertex i is the peg's vertex i offset outward by the clearance.
+  Polygon2d hole_section_m;
+  // The smallest distance from the centred peg to the walls (0: a zero-clearance fit, as the
+  // shipped square pair; the contact physics then adds ContactMaterial::clearance_m).
+  double clearance_m = 0;
+  bool hole_through = false;   // a through hole: its "bottom" is the block's, on the table
+  double hole_bottom_z_m = 0;  // block frame; block_min_m.z() for a through hole
+  // A 45-degree chamfer at the mouth (0: none): at the top face the outline is hole_section_m
+  // offset by chamfer_m, sloping down to the walls chamfer_m below the top face.
+  double chamfer_m = 0;
+
+  // ---- box summaries, for what draws or scores the hole as a box ----
+  double peg_half_x_m = 0;  // half the peg section's extent along the peg's x and y
+  double peg_half_y_m = 0;
+  Eigen::Vector2d hole_centre_m = Eigen::Vector2d::Zero();  // x, y of the hole's axis, block frame
+  double hole_half_x_m = 0;  // half the wall section's extent along the hole frame's x and y
   double hole_half_y_m = 0;
-  double hole_bottom_z_m = 0;
 
   double top_z_m() const { return block_max_m.z(); }
   double hole_depth_m() const { return top_z_m() - hole_bottom_z_m; }
+  // The height (block frame) below which the walls are plain, above which the chamfer widens them.
+  double wall_top_z_m() const { return top_z_m() - chamfer_m; }
+  // The hole's outline at the top face (the walls' with the chamfer), hole frame.
+  Polygon2d mouth_section_m() const;
 
-  // Reads the dimensions from the models and checks they are a peg-in-hole of this shape:
-  // the peg a box with its origin at the centre of its bottom face, the block a box with one
-  // blind box-shaped hole opening upwards inside its top face, the peg no wider than the hole
-  // (a zero-clearance fit is allowed) and longer than the hole is deep. Throws
+  // Reads the pair from the models and checks them: the peg a prism (every vertex at z = 0 or
+  // z = length, both caps the same polygon, its section's centroid at the origin); the block a
+  // box with one prism hole opening upwards inside its top face (its walls vertical, its bottom
+  // level or the block's, a chamfer at 45 degrees, the volumes matching); the hole's section the
+  // peg's offset outward by a clearance >= 0, and the peg longer than the hole is deep. Throws
   // contact::ModelError naming the model and what does not fit.
   static PegInHoleGeometry from_models(const contact::Polyhedron& peg, const contact::Polyhedron& block);
 
-  // The block as convex pieces (bottom slab under the hole, four walls around it), whose union
-  // is the block; for penetration checks.
-  std::vector<AlignedBox> block_pieces() const;
+  // Whether a point (block frame) lies in the hole's open space (its walls' prism from its
+  // bottom up, the chamfer's widening near the mouth, unbounded above the top face).
+  bool in_hole(const Eigen::Vector3d& p_block) const;
+  // For a point (block frame) inside the block's material, the distance to the nearest point
+  // of its surface (the outer box or the hole's, the chamfer's slope to rounding at its
+  // corners); 0 outside.
+  double block_depth_m(const Eigen::Vector3d& p_block) const;
+  // For a point (peg frame) inside the peg, the distance to its surface; 0 outside.
+  double peg_depth_m(const Eigen::Vector3d& p_peg) const;
 };
 
 // The shipped models and their geometry.
@@ -62,9 +103,13 @@ struct PegInHoleModels {
   static PegInHoleModels load(const std::filesystem::path& models_dir);
 };
 
-// How deep the peg at block_T_peg is inside the block: the largest, over the block's convex
-// pieces, of the exact penetration depth of the peg's box into the piece (separating-axis
-// test over the 15 axes of two boxes); 0 when they are apart or only touch. Metres.
+// How deep the peg at block_T_peg is inside the block: the deepest of the peg's vertices and
+// of points every 0.5 mm along its edges inside the block (block_depth_m), and of the block's
+// convex edges (its outer edges, the hole's mouth, the chamfer's foot, the hole's bottom) inside
+// the peg (peg_depth_m); 0 when they are apart or only touch. Exact where the deepest point
+// is a vertex or lies on an edge (a face pushed flat into a face, a corner into a wall); where
+// two edges cross inside the other solid it is a lower bound, short by at most the depth's
+// change over 0.25 mm of edge (about 4 microns for a peg tilted 1 degree). Metres.
 double peg_penetration_m(const PegInHoleGeometry& geometry, const Eigen::Isometry3d& block_T_peg);
 
 }  // namespace mitori::world
