@@ -45,6 +45,7 @@ struct PrismPair {
   double hole_yaw_rad = 0;
   double hole_depth_m = 0.04;
   bool through = false;
+  double chamfer_m = 0;  // a 45-degree chamfer at the mouth (0: none)
 };
 
 class ModelBuilder {
@@ -131,16 +132,19 @@ inline void annulus(ModelBuilder& b, const Section& hole, const Eigen::Vector2d&
   }
 }
 
-// The block with its hole (the hole's section convex).
+// The block with its hole (the hole's section convex), chamfered at the mouth when asked.
 inline contact::Polyhedron holed_block(const PrismPair& pair) {
   ModelBuilder b;
   const Eigen::Vector2d half = pair.block_size_m.head<2>() / 2;
   const double top = pair.block_size_m.z();
   const double bottom = pair.through ? 0.0 : top - pair.hole_depth_m;
-  Section hole;
   const Eigen::Rotation2Dd turn(pair.hole_yaw_rad);
+  Section hole, mouth;
   for (const auto& p : world::offset_polygon(pair.peg_section, pair.clearance_m))
     hole.push_back(pair.hole_centre_m + turn * p);
+  for (const auto& p : world::offset_polygon(pair.peg_section, pair.clearance_m + pair.chamfer_m))
+    mouth.push_back(pair.hole_centre_m + turn * p);
+  const double walls_top = top - pair.chamfer_m;
   const Section outline{{-half.x(), -half.y()}, {half.x(), -half.y()}, {half.x(), half.y()}, {-half.x(), half.y()}};
   // The outer sides, with the points where the top face's (and a through hole's bottom face's)
   // pieces meet their edges, so that every edge has its neighbour.
@@ -148,23 +152,27 @@ inline contact::Polyhedron holed_block(const PrismPair& pair) {
     const auto& a = outline[i];
     const auto& c = outline[(i + 1) % 4];
     const Eigen::Vector2d n(c.y() - a.y(), a.x() - c.x());
-    std::vector<double> cuts;  // along a -> c
-    for (const auto& h : hole) {
-      const Eigen::Vector2d o = outline_point(pair.hole_centre_m, half, h);
-      const double s = (o - a).dot(c - a) / (c - a).squaredNorm();
-      if (std::abs(n.normalized().dot(o - a)) < 1e-12 && s > 1e-9 && s < 1 - 1e-9) cuts.push_back(s);
-    }
-    std::sort(cuts.begin(), cuts.end());
+    const auto cuts = [&](const Section& outline_of) {  // along a -> c
+      std::vector<double> out;
+      for (const auto& h : outline_of) {
+        const Eigen::Vector2d o = outline_point(pair.hole_centre_m, half, h);
+        const double s = (o - a).dot(c - a) / (c - a).squaredNorm();
+        if (std::abs(n.normalized().dot(o - a)) < 1e-12 && s > 1e-9 && s < 1 - 1e-9) out.push_back(s);
+      }
+      std::sort(out.begin(), out.end());
+      return out;
+    };
     std::vector<Eigen::Vector3d> side{at(a, 0)};
     if (pair.through)
-      for (const double s : cuts) side.push_back(at(a + s * (c - a), 0));
+      for (const double s : cuts(hole)) side.push_back(at(a + s * (c - a), 0));
     side.push_back(at(c, 0));
     side.push_back(at(c, top));
-    for (auto s = cuts.rbegin(); s != cuts.rend(); ++s) side.push_back(at(a + *s * (c - a), top));
+    const auto top_cuts = cuts(mouth);
+    for (auto s = top_cuts.rbegin(); s != top_cuts.rend(); ++s) side.push_back(at(a + *s * (c - a), top));
     side.push_back(at(a, top));
     b.face(side, at(n, 0));
   }
-  annulus(b, hole, pair.hole_centre_m, half, top, Eigen::Vector3d::UnitZ());
+  annulus(b, mouth, pair.hole_centre_m, half, top, Eigen::Vector3d::UnitZ());
   if (pair.through) {
     annulus(b, hole, pair.hole_centre_m, half, 0, -Eigen::Vector3d::UnitZ());
   } else {
@@ -177,7 +185,10 @@ inline contact::Polyhedron holed_block(const PrismPair& pair) {
     const auto& a = hole[i];
     const auto& c = hole[(i + 1) % hole.size()];
     const Eigen::Vector2d into(a.y() - c.y(), c.x() - a.x());  // to the left of a -> c: the hole's inside
-    b.face({at(a, bottom), at(c, bottom), at(c, top), at(a, top)}, at(into, 0));
+    b.face({at(a, bottom), at(c, bottom), at(c, walls_top), at(a, walls_top)}, at(into, 0));
+    if (pair.chamfer_m > 0)
+      b.face({at(a, walls_top), at(c, walls_top), at(mouth[(i + 1) % hole.size()], top), at(mouth[i], top)},
+             at(into, 0) + Eigen::Vector3d(0, 0, into.norm()));
   }
   return b.build("test block");
 }

@@ -644,6 +644,13 @@ PrismPair through_square() {
   return p;
 }
 
+// The hexagonal pair with a 1 mm chamfer at the hole's mouth.
+PrismPair chamfered_hexagon() {
+  PrismPair p = hexagonal();
+  p.chamfer_m = 1e-3;
+  return p;
+}
+
 PegInHoleModels load(const PrismPair& pair, const std::string& name) {
   return testing::write_pair(pair, std::filesystem::temp_directory_path() / "mitori_prism_pairs" / name);
 }
@@ -691,6 +698,26 @@ TEST(PrismPairTest, AThroughHoleIsReadToTheBlocksBottom) {
   EXPECT_EQ(peg_penetration_m(g, g.block_T_hole * Eigen::Translation3d(0, 0, -0.07)), 0.0);
 }
 
+TEST(PrismPairTest, AChamferWidensTheMouth) {
+  const auto g = prism::load(prism::chamfered_hexagon(), "chamfered_hexagon").geometry;
+  EXPECT_NEAR(g.chamfer_m, 1e-3, 1e-12);
+  EXPECT_NEAR(g.clearance_m, 0.2e-3, 1e-9);
+  EXPECT_NEAR(g.hole_yaw_rad, 10 * prism::kDeg, 1e-9);
+  EXPECT_NEAR(g.hole_depth_m(), 0.04, 1e-12);
+  // Across a flat of the hexagon (its normal at 30 degrees in the hole frame), 0.5 mm beyond the
+  // walls: in the hole 0.8 mm above the walls' top, in the block 0.2 mm above it, 0.3 mm below the
+  // slope (0.21 mm across it).
+  const double apothem = 0.016 * std::cos(30 * prism::kDeg) + 0.2e-3;
+  const auto point = [&](double above_walls_m) {
+    const V out(std::cos(30 * prism::kDeg), std::sin(30 * prism::kDeg), 0);
+    return V(g.block_T_hole * (V((apothem + 0.5e-3) * out) + V(0, 0, -1e-3 + above_walls_m)));
+  };
+  EXPECT_TRUE(g.in_hole(point(0.8e-3)));
+  EXPECT_FALSE(g.in_hole(point(0.2e-3)));
+  EXPECT_NEAR(g.block_depth_m(point(0.2e-3)), 0.3e-3 / std::sqrt(2.0), 1e-9);
+  EXPECT_EQ(g.mouth_section_m().size(), 6u);
+}
+
 TEST(PrismPairTest, APegThatIsNotThePrismOfTheHoleIsRejected) {
   const auto hexagon = prism::load(prism::hexagonal(), "hexagon");
   const auto rectangle = prism::load(prism::turned_rectangle(), "turned_rectangle");
@@ -718,7 +745,8 @@ TEST(PrismPairTest, APegThatIsNotThePrismOfTheHoleIsRejected) {
 TEST(PrismPairTest, TheDemonstrationNeverPenetratesAndGoesThroughContactStates) {
   for (const auto& [name, pair] : {std::pair{"hexagon", prism::hexagonal()},
                                    {"turned_rectangle", prism::turned_rectangle()},
-                                   {"through_square", prism::through_square()}}) {
+                                   {"through_square", prism::through_square()},
+                                   {"chamfered_hexagon", prism::chamfered_hexagon()}}) {
     const auto models = prism::load(pair, name);
     const auto& g = models.geometry;
     for (uint64_t seed = 1; seed <= 3; ++seed) {
