@@ -59,8 +59,10 @@ struct ContactMaterial {
   // At 1 mm/s a peg jammed on the rim crept 0.3 mm/s; at 0.1 mm/s, 0.02 mm/s, and the implicit
   // step is as stable.
   double slip_speed_m_s = 1e-4;
-  // The fit of the real parts, which the CAD gives as zero: the hole is this much wider on
-  // every side than the model says (core/peg_contacts.cpp, with_clearance).
+  // The fit of the real parts where the CAD gives it as zero (the shipped square pair): the hole
+  // is this much wider on every side than the model says (core/peg_contacts.cpp,
+  // with_clearance). A clearance the CAD gives (PegInHoleGeometry::clearance_m > 0) is the real
+  // one, and this is not added.
   double clearance_m = 1e-4;
 };
 
@@ -83,7 +85,7 @@ struct ContactForce {
   Eigen::Vector3d point_world = Eigen::Vector3d::Zero();
   Eigen::Vector3d normal_world = Eigen::Vector3d::Zero();  // unit: the way the environment pushes the peg
   Eigen::Vector3d force_world = Eigen::Vector3d::Zero();   // normal force and friction
-  double depth_m = 0;                                      // into the hole widened by the clearance
+  double depth_m = 0;                                      // into the block (its hole widened, see clearance_m)
   ContactSource source = ContactSource::kPegInBlock;
 };
 
