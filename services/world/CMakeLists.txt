@@ -3,7 +3,7 @@
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 mitori_library(mitori_world_core ALIAS mitori::world_core
   SOURCES core/geometry.cpp core/tremor.cpp core/demonstration.cpp core/truth.cpp core/contact_physics.cpp core/peg_contacts.cpp core/execution_scenario.cpp core/cell_simulation.cpp
-  PUBLIC mitori::contact mitori::spatial mitori::robot mitori::session Eigen3::Eigen)
+  PUBLIC mitori::contact mitori::parts mitori::spatial mitori::robot mitori::session Eigen3::Eigen)
 
 # The services around it: mitori-world plays the demonstration and publishes world_truth;
 # mitori-sim-cell is the robot cell of the execution, stepped by the arm.

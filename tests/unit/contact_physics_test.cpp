@@ -29,7 +29,7 @@ const PegInHoleModels& models() {
   static const PegInHoleModels m = PegInHoleModels::load(MITORI_MODELS_DIR);
   return m;
 }
-const PegInHoleGeometry& geometry() { return models().geometry; }
+const PairGeometry& geometry() { return models().geometry; }
 
 // The block somewhere on the table and turned, so world and block frames differ.
 Eigen::Isometry3d world_T_block() {

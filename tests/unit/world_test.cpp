@@ -23,7 +23,7 @@ const PegInHoleModels& models() {
   static const PegInHoleModels m = PegInHoleModels::load(MITORI_MODELS_DIR);
   return m;
 }
-const PegInHoleGeometry& geometry() { return models().geometry; }
+const PairGeometry& geometry() { return models().geometry; }
 
 // The block somewhere on the table and turned, so world and block frames differ.
 DemonstrationConfig turned_scene() {
@@ -64,7 +64,7 @@ std::vector<V> box_corners(const Occluder& box) {
 
 // ---- geometry from the models ---------------------------------------------------------------
 
-TEST(PegInHoleGeometryTest, DimensionsComeFromTheShippedModels) {
+TEST(PairGeometryTest, DimensionsComeFromTheShippedModels) {
   const auto& g = geometry();
   EXPECT_NEAR(g.peg_half_x_m, 0.015, 1e-12);
   EXPECT_NEAR(g.peg_half_y_m, 0.015, 1e-12);
@@ -82,16 +82,17 @@ TEST(PegInHoleGeometryTest, DimensionsComeFromTheShippedModels) {
   EXPECT_FALSE(g.hole_through);
   EXPECT_EQ(g.chamfer_m, 0.0);
   EXPECT_TRUE(g.block_T_hole.isApprox(Eigen::Isometry3d(Eigen::Translation3d(0, 0, 0.06)), 1e-12));
-  EXPECT_NEAR(0.1 * 0.1 * 0.06 - polygon_area(g.hole_section_m) * g.hole_depth_m(), models().block.volume(), 1e-12);
+  EXPECT_NEAR(0.1 * 0.1 * 0.06 - parts::polygon_area(g.hole_section_m) * g.hole_depth_m(), models().block.volume(),
+              1e-12);
 }
 
-TEST(PegInHoleGeometryTest, ModelsThatAreNotAPegAndAHoledBlockAreRejected) {
-  EXPECT_THROW(PegInHoleGeometry::from_models(models().block, models().peg), contact::ModelError);
+TEST(PairGeometryTest, ModelsThatAreNotAPegAndAHoledBlockAreRejected) {
+  EXPECT_THROW(PairGeometry::from_models(models().block, models().peg), contact::ModelError);
   // A peg 2 mm wider than the hole.
   auto wide = models().peg;
   for (auto& v : wide.vertices) v.x() *= 32.0 / 30.0;
   try {
-    PegInHoleGeometry::from_models(wide, models().block);
+    PairGeometry::from_models(wide, models().block);
     FAIL() << "a peg wider than the hole was accepted";
   } catch (const contact::ModelError& e) {
     EXPECT_THAT(e.what(), HasSubstr("does not fit the hole"));
@@ -669,7 +670,7 @@ TEST(PrismPairTest, AHexagonalPegsHoleIsReadWithItsClearanceAndTurn) {
   EXPECT_NEAR(g.hole_depth_m(), 0.04, 1e-12);
   EXPECT_FALSE(g.hole_through);
   // The hole's section is the peg's offset by the clearance, vertex for vertex.
-  const auto offset = offset_polygon(g.peg_section_m, 0.2e-3);
+  const auto offset = parts::offset_polygon(g.peg_section_m, 0.2e-3);
   for (size_t i = 0; i < offset.size(); ++i) EXPECT_LT((offset[i] - g.hole_section_m[i]).norm(), 1e-9) << i;
 }
 
@@ -723,7 +724,7 @@ TEST(PrismPairTest, APegThatIsNotThePrismOfTheHoleIsRejected) {
   const auto rectangle = prism::load(prism::turned_rectangle(), "turned_rectangle");
   const auto message = [](const contact::Polyhedron& peg, const contact::Polyhedron& block) -> std::string {
     try {
-      PegInHoleGeometry::from_models(peg, block);
+      PairGeometry::from_models(peg, block);
     } catch (const contact::ModelError& e) {
       return e.what();
     }

@@ -82,7 +82,7 @@ class Panel {
   double scale_;
 };
 
-std::string path_svg(const std::string& world_id, const Path& path, const world::PegInHoleGeometry& g) {
+std::string path_svg(const std::string& world_id, const Path& path, const world::PairGeometry& g) {
   const double margin = 0.03;
   const Eigen::Vector3d lo = g.block_min_m - Eigen::Vector3d::Constant(margin);
   Eigen::Vector3d hi = g.block_max_m + Eigen::Vector3d::Constant(margin);

@@ -7,6 +7,7 @@
 
 #include "mitori/contact/motion_dofs.hpp"
 #include "mitori/contact/solid.hpp"
+#include "mitori/parts/pair_geometry.hpp"
 
 namespace mitori::task_recognition {
 
@@ -48,6 +49,7 @@ Recognizer::Recognizer(const contact::Polyhedron& grasped, const contact::Polyhe
     : grasped_(grasped),
       environment_(environment),
       options_(options),
+      clearance_m_(parts::fit_clearance_m(grasped, environment)),
       filter_(options.filter),
       grasped_symmetries_(contact::symmetries(grasped)),
       environment_symmetries_(contact::symmetries(environment)) {}
@@ -79,8 +81,8 @@ RecognizedFrame Recognizer::add(const Eigen::Isometry3d& world_T_grasped, const 
   if (grasped_reference_)
     env_T_grasped = contact::nearest_alike(env_T_grasped, grasped_symmetries_, *grasped_reference_);
   RecognizedFrame out;
-  out.measured =
-      contact::detect_contacts(grasped_, env_T_grasped, environment_, identity, options_.contact_tolerance_m);
+  out.measured = contact::detect_contacts(grasped_, env_T_grasped, environment_, identity,
+                                          options_.contact_tolerance_m + clearance_m_);
   // Detection within a tolerance also pairs edges that are parallel or nearly so (the peg's
   // bottom edge lying along the rim's, a fraction of a millimetre above it): such an element
   // has no well-defined contact normal, and the vertices at the edge's ends, which detection
@@ -111,8 +113,8 @@ RecognizedFrame Recognizer::add(const Eigen::Isometry3d& world_T_grasped, const 
     out.correction.rms_after_m = again.rms_after_m;
     used = std::move(grown);
   }
-  out.exact =
-      contact::detect_contacts(grasped_, out.correction.world_T_grasped, environment_, identity, kExactToleranceM);
+  out.exact = contact::detect_contacts(grasped_, out.correction.world_T_grasped, environment_, identity,
+                                       kExactToleranceM + clearance_m_);
   std::erase_if(out.exact.contacts, degenerate);
   // A correction that lost an element of the measured relation did not converge onto it: the
   // measured relation is the better guess.

@@ -64,8 +64,9 @@ ContactPhysics::ContactPhysics(const PegInHoleModels& models, const Eigen::Isome
   centre_peg_m_ = V(0, 0, g.peg_length_m / 2);
   const double m = options.peg_mass_kg;
   const auto& section = g.peg_section_m;
-  const bool box = section.size() == 4 && std::abs(polygon_area(section) - 4 * g.peg_half_x_m * g.peg_half_y_m) <=
-                                              1e-12 * polygon_area(section);
+  const bool box =
+      section.size() == 4 && std::abs(parts::polygon_area(section) - 4 * g.peg_half_x_m * g.peg_half_y_m) <=
+                                 1e-12 * parts::polygon_area(section);
   inertia_kg_m2_.setZero();
   if (box) {
     const V size(2 * g.peg_half_x_m, 2 * g.peg_half_y_m, g.peg_length_m);

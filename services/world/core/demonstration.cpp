@@ -154,7 +154,7 @@ std::string DemonstrationConfig::problem() const {
   return "";
 }
 
-DemonstrationConfig DemonstrationConfig::for_parts(const PegInHoleGeometry& g) const {
+DemonstrationConfig DemonstrationConfig::for_parts(const PairGeometry& g) const {
   using R = ReferenceParts;
   DemonstrationConfig c = *this;
   c.scale_to_parts = false;
@@ -177,7 +177,7 @@ DemonstrationConfig DemonstrationConfig::for_parts(const PegInHoleGeometry& g) c
   return c;
 }
 
-Demonstration::Demonstration(const DemonstrationConfig& config, uint64_t seed, const PegInHoleGeometry& geometry)
+Demonstration::Demonstration(const DemonstrationConfig& config, uint64_t seed, const PairGeometry& geometry)
     : config_(config.scale_to_parts ? config.for_parts(geometry) : config),
       seed_(seed),
       geometry_(geometry),
@@ -306,7 +306,7 @@ void Demonstration::choose_strip() {
   for (int k = 0; k < 4; ++k) {
     const double quarter = k * std::numbers::pi / 2;
     const double yaw = g.hole_yaw_rad + quarter;
-    Polygon2d peg(g.peg_section_m.size());
+    parts::Polygon2d peg(g.peg_section_m.size());
     for (size_t i = 0; i < peg.size(); ++i) peg[i] = turn(-quarter, g.peg_section_m[i]);
     double mouth = -std::numeric_limits<double>::infinity(), back = -mouth;
     for (const auto& p : g.mouth_section_m()) mouth = std::max(mouth, turn(-quarter, p).x());

@@ -48,7 +48,7 @@ std::string PegPlacement::describe() const {
   return buf;
 }
 
-PegPlacement placement(const PegInHoleGeometry& g, const Eigen::Isometry3d& p, const PlacementTolerance& tol) {
+PegPlacement placement(const PairGeometry& g, const Eigen::Isometry3d& p, const PlacementTolerance& tol) {
   PegPlacement r;
   r.depth_error_m = p.translation().z() - g.hole_bottom_z_m;
   r.lateral_error_m = (p.translation().head<2>() - g.hole_centre_m).norm();

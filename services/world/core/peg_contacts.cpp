@@ -65,10 +65,10 @@ std::vector<EdgeSample> convex_edge_samples(const contact::Polyhedron& model, do
     if (vertex_length[v] > 0) out.push_back({model.vertices[v], vertex_length[v], vertex_normals[v]});
   return out;
 }
-PegPrism::PegPrism(const PegInHoleGeometry& g) : section_(g.peg_section_m), half_length_m_(g.peg_length_m / 2) {
+PegPrism::PegPrism(const PairGeometry& g) : section_(g.peg_section_m), half_length_m_(g.peg_length_m / 2) {
   const size_t n = section_.size();
   for (size_t i = 0; i < n; ++i) {
-    const V2 normal = edge_normal(section_, i);
+    const V2 normal = parts::edge_normal(section_, i);
     const V2& a = section_[i];
     const V2& b = section_[(i + 1) % n];
     sides_.push_back({normal, normal.dot(a), a, b});
@@ -86,7 +86,7 @@ std::optional<Penetration> PegPrism::edge_point_penetration(const V& p, const st
   const double cap_room = half_length_m_ - std::abs(along);
   if (cap_room < 0) return std::nullopt;
   const V2 q = p.head<2>();
-  if (!convex_ && !inside_polygon(section_, q)) return std::nullopt;
+  if (!convex_ && !parts::inside_polygon(section_, q)) return std::nullopt;
   std::optional<Penetration> best, nearest;
   const auto consider = [&](double room, const V& normal) {
     if (!nearest || room < nearest->depth_m) nearest = Penetration{room, normal};
@@ -116,7 +116,7 @@ namespace {
 // one, and the hole is left as it is.
 PegInHoleModels with_clearance(const PegInHoleModels& m, double c) {
   PegInHoleModels out = m;
-  const PegInHoleGeometry& g = m.geometry;
+  const PairGeometry& g = m.geometry;
   if (c <= 0 || g.clearance_m > 0) return out;
   constexpr double kOnVertex = 1e-9;
   const Eigen::Isometry3d hole_T_block = g.block_T_hole.inverse();
@@ -127,8 +127,8 @@ PegInHoleModels with_clearance(const PegInHoleModels& m, double c) {
   for (V v : m.block.vertices) {
     // The hole's outline at the vertex's height, and where each of its vertices goes.
     const double widening = std::clamp(v.z() - g.wall_top_z_m(), 0.0, g.chamfer_m);
-    const Polygon2d at = widening > 0 ? offset_polygon(g.hole_section_m, widening) : g.hole_section_m;
-    const Polygon2d moved = offset_polygon(at, 1.0);
+    const parts::Polygon2d at = widening > 0 ? parts::offset_polygon(g.hole_section_m, widening) : g.hole_section_m;
+    const parts::Polygon2d moved = parts::offset_polygon(at, 1.0);
     const V2 q = (hole_T_block * v).head<2>();
     if (v.z() > g.hole_bottom_z_m - kOnVertex || g.hole_through)
       for (size_t i = 0; i < at.size(); ++i)
@@ -145,7 +145,7 @@ PegInHoleModels with_clearance(const PegInHoleModels& m, double c) {
     off += "\n";
   }
   out.block = contact::Polyhedron::parse_off(off, "the holed block with its hole widened by the clearance");
-  out.geometry.hole_section_m = offset_polygon(g.hole_section_m, c);
+  out.geometry.hole_section_m = parts::offset_polygon(g.hole_section_m, c);
   out.geometry.clearance_m = c;
   out.geometry.hole_half_x_m += c;
   out.geometry.hole_half_y_m += c;

@@ -43,7 +43,7 @@ struct Penetration {
 // and which face it leaves through.
 class PegPrism {
  public:
-  explicit PegPrism(const PegInHoleGeometry& geometry);
+  explicit PegPrism(const PairGeometry& geometry);
   // For a convex edge's point p inside the peg, with `face_normals` (peg_R_normals turns them
   // into the peg frame): through the nearest face that the point can push, i.e. whose inward
   // direction lies within 60 degrees of one of those normals, else the nearest; nothing outside.
@@ -64,7 +64,7 @@ class PegPrism {
     Eigen::Vector2d a, b;    // its edge of the section
   };
   std::vector<Side> sides_;  // those most along x first (a box's x faces, then its y faces)
-  Polygon2d section_;
+  parts::Polygon2d section_;
   bool convex_ = true;
   double half_length_m_ = 0;
 };
@@ -108,7 +108,7 @@ class PegContacts {
   ContactMaterial material_;
   double stiffness_per_length_n_m2_;
   contact::Polyhedron block_;
-  PegInHoleGeometry geometry_;  // with the hole widened as block_ is
+  PairGeometry geometry_;  // with the hole widened as block_ is
   PegPrism peg_;
   Box block_box_;              // around the block, block frame
   Box peg_box_;                // around the peg, peg frame

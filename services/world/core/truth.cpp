@@ -48,8 +48,11 @@ std::string dof_signature(const contact::StateDofs& dofs, bool singular) {
   return out;
 }
 
+double truth_tolerance_m(const PairGeometry& geometry) { return kContactToleranceM + geometry.clearance_m; }
+
 std::vector<ContactRun> truth_contact_sequence(const Demonstration& demonstration, const PegInHoleModels& models,
                                                double frame_rate_hz, double tolerance_m) {
+  if (tolerance_m == 0) tolerance_m = truth_tolerance_m(models.geometry);
   if (!(frame_rate_hz > 0) || !std::isfinite(frame_rate_hz))
     throw std::invalid_argument("truth_contact_sequence: frame rate " + std::to_string(frame_rate_hz) +
                                 " Hz must be finite and > 0");

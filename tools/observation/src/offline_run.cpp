@@ -83,7 +83,7 @@ RunResult run_observation(const world::PegInHoleModels& models, const RunOptions
     r.true_block = s.world_T_block;
     if (t >= 0)
       r.true_relation = contact::detect_contacts(models.peg, s.block_T_peg, models.block, Eigen::Isometry3d::Identity(),
-                                                 world::kContactToleranceM);
+                                                 world::truth_tolerance_m(models.geometry));
     r.true_contact = !r.true_relation.contacts.empty();
     auto start = Clock::now();
     const auto out = perception.process(mm, k, 0.001);

@@ -76,7 +76,7 @@ class CellSimulation {
 
  private:
   CellSimulationConfig config_;
-  PegInHoleGeometry geometry_;
+  PairGeometry geometry_;
   Scenario scenario_;
   robot::HandModel hand_;
   Eigen::Isometry3d world_T_block_;

@@ -61,7 +61,7 @@ struct ContactMaterial {
   double slip_speed_m_s = 1e-4;
   // The fit of the real parts where the CAD gives it as zero (the shipped square pair): the hole
   // is this much wider on every side than the model says (core/peg_contacts.cpp,
-  // with_clearance). A clearance the CAD gives (PegInHoleGeometry::clearance_m > 0) is the real
+  // with_clearance). A clearance the CAD gives (PairGeometry::clearance_m > 0) is the real
   // one, and this is not added.
   double clearance_m = 1e-4;
 };

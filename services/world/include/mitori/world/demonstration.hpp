@@ -154,7 +154,7 @@ struct DemonstrationConfig {
   std::string problem() const;
   // This config with its part-sized fields scaled to the parts (see scale_to_parts; the
   // lateral range is cut by the Demonstration, which knows the strip), scale_to_parts off.
-  DemonstrationConfig for_parts(const PegInHoleGeometry& geometry) const;
+  DemonstrationConfig for_parts(const PairGeometry& geometry) const;
 };
 
 // The hand's occluder: a box of size_m centred at world_T_box, its edges along the box axes.
@@ -180,7 +180,7 @@ class Demonstration {
   // Throws std::invalid_argument with config.problem(), or when the config does not fit the
   // geometry (the peg would not stay on the top face while it is put down and turned, the
   // hover pose is too low for the tilted peg, the hand's box would reach into the block).
-  Demonstration(const DemonstrationConfig& config, uint64_t seed, const PegInHoleGeometry& geometry);
+  Demonstration(const DemonstrationConfig& config, uint64_t seed, const PairGeometry& geometry);
 
   double duration_s() const { return duration_s_; }
   // The truth at t (clamped to [0, duration_s()]).
@@ -196,7 +196,7 @@ class Demonstration {
   // Where the peg is put down and where it ends (the hole's bottom), block frame.
   const Eigen::Isometry3d& set_down_block_T_peg() const { return set_down_; }
   const Eigen::Isometry3d& final_block_T_peg() const { return final_; }
-  const PegInHoleGeometry& geometry() const { return geometry_; }
+  const PairGeometry& geometry() const { return geometry_; }
   // The config used: the part-sized fields scaled to the parts (DemonstrationConfig::scale_to_parts).
   const DemonstrationConfig& config() const { return config_; }
   uint64_t seed() const { return seed_; }
@@ -226,7 +226,7 @@ class Demonstration {
 
   DemonstrationConfig config_;
   uint64_t seed_;
-  PegInHoleGeometry geometry_;
+  PairGeometry geometry_;
   Tremor tremor_;
   Eigen::Isometry3d world_T_block_;
   Eigen::Isometry3d peg_T_hand_;
@@ -234,8 +234,8 @@ class Demonstration {
   Eigen::Isometry3d final_;
   double strip_yaw_rad_ = 0;  // about z, block frame
   double strip_along_m_ = 0;
-  Polygon2d peg_strip_m_;    // the peg's section, in line with the hole, strip frame
-  double mouth_edge_m_ = 0;  // the hole's mouth's farthest reach along the strip frame's x
+  parts::Polygon2d peg_strip_m_;  // the peg's section, in line with the hole, strip frame
+  double mouth_edge_m_ = 0;       // the hole's mouth's farthest reach along the strip frame's x
   std::vector<Segment> segments_;
   std::vector<double> phase_starts_s_;
   // Times the tremor envelopes change: the across-face tremor fades (and the along-path one

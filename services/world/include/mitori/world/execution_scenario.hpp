@@ -49,7 +49,7 @@ struct PlacementTolerance {
 };
 
 // Where the peg stands in the block's frame, judged against the hole.
-PegPlacement placement(const PegInHoleGeometry& geometry, const Eigen::Isometry3d& block_T_peg,
+PegPlacement placement(const PairGeometry& geometry, const Eigen::Isometry3d& block_T_peg,
                        const PlacementTolerance& tolerance = {});
 
 }  // namespace mitori::world

@@ -18,6 +18,13 @@ namespace mitori::world {
 // The contact tolerance of libs/contact's tests and analysis, 0.1 mm.
 inline constexpr double kContactToleranceM = 1e-4;
 
+// The truth's contact tolerance for a pair: kContactToleranceM beyond the fit's clearance. The
+// walls of a hole with clearance c hold the peg within c of them wherever it is: the task's
+// contact state (what the thesis's zero-clearance analysis calls "in the hole, the walls on
+// four sides") is the same whether the peg touches a wall or floats c away from it. A tighter
+// tolerance would make the state of a peg in a loose hole flicker with every micron of tremor.
+double truth_tolerance_m(const PairGeometry& geometry);
+
 // A relation's identity: its elements' (type, grasped feature, environment feature, singular),
 // sorted. Two frames are in the same state when their keys are equal (the contact points move
 // while sliding; the features touching do not).
@@ -54,8 +61,9 @@ std::string dof_signature(const contact::StateDofs& dofs, bool singular);
 // for the last 0.8 mm of the slide and the first 0.8 mm of the insertion, two extra states). A relation that holds for less than a frame period (the peg
 // passing a vertex on its way) can fall between frames, so at camera rates the sequence is the
 // one at 1 kHz with some such brief states left out. Throws std::invalid_argument on a
-// frame rate or tolerance that is not finite and positive.
+// frame rate or tolerance that is not finite and positive. Tolerance 0: the pair's,
+// truth_tolerance_m(models.geometry).
 std::vector<ContactRun> truth_contact_sequence(const Demonstration& demonstration, const PegInHoleModels& models,
-                                               double frame_rate_hz, double tolerance_m = kContactToleranceM);
+                                               double frame_rate_hz, double tolerance_m = 0);
 
 }  // namespace mitori::world

@@ -66,7 +66,7 @@ class OfflineCell {
   const std::vector<robot::FingerJoints>& fingers() const { return fingers_; }
   const Eigen::Vector3d& arm_base_m() const { return options_.arm_base_m; }
   const Eigen::Isometry3d& tcp_T_peg_believed() const { return tcp_T_peg_believed_; }
-  const world::PegInHoleGeometry& geometry() const { return geometry_; }
+  const world::PairGeometry& geometry() const { return geometry_; }
   double time_s() const { return static_cast<double>(cycles_) * options_.period_s; }
   const std::string& last_rejection() const { return why_; }
   uint64_t rejected() const { return arm_->controller().guard().rejected(); }
@@ -76,7 +76,7 @@ class OfflineCell {
   void step_cell(const Eigen::Isometry3d& world_T_tcp, const Eigen::Isometry3d& base_T_tcp);
 
   OfflineCellOptions options_;
-  world::PegInHoleGeometry geometry_;
+  world::PairGeometry geometry_;
   robot::HandModel hand_;
   std::vector<robot::FingerJoints> fingers_;
   Eigen::Isometry3d world_T_base_;
