@@ -9,15 +9,18 @@ namespace mitori::perception {
 
 using V = Eigen::Vector3d;
 
-RayCaster::RayCaster(const contact::Polyhedron& model, const Eigen::Isometry3d& world_T_model, const V& camera)
-    : model_(model), model_T_world_(world_T_model.inverse()), camera_(model_T_world_ * camera) {
-  for (size_t f = 0; f < model.faces.size(); ++f) {
-    const auto& face = model.faces[f];
-    if (face.normal.dot(camera_) > face.offset) front_faces_.push_back(f);
+RayCaster::RayCaster(const ModelFaces& model, const Eigen::Isometry3d& world_T_model, const V& camera)
+    : model_(model),
+      model_T_world_(world_T_model.inverse()),
+      camera_(model_T_world_ * camera),
+      centre_(model.centre()),
+      to_centre_(centre_ - camera_),
+      radius_(model.radius()) {
+  front_faces_.reserve(model.size());
+  for (size_t f = 0; f < model.size(); ++f) {
+    const auto& face = model.face(f);
+    if (face.normal.dot(camera_) > face.offset) front_faces_.push_back({f, face.offset - face.normal.dot(camera_)});
   }
-  const auto box = contact::bounding_box(model);
-  centre_ = (box.low + box.high) / 2;
-  radius_ = (box.high - box.low).norm() / 2;
 }
 
 std::optional<double> RayCaster::entry(const V& point_world, double inset_m) const {
@@ -25,27 +28,25 @@ std::optional<double> RayCaster::entry(const V& point_world, double inset_m) con
   // The ray's closest approach to the bounding sphere first: most rays miss by far.
   const double len2 = d.squaredNorm();
   if (len2 <= 0.0) return std::nullopt;
-  const V to_centre = centre_ - camera_;
-  const double along = to_centre.dot(d) / len2;
-  if ((to_centre - along * d).squaredNorm() > (radius_ + inset_m) * (radius_ + inset_m)) return std::nullopt;
+  const double along = to_centre_.dot(d) / len2;
+  if ((to_centre_ - along * d).squaredNorm() > (radius_ + inset_m) * (radius_ + inset_m)) return std::nullopt;
   // The ray enters the surface through a face turned toward the camera: the nearest such face
   // whose polygon contains the crossing. That holds for non-convex models too (the block).
   double best = std::numeric_limits<double>::infinity();
-  for (const size_t f : front_faces_) {
-    const auto& face = model_.faces[f];
-    const double rate = face.normal.dot(d);
+  for (const auto& front : front_faces_) {
+    const double rate = model_.face(front.face).normal.dot(d);
     if (rate >= 0.0) continue;
-    const double t = (face.offset - face.normal.dot(camera_)) / rate;
+    const double t = front.height / rate;
     if (t <= 0.0 || t >= best) continue;
-    if (contact::inside_face(model_, face, camera_ + t * d, inset_m)) best = t;
+    if (model_.inside(front.face, camera_ + t * d, inset_m)) best = t;
   }
   if (best == std::numeric_limits<double>::infinity()) return std::nullopt;
   return best;
 }
 
-FreeSpaceEvidence free_space_evidence(const contact::Polyhedron& model, const Eigen::Isometry3d& world_T_model,
-                                      const V& camera, const std::vector<V>& object_points,
-                                      const std::vector<V>& scene_points, double tolerance_m, double reach_m) {
+FreeSpaceEvidence free_space_evidence(const ModelFaces& model, const Eigen::Isometry3d& world_T_model, const V& camera,
+                                      const std::vector<V>& object_points, const std::vector<V>& scene_points,
+                                      double tolerance_m, double reach_m) {
   const RayCaster rays(model, world_T_model, camera);
   FreeSpaceEvidence e;
   // Along-ray offset of the point from the surface, in metres (positive: the point is behind).

@@ -10,6 +10,7 @@ namespace mitori::perception {
 
 ObjectTracker::ObjectTracker(contact::Polyhedron model, TrackerOptions options)
     : model_(std::move(model)),
+      faces_(model_),
       symmetries_(contact::symmetries(model_)),
       yaw_period_rad_(contact::yaw_period_rad(symmetries_)),
       model_box_(contact::bounding_box(model_)),
@@ -20,7 +21,7 @@ MatchResult ObjectTracker::fine(const std::vector<Eigen::Vector3d>& points, cons
   MatchOptions fine = options_.match;
   fine.max_scale_m = options_.fine_max_scale_m;
   fine.occluder_margin_m = options_.fine_occluder_margin_m;
-  return match_surface(model_, points, start, camera, fine, obstacle());
+  return match_surface(faces_, points, start, camera, fine, obstacle());
 }
 
 ObjectTracker::Candidate ObjectTracker::refine(const std::vector<Eigen::Vector3d>& points,
@@ -32,7 +33,7 @@ ObjectTracker::Candidate ObjectTracker::refine(const std::vector<Eigen::Vector3d
 ObjectTracker::Candidate ObjectTracker::matched(const std::vector<Eigen::Vector3d>& points,
                                                 const Eigen::Vector3d& camera, const Eigen::Isometry3d& start,
                                                 const MatchOptions& first) const {
-  return judged(fine(points, camera, match_surface(model_, points, start, camera, first, obstacle()).world_T_model),
+  return judged(fine(points, camera, match_surface(faces_, points, start, camera, first, obstacle()).world_T_model),
                 points, camera);
 }
 
@@ -55,7 +56,7 @@ ObjectTracker::Candidate ObjectTracker::shifted(const std::vector<Eigen::Vector3
     for (const double step : {-0.009, -0.006, -0.0045, -0.003, -0.0015, 0.0015, 0.003, 0.0045, 0.006, 0.009, 0.012}) {
       Eigen::Isometry3d moved = pose;
       moved.translation() += pose.linear() * face.normal * step;
-      const double score = free_space_evidence(model_, moved, camera, points, scene_, options_.ray_tolerance_m).score();
+      const double score = free_space_evidence(faces_, moved, camera, points, scene_, options_.ray_tolerance_m).score();
       if (score > forward_score) {
         forward_score = score;
         forward = moved;
@@ -71,7 +72,7 @@ void ObjectTracker::keep_out_of(contact::Polyhedron obstacle) { separation_.empl
 ObjectTracker::Candidate ObjectTracker::judged(MatchResult fit, const std::vector<Eigen::Vector3d>& points,
                                                const Eigen::Vector3d& camera) const {
   const auto evidence =
-      free_space_evidence(model_, fit.world_T_model, camera, points, scene_, options_.ray_tolerance_m);
+      free_space_evidence(faces_, fit.world_T_model, camera, points, scene_, options_.ray_tolerance_m);
   return {fit, evidence};
 }
 
@@ -147,9 +148,9 @@ ObjectTracker::Candidate ObjectTracker::search(const std::vector<Eigen::Vector3d
           for (const auto& p : sparse)
             if ((p - centre).squaredNorm() <= reach * reach) within.push_back(p);
           if (within.size() < 6) continue;
-          const auto rough = match_surface(model_, within, initial, camera, coarse);
+          const auto rough = match_surface(faces_, within, initial, camera, coarse);
           Candidate c =
-              judged(match_surface(model_, within, rough.world_T_model, camera, closer, obstacle()), points, camera);
+              judged(match_surface(faces_, within, rough.world_T_model, camera, closer, obstacle()), points, camera);
           // A pose that passes the checks beats one that does not, however many points that has.
           const bool better =
               !best || good(c) > good(*best) ||

@@ -4,6 +4,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <limits>
 #include <stdexcept>
 
 namespace mitori::perception {
@@ -64,17 +65,41 @@ bool Segmenter::set_background(std::vector<uint16_t> background) {
 
 namespace {
 
-// Drops connected regions of `mask` smaller than `min_pixels`, after an opening.
-void clean(cv::Mat& mask, int min_pixels) {
-  cv::morphologyEx(mask, mask, cv::MORPH_OPEN, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3)));
+// Drops connected regions of `mask` smaller than `min_pixels`, after an opening. Only the
+// rectangle `roi` can hold set pixels; it is cleaned alone (the opening and the labelling cost
+// what the parts' pixels do, not the whole frame). The rectangle reaches two pixels past every
+// set pixel (or the frame's border), so the opening sees what it would in the whole frame.
+void clean(cv::Mat& mask, cv::Rect roi, int min_pixels) {
+  if (roi.empty()) return;
+  cv::Mat part = mask(roi);
+  cv::morphologyEx(part, part, cv::MORPH_OPEN, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3)));
   if (min_pixels <= 1) return;
   cv::Mat labels, stats, centroids;
-  const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
+  const int n = cv::connectedComponentsWithStats(part, labels, stats, centroids, 8, CV_32S);
   std::vector<uint8_t> keep(static_cast<size_t>(n), 0);
   for (int i = 1; i < n; ++i) keep[static_cast<size_t>(i)] = stats.at<int>(i, cv::CC_STAT_AREA) >= min_pixels ? 255 : 0;
-  for (int v = 0; v < mask.rows; ++v)
-    for (int u = 0; u < mask.cols; ++u) mask.at<uint8_t>(v, u) = keep[static_cast<size_t>(labels.at<int>(v, u))];
+  for (int v = 0; v < part.rows; ++v) {
+    uint8_t* row = part.ptr<uint8_t>(v);
+    const int* label = labels.ptr<int>(v);
+    for (int u = 0; u < part.cols; ++u) row[u] = keep[static_cast<size_t>(label[u])];
+  }
 }
+
+// The set pixels' bounding rectangle grown by `margin`, within a width x height frame.
+struct Bounds {
+  int u0 = std::numeric_limits<int>::max(), v0 = std::numeric_limits<int>::max(), u1 = -1, v1 = -1;
+  void add(int u, int v) {
+    u0 = std::min(u0, u);
+    u1 = std::max(u1, u);
+    v0 = std::min(v0, v);
+    v1 = std::max(v1, v);
+  }
+  cv::Rect rect(int margin, int width, int height) const {
+    if (u1 < 0) return {};
+    const int a = std::max(0, u0 - margin), b = std::max(0, v0 - margin);
+    return {a, b, std::min(width - 1, u1 + margin) - a + 1, std::min(height - 1, v1 + margin) - b + 1};
+  }
+};
 
 }  // namespace
 
@@ -82,57 +107,68 @@ SegmentationCounts Segmenter::classify(std::span<const uint16_t> depth_mm, std::
   check_size(depth_mm.size(), "frame");
   check_size(out.size(), "output");
   if (background_.empty()) throw std::logic_error("segmentation: classify before the background is known");
-  cv::Mat environment(height_, width_, CV_8U, cv::Scalar(0));
-  cv::Mat grasped(height_, width_, CV_8U, cv::Scalar(0));
-  std::vector<bool> invalid(out.size(), false);
+  // The masks' buffers are kept from frame to frame (no allocation in steady state).
+  environment_mask_.assign(out.size(), 0);
+  grasped_mask_.assign(out.size(), 0);
+  cv::Mat environment_mask(height_, width_, CV_8U, environment_mask_.data());
+  cv::Mat grasped_mask(height_, width_, CV_8U, grasped_mask_.data());
   const bool warm_up = !ready();
   ++frames_;
-  for (size_t i = 0; i < depth_mm.size(); ++i) {
-    const uint16_t d = depth_mm[i];
-    if (d == 0) {
-      invalid[i] = true;
-      continue;
+  Bounds environment_bounds, grasped_bounds;
+  for (int v = 0; v < height_; ++v) {
+    const size_t row = static_cast<size_t>(v) * static_cast<size_t>(width_);
+    uint8_t* environment = environment_mask.ptr<uint8_t>(v);
+    uint8_t* grasped = grasped_mask.ptr<uint8_t>(v);
+    for (int u = 0; u < width_; ++u) {
+      const size_t i = row + static_cast<size_t>(u);
+      const uint16_t d = depth_mm[i];
+      if (d == 0) continue;
+      const uint16_t bg = background_[i];
+      const bool part = bg == 0 || d + config_.foreground_threshold_mm < bg;
+      if (!part) continue;
+      // The mode vote: agreeing depths strengthen the pixel's surface, others wear it down.
+      uint16_t& mode = mode_depth_[i];
+      int16_t& votes = mode_votes_[i];
+      if (votes > 0 && std::abs(static_cast<int>(d) - static_cast<int>(mode)) <= config_.stable_tolerance_mm) {
+        if (votes < config_.max_votes) ++votes;
+      } else if (votes > 0) {
+        --votes;
+      } else {
+        mode = d;
+        votes = 1;
+      }
+      const bool trusted = votes >= config_.min_votes;
+      const bool at_mode = std::abs(static_cast<int>(d) - static_cast<int>(mode)) <= config_.stable_tolerance_mm;
+      if (warm_up || (trusted && at_mode)) {
+        environment[u] = 255;
+        environment_bounds.add(u, v);
+      } else if (!trusted || d + config_.nearer_margin_mm < mode) {
+        grasped[u] = 255;
+        grasped_bounds.add(u, v);
+      }
     }
-    const uint16_t bg = background_[i];
-    const bool part = bg == 0 || d + config_.foreground_threshold_mm < bg;
-    if (!part) continue;
-    // The mode vote: agreeing depths strengthen the pixel's surface, others wear it down.
-    uint16_t& mode = mode_depth_[i];
-    int16_t& votes = mode_votes_[i];
-    if (votes > 0 && std::abs(static_cast<int>(d) - static_cast<int>(mode)) <= config_.stable_tolerance_mm) {
-      if (votes < config_.max_votes) ++votes;
-    } else if (votes > 0) {
-      --votes;
-    } else {
-      mode = d;
-      votes = 1;
-    }
-    const bool trusted = votes >= config_.min_votes;
-    const auto v = static_cast<int>(i / static_cast<size_t>(width_));
-    const auto u = static_cast<int>(i % static_cast<size_t>(width_));
-    const bool at_mode = std::abs(static_cast<int>(d) - static_cast<int>(mode)) <= config_.stable_tolerance_mm;
-    if (warm_up || (trusted && at_mode))
-      environment.at<uint8_t>(v, u) = 255;
-    else if (!trusted || d + config_.nearer_margin_mm < mode)
-      grasped.at<uint8_t>(v, u) = 255;
   }
-  clean(environment, config_.min_blob_pixels);
-  clean(grasped, config_.min_blob_pixels);
+  clean(environment_mask, environment_bounds.rect(2, width_, height_), config_.min_blob_pixels);
+  clean(grasped_mask, grasped_bounds.rect(2, width_, height_), config_.min_blob_pixels);
   SegmentationCounts counts;
-  for (size_t i = 0; i < out.size(); ++i) {
-    const auto v = static_cast<int>(i / static_cast<size_t>(width_));
-    const auto u = static_cast<int>(i % static_cast<size_t>(width_));
-    if (grasped.at<uint8_t>(v, u) != 0) {
-      out[i] = PixelClass::kGrasped;
-      ++counts.grasped;
-    } else if (environment.at<uint8_t>(v, u) != 0) {
-      out[i] = PixelClass::kEnvironment;
-      ++counts.environment;
-    } else if (invalid[i]) {
-      out[i] = PixelClass::kInvalid;
-      ++counts.invalid;
-    } else {
-      out[i] = PixelClass::kBackground;
+  for (int v = 0; v < height_; ++v) {
+    const size_t row = static_cast<size_t>(v) * static_cast<size_t>(width_);
+    const uint8_t* environment = environment_mask.ptr<uint8_t>(v);
+    const uint8_t* grasped = grasped_mask.ptr<uint8_t>(v);
+    for (int u = 0; u < width_; ++u) {
+      const size_t i = row + static_cast<size_t>(u);
+      if (grasped[u] != 0) {
+        out[i] = PixelClass::kGrasped;
+        ++counts.grasped;
+      } else if (environment[u] != 0) {
+        out[i] = PixelClass::kEnvironment;
+        ++counts.environment;
+      } else if (depth_mm[i] == 0) {
+        out[i] = PixelClass::kInvalid;
+        ++counts.invalid;
+      } else {
+        out[i] = PixelClass::kBackground;
+      }
     }
   }
   return counts;

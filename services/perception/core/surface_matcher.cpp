@@ -30,7 +30,7 @@ double tukey_weight(double r, double c) {
   return t * t;
 }
 
-double median(std::vector<double> v) {
+double median(std::vector<double>& v) {  // reorders v
   if (v.empty()) return 0.0;
   const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
   std::nth_element(v.begin(), mid, v.end());
@@ -50,20 +50,21 @@ Eigen::Isometry3d moved(const Eigen::Isometry3d& pose, const Eigen::Matrix<doubl
   return out;
 }
 
-std::vector<Correspondence> correspond(const contact::Polyhedron& model, const std::vector<V>& points,
-                                       const Eigen::Isometry3d& world_T_model, const V& camera, double max_distance,
-                                       double occluder_margin) {
+// Fills `out` with each point's closest point on a visible face of the model.
+void correspond(const ModelFaces& model, const std::vector<V>& points, const Eigen::Isometry3d& world_T_model,
+                const V& camera, double max_distance, double occluder_margin, std::vector<size_t>& visible,
+                std::vector<Correspondence>& out) {
   const Eigen::Isometry3d model_T_world = world_T_model.inverse();
   const RayCaster rays(model, world_T_model, camera);
   const V camera_in_model = model_T_world * camera;
-  std::vector<size_t> visible;
-  for (size_t f = 0; f < model.faces.size(); ++f) {
-    const auto& face = model.faces[f];
-    const V on_face = model.vertices[static_cast<size_t>(face.vertices.front())];
-    if (face.normal.dot(camera_in_model - on_face) > 0.0) visible.push_back(f);
+  visible.clear();
+  for (size_t f = 0; f < model.size(); ++f) {
+    const auto& face = model.face(f);
+    if (face.normal.dot(camera_in_model - face.origin) > 0.0) visible.push_back(f);
   }
-  std::vector<Correspondence> out;
+  out.clear();
   out.reserve(points.size());
+  if (visible.empty()) return;
   for (const V& p_world : points) {
     if (occluder_margin > 0.0) {
       const auto t = rays.entry(p_world);
@@ -74,7 +75,12 @@ std::vector<Correspondence> correspond(const contact::Polyhedron& model, const s
     V best_point = V::Zero();
     size_t best_face = 0;
     for (const size_t f : visible) {
-      const V c = contact::closest_point_on_face(model, f, p);
+      // No point of a face is nearer than its plane: a face whose plane is farther than the
+      // best so far cannot win, and its polygon need not be looked at.
+      const auto& face = model.face(f);
+      const double height = face.normal.dot(p - face.origin);
+      if (height * height >= best) continue;
+      const V c = model.closest_point_from_plane(f, p - face.normal * height);
       const double d = (c - p).squaredNorm();
       if (d < best) {
         best = d;
@@ -82,12 +88,11 @@ std::vector<Correspondence> correspond(const contact::Polyhedron& model, const s
         best_face = f;
       }
     }
-    if (visible.empty() || std::sqrt(best) > max_distance) continue;
-    const V n = world_T_model.linear() * model.faces[best_face].normal;
+    if (std::sqrt(best) > max_distance) continue;
+    const V n = world_T_model.linear() * model.face(best_face).normal;
     const V target = world_T_model * best_point;
     out.push_back({p_world, n, target, n.dot(p_world - target)});
   }
-  return out;
 }
 
 }  // namespace
@@ -95,14 +100,21 @@ std::vector<Correspondence> correspond(const contact::Polyhedron& model, const s
 MatchResult match_surface(const contact::Polyhedron& model, const std::vector<V>& points,
                           const Eigen::Isometry3d& initial, const V& camera, const MatchOptions& options,
                           const Obstacle* obstacle) {
+  return match_surface(ModelFaces(model), points, initial, camera, options, obstacle);
+}
+
+MatchResult match_surface(const ModelFaces& model, const std::vector<V>& points, const Eigen::Isometry3d& initial,
+                          const V& camera, const MatchOptions& options, const Obstacle* obstacle) {
+  std::vector<size_t> visible;
+  std::vector<Correspondence> pairs;
+  std::vector<double> magnitudes;
   MatchResult result;
   result.world_T_model = initial;
   for (result.iterations = 1; result.iterations <= options.max_iterations; ++result.iterations) {
-    const auto pairs =
-        correspond(model, points, result.world_T_model, camera, options.max_distance_m, options.occluder_margin_m);
+    correspond(model, points, result.world_T_model, camera, options.max_distance_m, options.occluder_margin_m, visible,
+               pairs);
     if (pairs.size() < 6) break;  // too few to fix six DOFs
-    std::vector<double> magnitudes;
-    magnitudes.reserve(pairs.size());
+    magnitudes.clear();
     for (const auto& c : pairs) magnitudes.push_back(std::abs(c.residual));
     // 1.4826 MAD: the standard deviation of Gaussian residuals.
     const double scale = std::clamp(1.4826 * median(magnitudes), options.min_scale_m, options.max_scale_m);
@@ -138,9 +150,9 @@ MatchResult match_surface(const contact::Polyhedron& model, const std::vector<V>
   }
   result.iterations = std::min(result.iterations, options.max_iterations);
   // The figures of the final pose.
-  const auto pairs =
-      correspond(model, points, result.world_T_model, camera, options.max_distance_m, options.occluder_margin_m);
-  std::vector<double> magnitudes;
+  correspond(model, points, result.world_T_model, camera, options.max_distance_m, options.occluder_margin_m, visible,
+             pairs);
+  magnitudes.clear();
   for (const auto& c : pairs) magnitudes.push_back(std::abs(c.residual));
   const double scale = std::clamp(1.4826 * median(magnitudes), options.min_scale_m, options.max_scale_m);
   double sum = 0.0;

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "mitori/contact/polyhedron.hpp"
+#include "mitori/perception/model_faces.hpp"
 
 namespace mitori::perception {
 
@@ -42,7 +43,7 @@ struct FreeSpaceEvidence {
 // (t < 1: the surface is nearer than the point), or nothing when the ray misses it.
 class RayCaster {
  public:
-  RayCaster(const contact::Polyhedron& model, const Eigen::Isometry3d& world_T_model, const Eigen::Vector3d& camera);
+  RayCaster(const ModelFaces& model, const Eigen::Isometry3d& world_T_model, const Eigen::Vector3d& camera);
   // `inset_m`: count only crossings this far inside a face's edges (a ray grazing the
   // silhouette is not evidence either way: the pose is off by a fraction of a pixel there).
   std::optional<double> entry(const Eigen::Vector3d& point_world, double inset_m = 0.0) const;
@@ -52,11 +53,16 @@ class RayCaster {
   }
 
  private:
-  const contact::Polyhedron& model_;
+  struct FrontFace {
+    size_t face;
+    double height;  // of its plane over the camera: offset - normal . camera
+  };
+  const ModelFaces& model_;
   Eigen::Isometry3d model_T_world_;
-  Eigen::Vector3d camera_;           // in model coordinates
-  std::vector<size_t> front_faces_;  // faces turned toward the camera
-  Eigen::Vector3d centre_;           // the model's bounding sphere, model coordinates
+  Eigen::Vector3d camera_;              // in model coordinates
+  std::vector<FrontFace> front_faces_;  // faces turned toward the camera
+  Eigen::Vector3d centre_;              // the model's bounding sphere, model coordinates
+  Eigen::Vector3d to_centre_;           // from the camera
   double radius_ = 0.0;
 };
 
@@ -64,9 +70,17 @@ class RayCaster {
 // (a few sensor sigmas); a ray is only seen through the model when it crosses a face at least
 // that far inside its edges. `scene_points` count only when seen through the model. Object
 // points farther than `reach_m` outside the model's bounding sphere are counted as far.
-FreeSpaceEvidence free_space_evidence(const contact::Polyhedron& model, const Eigen::Isometry3d& world_T_model,
+FreeSpaceEvidence free_space_evidence(const ModelFaces& model, const Eigen::Isometry3d& world_T_model,
                                       const Eigen::Vector3d& camera, const std::vector<Eigen::Vector3d>& object_points,
                                       const std::vector<Eigen::Vector3d>& scene_points, double tolerance_m,
                                       double reach_m = 0.02);
+inline FreeSpaceEvidence free_space_evidence(const contact::Polyhedron& model, const Eigen::Isometry3d& world_T_model,
+                                             const Eigen::Vector3d& camera,
+                                             const std::vector<Eigen::Vector3d>& object_points,
+                                             const std::vector<Eigen::Vector3d>& scene_points, double tolerance_m,
+                                             double reach_m = 0.02) {
+  return free_space_evidence(ModelFaces(model), world_T_model, camera, object_points, scene_points, tolerance_m,
+                             reach_m);
+}
 
 }  // namespace mitori::perception

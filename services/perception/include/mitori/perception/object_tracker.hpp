@@ -113,6 +113,7 @@ class ObjectTracker {
   const Obstacle* obstacle() const { return obstacle_ ? &*obstacle_ : nullptr; }
 
   contact::Polyhedron model_;
+  ModelFaces faces_;                           // model_'s, prepared for the matcher and the rays
   std::vector<Eigen::Isometry3d> symmetries_;  // motions of the model onto itself
   double yaw_period_rad_;                      // the search's yaw range (contact::yaw_period_rad)
   std::optional<Separation> separation_;

@@ -82,6 +82,7 @@ class Segmenter {
   std::vector<uint16_t> background_;
   std::vector<uint16_t> mode_depth_;  // per pixel: the depth voted for
   std::vector<int16_t> mode_votes_;
+  std::vector<uint8_t> environment_mask_, grasped_mask_;  // this frame's, kept to reuse
   uint64_t frames_ = 0;
 };
 

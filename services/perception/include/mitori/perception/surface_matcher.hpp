@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "mitori/contact/polyhedron.hpp"
+#include "mitori/perception/model_faces.hpp"
 #include "mitori/perception/separation.hpp"
 
 namespace mitori::perception {
@@ -54,6 +55,10 @@ struct MatchResult {
 
 // Points in world coordinates; the camera position decides which faces are visible.
 MatchResult match_surface(const contact::Polyhedron& model, const std::vector<Eigen::Vector3d>& points,
+                          const Eigen::Isometry3d& initial_world_T_model, const Eigen::Vector3d& camera_position,
+                          const MatchOptions& options = {}, const Obstacle* obstacle = nullptr);
+// The same with the model's faces prepared once (a tracker matches the same model many times).
+MatchResult match_surface(const ModelFaces& model, const std::vector<Eigen::Vector3d>& points,
                           const Eigen::Isometry3d& initial_world_T_model, const Eigen::Vector3d& camera_position,
                           const MatchOptions& options = {}, const Obstacle* obstacle = nullptr);
 
