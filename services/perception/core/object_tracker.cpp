@@ -47,6 +47,14 @@ ObjectTracker::Candidate ObjectTracker::shifted(const std::vector<Eigen::Vector3
   // stage's reach is the sensor's noise). Both are a few millimetres along the normal of a
   // face turned toward the camera: try the pose moved along each such normal, both ways, in
   // steps (free-space evidence is cheap next to a match), and refine the best supported.
+  // The shifts are ranked on an even subsample of the points and of the scene (their counts
+  // only compare the shifts with each other); the best is refined and judged on all of them.
+  const size_t every = std::max<size_t>(1, points.size() / static_cast<size_t>(std::max(1, options_.shift_points)));
+  std::vector<Eigen::Vector3d> some_points, some_scene;
+  some_points.reserve(points.size() / every + 1);
+  some_scene.reserve(scene_.size() / every + 1);
+  for (size_t i = 0; i < points.size(); i += every) some_points.push_back(points[i]);
+  for (size_t i = 0; i < scene_.size(); i += every) some_scene.push_back(scene_[i]);
   const Eigen::Isometry3d& pose = best.fit.world_T_model;
   const Eigen::Vector3d camera_in_model = pose.inverse() * camera;
   Eigen::Isometry3d forward = pose;
@@ -56,7 +64,8 @@ ObjectTracker::Candidate ObjectTracker::shifted(const std::vector<Eigen::Vector3
     for (const double step : {-0.009, -0.006, -0.0045, -0.003, -0.0015, 0.0015, 0.003, 0.0045, 0.006, 0.009, 0.012}) {
       Eigen::Isometry3d moved = pose;
       moved.translation() += pose.linear() * face.normal * step;
-      const double score = free_space_evidence(faces_, moved, camera, points, scene_, options_.ray_tolerance_m).score();
+      const double score =
+          free_space_evidence(faces_, moved, camera, some_points, some_scene, options_.ray_tolerance_m).score();
       if (score > forward_score) {
         forward_score = score;
         forward = moved;

@@ -59,6 +59,7 @@ struct TrackerOptions {
   int coarse_points = 120;        // about this many of the points in each start's coarse stage
   int coarse_iterations = 15;     // ... and its iterations (it only has to come within the fine stage's reach)
   double search_margin_m = 0.02;  // ... those within the model's bounding sphere and this of a start
+  int shift_points = 400;         // about this many of the points (and a share of the scene) rank the shifts
   std::vector<double> tilts_rad = {0.0};
   bool stands_on_table = false;  // the environment object: its bottom at z = 0
   double low_band_m = 0.02;      // a grasped part's search starts under its lowest points

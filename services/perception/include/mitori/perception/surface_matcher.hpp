@@ -20,8 +20,10 @@ namespace mitori::perception {
 
 struct MatchOptions {
   int max_iterations = 30;
-  double step_tolerance = 1e-7;  // |q| (m and rad) below which the pose stands
-  double min_scale_m = 0.0005;   // the robust scale never goes below the sensor's noise ...
+  // |q| (m and rad) below which the pose stands: a micrometre, a thousandth of the sensor's
+  // noise (min_scale_m) and far below what a pose needs; a tighter one only adds iterations.
+  double step_tolerance = 1e-6;
+  double min_scale_m = 0.0005;  // the robust scale never goes below the sensor's noise ...
   // ... nor above this: close to the answer, points further off than a few sensor sigmas (the
   // fingers around the peg, 3-10 mm off its faces) are not the model, however many they are.
   // Infinite for a coarse start far from the answer, where every residual is large.
