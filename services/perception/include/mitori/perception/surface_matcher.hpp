@@ -13,14 +13,17 @@
 #include <vector>
 
 #include "mitori/contact/polyhedron.hpp"
+#include "mitori/perception/model_faces.hpp"
 #include "mitori/perception/separation.hpp"
 
 namespace mitori::perception {
 
 struct MatchOptions {
   int max_iterations = 30;
-  double step_tolerance = 1e-7;  // |q| (m and rad) below which the pose stands
-  double min_scale_m = 0.0005;   // the robust scale never goes below the sensor's noise ...
+  // |q| (m and rad) below which the pose stands: a micrometre, a thousandth of the sensor's
+  // noise (min_scale_m) and far below what a pose needs; a tighter one only adds iterations.
+  double step_tolerance = 1e-6;
+  double min_scale_m = 0.0005;  // the robust scale never goes below the sensor's noise ...
   // ... nor above this: close to the answer, points further off than a few sensor sigmas (the
   // fingers around the peg, 3-10 mm off its faces) are not the model, however many they are.
   // Infinite for a coarse start far from the answer, where every residual is large.
@@ -54,6 +57,10 @@ struct MatchResult {
 
 // Points in world coordinates; the camera position decides which faces are visible.
 MatchResult match_surface(const contact::Polyhedron& model, const std::vector<Eigen::Vector3d>& points,
+                          const Eigen::Isometry3d& initial_world_T_model, const Eigen::Vector3d& camera_position,
+                          const MatchOptions& options = {}, const Obstacle* obstacle = nullptr);
+// The same with the model's faces prepared once (a tracker matches the same model many times).
+MatchResult match_surface(const ModelFaces& model, const std::vector<Eigen::Vector3d>& points,
                           const Eigen::Isometry3d& initial_world_T_model, const Eigen::Vector3d& camera_position,
                           const MatchOptions& options = {}, const Obstacle* obstacle = nullptr);
 
