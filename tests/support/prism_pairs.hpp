@@ -140,9 +140,9 @@ inline contact::Polyhedron holed_block(const PrismPair& pair) {
   const double bottom = pair.through ? 0.0 : top - pair.hole_depth_m;
   const Eigen::Rotation2Dd turn(pair.hole_yaw_rad);
   Section hole, mouth;
-  for (const auto& p : world::offset_polygon(pair.peg_section, pair.clearance_m))
+  for (const auto& p : parts::offset_polygon(pair.peg_section, pair.clearance_m))
     hole.push_back(pair.hole_centre_m + turn * p);
-  for (const auto& p : world::offset_polygon(pair.peg_section, pair.clearance_m + pair.chamfer_m))
+  for (const auto& p : parts::offset_polygon(pair.peg_section, pair.clearance_m + pair.chamfer_m))
     mouth.push_back(pair.hole_centre_m + turn * p);
   const double walls_top = top - pair.chamfer_m;
   const Section outline{{-half.x(), -half.y()}, {half.x(), -half.y()}, {half.x(), half.y()}, {-half.x(), half.y()}};
