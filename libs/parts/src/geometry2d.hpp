@@ -23,6 +23,42 @@ inline double signed_area(const std::vector<Eigen::Vector2d>& p) {
   return a2 / 2;
 }
 
+// The area centroid of a simple polygon.
+inline Eigen::Vector2d area_centroid(const std::vector<Eigen::Vector2d>& p) {
+  double a2 = 0;
+  Eigen::Vector2d c = Eigen::Vector2d::Zero();
+  for (size_t i = 0; i < p.size(); ++i) {
+    const auto& u = p[i];
+    const auto& v = p[(i + 1) % p.size()];
+    const double w = cross(u, v);
+    a2 += w;
+    c += w * (u + v);
+  }
+  return c / (3.0 * a2);
+}
+
+// The outward unit normal of edge i (point i to i + 1) of a counter-clockwise polygon, exactly
+// an axis where the edge runs along one.
+inline Eigen::Vector2d outward_normal(const std::vector<Eigen::Vector2d>& p, size_t i) {
+  const Eigen::Vector2d d = p[(i + 1) % p.size()] - p[i];
+  if (d.y() == 0) return {0.0, d.x() > 0 ? -1.0 : 1.0};
+  if (d.x() == 0) return {d.y() > 0 ? 1.0 : -1.0, 0.0};
+  const Eigen::Vector2d u = d.normalized();
+  return {u.y(), -u.x()};
+}
+
+// Every edge moved outward by d along its normal, each point to where its two edges' moved
+// lines meet (sharp, mitred corners). Unchecked: offset() in section.cpp checks the result.
+inline std::vector<Eigen::Vector2d> mitred_offset(const std::vector<Eigen::Vector2d>& p, double d) {
+  const size_t n = p.size();
+  std::vector<Eigen::Vector2d> out(n);
+  for (size_t i = 0; i < n; ++i) {
+    const Eigen::Vector2d before = outward_normal(p, (i + n - 1) % n), after = outward_normal(p, i);
+    out[i] = p[i] + d * (before + after) / (1.0 + before.dot(after));
+  }
+  return out;
+}
+
 // Turning left by more than the collinear tolerance at a -> b -> c.
 inline bool turns_left(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) {
   const Eigen::Vector2d e1 = b - a, e2 = c - b;

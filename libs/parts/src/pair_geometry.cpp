@@ -7,6 +7,8 @@
 #include <optional>
 #include <sstream>
 
+#include "geometry2d.hpp"
+
 namespace mitori::parts {
 
 namespace {
@@ -37,7 +39,6 @@ std::string mm(double m) {
   return s.str();
 }
 
-double cross2(const V2& a, const V2& b) { return a.x() * b.y() - a.y() * b.x(); }
 V2 rotate(double yaw, const V2& p) {
   const double c = std::cos(yaw), s = std::sin(yaw);
   return {c * p.x() - s * p.y(), s * p.x() + c * p.y()};
@@ -62,7 +63,7 @@ Polygon2d without_collinear(Polygon2d poly) {
       const V2& a = poly[(i + poly.size() - 1) % poly.size()];
       const V2& b = poly[i];
       const V2& c = poly[(i + 1) % poly.size()];
-      if (std::abs(cross2(b - a, c - b)) <= kLengthEps * ((b - a).norm() + (c - b).norm()) ||
+      if (std::abs(cross(b - a, c - b)) <= kLengthEps * ((b - a).norm() + (c - b).norm()) ||
           (b - a).norm() < kLengthEps) {
         poly.erase(poly.begin() + static_cast<std::ptrdiff_t>(i));
         changed = true;
@@ -197,33 +198,11 @@ double hole_volume(const PairGeometry& g) {
 
 }  // namespace
 
-V2 edge_normal(const Polygon2d& polygon, size_t i) {
-  const V2 d = polygon[(i + 1) % polygon.size()] - polygon[i];
-  // Exactly an axis where the edge is along one (normalising would round it).
-  if (d.y() == 0) return {0.0, d.x() > 0 ? -1.0 : 1.0};
-  if (d.x() == 0) return {d.y() > 0 ? 1.0 : -1.0, 0.0};
-  const V2 u = d.normalized();
-  return {u.y(), -u.x()};
-}
+V2 edge_normal(const Polygon2d& polygon, size_t i) { return outward_normal(polygon, i); }
 
-double polygon_area(const Polygon2d& polygon) {
-  double twice = 0;
-  for (size_t i = 0; i < polygon.size(); ++i) twice += cross2(polygon[i], polygon[(i + 1) % polygon.size()]);
-  return twice / 2;
-}
+double polygon_area(const Polygon2d& polygon) { return signed_area(polygon); }
 
-V2 polygon_centroid(const Polygon2d& polygon) {
-  V2 sum = V2::Zero();
-  double twice = 0;
-  for (size_t i = 0; i < polygon.size(); ++i) {
-    const V2& a = polygon[i];
-    const V2& b = polygon[(i + 1) % polygon.size()];
-    const double c = cross2(a, b);
-    sum += c * (a + b);
-    twice += c;
-  }
-  return sum / (3 * twice);
-}
+V2 polygon_centroid(const Polygon2d& polygon) { return area_centroid(polygon); }
 
 bool inside_polygon(const Polygon2d& polygon, const V2& p) {
   bool inside = false;
@@ -243,16 +222,7 @@ double boundary_distance(const Polygon2d& polygon, const V2& p) {
   return d;
 }
 
-Polygon2d offset_polygon(const Polygon2d& polygon, double distance_m) {
-  const size_t n = polygon.size();
-  Polygon2d out(n);
-  for (size_t i = 0; i < n; ++i) {
-    const V2 before = edge_normal(polygon, (i + n - 1) % n);
-    const V2 after = edge_normal(polygon, i);
-    out[i] = polygon[i] + distance_m * (before + after) / (1 + before.dot(after));
-  }
-  return out;
-}
+Polygon2d offset_polygon(const Polygon2d& polygon, double distance_m) { return mitred_offset(polygon, distance_m); }
 
 Polygon2d PairGeometry::mouth_section_m() const {
   return chamfer_m > 0 ? offset_polygon(hole_section_m, chamfer_m) : hole_section_m;

@@ -101,16 +101,7 @@ Section offset(const Section& section, double d_m) {
   if (!std::isfinite(d_m)) throw std::invalid_argument("offset: distance is not finite");
   const auto& p = section.points;
   const size_t n = p.size();
-  auto normal = [&](size_t i) {  // outward unit normal of edge i -> i+1
-    const Eigen::Vector2d e = (p[(i + 1) % n] - p[i]).normalized();
-    return Eigen::Vector2d(e.y(), -e.x());
-  };
-  Section out{{}, section.label};
-  for (size_t i = 0; i < n; ++i) {
-    // The corner where edge i-1 and edge i, each moved by d along its normal, meet.
-    const Eigen::Vector2d a = normal((i + n - 1) % n), b = normal(i);
-    out.points.push_back(p[i] + d_m * (a + b) / (1.0 + a.dot(b)));
-  }
+  Section out{mitred_offset(p, d_m), section.label};
   for (size_t i = 0; i < n; ++i) {
     const Eigen::Vector2d before = p[(i + 1) % n] - p[i];
     const Eigen::Vector2d after = out.points[(i + 1) % n] - out.points[i];
@@ -128,19 +119,7 @@ Section offset(const Section& section, double d_m) {
 
 double area(const Section& section) { return signed_area(section.points); }
 
-Eigen::Vector2d centroid(const Section& section) {
-  const auto& p = section.points;
-  double a2 = 0;
-  Eigen::Vector2d c = Eigen::Vector2d::Zero();
-  for (size_t i = 0; i < p.size(); ++i) {
-    const auto& u = p[i];
-    const auto& v = p[(i + 1) % p.size()];
-    const double w = cross(u, v);
-    a2 += w;
-    c += w * (u + v);
-  }
-  return c / (3.0 * a2);
-}
+Eigen::Vector2d centroid(const Section& section) { return area_centroid(section.points); }
 
 double perimeter(const Section& section) {
   double l = 0;
