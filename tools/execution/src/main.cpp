@@ -11,6 +11,7 @@
 
 #include "mitori/execution/execution_run.hpp"
 #include "mitori/observation/offline_run.hpp"
+#include "mitori/observation/score.hpp"
 #include "mitori/runtime/data_files.hpp"
 #include "mitori/version.hpp"
 
@@ -26,18 +27,14 @@ struct Tally {
     peak_n.push_back(r.peak_force_n);
     duration_s.push_back(r.duration_s);
   }
-  static double quantile(std::vector<double> v, double q) {
-    if (v.empty()) return 0;
-    std::sort(v.begin(), v.end());
-    return v[static_cast<size_t>(q * static_cast<double>(v.size() - 1) + 0.5)];
-  }
   void print(const char* name, int runs, double limit_n) const {
     const long over = std::count_if(peak_n.begin(), peak_n.end(), [&](double f) { return f > limit_n; });
     std::printf(
         "%-9s %3d of %3d at the bottom (%.0f%%); peak contact force p50 %.1f N, max %.1f N (%ld above %.0f N); "
         "time per insertion p50 %.2f s, max %.2f s\n",
-        name, successes, runs, 100.0 * successes / std::max(runs, 1), quantile(peak_n, 0.5), quantile(peak_n, 1.0),
-        over, limit_n, quantile(duration_s, 0.5), quantile(duration_s, 1.0));
+        name, successes, runs, 100.0 * successes / std::max(runs, 1), observation::quantile(peak_n, 0.5),
+        observation::quantile(peak_n, 1.0), over, limit_n, observation::quantile(duration_s, 0.5),
+        observation::quantile(duration_s, 1.0));
   }
 };
 

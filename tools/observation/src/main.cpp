@@ -85,12 +85,6 @@ ExecutionTally execute_cell(const mitori::world::PegInHoleModels& models,
   return t;
 }
 
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[static_cast<size_t>(q * static_cast<double>(v.size() - 1) + 0.5)];
-}
-
 // One cell of the matrix: `seeds` demonstrations of one pair at one size, printed as they run.
 mitori::observation::ScoreSummary run_cell(const std::string& pair, const mitori::world::PegInHoleModels& models,
                                            mitori::observation::RunOptions options, int seeds, uint64_t first_seed,
@@ -252,8 +246,8 @@ int main(int argc, char** argv) {
             std::printf(
                 "executed %d times: %d at the bottom, peak contact force p50 %.1f N, max %.1f N (%d above "
                 "%.0f N)\n\n",
-                cell.executed.runs, cell.executed.successes, quantile(cell.executed.peak_n, 0.5),
-                quantile(cell.executed.peak_n, 1.0), cell.executed.over_limit, force_limit_n);
+                cell.executed.runs, cell.executed.successes, observation::quantile(cell.executed.peak_n, 0.5),
+                observation::quantile(cell.executed.peak_n, 1.0), cell.executed.over_limit, force_limit_n);
         } catch (const std::exception& e) {
           cell.error = e.what();
           std::printf("%s at %ux%u: cannot run: %s\n\n", pair.c_str(), size.width, size.height, e.what());
@@ -277,7 +271,8 @@ int main(int argc, char** argv) {
         const std::string executed = x.runs == 0 ? "-" : std::to_string(x.successes) + " of " + std::to_string(x.runs);
         char force[48] = "-";
         if (x.runs > 0)
-          std::snprintf(force, sizeof force, "%.1f / %.1f", quantile(x.peak_n, 0.5), quantile(x.peak_n, 1.0));
+          std::snprintf(force, sizeof force, "%.1f / %.1f", observation::quantile(x.peak_n, 0.5),
+                        observation::quantile(x.peak_n, 1.0));
         std::printf("%-20s %-8s %-9s | %4d of %-3d | %7.2f / %6.2f   | %7.1f / %7.1f   | %-10s | %s\n", c.pair.c_str(),
                     "aligned", size.c_str(), a.matches, a.runs, observation::median(a.corrected_mm),
                     observation::median(a.corrected_deg), observation::median(a.perception_p50),

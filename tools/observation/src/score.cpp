@@ -116,12 +116,14 @@ std::string state_name(const contact::ContactRelation& relation) {
                  relation.contacts.empty() ? contact::RelationAnalysis{} : contact::analyze_relation(relation));
 }
 
-double median(std::vector<double> v) {
+double quantile(std::vector<double> v, double q) {
   if (v.empty()) return 0.0;
-  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
+  const auto at = v.begin() + static_cast<std::ptrdiff_t>(q * static_cast<double>(v.size() - 1) + 0.5);
+  std::nth_element(v.begin(), at, v.end());
+  return *at;
 }
+
+double median(std::vector<double> v) { return quantile(std::move(v), 0.5); }
 
 PoseError pose_error(const Eigen::Isometry3d& estimate, const Eigen::Isometry3d& truth,
                      const std::vector<Eigen::Isometry3d>& symmetries) {

@@ -23,6 +23,8 @@ PoseError pose_error(const Eigen::Isometry3d& estimate, const Eigen::Isometry3d&
 
 // The middle value (the upper one of an even count); 0 for none.
 double median(std::vector<double> values);
+// The nearest-rank q-quantile (0: the least, 1: the largest); 0 for none. median is q = 0.5.
+double quantile(std::vector<double> values, double q);
 
 struct Percentiles {
   double p50 = 0, p99 = 0;
