@@ -1,7 +1,9 @@
 #include "mitori/task_recognition/pose_correction.hpp"
 
+#include <Eigen/Geometry>
 #include <Eigen/SVD>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <stdexcept>
@@ -126,6 +128,15 @@ std::vector<const DetectedContact*> active_contacts(const contact::ContactRelati
   return active;
 }
 
+// Half the diagonal of the model's bounding box: how far a turn of 1 rad moves its surface,
+// roughly.
+double object_size_m(const Polyhedron& model) {
+  if (model.vertices.empty()) return 1.0;
+  Eigen::AlignedBox3d box;
+  for (const auto& v : model.vertices) box.extend(v);
+  return std::max(0.5 * box.diagonal().norm(), 1e-6);
+}
+
 double rms(const std::vector<ContactResidual>& residuals) {
   if (residuals.empty()) return 0.0;
   double sum = 0.0;
@@ -174,19 +185,28 @@ PoseCorrection correct_pose(const contact::ContactRelation& relation, const Poly
     out.converged = true;
     return out;
   }
+  // Turns count at the object's size, so that translation and rotation weigh alike in the
+  // SVD and one threshold (CorrectionOptions::min_constraint) holds for both.
+  const double size = object_size_m(grasped);
   for (out.iterations = 1; out.iterations <= options.max_iterations; ++out.iterations) {
     Eigen::MatrixXd rows(static_cast<Eigen::Index>(residuals.size()), 6);
     Eigen::VectorXd values(static_cast<Eigen::Index>(residuals.size()));
     for (size_t i = 0; i < residuals.size(); ++i) {
-      rows.row(static_cast<Eigen::Index>(i)) = residuals[i].row;
+      rows.row(static_cast<Eigen::Index>(i)) << residuals[i].row.head<3>(), residuals[i].row.tail<3>() / size;
       values(static_cast<Eigen::Index>(i)) = residuals[i].value;
     }
     // rows q = -values in the least-squares sense; the SVD's pseudo-inverse moves the object
     // only in the directions the contacts constrain (eq. 3.14 and the SVD that follows it).
-    Eigen::JacobiSVD<Eigen::MatrixXd> svd(rows, Eigen::ComputeThinU | Eigen::ComputeThinV);
-    svd.setThreshold(options.singular_value_ratio);
-    out.rank = static_cast<int>(svd.rank());
-    const Eigen::Matrix<double, 6, 1> q = svd.solve(-values);
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(rows, Eigen::ComputeThinU | Eigen::ComputeThinV);
+    const Eigen::VectorXd& strength = svd.singularValues();
+    Eigen::Matrix<double, 6, 1> q = Eigen::Matrix<double, 6, 1>::Zero();
+    out.rank = 0;
+    for (Eigen::Index k = 0; k < strength.size(); ++k) {
+      if (strength(k) < options.min_constraint) continue;
+      ++out.rank;
+      q -= svd.matrixV().col(k) * (svd.matrixU().col(k).dot(values) / strength(k));
+    }
+    q.tail<3>() /= size;
     out.world_T_grasped = moved(out.world_T_grasped, q, pivot);
     // The pivot moves with the object, so that every step turns about the same contacts.
     pivot += q.head<3>();

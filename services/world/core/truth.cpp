@@ -19,6 +19,25 @@ contact::ContactRelation to_world(contact::ContactRelation relation, const Eigen
   return relation;
 }
 
+// Leaves out the runs shorter than `min_dwell_s` and joins the neighbours that then meet in the
+// same state. The first frame of a run counts for a whole frame period, so that a state seen in
+// one frame lasts 1 / rate, not 0.
+std::vector<ContactRun> without_passages(std::vector<ContactRun> runs, double frame_rate_hz, double min_dwell_s) {
+  if (runs.size() < 2) return runs;
+  std::vector<ContactRun> kept;
+  for (auto& run : runs) {
+    if (static_cast<double>(run.frames) / frame_rate_hz < min_dwell_s) continue;
+    if (!kept.empty() && kept.back().key == run.key) {
+      kept.back().last_s = run.last_s;
+      kept.back().frames += run.frames;
+      continue;
+    }
+    kept.push_back(std::move(run));
+  }
+  // A demonstration too short for any state to last stands as it is (nothing was moved out).
+  return kept.empty() ? std::move(runs) : kept;
+}
+
 }  // namespace
 
 ContactKey contact_key(const contact::ContactRelation& relation) {
@@ -51,7 +70,7 @@ std::string dof_signature(const contact::StateDofs& dofs, bool singular) {
 double truth_tolerance_m(const PairGeometry& geometry) { return kContactToleranceM + geometry.clearance_m; }
 
 std::vector<ContactRun> truth_contact_sequence(const Demonstration& demonstration, const PegInHoleModels& models,
-                                               double frame_rate_hz, double tolerance_m) {
+                                               double frame_rate_hz, double tolerance_m, double min_dwell_s) {
   if (tolerance_m == 0) tolerance_m = truth_tolerance_m(models.geometry);
   if (!(frame_rate_hz > 0) || !std::isfinite(frame_rate_hz))
     throw std::invalid_argument("truth_contact_sequence: frame rate " + std::to_string(frame_rate_hz) +
@@ -59,6 +78,9 @@ std::vector<ContactRun> truth_contact_sequence(const Demonstration& demonstratio
   if (!(tolerance_m > 0) || !std::isfinite(tolerance_m))
     throw std::invalid_argument("truth_contact_sequence: tolerance " + std::to_string(tolerance_m) +
                                 " m must be finite and > 0");
+  if (!(min_dwell_s >= 0) || !std::isfinite(min_dwell_s))
+    throw std::invalid_argument("truth_contact_sequence: dwell " + std::to_string(min_dwell_s) +
+                                " s must be finite and >= 0");
   std::vector<ContactRun> runs;
   const auto frames = static_cast<size_t>(std::floor(demonstration.duration_s() * frame_rate_hz)) + 1;
   for (size_t k = 0; k < frames; ++k) {
@@ -84,7 +106,7 @@ std::vector<ContactRun> truth_contact_sequence(const Demonstration& demonstratio
     run.phase = s.phase;
     runs.push_back(std::move(run));
   }
-  return runs;
+  return without_passages(std::move(runs), frame_rate_hz, min_dwell_s);
 }
 
 }  // namespace mitori::world

@@ -110,13 +110,16 @@ mitori::observation::ScoreSummary run_cell(const std::string& pair, const mitori
         if (f.t_s < 0) continue;
         const auto raw =
             f.peg ? observation::pose_error(f.peg->fit.world_T_model, f.true_peg, peg_same) : observation::PoseError{};
+        const auto corrected = f.corrected_peg ? observation::pose_error(*f.corrected_peg, f.true_peg, peg_same)
+                                               : observation::PoseError{};
         const auto& ev = f.peg ? f.peg->evidence : perception::FreeSpaceEvidence{};
         std::printf(
-            "  t %5.2f %-9s peg %s %6.2f mm %5.2f deg (points on %d, occluded %d, seen through %d, outside %d, far "
+            "  t %5.2f %-9s peg %s %6.2f mm %5.2f deg, corrected %6.2f mm %5.2f deg (points on %d, occluded %d, seen "
+            "through %d, outside %d, far "
             "%d; pixels grasped %d, of them the peg's %d, the peg's %d) | true: %s | measured: %s | filtered: %s%s\n",
-            f.t_s, f.phase.c_str(), f.peg ? "seen" : "----", raw.position_mm, raw.angle_deg, ev.on_surface, ev.occluded,
-            ev.seen_through, ev.outside, ev.far, f.grasped_pixels, f.grasped_on_peg, f.peg_pixels,
-            observation::state_name(f.true_relation).c_str(),
+            f.t_s, f.phase.c_str(), f.peg ? "seen" : "----", raw.position_mm, raw.angle_deg, corrected.position_mm,
+            corrected.angle_deg, ev.on_surface, ev.occluded, ev.seen_through, ev.outside, ev.far, f.grasped_pixels,
+            f.grasped_on_peg, f.peg_pixels, observation::state_name(f.true_relation).c_str(),
             f.corrected_peg ? observation::state_name(f.measured_relation).c_str() : "-",
             f.corrected_peg ? (observation::state_name(f.exact_relation) + " " +
                                task_recognition::TransitionFilter::signature(f.exact_relation))

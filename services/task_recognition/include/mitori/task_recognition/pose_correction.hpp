@@ -15,8 +15,16 @@ namespace mitori::task_recognition {
 
 struct CorrectionOptions {
   int max_iterations = 20;
-  double step_tolerance = 1e-10;       // |q| (m and rad) below which the solution stands
-  double singular_value_ratio = 1e-6;  // singular values below this x the largest count as 0
+  double step_tolerance = 1e-10;  // |q| (m and rad) below which the solution stands
+  // A direction of the object's motion counts as constrained by the contacts when a unit
+  // motion along it (1 m, or 1 rad times the object's size) changes the elements' residuals by
+  // at least this much together: one element whose normal lies within about 80 degrees of it.
+  // Below it are the directions no element pins, and those that elements pin only through
+  // vision's error: a peg's side faces tilted a degree off the hole's walls (each a 0.02 share
+  // of its depth) would otherwise "fix" how deep it is, and a fit with clearance, whose
+  // elements cannot all hold at once, would then slide it along the hole by centimetres.
+  // The correction leaves such directions as measured.
+  double min_constraint = 0.15;
 };
 
 struct PoseCorrection {

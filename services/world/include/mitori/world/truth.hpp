@@ -25,6 +25,14 @@ inline constexpr double kContactToleranceM = 1e-4;
 // tolerance would make the state of a peg in a loose hole flicker with every micron of tremor.
 double truth_tolerance_m(const PairGeometry& geometry);
 
+// How long the demonstration must hold a relation for it to be one of the task's states:
+// shorter ones are passages between two states, not states the demonstrator meant (with a
+// clearance, the peg's corners cross the tolerance zone one after another as it drops into the
+// hole or lifts off the rim, each for a frame or two). 0.2 s is three frames at 15 fps, the
+// fewest in which any recognizer can tell a state from a frame's noise; no state of the
+// thesis's task is that short (the shortest, the peg over the rim, lasts about 0.8 s).
+inline constexpr double kMinDwellS = 0.2;
+
 // A relation's identity: its elements' (type, grasped feature, environment feature, singular),
 // sorted. Two frames are in the same state when their keys are equal (the contact points move
 // while sliding; the features touching do not).
@@ -60,10 +68,13 @@ std::string dof_signature(const contact::StateDofs& dofs, bool singular);
 // in a turned world frame, and its adjacency test then drops the rim's corners under the peg
 // for the last 0.8 mm of the slide and the first 0.8 mm of the insertion, two extra states). A relation that holds for less than a frame period (the peg
 // passing a vertex on its way) can fall between frames, so at camera rates the sequence is the
-// one at 1 kHz with some such brief states left out. Throws std::invalid_argument on a
-// frame rate or tolerance that is not finite and positive. Tolerance 0: the pair's,
+// one at 1 kHz with some such brief states left out. Runs held for less than min_dwell_s are
+// passages (see kMinDwellS) and are left out too; the runs on either side of one join when
+// they are the same state. Throws std::invalid_argument on a frame rate or tolerance that is
+// not finite and positive, or a dwell that is negative. Tolerance 0: the pair's,
 // truth_tolerance_m(models.geometry).
 std::vector<ContactRun> truth_contact_sequence(const Demonstration& demonstration, const PegInHoleModels& models,
-                                               double frame_rate_hz, double tolerance_m = 0);
+                                               double frame_rate_hz, double tolerance_m = 0,
+                                               double min_dwell_s = kMinDwellS);
 
 }  // namespace mitori::world
