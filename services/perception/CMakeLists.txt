@@ -3,7 +3,7 @@
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc)
 mitori_library(mitori_perception_core ALIAS mitori::perception_core
   SOURCES core/surface_matcher.cpp core/free_space.cpp core/segmentation.cpp core/object_tracker.cpp
-    core/frame_perception.cpp core/separation.cpp
+    core/frame_perception.cpp core/separation.cpp core/point_clusters.cpp
   PUBLIC mitori::contact mitori::camera
   PRIVATE opencv_core opencv_imgproc)
 

@@ -37,6 +37,7 @@ FrameOutcome FramePerception::process(std::span<const uint16_t> depth, const cam
     environment_.reset();
     out.restarted = true;
   }
+  grasped_.set_sample_angle(grasped_point_stride(w) / k.fx);
   if (!segmenter_->has_background()) {
     // A restart may have put a kept background back; otherwise this frame is the empty scene.
     out.background_frame = true;
@@ -58,7 +59,7 @@ FrameOutcome FramePerception::process(std::span<const uint16_t> depth, const cam
   environment_points.clear();
   other_points.clear();
   const int stride = options_.point_stride > 0 ? options_.point_stride : point_stride_for(w);
-  const int fine = options_.grasped_point_stride > 0 ? options_.grasped_point_stride : grasped_point_stride_for(w);
+  const int fine = grasped_point_stride(w);
   for (int v = 0; v < h; v += fine)
     for (int u = 0; u < w; u += fine) {
       const auto i = static_cast<size_t>(v * w + u);

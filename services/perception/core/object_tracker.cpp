@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "mitori/contact/solid.hpp"
+#include "mitori/perception/point_clusters.hpp"
 
 namespace mitori::perception {
 
@@ -191,12 +192,25 @@ std::optional<MatchResult> ObjectTracker::keep(Candidate c) {
   return c.fit;
 }
 
-std::optional<MatchResult> ObjectTracker::update(const std::vector<Eigen::Vector3d>& points,
+const std::vector<Eigen::Vector3d>& ObjectTracker::own_points(const std::vector<Eigen::Vector3d>& points,
+                                                              const Eigen::Vector3d& camera) {
+  if (sample_angle_rad_ <= 0.0 || !(last_ || remembered_)) return points;
+  Eigen::Isometry3d expected = last_ ? *last_ : *remembered_;
+  if (last_) expected.translation() += velocity_;
+  const Eigen::Vector3d centre = expected * faces_.centre();
+  // The sample spacing where the part is: the rays' angle times its distance.
+  const double link_m = options_.cluster_link_samples * sample_angle_rad_ * (centre - camera).norm();
+  clusters_near(points, link_m, centre, faces_.radius() + options_.reacquire_reach_m, own_);
+  return own_.empty() ? points : own_;
+}
+
+std::optional<MatchResult> ObjectTracker::update(const std::vector<Eigen::Vector3d>& all_points,
                                                  const Eigen::Vector3d& camera,
                                                  const std::vector<Eigen::Vector3d>& scene,
                                                  const std::optional<Eigen::Isometry3d>& obstacle_pose) {
   obstacle_.reset();
   if (separation_ && obstacle_pose) obstacle_ = Obstacle{&*separation_, *obstacle_pose};
+  const std::vector<Eigen::Vector3d>& points = own_points(all_points, camera);
   if (static_cast<int>(points.size()) < options_.min_points) {
     reset();
     return std::nullopt;

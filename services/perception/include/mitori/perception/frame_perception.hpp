@@ -68,6 +68,10 @@ class FramePerception {
   const std::vector<Eigen::Vector3d>& other_points() const { return other_points_; }
 
  private:
+  int grasped_point_stride(int width) const {
+    return options_.grasped_point_stride > 0 ? options_.grasped_point_stride : grasped_point_stride_for(width);
+  }
+
   contact::Polyhedron grasped_model_, environment_model_;
   Eigen::Isometry3d world_T_camera_;
   PerceptionOptions options_;

@@ -52,6 +52,10 @@ struct TrackerOptions {
   double max_turn_per_frame_rad = 0.35;
   // A part lost is first looked for within this of where it was last seen, then everywhere.
   double reacquire_reach_m = 0.03;
+  // With the sensor's sample spacing known (set_sample_angle): points this many spacings apart
+  // are one surface. Wide enough to bridge a slanted face's wider spacing and a missing return,
+  // narrow enough that the hand withdrawn a few centimetres is another cluster.
+  double cluster_link_samples = 4.0;
   double max_fit_error_m = 0.003;  // worse: lost, search again next frame
   // The global search: rotations about the vertical through the centroid in these steps,
   // combined with these tilts (radians) about two horizontal axes.
@@ -78,6 +82,11 @@ class ObjectTracker {
                                     const std::optional<Eigen::Isometry3d>& obstacle_pose = std::nullopt);
   // The part cannot overlap this solid (the object it touches): every match pushes it out.
   void keep_out_of(contact::Polyhedron obstacle);
+  // The angle between neighbouring sampled rays (the sample stride over the focal length, in
+  // pixels): once known, only the clusters of points near where the part was are taken as the
+  // part's (point_clusters.hpp), the rest (the hand that let go of it) as another thing.
+  // 0: every point given is the part's.
+  void set_sample_angle(double rad) { sample_angle_rad_ = rad; }
   // The free-space evidence of the last pose update() returned.
   const FreeSpaceEvidence& evidence() const { return evidence_; }
 
@@ -93,6 +102,10 @@ class ObjectTracker {
     MatchResult fit;
     FreeSpaceEvidence evidence;
   };
+  // The points of the clusters within reach of where the part should be, or all of them when
+  // it has not been seen yet or nothing is near there (it moved while out of sight).
+  const std::vector<Eigen::Vector3d>& own_points(const std::vector<Eigen::Vector3d>& points,
+                                                 const Eigen::Vector3d& camera);
   Candidate search(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& camera) const;
   Candidate judged(MatchResult fit, const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& camera) const;
   bool good(const Candidate& c) const;
@@ -126,6 +139,8 @@ class ObjectTracker {
   FreeSpaceEvidence evidence_;                          // of the last pose kept
   Eigen::Vector3d velocity_ = Eigen::Vector3d::Zero();  // its motion in the frame before
   std::vector<Eigen::Vector3d> scene_;                  // this frame's scene points near the object
+  std::vector<Eigen::Vector3d> own_;                    // this frame's points near the part (own_points)
+  double sample_angle_rad_ = 0.0;
   uint64_t searches_ = 0;
 };
 
