@@ -1,25 +1,37 @@
-// The observation pipeline scored against the truth on the twenty randomised demonstrations of
-// seeds 1-20 at the default sensor (280x200, 15 fps, stereo noise, the demonstrator's fingers
-// in view): the services' cores run offline (tools/observation), frame for frame as the
-// services run them. Prints FIGURE lines; `mitori-observation-report` prints the full report.
+// The observation pipeline scored against the truth on randomised demonstrations at the default
+// sensor (280x200, 15 fps, stereo noise, the demonstrator's fingers in view): the services'
+// cores run offline (tools/observation), frame for frame as the services run them. Prints FIGURE
+// lines; `mitori-observation-report` prints the full report and the whole matrix of pairs.
 //
-// The goals (the issue's): the truth's sequence of states and sub-skills in at least 19 of the
-// 20, and after the contact correction, while in contact, a median error of at most 1 mm and
-// 0.5 degrees.
+// A small, fast part of that matrix, on tuning seeds: the thesis's pair on ten demonstrations,
+// and two pairs with a clearance (a rectangular peg; a square one through a hole with no bottom)
+// on two each. The goals (the issue's): the truth's sequence of states and sub-skills in at
+// least 19 of 20 (here 9 of 10, and both of two), and after the contact correction, while in
+// contact, a median error of at most 1 mm and 0.5 degrees.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cstdio>
+#include <string>
 
 #include "mitori/observation/score.hpp"
 
 namespace mitori::observation {
 namespace {
 
-TEST(ObservationScoring, TwentyDemonstrationsAgainstTheirTruth) {
-  const auto models = world::PegInHoleModels::load(MITORI_MODELS_DIR);
+struct Cell {
+  const char* pair;  // a folder of models/
+  int demonstrations;
+  int at_least;  // recognised as the truth
+};
+
+class ObservationScoring : public ::testing::TestWithParam<Cell> {};
+
+TEST_P(ObservationScoring, DemonstrationsAgainstTheirTruth) {
+  const Cell cell = GetParam();
+  const auto models = world::PegInHoleModels::load(std::string(MITORI_MODELS_DIR) + "/../" + cell.pair);
   ScoreSummary all;
-  for (uint64_t seed = 1; seed <= 20; ++seed) {
+  for (uint64_t seed = 1; seed <= static_cast<uint64_t>(cell.demonstrations); ++seed) {
     RunOptions options;
     options.seed = seed;
     const auto score = score_run(run_observation(models, options), models);
@@ -27,20 +39,30 @@ TEST(ObservationScoring, TwentyDemonstrationsAgainstTheirTruth) {
     EXPECT_GT(score.contact_frames, 40u) << "seed " << seed << ": too few frames in contact to score";
     EXPECT_GT(score.peg_seen, 0.8) << "seed " << seed;
     std::printf(
-        "seed %2llu: %s, %zu states (truth %zu), in contact perceived %.2f mm %.2f deg, corrected %.2f mm %.2f deg\n",
-        static_cast<unsigned long long>(seed), score.states_match ? "recognised" : "NOT recognised",
+        "%s seed %2llu: %s, %zu states (truth %zu), in contact perceived %.2f mm %.2f deg, corrected %.2f mm %.2f "
+        "deg\n",
+        cell.pair, static_cast<unsigned long long>(seed), score.states_match ? "recognised" : "NOT recognised",
         score.recognised_states.size(), score.true_states.size(), score.raw.position_mm, score.raw.angle_deg,
         score.corrected.position_mm, score.corrected.angle_deg);
   }
-  std::printf("FIGURE recognised as the truth (states and sub-skills): %d of 20\n", all.matches);
+  std::printf("FIGURE %s recognised as the truth (states and sub-skills): %d of %d\n", cell.pair, all.matches,
+              cell.demonstrations);
   std::printf(
-      "FIGURE peg error in contact, median over the runs: perceived %.2f mm %.2f deg, corrected %.2f mm %.2f deg\n",
-      median(all.raw_mm), median(all.raw_deg), median(all.corrected_mm), median(all.corrected_deg));
-  std::printf("FIGURE perception p50 per frame, median over the runs: %.1f ms\n", median(all.perception_p50));
+      "FIGURE %s peg error in contact, median over the runs: perceived %.2f mm %.2f deg, corrected %.2f mm %.2f "
+      "deg\n",
+      cell.pair, median(all.raw_mm), median(all.raw_deg), median(all.corrected_mm), median(all.corrected_deg));
+  std::printf("FIGURE %s perception p50 per frame, median over the runs: %.1f ms\n", cell.pair,
+              median(all.perception_p50));
   EXPECT_LE(median(all.corrected_mm), 1.0);
   EXPECT_LE(median(all.corrected_deg), 0.5);
-  EXPECT_GE(all.matches, 19) << "the truth's states and sub-skills must be recognised in 19 of the 20 demonstrations";
+  EXPECT_GE(all.matches, cell.at_least) << "the truth's states and sub-skills must be recognised in " << cell.at_least
+                                        << " of the " << cell.demonstrations << " demonstrations";
 }
+
+INSTANTIATE_TEST_SUITE_P(Pairs, ObservationScoring,
+                         ::testing::Values(Cell{"square_peg", 10, 9}, Cell{"rect_peg", 2, 2},
+                                           Cell{"through_hole", 2, 2}),
+                         [](const ::testing::TestParamInfo<Cell>& cell) { return std::string(cell.param.pair); });
 
 }  // namespace
 }  // namespace mitori::observation

@@ -129,6 +129,41 @@ TEST(PoseCorrection, APegAtTheBottomOfTheHoleIsFullyRecovered) {
   }
 }
 
+// The catalogue's through-hole pair: a 25 mm square peg in a hole 0.05 mm wider on each side,
+// with no bottom.
+const Polyhedron& through_peg() {
+  static const Polyhedron p = Polyhedron::load(std::string(MITORI_MODELS_DIR) + "/../through_hole/peg.off");
+  return p;
+}
+const Polyhedron& through_block() {
+  static const Polyhedron b = Polyhedron::load(std::string(MITORI_MODELS_DIR) + "/../through_hole/block.off");
+  return b;
+}
+
+TEST(PoseCorrection, APegInAThroughHoleStaysAtTheDepthVisionSawAndGoesNoFartherThanItsError) {
+  // Halfway in: the peg's lower corners on the walls, the rim's corners on its faces. Nothing
+  // says how deep it is, and with a clearance the elements cannot all hold at once; vision's
+  // tilt makes its side faces "fix" the depth by a few hundredths of a unit.
+  const Eigen::Isometry3d truth = world_T_block() * pose(V(0.00002, -0.00001, 0.015));
+  std::mt19937_64 rng(13);
+  std::normal_distribution<double> mm(0.0, 0.0003), deg(0.0, 0.5 * M_PI / 180.0);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Eigen::Matrix<double, 6, 1> error =
+        (Eigen::Matrix<double, 6, 1>() << mm(rng), mm(rng), mm(rng), deg(rng), deg(rng), deg(rng)).finished();
+    // The error about the peg's own origin (the centre of its bottom face), as vision's is.
+    const Eigen::Isometry3d measured = truth * pose(error.head<3>(), error.tail<3>());
+    const auto relation = contact::detect_contacts(through_peg(), measured, through_block(), world_T_block(), 0.0011);
+    ASSERT_FALSE(relation.contacts.empty()) << trial;
+    const auto result = correct_pose(relation, through_peg(), measured, through_block(), world_T_block());
+    ASSERT_TRUE(result.converged) << trial;
+    EXPECT_LE(result.rank, 5) << trial << ": the depth is free";
+    const Eigen::Isometry3d block_T_measured = world_T_block().inverse() * measured;
+    const Eigen::Isometry3d block_T_corrected = world_T_block().inverse() * result.world_T_grasped;
+    EXPECT_NEAR(block_T_corrected.translation().z(), block_T_measured.translation().z(), 1e-4) << trial;
+    EXPECT_LT((result.world_T_grasped.translation() - truth.translation()).norm(), 0.002) << trial;
+  }
+}
+
 TEST(PoseCorrection, NoContactLeavesThePoseAsMeasured) {
   const Eigen::Isometry3d measured = world_T_block() * pose(V(0.03, 0, 0.2));
   const auto relation = contact::detect_contacts(peg(), measured, block(), world_T_block(), 1e-4);

@@ -67,6 +67,35 @@ TEST(TransitionFilter, FlickerAndImpossibleJumpsDoNotBecomeStates) {
   EXPECT_GE(filter.counts().impossible_rejected, 2u);
 }
 
+TEST(TransitionFilter, ElementsThatSwapAtAnInstantWhileThePartStaysInContactImplyNoStateBetween) {
+  // Made-up elements: the same two corners on the top face before and after, a third corner on
+  // it before and an edge on the rim's edge after (a corner crossing the rim while the peg's
+  // bottom lies on the face).
+  auto element = [](contact::ContactType type, int grasped, int environment) {
+    contact::DetectedContact c;
+    c.element.type = type;
+    c.grasped_feature = grasped;
+    c.environment_feature = environment;
+    return c;
+  };
+  const ContactRelation free;
+  ContactRelation on_face, over_the_rim;
+  on_face.contacts = {element(contact::ContactType::kVertexFace, 0, 5),
+                      element(contact::ContactType::kVertexFace, 1, 5),
+                      element(contact::ContactType::kVertexFace, 2, 5)};
+  over_the_rim.contacts = {element(contact::ContactType::kVertexFace, 1, 5),
+                           element(contact::ContactType::kVertexFace, 2, 5),
+                           element(contact::ContactType::kEdgeEdge, 0, 22)};
+  TransitionFilter filter;
+  for (const auto& [relation, frames] : {std::pair{&free, 5}, {&on_face, 10}, {&over_the_rim, 8}})
+    for (int i = 0; i < frames; ++i) filter.add(*relation);
+  const auto& states = filter.states();
+  ASSERT_EQ(states.size(), 3u);
+  EXPECT_EQ(TransitionFilter::signature(states[2].relation), TransitionFilter::signature(over_the_rim));
+  EXPECT_TRUE(states[2].after_impossible);
+  EXPECT_FALSE(states[1].implied);
+}
+
 TEST(TransitionFilter, AVoteOverTheWindowTakesAStateThroughFlicker) {
   const ContactRelation top = relation_at(V(0.032, 0, 0.06));
   const ContactRelation rim = relation_at(V(0.025, 0, 0.06));

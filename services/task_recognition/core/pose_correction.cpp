@@ -172,15 +172,16 @@ PoseCorrection correct_pose(const contact::ContactRelation& relation, const Poly
   V pivot = V::Zero();
   for (const auto* c : active) pivot += contact_point(*c, grasped, measured, environment, world_T_environment);
   if (!active.empty()) pivot /= static_cast<double>(active.size());
-  auto residuals_at = [&](const Eigen::Isometry3d& pose) {
+  auto residuals_at = [&](const Eigen::Isometry3d& pose, const V& about) {
     std::vector<ContactResidual> rs;
     rs.reserve(active.size());
     for (const auto* c : active)
-      rs.push_back(contact_residual(*c, grasped, pose, environment, world_T_environment, pivot));
+      rs.push_back(contact_residual(*c, grasped, pose, environment, world_T_environment, about));
     return rs;
   };
-  auto residuals = residuals_at(measured);
+  auto residuals = residuals_at(measured, pivot);
   out.rms_before_m = rms(residuals);
+  out.rms_after_m = out.rms_before_m;
   if (active.empty()) {
     out.converged = true;
     return out;
@@ -207,17 +208,28 @@ PoseCorrection correct_pose(const contact::ContactRelation& relation, const Poly
       q -= svd.matrixV().col(k) * (svd.matrixU().col(k).dot(values) / strength(k));
     }
     q.tail<3>() /= size;
-    out.world_T_grasped = moved(out.world_T_grasped, q, pivot);
     // The pivot moves with the object, so that every step turns about the same contacts.
-    pivot += q.head<3>();
-    residuals = residuals_at(out.world_T_grasped);
-    if (q.norm() < options.step_tolerance) {
+    const Eigen::Isometry3d next = moved(out.world_T_grasped, q, pivot);
+    const V next_pivot = pivot + q.head<3>();
+    auto next_residuals = residuals_at(next, next_pivot);
+    const double next_rms = rms(next_residuals);
+    // Where the elements cannot all hold at once (a fit with clearance: the peg's corners on
+    // opposite walls), the residual falls to a floor; further steps only trade one element's
+    // error for another's and walk the object along what the elements barely pin. The
+    // correction ends there, at the better pose.
+    const bool stalled = next_rms > out.rms_after_m * (1.0 - options.min_improvement);
+    if (next_rms < out.rms_after_m) {
+      out.world_T_grasped = next;
+      out.rms_after_m = next_rms;
+      pivot = next_pivot;
+      residuals = std::move(next_residuals);
+    }
+    if (stalled || q.norm() < options.step_tolerance) {
       out.converged = true;
       break;
     }
   }
   out.iterations = std::min(out.iterations, options.max_iterations);
-  out.rms_after_m = rms(residuals);
   return out;
 }
 

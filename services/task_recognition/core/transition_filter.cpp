@@ -37,6 +37,7 @@ std::string TransitionFilter::signature(const contact::ContactRelation& relation
 }
 
 void TransitionFilter::accept(AcceptedState state, const std::string& key, std::vector<AcceptedState>& added) {
+  current_last_seen_ = state.first_frame;
   states_.push_back(std::move(state));
   added.push_back(states_.back());
   current_ = key;
@@ -59,7 +60,10 @@ std::vector<AcceptedState> TransitionFilter::add(const contact::ContactRelation&
   }
   recent_.push_back({key, relation, frame});
   while (recent_.size() > static_cast<size_t>(std::max(options_.window, options_.override_window))) recent_.pop_front();
-  if (key == current_) return added;
+  if (key == current_) {
+    current_last_seen_ = frame;
+    return added;
+  }
 
   // The votes for this frame's relation, and where its vote began (its first frame in the
   // window). It wins when it has enough and more than the current state has in the same
@@ -97,7 +101,14 @@ std::vector<AcceptedState> TransitionFilter::add(const contact::ContactRelation&
         break;
       }
   // Where the implied state began: between the two, at the frame before the new one's vote.
-  accept({common, taken.frame > 0 ? taken.frame - 1 : 0, false, true}, signature(common), added);
+  // When the part kept touching through it (the two share elements) and the old state was
+  // still seen up to then, it was a passage: a corner of the peg crossing the edge of a chamfer
+  // or the rim while the rest of it lies on the top face, so that elements swap at one instant.
+  // Not one of the task's states. Sharing none, the part let go of everything in between (the
+  // peg lifted off the rim before it entered), however briefly: a state.
+  const bool passage =
+      !common.contacts.empty() && taken.frame < current_last_seen_ + 1 + static_cast<uint64_t>(options_.min_frames);
+  if (!passage) accept({common, taken.frame > 0 ? taken.frame - 1 : 0, false, true}, signature(common), added);
   accept({taken.relation, taken.frame, true, false}, key, added);
   recent_.clear();
   return added;

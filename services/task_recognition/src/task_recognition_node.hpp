@@ -15,8 +15,8 @@
 //                                    # makes the contacts exact)
 //   min_frames: 3                    # frames of the last `window` showing a relation before a
 //   window: 5                        # possible transition is taken
-//   override_frames: 8               # ... of the last `override_window` before an impossible
-//   override_window: 12              # one is, through the implied state between (0: never)
+//   override_frames: 5               # ... of the last `override_window` before an impossible
+//   override_window: 8               # one is, through the implied state between (0: never)
 //   excursion_frames: 8              # the task model leaves out states that leave a state and
 //                                    # come back to it within this many frames (0: keeps all)
 // Contact states and the task model are expressed in the environment object's frame (their

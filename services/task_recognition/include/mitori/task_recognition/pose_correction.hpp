@@ -16,6 +16,8 @@ namespace mitori::task_recognition {
 struct CorrectionOptions {
   int max_iterations = 20;
   double step_tolerance = 1e-10;  // |q| (m and rad) below which the solution stands
+  // A step that lowers the residual's rms by less than this share of it ends the correction.
+  double min_improvement = 0.01;
   // A direction of the object's motion counts as constrained by the contacts when a unit
   // motion along it (1 m, or 1 rad times the object's size) changes the elements' residuals by
   // at least this much together: one element whose normal lies within about 80 degrees of it.

@@ -7,7 +7,10 @@
 // after a longer vote, through the state the demonstration must have passed on the way and the
 // camera missed: contacts cannot change from one set to another at once, those of the old
 // state that the new one lacks break first, so the intermediate state is the two relations'
-// common elements (free, when they share none: the peg lifted off the rim before it entered).
+// common elements (free, when they share none: the peg lifted off the rim before it entered),
+// unless the two share elements and the old state was seen until fewer than min_frames before
+// the new one: then they met at an instant (elements that swap as a corner crosses an edge
+// while the rest of the part stays on a face) and there was no state between.
 #pragma once
 
 #include <cstdint>
@@ -21,10 +24,13 @@
 namespace mitori::task_recognition {
 
 struct TransitionFilterOptions {
-  int min_frames = 3;       // frames of the last `window` showing a relation before a possible transition is taken
-  int override_frames = 8;  // ... of the last `override_window` before an impossible one is (0: never)
+  int min_frames = 3;  // frames of the last `window` showing a relation before a possible transition is taken
+  // ... of the last `override_window` before an impossible one is (0: never). Of the order of
+  // the shortest real states (a hexagonal peg's corner crossing the rim: 5-7 frames at 15 fps),
+  // longer than the vote for a possible one.
+  int override_frames = 5;
   int window = 5;
-  int override_window = 12;
+  int override_window = 8;
   // The task model leaves out excursions shorter than this many frames (0: none left out); see
   // without_excursions().
   int excursion_frames = 8;
@@ -72,8 +78,9 @@ class TransitionFilter {
   TransitionFilterOptions options_;
   std::vector<AcceptedState> states_;
   std::string current_;
-  std::deque<Seen> recent_;  // the last max(window, override_window) frames
-  std::string run_key_;      // the relation of the current run of identical frames
+  uint64_t current_last_seen_ = 0;  // the last frame that showed the current state
+  std::deque<Seen> recent_;         // the last max(window, override_window) frames
+  std::string run_key_;             // the relation of the current run of identical frames
   int run_ = 0;
   FilterCounts counts_;
 };
