@@ -187,9 +187,16 @@ std::optional<MatchResult> ObjectTracker::keep(Candidate c) {
     velocity_ = c.fit.world_T_model.translation() - last_->translation();
     if (velocity_.norm() > options_.max_motion_per_frame_m) velocity_ = Eigen::Vector3d::Zero();
   }
+  before_score_ = last_ ? evidence_.score() : 0.0;
   last_ = c.fit.world_T_model;
   evidence_ = c.evidence;
+  held_ = c.fit;
   return c.fit;
+}
+
+std::optional<MatchResult> ObjectTracker::hold() {
+  velocity_ = Eigen::Vector3d::Zero();
+  return held_;
 }
 
 const std::vector<Eigen::Vector3d>& ObjectTracker::own_points(const std::vector<Eigen::Vector3d>& points,
@@ -243,8 +250,12 @@ std::optional<MatchResult> ObjectTracker::update(const std::vector<Eigen::Vector
       return c.evidence.score() -
              options_.support_per_mm_moved * 1e3 * (c.fit.world_T_model.translation() - predicted.translation()).norm();
     };
+    const double reach_m = options_.collapsed_reach_of_radius * faces_.radius();
+    const auto within = [&](const Candidate& c) {
+      return !collapsed() || (c.fit.world_T_model.translation() - predicted.translation()).norm() <= reach_m;
+    };
     const auto steady = [&](const Candidate& c) {
-      return good(c) && c.evidence.score() >= options_.recheck_below_support * evidence_.score() &&
+      return good(c) && within(c) && c.evidence.score() >= options_.recheck_below_support * evidence_.score() &&
              c.evidence.seen_through <= options_.recheck_seen_through_fraction * c.evidence.on_surface;
     };
     // The fine stage from the prediction alone, when it holds up: one match per frame.
@@ -258,7 +269,8 @@ std::optional<MatchResult> ObjectTracker::update(const std::vector<Eigen::Vector
     medium.occluder_margin_m = options_.tracking_occluder_margin_m;
     for (Candidate c :
          {refine(points, camera, predicted, medium), judged(fine(points, camera, *last_), points, camera)})
-      if (good(c) && (!good(tracked) || prior(c) > prior(tracked))) tracked = std::move(c);
+      if (good(c) && within(c) && (!good(tracked) || !within(tracked) || prior(c) > prior(tracked)))
+        tracked = std::move(c);
     if (steady(tracked)) return keep(tracked);
     // A search finds the best supported pose anywhere in the blob. While the part is still
     // tracked, one farther than a hand moves or turns in a frame is something else of the
@@ -272,8 +284,12 @@ std::optional<MatchResult> ObjectTracker::update(const std::vector<Eigen::Vector
     };
     ++searches_;
     const Candidate fresh = search(points, camera);
-    if (good(fresh) && (!good(tracked) || (reachable(fresh) && prior(fresh) > prior(tracked)))) return keep(fresh);
-    if (good(tracked)) return keep(tracked);
+    const bool tracked_ok = good(tracked) && within(tracked);
+    if (good(fresh) && within(fresh) && (!tracked_ok || (reachable(fresh) && prior(fresh) > prior(tracked))))
+      return keep(fresh);
+    if (tracked_ok) return keep(tracked);
+    // Something of the part's size is seen, but only out of the part's reach: hold.
+    if (good(tracked) || good(fresh)) return hold();
     last_.reset();
     return std::nullopt;
   }

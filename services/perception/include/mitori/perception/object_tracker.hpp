@@ -50,6 +50,13 @@ struct TrackerOptions {
   // a search found this far or turned this much is not the part.
   double max_motion_per_frame_m = 0.02;
   double max_turn_per_frame_rad = 0.35;
+  // While the part's support has collapsed (the last pose kept had less than
+  // recheck_below_support of the one before: the hand that lets go passes in front of it), a
+  // pose farther from the prediction than this fraction of the model's bounding radius is not
+  // taken: the hand's faces, a few millimetres off with more points on them, pull the match onto
+  // the hand, while the part itself moves a small fraction of its size in a frame. The last pose
+  // kept is held instead. A fraction of the model, so that a larger part may move as much more.
+  double collapsed_reach_of_radius = 0.1;
   // A part lost is first looked for within this of where it was last seen, then everywhere.
   double reacquire_reach_m = 0.03;
   // With the sensor's sample spacing known (set_sample_angle): points this many spacings apart
@@ -94,6 +101,7 @@ class ObjectTracker {
   void reset() {
     last_.reset();
     velocity_ = Eigen::Vector3d::Zero();
+    before_score_ = 0.0;
   }
   uint64_t searches() const { return searches_; }
 
@@ -110,6 +118,11 @@ class ObjectTracker {
   Candidate judged(MatchResult fit, const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& camera) const;
   bool good(const Candidate& c) const;
   std::optional<MatchResult> keep(Candidate c);
+  // While tracking: the last fit kept again, the part at rest there (collapsed_reach_of_radius).
+  std::optional<MatchResult> hold();
+  bool collapsed() const {
+    return before_score_ > 0.0 && evidence_.score() < options_.recheck_below_support * before_score_;
+  }
   // The match from `start` (with `first`, then the fine stage), judged by its free-space
   // evidence; when many points lie in front of it, also the same pose moved toward the camera by
   // their depth, the better supported kept: a pose behind the part's real surface takes that
@@ -137,6 +150,8 @@ class ObjectTracker {
   std::optional<Eigen::Isometry3d> last_;
   std::optional<Eigen::Isometry3d> remembered_;         // the last pose kept, through losses and resets
   FreeSpaceEvidence evidence_;                          // of the last pose kept
+  std::optional<MatchResult> held_;                     // the fit of the last pose kept
+  double before_score_ = 0.0;                           // the support of the one kept before it (0: none)
   Eigen::Vector3d velocity_ = Eigen::Vector3d::Zero();  // its motion in the frame before
   std::vector<Eigen::Vector3d> scene_;                  // this frame's scene points near the object
   std::vector<Eigen::Vector3d> own_;                    // this frame's points near the part (own_points)
