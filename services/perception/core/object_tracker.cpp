@@ -161,9 +161,14 @@ ObjectTracker::Candidate ObjectTracker::search(const std::vector<Eigen::Vector3d
           Candidate c =
               judged(match_surface(faces_, within, rough.world_T_model, camera, closer, obstacle()), points, camera);
           // A pose that passes the checks beats one that does not, however many points that has.
+          // Of the rest, one with the part's surface under it beats one that explains no point:
+          // a start that drifted off the blob has every point far, so its support is nought,
+          // and would otherwise beat the right pose of a part narrower than the hand around it,
+          // whose support the fingers' points beside it ('outside') make negative.
+          const auto on_part = [&](const Candidate& x) { return x.evidence.on_surface >= options_.min_inliers; };
           const bool better =
-              !best || good(c) > good(*best) ||
-              (good(c) == good(*best) &&
+              !best || good(c) > good(*best) || (good(c) == good(*best) && on_part(c) > on_part(*best)) ||
+              (good(c) == good(*best) && on_part(c) == on_part(*best) &&
                (c.evidence.score() > best->evidence.score() ||
                 (c.evidence.score() == best->evidence.score() && c.fit.fit_error_m < best->fit.fit_error_m)));
           if (better) best = std::move(c);
