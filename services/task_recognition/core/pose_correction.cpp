@@ -1,12 +1,13 @@
 #include "mitori/task_recognition/pose_correction.hpp"
 
-#include <Eigen/Geometry>
 #include <Eigen/SVD>
 
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <stdexcept>
+
+#include "mitori/contact/solid.hpp"
 
 namespace mitori::task_recognition {
 
@@ -132,9 +133,8 @@ std::vector<const DetectedContact*> active_contacts(const contact::ContactRelati
 // roughly.
 double object_size_m(const Polyhedron& model) {
   if (model.vertices.empty()) return 1.0;
-  Eigen::AlignedBox3d box;
-  for (const auto& v : model.vertices) box.extend(v);
-  return std::max(0.5 * box.diagonal().norm(), 1e-6);
+  const contact::Box box = contact::bounding_box(model);
+  return std::max(0.5 * (box.high - box.low).norm(), 1e-6);
 }
 
 double rms(const std::vector<ContactResidual>& residuals) {
