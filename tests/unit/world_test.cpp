@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <string>
 
 #include "mitori/world/demonstration.hpp"
 #include "mitori/world/truth.hpp"
@@ -445,6 +446,24 @@ TEST(TruthContactSequenceTest, RejectsABadFrameRate) {
   const Demonstration d(DemonstrationConfig{}, 1, geometry());
   EXPECT_THROW(truth_contact_sequence(d, models(), 0.0), std::invalid_argument);
   EXPECT_THROW(truth_contact_sequence(d, models(), 30.0, -1e-4), std::invalid_argument);
+  EXPECT_THROW(truth_contact_sequence(d, models(), 30.0, 0.0, -0.1), std::invalid_argument);
+}
+
+TEST(TruthContactSequenceTest, PassagesOfALooseFitAreLeftOutAndTheirNeighboursJoin) {
+  // The catalogue's rectangular peg, 0.1 mm clearance: its corners cross the tolerance zone one
+  // by one as it lifts off the rim and drops into the hole.
+  const auto loose = PegInHoleModels::load(std::string(MITORI_MODELS_DIR) + "/../rect_peg");
+  const Demonstration d(DemonstrationConfig{}, 1, loose.geometry);
+  const auto every_run = truth_contact_sequence(d, loose, 15.0, 0.0, 0.0);
+  const auto states = truth_contact_sequence(d, loose, 15.0);
+  const auto brief = [](const ContactRun& r) { return static_cast<double>(r.frames) / 15.0 < kMinDwellS; };
+  EXPECT_TRUE(std::any_of(every_run.begin(), every_run.end(), brief)) << "the passages this test is about";
+  EXPECT_TRUE(std::none_of(states.begin(), states.end(), brief));
+  EXPECT_LT(states.size(), every_run.size());
+  for (size_t i = 1; i < states.size(); ++i) {
+    EXPECT_NE(states[i].key, states[i - 1].key) << "neighbours of a passage in one state join";
+    EXPECT_GT(states[i].first_s, states[i - 1].last_s);
+  }
 }
 
 // ---- seeds ----------------------------------------------------------------------------------------
