@@ -2,6 +2,7 @@
 world_id: sim                  # key of world_truth
 parts: square_peg             # the part pair: models/<pair>/ or a folder (a deployment's parts: wins)
 seed: 1                        # of the demonstration (start pose, timing, tremor)
+way: aligned                   # how the person puts the peg in: aligned, blind or tilted
 rate_hz: 60                    # truth samples per second
 empty_scene_s: 1.0             # the empty table first (perception learns its background)
 lead_in_s: 2.5                 # then the holed block alone (perception learns what stays)

@@ -45,7 +45,8 @@ TEST(TransitionFilter, FlickerAndImpossibleJumpsDoNotBecomeStates) {
       {&free, 4},      {&top, 6},  // the peg put down
       {&bottom, 2},                // two frames of nonsense: impossible and too short
       {&top, 3},       {&rim, 5},  // slid to the rim
-      {&entering, 12},             // the aligned state at the mouth was too short to see
+      {&bottom, 4},                // four frames the camera made nothing of: the aligned state
+      {&entering, 12},             // at the mouth, missed
       {&bottom, 5},
   };
   for (const auto& r : runs)
@@ -62,9 +63,26 @@ TEST(TransitionFilter, FlickerAndImpossibleJumpsDoNotBecomeStates) {
   EXPECT_FALSE(states[5].after_impossible);
   EXPECT_EQ(states[1].first_frame, 10u);  // the run of six that started at frame 10
   EXPECT_EQ(states[4].first_frame, states[3].first_frame + 1);
-  EXPECT_EQ(filter.counts().frames, 43u);
+  EXPECT_EQ(filter.counts().frames, 47u);
   EXPECT_EQ(filter.counts().flicker_rejected, 2u);
   EXPECT_GE(filter.counts().impossible_rejected, 2u);
+}
+
+TEST(TransitionFilter, ABlindDropFromTheRimIntoTheHoleImpliesNoStateBetween) {
+  // Slid blind over the hole, the peg drops in the moment it is over it: the rim's state goes
+  // straight to the hole's, sharing no element (singular maintaining to constraining).
+  const ContactRelation free = relation_at(V(0.032, 0, 0.12));
+  const ContactRelation top = relation_at(V(0.032, 0, 0.06));
+  const ContactRelation rim = relation_at(V(0.025, 0, 0.06));
+  const ContactRelation entering = relation_at(V(0, 0, 0.04));
+  TransitionFilter filter({3, 8, 5, 12});
+  for (const auto& [relation, frames] : {std::pair{&free, 5}, {&top, 6}, {&rim, 6}, {&entering, 10}})
+    for (int i = 0; i < frames; ++i) filter.add(*relation);
+  const auto& states = filter.states();
+  ASSERT_EQ(states.size(), 4u);
+  EXPECT_EQ(TransitionFilter::signature(states[3].relation), TransitionFilter::signature(entering));
+  EXPECT_TRUE(states[3].after_impossible);
+  EXPECT_EQ(states[3].first_frame, 17u);
 }
 
 TEST(TransitionFilter, ElementsThatSwapAtAnInstantWhileThePartStaysInContactImplyNoStateBetween) {

@@ -10,6 +10,7 @@
 #include <numbers>
 #include <string>
 
+#include "mitori/contact/transitions.hpp"
 #include "mitori/world/demonstration.hpp"
 #include "mitori/world/truth.hpp"
 #include "support/prism_pairs.hpp"
@@ -31,6 +32,11 @@ DemonstrationConfig turned_scene() {
   DemonstrationConfig c;
   c.block_position_m = V(0.45, -0.12, 0.0);
   c.block_yaw_rad = 0.5;
+  return c;
+}
+
+DemonstrationConfig played(Way way, DemonstrationConfig c = turned_scene()) {
+  c.way = way;
   return c;
 }
 
@@ -176,12 +182,27 @@ double nominal_duration(const DemonstrationTiming& t) {
 }
 
 TEST(DemonstrationTest, PhasesComeInOrderAndTheHandLetsGoAtTheRelease) {
+  for (const Way way : kWays) {
+    // The ways that do not tilt the peg skip the turn: it starts where the slide does.
+    DemonstrationConfig c = turned_scene();
+    c.way = way;
+    const Demonstration d(c, 7, geometry());
+    const auto& starts = d.phase_starts_s();
+    ASSERT_EQ(starts.size(), kPhaseCount);
+    EXPECT_EQ(starts[0], 0.0);
+    for (size_t i = 1; i < starts.size(); ++i) {
+      if (static_cast<Phase>(i - 1) == Phase::kTurn && way != Way::kTilted)
+        EXPECT_EQ(starts[i], starts[i - 1]) << to_string(way);
+      else
+        EXPECT_GT(starts[i], starts[i - 1] + 0.3) << to_string(way) << " " << i;
+    }
+    EXPECT_LT(starts.back(), d.duration_s() - 1.0);
+    for (double t = 0; t <= d.duration_s() && way != Way::kTilted; t += 0.01) {
+      EXPECT_NE(d.at(t).phase, Phase::kTurn) << t;
+    }
+  }
   const Demonstration d(turned_scene(), 7, geometry());
   const auto& starts = d.phase_starts_s();
-  ASSERT_EQ(starts.size(), kPhaseCount);
-  EXPECT_EQ(starts[0], 0.0);
-  for (size_t i = 1; i < starts.size(); ++i) EXPECT_GT(starts[i], starts[i - 1] + 0.3) << i;
-  EXPECT_LT(starts.back(), d.duration_s() - 1.0);
   const double nominal = nominal_duration(DemonstrationTiming{});
   EXPECT_GE(d.duration_s(), 0.85 * nominal);
   EXPECT_LE(d.duration_s(), 1.15 * nominal);
@@ -463,6 +484,94 @@ TEST(TruthContactSequenceTest, PassagesOfALooseFitAreLeftOutAndTheirNeighboursJo
   for (size_t i = 1; i < states.size(); ++i) {
     EXPECT_NE(states[i].key, states[i - 1].key) << "neighbours of a passage in one state join";
     EXPECT_GT(states[i].first_s, states[i - 1].last_s);
+  }
+}
+
+// ---- ways of demonstrating ------------------------------------------------------------------------
+
+std::string sequence_text(const std::vector<ContactRun>& runs) {
+  std::string all;
+  for (const auto& r : runs)
+    all += "\n  " + dof_signature(r) + " (" + std::string(to_string(r.phase)) + ", " + std::to_string(r.frames) +
+           " frames)";
+  return all;
+}
+
+TEST(WayTest, EachWayHasItsNameAndAnUnknownOneIsRefused) {
+  for (const Way w : kWays) EXPECT_EQ(parse_way(to_string(w)), w);
+  try {
+    parse_way("sideways");
+    ADD_FAILURE() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), HasSubstr("'sideways'"));
+    EXPECT_THAT(e.what(), HasSubstr("aligned, blind, tilted"));
+  }
+}
+
+TEST(WayTest, TheAlignedWayIsTheDefaultAndTheOtherWaysLeaveItsSeedsAsTheyWere) {
+  EXPECT_EQ(DemonstrationConfig{}.way, Way::kAligned);
+  // The blind way only leaves out the pause over the hole: the same start, put-down and slide.
+  const Demonstration aligned(played(Way::kAligned), 4, geometry());
+  const Demonstration blind(played(Way::kBlind), 4, geometry());
+  const double slide = aligned.phase_starts_s()[static_cast<size_t>(Phase::kSlide)];
+  for (double t = 0; t < slide; t += 0.05)
+    EXPECT_TRUE(aligned.at(t).world_T_peg.isApprox(blind.at(t).world_T_peg, 1e-12)) << t;
+  EXPECT_LT(blind.duration_s(), aligned.duration_s() - 0.25);
+}
+
+TEST(WayTest, BlindTwentySeedsGoFromTheRimStraightIntoTheHole) {
+  // The thesis's states without the pause aligned over the hole: the peg drops in as it comes
+  // over it, so the singular rim state goes straight to the hole's (singular maintaining to
+  // constraining, Figure 2.19).
+  std::vector<ExpectedState> expected(std::begin(kExpected), std::end(kExpected));
+  expected.erase(expected.begin() + 3);
+  for (uint64_t seed = 1; seed <= 20; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const Demonstration d(played(Way::kBlind), seed, geometry());
+    const auto runs = truth_contact_sequence(d, models(), 30.0);
+    ASSERT_EQ(runs.size(), expected.size()) << sequence_text(runs);
+    for (size_t i = 0; i < runs.size(); ++i) {
+      EXPECT_EQ(dof_signature(runs[i]), expected[i].signature) << sequence_text(runs);
+      EXPECT_EQ(runs[i].phase, expected[i].phase) << sequence_text(runs);
+    }
+    const auto plan = contact::plan_transition(runs[2].relation, runs[2].analysis, runs[3].relation, runs[3].analysis);
+    EXPECT_EQ(plan.translation_skill, contact::SubSkill::kSingularMaintainingToConstraining);
+  }
+}
+
+TEST(WayTest, TiltedTwentySeedsPutAnEdgeDownTurnItFlatAndGoIn) {
+  const auto& g = geometry();
+  for (uint64_t seed = 1; seed <= 20; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const Demonstration d(played(Way::kTilted), seed, g);
+    double deepest = 0, lowest_hand = INFINITY;
+    for (double t = 0; t <= d.duration_s(); t += 2 * kDt) {
+      const Sample s = d.at(t);
+      deepest = std::max(deepest, peg_penetration_m(g, block_T_peg(s)));
+      for (const V& corner : box_corners(s.hand))
+        lowest_hand = std::min(lowest_hand, (s.world_T_block.inverse() * corner).z());
+    }
+    EXPECT_LT(deepest, 1e-9);
+    EXPECT_GT(lowest_hand, g.top_z_m()) << "the fingers stay above the block";
+    // Put down tilted: the bottom's edge on the top face beside the mouth, its two corners.
+    const Eigen::Isometry3d down = d.set_down_block_T_peg();
+    EXPECT_GT(Eigen::AngleAxisd(down.linear()).angle(), 0.1);
+    const auto runs = truth_contact_sequence(d, models(), 30.0);
+    ASSERT_GE(runs.size(), 5u) << sequence_text(runs);
+    EXPECT_TRUE(runs[0].relation.contacts.empty());
+    EXPECT_EQ(runs[1].phase, Phase::kPutDown) << sequence_text(runs);
+    EXPECT_EQ(runs[1].relation.contacts.size(), 2u) << sequence_text(runs);
+    for (const auto& c : runs[1].relation.contacts) EXPECT_EQ(c.element.type, contact::ContactType::kVertexFace);
+    // Turned flat, it lies over the rim: the singular state of the other ways' slide.
+    const auto flat = std::find_if(runs.begin(), runs.end(), [](const ContactRun& r) { return r.analysis.singular; });
+    ASSERT_NE(flat, runs.end()) << sequence_text(runs);
+    EXPECT_EQ(flat->phase, Phase::kTurn) << sequence_text(runs);
+    EXPECT_EQ(dof_signature(runs[runs.size() - 2]), "T m1 c2 | R c3") << sequence_text(runs);
+    EXPECT_EQ(dof_signature(runs.back()), "T d1 c2 | R c3") << sequence_text(runs);
+    EXPECT_EQ(runs.back().phase, Phase::kPush);
+    // The turn changes what the peg may do in rotation: a rotation sub-skill.
+    const auto turn = contact::plan_transition(runs[1].relation, runs[1].analysis, runs[2].relation, runs[2].analysis);
+    EXPECT_NE(turn.rotation_skill, contact::SubSkill::kNone) << sequence_text(runs);
   }
 }
 
@@ -770,8 +879,9 @@ TEST(PrismPairTest, TheDemonstrationNeverPenetratesAndGoesThroughContactStates) 
     const auto models = prism::load(pair, name);
     const auto& g = models.geometry;
     for (uint64_t seed = 1; seed <= 3; ++seed) {
-      SCOPED_TRACE(std::string(name) + " seed " + std::to_string(seed));
-      const Demonstration d(turned_scene(), seed, g);
+      const Way way = kWays[seed % std::size(kWays)];
+      SCOPED_TRACE(std::string(name) + " seed " + std::to_string(seed) + " " + std::string(to_string(way)));
+      const Demonstration d(played(way), seed, g);
       double deepest = 0, lowest_hand = INFINITY;
       for (double t = 0; t <= d.duration_s(); t += 0.01) {
         const Sample s = d.at(t);

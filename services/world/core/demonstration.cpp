@@ -27,6 +27,13 @@ constexpr size_t kChannels = 13;
 // face while carried: well above the contact tolerance (0.1 mm), so no contact is made early.
 constexpr double kFitMarginM = 0.3e-3;
 
+// Blind, the person slides the peg towards where the hole is without stopping over it: it drops
+// in the moment it is over it, and the far wall stops the slide. The slide plays its
+// minimum-jerk profile up to this part of it (at 77 % of the profile's peak speed), the drop
+// from 1 minus it on. Slowing to a stop over the hole, and down from rest, would hold it there
+// aligned, free, for a moment a camera sees: the aligned way's state.
+constexpr double kBlindMoveAtSpeed = 0.8;
+
 // Minimum jerk: 0 -> 1 with zero velocity and acceleration at both ends.
 double min_jerk(double x) {
   x = std::clamp(x, 0.0, 1.0);
@@ -93,11 +100,27 @@ std::string_view to_string(Phase p) {
     case Phase::kApproach: return "approach";
     case Phase::kPutDown: return "put_down";
     case Phase::kSlide: return "slide";
+    case Phase::kTurn: return "turn";
     case Phase::kInsert: return "insert";
     case Phase::kPush: return "push";
     case Phase::kRelease: return "release";
   }
   return "?";
+}
+
+std::string_view to_string(Way w) {
+  switch (w) {
+    case Way::kAligned: return "aligned";
+    case Way::kBlind: return "blind";
+    case Way::kTilted: return "tilted";
+  }
+  return "?";
+}
+
+Way parse_way(std::string_view name) {
+  for (const Way w : kWays)
+    if (to_string(w) == name) return w;
+  throw std::invalid_argument("way of demonstrating '" + std::string(name) + "': not one of aligned, blind, tilted");
 }
 
 std::string DemonstrationConfig::problem() const {
@@ -109,6 +132,15 @@ std::string DemonstrationConfig::problem() const {
     if (!(d > 0) || !std::isfinite(d))
       return bad(std::string("timing.") + f.name, num(d), "must be a finite duration > 0");
   }
+  for (const auto& [name, d] :
+       {std::pair{"timing.turn_s", timing.turn_s}, std::pair{"timing.slide_in_s", timing.slide_in_s}})
+    if (!(d > 0) || !std::isfinite(d)) return bad(name, num(d), "must be a finite duration > 0");
+  if (!(tilt_overlap_m > 0) || !std::isfinite(tilt_overlap_m))
+    return bad("tilt_overlap_m", num(tilt_overlap_m), "must be finite and > 0");
+  if (!(tilt_variation_rad >= 0 && tilt_rad - tilt_variation_rad > 0.01 && tilt_rad + tilt_variation_rad <= 0.5))
+    return bad("tilt_rad", num(tilt_rad) + " +- " + num(tilt_variation_rad),
+               "must stay within [0.01, 0.5] rad with its variation (>= 0): a tilt the camera sees, "
+               "and one the peg still rests on the rim with");
   if (!(timing_variation >= 0 && timing_variation <= 0.5))
     return bad("timing_variation", num(timing_variation), "must be in [0, 0.5]");
   if (!finite(block_position_m)) return bad("block_position_m", vec(block_position_m), "must be finite");
@@ -167,6 +199,7 @@ DemonstrationConfig DemonstrationConfig::for_parts(const PairGeometry& g) const 
                         (g.top_z_m() - R::kTopZM) + (g.peg_length_m - R::kPegLengthM));
   c.hover_height_m *= wide;
   c.set_down_lateral_range_m *= wide;
+  c.tilt_overlap_m *= wide;
   c.hand_box_size_m = V(hand_box_size_m.x() * along_x, hand_box_size_m.y() * along_y, hand_box_size_m.z() * wide);
   // The fingers' box, the peg at the bottom, as far above the top face as on the reference parts.
   c.grip_height_m *= longer;
@@ -237,33 +270,45 @@ Demonstration::Demonstration(const DemonstrationConfig& config, uint64_t seed, c
   across = across.norm() > 1e-9 ? V(across.normalized()) : V::UnitX();
   const V bow = sym(config_.carry_bow_max_m) * across + config_.carry_lift_max_m * uniform01(rng) * V::UnitZ();
 
-  set_down_ = isometry(set_down.p, set_down.q.toRotationMatrix());
   final_ = isometry(bottom.p, bottom.q.toRotationMatrix());
 
   phase_starts_s_.assign(kPhaseCount, 0.0);
   const V none = V::Zero();
   add_move(t.hold_start_s, start, start, none);
-  add_move(t.carry_s, start, hover, bow);
-  hover0_s_ = segments_.back().t0_s + segments_.back().duration_s;
-  add_move(t.hover_s, hover, hover, none);
-  hover1_s_ = hover0_s_ + t.hover_s;
-  phase_starts_s_[static_cast<size_t>(Phase::kPutDown)] = hover1_s_;
-  add_move(t.put_down_s, hover, set_down, none);
-  add_move(t.settle_s, set_down, set_down, none);
-  phase_starts_s_[static_cast<size_t>(Phase::kSlide)] = segments_.back().t0_s + t.settle_s;
-  add_move(t.slide_lateral_s, set_down, line_up, none);
-  line_up0_s_ = segments_.back().t0_s + t.slide_lateral_s;
-  add_move(t.line_up_s, line_up, line_up, none);
-  line_up1_s_ = line_up0_s_ + t.line_up_s;
-  add_move(t.slide_to_hole_s, line_up, mouth, none);
-  add_move(t.mouth_s, mouth, mouth, none);
-  phase_starts_s_[static_cast<size_t>(Phase::kInsert)] = segments_.back().t0_s + t.mouth_s;
-  add_move(t.insert_s, mouth, inserted, none);
+  if (config_.way == Way::kTilted) {
+    // Its own random stream, so that the other ways' demonstrations of a seed stay as they were.
+    uint64_t tilt_rng = seed ^ 0x74696c746564ULL;  // "tilted"
+    (void)splitmix64(tilt_rng);
+    const double lean = config_.tilt_rad + config_.tilt_variation_rad * (2 * uniform01(tilt_rng) - 1);
+    DemonstrationTiming tt = t;
+    tt.turn_s *= 1 + config_.timing_variation * (2 * uniform01(tilt_rng) - 1);
+    tt.slide_in_s *= 1 + config_.timing_variation * (2 * uniform01(tilt_rng) - 1);
+    add_tilted_moves(tt, lean, start, bow);
+  } else {
+    add_put_down(t, start, bow, hover, set_down);
+    // No turn: it starts, and ends, where the slide does.
+    phase_starts_s_[static_cast<size_t>(Phase::kTurn)] = end_of_moves();
+    phase_starts_s_[static_cast<size_t>(Phase::kSlide)] = end_of_moves();
+    add_move(t.slide_lateral_s, set_down, line_up, none);
+    line_up0_s_ = end_of_moves();
+    add_move(t.line_up_s, line_up, line_up, none);
+    line_up1_s_ = end_of_moves();
+    add_move(t.slide_to_hole_s, line_up, mouth, none);
+    if (config_.way == Way::kAligned)
+      add_move(t.mouth_s, mouth, mouth, none);
+    else
+      segments_.back().to = kBlindMoveAtSpeed;
+  }
+  phase_starts_s_[static_cast<size_t>(Phase::kInsert)] = end_of_moves();
+  // From where the last move left it: over the mouth (tilted: pressed in by the clearance).
+  const bool dropped_in = segments_.back().to < 1;
+  add_move(t.insert_s, Pose{segments_.back().p1, segments_.back().q1}, inserted, none);
+  if (dropped_in) segments_.back().from = 1 - kBlindMoveAtSpeed;
   add_move(t.insert_pause_s, inserted, inserted, none);
-  phase_starts_s_[static_cast<size_t>(Phase::kPush)] = segments_.back().t0_s + t.insert_pause_s;
+  phase_starts_s_[static_cast<size_t>(Phase::kPush)] = end_of_moves();
   add_move(t.push_s, inserted, bottom, none);
   add_move(t.hold_bottom_s, bottom, bottom, none);
-  release_s_ = segments_.back().t0_s + t.hold_bottom_s;
+  release_s_ = end_of_moves();
   phase_starts_s_[static_cast<size_t>(Phase::kRelease)] = release_s_;
   open_end_s_ = release_s_ + t.open_s;
   withdraw_end_s_ = open_end_s_ + t.withdraw_s;
@@ -273,8 +318,63 @@ Demonstration::Demonstration(const DemonstrationConfig& config, uint64_t seed, c
 }
 
 void Demonstration::add_move(double duration_s, const Pose& from, const Pose& to, const Eigen::Vector3d& bow) {
-  const double t0 = segments_.empty() ? 0.0 : segments_.back().t0_s + segments_.back().duration_s;
-  segments_.push_back({t0, duration_s, from.p, to.p, bow, from.q, to.q});
+  segments_.push_back({end_of_moves(), duration_s, from.p, to.p, bow, from.q, to.q, {}, 0.0, 1.0});
+}
+
+void Demonstration::add_put_down(const DemonstrationTiming& t, const Pose& start, const V& bow, const Pose& hover,
+                                 const Pose& down) {
+  const V none = V::Zero();
+  add_move(t.carry_s, start, hover, bow);
+  hover0_s_ = end_of_moves();
+  add_move(t.hover_s, hover, hover, none);
+  hover1_s_ = end_of_moves();
+  phase_starts_s_[static_cast<size_t>(Phase::kPutDown)] = hover1_s_;
+  add_move(t.put_down_s, hover, down, none);
+  add_move(t.settle_s, down, down, none);
+  set_down_ = isometry(down.p, down.q.toRotationMatrix());
+}
+
+double Demonstration::end_of_moves() const {
+  return segments_.empty() ? 0.0 : segments_.back().t0_s + segments_.back().duration_s;
+}
+
+void Demonstration::add_tilted_moves(const DemonstrationTiming& t, double tilt_rad, const Pose& start, const V& bow) {
+  const auto& g = geometry_;
+  const Q level(Eigen::AngleAxisd(g.hole_yaw_rad, V::UnitZ()));
+  const V over_axis(g.hole_centre_m.x(), g.hole_centre_m.y(), g.top_z_m());
+  // Leaning over the strip with the most room (choose_strip), so the rest of the peg leans out
+  // over the top face, not over the block's edge. Its bottom's farthest reach that way is put
+  // down on the top face tilt_overlap_m beyond the mouth (on the rim itself every feature of
+  // the two would coincide, and contact would be a matter of rounding), and the peg turns
+  // about it until its bottom lies flat, over the rim. Every point of the peg stays at or
+  // above the top face.
+  const V towards(std::cos(strip_yaw_rad_), std::sin(strip_yaw_rad_), 0);
+  const V across = V::UnitZ().cross(towards);
+  const Eigen::Matrix3d r_level = level.toRotationMatrix();
+  double peg_reach = -std::numeric_limits<double>::infinity(), mouth_reach = peg_reach;
+  for (const auto& p : g.peg_section_m) peg_reach = std::max(peg_reach, (r_level * V(p.x(), p.y(), 0)).dot(towards));
+  for (const auto& p : g.mouth_section_m())
+    mouth_reach = std::max(mouth_reach, (r_level * V(p.x(), p.y(), 0)).dot(towards));
+  const V hinge = over_axis + (mouth_reach + config_.tilt_overlap_m) * towards;
+  const V flat_p = hinge - peg_reach * towards;
+  const Eigen::AngleAxisd lean(tilt_rad, across);
+  const Pose leaning{hinge + lean * (flat_p - hinge), Q(lean) * level};
+  const Pose flat{flat_p, level};
+  const Pose hover{leaning.p + V(0, 0, config_.hover_height_m), leaning.q};
+  const V none = V::Zero();
+
+  add_put_down(t, start, bow, hover, leaning);
+  // Until it lies flat nothing may move it across the motion: a tremor along the face would
+  // slide its edge, about the face's normal turn it off the hinge.
+  line_up0_s_ = hover0_s_;
+  line_up1_s_ = hover1_s_;
+  phase_starts_s_[static_cast<size_t>(Phase::kTurn)] = end_of_moves();
+  add_move(t.turn_s, leaning, flat, none);
+  segments_.back().hinge = hinge;
+  phase_starts_s_[static_cast<size_t>(Phase::kSlide)] = end_of_moves();
+  add_move(t.line_up_s, flat, flat, none);
+  add_move(t.slide_in_s, flat, Pose{over_axis, level}, none);
+  segments_.back().to = kBlindMoveAtSpeed;
 }
 
 namespace {
@@ -417,8 +517,16 @@ Demonstration::Pose Demonstration::nominal(double t_s) const {
   auto it =
       std::upper_bound(segments_.begin(), segments_.end(), t_s, [](double t, const Segment& s) { return t < s.t0_s; });
   const Segment& seg = it == segments_.begin() ? segments_.front() : *std::prev(it);
-  const double s = min_jerk((t_s - seg.t0_s) / seg.duration_s);
-  return {seg.p0 + s * (seg.p1 - seg.p0) + std::sin(std::numbers::pi * s) * seg.bow, seg.q0.slerp(s, seg.q1)};
+  return on_path(seg, (t_s - seg.t0_s) / seg.duration_s);
+}
+
+Demonstration::Pose Demonstration::on_path(const Segment& seg, double x) {
+  const double s = seg.from == 0 && seg.to == 1 ? min_jerk(x)
+                                                : (min_jerk(seg.from + x * (seg.to - seg.from)) - min_jerk(seg.from)) /
+                                                      (min_jerk(seg.to) - min_jerk(seg.from));
+  Pose p{seg.p0 + s * (seg.p1 - seg.p0) + std::sin(std::numbers::pi * s) * seg.bow, seg.q0.slerp(s, seg.q1)};
+  if (seg.hinge) p.p = *seg.hinge + (p.q * seg.q0.conjugate()) * (seg.p0 - *seg.hinge);
+  return p;
 }
 
 Eigen::Isometry3d Demonstration::nominal_block_T_peg(double t_s) const {

@@ -14,6 +14,7 @@ mitori_sim_DemonstrationPhase to_idl(Phase p) {
     case Phase::kApproach: return mitori_sim_PHASE_APPROACH;
     case Phase::kPutDown: return mitori_sim_PHASE_PUT_DOWN;
     case Phase::kSlide: return mitori_sim_PHASE_SLIDE;
+    case Phase::kTurn: return mitori_sim_PHASE_TURN;
     case Phase::kInsert: return mitori_sim_PHASE_INSERT;
     case Phase::kPush: return mitori_sim_PHASE_PUSH;
     case Phase::kRelease: return mitori_sim_PHASE_RELEASE;
@@ -38,6 +39,11 @@ WorldConfig WorldConfig::from(runtime::ConfigMap& m) {
   c.demonstration.block_yaw_rad = m.number("block_yaw_rad", c.demonstration.block_yaw_rad, -M_PI, M_PI);
   c.demonstration.tremor_peak_m = m.number("tremor_peak_m", c.demonstration.tremor_peak_m, 0.0, 0.005);
   c.demonstration.timing_variation = m.number("timing_variation", c.demonstration.timing_variation, 0.0, 0.5);
+  try {
+    c.demonstration.way = parse_way(m.text("way", std::string(to_string(c.demonstration.way)), 16));
+  } catch (const std::invalid_argument& e) {
+    throw runtime::ConfigError(m.source() + ": way: " + e.what());
+  }
   if (const auto why = c.demonstration.problem(); !why.empty()) throw runtime::ConfigError(m.source() + ": " + why);
   return c;
 }
@@ -62,10 +68,10 @@ void WorldNode::configure(runtime::Context& ctx) {
   truth_writer_.emplace(ctx.participant, "world_truth");
   event_writer_.emplace(ctx.participant, "demonstration_events");
   ctx.log.info(
-      "demonstration seed {}: {:.1f} s after {:.1f} s of empty table and {:.1f} s of the block alone, "
+      "demonstration seed {} ({} way): {:.1f} s after {:.1f} s of empty table and {:.1f} s of the block alone, "
       "truth at {} Hz (time x{})",
-      config_.seed, demonstration_.duration_s(), config_.empty_scene_s, config_.lead_in_s, config_.rate_hz,
-      config_.time_scale);
+      config_.seed, to_string(config_.demonstration.way), demonstration_.duration_s(), config_.empty_scene_s,
+      config_.lead_in_s, config_.rate_hz, config_.time_scale);
 }
 
 void WorldNode::activate() { started_ = std::chrono::steady_clock::now(); }

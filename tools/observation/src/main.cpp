@@ -93,9 +93,9 @@ mitori::observation::ScoreSummary run_cell(const std::string& pair, const mitori
   using namespace mitori;
   std::filesystem::create_directories(out_dir);
   const auto peg_same = contact::symmetries(models.peg);
-  std::printf("%s: observation pipeline at %ux%u, %.0f fps, fingers %s, %d demonstrations from seed %llu\n",
-              pair.c_str(), options.width, options.height, options.fps, options.fingers ? "on" : "off", seeds,
-              static_cast<unsigned long long>(first_seed));
+  std::printf("%s, %s way: observation pipeline at %ux%u, %.0f fps, fingers %s, %d demonstrations from seed %llu\n",
+              pair.c_str(), std::string(mitori::world::to_string(options.way)).c_str(), options.width, options.height,
+              options.fps, options.fingers ? "on" : "off", seeds, static_cast<unsigned long long>(first_seed));
   std::printf("%5s %6s %6s %7s | %-16s | %-16s | %8s %6s | %-15s %s\n", "seed", "match", "elems", "states",
               "raw mm / deg", "corrected mm/deg", "block mm", "seen", "percept ms p50/99", "recog ms p50");
   observation::ScoreSummary all;
@@ -183,7 +183,7 @@ int main(int argc, char** argv) {
                  "part pairs, comma-separated: pairs of the models/ catalogue, folders with peg.off and block.off, or "
                  "'all' (the whole catalogue)")
       ->capture_default_str();
-  app.add_option("--ways", ways, "ways of demonstrating, comma-separated (the world plays: aligned)")
+  app.add_option("--ways", ways, "ways of demonstrating, comma-separated: aligned, blind, tilted, or 'all'")
       ->capture_default_str();
   app.add_option("--resolutions", resolutions,
                  "depth image sizes, comma-separated WIDTHxHEIGHT (default: --width x --height)");
@@ -217,14 +217,18 @@ int main(int argc, char** argv) {
   try {
     std::vector<std::string> pair_list = pairs == "all" ? runtime::catalogue_parts() : split(pairs);
     if (pair_list.empty()) throw std::invalid_argument("--pairs: empty");
-    for (const auto& way : split(ways))
-      if (way != "aligned")
-        throw std::invalid_argument("--ways: '" + way + "': the world plays only the aligned insertion so far");
+    std::vector<world::Way> way_list;
+    if (ways == "all")
+      way_list.assign(std::begin(world::kWays), std::end(world::kWays));
+    else
+      for (const auto& way : split(ways)) way_list.push_back(world::parse_way(way));
+    if (way_list.empty()) throw std::invalid_argument("--ways: empty");
     const std::vector<Resolution> sizes =
         resolutions.empty() ? std::vector<Resolution>{{options.width, options.height}} : parse_resolutions(resolutions);
     std::filesystem::create_directories(out_dir);
     struct Cell {
       std::string pair;
+      world::Way way;
       Resolution size;
       observation::ScoreSummary summary;
       ExecutionTally executed;
@@ -233,31 +237,35 @@ int main(int argc, char** argv) {
     std::vector<Cell> cells;
     bool all_required = true;
     for (const auto& pair : pair_list)
-      for (const auto& size : sizes) {
-        Cell cell{pair, size, {}, {}, ""};
-        options.width = size.width;
-        options.height = size.height;
-        try {
-          const auto models = world::PegInHoleModels::load(runtime::parts_dir(pair));
-          const std::string folder = std::filesystem::path(pair).filename().string() + "-" +
-                                     std::to_string(size.width) + "x" + std::to_string(size.height);
-          std::vector<task_recognition::TaskModel> recognised;
-          cell.summary = run_cell(pair, models, options, seeds, first_seed, trace,
-                                  std::filesystem::path(out_dir) / folder, &recognised);
-          cell.executed = execute_cell(models, recognised, execute, execution_seed, force_limit_n, options.fps);
-          if (execute > 0)
-            std::printf(
-                "executed %d times: %d at the bottom, peak contact force p50 %.1f N, max %.1f N (%d above "
-                "%.0f N)\n\n",
-                cell.executed.runs, cell.executed.successes, observation::quantile(cell.executed.peak_n, 0.5),
-                observation::quantile(cell.executed.peak_n, 1.0), cell.executed.over_limit, force_limit_n);
-        } catch (const std::exception& e) {
-          cell.error = e.what();
-          std::printf("%s at %ux%u: cannot run: %s\n\n", pair.c_str(), size.width, size.height, e.what());
+      for (const auto way : way_list)
+        for (const auto& size : sizes) {
+          Cell cell{pair, way, size, {}, {}, ""};
+          options.way = way;
+          options.width = size.width;
+          options.height = size.height;
+          try {
+            const auto models = world::PegInHoleModels::load(runtime::parts_dir(pair));
+            const std::string folder = std::filesystem::path(pair).filename().string() + "-" +
+                                       std::string(world::to_string(way)) + "-" + std::to_string(size.width) + "x" +
+                                       std::to_string(size.height);
+            std::vector<task_recognition::TaskModel> recognised;
+            cell.summary = run_cell(pair, models, options, seeds, first_seed, trace,
+                                    std::filesystem::path(out_dir) / folder, &recognised);
+            cell.executed = execute_cell(models, recognised, execute, execution_seed, force_limit_n, options.fps);
+            if (execute > 0)
+              std::printf(
+                  "executed %d times: %d at the bottom, peak contact force p50 %.1f N, max %.1f N (%d above "
+                  "%.0f N)\n\n",
+                  cell.executed.runs, cell.executed.successes, observation::quantile(cell.executed.peak_n, 0.5),
+                  observation::quantile(cell.executed.peak_n, 1.0), cell.executed.over_limit, force_limit_n);
+          } catch (const std::exception& e) {
+            cell.error = e.what();
+            std::printf("%s %s at %ux%u: cannot run: %s\n\n", pair.c_str(), std::string(world::to_string(way)).c_str(),
+                        size.width, size.height, e.what());
+          }
+          if (require >= 0 && (!cell.error.empty() || cell.summary.matches < require)) all_required = false;
+          cells.push_back(std::move(cell));
         }
-        if (require >= 0 && (!cell.error.empty() || cell.summary.matches < require)) all_required = false;
-        cells.push_back(std::move(cell));
-      }
     if (cells.size() > 1 || execute > 0) {
       std::printf("matrix: %d demonstrations per cell from seed %llu, %.0f fps, fingers %s\n", seeds,
                   static_cast<unsigned long long>(first_seed), options.fps, options.fingers ? "on" : "off");
@@ -266,7 +274,8 @@ int main(int argc, char** argv) {
       for (const auto& c : cells) {
         const std::string size = std::to_string(c.size.width) + "x" + std::to_string(c.size.height);
         if (!c.error.empty()) {
-          std::printf("%-20s %-8s %-9s | cannot run: %s\n", c.pair.c_str(), "aligned", size.c_str(), c.error.c_str());
+          std::printf("%-20s %-8s %-9s | cannot run: %s\n", c.pair.c_str(),
+                      std::string(world::to_string(c.way)).c_str(), size.c_str(), c.error.c_str());
           continue;
         }
         const auto& a = c.summary;
@@ -277,12 +286,13 @@ int main(int argc, char** argv) {
           std::snprintf(force, sizeof force, "%.1f / %.1f", observation::quantile(x.peak_n, 0.5),
                         observation::quantile(x.peak_n, 1.0));
         std::printf("%-20s %-8s %-9s | %4d of %-3d | %7.2f / %6.2f   | %7.1f / %7.1f   | %-10s | %s\n", c.pair.c_str(),
-                    "aligned", size.c_str(), a.matches, a.runs, observation::median(a.corrected_mm),
-                    observation::median(a.corrected_deg), observation::median(a.perception_p50),
-                    observation::median(a.perception_p99), executed.c_str(), force);
+                    std::string(world::to_string(c.way)).c_str(), size.c_str(), a.matches, a.runs,
+                    observation::median(a.corrected_mm), observation::median(a.corrected_deg),
+                    observation::median(a.perception_p50), observation::median(a.perception_p99), executed.c_str(),
+                    force);
       }
     }
-    std::printf("\npictures: %s/<pair>-<size>/trajectories-seed-*.svg\n", out_dir.c_str());
+    std::printf("\npictures: %s/<pair>-<way>-<size>/trajectories-seed-*.svg\n", out_dir.c_str());
     return all_required ? 0 : 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "mitori-observation-report: %s\n", e.what());

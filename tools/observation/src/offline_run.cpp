@@ -37,13 +37,20 @@ task_recognition::TaskModel true_model(const world::Demonstration& demo, const w
 
 }  // namespace
 
-task_recognition::TaskModel true_task_model(uint64_t seed, const world::PegInHoleModels& models, double fps) {
-  return true_model(world::Demonstration(world::DemonstrationConfig{}, seed, models.geometry), models, fps);
+world::DemonstrationConfig demonstration_config(world::Way way) {
+  world::DemonstrationConfig c;
+  c.way = way;
+  return c;
+}
+
+task_recognition::TaskModel true_task_model(uint64_t seed, const world::PegInHoleModels& models, double fps,
+                                            world::Way way) {
+  return true_model(world::Demonstration(demonstration_config(way), seed, models.geometry), models, fps);
 }
 
 RunResult run_observation(const world::PegInHoleModels& models, const RunOptions& o,
                           const std::function<void(double)>& progress, const FrameHook& on_frame) {
-  const world::Demonstration demo(world::DemonstrationConfig{}, o.seed, models.geometry);
+  const world::Demonstration demo(demonstration_config(o.way), o.seed, models.geometry);
   const auto k = camera::Intrinsics::from_fov(o.width, o.height, o.horizontal_fov_rad);
   const auto world_T_camera = camera::look_at(camera::kDefaultEye, camera::kDefaultTarget, Eigen::Vector3d::UnitZ());
   depth_camera::DepthRenderer renderer(k);

@@ -4,13 +4,14 @@
 // than a run of identical frames) and the transition to it from the current state is possible
 // (3.5.2: one relation's elements a proper subset of the other's).
 // A relation that keeps being seen although the transition to it is impossible is accepted
-// after a longer vote, through the state the demonstration must have passed on the way and the
-// camera missed: contacts cannot change from one set to another at once, those of the old
-// state that the new one lacks break first, so the intermediate state is the two relations'
-// common elements (free, when they share none: the peg lifted off the rim before it entered),
-// unless the two share elements and the old state was seen until fewer than min_frames before
-// the new one: then they met at an instant (elements that swap as a corner crosses an edge
-// while the rest of the part stays on a face) and there was no state between.
+// after a longer vote. When the old state was seen until fewer than min_frames before the new
+// one, whatever came between was too brief to be a state (as the world's truth counts them:
+// elements that swap as a corner crosses an edge while the rest of the part stays on a face;
+// a peg slid blind over the hole dropping in the moment it is over it). Otherwise the camera
+// missed a state between, and it is the one the demonstration must have passed on the way:
+// contacts cannot change from one set to another at once, those of the old state that the new
+// one lacks break first, so it is the two relations' common elements (free, when they share
+// none: the peg held aligned over the hole before it entered).
 #pragma once
 
 #include <cstdint>

@@ -6,11 +6,14 @@
 //   approach  the peg, held in the fingers, is carried from a start pose above and aside of the
 //             block to a hover pose just above the place where it will be put down;
 //   put_down  it is lowered, level, onto the block's top face (the bottom face on the top face);
+//             tilted: lowered, tilted, until its lowest edge is on the top face by the mouth;
+//   turn      tilted only: turned down about that edge until its bottom lies flat, over the rim;
 //   slide     it is slid on the top face, first sideways into line with the hole (turning to
 //             the hole's orientation), then straight toward the hole until it is over it;
 //   insert    it goes down into the hole, axis aligned with the hole's;
 //   push      it is pushed the rest of the way to the hole's bottom;
 //   release   the fingers open and the hand withdraws; the peg stays at the bottom.
+// Three ways of demonstrating (Way) choose which of these phases are played and how.
 // Each move follows a minimum-jerk profile, with short pauses between them. A band-limited
 // 8-12 Hz tremor is added only in directions the current contact leaves free, so the truth
 // never penetrates the block and keeps the contact it should (see `DemonstrationConfig`).
@@ -20,6 +23,7 @@
 #include <Eigen/Geometry>
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -29,10 +33,29 @@
 
 namespace mitori::world {
 
-enum class Phase { kApproach, kPutDown, kSlide, kInsert, kPush, kRelease };
-inline constexpr size_t kPhaseCount = 6;
+// In the order they happen; a way that skips one gives it no time (it starts where the next
+// one does).
+enum class Phase { kApproach, kPutDown, kTurn, kSlide, kInsert, kPush, kRelease };
+inline constexpr size_t kPhaseCount = 7;
 
 std::string_view to_string(Phase p);
+
+// How the person puts the peg in (issue [parts] item 2):
+//   aligned  put down beside the hole, slid over it, paused there aligned (the peg's bottom
+//            exactly over the mouth), then lowered in: rim -> aligned (free) -> in the hole;
+//   blind    the same without looking: slid on the top face until it drops into the hole, no
+//            pause over it, so the rim's singular state goes straight to the hole's (thesis
+//            footnote to 7.2, Figure 2.19: singular maintaining to constraining);
+//   tilted   carried over the hole tilted towards the widest strip of the top face, its
+//            lowest edge put down on the top face just beyond the mouth, turned down about
+//            that edge until the bottom lies flat over the rim, then slid the last bit over
+//            the hole and lowered in: rotation sub-skills, then the blind way's class 2.
+//            (With no clearance a tilted peg cannot enter the hole at all.)
+enum class Way { kAligned, kBlind, kTilted };
+inline constexpr Way kWays[] = {Way::kAligned, Way::kBlind, Way::kTilted};
+std::string_view to_string(Way w);
+// The way named `name` ("aligned", "blind", "tilted"); std::invalid_argument listing them otherwise.
+Way parse_way(std::string_view name);
 
 // Nominal durations of the demonstration's moves and pauses, seconds. Each one is scaled per
 // seed by a factor drawn in [1 - timing_variation, 1 + timing_variation].
@@ -45,7 +68,9 @@ struct DemonstrationTiming {
   double slide_lateral_s = 1.0;  // sideways (and turning) into line with the hole
   double line_up_s = 0.35;       // pause in line; the tremor along the face fades
   double slide_to_hole_s = 1.3;  // straight on to the hole's mouth
-  double mouth_s = 0.35;         // pause over the hole
+  double mouth_s = 0.35;         // pause over the hole (aligned only)
+  double turn_s = 1.4;           // tilted: turning down flat about the edge it was put down on
+  double slide_in_s = 0.35;      // tilted: then slid over into the hole
   double insert_s = 1.0;         // into the hole, to insert_depth_fraction of its depth
   double insert_pause_s = 0.15;
   double push_s = 0.8;  // on to the bottom
@@ -72,7 +97,7 @@ struct DemonstrationConfig {
   // the defaults fit any pair and the shipped square pair gets them as they are:
   //   start_offset_m           moved out with the block's half widths and up with its height and
   //                            the peg's length;
-  //   hover_height_m, set_down_lateral_range_m, hand_box_size_m.z  x the peg's width ratio
+  //   hover_height_m, set_down_lateral_range_m, tilt_overlap_m, hand_box_size_m.z  x the peg's width ratio
   //                            (its section's wider extent over 30 mm); the lateral range is
   //                            also cut to what the strip beside the hole leaves;
   //   hand_box_size_m.x, .y    x the section's extent along the peg's x, y over 30 mm;
@@ -82,6 +107,15 @@ struct DemonstrationConfig {
   //   withdraw_m               x the peg's length ratio.
   // Without it they are taken as they are. Demonstration::config() gives the values used.
   bool scale_to_parts = true;
+
+  Way way = Way::kAligned;
+  // tilted: the tilt the peg is put down with, about a horizontal axis across the strip it
+  // leans over, U[tilt_rad - variation, tilt_rad + variation]; and [parts] how far beyond the
+  // mouth its lowest edge is put down (x the peg's width ratio), which is how much of its
+  // bottom lies on the top face when it is flat.
+  double tilt_rad = 0.15;
+  double tilt_variation_rad = 0.04;
+  double tilt_overlap_m = 0.002;
 
   // ---- scene (world frame: z up, the table top at z = 0) ----
   Eigen::Vector3d block_position_m = Eigen::Vector3d::Zero();  // the block's bottom-face centre
@@ -207,13 +241,26 @@ class Demonstration {
     double duration_s;
     Eigen::Vector3d p0, p1, bow;  // position from, to; bow: offset at mid-path (sin(pi s))
     Eigen::Quaterniond q0, q1;
+    // Turning about this point (block frame) rather than about the peg's origin: a hinge.
+    std::optional<Eigen::Vector3d> hinge;
+    // The part of a minimum-jerk profile the move plays, [from, to] of it: to < 1 arrives at
+    // speed, as a move aimed past its end that something stops there (the hole's far wall);
+    // from > 0 leaves at speed (the peg dropping into the hole the moment it is over it).
+    double from = 0.0, to = 1.0;
   };
+
   struct Pose {
     Eigen::Vector3d p;
     Eigen::Quaterniond q;
   };
   void add_move(double duration_s, const Pose& from, const Pose& to, const Eigen::Vector3d& bow);
+  double end_of_moves() const;  // when the last move added ends
+  // Carried from `start` to `hover`, a pause, lowered to `down` (the put-down), a pause there.
+  void add_put_down(const DemonstrationTiming& t, const Pose& start, const Eigen::Vector3d& bow, const Pose& hover,
+                    const Pose& down);
   Pose nominal(double t_s) const;
+  // On `segment` at x of its duration (0 to 1), without tremor.
+  static Pose on_path(const Segment& segment, double x);
   Eigen::Isometry3d tremored_block_T_peg(double t_s) const;
   // The strip the peg is put down on: the hole frame turned by strip_yaw_rad_ about z has it on
   // its +x side; the peg's origin in the strip's middle is strip_along_m_ from the hole's axis.
@@ -223,6 +270,8 @@ class Demonstration {
   double lateral_room_m(double along_margin_m) const;
   Eigen::Vector2d strip_to_block(double along_m, double lateral_m) const;
   void check_fit() const;
+  // The tilted way's moves from the hover over the hole to the insertion's start.
+  void add_tilted_moves(const DemonstrationTiming& t, double tilt_rad, const Pose& start, const Eigen::Vector3d& bow);
 
   DemonstrationConfig config_;
   uint64_t seed_;

@@ -17,12 +17,14 @@
 #include "mitori/depth_camera/stereo_noise.hpp"
 #include "mitori/perception/frame_perception.hpp"
 #include "mitori/task_recognition/recognizer.hpp"
+#include "mitori/world/demonstration.hpp"
 #include "mitori/world/geometry.hpp"
 
 namespace mitori::observation {
 
 struct RunOptions {
-  uint64_t seed = 1;     // the demonstration's and the sensor noise's
+  uint64_t seed = 1;  // the demonstration's and the sensor noise's
+  world::Way way = world::Way::kAligned;
   uint32_t width = 280;  // the depth camera's defaults
   uint32_t height = 200;
   double fps = 15.0;
@@ -65,7 +67,8 @@ struct RunResult {
 
 // The truth's states analysed as task recognition analyses its own: the runs of the true
 // contact relation at the camera's rate, each with the true peg pose where it began.
-task_recognition::TaskModel true_task_model(uint64_t seed, const world::PegInHoleModels& models, double fps);
+task_recognition::TaskModel true_task_model(uint64_t seed, const world::PegInHoleModels& models, double fps,
+                                            world::Way way = world::Way::kAligned);
 
 // Called after each frame is perceived and recognised, with its record and the perception
 // (its points and classes), e.g. to run a baseline matcher on the same points.
