@@ -101,16 +101,17 @@ std::vector<AcceptedState> TransitionFilter::add(const contact::ContactRelation&
         break;
       }
   // Where the implied state began: between the two, at the frame before the new one's vote.
-  // When the old state was still seen until fewer than min_frames before the new one's vote,
-  // nothing between them lasted long enough to be a state (the world's truth leaves out what
-  // lasts under kMinDwellS, the same few frames): a passage. A corner of the peg crossing the
+  // When no more than min_frames frames came between the old state's last sighting and the
+  // new one's vote, nothing between them lasted long enough to be a state (the world's truth
+  // leaves out what lasts under kMinDwellS, about as many frames; and while contacts change
+  // fast, the camera's frames are often neither state): a passage. A corner of the peg crossing the
   // edge of a chamfer or the rim while the rest of it lies on the top face, so that elements
   // swap at one instant; or the peg slid blind over the hole, dropping in the moment it is
   // over it, aligned for no time at all (rim -> in the hole: singular maintaining to
   // constraining). Not one of the task's states. With a gap, the frames between showed
   // something else for long enough: the state the two share, e.g. free when the peg was held
   // aligned over the hole and the camera did not make it out.
-  const bool passage = taken.frame < current_last_seen_ + 1 + static_cast<uint64_t>(options_.min_frames);
+  const bool passage = taken.frame <= current_last_seen_ + 1 + static_cast<uint64_t>(options_.min_frames);
   if (!passage) accept({common, taken.frame > 0 ? taken.frame - 1 : 0, false, true}, signature(common), added);
   accept({taken.relation, taken.frame, true, false}, key, added);
   recent_.clear();

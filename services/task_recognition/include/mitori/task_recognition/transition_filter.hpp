@@ -4,8 +4,8 @@
 // than a run of identical frames) and the transition to it from the current state is possible
 // (3.5.2: one relation's elements a proper subset of the other's).
 // A relation that keeps being seen although the transition to it is impossible is accepted
-// after a longer vote. When the old state was seen until fewer than min_frames before the new
-// one, whatever came between was too brief to be a state (as the world's truth counts them:
+// after a longer vote. When at most min_frames frames came between the old state's last
+// sighting and the new one, whatever came between was too brief to be a state (as the world's truth counts them:
 // elements that swap as a corner crosses an edge while the rest of the part stays on a face;
 // a peg slid blind over the hole dropping in the moment it is over it). Otherwise the camera
 // missed a state between, and it is the one the demonstration must have passed on the way:
