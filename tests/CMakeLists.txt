@@ -84,6 +84,14 @@ target_compile_definitions(service_system_test PRIVATE
   MITORI_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/system-logs")
 add_dependencies(service_system_test mitori-frame-source mitori-frame-monitor)
 
+# A service process under a Type=notify unit, the test in systemd's place: readiness, the
+# watchdog fed from the service's loop, stopping.
+mitori_add_test(systemd_notify_system_test LABEL system TIMEOUT 120
+  SOURCES system/systemd_notify_test.cpp
+  LIBS mitori::mesh)
+target_compile_definitions(systemd_notify_system_test PRIVATE
+  MITORI_FRAME_MONITOR_BIN="$<TARGET_FILE:mitori-frame-monitor>")
+add_dependencies(systemd_notify_system_test mitori-frame-monitor)
 # The installed tree, moved elsewhere, still works (and the CMake package builds a consumer).
 set(relocation_domain ${MITORI_NEXT_TEST_DOMAIN})
 math(EXPR next "${relocation_domain} + 1")

@@ -196,6 +196,34 @@ TEST(Dispatcher, AHandlerThatThrowsIsCountedAndDoesNotStopIt) {
   EXPECT_EQ(d.last_handler_error(), "bad sample");
 }
 
+TEST(Dispatcher, SaysHowLongTheRunningHandlerHasRun) {
+  // What the runner holds the systemd watchdog back by: a handler that does not return.
+  const mesh::Participant pp(test_domain(), shipped_qos());
+  mesh::Writer<mitori_skill_SubSkillStatus> w(pp, "skill_status");
+  mesh::Reader<mitori_skill_SubSkillStatus> r(pp, "skill_status");
+  std::promise<void> release;
+  std::shared_future<void> released = release.get_future().share();
+  std::atomic<int> entered{0};
+  std::atomic<int> returned{0};
+  mesh::Dispatcher d(pp);
+  d.on_data<mitori_skill_SubSkillStatus>(r, [&](const auto&, const auto&) {
+    ++entered;
+    released.wait();
+    ++returned;
+  });
+  d.start();
+  EXPECT_EQ(d.busy_for(std::chrono::steady_clock::now()), std::chrono::steady_clock::duration::zero());
+  ASSERT_TRUE(w.wait_for_readers(1, 5s));
+  ASSERT_TRUE(w.write(mitori_skill_SubSkillStatus{}));
+  ASSERT_TRUE(mesh::wait_until([&] { return entered == 1; }, 5s));
+  const auto later = std::chrono::steady_clock::now() + 2s;
+  EXPECT_GE(d.busy_for(later), 2s);
+  release.set_value();
+  ASSERT_TRUE(mesh::wait_until([&] { return returned == 1; }, 5s));
+  EXPECT_TRUE(mesh::wait_until(
+      [&] { return d.busy_for(std::chrono::steady_clock::now()) == std::chrono::steady_clock::duration::zero(); }, 5s));
+}
+
 TEST(Dispatcher, ABatchIsDeliveredWhole) {
   // Three samples arrive in one batch; the first handler call throws, the others still run.
   const mesh::Participant pp(test_domain(), shipped_qos());

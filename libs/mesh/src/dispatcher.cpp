@@ -63,6 +63,12 @@ void Dispatcher::stop() {
   thread_.join();
 }
 
+std::chrono::steady_clock::duration Dispatcher::busy_for(std::chrono::steady_clock::time_point now) const {
+  const int64_t since = busy_since_ns_.load();
+  if (since == kIdle) return std::chrono::steady_clock::duration::zero();
+  return now - std::chrono::steady_clock::time_point(std::chrono::steady_clock::duration(since));
+}
+
 std::string Dispatcher::last_handler_error() const {
   std::lock_guard lock(error_mutex_);
   return last_error_;
@@ -78,7 +84,9 @@ void Dispatcher::run() {
       if (key == 0) return;  // the stop guard
       auto it = entries_.find(key);
       if (it == entries_.end()) continue;
+      busy_since_ns_ = std::chrono::steady_clock::now().time_since_epoch().count();
       guarded(it->second.on_trigger);
+      busy_since_ns_ = kIdle;
     }
   }
 }

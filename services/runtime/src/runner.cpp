@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <unistd.h>
 
+#include <algorithm>
 #include <csignal>
 #include <cstdlib>
 #include <ctime>
@@ -12,6 +13,7 @@
 #include <sstream>
 
 #include "health.hpp"
+#include "systemd_notify.hpp"
 #include "mitori/mesh/error.hpp"
 #include "mitori/qos/catalogue.hpp"
 #include "mitori/runtime/logging.hpp"
@@ -117,6 +119,7 @@ int run_lifecycle(const CommonOptions& opt, spdlog::logger& log, std::unique_ptr
     if (auto st = health.publish(state, detail); !st) log.warn("health write failed: {}", st.message());
   };
 
+  SystemdNotifier systemd;
   log.info("starting on domain {} (host {}, pid {})", opt.domain, host, getpid());
   report(mitori_system_SERVICE_STARTING, "configuring");
   try {
@@ -128,15 +131,18 @@ int run_lifecycle(const CommonOptions& opt, spdlog::logger& log, std::unique_ptr
     owned.reset();
     log.error("start-up failed: {}", e.what());
     report(mitori_system_SERVICE_FAILED, std::string("start-up failed: ") + e.what());
+    systemd.status(std::string("start-up failed: ") + e.what());
     return 2;
   }
   report(mitori_system_SERVICE_RUNNING, service.health().detail);
+  systemd.ready("running on domain " + std::to_string(opt.domain));
   log.info("running");
 
   const sigset_t signals = stop_signals();
   const auto period = service.tick_period();
   auto next_tick = Clock::now();
   auto next_health = next_tick + kHealthPeriod;
+  bool degraded = false;
   int exit_code = 0;
   try {
     for (;;) {
@@ -149,10 +155,16 @@ int run_lifecycle(const CommonOptions& opt, spdlog::logger& log, std::unique_ptr
       if (now >= next_health) {
         const ServiceHealth h = current_health(service, dispatcher);
         report(h.degraded ? mitori_system_SERVICE_DEGRADED : mitori_system_SERVICE_RUNNING, h.detail);
+        // On a change only: the health topic carries every report, `systemctl status` the state.
+        if (h.degraded != degraded) systemd.status(h.degraded ? "degraded: " + h.detail : "running");
+        degraded = h.degraded;
         next_health += kHealthPeriod;
         if (next_health < now) next_health = now + kHealthPeriod;
       }
-      const timespec wait = to_timespec(std::min(next_tick, next_health) - Clock::now());
+      // The ping comes from this loop, which ticks the service, and only while no data handler
+      // has hung: a service stuck in either stops feeding the watchdog and systemd restarts it.
+      if (now >= systemd.next_ping()) systemd.ping(now, dispatcher.busy_for(now) < systemd.timeout() / 2);
+      const timespec wait = to_timespec(std::min({next_tick, next_health, systemd.next_ping()}) - Clock::now());
       const int sig = sigtimedwait(&signals, nullptr, &wait);
       if (sig == SIGINT || sig == SIGTERM) {
         log.info("{} received, stopping", sig == SIGINT ? "SIGINT" : "SIGTERM");
@@ -166,6 +178,7 @@ int run_lifecycle(const CommonOptions& opt, spdlog::logger& log, std::unique_ptr
     exit_code = 1;
   }
   if (exit_code == 0) report(mitori_system_SERVICE_STOPPING, "stopping");
+  systemd.stopping(exit_code == 0 ? "stopping" : "failed, stopping");
   try {
     service.deactivate();
   } catch (const std::exception& e) {

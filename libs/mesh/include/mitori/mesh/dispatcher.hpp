@@ -3,7 +3,10 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
+#include <cstdint>
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -70,6 +73,11 @@ class Dispatcher {
   uint64_t handler_errors() const { return handler_errors_.load(); }
   std::string last_handler_error() const;
 
+  // How long the handler running now has been running; zero while the thread waits for data.
+  // A service whose work is in its handlers is stuck when one never returns: the runner then
+  // holds back the systemd watchdog.
+  std::chrono::steady_clock::duration busy_for(std::chrono::steady_clock::time_point now) const;
+
  private:
   struct Entry {
     std::function<void()> on_trigger;
@@ -89,6 +97,8 @@ class Dispatcher {
   std::thread thread_;
   std::atomic<bool> stopping_{false};
   std::atomic<uint64_t> handler_errors_{0};
+  static constexpr int64_t kIdle = std::numeric_limits<int64_t>::min();
+  std::atomic<int64_t> busy_since_ns_{kIdle};  // steady clock; kIdle between handlers
   mutable std::mutex error_mutex_;
   std::string last_error_;
 };
