@@ -92,6 +92,13 @@ mitori_add_test(systemd_notify_system_test LABEL system TIMEOUT 120
 target_compile_definitions(systemd_notify_system_test PRIVATE
   MITORI_FRAME_MONITOR_BIN="$<TARGET_FILE:mitori-frame-monitor>")
 add_dependencies(systemd_notify_system_test mitori-frame-monitor)
+# Every host's units of deploy/lab.yaml pass `systemd-analyze verify`, run from the build's bin/
+# (skipped, saying so, without systemd-analyze).
+add_test(NAME systemd_units_test
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system/systemd_units_test.sh $<TARGET_FILE:mitori> ${PROJECT_BINARY_DIR}
+          ${PROJECT_SOURCE_DIR}/deploy/lab.yaml)
+set_tests_properties(systemd_units_test PROPERTIES LABELS unit TIMEOUT 120 SKIP_RETURN_CODE 77)
+
 # The installed tree, moved elsewhere, still works (and the CMake package builds a consumer).
 set(relocation_domain ${MITORI_NEXT_TEST_DOMAIN})
 math(EXPR next "${relocation_domain} + 1")

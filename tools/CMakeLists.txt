@@ -12,6 +12,8 @@ target_include_directories(mitori_cli PUBLIC src)
 target_link_libraries(mitori_cli PUBLIC mitori::contact mitori::mesh mitori::mcap mitori::dyntype mitori::deploy
                       CLI11::CLI11 PRIVATE mitori::bridge nlohmann_json::nlohmann_json)
 mitori_target_defaults(mitori_cli)
+# Where `mitori deploy systemd` points units when it runs from a build tree.
+target_compile_definitions(mitori_cli PRIVATE MITORI_INSTALL_PREFIX="${CMAKE_INSTALL_PREFIX}")
 
 add_executable(mitori src/main.cpp)
 target_link_libraries(mitori PRIVATE mitori_cli CLI11::CLI11 mitori::version)

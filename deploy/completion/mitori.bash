@@ -24,6 +24,8 @@ _mitori() {
   case "$prev" in
     -o|--output|--config|--dds-config|--qos-overrides|--log-file|--out)
       COMPREPLY=($(compgen -f -- "$cur")); return ;;
+    --output-dir|--prefix|--log-dir|--bin-dir)
+      COMPREPLY=($(compgen -d -- "$cur")); return ;;
   esac
   if [[ "$cur" == -* ]]; then
     COMPREPLY=($(compgen -W "$(_mitori_help_words "$mitori" "${cmd[@]}")" -- "$cur")); return

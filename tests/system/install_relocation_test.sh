@@ -40,10 +40,16 @@ grep -q "[1-9][0-9]* received" "$tmp/launch/frame_monitor.log" || fail "the inst
 kill -INT "${pids[0]}"
 wait "${pids[0]}" || fail "the launcher exited with $? after SIGINT"
 pids=()
-"$prefix/bin/mitori" deploy systemd "$prefix/share/mitori/deploy/lab.yaml" --host arm-controller > "$tmp/unit" \
+# The systemd units run the relocated tree's programs, and nothing of the build tree.
+lab="$prefix/share/mitori/deploy/lab.yaml"
+"$prefix/bin/mitori" deploy systemd "$lab" --host arm-controller --output-dir "$tmp/units" > "$tmp/units.log" 2>&1 \
   || fail "mitori deploy systemd"
-grep -q "^ExecStart=$prefix/bin/mitori launch $prefix/share/mitori/deploy/lab.yaml --host arm-controller" "$tmp/unit" \
-  || fail "the systemd unit does not run the installed launcher: $(grep ExecStart "$tmp/unit")"
+unit="$tmp/units/mitori-lab-arm_monitor.service"
+grep -q "^ExecStart=$prefix/bin/mitori-frame-monitor --name arm_monitor " "$unit" \
+  || fail "the systemd unit does not run the installed service: $(grep ExecStart "$unit")"
+grep -q "^ExecStartPre=$prefix/bin/mitori deploy config $lab --host arm-controller " "$unit" \
+  || fail "the systemd unit does not make the DDS config with the installed mitori: $(grep ExecStartPre "$unit")"
+! grep -rq "$(realpath "$build")" "$tmp/units" || fail "a unit names the build tree: $(grep -r "$(realpath "$build")" "$tmp/units")"
 
 # The CMake package: a program outside the tree builds against the installed mesh layer.
 cmake -S "$(dirname "$0")/consumer" -B "$tmp/consumer" -G Ninja -DCMAKE_PREFIX_PATH="$prefix" \

@@ -1,8 +1,9 @@
-// What a deployment generates per host: the Cyclone DDS XML and the systemd unit.
+// What a deployment generates per host: the Cyclone DDS XML and the systemd units.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <regex>
+#include <sstream>
 #include <stdexcept>
 
 #include "deploy_test_support.hpp"
@@ -22,13 +23,17 @@ hosts:
     interface: enp3s0
     address: 192.168.10.11
     services:
-      - {name: camera, program: frame_source}
-      - {name: monitor, program: frame_monitor, stop_timeout_s: 3}
+      - {name: camera, program: frame_source, env: {SPDLOG_LEVEL: "50% \"x\""}}
+      - name: monitor
+        program: frame_monitor
+        stop_timeout_s: 3
+        restart: {policy: always, initial_delay_s: 0.2, max_restarts: 4, reset_after_s: 20}
   - name: arm
     address: 192.168.10.12
     multicast: false
     services:
-      - {name: arm_control, program: frame_monitor, realtime_priority: 80, stop_timeout_s: 8.5}
+      - {name: arm_control, program: frame_monitor, realtime_priority: 80, cpu_affinity: [1, 3],
+         stop_timeout_s: 8.5, restart: {policy: never}}
   - name: hand
     address: 192.168.10.13
     multicast: false
@@ -75,7 +80,7 @@ class DeployGenerate : public ::testing::Test {
  protected:
   test::DeployFiles files_;
   Deployment lab_ = files_.parse(kLab);
-  SystemdOptions options_{"/usr/local/bin/mitori", "", "/var/log/mitori"};
+  SystemdOptions options_{"/opt/mitori", "mitori", ""};
 };
 
 TEST_F(DeployGenerate, UnicastHostListsEveryHostAsPeerItselfIncluded) {
@@ -146,52 +151,119 @@ TEST_F(DeployGenerate, UnknownHostNamesTheKnownOnes) {
     EXPECT_THAT(e.what(), HasSubstr("'kitchen'"));
     EXPECT_THAT(e.what(), HasSubstr("vision, arm, hand, laptop"));
   }
-  EXPECT_THROW(systemd_unit(lab_, "kitchen", options_), std::invalid_argument);
+  EXPECT_THROW(systemd_units(lab_, "kitchen", options_), std::invalid_argument);
 }
 
-TEST_F(DeployGenerate, SystemdUnitLaunchesTheHost) {
-  const std::string unit = systemd_unit(lab_, "vision", options_);
-  EXPECT_THAT(unit, HasSubstr("\nExecStart=/usr/local/bin/mitori launch " + lab_.file.string() +
-                              " --host vision --log-dir /var/log/mitori/lab/vision --no-color\n"));
+// The unit of that name among a host's, or a test failure.
+std::string unit_named(const std::vector<UnitFile>& units, const std::string& name) {
+  for (const auto& u : units)
+    if (u.name == name) return u.text;
+  ADD_FAILURE() << "no unit " << name;
+  return "";
+}
+
+// The values of every `key=` line of a unit, in order.
+std::vector<std::string> settings(const std::string& unit, const std::string& key) {
+  std::vector<std::string> out;
+  std::istringstream in(unit);
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind(key + "=", 0) == 0) out.push_back(line.substr(key.size() + 1));
+  return out;
+}
+
+TEST_F(DeployGenerate, SystemdGivesEachServiceAUnitAndATargetGroupsThem) {
+  const auto units = systemd_units(lab_, "vision", options_);
+  std::vector<std::string> names;
+  for (const auto& u : units) names.push_back(u.name);
+  EXPECT_THAT(names,
+              ::testing::ElementsAre("mitori-lab-camera.service", "mitori-lab-monitor.service", "mitori-lab.target"));
+  const std::string target = unit_named(units, "mitori-lab.target");
+  EXPECT_THAT(settings(target, "Wants"),
+              ::testing::ElementsAre("mitori-lab-camera.service", "mitori-lab-monitor.service"));
+  EXPECT_THAT(settings(target, "WantedBy"), ::testing::ElementsAre("multi-user.target"));
+  for (const char* name : {"mitori-lab-camera.service", "mitori-lab-monitor.service"}) {
+    const std::string unit = unit_named(units, name);
+    EXPECT_THAT(settings(unit, "PartOf"), ::testing::ElementsAre("mitori-lab.target")) << name;
+    EXPECT_THAT(settings(unit, "WantedBy"), ::testing::ElementsAre("mitori-lab.target")) << name;
+  }
+}
+
+TEST_F(DeployGenerate, SystemdServiceIsNotifiedSupervisedAndUnprivileged) {
+  const std::string unit = unit_named(systemd_units(lab_, "vision", options_), "mitori-lab-camera.service");
   for (const char* line :
-       {"[Unit]\n", "Description=mitori deployment lab on host vision\n", "Wants=network-online.target\n",
-        "After=network-online.target\n", "[Service]\n", "Type=simple\n", "KillMode=mixed\n", "KillSignal=SIGTERM\n",
-        "Restart=on-failure\n", "RestartSec=2\n", "StartLimitIntervalSec=0\n", "LogsDirectory=mitori/lab/vision\n",
-        "LimitNOFILE=65536\n", "[Install]\n", "WantedBy=multi-user.target\n"})
+       {"[Unit]\n", "Description=mitori lab: camera (frame_source) on vision\n", "After=network-online.target\n",
+        "[Service]\n", "Type=notify\n", "NotifyAccess=main\n", "User=mitori\n", "Group=mitori\n",
+        "SyslogIdentifier=camera\n", "Restart=on-failure\n", "RestartSec=0.5\n", "TimeoutStopSec=5\n",
+        "StartLimitIntervalSec=0\n", "NoNewPrivileges=yes\n", "[Install]\n"})
     EXPECT_THAT(unit, HasSubstr(line));
   EXPECT_LT(unit.find("[Unit]"), unit.find("[Service]"));
   EXPECT_LT(unit.find("[Service]"), unit.find("[Install]"));
-  // Its longest stop_timeout_s is the default 5 s, plus the launcher's margin.
-  EXPECT_THAT(unit, HasSubstr("\nTimeoutStopSec=10\n"));
+  // The file's lease is 2.5 s; the watchdog never goes below 3 s.
+  EXPECT_THAT(settings(unit, "WatchdogSec"), ::testing::ElementsAre("3"));
+  EXPECT_THAT(unit, Not(HasSubstr("CPUAffinity")));
   EXPECT_THAT(unit, Not(HasSubstr("LimitRTPRIO")));
-  EXPECT_THAT(unit, Not(HasSubstr("LimitMEMLOCK")));
-  EXPECT_THAT(unit, Not(HasSubstr("User=")));
+  EXPECT_THAT(unit, Not(HasSubstr("CPUScheduling")));
 }
 
-TEST_F(DeployGenerate, SystemdUnitRaisesLimitsOnlyForRealtimeServices) {
-  const std::string unit = systemd_unit(lab_, "arm", options_);
-  EXPECT_THAT(unit, HasSubstr("\nLimitRTPRIO=99\n"));
-  EXPECT_THAT(unit, HasSubstr("\nLimitMEMLOCK=infinity\n"));
-  EXPECT_THAT(unit, HasSubstr("\nTimeoutStopSec=14\n"));  // 8.5 + 5, rounded up
-  const std::string hand = systemd_unit(lab_, "hand", options_);
-  EXPECT_THAT(hand, Not(HasSubstr("LimitRTPRIO")));
-  EXPECT_THAT(hand, HasSubstr("\nTimeoutStopSec=5\n"));  // no services: the margin only
+TEST_F(DeployGenerate, SystemdServiceRunsWhatLaunchRunsFromThePrefix) {
+  const std::string unit = unit_named(systemd_units(lab_, "vision", options_), "mitori-lab-camera.service");
+  const std::string xml = "/run/mitori-lab/camera/cyclone-vision.xml";
+  const ServiceCommand command = service_command(lab_, lab_.hosts[0], lab_.hosts[0].services[0], xml);
+  std::string exec = "/opt/mitori/bin/" + command.executable;
+  for (const auto& a : command.args) exec += " " + a;
+  EXPECT_THAT(settings(unit, "ExecStart"), ::testing::ElementsAre(exec));
+  EXPECT_THAT(exec, HasSubstr("--name camera --domain 7 --dds-config " + xml + " --log-level info"));
+  // The host's DDS config is made from the file at every start, into the service's own folder.
+  EXPECT_THAT(settings(unit, "RuntimeDirectory"), ::testing::ElementsAre("mitori-lab/camera"));
+  EXPECT_THAT(settings(unit, "ExecStartPre"),
+              ::testing::ElementsAre("/opt/mitori/bin/mitori deploy config " + lab_.file.string() +
+                                     " --host vision --output " + xml));
+  // Specifiers are doubled, quotes escaped.
+  EXPECT_THAT(settings(unit, "Environment"),
+              ::testing::ElementsAre("\"CYCLONEDDS_URI=file://" + xml + "\"", "\"MITORI_HOST=vision\"",
+                                     "\"SPDLOG_LEVEL=50%% \\\"x\\\"\""));
 }
 
-TEST_F(DeployGenerate, SystemdUnitSetsUserAndQuotesPaths) {
+TEST_F(DeployGenerate, SystemdRestartFollowsTheFile) {
+  const auto vision = systemd_units(lab_, "vision", options_);
+  const std::string monitor = unit_named(vision, "mitori-lab-monitor.service");
+  EXPECT_THAT(settings(monitor, "Restart"), ::testing::ElementsAre("always"));
+  EXPECT_THAT(settings(monitor, "RestartSec"), ::testing::ElementsAre("0.2"));
+  EXPECT_THAT(settings(monitor, "TimeoutStopSec"), ::testing::ElementsAre("3"));
+  // Four restarts, each 0.2 s after a crash, within a healthy run's 20 s: then systemd gives up.
+  EXPECT_THAT(settings(monitor, "StartLimitBurst"), ::testing::ElementsAre("5"));
+  EXPECT_THAT(settings(monitor, "StartLimitIntervalSec"), ::testing::ElementsAre("25"));
+  const std::string arm = unit_named(systemd_units(lab_, "arm", options_), "mitori-lab-arm_control.service");
+  EXPECT_THAT(settings(arm, "Restart"), ::testing::ElementsAre("no"));
+}
+
+TEST_F(DeployGenerate, SystemdRaisesLimitsAndPinsOnlyWhereTheFileAsks) {
+  const std::string unit = unit_named(systemd_units(lab_, "arm", options_), "mitori-lab-arm_control.service");
+  EXPECT_THAT(settings(unit, "CPUSchedulingPolicy"), ::testing::ElementsAre("fifo"));
+  EXPECT_THAT(settings(unit, "CPUSchedulingPriority"), ::testing::ElementsAre("80"));
+  EXPECT_THAT(settings(unit, "LimitRTPRIO"), ::testing::ElementsAre("80"));
+  EXPECT_THAT(settings(unit, "LimitMEMLOCK"), ::testing::ElementsAre("infinity"));
+  EXPECT_THAT(settings(unit, "CPUAffinity"), ::testing::ElementsAre("1 3"));
+  EXPECT_THAT(settings(unit, "TimeoutStopSec"), ::testing::ElementsAre("8.5"));
+}
+
+TEST_F(DeployGenerate, SystemdWritesNothingForAHostWithoutServices) {
+  EXPECT_TRUE(systemd_units(lab_, "hand", options_).empty());
+  EXPECT_TRUE(systemd_units(lab_, "laptop", options_).empty());
+}
+
+TEST_F(DeployGenerate, SystemdSetsUserAndGroupAndQuotesPaths) {
   Deployment d = lab_;
   d.file = "/srv/lab files/100%/lab.yaml";
-  SystemdOptions options{"/opt/mitori tools/bin/mitori", "robot", "/var/log/mitori"};
-  const std::string unit = systemd_unit(d, "vision", options);
-  EXPECT_THAT(unit, HasSubstr("\nUser=robot\n"));
-  EXPECT_THAT(unit, HasSubstr("\nExecStart=\"/opt/mitori tools/bin/mitori\" launch "
-                              "\"/srv/lab files/100%%/lab.yaml\" --host vision"));
-}
-
-TEST_F(DeployGenerate, SystemdUnitKeepsTheFilesOwnLogDir) {
-  Deployment d = lab_;
-  d.log_dir = "/data/logs/lab";
-  EXPECT_THAT(systemd_unit(d, "vision", options_), HasSubstr(" --log-dir /data/logs/lab/vision --no-color\n"));
+  const SystemdOptions options{"/opt/mitori tools", "robot", "lab"};
+  const std::string unit = unit_named(systemd_units(d, "vision", options), "mitori-lab-camera.service");
+  EXPECT_THAT(settings(unit, "User"), ::testing::ElementsAre("robot"));
+  EXPECT_THAT(settings(unit, "Group"), ::testing::ElementsAre("lab"));
+  EXPECT_THAT(settings(unit, "ExecStart"),
+              ::testing::ElementsAre(HasSubstr("\"/opt/mitori tools/bin/mitori-frame-source\" --name camera")));
+  EXPECT_THAT(settings(unit, "ExecStartPre"),
+              ::testing::ElementsAre(HasSubstr("\"/opt/mitori tools/bin/mitori\" deploy config "
+                                               "\"/srv/lab files/100%%/lab.yaml\" --host vision")));
 }
 
 }  // namespace

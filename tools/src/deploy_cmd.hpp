@@ -1,5 +1,5 @@
 // `mitori deploy check | config | systemd | verify`: a deployment file validated, turned into
-// one host's Cyclone XML or systemd unit, and checked against the live mesh.
+// one host's Cyclone XML or systemd units, and checked against the live mesh.
 #pragma once
 
 #include <iosfwd>
@@ -9,10 +9,12 @@ namespace mitori::tools {
 
 struct DeployOptions {
   std::string file;
-  std::string host;                         // empty: this machine's hostname
-  std::string output;                       // -o: write here instead of stdout
-  std::string user;                         // systemd: User=
-  std::string log_dir = "/var/log/mitori";  // systemd: parent of the unit's log folder
+  std::string host;             // empty: this machine's hostname
+  std::string output;           // -o: write here instead of stdout
+  std::string output_dir;       // systemd: write the units into this folder instead of stdout
+  std::string prefix;           // systemd: the installed tree the units run; empty: this mitori's
+  std::string user = "mitori";  // systemd: User= of the services
+  std::string group;            // systemd: Group=; empty: the user's name
 };
 
 int deploy_check(const DeployOptions& options, std::ostream& out, std::ostream& err);

@@ -46,38 +46,34 @@ fs::path find_program(const std::string& executable, const std::string& bin_dir)
   throw ToolError(executable + " not found (use --bin-dir or MITORI_BIN_DIR); searched:" + searched);
 }
 
-// The launcher's environment, with the DDS settings of this host in place of any the user had.
-std::vector<std::string> child_environment(const deploy::ServiceSpec& service, const std::string& host,
-                                           const fs::path& xml) {
+// The launcher's environment, with what the deployment sets for the service in place of any
+// value the user had.
+std::vector<std::string> child_environment(const deploy::ServiceCommand& command) {
   std::vector<std::string> env;
+  auto set_here = [&](const std::string& key) {
+    if (std::find(std::begin(deploy::kReservedEnvironment), std::end(deploy::kReservedEnvironment), key) !=
+        std::end(deploy::kReservedEnvironment))
+      return true;
+    return std::any_of(command.env.begin(), command.env.end(), [&](const auto& kv) { return kv.first == key; });
+  };
   for (char** e = environ; *e != nullptr; ++e) {
     const std::string entry = *e;
-    const std::string key = entry.substr(0, entry.find('='));
-    if (key == "CYCLONEDDS_URI" || key == "MITORI_DOMAIN" || key == "MITORI_HOST" || service.env.count(key) > 0)
-      continue;
-    env.push_back(entry);
+    if (!set_here(entry.substr(0, entry.find('=')))) env.push_back(entry);
   }
-  env.push_back("CYCLONEDDS_URI=file://" + xml.string());
-  env.push_back("MITORI_HOST=" + host);  // what the service reports as its host on health
-  for (const auto& [key, value] : service.env) env.push_back(key + "=" + value);
+  for (const auto& [key, value] : command.env) env.push_back(key + "=" + value);
   return env;
 }
 
 SupervisedService supervised(const deploy::Deployment& d, const deploy::HostSpec& host, const deploy::ServiceSpec& s,
                              const fs::path& xml, const fs::path& log_dir, const std::string& bin_dir) {
+  const deploy::ServiceCommand command = deploy::service_command(d, host, s, xml);
   SupervisedService out;
   out.name = s.name;
   out.program = s.program;
-  out.command.executable = find_program(deploy::known_programs().at(s.program), bin_dir).string();
-  auto& argv = out.command.argv;
-  argv = {out.command.executable, "--name",     s.name,        "--domain", std::to_string(d.domain),
-          "--dds-config",         xml.string(), "--log-level", s.log_level};
-  if (!s.config.empty()) argv.insert(argv.end(), {"--config", s.config.string()});
-  if (!d.parts.empty() && deploy::program_uses_parts(s.program)) argv.insert(argv.end(), {"--parts", d.parts});
-  const fs::path qos = s.qos_overrides.empty() ? d.qos_overrides : s.qos_overrides;
-  if (!qos.empty()) argv.insert(argv.end(), {"--qos-overrides", qos.string()});
-  argv.insert(argv.end(), s.args.begin(), s.args.end());
-  out.command.env = child_environment(s, host.name, xml);
+  out.command.executable = find_program(command.executable, bin_dir).string();
+  out.command.argv = {out.command.executable};
+  out.command.argv.insert(out.command.argv.end(), command.args.begin(), command.args.end());
+  out.command.env = child_environment(command);
   out.command.cpu_affinity = s.cpu_affinity;
   out.command.realtime_priority = s.realtime_priority;
   out.restart = s.restart;
@@ -97,8 +93,8 @@ void check_scheduling(const deploy::HostSpec& host, std::vector<std::string>& er
                          ", which this process cannot use (usable: " + std::to_string(cpus.size()) + " CPUs)");
     if (s.realtime_priority > 0 && !realtime_allowed(s.realtime_priority))
       warnings.push_back("service '" + s.name + "': realtime_priority " + std::to_string(s.realtime_priority) +
-                         " is not permitted here (run as root, or raise RLIMIT_RTPRIO: the systemd "
-                         "unit sets LimitRTPRIO); it runs with the normal scheduler");
+                         " is not permitted here (run as root, raise RLIMIT_RTPRIO, or run the host "
+                         "under systemd: mitori deploy systemd); it runs with the normal scheduler");
   }
 }
 

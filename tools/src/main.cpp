@@ -196,8 +196,8 @@ int main(int argc, char** argv) {
       "of the hole; 3: the plan ended without that; 1: the timeout or Ctrl-C came first, or the mesh "
       "could not be joined; 2: a usage error.");
 
-  auto* dep =
-      app.add_subcommand("deploy", "Check a deployment file; per-host DDS config and systemd unit; verify a live mesh");
+  auto* dep = app.add_subcommand("deploy",
+                                 "Check a deployment file; per-host DDS config and systemd units; verify a live mesh");
   dep->require_subcommand(1);
   tools::DeployOptions dep_o;
   auto add_deploy = [&](const char* name, const char* what, bool with_host) {
@@ -211,9 +211,21 @@ int main(int argc, char** argv) {
   };
   auto* dep_check = add_deploy("check", "Validate a deployment file, reporting every problem with its place", false);
   auto* dep_config = add_deploy("config", "Print the Cyclone DDS XML of one host", true);
-  auto* dep_systemd = add_deploy("systemd", "Print a systemd unit that launches one host's services at boot", true);
-  dep_systemd->add_option("--user", dep_o.user, "run the services as this user (default: root)");
-  dep_systemd->add_option("--log-dir", dep_o.log_dir, "parent of the unit's log folder")->capture_default_str();
+  auto* dep_systemd = add_deploy(
+      "systemd", "Write one host's systemd units: a Type=notify unit per service and a target grouping them", false);
+  dep_systemd->add_option("--host", dep_o.host, "the host (default: this machine's hostname)");
+  dep_systemd->add_option("--output-dir", dep_o.output_dir,
+                          "write the units into this folder (e.g. /etc/systemd/system) and print their paths; "
+                          "default: print them all");
+  dep_systemd->add_option("--prefix", dep_o.prefix,
+                          "the installed tree the units run (default: the one this mitori runs from, else the "
+                          "build's install prefix)");
+  dep_systemd->add_option("--user", dep_o.user, "run the services as this user")->capture_default_str();
+  dep_systemd->add_option("--group", dep_o.group, "and this group (default: the user's name)");
+  dep_systemd->footer(
+      "Each service runs as `mitori launch` would start it, from PREFIX/bin, its lines in the journal under its "
+      "name (journalctl -t NAME). A host without services gets no units. Enable with: systemctl daemon-reload && "
+      "systemctl enable --now mitori-DEPLOYMENT.target\n");
   tools::VerifyOptions verify_o;
   auto* dep_verify = dep->add_subcommand(
       "verify", "From this host: every service alive, every topic reaching here with its profiled QoS");

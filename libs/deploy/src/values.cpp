@@ -1,5 +1,7 @@
 #include "values.hpp"
 
+#include "mitori/deploy/deployment.hpp"
+
 #include <arpa/inet.h>
 
 #include <algorithm>
@@ -35,7 +37,7 @@ std::optional<std::string> env_name_problem(const std::string& name) {
   for (const char c : name) valid = valid && (is_ascii_alnum(c) || c == '_');
   if (!valid) return "not an environment variable name ([A-Za-z_][A-Za-z0-9_]*)";
   // mitori launch sets these from the file; a second value would silently lose.
-  for (const char* reserved : {"CYCLONEDDS_URI", "MITORI_HOST", "MITORI_DOMAIN"})
+  for (const char* reserved : kReservedEnvironment)
     if (name == reserved) return "set by mitori launch from the deployment (dds, hosts, domain); not settable here";
   return std::nullopt;
 }

@@ -5,13 +5,19 @@
 
 namespace mitori::qos {
 
-std::filesystem::path installed_data_dir(const std::string& subdir, const std::string& probe_file) {
-  // An installed tree is <prefix>/bin/<exe> next to <prefix>/share/mitori/<subdir>, wherever
-  // the prefix was copied to.
+std::filesystem::path installed_prefix() {
   std::error_code ec;
   const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
   if (ec) return {};
-  const auto installed = exe.parent_path().parent_path() / "share" / "mitori" / subdir;
+  const auto prefix = exe.parent_path().parent_path();
+  return std::filesystem::is_directory(prefix / "share" / "mitori", ec) ? prefix : std::filesystem::path{};
+}
+
+std::filesystem::path installed_data_dir(const std::string& subdir, const std::string& probe_file) {
+  const auto prefix = installed_prefix();
+  if (prefix.empty()) return {};
+  const auto installed = prefix / "share" / "mitori" / subdir;
+  std::error_code ec;
   return std::filesystem::exists(installed / probe_file, ec) ? installed : std::filesystem::path{};
 }
 

@@ -9,6 +9,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace mitori::deploy {
@@ -128,12 +129,37 @@ Deployment parse(const std::string& yaml_text, const std::filesystem::path& file
 // std::invalid_argument for an unknown host.
 std::string cyclone_xml(const Deployment& deployment, const std::string& host);
 
-struct SystemdOptions {
-  std::filesystem::path mitori_executable;  // absolute path of the installed `mitori`
-  std::string user;                         // empty: root
-  std::filesystem::path log_dir = "/var/log/mitori";
+// The environment variables mitori sets for every service from the file (its DDS config, its
+// host, its domain); a service's env: may not set them.
+inline constexpr const char* kReservedEnvironment[] = {"CYCLONEDDS_URI", "MITORI_HOST", "MITORI_DOMAIN"};
+
+// How one service of a host is started, the same under `mitori launch` and under systemd: the
+// program, its arguments and what mitori puts in its environment.
+struct ServiceCommand {
+  std::string executable;         // the program's file name ("mitori-frame-source"); found in a bin folder
+  std::vector<std::string> args;  // after argv[0]
+  // CYCLONEDDS_URI and MITORI_HOST, then the service's env: (by name).
+  std::vector<std::pair<std::string, std::string>> env;
 };
-// A systemd unit that runs `mitori launch FILE --host NAME` at boot.
-std::string systemd_unit(const Deployment& deployment, const std::string& host, const SystemdOptions& options);
+// `dds_config` is the host's Cyclone XML (cyclone_xml()) where the service will find it.
+ServiceCommand service_command(const Deployment& deployment, const HostSpec& host, const ServiceSpec& service,
+                               const std::filesystem::path& dds_config);
+
+struct SystemdOptions {
+  std::filesystem::path prefix;  // the installed tree on the target machine: <prefix>/bin holds mitori
+                                 // and the service programs
+  std::string user = "mitori";   // User= of every service
+  std::string group;             // Group=; empty: the user's name
+};
+struct UnitFile {
+  std::string name;  // "mitori-lab-camera.service"
+  std::string text;
+};
+// One host's systemd units: a Type=notify service per service of the host
+// (mitori-<deployment>-<service>.service) and the target that starts and stops them together
+// (mitori-<deployment>.target), the target last. None for a host that runs no services. Throws
+// std::invalid_argument for an unknown host.
+std::vector<UnitFile> systemd_units(const Deployment& deployment, const std::string& host,
+                                    const SystemdOptions& options);
 
 }  // namespace mitori::deploy

@@ -53,6 +53,9 @@ class Catalogue {
 // Where QoS files are found: $MITORI_QOS_DIR, else <exe>/../share/mitori/qos of an installed
 // tree, else the source tree the binary was built from.
 std::filesystem::path default_qos_dir();
+// The prefix of the installed tree this executable runs from (<prefix>/bin/<exe> beside
+// <prefix>/share/mitori, wherever the tree was copied); empty in a build tree.
+std::filesystem::path installed_prefix();
 // <prefix>/share/mitori/<subdir> of the installed tree this executable runs from, if it holds
 // `probe_file`; empty in a build tree.
 std::filesystem::path installed_data_dir(const std::string& subdir, const std::string& probe_file);
