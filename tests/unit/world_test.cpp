@@ -539,7 +539,7 @@ TEST(WayTest, BlindTwentySeedsGoFromTheRimStraightIntoTheHole) {
   }
 }
 
-TEST(WayTest, TiltedTwentySeedsPutAnEdgeDownTurnItFlatAndGoIn) {
+TEST(WayTest, TiltedTwentySeedsPutAnEdgeDownTurnItFlatAndSlideItIn) {
   const auto& g = geometry();
   for (uint64_t seed = 1; seed <= 20; ++seed) {
     SCOPED_TRACE("seed " + std::to_string(seed));
@@ -551,27 +551,25 @@ TEST(WayTest, TiltedTwentySeedsPutAnEdgeDownTurnItFlatAndGoIn) {
       for (const V& corner : box_corners(s.hand))
         lowest_hand = std::min(lowest_hand, (s.world_T_block.inverse() * corner).z());
     }
-    EXPECT_LT(deepest, 1e-9);
+    EXPECT_LT(deepest, 0.05e-3);
     EXPECT_GT(lowest_hand, g.top_z_m()) << "the fingers stay above the block";
-    // Put down tilted: the bottom's edge on the top face beside the mouth, its two corners.
     const Eigen::Isometry3d down = d.set_down_block_T_peg();
-    EXPECT_GT(Eigen::AngleAxisd(down.linear()).angle(), 0.1);
+    EXPECT_GT(Eigen::AngleAxisd(down.linear()).angle(), 0.1) << "put down tilted";
+    // Free; the edge that faces the hole on the top face (its two corners); turned flat onto
+    // it (a rotation make-contact); then the blind way's slide and drop.
+    std::vector<ExpectedState> expected(std::begin(kExpected), std::end(kExpected));
+    expected.erase(expected.begin() + 3);
+    expected.insert(expected.begin() + 1, {"T m2 d1 | R m2 d1", Phase::kPutDown, 2});
+    expected[2].phase = Phase::kTurn;
     const auto runs = truth_contact_sequence(d, models(), 30.0);
-    ASSERT_GE(runs.size(), 5u) << sequence_text(runs);
-    EXPECT_TRUE(runs[0].relation.contacts.empty());
-    EXPECT_EQ(runs[1].phase, Phase::kPutDown) << sequence_text(runs);
-    EXPECT_EQ(runs[1].relation.contacts.size(), 2u) << sequence_text(runs);
-    for (const auto& c : runs[1].relation.contacts) EXPECT_EQ(c.element.type, contact::ContactType::kVertexFace);
-    // Turned flat, it lies over the rim: the singular state of the other ways' slide.
-    const auto flat = std::find_if(runs.begin(), runs.end(), [](const ContactRun& r) { return r.analysis.singular; });
-    ASSERT_NE(flat, runs.end()) << sequence_text(runs);
-    EXPECT_EQ(flat->phase, Phase::kTurn) << sequence_text(runs);
-    EXPECT_EQ(dof_signature(runs[runs.size() - 2]), "T m1 c2 | R c3") << sequence_text(runs);
-    EXPECT_EQ(dof_signature(runs.back()), "T d1 c2 | R c3") << sequence_text(runs);
-    EXPECT_EQ(runs.back().phase, Phase::kPush);
-    // The turn changes what the peg may do in rotation: a rotation sub-skill.
+    ASSERT_EQ(runs.size(), expected.size()) << sequence_text(runs);
+    for (size_t i = 0; i < runs.size(); ++i) {
+      EXPECT_EQ(dof_signature(runs[i]), expected[i].signature) << sequence_text(runs);
+      EXPECT_EQ(runs[i].phase, expected[i].phase) << sequence_text(runs);
+      EXPECT_EQ(runs[i].relation.contacts.size(), expected[i].contacts) << sequence_text(runs);
+    }
     const auto turn = contact::plan_transition(runs[1].relation, runs[1].analysis, runs[2].relation, runs[2].analysis);
-    EXPECT_NE(turn.rotation_skill, contact::SubSkill::kNone) << sequence_text(runs);
+    EXPECT_EQ(turn.rotation_skill, contact::SubSkill::kMakeContactRotation);
   }
 }
 

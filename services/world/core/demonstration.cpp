@@ -132,15 +132,11 @@ std::string DemonstrationConfig::problem() const {
     if (!(d > 0) || !std::isfinite(d))
       return bad(std::string("timing.") + f.name, num(d), "must be a finite duration > 0");
   }
-  for (const auto& [name, d] :
-       {std::pair{"timing.turn_s", timing.turn_s}, std::pair{"timing.slide_in_s", timing.slide_in_s}})
-    if (!(d > 0) || !std::isfinite(d)) return bad(name, num(d), "must be a finite duration > 0");
-  if (!(tilt_overlap_m > 0) || !std::isfinite(tilt_overlap_m))
-    return bad("tilt_overlap_m", num(tilt_overlap_m), "must be finite and > 0");
+  if (!(timing.turn_s > 0) || !std::isfinite(timing.turn_s))
+    return bad("timing.turn_s", num(timing.turn_s), "must be a finite duration > 0");
   if (!(tilt_variation_rad >= 0 && tilt_rad - tilt_variation_rad > 0.01 && tilt_rad + tilt_variation_rad <= 0.5))
     return bad("tilt_rad", num(tilt_rad) + " +- " + num(tilt_variation_rad),
-               "must stay within [0.01, 0.5] rad with its variation (>= 0): a tilt the camera sees, "
-               "and one the peg still rests on the rim with");
+               "must stay within [0.01, 0.5] rad with its variation (>= 0): a tilt the camera sees");
   if (!(timing_variation >= 0 && timing_variation <= 0.5))
     return bad("timing_variation", num(timing_variation), "must be in [0, 0.5]");
   if (!finite(block_position_m)) return bad("block_position_m", vec(block_position_m), "must be finite");
@@ -199,7 +195,6 @@ DemonstrationConfig DemonstrationConfig::for_parts(const PairGeometry& g) const 
                         (g.top_z_m() - R::kTopZM) + (g.peg_length_m - R::kPegLengthM));
   c.hover_height_m *= wide;
   c.set_down_lateral_range_m *= wide;
-  c.tilt_overlap_m *= wide;
   c.hand_box_size_m = V(hand_box_size_m.x() * along_x, hand_box_size_m.y() * along_y, hand_box_size_m.z() * wide);
   // The fingers' box, the peg at the bottom, as far above the top face as on the reference parts.
   c.grip_height_m *= longer;
@@ -282,27 +277,24 @@ Demonstration::Demonstration(const DemonstrationConfig& config, uint64_t seed, c
     const double lean = config_.tilt_rad + config_.tilt_variation_rad * (2 * uniform01(tilt_rng) - 1);
     DemonstrationTiming tt = t;
     tt.turn_s *= 1 + config_.timing_variation * (2 * uniform01(tilt_rng) - 1);
-    tt.slide_in_s *= 1 + config_.timing_variation * (2 * uniform01(tilt_rng) - 1);
-    add_tilted_moves(tt, lean, start, bow);
+    add_tilted_put_down(tt, lean, start, bow, set_down);
   } else {
     add_put_down(t, start, bow, hover, set_down);
-    // No turn: it starts, and ends, where the slide does.
-    phase_starts_s_[static_cast<size_t>(Phase::kTurn)] = end_of_moves();
-    phase_starts_s_[static_cast<size_t>(Phase::kSlide)] = end_of_moves();
-    add_move(t.slide_lateral_s, set_down, line_up, none);
-    line_up0_s_ = end_of_moves();
-    add_move(t.line_up_s, line_up, line_up, none);
-    line_up1_s_ = end_of_moves();
-    add_move(t.slide_to_hole_s, line_up, mouth, none);
-    if (config_.way == Way::kAligned)
-      add_move(t.mouth_s, mouth, mouth, none);
-    else
-      segments_.back().to = kBlindMoveAtSpeed;
+    phase_starts_s_[static_cast<size_t>(Phase::kTurn)] = end_of_moves();  // no turn
   }
+  phase_starts_s_[static_cast<size_t>(Phase::kSlide)] = end_of_moves();
+  add_move(t.slide_lateral_s, set_down, line_up, none);
+  line_up0_s_ = end_of_moves();
+  add_move(t.line_up_s, line_up, line_up, none);
+  line_up1_s_ = end_of_moves();
+  add_move(t.slide_to_hole_s, line_up, mouth, none);
+  if (config_.way == Way::kAligned)
+    add_move(t.mouth_s, mouth, mouth, none);
+  else
+    segments_.back().to = kBlindMoveAtSpeed;
   phase_starts_s_[static_cast<size_t>(Phase::kInsert)] = end_of_moves();
-  // From where the last move left it: over the mouth (tilted: pressed in by the clearance).
   const bool dropped_in = segments_.back().to < 1;
-  add_move(t.insert_s, Pose{segments_.back().p1, segments_.back().q1}, inserted, none);
+  add_move(t.insert_s, mouth, inserted, none);
   if (dropped_in) segments_.back().from = 1 - kBlindMoveAtSpeed;
   add_move(t.insert_pause_s, inserted, inserted, none);
   phase_starts_s_[static_cast<size_t>(Phase::kPush)] = end_of_moves();
@@ -338,43 +330,38 @@ double Demonstration::end_of_moves() const {
   return segments_.empty() ? 0.0 : segments_.back().t0_s + segments_.back().duration_s;
 }
 
-void Demonstration::add_tilted_moves(const DemonstrationTiming& t, double tilt_rad, const Pose& start, const V& bow) {
+void Demonstration::add_tilted_put_down(const DemonstrationTiming& t, double tilt_rad, const Pose& start, const V& bow,
+                                        const Pose& flat) {
   const auto& g = geometry_;
-  const Q level(Eigen::AngleAxisd(g.hole_yaw_rad, V::UnitZ()));
-  const V over_axis(g.hole_centre_m.x(), g.hole_centre_m.y(), g.top_z_m());
-  // Leaning over the strip with the most room (choose_strip), so the rest of the peg leans out
-  // over the top face, not over the block's edge. Its bottom's farthest reach that way is put
-  // down on the top face tilt_overlap_m beyond the mouth (on the rim itself every feature of
-  // the two would coincide, and contact would be a matter of rounding), and the peg turns
-  // about it until its bottom lies flat, over the rim. Every point of the peg stays at or
-  // above the top face.
-  const V towards(std::cos(strip_yaw_rad_), std::sin(strip_yaw_rad_), 0);
-  const V across = V::UnitZ().cross(towards);
-  const Eigen::Matrix3d r_level = level.toRotationMatrix();
-  double peg_reach = -std::numeric_limits<double>::infinity(), mouth_reach = peg_reach;
-  for (const auto& p : g.peg_section_m) peg_reach = std::max(peg_reach, (r_level * V(p.x(), p.y(), 0)).dot(towards));
-  for (const auto& p : g.mouth_section_m())
-    mouth_reach = std::max(mouth_reach, (r_level * V(p.x(), p.y(), 0)).dot(towards));
-  const V hinge = over_axis + (mouth_reach + config_.tilt_overlap_m) * towards;
-  const V flat_p = hinge - peg_reach * towards;
-  const Eigen::AngleAxisd lean(tilt_rad, across);
-  const Pose leaning{hinge + lean * (flat_p - hinge), Q(lean) * level};
-  const Pose flat{flat_p, level};
+  // The edge it is put down on: of the bottom's outline (its convex hull: about a concave
+  // edge the rest of an L would swing down through the face), the one facing the hole most.
+  const V towards(-std::cos(strip_yaw_rad_), -std::sin(strip_yaw_rad_), 0);
+  const Eigen::Matrix3d r = flat.q.toRotationMatrix();
+  const auto& section = g.peg_section_m;
+  const size_t n = section.size();
+  size_t edge = n;
+  double facing = -std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < n; ++i) {
+    const Eigen::Vector2d normal = parts::edge_normal(section, i);
+    const bool on_hull = std::all_of(section.begin(), section.end(),
+                                     [&](const Eigen::Vector2d& p) { return normal.dot(p - section[i]) <= 1e-12; });
+    const double f = (r * V(normal.x(), normal.y(), 0)).dot(towards);
+    if (on_hull && f > facing) {
+      facing = f;
+      edge = i;
+    }
+  }
+  if (edge == n) throw std::logic_error("demonstration: the peg's section has no edge on its convex hull");
+  const V a = flat.p + r * V(section[edge].x(), section[edge].y(), 0);
+  const V b = flat.p + r * V(section[(edge + 1) % n].x(), section[(edge + 1) % n].y(), 0);
+  // Counter-clockwise, a -> b has the section on its left: turning about a -> b by +tilt lifts it.
+  const Eigen::AngleAxisd lean(tilt_rad, (b - a).normalized());
+  const Pose leaning{a + lean * (flat.p - a), Q(lean) * flat.q};
   const Pose hover{leaning.p + V(0, 0, config_.hover_height_m), leaning.q};
-  const V none = V::Zero();
-
   add_put_down(t, start, bow, hover, leaning);
-  // Until it lies flat nothing may move it across the motion: a tremor along the face would
-  // slide its edge, about the face's normal turn it off the hinge.
-  line_up0_s_ = hover0_s_;
-  line_up1_s_ = hover1_s_;
   phase_starts_s_[static_cast<size_t>(Phase::kTurn)] = end_of_moves();
-  add_move(t.turn_s, leaning, flat, none);
-  segments_.back().hinge = hinge;
-  phase_starts_s_[static_cast<size_t>(Phase::kSlide)] = end_of_moves();
-  add_move(t.line_up_s, flat, flat, none);
-  add_move(t.slide_in_s, flat, Pose{over_axis, level}, none);
-  segments_.back().to = kBlindMoveAtSpeed;
+  add_move(t.turn_s, leaning, flat, V::Zero());
+  segments_.back().hinge = a;
 }
 
 namespace {

@@ -6,8 +6,8 @@
 //   approach  the peg, held in the fingers, is carried from a start pose above and aside of the
 //             block to a hover pose just above the place where it will be put down;
 //   put_down  it is lowered, level, onto the block's top face (the bottom face on the top face);
-//             tilted: lowered, tilted, until its lowest edge is on the top face by the mouth;
-//   turn      tilted only: turned down about that edge until its bottom lies flat, over the rim;
+//             tilted, until one edge of its bottom is on the top face;
+//   turn      tilted only: turned down about that edge until its bottom lies flat on the face;
 //   slide     it is slid on the top face, first sideways into line with the hole (turning to
 //             the hole's orientation), then straight toward the hole until it is over it;
 //   insert    it goes down into the hole, axis aligned with the hole's;
@@ -46,11 +46,10 @@ std::string_view to_string(Phase p);
 //   blind    the same without looking: slid on the top face until it drops into the hole, no
 //            pause over it, so the rim's singular state goes straight to the hole's (thesis
 //            footnote to 7.2, Figure 2.19: singular maintaining to constraining);
-//   tilted   carried over the hole tilted towards the widest strip of the top face, its
-//            lowest edge put down on the top face just beyond the mouth, turned down about
-//            that edge until the bottom lies flat over the rim, then slid the last bit over
-//            the hole and lowered in: rotation sub-skills, then the blind way's class 2.
-//            (With no clearance a tilted peg cannot enter the hole at all.)
+//   tilted   put down tilted, the edge of its bottom that faces the hole first, turned down
+//            about that edge until it lies flat on the top face (a rotation make-contact),
+//            then slid and dropped in as in the blind way. (The peg's edge put into the
+//            mouth itself needs a clearance: with none, no tilted peg can enter the hole.)
 enum class Way { kAligned, kBlind, kTilted };
 inline constexpr Way kWays[] = {Way::kAligned, Way::kBlind, Way::kTilted};
 std::string_view to_string(Way w);
@@ -70,7 +69,6 @@ struct DemonstrationTiming {
   double slide_to_hole_s = 1.3;  // straight on to the hole's mouth
   double mouth_s = 0.35;         // pause over the hole (aligned only)
   double turn_s = 1.4;           // tilted: turning down flat about the edge it was put down on
-  double slide_in_s = 0.35;      // tilted: then slid over into the hole
   double insert_s = 1.0;         // into the hole, to insert_depth_fraction of its depth
   double insert_pause_s = 0.15;
   double push_s = 0.8;  // on to the bottom
@@ -97,7 +95,7 @@ struct DemonstrationConfig {
   // the defaults fit any pair and the shipped square pair gets them as they are:
   //   start_offset_m           moved out with the block's half widths and up with its height and
   //                            the peg's length;
-  //   hover_height_m, set_down_lateral_range_m, tilt_overlap_m, hand_box_size_m.z  x the peg's width ratio
+  //   hover_height_m, set_down_lateral_range_m, hand_box_size_m.z  x the peg's width ratio
   //                            (its section's wider extent over 30 mm); the lateral range is
   //                            also cut to what the strip beside the hole leaves;
   //   hand_box_size_m.x, .y    x the section's extent along the peg's x, y over 30 mm;
@@ -109,13 +107,10 @@ struct DemonstrationConfig {
   bool scale_to_parts = true;
 
   Way way = Way::kAligned;
-  // tilted: the tilt the peg is put down with, about a horizontal axis across the strip it
-  // leans over, U[tilt_rad - variation, tilt_rad + variation]; and [parts] how far beyond the
-  // mouth its lowest edge is put down (x the peg's width ratio), which is how much of its
-  // bottom lies on the top face when it is flat.
+  // tilted: the tilt the peg is put down with, about the edge of its bottom that faces the
+  // hole, U[tilt_rad - variation, tilt_rad + variation].
   double tilt_rad = 0.15;
   double tilt_variation_rad = 0.04;
-  double tilt_overlap_m = 0.002;
 
   // ---- scene (world frame: z up, the table top at z = 0) ----
   Eigen::Vector3d block_position_m = Eigen::Vector3d::Zero();  // the block's bottom-face centre
@@ -270,8 +265,10 @@ class Demonstration {
   double lateral_room_m(double along_margin_m) const;
   Eigen::Vector2d strip_to_block(double along_m, double lateral_m) const;
   void check_fit() const;
-  // The tilted way's moves from the hover over the hole to the insertion's start.
-  void add_tilted_moves(const DemonstrationTiming& t, double tilt_rad, const Pose& start, const Eigen::Vector3d& bow);
+  // The tilted way's put-down: an edge of the peg's bottom first, `flat` tilted by tilt_rad
+  // about it, then turned flat about it onto `flat`.
+  void add_tilted_put_down(const DemonstrationTiming& t, double tilt_rad, const Pose& start, const Eigen::Vector3d& bow,
+                           const Pose& flat);
 
   DemonstrationConfig config_;
   uint64_t seed_;
