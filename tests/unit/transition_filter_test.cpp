@@ -76,19 +76,22 @@ TEST(TransitionFilter, ABlindDropFromTheRimIntoTheHoleImpliesNoStateBetween) {
   const ContactRelation rim = relation_at(V(0.025, 0, 0.06));
   const ContactRelation entering = relation_at(V(0, 0, 0.04));
   const ContactRelation bottom = relation_at(V(0, 0, 0.02));
-  // Straight from one to the other, and with three frames between that are neither, as the
-  // camera gives while the peg drops.
-  for (const int between : {0, 3}) {
-    SCOPED_TRACE(between);
+  // Part of the rim's elements: one of its corners just outside the tolerance.
+  ContactRelation part_of_rim = rim;
+  part_of_rim.contacts.pop_back();
+  // Straight from one to the other, with three frames between that are neither (as the camera
+  // gives while the peg drops), and with two of the rim seen less completely before those.
+  for (const auto& [partly, between] : {std::pair{0, 0}, {0, 3}, {2, 3}}) {
+    SCOPED_TRACE(std::to_string(partly) + " " + std::to_string(between));
     TransitionFilter filter({3, 8, 5, 12});
     for (const auto& [relation, frames] :
-         {std::pair{&free, 5}, {&top, 6}, {&rim, 6}, {&bottom, between}, {&entering, 10}})
+         {std::pair{&free, 5}, {&top, 6}, {&rim, 6}, {&part_of_rim, partly}, {&bottom, between}, {&entering, 10}})
       for (int i = 0; i < frames; ++i) filter.add(*relation);
     const auto& states = filter.states();
     ASSERT_EQ(states.size(), 4u);
     EXPECT_EQ(TransitionFilter::signature(states[3].relation), TransitionFilter::signature(entering));
     EXPECT_TRUE(states[3].after_impossible);
-    EXPECT_EQ(states[3].first_frame, 17u + static_cast<uint64_t>(between));
+    EXPECT_EQ(states[3].first_frame, static_cast<uint64_t>(17 + partly + between));
   }
 }
 
