@@ -3,11 +3,12 @@
 // cores run offline (tools/observation), frame for frame as the services run them. Prints FIGURE
 // lines; `mitori-observation-report` prints the full report and the whole matrix of pairs.
 //
-// A small, fast part of that matrix, on tuning seeds: the thesis's pair on ten demonstrations,
-// and two pairs with a clearance (a rectangular peg; a square one through a hole with no bottom)
-// on two each. The goals (the issue's): the truth's sequence of states and sub-skills in at
-// least 19 of 20 (here 9 of 10, and both of two), and after the contact correction, while in
-// contact, a median error of at most 1 mm and 0.5 degrees.
+// A small, fast part of that matrix, on tuning seeds: the thesis's pair on eight demonstrations
+// of the aligned way and two each of the blind and the tilted way, and two pairs with a
+// clearance (a rectangular peg; a square one through a hole with no bottom) on two each. The
+// goals (the issue's): the truth's sequence of states and sub-skills in at least 19 of 20 (here
+// 7 of 8, and both of two), and after the contact correction, while in contact, a median error
+// of at most 1 mm and 0.5 degrees.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -21,6 +22,7 @@ namespace {
 
 struct Cell {
   const char* pair;  // a folder of models/
+  world::Way way;
   int demonstrations;
   int at_least;  // recognised as the truth
 };
@@ -34,24 +36,26 @@ TEST_P(ObservationScoring, DemonstrationsAgainstTheirTruth) {
   for (uint64_t seed = 1; seed <= static_cast<uint64_t>(cell.demonstrations); ++seed) {
     RunOptions options;
     options.seed = seed;
+    options.way = cell.way;
     const auto score = score_run(run_observation(models, options), models);
     all.add(score);
     EXPECT_GT(score.contact_frames, 40u) << "seed " << seed << ": too few frames in contact to score";
     EXPECT_GT(score.peg_seen, 0.8) << "seed " << seed;
     std::printf(
-        "%s seed %2llu: %s, %zu states (truth %zu), in contact perceived %.2f mm %.2f deg, corrected %.2f mm %.2f "
-        "deg\n",
-        cell.pair, static_cast<unsigned long long>(seed), score.states_match ? "recognised" : "NOT recognised",
-        score.recognised_states.size(), score.true_states.size(), score.raw.position_mm, score.raw.angle_deg,
-        score.corrected.position_mm, score.corrected.angle_deg);
+        "%s %s seed %2llu: %s, %zu states (truth %zu), in contact perceived %.2f mm %.2f deg, corrected %.2f mm "
+        "%.2f deg\n",
+        cell.pair, std::string(to_string(cell.way)).c_str(), static_cast<unsigned long long>(seed),
+        score.states_match ? "recognised" : "NOT recognised", score.recognised_states.size(), score.true_states.size(),
+        score.raw.position_mm, score.raw.angle_deg, score.corrected.position_mm, score.corrected.angle_deg);
   }
-  std::printf("FIGURE %s recognised as the truth (states and sub-skills): %d of %d\n", cell.pair, all.matches,
+  const std::string name = std::string(cell.pair) + " " + std::string(to_string(cell.way));
+  std::printf("FIGURE %s recognised as the truth (states and sub-skills): %d of %d\n", name.c_str(), all.matches,
               cell.demonstrations);
   std::printf(
       "FIGURE %s peg error in contact, median over the runs: perceived %.2f mm %.2f deg, corrected %.2f mm %.2f "
       "deg\n",
-      cell.pair, median(all.raw_mm), median(all.raw_deg), median(all.corrected_mm), median(all.corrected_deg));
-  std::printf("FIGURE %s perception p50 per frame, median over the runs: %.1f ms\n", cell.pair,
+      name.c_str(), median(all.raw_mm), median(all.raw_deg), median(all.corrected_mm), median(all.corrected_deg));
+  std::printf("FIGURE %s perception p50 per frame, median over the runs: %.1f ms\n", name.c_str(),
               median(all.perception_p50));
   EXPECT_LE(median(all.corrected_mm), 1.0);
   EXPECT_LE(median(all.corrected_deg), 0.5);
@@ -60,9 +64,14 @@ TEST_P(ObservationScoring, DemonstrationsAgainstTheirTruth) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Pairs, ObservationScoring,
-                         ::testing::Values(Cell{"square_peg", 10, 9}, Cell{"rect_peg", 2, 2},
-                                           Cell{"through_hole", 2, 2}),
-                         [](const ::testing::TestParamInfo<Cell>& cell) { return std::string(cell.param.pair); });
+                         ::testing::Values(Cell{"square_peg", world::Way::kAligned, 8, 7},
+                                           Cell{"square_peg", world::Way::kBlind, 2, 2},
+                                           Cell{"square_peg", world::Way::kTilted, 2, 2},
+                                           Cell{"rect_peg", world::Way::kAligned, 2, 2},
+                                           Cell{"through_hole", world::Way::kAligned, 2, 2}),
+                         [](const ::testing::TestParamInfo<Cell>& cell) {
+                           return std::string(cell.param.pair) + "_" + std::string(to_string(cell.param.way));
+                         });
 
 }  // namespace
 }  // namespace mitori::observation
