@@ -233,13 +233,14 @@ int main(int argc, char** argv) {
       observation::ScoreSummary summary;
       ExecutionTally executed;
       std::string error;  // the pair could not be set up
+      std::string execution_error;
     };
     std::vector<Cell> cells;
     bool all_required = true;
     for (const auto& pair : pair_list)
       for (const auto way : way_list)
         for (const auto& size : sizes) {
-          Cell cell{pair, way, size, {}, {}, ""};
+          Cell cell{pair, way, size, {}, {}, "", ""};
           options.way = way;
           options.width = size.width;
           options.height = size.height;
@@ -251,8 +252,14 @@ int main(int argc, char** argv) {
             std::vector<task_recognition::TaskModel> recognised;
             cell.summary = run_cell(pair, models, options, seeds, first_seed, trace,
                                     std::filesystem::path(out_dir) / folder, &recognised);
-            cell.executed = execute_cell(models, recognised, execute, execution_seed, force_limit_n, options.fps);
-            if (execute > 0)
+            // A plan the executor cannot run yet leaves the cell's recognition figures standing.
+            try {
+              cell.executed = execute_cell(models, recognised, execute, execution_seed, force_limit_n, options.fps);
+            } catch (const std::exception& e) {
+              cell.execution_error = e.what();
+              std::printf("cannot execute: %s\n\n", e.what());
+            }
+            if (execute > 0 && cell.execution_error.empty())
               std::printf(
                   "executed %d times: %d at the bottom, peak contact force p50 %.1f N, max %.1f N (%d above "
                   "%.0f N)\n\n",
@@ -280,7 +287,9 @@ int main(int argc, char** argv) {
         }
         const auto& a = c.summary;
         const auto& x = c.executed;
-        const std::string executed = x.runs == 0 ? "-" : std::to_string(x.successes) + " of " + std::to_string(x.runs);
+        const std::string executed = !c.execution_error.empty() ? "cannot run"
+                                     : x.runs == 0              ? "-"
+                                                   : std::to_string(x.successes) + " of " + std::to_string(x.runs);
         char force[48] = "-";
         if (x.runs > 0)
           std::snprintf(force, sizeof force, "%.1f / %.1f", observation::quantile(x.peak_n, 0.5),
