@@ -4,7 +4,14 @@ find_package(GTest REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
 set(MITORI_TEST_CYCLONE_CONFIG "${PROJECT_SOURCE_DIR}/deploy/cyclone/loopback.xml")
-set(MITORI_NEXT_TEST_DOMAIN 11 CACHE INTERNAL "")
+# Two build trees testing on one machine at once would share these domains and see each
+# other's processes: give the second tree another range (-DMITORI_TEST_FIRST_DOMAIN=120).
+set(MITORI_TEST_FIRST_DOMAIN 11 CACHE STRING "DDS domain of the first test; the others follow, one each")
+if(NOT MITORI_TEST_FIRST_DOMAIN MATCHES "^[0-9]+$" OR MITORI_TEST_FIRST_DOMAIN GREATER 170)
+  message(FATAL_ERROR "MITORI_TEST_FIRST_DOMAIN = '${MITORI_TEST_FIRST_DOMAIN}': must be a number from 0 to 170 "
+                      "(Cyclone's domains end at 232, and the tests take about 60)")
+endif()
+set(MITORI_NEXT_TEST_DOMAIN ${MITORI_TEST_FIRST_DOMAIN} CACHE INTERNAL "")
 
 add_library(mitori_test_support STATIC support/process_group.cpp)
 target_include_directories(mitori_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
