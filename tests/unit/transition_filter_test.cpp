@@ -28,17 +28,24 @@ ContactRelation relation_at(const V& peg_in_block) {
                                   Eigen::Isometry3d::Identity(), 1e-4);
 }
 
+// The thesis's states of the shipped pair: the peg in the air, on the top face, over the rim,
+// entering the hole, at its bottom.
+struct ThesisStates {
+  ContactRelation free, top, rim, entering, bottom;
+};
+const ThesisStates& thesis_states() {
+  static const ThesisStates s{relation_at(V(0.032, 0, 0.12)), relation_at(V(0.032, 0, 0.06)),
+                              relation_at(V(0.025, 0, 0.06)), relation_at(V(0, 0, 0.04)), relation_at(V(0, 0, 0.02))};
+  return s;
+}
+
 struct FrameRun {
   const ContactRelation* relation;
   int frames;
 };
 
 TEST(TransitionFilter, FlickerAndImpossibleJumpsDoNotBecomeStates) {
-  const ContactRelation free = relation_at(V(0.032, 0, 0.12));
-  const ContactRelation top = relation_at(V(0.032, 0, 0.06));
-  const ContactRelation rim = relation_at(V(0.025, 0, 0.06));
-  const ContactRelation entering = relation_at(V(0, 0, 0.04));
-  const ContactRelation bottom = relation_at(V(0, 0, 0.02));
+  const auto& [free, top, rim, entering, bottom] = thesis_states();
   TransitionFilter filter({3, 8, 5, 12});
   const FrameRun runs[] = {
       {&free, 5},      {&top, 1},  // a one-frame touch: flicker
@@ -71,11 +78,7 @@ TEST(TransitionFilter, FlickerAndImpossibleJumpsDoNotBecomeStates) {
 TEST(TransitionFilter, ABlindDropFromTheRimIntoTheHoleImpliesNoStateBetween) {
   // Slid blind over the hole, the peg drops in the moment it is over it: the rim's state goes
   // straight to the hole's, sharing no element (singular maintaining to constraining).
-  const ContactRelation free = relation_at(V(0.032, 0, 0.12));
-  const ContactRelation top = relation_at(V(0.032, 0, 0.06));
-  const ContactRelation rim = relation_at(V(0.025, 0, 0.06));
-  const ContactRelation entering = relation_at(V(0, 0, 0.04));
-  const ContactRelation bottom = relation_at(V(0, 0, 0.02));
+  const auto& [free, top, rim, entering, bottom] = thesis_states();
   // Part of the rim's elements: one of its corners just outside the tolerance.
   ContactRelation part_of_rim = rim;
   part_of_rim.contacts.pop_back();
