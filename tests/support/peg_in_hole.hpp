@@ -4,11 +4,22 @@
 
 #include <Eigen/Geometry>
 
+#include <map>
 #include <string>
 
 #include "mitori/contact/polyhedron.hpp"
 
 namespace mitori::testing {
+
+// `file` (peg.off, block.off) of the catalogue's pair `pair`, a folder of models/ beside the
+// thesis's; loaded once.
+inline const contact::Polyhedron& catalogue_model(const std::string& pair, const std::string& file) {
+  static std::map<std::string, contact::Polyhedron> loaded;
+  const std::string path = std::string(MITORI_MODELS_DIR) + "/../" + pair + "/" + file;
+  auto it = loaded.find(path);
+  if (it == loaded.end()) it = loaded.emplace(path, contact::Polyhedron::load(path)).first;
+  return it->second;
+}
 
 inline const contact::Polyhedron& peg_model() {
   static const contact::Polyhedron p = contact::Polyhedron::load(std::string(MITORI_MODELS_DIR) + "/peg.off");

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "mitori/contact/detection.hpp"
+#include "support/peg_in_hole.hpp"
 
 namespace mitori::contact {
 namespace {
@@ -12,14 +13,8 @@ namespace {
 using ::testing::HasSubstr;
 using V = Eigen::Vector3d;
 
-const Polyhedron& peg() {
-  static const Polyhedron p = Polyhedron::load(std::string(MITORI_MODELS_DIR) + "/peg.off");
-  return p;
-}
-const Polyhedron& block() {
-  static const Polyhedron p = Polyhedron::load(std::string(MITORI_MODELS_DIR) + "/block.off");
-  return p;
-}
+const Polyhedron& peg() { return testing::peg_model(); }
+const Polyhedron& block() { return testing::block_model(); }
 
 Eigen::Isometry3d at(double x, double y, double z) {
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();

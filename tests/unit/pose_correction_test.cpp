@@ -131,14 +131,8 @@ TEST(PoseCorrection, APegAtTheBottomOfTheHoleIsFullyRecovered) {
 
 // The catalogue's through-hole pair: a 25 mm square peg in a hole 0.05 mm wider on each side,
 // with no bottom.
-const Polyhedron& through_peg() {
-  static const Polyhedron p = Polyhedron::load(std::string(MITORI_MODELS_DIR) + "/../through_hole/peg.off");
-  return p;
-}
-const Polyhedron& through_block() {
-  static const Polyhedron b = Polyhedron::load(std::string(MITORI_MODELS_DIR) + "/../through_hole/block.off");
-  return b;
-}
+const Polyhedron& through_peg() { return testing::catalogue_model("through_hole", "peg.off"); }
+const Polyhedron& through_block() { return testing::catalogue_model("through_hole", "block.off"); }
 
 TEST(PoseCorrection, APegInAThroughHoleStaysAtTheDepthVisionSawAndGoesNoFartherThanItsError) {
   // Halfway in: the peg's lower corners on the walls, the rim's corners on its faces. Nothing

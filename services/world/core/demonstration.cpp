@@ -118,9 +118,12 @@ std::string_view to_string(Way w) {
 }
 
 Way parse_way(std::string_view name) {
-  for (const Way w : kWays)
+  std::string names;
+  for (const Way w : kWays) {
     if (to_string(w) == name) return w;
-  throw std::invalid_argument("way of demonstrating '" + std::string(name) + "': not one of aligned, blind, tilted");
+    names += (names.empty() ? "" : ", ") + std::string(to_string(w));
+  }
+  throw std::invalid_argument("way of demonstrating '" + std::string(name) + "': not one of " + names);
 }
 
 std::string DemonstrationConfig::problem() const {
@@ -288,12 +291,12 @@ Demonstration::Demonstration(const DemonstrationConfig& config, uint64_t seed, c
   add_move(t.line_up_s, line_up, line_up, none);
   line_up1_s_ = end_of_moves();
   add_move(t.slide_to_hole_s, line_up, mouth, none);
-  if (config_.way == Way::kAligned)
-    add_move(t.mouth_s, mouth, mouth, none);
-  else
+  const bool dropped_in = config_.way != Way::kAligned;  // blind, and tilted once it lies flat
+  if (dropped_in)
     segments_.back().to = kBlindMoveAtSpeed;
+  else
+    add_move(t.mouth_s, mouth, mouth, none);
   phase_starts_s_[static_cast<size_t>(Phase::kInsert)] = end_of_moves();
-  const bool dropped_in = segments_.back().to < 1;
   add_move(t.insert_s, mouth, inserted, none);
   if (dropped_in) segments_.back().from = 1 - kBlindMoveAtSpeed;
   add_move(t.insert_pause_s, inserted, inserted, none);

@@ -35,13 +35,13 @@ task_recognition::TaskModel true_model(const world::Demonstration& demo, const w
   return task_recognition::build_task_model(states, poses);
 }
 
-}  // namespace
-
 world::DemonstrationConfig demonstration_config(world::Way way) {
   world::DemonstrationConfig c;
   c.way = way;
   return c;
 }
+
+}  // namespace
 
 task_recognition::TaskModel true_task_model(uint64_t seed, const world::PegInHoleModels& models, double fps,
                                             world::Way way) {
