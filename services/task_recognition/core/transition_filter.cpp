@@ -83,11 +83,12 @@ std::vector<AcceptedState> TransitionFilter::add(const contact::ContactRelation&
   // that state, less completely (a corner the noise puts just outside the tolerance): for
   // whether what follows came straight after it. Not one that shows a few of them: a peg
   // held aligned over the mouth shows a corner or two on the top face in some frames.
+  const bool possible = contact::transition_possible(state, relation);
   const size_t missing = std::max<size_t>(1, state.contacts.size() / 4);
-  if (!relation.contacts.empty() && relation.contacts.size() < state.contacts.size() &&
-      relation.contacts.size() + missing >= state.contacts.size() && contact::transition_possible(state, relation))
+  if (possible && !relation.contacts.empty() && relation.contacts.size() < state.contacts.size() &&
+      relation.contacts.size() + missing >= state.contacts.size())
     current_last_seen_ = frame;
-  if (contact::transition_possible(state, relation)) {
+  if (possible) {
     if (!wins(options_.window, options_.min_frames, &first)) return added;
     const Seen taken = *first;
     accept({taken.relation, taken.frame, false, false}, key, added);
