@@ -65,6 +65,7 @@ mitori_add_test(dyntype_unit_test LABEL unit
   LIBS mitori::dyntype)
 mitori_add_test(mesh_integration_test LABEL integration
   SOURCES integration/qos_readback_test.cpp integration/status_events_test.cpp integration/discovery_test.cpp
+          integration/raw_keys_test.cpp
   LIBS mitori::mesh)
 # The observation pipeline offline against truth, twenty demonstrations (about 2 minutes).
 mitori_add_test(observation_scoring_test LABEL integration TIMEOUT 600
@@ -280,7 +281,7 @@ add_dependencies(observation_bad_input_system_test mitori-perception mitori-task
 # system test: perception keeps up with 15 fps only when nothing else runs beside it.
 mitori_add_test(end_to_end_system_test LABEL system TIMEOUT 300
   SOURCES system/end_to_end_test.cpp
-  LIBS mitori::mesh)
+  LIBS mitori::mesh mitori::mcap)
 target_compile_definitions(end_to_end_system_test PRIVATE MITORI_MAIN_JOB="${PROJECT_SOURCE_DIR}/scripts/main-job.sh"
   MITORI_BUILD_DIR="${CMAKE_BINARY_DIR}" MITORI_CLI_BIN="$<TARGET_FILE:mitori>")
 add_dependencies(end_to_end_system_test mitori mitori-run-pictures mitori-world mitori-sim-cell mitori-depth-camera mitori-perception

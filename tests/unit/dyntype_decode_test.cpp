@@ -307,6 +307,37 @@ TEST(DyntypeDecode, ReadUnsignedFieldWalksOnlyAsFarAsNeeded) {
   EXPECT_EQ(read_unsigned_field(*mutable_type(), with_o, "a"), std::nullopt);  // not sent
 }
 
+TEST(DyntypeInstanceKey, SamplesOfOneInstanceShareAKeyWhateverTheirEncoding) {
+  const auto header = struct_type("lab::Header", {{"seq", primitive(Kind::UInt32)}});
+  const auto id = struct_type("lab::Id", {{"cell", primitive(Kind::UInt16), true}, {"note", string_type()}});
+  const auto pose = struct_type(
+      "lab::Pose",
+      {{"header", header}, {"object", string_type(32), true}, {"id", id, true}, {"x", primitive(Kind::Float64)}});
+  const auto key = InstanceKey::compile(pose);
+  ASSERT_TRUE(key);
+  const auto sample = [&](const char* object, int cell, double x, Encoding e) {
+    const json v = {{"header", {{"seq", 9}}}, {"object", object}, {"id", {{"cell", cell}, {"note", "n"}}}, {"x", x}};
+    return encode(*pose, v, e).bytes;
+  };
+  const auto a = key->read(sample("peg", 2, 0.5, Encoding::Xcdr1));
+  ASSERT_TRUE(a);
+  EXPECT_EQ(*a, R"({"object":"peg","id":{"cell":2}})") << "only the key members; the nested struct by its own key";
+  EXPECT_EQ(key->read(sample("peg", 2, 7.0, Encoding::Xcdr2)), a);
+  EXPECT_NE(key->read(sample("peg", 3, 0.5, Encoding::Xcdr1)), a);
+  EXPECT_NE(key->read(sample("block", 2, 0.5, Encoding::Xcdr1)), a);
+  // A dispose carries the key members alone.
+  const auto key_only =
+      encode(
+          *struct_type("lab::Pose", {{"object", string_type(32), true},
+                                     {"id", struct_type("lab::Id", {{"cell", primitive(Kind::UInt16), true}}), true}}),
+          json{{"object", "peg"}, {"id", {{"cell", 2}}}}, Encoding::Xcdr1)
+          .bytes;
+  EXPECT_EQ(key->read(key_only, true), a);
+  const auto truncated = sample("peg", 2, 0.5, Encoding::Xcdr1);
+  EXPECT_EQ(key->read(std::span(truncated).first(6)), std::nullopt);
+  EXPECT_FALSE(InstanceKey::compile(header)) << "no key member";
+}
+
 TEST(DyntypeDecode, DefaultValues) {
   EXPECT_EQ(default_value(*h_type()), json({{"stamp_ns", 0}, {"seq", 0}, {"frame_id", ""}}));
   auto big = array_of(u16, {1000});

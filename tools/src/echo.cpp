@@ -19,10 +19,10 @@ int echo(const EchoOptions& options, std::ostream& out, std::ostream& err) {
       if (const auto why = dyn::field_problem(*type->type(), options.field); !why.empty())
         throw ToolError("--field " + options.field + ": " + why);
     if (options.show_type) out << dyn::to_omgidl(*type->type()) << std::flush;
-    const auto matching = mesh::reader_qos_matching(writers);
+    const auto matching = mesh::reader_qos_matching(writers, true);
     print_downgrades(matching, err);
     mesh::RawReader reader(session.participant(), writers.front().type_name, type->blobs().keyed, options.topic,
-                           matching.qos);
+                           matching.qos, type->type());
     DataWait wait(session.participant());
     wait.add(reader);
 

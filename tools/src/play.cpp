@@ -10,6 +10,7 @@
 #include <optional>
 #include <thread>
 
+#include "mitori/dyntype/idl.hpp"
 #include "mitori/mcap/reader.hpp"
 #include "mitori/mesh/qos.hpp"
 #include "mitori/mesh/reader.hpp"
@@ -64,6 +65,18 @@ std::map<std::string, std::string> parse_remaps(const std::vector<std::string>& 
   return out;
 }
 
+// The recorded type's structure, from the channel's schema, so the writer keys its samples
+// by instance; null (one instance) for a channel recorded without a schema.
+dyn::TypeRef structure_of(const mcap::Reader& file, const mcap::Channel& ch) {
+  const auto s = file.schemas().find(ch.schema_id);
+  if (s == file.schemas().end() || s->second.encoding != "omgidl") return nullptr;
+  try {
+    return dyn::parse_omgidl(s->second.data, s->second.name);
+  } catch (const std::exception&) {
+    return nullptr;  // bag cat and bag info report a schema that does not parse
+  }
+}
+
 class Player {
  public:
   Player(const PlayOptions& options, std::ostream& out, std::ostream& err)
@@ -98,7 +111,8 @@ class Player {
       mesh::set_partitions(q, rec.partitions);
       Output o;
       o.topic = remaps.count(ch.topic) != 0 ? remaps.at(ch.topic) : ch.topic;
-      o.writer = std::make_unique<mesh::RawWriter>(session_.participant(), rec.type, o.topic, q);
+      o.writer =
+          std::make_unique<mesh::RawWriter>(session_.participant(), rec.type, o.topic, q, structure_of(file_, ch));
       outputs_[id] = std::move(o);
     }
     if (outputs_.empty()) throw ToolError(options_.file.string() + ": nothing to play");

@@ -55,7 +55,8 @@ int rate(RateMode mode, const RateOptions& options, std::ostream& out, std::ostr
     } catch (const ToolError& e) {
       if (gaps_are_loss) err << "note: loss counted from DDS statuses only: " << e.what() << "\n";
     }
-    mesh::RawReader reader(session.participant(), writers.front().type_name, true, options.topic, matching.qos);
+    mesh::RawReader reader(session.participant(), writers.front().type_name, true, options.topic, matching.qos,
+                           type ? type->type() : nullptr);
     DataWait wait(session.participant());
     wait.add(reader);
 

@@ -20,8 +20,8 @@ nlohmann::json policies_to_json(const qos::Policies& p);
 qos::Policies policies_from_json(const nlohmann::json& j);
 
 // The policies `mitori play` gives the writer of a recorded channel: the recorded ones, but
-// keep-all, since every sample is one instance to a raw writer and none may be replaced in its
-// history before a slow reader has it (history is not matched against readers).
+// keep-all, since none may be replaced in its history before a slow reader has it (history is
+// not matched against readers), and a channel without a schema is one instance to the writer.
 qos::Policies replay_writer_policies(const qos::Policies& recorded);
 
 std::string base64_encode(const std::vector<std::byte>& data);

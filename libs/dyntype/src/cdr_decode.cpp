@@ -1011,6 +1011,83 @@ std::optional<std::uint64_t> FieldPath::read(std::span<const std::byte> payload)
   return v;
 }
 
+namespace {
+
+bool has_key_member(const Type& t) {
+  return std::any_of(t.members.begin(), t.members.end(), [](const Member& m) { return m.key; });
+}
+
+// The leaves are collected in the order the key-only struct declares them, so both readings
+// build the same object.
+TypeRef key_members_of(const Type& t, std::vector<std::size_t>& chain, std::vector<const std::string*>& names,
+                       std::vector<std::vector<std::size_t>>& leaf_chains,
+                       std::vector<std::vector<const std::string*>>& leaf_names, int depth) {
+  auto k = std::make_shared<Type>(t);
+  k->members.clear();
+  for (std::size_t i = 0; i < t.members.size(); ++i) {
+    const Member& m = t.members[i];
+    if (!m.key || !m.type) continue;
+    Member km = m;
+    chain.push_back(i);
+    names.push_back(&m.name);
+    if (m.type->kind == Kind::Struct && has_key_member(*m.type) && depth < kMaxTypeDepth) {
+      km.type = key_members_of(*m.type, chain, names, leaf_chains, leaf_names, depth + 1);
+    } else {
+      leaf_chains.push_back(chain);
+      leaf_names.push_back(names);
+    }
+    chain.pop_back();
+    names.pop_back();
+    k->members.push_back(std::move(km));
+  }
+  return k;
+}
+
+}  // namespace
+
+std::optional<InstanceKey> InstanceKey::compile(TypeRef type) {
+  if (!type || type->kind != Kind::Struct || !has_key_member(*type)) return std::nullopt;
+  InstanceKey k;
+  std::vector<std::size_t> chain;
+  std::vector<const std::string*> names;
+  std::vector<std::vector<std::size_t>> chains;
+  std::vector<std::vector<const std::string*>> leaf_names;
+  k.key_type_ = key_members_of(*type, chain, names, chains, leaf_names, 0);
+  for (std::size_t i = 0; i < chains.size(); ++i) k.leaves_.push_back({std::move(chains[i]), std::move(leaf_names[i])});
+  k.type_ = std::move(type);
+  return k;
+}
+
+std::optional<std::string> InstanceKey::read(std::span<const std::byte> payload, bool key_only) const {
+  // Keys are compared whole: nothing is summarised.
+  static const DecodeOptions options{.array_summary_threshold = 0, .full = true};
+  std::string error;
+  const auto enc = encapsulation(payload, error);
+  if (!enc || !type_) return std::nullopt;
+  if (key_only) {
+    Reader reader(payload.data() + 4, payload.size() - 4, enc->little, enc->xcdr2, options);
+    json value;
+    if (!reader.value(*key_type_, &value, 0)) return std::nullopt;
+    return value.dump();
+  }
+  json key = json::object();
+  for (const Leaf& leaf : leaves_) {
+    Reader reader(payload.data() + 4, payload.size() - 4, enc->little, enc->xcdr2, options);
+    const Type* t = type_.get();
+    json* at = &key;
+    int depth = 0;
+    for (std::size_t i = 0; i < leaf.members.size(); ++i) {
+      bool present = false;
+      if (!reader.seek_member(*t, leaf.members[i], present, depth) || !present) return std::nullopt;
+      t = t->members[leaf.members[i]].type.get();
+      at = &(*at)[*leaf.names[i]];
+      ++depth;
+    }
+    if (!reader.value(*t, at, depth)) return std::nullopt;
+  }
+  return key.dump();
+}
+
 std::optional<std::uint64_t> read_unsigned_field(const Type& type, std::span<const std::byte> payload,
                                                  std::string_view dotted_path) {
   const auto path = FieldPath::compile(type, dotted_path);

@@ -178,7 +178,7 @@ std::optional<std::string> matched_writer_key(dds_entity_t reader, dds_instance_
   return key;
 }
 
-MatchingQos reader_qos_matching(const std::vector<EndpointInfo>& writers) {
+MatchingQos reader_qos_matching(const std::vector<EndpointInfo>& writers, bool keys_known) {
   MatchingQos m;
   qos::Policies& p = m.policies;
   p = qos::default_policies(qos::Role::kReader);
@@ -228,9 +228,9 @@ MatchingQos reader_qos_matching(const std::vector<EndpointInfo>& writers) {
   if (any_exclusive && any_shared)
     m.downgrades.push_back("ownership: writers mix shared and exclusive; matching the shared ones");
   p.ownership = any_exclusive && !any_shared ? qos::Ownership::kExclusive : qos::Ownership::kShared;
-  if (p.ownership == qos::Ownership::kExclusive)
+  if (p.ownership == qos::Ownership::kExclusive && !keys_known)
     m.downgrades.push_back(
-        "ownership: exclusive; a raw reader sees every key as one instance, so only "
+        "ownership: exclusive; without the type a raw reader sees every key as one instance, so only "
         "the strongest writer's samples arrive");
   if (!partitions.empty()) {
     if (default_partition) partitions.insert("");

@@ -5,6 +5,8 @@
 #include "mitori/mesh/dynamic.hpp"
 #include "mitori/mesh/discovery.hpp"
 
+#include "mitori/dyntype/cdr.hpp"
+
 #include <dds/dds.h>
 // The ddsi headers are not self-contained; this order compiles.
 #include <dds/ddsi/ddsi_serdata.h>
@@ -16,11 +18,14 @@
 #include <dds/ddsi/ddsi_serdata_default.h>
 #include <dds/ddsi/q_protocol.h>
 #include <dds/ddsi/q_radmin.h>
+#include <dds/ddsrt/md5.h>
+#include <dds/ddsrt/mh3.h>
 
 #include <algorithm>
 #include <array>
 #include <cstring>
 #include <map>
+#include <optional>
 #include <thread>
 #include <utility>
 
@@ -187,6 +192,10 @@ struct RawSertype {
   ddsi_sertype c;
   std::vector<std::byte> type_information;
   std::vector<std::byte> type_mapping;
+  // Where the type is known, samples are told apart by its key members (dyntype walks the
+  // bytes), so keep-last history, instances and ownership are per key as with a typed
+  // endpoint; without it every sample is one instance.
+  std::optional<dyn::InstanceKey> key;
 };
 
 // The bytes are left uninitialised when allocated: a 600 KB frame is written once, by the
@@ -206,6 +215,7 @@ struct RawBytes {
 struct RawSerdata {
   ddsi_serdata c;
   RawBytes bytes;
+  std::string key;  // dyn::InstanceKey's text; empty without a known type
 };
 
 // What dds_write/dds_take would see for this sertype; mitori never uses them that way, but
@@ -229,15 +239,26 @@ ddsi_sertype_cdr_data cdr_data(const std::vector<std::byte>& blob) {
 RawSerdata* new_serdata(const ddsi_sertype* type, ddsi_serdata_kind kind) {
   auto* d = new RawSerdata();
   ddsi_serdata_init(&d->c, type, kind);
-  // Every sample is one instance to the writer: the keyhash is unknown without a decoder, and
-  // readers compute keys from the payload themselves.
   d->c.hash = type->serdata_basehash;
   return d;
 }
 
+uint32_t key_hash(const std::string& key) { return ddsrt_mh3(key.data(), key.size(), 0); }
+
+// Called once the bytes are in. A payload the key cannot be read from (damaged, or a key-only
+// form this reading does not follow) joins the keyless instance rather than being refused.
+ddsi_serdata* with_key(RawSerdata* d) {
+  const auto& key = raw_type(d->c.type)->key;
+  if (!key || d->c.kind == SDK_EMPTY) return &d->c;
+  auto text = key->read(std::span<const std::byte>(d->bytes.begin(), d->bytes.size()), d->c.kind == SDK_KEY);
+  if (text) d->key = std::move(*text);
+  d->c.hash = key_hash(d->key) ^ d->c.type->serdata_basehash;
+  return &d->c;
+}
+
 extern const ddsi_serdata_ops kRawSerdataOps;
 
-bool raw_eqkey(const ddsi_serdata*, const ddsi_serdata*) { return true; }
+bool raw_eqkey(const ddsi_serdata* a, const ddsi_serdata* b) { return raw_data(a)->key == raw_data(b)->key; }
 uint32_t raw_get_size(const ddsi_serdata* d) { return static_cast<uint32_t>(raw_data(d)->bytes.size()); }
 // Received data arrives as a chain of fragments that may overlap; each byte is copied once.
 ddsi_serdata* raw_from_ser(const ddsi_sertype* type, ddsi_serdata_kind kind, const struct nn_rdata* fragchain,
@@ -253,7 +274,7 @@ ddsi_serdata* raw_from_ser(const ddsi_sertype* type, ddsi_serdata_kind kind, con
     off = std::max(off, end);
   }
   d->bytes.resize(off);
-  return &d->c;
+  return with_key(d);
 }
 ddsi_serdata* raw_from_ser_iov(const ddsi_sertype* type, ddsi_serdata_kind kind, ddsrt_msg_iovlen_t niov,
                                const ddsrt_iovec_t* iov, size_t size) {
@@ -265,7 +286,7 @@ ddsi_serdata* raw_from_ser_iov(const ddsi_sertype* type, ddsi_serdata_kind kind,
     std::memcpy(d->bytes.begin() + at, iov[i].iov_base, n);
     at += n;
   }
-  return &d->c;
+  return with_key(d);
 }
 ddsi_serdata* raw_from_keyhash(const ddsi_sertype* type, const ddsi_keyhash*) { return &new_serdata(type, SDK_KEY)->c; }
 ddsi_serdata* raw_from_sample(const ddsi_sertype* type, ddsi_serdata_kind kind, const void* sample) {
@@ -273,7 +294,7 @@ ddsi_serdata* raw_from_sample(const ddsi_sertype* type, ddsi_serdata_kind kind, 
   auto* d = new_serdata(type, kind);
   d->bytes.resize(s->size);
   if (s->size > 0) std::memcpy(d->bytes.begin(), s->data, s->size);
-  return &d->c;
+  return with_key(d);
 }
 void raw_to_ser(const ddsi_serdata* d, size_t off, size_t sz, void* buf) {
   std::memcpy(buf, raw_data(d)->bytes.begin() + off, sz);
@@ -293,8 +314,12 @@ bool raw_to_sample(const ddsi_serdata* d, void* sample, void**, void*) {
   s->size = static_cast<uint32_t>(b.size());
   return true;
 }
+// The instance map keeps untyped serdatas and compares them with typed ones: the key and its
+// hash go along.
 ddsi_serdata* raw_to_untyped(const ddsi_serdata* d) {
   auto* u = new_serdata(d->type, SDK_KEY);
+  u->key = raw_data(d)->key;
+  u->c.hash = d->hash;
   u->c.type = nullptr;
   return &u->c;
 }
@@ -308,7 +333,17 @@ size_t raw_print(const ddsi_sertype*, const ddsi_serdata* d, char* buf, size_t s
   const int n = std::snprintf(buf, size, "(%zu bytes of CDR)", raw_data(d)->bytes.size());
   return n < 0 ? 0 : static_cast<size_t>(n);
 }
-void raw_get_keyhash(const ddsi_serdata*, ddsi_keyhash* buf, bool) { std::memset(buf->value, 0, sizeof(buf->value)); }
+// Not the XTypes keyhash (that needs the key's big-endian XCDR2 form): a digest of the key text,
+// distinct per instance, which is all Cyclone 0.10.2 asks of it (receivers key by the payload).
+void raw_get_keyhash(const ddsi_serdata* d, ddsi_keyhash* buf, bool) {
+  std::memset(buf->value, 0, sizeof(buf->value));
+  const auto& key = raw_data(d)->key;
+  if (key.empty()) return;
+  ddsrt_md5_state_t md5;
+  ddsrt_md5_init(&md5);
+  ddsrt_md5_append(&md5, reinterpret_cast<const ddsrt_md5_byte_t*>(key.data()), static_cast<unsigned>(key.size()));
+  ddsrt_md5_finish(&md5, reinterpret_cast<ddsrt_md5_byte_t*>(buf->value));
+}
 
 const ddsi_serdata_ops kRawSerdataOps = {
     raw_eqkey,  raw_get_size,   raw_from_ser,     raw_from_ser_iov, raw_from_keyhash, raw_from_sample,
@@ -341,8 +376,12 @@ void raw_free_samples(const ddsi_sertype*, void** ptrs, size_t count, dds_free_o
   }
   if ((op & DDS_FREE_ALL_BIT) != 0) dds_free(first);
 }
+// A sertype that keys samples is not interchangeable with one that does not.
 bool raw_type_equal(const ddsi_sertype* a, const ddsi_sertype* b) {
-  return std::strcmp(a->type_name, b->type_name) == 0 && raw_type(a)->type_information == raw_type(b)->type_information;
+  return std::strcmp(a->type_name, b->type_name) == 0 &&
+         raw_type(a)->type_information == raw_type(b)->type_information &&
+         raw_type(a)->key.has_value() == raw_type(b)->key.has_value() &&
+         (!raw_type(a)->key || dyn::equal(*raw_type(a)->key->type(), *raw_type(b)->key->type()));
 }
 uint32_t raw_type_hash(const ddsi_sertype* t) {
   return static_cast<uint32_t>(std::hash<std::string_view>{}(t->type_name));
@@ -403,8 +442,10 @@ bool blobs_decode(const std::vector<std::byte>& type_information, const std::vec
 std::pair<Entity, ddsi_sertype*> raw_topic(const Participant& participant, const std::string& topic,
                                            const std::string& type_name, bool keyed,
                                            const std::vector<std::byte>& type_information,
-                                           const std::vector<std::byte>& type_mapping) {
+                                           const std::vector<std::byte>& type_mapping,
+                                           const dyn::TypeRef& key_type = nullptr) {
   auto* st = new RawSertype();
+  if (keyed) st->key = dyn::InstanceKey::compile(key_type);
   // A type information without a usable type mapping crashes 0.10.2 in ddsi_typemap_typeobj,
   // and recorded blobs may be damaged: both are attached only if both decode.
   if (blobs_decode(type_information, type_mapping)) {
@@ -503,6 +544,18 @@ std::shared_ptr<const DynamicType> DynamicType::from_blobs(const Participant& pa
   return resolve(participant, owner.get(), timeout);
 }
 
+std::shared_ptr<const DynamicType> DynamicType::of_descriptor(const Participant& participant,
+                                                              const dds_topic_descriptor_t& descriptor) {
+  const auto blobs = blobs_of(descriptor);
+  // The blobs enter the domain's type library with a topic of their own (never written or read,
+  // and no topic discovery runs), so the type resolves here without asking a peer.
+  std::string private_name = "mitori/__typelib/" + blobs.type_name;
+  std::replace(private_name.begin(), private_name.end(), ':', '_');
+  const auto registered =
+      raw_topic(participant, private_name, blobs.type_name, blobs.keyed, blobs.type_information, blobs.type_mapping);
+  return from_blobs(participant, blobs, std::chrono::seconds(2));
+}
+
 TypeBlobs DynamicType::blobs_of(const dds_topic_descriptor_t& descriptor) {
   TypeBlobs b;
   b.type_name = descriptor.m_typename;
@@ -513,9 +566,9 @@ TypeBlobs DynamicType::blobs_of(const dds_topic_descriptor_t& descriptor) {
 }
 
 RawReader::RawReader(const Participant& participant, const std::string& type_name, bool keyed, const std::string& topic,
-                     const Qos& qos)
+                     const Qos& qos, const dyn::TypeRef& type)
     : topic_name_(topic) {
-  auto [t, st] = raw_topic(participant, topic, type_name, keyed, {}, {});
+  auto [t, st] = raw_topic(participant, topic, type_name, keyed, {}, {}, type);
   topic_ = std::move(t);
   reader_ = Entity(MITORI_DDS(dds_create_reader(participant.handle(), topic_.get(), qos.get(), nullptr)));
   MITORI_DDS(dds_set_status_mask(reader_.get(), kReaderStatusMask));
@@ -578,8 +631,10 @@ size_t RawReader::take_samples(const std::function<void(RawSample&&, const RawSa
   return count;
 }
 
-RawWriter::RawWriter(const Participant& participant, const TypeBlobs& type, const std::string& topic, const Qos& qos) {
-  auto [t, st] = raw_topic(participant, topic, type.type_name, type.keyed, type.type_information, type.type_mapping);
+RawWriter::RawWriter(const Participant& participant, const TypeBlobs& type, const std::string& topic, const Qos& qos,
+                     const dyn::TypeRef& structure) {
+  auto [t, st] =
+      raw_topic(participant, topic, type.type_name, type.keyed, type.type_information, type.type_mapping, structure);
   topic_ = std::move(t);
   sertype_ = st;
   writer_ = Entity(MITORI_DDS(dds_create_writer(participant.handle(), topic_.get(), qos.get(), nullptr)));

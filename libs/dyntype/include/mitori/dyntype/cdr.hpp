@@ -61,6 +61,30 @@ class FieldPath {
 std::optional<std::uint64_t> read_unsigned_field(const Type& type, std::span<const std::byte> payload,
                                                  std::string_view dotted_path);
 
+// The instance a sample belongs to, from the type's key members (@key; a key member of struct
+// type is keyed by that struct's own key members, or all of them if it marks none): what Cyclone
+// computes from its generated descriptors, for samples that are carried as raw CDR. The key is
+// canonical text (the key members' values as a JSON object), the same whatever encoding and
+// byte order the writer chose, so two samples are one instance exactly when their texts match.
+class InstanceKey {
+ public:
+  // nullopt when the type is not a struct with a key member.
+  static std::optional<InstanceKey> compile(TypeRef type);
+  // The key of a sample; with `key_only`, of a payload holding only the key members (what a
+  // dispose or unregister carries). nullopt when the payload is malformed.
+  std::optional<std::string> read(std::span<const std::byte> payload, bool key_only = false) const;
+  const TypeRef& type() const { return type_; }
+
+ private:
+  struct Leaf {
+    std::vector<std::size_t> members;  // member indices, outermost first
+    std::vector<const std::string*> names;
+  };
+  TypeRef type_;
+  TypeRef key_type_;  // the struct of the key members alone
+  std::vector<Leaf> leaves_;
+};
+
 enum class Encoding { Xcdr1, Xcdr2 };
 
 // XCDR1 for final types (what Cyclone 0.10.2 writes for them), XCDR2 otherwise.

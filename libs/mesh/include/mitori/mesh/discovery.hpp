@@ -95,6 +95,8 @@ struct MatchingQos {
   std::vector<std::string> partitions;
   std::vector<std::string> downgrades;
 };
-MatchingQos reader_qos_matching(const std::vector<EndpointInfo>& writers);
+// `keys_known`: the reader will be given the type's structure (RawReader), so instances and
+// exclusive ownership hold per key.
+MatchingQos reader_qos_matching(const std::vector<EndpointInfo>& writers, bool keys_known = false);
 
 }  // namespace mitori::mesh

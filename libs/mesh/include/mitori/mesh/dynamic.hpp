@@ -52,6 +52,9 @@ class DynamicType {
                                                        std::chrono::nanoseconds timeout);
   // The blobs a generated descriptor carries (idlc emits them unless run with -t).
   static TypeBlobs blobs_of(const dds_topic_descriptor_t& descriptor);
+  // The type of a generated descriptor, resolved locally (no peer needed). Throws SetupError.
+  static std::shared_ptr<const DynamicType> of_descriptor(const Participant& participant,
+                                                          const dds_topic_descriptor_t& descriptor);
 
  private:
   TypeBlobs blobs_;
@@ -90,9 +93,11 @@ class RawSample {
 class RawReader {
  public:
   // Matches writers by type name: the reader advertises no type information, so it also
-  // records writers built without any (idlc -t).
+  // records writers built without any (idlc -t). With the type's structure, samples of a keyed
+  // type are told apart by their key members (history depth, instance states and exclusive
+  // ownership per instance, as for a typed reader); without it, all are one instance.
   RawReader(const Participant& participant, const std::string& type_name, bool keyed, const std::string& topic,
-            const Qos& qos);
+            const Qos& qos, const dyn::TypeRef& type = nullptr);
   RawReader(const RawReader&) = delete;
   RawReader& operator=(const RawReader&) = delete;
 
@@ -111,10 +116,12 @@ class RawReader {
 
 // Writes serialized samples of a type known only by its blobs: the topic advertises the
 // recorded type (so XTypes peers and `mitori echo` see it), and readers compute keys from
-// the bytes themselves.
+// the bytes themselves. With the type's `structure`, the writer's own history (keep-last
+// depth, what a late joiner gets) is per instance too; without it, all are one instance.
 class RawWriter {
  public:
-  RawWriter(const Participant& participant, const TypeBlobs& type, const std::string& topic, const Qos& qos);
+  RawWriter(const Participant& participant, const TypeBlobs& type, const std::string& topic, const Qos& qos,
+            const dyn::TypeRef& structure = nullptr);
   ~RawWriter();
   RawWriter(const RawWriter&) = delete;
   RawWriter& operator=(const RawWriter&) = delete;
