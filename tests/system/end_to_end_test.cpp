@@ -19,6 +19,7 @@
 #include <optional>
 #include <vector>
 
+#include "mitori/mcap/reader.hpp"
 #include "mitori/mesh/mesh.hpp"
 #include "support/process_group.hpp"
 #include "support/scratch_dir.hpp"
@@ -47,8 +48,13 @@ class Probe {
       plan_.clear();
       for (uint32_t i = 0; i < p.steps._length; ++i) plan_.push_back(p.steps._buffer[i].command_id);
     });
+    dispatcher_.on_data<mitori_skill_SubSkillCommand>(commands_, [this](const auto&, const auto&) {
+      const std::lock_guard lock(mutex_);
+      ++command_count_;
+    });
     dispatcher_.on_data<mitori_skill_SubSkillStatus>(statuses_, [this](const auto& s, const auto&) {
       const std::lock_guard lock(mutex_);
+      ++status_count_;
       if (s.state == mitori_skill_SKILL_SUCCEEDED || s.state == mitori_skill_SKILL_FAILED ||
           s.state == mitori_skill_SKILL_ABORTED)
         finals_[s.command_id] = {s.state, s.reason};
@@ -75,16 +81,19 @@ class Probe {
     std::optional<mitori_skill_PlanOutcome> outcome;
     std::optional<mitori_sim_PegPlacement> placement;  // the newest
     std::vector<std::string> failed_services;
+    uint64_t commands = 0;  // skill_command samples
+    uint64_t statuses = 0;  // skill_status samples
   };
   Seen seen() const {
     const std::lock_guard lock(mutex_);
-    return {sub_skills_, plan_, finals_, outcome_, placement_, failed_services_};
+    return {sub_skills_, plan_, finals_, outcome_, placement_, failed_services_, command_count_, status_count_};
   }
 
  private:
   mesh::Participant participant_{testing::test_domain(), testing::shipped_qos()};
   mesh::Reader<mitori_task_TaskModel> models_{participant_, "task_model"};
   mesh::Reader<mitori_skill_SkillPlan> plans_{participant_, "skill_plan"};
+  mesh::Reader<mitori_skill_SubSkillCommand> commands_{participant_, "skill_command"};
   mesh::Reader<mitori_skill_SubSkillStatus> statuses_{participant_, "skill_status"};
   mesh::Reader<mitori_skill_PlanOutcome> outcomes_{participant_, "plan_outcome"};
   mesh::Reader<mitori_sim_PegPlacement> placements_{participant_, "peg_placement"};
@@ -96,6 +105,8 @@ class Probe {
   std::optional<mitori_skill_PlanOutcome> outcome_;
   std::optional<mitori_sim_PegPlacement> placement_;
   std::vector<std::string> failed_services_;
+  uint64_t command_count_ = 0;
+  uint64_t status_count_ = 0;
   mesh::Dispatcher dispatcher_{participant_};  // last: stopped before the readers go
 };
 
@@ -202,6 +213,18 @@ TEST(EndToEnd, TheMainJobWatchesPlansAndPutsThePegAtTheBottom) {
   for (const char* topic : {"skill_plan", "skill_command", "skill_status", "plan_outcome", "peg_placement",
                             "arm_setpoint", "hand_contact", "task_model"})
     EXPECT_THAT(bag, HasSubstr(topic)) << bag;
+  // Every command and every status, the first ones too: the recorder's readers were on the mesh
+  // before the planner and the executor started.
+  const mcap::Reader recording(run / "run.mcap");
+  const auto stats = recording.statistics();
+  ASSERT_TRUE(stats.has_value());
+  std::map<std::string, uint64_t> recorded;
+  for (const auto& [id, ch] : recording.channels())
+    if (const auto it = stats->channel_message_counts.find(id); it != stats->channel_message_counts.end())
+      recorded[ch.topic] += it->second;
+  EXPECT_EQ(seen.commands, seen.plan.size()) << "one command per step of the plan";
+  EXPECT_EQ(recorded["skill_command"], seen.commands) << bag;
+  EXPECT_EQ(recorded["skill_status"], seen.statuses) << bag;
 }
 
 }  // namespace

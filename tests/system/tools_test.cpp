@@ -11,6 +11,8 @@
 #include <sstream>
 #include <thread>
 
+#include "mitori/dyntype/cdr.hpp"
+#include "mitori/idl/traits.hpp"
 #include "mitori/mcap/reader.hpp"
 #include "mitori/mesh/discovery.hpp"
 #include "mitori/mesh/dynamic.hpp"
@@ -384,6 +386,72 @@ TEST_F(Tools, LossIsCountedFromSequenceGapsAndFailsTheRecordingWhenAsked) {
   const auto j = nlohmann::json::parse(info);
   EXPECT_EQ(j["channels"][0]["count"], 7);
   EXPECT_EQ(j["channels"][0]["lost"], 3);
+}
+
+TEST_F(Tools, ACatalogueTopicIsRecordedFromAWritersFirstSample) {
+  const std::string bag = file("first.mcap");
+  const pid_t rec = start("record", {"record", "-o", bag, "skill_command", "--wait", "0"});
+  // The recorder's reader is on the mesh before any writer of the topic exists.
+  mesh::Discovery discovery(participant_);
+  ASSERT_TRUE(discovery.wait_for(
+      [](const mesh::Discovery& d) {
+        const auto all = d.endpoints("skill_command");
+        return std::any_of(all.begin(), all.end(), [](const auto& e) { return e.side == mesh::Side::kReader; });
+      },
+      10s))
+      << "no reader of skill_command before its first writer\n"
+      << processes_.log_of("record");
+  // A writer that publishes as soon as a reader has matched, from its first number on.
+  auto [pub_rc, pub] =
+      run("pub", {"pub", "skill_command", R"({"command_id": 7})", "-c", "10", "-r", "200", "--wait-matched", "10"});
+  ASSERT_EQ(pub_rc, 0) << pub;
+  EXPECT_TRUE(wait_recorded("record", 10)) << processes_.log_of("record");
+  processes_.signal(rec, SIGINT);
+  EXPECT_EQ(processes_.wait_exit(rec, 10s), 0) << processes_.log_of("record");
+  auto [info_rc, info] = run("bag_info", {"bag", "info", bag, "--json"});
+  ASSERT_EQ(info_rc, 0) << info;
+  const auto j = nlohmann::json::parse(info);
+  ASSERT_EQ(j["channels"].size(), 1u) << "only the topic that had samples has a channel\n" << info;
+  EXPECT_EQ(j["channels"][0]["count"], 10);
+  EXPECT_EQ(j["channels"][0]["lost"], 0);
+  EXPECT_EQ(j["channels"][0]["missed_before_match"], 0);
+  auto [cat_rc, cat] = run("bag_cat", {"bag", "cat", bag, "--json"});
+  ASSERT_EQ(cat_rc, 0) << cat;
+  const auto samples = json_lines(cat);
+  ASSERT_EQ(samples.size(), 10u);
+  EXPECT_EQ(samples.front()["data"]["header"]["seq"], 1) << "the writer's first sample is in the recording";
+}
+
+TEST_F(Tools, AWriterThatStartedBeforeTheRecorderHasItsEarlierSamplesCountedAsMissedBeforeMatch) {
+  // lab_poses is in no catalogue: the recorder finds it by discovery, after its writer began.
+  const auto* descriptor = idl::find_descriptor("mitori::perception::ObjectPose");
+  ASSERT_NE(descriptor, nullptr);
+  const auto blobs = mesh::DynamicType::blobs_of(*descriptor);
+  const auto policies = shipped_qos().profiles.resolve("state_stream", qos::Role::kWriter);
+  mesh::RawWriter writer(participant_, blobs, "lab_poses", mesh::make_qos(policies, qos::Role::kWriter));
+  const auto type = mesh::DynamicType::from_blobs(participant_, blobs, 2s);
+  const auto sample = [&](uint64_t seq) {
+    const nlohmann::ordered_json v = {{"object_id", "peg"}, {"header", {{"seq", seq}}}};
+    return dyn::encode(*type->type(), v, dyn::default_encoding(*type->type())).bytes;
+  };
+  for (uint64_t seq = 1; seq <= 5; ++seq) ASSERT_TRUE(writer.write(sample(seq)));  // nobody listens yet
+  const std::string bag = file("late.mcap");
+  const pid_t rec = start("record", {"record", "-o", bag, "lab_poses"});
+  wait_recorder_matched("record", "lab_poses");
+  for (uint64_t seq = 6; seq <= 8; ++seq) ASSERT_TRUE(writer.write(sample(seq)));
+  EXPECT_TRUE(wait_recorded("record", 3)) << processes_.log_of("record");
+  processes_.signal(rec, SIGINT);
+  EXPECT_EQ(processes_.wait_exit(rec, 10s), 0) << "missed before match is not loss\n" << processes_.log_of("record");
+  EXPECT_THAT(processes_.log_of("record"), HasSubstr("5 sample(s) missed before match"));
+  EXPECT_THAT(processes_.log_of("record"), ::testing::Not(HasSubstr("LOST")));
+  auto [info_rc, info] = run("bag_info", {"bag", "info", bag, "--json"});
+  ASSERT_EQ(info_rc, 0) << info;
+  const auto j = nlohmann::json::parse(info);
+  EXPECT_EQ(j["channels"][0]["count"], 3);
+  EXPECT_EQ(j["channels"][0]["lost"], 0);
+  EXPECT_EQ(j["channels"][0]["missed_before_match"], 5);
+  auto [text_rc, text] = run("bag_info_text", {"bag", "info", bag});
+  EXPECT_THAT(text, HasSubstr("before match: 5 sample(s)"));
 }
 
 TEST_F(Tools, AStateTopicsNumberGapsAreNotLossAndRecordAndHzAgree) {

@@ -84,6 +84,35 @@ TEST(SeqTracker, AJumpBeyondTheWindowIsCountedOnce) {
   EXPECT_EQ(t.add(2, 3), SeqTracker::Verdict::kTooOld);
 }
 
+TEST(SeqTracker, AWriterHeardFromItsFirstNumberMissedNothingBeforeTheMatch) {
+  SeqTracker t;
+  for (uint64_t s = 1; s <= 3; ++s) t.add(s, static_cast<int64_t>(s));
+  EXPECT_EQ(t.missed_before_first(), 0u);
+  EXPECT_EQ(t.missing(), 0u);
+}
+
+TEST(SeqTracker, AWriterFirstHeardAtFiveMissedFourBeforeTheMatchApartFromItsGaps) {
+  SeqTracker t;
+  for (uint64_t s : {5u, 6u, 8u}) t.add(s, static_cast<int64_t>(s));
+  EXPECT_EQ(t.missed_before_first(), 4u);
+  EXPECT_EQ(t.missing(), 1u) << "7 is a gap after the match";
+  // A sample from before the first one received (reordered on the way) was not missed: 1 and 2
+  // still were, and 4 is a gap now.
+  EXPECT_EQ(t.add(3, 3), SeqTracker::Verdict::kNew);
+  EXPECT_EQ(t.missed_before_first(), 2u);
+  EXPECT_EQ(t.missing(), 2u);
+  EXPECT_EQ(t.add(3, 3), SeqTracker::Verdict::kDuplicate);
+  EXPECT_EQ(t.missed_before_first(), 2u);
+}
+
+TEST(SeqTracker, AnUnsequencedWriterMissedNothingWeCanCount) {
+  SeqTracker t;
+  t.add(40, 1);
+  EXPECT_EQ(t.missed_before_first(), 39u);
+  t.add(40, 2);  // the same number for another sample: numbers say nothing
+  EXPECT_EQ(t.missed_before_first(), 0u);
+}
+
 TEST(RecordedQos, PoliciesSurviveTheChannelMetadata) {
   qos::Policies p = qos::default_policies(qos::Role::kWriter);
   p.reliability = qos::Reliability::kReliable;

@@ -48,7 +48,8 @@ struct Row {
   std::uint64_t count;
   double active_s;  // from the first to the last chunk holding the channel (the file's span without chunks)
   double rate_hz;   // count over active_s: a topic that ran for a while is not diluted by the file
-  std::optional<std::uint64_t> lost;  // the recorder's count (record.cpp), when it wrote one
+  std::optional<std::uint64_t> lost;      // the recorder's count (record.cpp), when it wrote one
+  std::uint64_t missed_before_match = 0;  // sent before the recorder matched the writer: not loss
 };
 
 struct Summary {
@@ -100,7 +101,7 @@ Summary summarize(const mcap::Reader& r) {
                       std::max(it->second.second, c.message_end_time)};
     }
   for (const auto& [id, ch] : r.channels()) {
-    Row row{id, ch.topic, "", ch.message_encoding, 0, s.duration_s, 0.0, std::nullopt};
+    Row row{id, ch.topic, "", ch.message_encoding, 0, s.duration_s, 0.0, std::nullopt, 0};
     if (auto it = r.schemas().find(ch.schema_id); it != r.schemas().end()) row.schema = it->second.name;
     if (auto it = st.channel_message_counts.find(id); it != st.channel_message_counts.end()) {
       row.count = it->second;
@@ -108,11 +109,16 @@ Summary summarize(const mcap::Reader& r) {
     if (const auto it = span_of.find(id); it != span_of.end())
       row.active_s = static_cast<double>(it->second.second - it->second.first) * 1e-9;
     if (row.active_s > 0) row.rate_hz = static_cast<double>(row.count) / row.active_s;
-    if (auto it = loss.find(ch.topic + ".lost"); it != loss.end()) {
+    auto counter = [&](const char* name) -> std::optional<std::uint64_t> {
+      const auto it = loss.find(ch.topic + "." + name);
       std::uint64_t n = 0;
-      const auto& text = it->second;
-      if (std::from_chars(text.data(), text.data() + text.size(), n).ec == std::errc()) row.lost = n;
-    }
+      if (it == loss.end() ||
+          std::from_chars(it->second.data(), it->second.data() + it->second.size(), n).ec != std::errc())
+        return std::nullopt;
+      return n;
+    };
+    row.lost = counter("lost");
+    row.missed_before_match = counter("missed_before_match").value_or(0);
     s.rows.push_back(std::move(row));
   }
   return s;
@@ -147,6 +153,7 @@ void print_json(const std::filesystem::path& file, const Summary& s, std::ostrea
         {"id", r.id},       {"topic", r.topic},       {"schema", r.schema},  {"message_encoding", r.message_encoding},
         {"count", r.count}, {"active_s", r.active_s}, {"rate_hz", r.rate_hz}};
     if (r.lost) c["lost"] = *r.lost;
+    if (r.lost) c["missed_before_match"] = r.missed_before_match;
     channels.push_back(c);
   }
   j["channels"] = channels;
@@ -158,6 +165,20 @@ void print_json(const std::filesystem::path& file, const Summary& s, std::ostrea
 
 // The recorder's loss record in a few lines: the total, then each topic that lost samples with
 // its other counters (by DDS status, by sequence gaps, duplicates dropped, ...).
+// What writers sent before the recorder matched them (they started first): not loss, not in the
+// file either.
+void print_missed_before_match(const Summary& s, std::ostream& out) {
+  std::uint64_t total = 0;
+  std::string where;
+  for (const auto& r : s.rows) {
+    if (r.missed_before_match == 0) continue;
+    total += r.missed_before_match;
+    where += (where.empty() ? "" : ", ") + r.topic + " " + std::to_string(r.missed_before_match);
+  }
+  if (total > 0)
+    out << "before match: " << total << " sample(s) sent before the recorder matched their writer (" << where << ")\n";
+}
+
 void print_loss(const Summary& s, std::ostream& out) {
   bool recorded = false;
   std::uint64_t total = 0;
@@ -236,6 +257,7 @@ void print_text(const std::filesystem::path& file, const Summary& s, std::ostrea
     out << '\n';
   }
   print_loss(s, out);
+  print_missed_before_match(s, out);
   bool header = false;
   for (const auto& [name, values] : s.metadata) {
     if (name == kLossRecord) continue;  // summarised above; whole in --json

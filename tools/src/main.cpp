@@ -91,7 +91,9 @@ int main(int argc, char** argv) {
 
   tools::RecordOptions rec_o;
   std::string rec_compression = "zstd";
-  auto* rec = app.add_subcommand("record", "Record live topics (raw CDR) into MCAP");
+  auto* rec = app.add_subcommand("record",
+                                 "Record live topics (raw CDR) into MCAP; catalogue topics from their writers' first "
+                                 "sample, others from discovery");
   tools::add_live_options(*rec, rec_o.live);
   rec->get_option("--wait")->description(
       "seconds for each named topic's writers to appear before giving up (0: wait for ever)");

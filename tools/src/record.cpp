@@ -14,6 +14,8 @@
 
 #include "mitori/dyntype/cdr.hpp"
 #include "mitori/dyntype/idl.hpp"
+#include "mitori/idl/traits.hpp"
+#include "mitori/mesh/qos.hpp"
 #include "mitori/mesh/status.hpp"
 #include "recorded_qos.hpp"
 #include "record_sink.hpp"
@@ -24,30 +26,44 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// One recorded topic: its reader, its channel in the sink and what it has seen.
+// One recorded topic: its reader, its channel in the sink and what it has seen. A catalogue
+// topic's track exists from the recorder's start, before any writer; its channel is opened by
+// its first sample, so a file holds only topics that had some.
 struct Track {
   std::string topic;
   std::unique_ptr<mesh::RawReader> reader;
-  std::size_t channel = 0;
+  std::optional<std::size_t> channel;
+  std::atomic<bool> recording{false};  // the channel is open (read by the sink thread)
+  bool writers_seen = false;
+  bool from_catalogue = false;
+  bool warned_type = false;          // a writer of another type than the catalogue's was reported
+  mesh::TypeBlobs blobs;             // what the channel records
+  std::string schema;                // omgidl; empty: recorded without one
+  qos::Policies catalogue_policies;  // the catalogue's writer QoS, until a writer is discovered
   // Read by the sink thread when it closes a file, so atomics.
   std::atomic<uint64_t> received{0};
   std::atomic<uint64_t> bytes{0};
   std::atomic<uint64_t> lost_status{0};              // SAMPLE_LOST + SAMPLE_REJECTED
   std::atomic<uint64_t> seq_gaps{0};                 // samples missing between sequence numbers
   std::atomic<uint64_t> duplicates{0};               // dropped: a writer's number and source time seen before
+  std::atomic<uint64_t> missed_before_match{0};      // a writer's numbers before the first one received
   std::map<dds_instance_handle_t, SeqTracker> seqs;  // per writer
   std::shared_ptr<const mesh::DynamicType> type;     // null when the writers advertise none
   std::optional<dyn::FieldPath> seq_path;            // into `type`: the writers' own sequence number
   bool gaps_are_loss = true;                         // not for a state topic (qos::TopicKind)
   uint64_t lost() const { return lost_status + (gaps_are_loss ? seq_gaps.load() : 0); }
   void update_gaps() {
-    uint64_t gaps = 0, dups = 0;
+    uint64_t gaps = 0, dups = 0, before = 0;
     for (const auto& [w, t] : seqs) {
       gaps += t.missing();
       dups += t.duplicates();
+      before += t.missed_before_first();
     }
     seq_gaps = gaps;
     duplicates = dups;
+    // A state topic's numbers may count something else (qos::TopicKind), so they say nothing
+    // of what came before either.
+    missed_before_match = gaps_are_loss ? before : 0;
   }
 };
 
@@ -90,6 +106,7 @@ class Recorder {
           if (!options_.quiet || !ok)
             err_ << "\nwrote " << path.string() << (ok ? "" : " (incomplete: run `mitori bag recover` on it)") << "\n";
         });
+    subscribe_catalogue();
   }
 
   int run() {
@@ -118,7 +135,7 @@ class Recorder {
           break;
         }
       }
-      if (!warned_nothing_ && tracks_.empty() && now >= nothing_deadline) {
+      if (!warned_nothing_ && recorded_topics() == 0 && now >= nothing_deadline) {
         warned_nothing_ = true;
         std::lock_guard lock(print_mutex_);
         err_ << "\nmitori record: no topic to record after " << (options_.live.wait_s > 0 ? options_.live.wait_s : 5.0)
@@ -150,8 +167,8 @@ class Recorder {
     if (!closed) rc = 1;
     uint64_t total = 0;
     for (const auto& t : tracks_) total += t->received;
-    out_ << "recorded " << total << " sample(s) of " << tracks_.size() << " topic(s)\n";
-    if (tracks_.empty() && rc == 0) {
+    out_ << "recorded " << total << " sample(s) of " << recorded_topics() << " topic(s)\n";
+    if (recorded_topics() == 0 && rc == 0) {
       err_ << "mitori record: nothing recorded: no topic " << (options_.all ? "was found" : "matched") << " on domain "
            << options_.live.domain << "; " << options_.output.string() << " holds no samples\n";
       rc = 1;
@@ -166,6 +183,17 @@ class Recorder {
       err_ << "\n";
       if (options_.fail_on_loss && rc == 0) rc = 3;
     }
+    // Not loss (this recorder could not have had them), but not in the file either.
+    uint64_t before = 0;
+    std::string where;
+    for (const auto& t : tracks_) {
+      if (t->missed_before_match == 0) continue;
+      before += t->missed_before_match;
+      where += " " + t->topic + " " + std::to_string(t->missed_before_match);
+    }
+    if (before > 0)
+      err_ << "mitori record: " << before << " sample(s) missed before match (sent before this recorder matched their "
+           << "writer):" << where << "\n";
     return rc;
   }
 
@@ -177,25 +205,69 @@ class Recorder {
     return std::find(options_.topics.begin(), options_.topics.end(), topic) != options_.topics.end();
   }
 
-  bool has_track(const std::string& topic) const {
-    return std::any_of(tracks_.begin(), tracks_.end(), [&](const auto& t) { return t->topic == topic; });
+  Track* track_of(const std::string& topic) const {
+    for (const auto& t : tracks_)
+      if (t->topic == topic) return t.get();
+    return nullptr;
+  }
+
+  std::size_t recorded_topics() const {
+    return static_cast<std::size_t>(
+        std::count_if(tracks_.begin(), tracks_.end(), [](const auto& t) { return t->channel.has_value(); }));
   }
 
   std::string missing_topics() const {
     std::string missing;
     for (const auto& t : options_.topics) {
-      if (!has_track(t) && failed_.count(t) == 0) missing += (missing.empty() ? "" : ", ") + t;
+      const Track* track = track_of(t);
+      if ((track == nullptr || !track->writers_seen) && failed_.count(t) == 0)
+        missing += (missing.empty() ? "" : ", ") + t;
     }
     return missing;
+  }
+
+  // Every selected catalogue topic whose type this mitori is built with gets its reader now:
+  // it matches writers by type name the moment they appear, so nothing a writer sends from its
+  // start is missed. The rest waits for discovery.
+  void subscribe_catalogue() {
+    for (const auto& [topic, entry] : session_.qos_config().catalogue.topics()) {
+      if (!selected(topic)) continue;
+      const auto* descriptor = idl::find_descriptor(entry.type_name);
+      if (descriptor == nullptr) continue;
+      try {
+        auto t = std::make_unique<Track>();
+        t->topic = topic;
+        t->from_catalogue = true;
+        t->gaps_are_loss = qos::sequence_gaps_are_loss(&entry);
+        t->type = mesh::DynamicType::of_descriptor(session_.participant(), *descriptor);
+        t->blobs = t->type->blobs();
+        t->schema = dyn::to_omgidl(*t->type->type());
+        t->seq_path = sequence_path(*t->type->type());
+        t->catalogue_policies = session_.qos_config().profiles.resolve(entry.profile, qos::Role::kWriter);
+        mesh::EndpointInfo writer;
+        writer.policies = t->catalogue_policies;
+        const auto matching = mesh::reader_qos_matching({writer}, true);
+        t->reader = std::make_unique<mesh::RawReader>(session_.participant(), t->blobs.type_name, t->blobs.keyed, topic,
+                                                      matching.qos, t->type->type());
+        wait_.add(*t->reader);
+        std::lock_guard lock(tracks_mutex_);
+        tracks_.push_back(std::move(t));
+      } catch (const std::exception& e) {
+        err_ << "\nnote: " << topic << ": no reader from the catalogue (" << e.what() << "); waiting for its writers\n";
+      }
+    }
   }
 
   void discover() {
     session_.discovery().update();
     for (const auto& topic : session_.discovery().topics()) {
       if (!selected(topic) || failed_.count(topic) != 0) continue;
-      if (has_track(topic)) continue;
       const auto writers = session_.discovery().writers(topic);
       if (writers.empty()) continue;
+      if (Track* t = track_of(topic)) {
+        warn_other_type(*t, writers);
+        continue;
+      }
       try {
         add_track(topic, writers);
       } catch (const std::exception& e) {
@@ -206,34 +278,60 @@ class Recorder {
     }
   }
 
+  // A catalogue reader matches by type name: a writer of another type is not recorded, and
+  // says so once.
+  void warn_other_type(Track& t, const std::vector<mesh::EndpointInfo>& writers) {
+    if (!t.from_catalogue || t.warned_type) return;
+    for (const auto& w : writers) {
+      if (w.type_name == t.blobs.type_name) continue;
+      t.warned_type = true;
+      std::lock_guard lock(print_mutex_);
+      err_ << "\nmitori record: " << t.topic << ": a writer offers type " << w.type_name << ", not the catalogue's "
+           << t.blobs.type_name << "; its samples are not recorded\n";
+      return;
+    }
+  }
+
   void add_track(const std::string& topic, const std::vector<mesh::EndpointInfo>& writers) {
     auto t = std::make_unique<Track>();
     t->topic = topic;
+    t->writers_seen = true;
     t->gaps_are_loss = qos::sequence_gaps_are_loss(session_.qos_config().catalogue.find(topic));
-    mesh::TypeBlobs blobs;
-    blobs.type_name = writers.front().type_name;
-    blobs.keyed = true;
-    std::string schema;  // empty: recorded without one
+    t->blobs.type_name = writers.front().type_name;
+    t->blobs.keyed = true;
     try {
       t->type = session_.resolve_type(writers);
-      blobs = t->type->blobs();
-      schema = dyn::to_omgidl(*t->type->type());
+      t->blobs = t->type->blobs();
+      t->schema = dyn::to_omgidl(*t->type->type());
       t->seq_path = sequence_path(*t->type->type());
     } catch (const ToolError& e) {
       // Still worth keeping: the bytes replay by type name; only decoding needs the schema.
       err_ << "\nnote: " << topic << ": recording without a schema: " << e.what() << "\n";
     }
-    const auto matching = mesh::reader_qos_matching(writers);
+    const auto matching = mesh::reader_qos_matching(writers, t->type != nullptr);
     for (const auto& d : matching.downgrades) err_ << "\nnote: " << topic << ": " << d << "\n";
-    t->reader =
-        std::make_unique<mesh::RawReader>(session_.participant(), blobs.type_name, blobs.keyed, topic, matching.qos);
+    t->reader = std::make_unique<mesh::RawReader>(session_.participant(), t->blobs.type_name, t->blobs.keyed, topic,
+                                                  matching.qos, t->type ? t->type->type() : nullptr);
     wait_.add(*t->reader);
-    t->channel = sink_->add_channel(blobs.type_name, schema, topic,
-                                    channel_metadata(writers.front().policies, writers.front().partitions, blobs));
-    if (!options_.quiet)
-      err_ << "\nrecording " << topic << " [" << blobs.type_name << "] from " << writers.size() << " writer(s)\n";
+    open_channel(*t);
     std::lock_guard lock(tracks_mutex_);
     tracks_.push_back(std::move(t));
+  }
+
+  // The channel keeps the QoS of the writers as discovered (what `play` recreates), or the
+  // catalogue's when a first sample came before the writer's discovery did.
+  void open_channel(Track& t) {
+    const auto writers = session_.discovery().writers(t.topic);
+    const auto meta = writers.empty() ? channel_metadata(t.catalogue_policies, {}, t.blobs)
+                                      : channel_metadata(writers.front().policies, writers.front().partitions, t.blobs);
+    t.channel = sink_->add_channel(t.blobs.type_name, t.schema, t.topic, meta);
+    t.recording = true;
+    t.writers_seen = true;
+    if (!options_.quiet) {
+      std::lock_guard lock(print_mutex_);
+      err_ << "\nrecording " << t.topic << " [" << t.blobs.type_name << "] from " << std::max<size_t>(writers.size(), 1)
+           << " writer(s)\n";
+    }
   }
 
   bool drain() {
@@ -252,9 +350,10 @@ class Recorder {
             if (verdict == SeqTracker::Verdict::kDuplicate) return;
           }
         }
+        if (!track.channel) open_channel(track);
         ++track.received;
         track.bytes += cdr.size();
-        ok = sink_->push(track.channel, log_time, static_cast<uint64_t>(info.source_timestamp_ns), std::move(sample));
+        ok = sink_->push(*track.channel, log_time, static_cast<uint64_t>(info.source_timestamp_ns), std::move(sample));
       }) > 0) {}
       if (!ok) return false;
       mesh::take_status_events(track.reader->handle(), mesh::Side::kReader, [&](const mesh::StatusEvent& e) {
@@ -268,9 +367,12 @@ class Recorder {
         }
         // The reader's side of the match: from here on the writers' samples are taken (the
         // writer may have seen this reader earlier, and what it sent before is not).
-        if (const auto* m = std::get_if<mesh::MatchedEvent>(&e); m != nullptr && !options_.quiet) {
-          std::lock_guard lock(print_mutex_);
-          err_ << "\n" << track.topic << ": " << m->current << " writer(s) matched\n";
+        if (const auto* m = std::get_if<mesh::MatchedEvent>(&e); m != nullptr) {
+          track.writers_seen = track.writers_seen || m->current > 0;
+          if (!options_.quiet) {
+            std::lock_guard lock(print_mutex_);
+            err_ << "\n" << track.topic << ": " << m->current << " writer(s) matched\n";
+          }
         }
       });
     }
@@ -281,6 +383,7 @@ class Recorder {
     std::lock_guard lock(tracks_mutex_);
     std::map<std::string, std::string> loss;
     for (const auto& t : tracks_) {
+      if (!t->recording && t->lost() == 0 && t->missed_before_match == 0) continue;
       loss[t->topic + ".received"] = std::to_string(t->received);
       loss[t->topic + ".lost"] = std::to_string(t->lost());
       loss[t->topic + ".lost_dds_status"] = std::to_string(t->lost_status);
@@ -288,6 +391,8 @@ class Recorder {
       // A state topic's numbers may count something else (qos::TopicKind): gaps kept, not loss.
       if (!t->gaps_are_loss) loss[t->topic + ".sequence_gaps_not_loss"] = std::to_string(t->seq_gaps);
       loss[t->topic + ".duplicates_dropped"] = std::to_string(t->duplicates);
+      // Not loss: sent before this recorder matched the writer (it started first).
+      loss[t->topic + ".missed_before_match"] = std::to_string(t->missed_before_match);
     }
     return loss;
   }
@@ -308,7 +413,7 @@ class Recorder {
     const double elapsed = std::chrono::duration<double>(Clock::now() - started_).count();
     char buf[256];
     std::snprintf(buf, sizeof buf, "[record] %.1f s  %zu topic(s)  %llu msgs  %s  (%s/s)  lost %llu  file %s", elapsed,
-                  tracks_.size(), static_cast<unsigned long long>(msgs),
+                  recorded_topics(), static_cast<unsigned long long>(msgs),
                   human_bytes(static_cast<double>(bytes)).c_str(),
                   human_bytes(elapsed > 0 ? static_cast<double>(bytes) / elapsed : 0).c_str(),
                   static_cast<unsigned long long>(total_lost()), sink_->current_file().filename().string().c_str());

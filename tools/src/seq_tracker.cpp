@@ -22,6 +22,7 @@ SeqTracker::Verdict SeqTracker::judge(std::uint64_t seq, std::int64_t stamp) {
   if (!started_) {
     started_ = true;
     max_ = seq;
+    lowest_ = seq;
     mark(seq, true);
     return Verdict::kNew;
   }
@@ -48,7 +49,14 @@ SeqTracker::Verdict SeqTracker::judge(std::uint64_t seq, std::int64_t stamp) {
     return Verdict::kUnsequenced;
   }
   mark(seq, true);
-  if (missing_ > 0) --missing_;  // a late sample fills its gap
+  if (seq < lowest_) {
+    // Earlier than the first one received: it was not missed, the ones between it and the
+    // first are gaps now.
+    missing_ += lowest_ - seq - 1;
+    lowest_ = seq;
+  } else if (missing_ > 0) {
+    --missing_;  // a late sample fills its gap
+  }
   return Verdict::kNew;
 }
 
