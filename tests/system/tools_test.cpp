@@ -438,6 +438,8 @@ TEST_F(Tools, AWriterThatStartedBeforeTheRecorderHasItsEarlierSamplesCountedAsMi
   const std::string bag = file("late.mcap");
   const pid_t rec = start("record", {"record", "-o", bag, "lab_poses"});
   wait_recorder_matched("record", "lab_poses");
+  // The recorder's side of the match is logged; the writer's may come a moment later.
+  ASSERT_TRUE(mesh::wait_until([&] { return writer.matched_readers() > 0; }, 10s));
   for (uint64_t seq = 6; seq <= 8; ++seq) ASSERT_TRUE(writer.write(sample(seq)));
   EXPECT_TRUE(wait_recorded("record", 3)) << processes_.log_of("record");
   processes_.signal(rec, SIGINT);
@@ -498,6 +500,7 @@ TEST_F(Tools, RecordingsSplitBySizeIntoFilesThatAreEachComplete) {
   const pid_t rec = start("record", {"record", "-o", bag, "object_poses", "--split-size", "20000", "--chunk-size",
                                      "4096", "--compression", "none"});
   wait_recorder_matched("record", "object_poses");
+  ASSERT_TRUE(writer.wait_for_readers(1, 10s)) << "the writer's side of the match";
   // About 60 KB of samples in two halves; the second is written once the first has made the
   // recorder start a new file, so the split is seen whatever the batching.
   for (uint32_t i = 0; i < 200; ++i) ASSERT_TRUE(writer.write(pose(i)));

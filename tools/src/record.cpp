@@ -5,6 +5,7 @@
 
 #include <malloc.h>
 
+#include <algorithm>
 #include <atomic>
 #include <map>
 #include <mutex>
@@ -51,6 +52,7 @@ struct Track {
   std::shared_ptr<const mesh::DynamicType> type;     // null when the writers advertise none
   std::optional<dyn::FieldPath> seq_path;            // into `type`: the writers' own sequence number
   bool gaps_are_loss = true;                         // not for a state topic (qos::TopicKind)
+  std::vector<std::pair<mesh::RawSample, mesh::RawSampleInfo>> batch;  // drain()'s, kept for its capacity
   uint64_t lost() const { return lost_status + (gaps_are_loss ? seq_gaps.load() : 0); }
   void update_gaps() {
     uint64_t gaps = 0, dups = 0, before = 0;
@@ -338,8 +340,18 @@ class Recorder {
     for (auto& t : tracks_) {
       bool ok = true;
       Track& track = *t;
-      while (ok && track.reader->take_samples([&](mesh::RawSample&& sample, const mesh::RawSampleInfo& info) {
-        if (!info.valid_data || !ok) return;
+      // A keyed reader's take returns its samples instance by instance: what is taken until the
+      // reader is empty is put back in the order it arrived in before it is recorded.
+      auto& batch = track.batch;
+      batch.clear();
+      while (batch.size() < static_cast<size_t>(mesh::kMatchingReaderMaxSamples) &&
+             track.reader->take_samples([&](mesh::RawSample&& sample, const mesh::RawSampleInfo& info) {
+               if (info.valid_data) batch.emplace_back(std::move(sample), info);
+             }) > 0) {}
+      std::stable_sort(batch.begin(), batch.end(),
+                       [](const auto& a, const auto& b) { return a.second.arrival < b.second.arrival; });
+      for (auto& [sample, info] : batch) {
+        if (!ok) break;
         const auto cdr = sample.bytes();
         const auto log_time = static_cast<uint64_t>(dds_time());
         if (track.seq_path) {
@@ -347,14 +359,15 @@ class Recorder {
             const auto verdict = track.seqs[info.publication_handle].add(*seq, info.source_timestamp_ns);
             track.update_gaps();
             // A sample the recording already has would replay twice: drop it, and count it.
-            if (verdict == SeqTracker::Verdict::kDuplicate) return;
+            if (verdict == SeqTracker::Verdict::kDuplicate) continue;
           }
         }
         if (!track.channel) open_channel(track);
         ++track.received;
         track.bytes += cdr.size();
         ok = sink_->push(*track.channel, log_time, static_cast<uint64_t>(info.source_timestamp_ns), std::move(sample));
-      }) > 0) {}
+      }
+      batch.clear();
       if (!ok) return false;
       mesh::take_status_events(track.reader->handle(), mesh::Side::kReader, [&](const mesh::StatusEvent& e) {
         if (const auto* l = std::get_if<mesh::SampleLostEvent>(&e))

@@ -23,6 +23,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cstring>
 #include <map>
 #include <optional>
@@ -215,7 +216,8 @@ struct RawBytes {
 struct RawSerdata {
   ddsi_serdata c;
   RawBytes bytes;
-  std::string key;  // dyn::InstanceKey's text; empty without a known type
+  std::string key;       // dyn::InstanceKey's text; empty without a known type
+  uint64_t arrival = 0;  // RawSampleInfo::arrival
 };
 
 // What dds_write/dds_take would see for this sertype; mitori never uses them that way, but
@@ -248,6 +250,8 @@ uint32_t key_hash(const std::string& key) { return ddsrt_mh3(key.data(), key.siz
 // Called once the bytes are in. A payload the key cannot be read from (damaged, or a key-only
 // form this reading does not follow) joins the keyless instance rather than being refused.
 ddsi_serdata* with_key(RawSerdata* d) {
+  static std::atomic<uint64_t> arrivals{0};
+  d->arrival = ++arrivals;
   const auto& key = raw_type(d->c.type)->key;
   if (!key || d->c.kind == SDK_EMPTY) return &d->c;
   auto text = key->read(std::span<const std::byte>(d->bytes.begin(), d->bytes.size()), d->c.kind == SDK_KEY);
@@ -612,7 +616,8 @@ size_t RawReader::take_samples(const std::function<void(RawSample&&, const RawSa
   size_t i = 0;
   try {
     for (; i < count; ++i) {
-      RawSampleInfo info{si[i].source_timestamp, si[i].publication_handle, si[i].instance_handle, si[i].valid_data};
+      RawSampleInfo info{si[i].source_timestamp, si[i].publication_handle, si[i].instance_handle, si[i].valid_data,
+                         raw_data(sd[i])->arrival};
       RawSample sample;
       if (si[i].valid_data) {
         ddsrt_iovec_t ref;

@@ -66,6 +66,9 @@ struct RawSampleInfo {
   dds_instance_handle_t publication_handle;
   dds_instance_handle_t instance_handle;
   bool valid_data;
+  // The order this process's raw readers were handed samples in: a take returns a keyed
+  // reader's samples instance by instance, so a recorder sorts by it to keep the mesh's order.
+  uint64_t arrival = 0;
 };
 
 // A taken serialized sample kept without copying: it holds Cyclone's reference to the received
