@@ -128,7 +128,15 @@ void PlannerNode::publish_outcome() {
 
 void PlannerNode::tick(std::chrono::steady_clock::time_point now) {
   const std::lock_guard lock(mutex_);
-  executor_ready_ = commands_->matched_readers() > 0 && statuses_->matched_writers() > 0;
+  // Ready a moment after the executor is seen: discovery has settled by then, so whatever was
+  // on the mesh before the two of them (a recorder, say) has matched the commands and the
+  // executor's statuses and misses neither the first command nor the first status.
+  constexpr auto kDiscoverySettle = std::chrono::seconds(1);
+  if (commands_->matched_readers() == 0 || statuses_->matched_writers() == 0)
+    executor_seen_.reset();
+  else if (!executor_seen_)
+    executor_seen_ = now;
+  executor_ready_ = executor_seen_ && now - *executor_seen_ >= kDiscoverySettle;
   SessionInputs inputs;
   inputs.executor_ready = executor_ready_;
   act(session_.step(inputs, now), frame_id_);

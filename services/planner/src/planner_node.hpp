@@ -55,6 +55,8 @@ class PlannerNode final : public runtime::Service {
   std::vector<mitori_skill_SubSkillCommand> sent_;  // the steps as sent (skill_plan borrows them)
   std::string frame_id_;                            // the environment object's, the commands' frame
   bool executor_ready_ = false;
+  // When the executor's endpoints were first seen matched: it is ready a moment later (tick).
+  std::optional<std::chrono::steady_clock::time_point> executor_seen_;
 };
 
 }  // namespace mitori::planner
