@@ -1,6 +1,7 @@
 # mitori-planner configuration: every field, with its default.
 # task_id: peg_in_hole        # the task model to plan; default: the first that comes
 press_force_n: 5.0           # pushed back against a detaching direction (5.2)
+drop_press_force_n: 2.0      # lighter, sliding over the hole's mouth to drop in (its friction tips the peg)
 speed_m_s: 0.01              # along a sub-skill's direction, on position-controlled axes
 end_force_n: 4.0             # a make-contact ends at this counter-force (5.5)
 end_drag_fraction: 0.4       # a slide ends when the normal drag falls below this share of the press (5.6)

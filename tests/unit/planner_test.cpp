@@ -96,6 +96,28 @@ TEST(PlanTask, PutDownSlideAndInsertBecomeCommands) {
       "ends at normal drag below 2.0 N, or the press giving way 3.0 mm; fails at 15.0 N against the motion");
 }
 
+// The blind way: the peg slid on the top face until its edge is over the hole's (singular, its
+// sides in line with the hole's walls), then dropped in. The drop keeps the top face's press and
+// the slide's position axes, which run to where the peg stood in the hole's mouth.
+TEST(PlanTask, TheDropFromTheRimPressesOnTheTopFaceAndRunsToTheMouth) {
+  const std::vector<contact::ContactRelation> states = {scene().at(V(0.0297, 0, 0.06)), scene().at(V(0, 0, 0.0599))};
+  ASSERT_TRUE(states[0].singular());
+  TaskTransition drop = transition(0, 1, contact::SubSkill::kSingularMaintainingToConstraining, V(0, 0, -1));
+  drop.target_position_m = V(0, 0, 0.0599);
+  drop.demonstrated_distance_m = 0.0297;
+  const Plan plan = plan_task(states, {drop});
+  ASSERT_EQ(plan.steps.size(), 1u);
+  const skill::SkillCommand& c = plan.steps[0];
+  EXPECT_EQ(c.ends, (std::vector<skill::EndCondition>{skill::PressGaveWay{0.003}}));
+  EXPECT_TRUE(c.failures.empty());
+  ASSERT_TRUE(c.target_position_m);
+  EXPECT_TRUE(c.target_position_m->isApprox(V(0, 0, 0.0599)));
+  EXPECT_FALSE(c.axes.force_controlled.translation[0]);
+  EXPECT_FALSE(c.axes.force_controlled.translation[1]);
+  EXPECT_TRUE(c.axes.force_controlled.translation[2]);  // pressed on the top face, also as it drops
+  EXPECT_DOUBLE_EQ(c.axes.desired.force_n.z(), PlannerOptions{}.drop_press_force_n);
+}
+
 // Recognised from a live demonstration: the peg seen free for a frame as it dropped into the
 // hole's mouth (no sub-skill into the in-hole state), then pushed down the hole.
 TEST(PlanTask, AMoveStraightOnIntoAMakeContactIsPartOfIt) {

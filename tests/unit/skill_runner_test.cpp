@@ -174,5 +174,66 @@ TEST(SkillRunner, TheRimsTorqueMovesThePegOffTheRimAndIntoTheHole) {
   EXPECT_LT(result.last.translation().z(), -0.039);  // at the bottom
 }
 
+// A top face at z = 0 with a hole whose mouth the peg fits only within 0.3 mm of its centre:
+// off it, the peg rests on the rim's strip on the side it is off to, 12 mm from its centre.
+struct MouthInAFace {
+  V hole = V::Zero();
+  Measurement at(const Eigen::Isometry3d& tcp) const {
+    Measurement m;
+    m.task_T_tcp = tcp;
+    const V off = tcp.translation() - hole;
+    const bool over_the_mouth = std::abs(off.x()) < 0.0003 && std::abs(off.y()) < 0.0003;
+    double up = 0;
+    if (!over_the_mouth && off.z() < 0) up = -kStiffness * off.z();
+    if (off.z() < -0.040) up = -kStiffness * (off.z() + 0.040);  // at the bottom
+    m.contact_wrench.force_n.z() = up;
+    if (!over_the_mouth) {
+      V lever = V::Zero();
+      for (int k = 0; k < 2; ++k)
+        if (std::abs(off[k]) >= 0.0003) lever[k] = off[k] > 0 ? 0.012 : -0.012;
+      m.contact_wrench.torque_nm = lever.cross(V(0, 0, up));
+    }
+    return m;
+  }
+};
+
+// Singular maintaining to constraining (the blind way): slid on the face to where the hole was
+// believed, 1.5 mm and 1 mm short of it, the peg follows the strip's torque to the mouth and
+// the command ends when the press has followed it in.
+// Pressed down on the face with 5 N, to the hole believed at the origin.
+skill::SkillCommand drop(double timeout_s) {
+  auto c = command(contact::SubSkill::kSingularMaintainingToConstraining, V(0, 0, -1));
+  c.axes.force_controlled.translation[2] = true;
+  c.axes.desired.force_n.z() = 5.0;
+  c.target_position_m = V(0, 0, 0);
+  c.ends = {skill::PressGaveWay{0.003}};
+  c.timeout_s = timeout_s;
+  return c;
+}
+
+TEST(SkillRunner, ADropAtTheTargetFindsTheMouthByTheRimsTorque) {
+  SkillRunner r(drop(10), {});
+  MouthInAFace face;
+  face.hole = V(-0.0015, 0.001, 0);
+  Eigen::Isometry3d tcp = Eigen::Isometry3d::Identity();
+  tcp.translation() = V(0.02, 0, -0.0015);
+  const RunResult result = run(r, face, tcp);
+  ASSERT_EQ(result.outcome, Outcome::kSucceeded) << r.reason();
+  EXPECT_THAT(r.reason(), HasSubstr("gave way"));
+  const V off = result.last.translation() - face.hole;
+  EXPECT_LT(std::abs(off.x()), 0.0003);
+  EXPECT_LT(std::abs(off.y()), 0.0003);
+  EXPECT_LT(off.z(), -0.003);
+}
+
+// Without a mouth within reach the search goes on until the timeout ends it.
+TEST(SkillRunner, ADropWithoutAMouthFailsByItsTimeout) {
+  SkillRunner r(drop(2), {});
+  Eigen::Isometry3d tcp = Eigen::Isometry3d::Identity();
+  tcp.translation() = V(0.01, 0, -0.0015);
+  EXPECT_EQ(run(r, Floor{}, tcp).outcome, Outcome::kFailed);
+  EXPECT_THAT(r.reason(), HasSubstr("timeout"));
+}
+
 }  // namespace
 }  // namespace mitori::executor

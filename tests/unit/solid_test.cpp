@@ -69,5 +69,18 @@ TEST(Solid, TheYawPeriodIsTheSmallestTurnAboutTheAxis) {
   EXPECT_NEAR(yaw_period_rad({Eigen::Isometry3d::Identity(), over}), 2 * M_PI, 1e-9);  // no turn about z
 }
 
+// Found end for end (its origin at the top, its axis pointing down), the square peg is taken the
+// way it goes in, its yaw as found; upright already, it stays as it is.
+TEST(Solid, AFirstSightingEndForEndIsTakenUpright) {
+  Eigen::Isometry3d found(Eigen::AngleAxisd(M_PI, V::UnitX()) * Eigen::AngleAxisd(0.3, V::UnitZ()));
+  found.translation() = V(0.1, 0.2, 0.14);
+  const Eigen::Isometry3d upright = upright_alike(found, symmetries(peg()), V::UnitZ());
+  EXPECT_GT(upright.linear().col(2).z(), 1 - 1e-9);
+  EXPECT_TRUE((upright * V(0, 0, 0.04)).isApprox(found * V(0, 0, 0.04)));  // the same solid
+  EXPECT_NEAR(upright.translation().z(), 0.06, 1e-9);                      // its bottom below
+  Eigen::Isometry3d turned(Eigen::AngleAxisd(0.3, V::UnitZ()));
+  EXPECT_TRUE(upright_alike(turned, symmetries(peg()), V::UnitZ()).isApprox(turned));
+}
+
 }  // namespace
 }  // namespace mitori::contact

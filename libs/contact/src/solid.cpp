@@ -182,4 +182,21 @@ Eigen::Isometry3d nearest_alike(const Eigen::Isometry3d& pose, const std::vector
   return best;
 }
 
+Eigen::Isometry3d upright_alike(const Eigen::Isometry3d& pose, const std::vector<Eigen::Isometry3d>& symmetries,
+                                const Eigen::Vector3d& up) {
+  Eigen::Isometry3d best = pose;
+  double best_up = -std::numeric_limits<double>::infinity(), best_turn = 0;
+  for (const auto& s : symmetries) {
+    const Eigen::Isometry3d alike = pose * s;
+    const double along = alike.linear().col(2).dot(up.normalized());
+    const double turn = std::abs(Eigen::AngleAxisd(s.linear()).angle());
+    if (along > best_up + 1e-6 || (along > best_up - 1e-6 && turn < best_turn)) {
+      best_up = along;
+      best_turn = turn;
+      best = alike;
+    }
+  }
+  return best;
+}
+
 }  // namespace mitori::contact

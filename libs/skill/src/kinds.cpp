@@ -43,6 +43,11 @@ void slide(const Thresholds& t, SkillCommand& c) {
   c.failures.push_back(AgainstMotion{t.against_motion_n});
 }
 
+// Done when the peg has dropped past the rim. Neither the press nor its loss tells a failure:
+// the press pushes back along the direction by design, and it is lost at the drop itself; the
+// executor's timeout ends a search that finds no mouth.
+void drop(const Thresholds& t, SkillCommand& c) { c.ends.push_back(PressGaveWay{t.press_gave_way_m}); }
+
 void detach(const Thresholds& t, SkillCommand& c) {
   c.ends.push_back(ContactLeft{t.contact_left_n});
   fail_if_press_lost(t, c);
@@ -56,17 +61,18 @@ void as_demonstrated(const Thresholds& t, SkillCommand& c) {
 void not_executed(const Thresholds&, SkillCommand&) {}
 
 constexpr KindDefinition kKinds[] = {
-    {SubSkill::kNone, Motion::kAsDemonstrated, true, as_demonstrated},
-    {SubSkill::kMakeContactTranslation, Motion::kTranslation, false, make_contact},
-    {SubSkill::kMakeContactRotation, Motion::kRotation, false, not_executed},
-    {SubSkill::kSlideTranslation, Motion::kTranslation, true, slide},
-    {SubSkill::kSlideRotation, Motion::kRotation, false, not_executed},
-    // The singular transitions make their contact as a make-contact does: along the direction
-    // until the counter-force of the state they reach.
-    {SubSkill::kSingularMaintainingToConstraining, Motion::kTranslation, false, make_contact},
-    {SubSkill::kSingularDetachingToConstraining, Motion::kTranslation, false, make_contact},
-    {SubSkill::kSingularMaintainingToDetaching, Motion::kTranslation, false, make_contact},
-    {SubSkill::kDetach, Motion::kTranslation, false, detach},
+    {SubSkill::kNone, Motion::kAsDemonstrated, true, false, as_demonstrated},
+    {SubSkill::kMakeContactTranslation, Motion::kTranslation, false, false, make_contact},
+    {SubSkill::kMakeContactRotation, Motion::kRotation, false, false, not_executed},
+    {SubSkill::kSlideTranslation, Motion::kTranslation, true, false, slide},
+    {SubSkill::kSlideRotation, Motion::kRotation, false, false, not_executed},
+    {SubSkill::kSingularMaintainingToConstraining, Motion::kTranslation, true, true, drop},
+    // The other singular transitions make their contact as a make-contact does: along the
+    // direction until the counter-force of the state they reach (pushed into the mouth from
+    // a singular detaching state, Figure 2.20, the peg is already over the hole).
+    {SubSkill::kSingularDetachingToConstraining, Motion::kTranslation, false, false, make_contact},
+    {SubSkill::kSingularMaintainingToDetaching, Motion::kTranslation, false, false, make_contact},
+    {SubSkill::kDetach, Motion::kTranslation, false, false, detach},
 };
 
 }  // namespace

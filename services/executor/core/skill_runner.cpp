@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "mitori/skill/kinds.hpp"
+
 namespace mitori::executor {
 
 std::string RunnerOptions::problem() const {
@@ -26,6 +28,13 @@ SkillRunner::SkillRunner(skill::SkillCommand command, RunnerOptions options, con
   tcp_p_control_ = tcp_T_object.translation();
   for (const auto& e : command_.ends)
     if (const auto* at = std::get_if<skill::AtTarget>(&e)) target_tolerance_m_ = at->tolerance_m;
+  drops_at_target_ = skill::definition(command_.kind).drops_at_target && command_.target_position_m;
+  for (int k = 0; k < 3; ++k) {
+    const double d = command_.axes.desired.force_n[k];
+    if (command_.axes.force_controlled.translation[static_cast<size_t>(k)] && d != 0.0)
+      press_reaction_[k] = d > 0 ? 1.0 : -1.0;
+  }
+  if (press_reaction_.norm() > 0) press_reaction_.normalize();
 }
 
 void SkillRunner::start(const Measurement& m) {
@@ -44,6 +53,27 @@ double SkillRunner::progress() const {
 Outcome SkillRunner::fail(std::string why) {
   reason_ = std::move(why);
   return Outcome::kFailed;
+}
+
+void SkillRunner::search_for_the_drop(const spatial::Wrench& f, double pressed_n, double wanted_n) {
+  const auto& force_axis = command_.axes.force_controlled.translation;
+  // Once the press starts to give way short of the target (the hole nearer than believed), the
+  // slide stops there: pushed on, the peg would jam against the far wall of the mouth.
+  if (!dropped_short_ && !at_target_ && pressed_in_m_ > kDropStartedM) {
+    dropped_short_ = true;
+    for (int k = 0; k < 3; ++k)
+      if (!force_axis[static_cast<size_t>(k)])
+        search_offset_m_[k] = setpoint_.translation()[k] - (*command_.target_position_m)[k];
+  }
+  // At the target the peg rests on the rim's strip wherever the hole is not quite where it was
+  // believed; the torque of that support about the peg's bottom centre points the way to the
+  // mouth, as for a make-contact held up on the rim (cycle): the target moves that way, across
+  // the press, and the position axes follow it at the command's speed. Once in the mouth the
+  // press no longer rests on anything and the search stops.
+  if (!(at_target_ || dropped_short_) || !pressed_established_ || pressed_n < 0.5 * wanted_n) return;
+  const Eigen::Vector3d towards = options_.centring_gain_m_per_nm * f.torque_nm.cross(press_reaction_);
+  for (int k = 0; k < 3; ++k)
+    if (!force_axis[static_cast<size_t>(k)]) search_offset_m_[k] += towards[k];
 }
 
 CycleOutput SkillRunner::cycle(const Measurement& m) {
@@ -122,11 +152,13 @@ CycleOutput SkillRunner::cycle(const Measurement& m) {
     for (int k = 0; k < 3; ++k)
       if (force_axis[static_cast<size_t>(k)] && axes.desired.force_n[k] == 0.0) dp[k] += towards[k];
   }
+  if (drops_at_target_) search_for_the_drop(f, pressed, wanted);
   if (command_.target_position_m) {
     // Toward the demonstrated end on the position-controlled axes, at the command's speed.
+    const Eigen::Vector3d target = *command_.target_position_m + search_offset_m_;
     Eigen::Vector3d to_go = Eigen::Vector3d::Zero();
     for (int k = 0; k < 3; ++k)
-      if (!force_axis[static_cast<size_t>(k)]) to_go[k] = (*command_.target_position_m)[k] - setpoint_.translation()[k];
+      if (!force_axis[static_cast<size_t>(k)]) to_go[k] = target[k] - setpoint_.translation()[k];
     const double step = std::min(ideal, to_go.norm());
     for (int k = 0; k < 3; ++k)
       if (!force_axis[static_cast<size_t>(k)]) dp[k] = to_go.norm() > 0 ? to_go[k] / to_go.norm() * step : 0.0;

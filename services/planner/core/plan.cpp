@@ -29,6 +29,14 @@ AxisKind classify(const std::vector<Eigen::Vector3d>& rows, const Eigen::Vector3
   return AxisKind::kConstraining;
 }
 
+// A singular state's contacts without its singular alternatives: what holds the object while
+// it stays in the state (the top face under a peg that slides over the hole's mouth).
+contact::ContactRelation regular_part(const contact::ContactRelation& state) {
+  contact::ContactRelation r = state;
+  std::erase_if(r.contacts, [](const contact::DetectedContact& c) { return c.singular_group >= 0; });
+  return r;
+}
+
 // Directions within this of each other are one way.
 constexpr double kSameWayRad = 20.0 * M_PI / 180.0;
 
@@ -66,6 +74,7 @@ skill::AxisSelection select_axes(const contact::ContactRelation& state, double p
 
 std::string PlannerOptions::problem() const {
   if (!(press_force_n > 0 && press_force_n < 100)) return "press_force_n must be in (0, 100)";
+  if (!(drop_press_force_n > 0 && drop_press_force_n < 100)) return "drop_press_force_n must be in (0, 100)";
   if (!(speed_m_s > 0 && speed_m_s <= 0.1)) return "speed_m_s must be in (0, 0.1]";
   if (!(end_force_n > 0 && end_force_n < 100)) return "end_force_n must be in (0, 100)";
   if (!(end_drag_fraction > 0 && end_drag_fraction < 1)) return "end_drag_fraction must be in (0, 1)";
@@ -116,13 +125,17 @@ Plan plan_task(const std::vector<contact::ContactRelation>& states, const std::v
     c.axis_point_m = t.axis_point_m;
     c.target_orientation = t.target_orientation;
     const auto& start = states[t.from_state];
-    c.axes = select_axes(start.singular() ? states[t.to_state] : start, o.press_force_n);
-    // The commanded direction moves by position: it is the motion the sub-skill makes.
-    for (int k = 0; k < 3; ++k)
-      if (std::abs(t.direction[k]) > 0.5) {
-        c.axes.force_controlled.translation[static_cast<size_t>(k)] = false;
-        c.axes.desired.force_n[k] = 0.0;
-      }
+    if (kind.drops_at_target) {
+      c.axes = select_axes(regular_part(start), o.drop_press_force_n);
+    } else {
+      c.axes = select_axes(start.singular() ? states[t.to_state] : start, o.press_force_n);
+      // The commanded direction moves by position: it is the motion the sub-skill makes.
+      for (int k = 0; k < 3; ++k)
+        if (std::abs(t.direction[k]) > 0.5) {
+          c.axes.force_controlled.translation[static_cast<size_t>(k)] = false;
+          c.axes.desired.force_n[k] = 0.0;
+        }
+    }
     c.speed_m_s = o.speed_m_s;
     c.timeout_s = o.timeout_s;
     c.starts_free = start.contacts.empty();

@@ -17,6 +17,7 @@ PlannerConfig PlannerConfig::from(runtime::ConfigMap& m) {
   s.task_id = m.text("task_id", s.task_id, 32);
   auto& o = s.options;
   o.press_force_n = m.number("press_force_n", o.press_force_n, 0.1, 99.0);
+  o.drop_press_force_n = m.number("drop_press_force_n", o.drop_press_force_n, 0.1, 99.0);
   o.speed_m_s = m.number("speed_m_s", o.speed_m_s, 0.0001, 0.1);
   o.end_force_n = m.number("end_force_n", o.end_force_n, 0.1, 99.0);
   o.end_drag_fraction = m.number("end_drag_fraction", o.end_drag_fraction, 0.01, 0.99);

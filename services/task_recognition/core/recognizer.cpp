@@ -72,14 +72,19 @@ RecognizedFrame Recognizer::add(const Eigen::Isometry3d& world_T_grasped, const 
   // A symmetric part looks the same in several poses and perception may report another of
   // them after losing it (the square peg turned end for end, the block a quarter): the same
   // contacts, numbered otherwise, which the filter would take for another state. Each pose is
-  // taken as the one alike nearest where it was when the frames last showed the state.
+  // taken as the one alike nearest where it was when the frames last showed the state; free,
+  // as held to go in along the environment's z (its hole opens upward).
   const Eigen::Isometry3d world_T_env =
       environment_reference_
           ? contact::nearest_alike(world_T_environment, environment_symmetries_, *environment_reference_)
           : world_T_environment;
   Eigen::Isometry3d env_T_grasped = world_T_env.inverse() * world_T_grasped;
-  if (grasped_reference_)
-    env_T_grasped = contact::nearest_alike(env_T_grasped, grasped_symmetries_, *grasped_reference_);
+  // While the part touches nothing there is no numbering to keep, and a wrong pose of the
+  // approach (the hand taken for the part) must not decide which way up it is ever after.
+  const bool touching = !filter_.states().empty() && !filter_.states().back().relation.contacts.empty();
+  env_T_grasped = grasped_reference_ && touching
+                      ? contact::nearest_alike(env_T_grasped, grasped_symmetries_, *grasped_reference_)
+                      : contact::upright_alike(env_T_grasped, grasped_symmetries_, Eigen::Vector3d::UnitZ());
   RecognizedFrame out;
   out.measured = contact::detect_contacts(grasped_, env_T_grasped, environment_, identity,
                                           options_.contact_tolerance_m + clearance_m_);

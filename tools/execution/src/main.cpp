@@ -53,6 +53,7 @@ int main(int argc, char** argv) {
   execution::ErrorBounds bounds;
   double force_limit_n = 40.0;
   std::string parts = mitori::runtime::kDefaultParts;
+  std::string way_name(world::to_string(world::Way::kAligned));
   app.add_option("--runs", runs, "Executions, each with its own initial errors")
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
@@ -72,6 +73,7 @@ int main(int argc, char** argv) {
   app.add_option("--parts", parts,
                  "The part pair: a pair of the models/ catalogue or a folder with peg.off and block.off")
       ->capture_default_str();
+  app.add_option("--way", way_name, "The way the person demonstrates: aligned, blind or tilted")->capture_default_str();
   int delay_cycles = execution::OfflineCellOptions{}.sensor_delay_cycles;
   app.add_option("--sensor-delay-cycles", delay_cycles,
                  "Cycles the executor sees the sensors late (3: as over DDS; 0: in the same cycle)")
@@ -93,19 +95,22 @@ int main(int argc, char** argv) {
 
   try {
     const auto models = world::PegInHoleModels::load(runtime::parts_dir(parts));
+    world::DemonstrationConfig demonstration_config;
+    demonstration_config.way = world::parse_way(way_name);
     constexpr double kFps = 100.0;
     task_recognition::TaskModel model;
     if (recognised) {
       observation::RunOptions ro;
       ro.seed = demonstration_seed;
+      ro.way = demonstration_config.way;
       std::printf("watching demonstration %llu ...\n", static_cast<unsigned long long>(demonstration_seed));
       model = observation::run_observation(models, ro).recognised;
     } else {
-      model = observation::true_task_model(demonstration_seed, models, kFps);
+      model = observation::true_task_model(demonstration_seed, models, kFps, demonstration_config.way);
     }
-    std::printf("task model of demonstration %llu (%s): %zu states\n",
-                static_cast<unsigned long long>(demonstration_seed), recognised ? "recognised" : "truth",
-                model.states.size());
+    std::printf("task model of demonstration %llu, %s way (%s): %zu states\n",
+                static_cast<unsigned long long>(demonstration_seed), way_name.c_str(),
+                recognised ? "recognised" : "truth", model.states.size());
     for (size_t i = 0; i < model.states.size(); ++i) {
       const Eigen::Vector3d p = model.states[i].environment_T_grasped.translation() * 1e3;
       std::printf("  state %zu: %zu contacts%s, begins with the peg at (%.1f, %.1f, %.1f) mm\n", i,
@@ -124,7 +129,7 @@ int main(int argc, char** argv) {
     const planner::Plan plan = planner::plan_task(task.states, task.transitions, options.planner);
     std::printf("plan:\n");
     for (const auto& c : plan.steps) std::printf("  %zu. %s\n", c.transition_index + 1, skill::describe(c).c_str());
-    const world::Demonstration demonstration(world::DemonstrationConfig{}, demonstration_seed, models.geometry);
+    const world::Demonstration demonstration(demonstration_config, demonstration_seed, models.geometry);
 
     Tally hybrid, replay;
     const auto started = std::chrono::steady_clock::now();

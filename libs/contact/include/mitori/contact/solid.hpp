@@ -65,4 +65,11 @@ double yaw_period_rad(const std::vector<Eigen::Isometry3d>& symmetries);
 Eigen::Isometry3d nearest_alike(const Eigen::Isometry3d& pose, const std::vector<Eigen::Isometry3d>& symmetries,
                                 const Eigen::Isometry3d& reference);
 
+// Of the poses `pose * S`, the one whose model z axis (the axis the part goes in along, the
+// models' convention) is nearest `up`, then the least turn from `pose`: a first sighting of a
+// part that is alike end for end, taken as the demonstrator holds it rather than as a search
+// happened to land.
+Eigen::Isometry3d upright_alike(const Eigen::Isometry3d& pose, const std::vector<Eigen::Isometry3d>& symmetries,
+                                const Eigen::Vector3d& up);
+
 }  // namespace mitori::contact

@@ -38,6 +38,12 @@ struct KindDefinition {
   // Its ideal trajectory runs to where the demonstration's grasped object was when the state it
   // makes began (slides and moves); a make-contact runs on until it meets the contact instead.
   bool runs_to_target;
+  // Class 2 out of a true singular maintaining state (Figure 2.19: the peg slid over the hole's
+  // mouth, aligned with it only at one place): the direction is the motion the press makes
+  // when the face gives way, so the command keeps the selection of the state it starts from
+  // (its regular contacts: the top face pressed, the slide's axes by position), runs those to
+  // the target, and there follows the rim's support across the press until it gives way.
+  bool drops_at_target;
   // Fills `c.ends` and `c.failures` for a command whose motion, selection and demonstrated
   // target are set.
   void (*conditions)(const Thresholds& t, SkillCommand& c);

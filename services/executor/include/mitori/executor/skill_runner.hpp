@@ -87,6 +87,10 @@ class SkillRunner {
  private:
   Outcome fail(std::string why);
   double progress() const;
+  void search_for_the_drop(const spatial::Wrench& f, double pressed_n, double wanted_n);
+
+  // The press has followed its face in this far: the peg is going down the mouth.
+  static constexpr double kDropStartedM = 0.0005;
 
   skill::SkillCommand command_;
   RunnerOptions options_;
@@ -102,6 +106,12 @@ class SkillRunner {
   double target_tolerance_m_ = skill::AtTarget{}.tolerance_m;
   double start_to_target_m_ = 0;
   double to_target_m_ = 0;
+  // A sub-skill that drops at its target (skill::KindDefinition): where the press pushes back
+  // from (unit, task frame), and how far the rim's support has moved the target.
+  bool drops_at_target_ = false;
+  Eigen::Vector3d press_reaction_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d search_offset_m_ = Eigen::Vector3d::Zero();
+  bool dropped_short_ = false;
   int over_count_ = 0, settle_count_ = 0;
   double peak_force_n_ = 0;
   std::string reason_;

@@ -55,7 +55,12 @@ struct TaskTransition {
 };
 
 struct PlannerOptions {
-  double press_force_n = 5.0;      // pushed against a detaching direction
+  double press_force_n = 5.0;  // pushed against a detaching direction
+  // The press of a drop from the rim (singular maintaining to constraining). Lighter: its
+  // friction, the press's share times the grasp's lever, turns the peg in the fingers as it
+  // slides over the mouth, and a peg tilted a few degrees tips in edge first and wedges (at
+  // 5 N, 16 of 20 tuning runs reached the bottom; at 2 N, 20).
+  double drop_press_force_n = 2.0;
   double speed_m_s = 0.01;         // along the direction, position-controlled
   double end_force_n = 4.0;        // make-contact ends at this counter-force (5.5)
   double end_drag_fraction = 0.4;  // a slide ends when the normal drag falls below this share of the press force (5.6)
