@@ -203,6 +203,10 @@ mitori_add_test(depth_camera_unit_test LABEL unit
   SOURCES unit/depth_camera_test.cpp unit/depth_camera_noise_test.cpp
   LIBS mitori::depth_camera_core)
 target_compile_definitions(depth_camera_unit_test PRIVATE MITORI_MODELS_DIR="${PROJECT_SOURCE_DIR}/models/square_peg")
+# The lab cell's shared files: the camera calibration and the cell geometry.
+mitori_add_test(cell_unit_test LABEL unit
+  SOURCES unit/cell_test.cpp
+  LIBS mitori::cell)
 # Playback of recorded images: OpenCV writes the test's PNGs (a target of its own, so the
 # renderer's tests do not pay for OpenCV).
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs)

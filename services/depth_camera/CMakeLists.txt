@@ -1,7 +1,7 @@
 # The depth camera: its pure core (core/ and include/: no DDS), in two libraries: the simulated
 # sensor (the depth renderer of the CAD models and the stereo measurement model; Eigen only, no
-# OpenCV) and the playback of a real sensor's recorded images (OpenCV and yaml-cpp, private to
-# its .cpp files); then the service around them (src/), which publishes depth_frames.
+# OpenCV) and the playback of a real sensor's recorded images (OpenCV private to its .cpp files,
+# the intrinsics file read by mitori::cell); then the service around them (src/), which publishes depth_frames.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs)
 mitori_library(mitori_depth_camera_core ALIAS mitori::depth_camera_core
@@ -10,9 +10,9 @@ mitori_library(mitori_depth_camera_core ALIAS mitori::depth_camera_core
 mitori_library(mitori_depth_camera_folder ALIAS mitori::depth_camera_folder
   SOURCES core/image_folder.cpp core/intrinsics_file.cpp
   PUBLIC mitori::depth_camera_core
-  PRIVATE opencv_core opencv_imgcodecs yaml-cpp)
+  PRIVATE opencv_core opencv_imgcodecs mitori::cell)
 
 add_executable(mitori-depth-camera src/main.cpp src/depth_camera_node.cpp)
-target_link_libraries(mitori-depth-camera PRIVATE mitori::depth_camera_core mitori::depth_camera_folder mitori::bridge mitori::runtime)
+target_link_libraries(mitori-depth-camera PRIVATE mitori::depth_camera_core mitori::depth_camera_folder mitori::cell mitori::bridge mitori::runtime)
 mitori_target_defaults(mitori-depth-camera)
 install(TARGETS mitori-depth-camera RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
