@@ -5,7 +5,6 @@ tool_length_m: 0.15       # flange to the hand's grasp centre, along the flange'
 period_ms: 2.0            # the loop's cycle: 2 ms as the PA10; 1 ms for a 1 kHz loop (0.5 to 20)
 hold_after_cycles: 3      # hold after this many cycles without a valid setpoint
 max_age_cycles: 2         # reject setpoints stamped more than this many cycles ago
-start_posture: tcp        # preferred: the model's posture; tcp: the tool centre point at start_tcp_*, pointing down
-start_tcp_x: 0.55         # base frame, metres: 20 cm above the table over the block of the shipped cell
-start_tcp_y: 0.0
-start_tcp_z: 0.2
+start_posture: tcp        # preferred: the model's posture; tcp: the tool centre point above the environment object, pointing down
+start_height_m: 0.2       # with tcp: this high above the environment object's origin, metres
+cell: cell.yaml           # the cell geometry (arm base, environment object), shared; relative to this file

@@ -3,12 +3,7 @@ world_id: cell                 # key of world_truth (the demonstration world is 
 parts: square_peg             # the part pair: models/<pair>/ or a folder (a deployment's parts: wins)
 arm_id: 0                      # the arm whose arm_state moves the hand
 hand_id: 0                     # the hand whose fingertips feel the peg (hand_contact)
-arm_base_x: -0.55              # where the arm's base stands (as executor.yaml), metres
-arm_base_y: 0.0
-arm_base_z: 0.0
-block_x_m: 0.0                 # where the task model has the block (as executor.yaml's environment)
-block_y_m: 0.0
-block_yaw_rad: 0.0
+cell: cell.yaml                # the arm's base and where the block is believed to be: the shared cell geometry, relative to this file
 seed: 1                        # of this run's initial errors (the main job draws a fresh one)
 hole_error_m: 0.002            # the block truly stands up to this far from where it is believed
 grasp_offset_error_m: 0.002    # the peg sits up to this far from its nominal place in the fingers

@@ -8,8 +8,6 @@ empty_scene_s: 1.0             # the empty table first (perception learns its ba
 lead_in_s: 2.5                 # then the holed block alone (perception learns what stays)
 time_scale: 1.0                # 2: the demonstration plays twice as fast
 show_hand: true                # false: no occluding fingers (to measure what they cost)
-block_x_m: 0.0                 # the holed block's place on the table
-block_y_m: 0.0
-block_yaw_rad: 0.0
+cell: cell.yaml                # the holed block stands at the environment object of the shared cell geometry (relative to this file)
 tremor_peak_m: 0.0002          # the demonstrator's tremor (peak, per axis)
 timing_variation: 0.15         # each move's duration x U[1 - v, 1 + v]

@@ -1,4 +1,4 @@
-# mitori::camera: the pinhole model of a depth camera and where the thesis's camera stands,
+# mitori::camera: the pinhole model of a depth camera (where it stands is the cell's calibration),
 # shared by the camera service (renders) and perception (back-projects). Pure: Eigen only.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 mitori_library(mitori_camera ALIAS mitori::camera

@@ -5,6 +5,6 @@ mitori_library(mitori_arm_core ALIAS mitori::arm_core
   PUBLIC mitori::robot)
 
 add_executable(mitori-arm src/main.cpp src/arm_node.cpp)
-target_link_libraries(mitori-arm PRIVATE mitori::arm_core mitori::bridge mitori::actuator_node)
+target_link_libraries(mitori-arm PRIVATE mitori::arm_core mitori::cell mitori::bridge mitori::actuator_node)
 mitori_target_defaults(mitori-arm)
 install(TARGETS mitori-arm RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -6,6 +6,6 @@ mitori_library(mitori_executor_core ALIAS mitori::executor_core
 
 # The service around it: skill_command in, skill_status and arm_setpoint out, arm/hand state read.
 add_executable(mitori-executor src/main.cpp src/executor_node.cpp)
-target_link_libraries(mitori-executor PRIVATE mitori::executor_core mitori::bridge mitori::robot mitori::runtime)
+target_link_libraries(mitori-executor PRIVATE mitori::executor_core mitori::cell mitori::bridge mitori::robot mitori::runtime)
 mitori_target_defaults(mitori-executor)
 install(TARGETS mitori-executor RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -9,6 +9,6 @@ mitori_library(mitori_perception_core ALIAS mitori::perception_core
 
 # The service: depth_frames in, object_poses out.
 add_executable(mitori-perception src/main.cpp src/perception_node.cpp)
-target_link_libraries(mitori-perception PRIVATE mitori::perception_core mitori::bridge mitori::runtime)
+target_link_libraries(mitori-perception PRIVATE mitori::perception_core mitori::cell mitori::bridge mitori::runtime)
 mitori_target_defaults(mitori-perception)
 install(TARGETS mitori-perception RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -8,9 +8,9 @@ mitori_library(mitori_world_core ALIAS mitori::world_core
 # The services around it: mitori-world plays the demonstration and publishes world_truth;
 # mitori-sim-cell is the robot cell of the execution, stepped by the arm.
 add_executable(mitori-world src/main.cpp src/world_node.cpp)
-target_link_libraries(mitori-world PRIVATE mitori::world_core mitori::bridge mitori::runtime)
+target_link_libraries(mitori-world PRIVATE mitori::world_core mitori::cell mitori::bridge mitori::runtime)
 mitori_target_defaults(mitori-world)
 add_executable(mitori-sim-cell src/sim_cell_main.cpp src/sim_cell_node.cpp)
-target_link_libraries(mitori-sim-cell PRIVATE mitori::world_core mitori::bridge mitori::runtime)
+target_link_libraries(mitori-sim-cell PRIVATE mitori::world_core mitori::cell mitori::bridge mitori::runtime)
 mitori_target_defaults(mitori-sim-cell)
 install(TARGETS mitori-world mitori-sim-cell RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -2,7 +2,8 @@
 # DDS), its scoring, and the command that reports it.
 mitori_library(mitori_observation ALIAS mitori::observation
   SOURCES src/offline_run.cpp src/score.cpp src/trajectories_svg.cpp
-  PUBLIC mitori::world_core mitori::depth_camera_core mitori::perception_core mitori::task_recognition_core)
+  PUBLIC mitori::world_core mitori::depth_camera_core mitori::perception_core mitori::task_recognition_core
+  PRIVATE mitori::cell)
 
 add_executable(mitori-observation-report src/main.cpp)
 target_link_libraries(mitori-observation-report PRIVATE mitori::observation mitori::execution mitori::runtime CLI11::CLI11)

@@ -5,6 +5,7 @@
 
 #include "mitori/bridge/control.hpp"
 #include "mitori/bridge/geometry.hpp"
+#include "mitori/cell/geometry.hpp"
 #include "mitori/robot/kinematics.hpp"
 
 namespace mitori::arm {
@@ -15,9 +16,11 @@ ArmConfig ArmConfig::from(runtime::ConfigMap& m) {
   c.tool_length_m = m.number("tool_length_m", c.tool_length_m, 0.0, 0.5);
   c.actuator = actuator::read_actuator_config<ArmDriverRegistry>(m);
   const std::string posture = m.text("start_posture", "preferred", 16);
-  const auto tcp = m.triple("start_tcp", {0.55, 0.0, 0.2}, -2.0, 2.0);
-  if (posture == "tcp")
-    c.start_tcp_m = Eigen::Vector3d(tcp[0], tcp[1], tcp[2]);
+  const double height_m = m.number("start_height_m", 0.2, 0.0, 1.0);
+  const cell::CellGeometry geometry =
+      cell::load_cell_geometry(cell::configured_file(m.text("cell", "", 4096), m.source(), cell::kCellFile));
+  if (posture == "tcp")  // above the environment object, in the base frame (whose axes are the world's)
+    c.start_tcp_m = geometry.world_p_environment_m - geometry.world_p_arm_base_m + Eigen::Vector3d(0, 0, height_m);
   else if (posture != "preferred")
     throw runtime::ConfigError(m.source() + ": field 'start_posture', value '" + posture +
                                "': must be preferred or tcp");

@@ -26,7 +26,8 @@ struct ArmConfig {
   double tool_length_m = 0.15;        // flange to the grasp centre of the hand
   actuator::ActuatorConfig actuator;  // driver and setpoint timing
   // Where the simulated arm starts: the model's preferred posture, or with the tool centre
-  // point here (base frame), the hand pointing straight down.
+  // point here (base frame: start_height_m above the cell file's environment object), the hand
+  // pointing straight down.
   std::optional<Eigen::Vector3d> start_tcp_m;
 
   static ArmConfig from(runtime::ConfigMap& map);

@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <optional>
+#include <string>
 
 #include "mitori/depth_camera/shapes.hpp"
 #include "mitori/bridge/geometry.hpp"
@@ -10,12 +12,6 @@
 namespace mitori::depth_camera {
 
 namespace {
-
-// A point of the cell, metres, from <key>_x/_y/_z.
-Eigen::Vector3d point(runtime::ConfigMap& m, const std::string& key, const Eigen::Vector3d& fallback) {
-  const auto p = m.triple(key, {fallback.x(), fallback.y(), fallback.z()}, -10, 10);
-  return {p[0], p[1], p[2]};
-}
 
 // make_box has its origin at the bottom face's centre; the truth gives the box's centre.
 Eigen::Isometry3d centred(const Eigen::Isometry3d& world_T_centre, const Eigen::Vector3d& size) {
@@ -41,6 +37,13 @@ bool publish(mesh::Writer<mitori_sensing_DepthFrame>& writer, mitori_sensing_Dep
   frame.header.stamp_ns = dds_time();
   ++frame.header.seq;
   return writer.write(frame).ok();
+}
+
+// Why an image of `k` does not fit a DepthFrame, or nothing.
+std::optional<std::string> frame_size_problem(const camera::Intrinsics& k) {
+  if (k.pixel_count() <= mitori_sensing_MAX_DEPTH_PIXELS) return std::nullopt;
+  return std::to_string(k.width) + " x " + std::to_string(k.height) + " is more than the " +
+         std::to_string(mitori_sensing_MAX_DEPTH_PIXELS) + " pixels a DepthFrame holds";
 }
 
 std::chrono::nanoseconds period_of(double rate_hz) {
@@ -79,11 +82,11 @@ DepthCameraConfig DepthCameraConfig::from(runtime::ConfigMap& m) {
   c.frame_id = m.text("frame_id", c.frame_id, 32);
   c.parts_dir = runtime::read_parts(m);
   c.rate_hz = m.number("rate_hz", c.rate_hz, 0.1, 120.0);
-  c.width = static_cast<uint32_t>(m.integer("width", c.width, 16, 1280));
-  c.height = static_cast<uint32_t>(m.integer("height", c.height, 16, 960));
-  c.horizontal_fov_rad = m.number("horizontal_fov_rad", c.horizontal_fov_rad, 0.1, 3.0);
-  c.eye_m = point(m, "eye", c.eye_m);
-  c.target_m = point(m, "target", c.target_m);
+  const auto calibration_file =
+      cell::configured_file(m.text("calibration", "", 4096), m.source(), cell::kCalibrationFile);
+  c.calibration = cell::load_calibration(calibration_file);
+  if (const auto why = frame_size_problem(c.calibration.intrinsics); why && c.source == FrameSource::kRender)
+    throw runtime::ConfigError(calibration_file.string() + ": intrinsics: " + *why);
   c.noise.sigma_at_1m_m = m.number("sigma_at_1m_m", c.noise.sigma_at_1m_m, 0.0, 0.05);
   c.noise.min_valid_m = m.number("min_valid_m", c.noise.min_valid_m, 0.01, 100.0);
   c.noise.max_valid_m = m.number("max_valid_m", c.noise.max_valid_m, 0.01, 100.0);
@@ -94,8 +97,8 @@ DepthCameraConfig DepthCameraConfig::from(runtime::ConfigMap& m) {
 
 DepthCameraNode::DepthCameraNode(DepthCameraConfig config)
     : config_(std::move(config)),
-      intrinsics_(camera::Intrinsics::from_fov(config_.width, config_.height, config_.horizontal_fov_rad)),
-      world_T_camera_(camera::look_at(config_.eye_m, config_.target_m, Eigen::Vector3d::UnitZ())),
+      intrinsics_(config_.calibration.intrinsics),
+      world_T_camera_(config_.calibration.world_T_camera),
       renderer_(intrinsics_),
       noise_(intrinsics_, config_.noise, config_.seed),
       true_m_(intrinsics_.pixel_count()),
@@ -117,7 +120,8 @@ void DepthCameraNode::configure(runtime::Context& ctx) {
   ctx.dispatcher.on_data<mitori_sim_WorldTruth>(
       *truth_reader_, [this](const mitori_sim_WorldTruth& t, const mesh::SampleInfo&) { on_truth(t); });
   ctx.log.info("{}x{} depth frames at {} Hz from ({:.2f}, {:.2f}, {:.2f}) m on depth_frames", intrinsics_.width,
-               intrinsics_.height, config_.rate_hz, config_.eye_m.x(), config_.eye_m.y(), config_.eye_m.z());
+               intrinsics_.height, config_.rate_hz, world_T_camera_.translation().x(),
+               world_T_camera_.translation().y(), world_T_camera_.translation().z());
 }
 
 void DepthCameraNode::on_truth(const mitori_sim_WorldTruth& t) {
@@ -207,11 +211,8 @@ FolderPlaybackNode::FolderPlaybackNode(DepthCameraConfig config)
   } catch (const FolderError& e) {
     throw setup_error("intrinsics_file", e.what());
   }
-  if (intrinsics.pixel_count() > mitori_sensing_MAX_DEPTH_PIXELS)
-    throw setup_error("intrinsics_file", intrinsics_file_.string() + ": " + std::to_string(intrinsics.width) + " x " +
-                                             std::to_string(intrinsics.height) + " is more than the " +
-                                             std::to_string(mitori_sensing_MAX_DEPTH_PIXELS) +
-                                             " pixels a DepthFrame holds");
+  if (const auto why = frame_size_problem(intrinsics))
+    throw setup_error("intrinsics_file", intrinsics_file_.string() + ": " + *why);
   try {
     folder_.emplace(config_.folder, intrinsics);
   } catch (const FolderError& e) {

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "mitori/camera/default_placement.hpp"
+#include "mitori/cell/calibration.hpp"
 #include "mitori/depth_camera/depth_renderer.hpp"
 #include "mitori/depth_camera/image_folder.hpp"
 #include "mitori/depth_camera/stereo_noise.hpp"
@@ -35,12 +35,11 @@ struct DepthCameraConfig {
   std::string frame_id = "camera0_optical";
   std::filesystem::path parts_dir;  // the part pair it renders (runtime::parts_dir)
   double rate_hz = 15.0;            // thesis sensor: 15 fps, up to 30
-  uint32_t width = 280;             // thesis sensor: 280 x 200, up to 640 x 480
-  uint32_t height = 200;
-  double horizontal_fov_rad = 0.7;
-  Eigen::Vector3d eye_m = camera::kDefaultEye;        // camera centre, world
-  Eigen::Vector3d target_m = camera::kDefaultTarget;  // what it looks at
-  StereoNoiseConfig noise;                            // min_valid_m and max_valid_m also label played frames
+  // What it renders with: the intrinsics and pose of the calibration file its config names
+  // (`calibration`, relative to the config's folder; default the shipped one), which perception
+  // shares.
+  cell::CameraCalibration calibration;
+  StereoNoiseConfig noise;  // min_valid_m and max_valid_m also label played frames
   uint64_t seed = 1;
   // source: folder. Relative paths are relative to the working directory (as parts).
   ImageFolderConfig folder;               // the images, the metres of one count, loop

@@ -4,6 +4,7 @@
 
 #include "mitori/bridge/geometry.hpp"
 #include "mitori/bridge/skill.hpp"
+#include "mitori/cell/geometry.hpp"
 #include "mitori/idl/traits.hpp"
 #include "mitori/robot/grasp.hpp"
 #include "mitori/runtime/logging.hpp"
@@ -16,12 +17,11 @@ ExecutorConfig ExecutorConfig::from(runtime::ConfigMap& m) {
   c.arm_id = static_cast<uint32_t>(m.integer("arm_id", c.arm_id, 0, 15));
   c.hand_id = static_cast<uint32_t>(m.integer("hand_id", c.hand_id, 0, 1));
   c.period_ms = m.number("period_ms", c.period_ms, 0.5, 20.0);
-  const auto base =
-      m.triple("arm_base", {s.world_p_arm_base_m.x(), s.world_p_arm_base_m.y(), s.world_p_arm_base_m.z()}, -10, 10);
-  s.world_p_arm_base_m = Eigen::Vector3d(base[0], base[1], base[2]);
-  const auto task = m.triple("environment", {0, 0, 0}, -10, 10);
-  const double yaw = m.number("environment_yaw_rad", 0.0, -M_PI, M_PI);
-  s.world_T_task = Eigen::Translation3d(task[0], task[1], task[2]) * Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ());
+  // Where the arm stands and where the environment object (the task frame) is believed to be.
+  const cell::CellGeometry geometry =
+      cell::load_cell_geometry(cell::configured_file(m.text("cell", "", 4096), m.source(), cell::kCellFile));
+  s.world_p_arm_base_m = geometry.world_p_arm_base_m;
+  s.world_T_task = geometry.world_T_environment();
   c.grasp_depth_m = m.number("grasp_depth_m", c.grasp_depth_m, 0.0, 0.3);
   s.arm_lost_after_ms = m.number("arm_lost_after_ms", s.arm_lost_after_ms, 5.0, 10000.0);
   s.first_arm_state_ms = m.number("first_arm_state_ms", s.first_arm_state_ms, 0.0, 600000.0);

@@ -5,21 +5,11 @@
 #include <fstream>
 
 #include "mitori/camera/pinhole.hpp"
-#include "mitori/camera/default_placement.hpp"
+#include "mitori/cell/calibration.hpp"
 #include "mitori/bridge/geometry.hpp"
 #include "mitori/runtime/data_files.hpp"
 
 namespace mitori::perception {
-
-namespace {
-
-// A point of the cell, metres, from <key>_x/_y/_z.
-Eigen::Vector3d point(runtime::ConfigMap& m, const std::string& key, const Eigen::Vector3d& fallback) {
-  const auto p = m.triple(key, {fallback.x(), fallback.y(), fallback.z()}, -10, 10);
-  return {p[0], p[1], p[2]};
-}
-
-}  // namespace
 
 PerceptionConfig PerceptionConfig::from(runtime::ConfigMap& m) {
   PerceptionConfig c;
@@ -27,8 +17,9 @@ PerceptionConfig PerceptionConfig::from(runtime::ConfigMap& m) {
   c.grasped_object = m.text("grasped_object", c.grasped_object, 32);
   c.environment_object = m.text("environment_object", c.environment_object, 32);
   c.parts_dir = runtime::read_parts(m);
-  c.eye_m = point(m, "eye", camera::kDefaultEye);
-  c.target_m = point(m, "target", camera::kDefaultTarget);
+  c.world_T_camera =
+      cell::load_calibration(cell::configured_file(m.text("calibration", "", 4096), m.source(), cell::kCalibrationFile))
+          .world_T_camera;
   c.options.background_frames = static_cast<int>(m.integer("background_frames", c.options.background_frames, 1, 1000));
   c.options.point_stride = static_cast<int>(m.integer("point_stride", c.options.point_stride, 0, 16));
   c.background_file = m.text("background_file", "-", 4096);
@@ -37,8 +28,7 @@ PerceptionConfig PerceptionConfig::from(runtime::ConfigMap& m) {
 }
 
 PerceptionNode::PerceptionNode(PerceptionConfig config)
-    : config_(std::move(config)),
-      world_T_camera_(camera::look_at(config_.eye_m, config_.target_m, Eigen::Vector3d::UnitZ())) {}
+    : config_(std::move(config)), world_T_camera_(config_.world_T_camera) {}
 
 void PerceptionNode::configure(runtime::Context& ctx) {
   log_ = &ctx.log;

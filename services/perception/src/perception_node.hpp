@@ -9,7 +9,10 @@
 //   parts: square_peg             the part pair: a pair of models/ or a folder (runtime::parts_dir)
 //   grasped_object: peg           object_id of the grasped part (its model: <parts>/peg.off)
 //   environment_object: holed_block  ... of the environment part (<parts>/block.off)
-//   eye_x/_y/_z, target_x/_y/_z   the camera's calibration (default: the thesis cell's)
+//   calibration: calibration.yaml the camera's calibration file, shared with the depth camera
+//                                 (relative to this config's folder; default: the shipped
+//                                 deploy/config/calibration.yaml); its pose places the frames'
+//                                 points in the world (their pixels come with their intrinsics)
 //   background_frames: 10         frames of the empty table learnt as background
 //   background_file: PATH         (default: none) where the learnt background is kept, so a restarted
 //                                 perception (the empty table long gone) can go on
@@ -42,7 +45,7 @@ struct PerceptionConfig {
   std::string grasped_object = "peg";
   std::string environment_object = "holed_block";
   std::filesystem::path parts_dir;
-  Eigen::Vector3d eye_m, target_m;
+  Eigen::Isometry3d world_T_camera = Eigen::Isometry3d::Identity();  // from the calibration file
   std::string background_file;
   PerceptionOptions options;
 

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "mitori/bridge/geometry.hpp"
+#include "mitori/cell/geometry.hpp"
 #include "mitori/idl/traits.hpp"
 #include "mitori/runtime/data_files.hpp"
 #include "mitori/runtime/logging.hpp"
@@ -16,12 +17,11 @@ SimCellConfig SimCellConfig::from(runtime::ConfigMap& m) {
   c.parts_dir = runtime::read_parts(m);
   c.arm_id = static_cast<uint32_t>(m.integer("arm_id", c.arm_id, 0, 15));
   c.hand_id = static_cast<uint32_t>(m.integer("hand_id", c.hand_id, 0, 1));
-  const auto base =
-      m.triple("arm_base", {c.world_p_arm_base_m.x(), c.world_p_arm_base_m.y(), c.world_p_arm_base_m.z()}, -10, 10);
-  c.world_p_arm_base_m = Eigen::Vector3d(base[0], base[1], base[2]);
-  const double x = m.number("block_x_m", 0.0, -10, 10), y = m.number("block_y_m", 0.0, -10, 10);
-  const double yaw = m.number("block_yaw_rad", 0.0, -M_PI, M_PI);
-  cell.world_T_block_believed = Eigen::Translation3d(x, y, 0.0) * Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ());
+  // The arm's base, and the block where the task model (and the executor) believe it to be.
+  const cell::CellGeometry geometry =
+      cell::load_cell_geometry(cell::configured_file(m.text("cell", "", 4096), m.source(), cell::kCellFile));
+  c.world_p_arm_base_m = geometry.world_p_arm_base_m;
+  cell.world_T_block_believed = geometry.world_T_environment();
   c.seed = static_cast<uint64_t>(m.integer("seed", 1, 0, INT64_MAX));
   c.errors.hole_m = m.number("hole_error_m", c.errors.hole_m, 0.0, 0.02);
   c.errors.grasp_offset_m = m.number("grasp_offset_error_m", c.errors.grasp_offset_m, 0.0, 0.02);

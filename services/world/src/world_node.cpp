@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "mitori/bridge/geometry.hpp"
+#include "mitori/cell/geometry.hpp"
 #include "mitori/runtime/data_files.hpp"
 
 namespace mitori::world {
@@ -34,9 +35,11 @@ WorldConfig WorldConfig::from(runtime::ConfigMap& m) {
   c.lead_in_s = m.number("lead_in_s", c.lead_in_s, 0.0, 60.0);
   c.time_scale = m.number("time_scale", c.time_scale, 0.01, 100.0);
   c.show_hand = m.flag("show_hand", c.show_hand);
-  c.demonstration.block_position_m.x() = m.number("block_x_m", c.demonstration.block_position_m.x(), -10, 10);
-  c.demonstration.block_position_m.y() = m.number("block_y_m", c.demonstration.block_position_m.y(), -10, 10);
-  c.demonstration.block_yaw_rad = m.number("block_yaw_rad", c.demonstration.block_yaw_rad, -M_PI, M_PI);
+  // The holed block stands where the cell file puts the environment object.
+  const cell::CellGeometry geometry =
+      cell::load_cell_geometry(cell::configured_file(m.text("cell", "", 4096), m.source(), cell::kCellFile));
+  c.demonstration.block_position_m = geometry.world_p_environment_m;
+  c.demonstration.block_yaw_rad = geometry.environment_yaw_rad;
   c.demonstration.tremor_peak_m = m.number("tremor_peak_m", c.demonstration.tremor_peak_m, 0.0, 0.005);
   c.demonstration.timing_variation = m.number("timing_variation", c.demonstration.timing_variation, 0.0, 0.5);
   try {

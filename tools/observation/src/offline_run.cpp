@@ -5,7 +5,7 @@
 
 #include "mitori/contact/detection.hpp"
 #include "mitori/camera/pinhole.hpp"
-#include "mitori/camera/default_placement.hpp"
+#include "mitori/cell/calibration.hpp"
 #include "mitori/depth_camera/depth_renderer.hpp"
 #include "mitori/depth_camera/shapes.hpp"
 #include "mitori/world/demonstration.hpp"
@@ -52,7 +52,8 @@ RunResult run_observation(const world::PegInHoleModels& models, const RunOptions
                           const std::function<void(double)>& progress, const FrameHook& on_frame) {
   const world::Demonstration demo(demonstration_config(o.way), o.seed, models.geometry);
   const auto k = camera::Intrinsics::from_fov(o.width, o.height, o.horizontal_fov_rad);
-  const auto world_T_camera = camera::look_at(camera::kDefaultEye, camera::kDefaultTarget, Eigen::Vector3d::UnitZ());
+  // Where the services' camera stands (the shipped calibration); the image size is the run's.
+  const auto world_T_camera = cell::load_calibration(cell::shipped_config(cell::kCalibrationFile)).world_T_camera;
   depth_camera::DepthRenderer renderer(k);
   renderer.add_object(depth_camera::make_box(1.2, 1.2, 0.05, "table"),
                       Eigen::Isometry3d(Eigen::Translation3d(0, 0, -0.05)));
