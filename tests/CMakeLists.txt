@@ -176,16 +176,17 @@ set_tests_properties(mcap_js_interop_test PROPERTIES LABELS "system;interop" TIM
   ENVIRONMENT "CYCLONEDDS_URI=file://${MITORI_TEST_CYCLONE_CONFIG};MITORI_QOS_DIR=${PROJECT_SOURCE_DIR}/qos")
 
 mitori_add_test(deploy_unit_test LABEL unit
-  SOURCES unit/deploy_test.cpp unit/deploy_errors_test.cpp unit/deploy_generate_test.cpp
-  LIBS mitori::deploy)
+  SOURCES unit/deploy_test.cpp unit/deploy_errors_test.cpp unit/deploy_generate_test.cpp unit/deploy_graph_test.cpp
+  LIBS mitori::deploy mitori::qos)
 target_compile_definitions(deploy_unit_test PRIVATE
   MITORI_DEPLOY_README="${PROJECT_SOURCE_DIR}/deploy/README.md" MITORI_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy")
 
 mitori_add_test(launch_system_test LABEL system TIMEOUT 180
   SOURCES system/launch_test.cpp
   LIBS mitori::mesh)
-target_compile_definitions(launch_system_test PRIVATE MITORI_CLI_BIN="$<TARGET_FILE:mitori>")
-add_dependencies(launch_system_test mitori mitori-frame-source mitori-frame-monitor)
+target_compile_definitions(launch_system_test PRIVATE MITORI_CLI_BIN="$<TARGET_FILE:mitori>"
+  MITORI_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy")
+add_dependencies(launch_system_test mitori mitori-frame-source mitori-frame-monitor mitori-arm mitori-executor)
 
 # Hosts in network namespaces (needs root; reported as skipped where namespaces cannot be made).
 mitori_add_test(multihost_system_test LABEL system TIMEOUT 240

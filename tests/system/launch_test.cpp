@@ -112,6 +112,23 @@ TEST_F(Launch, DryRunShowsAnyHostsPlanOnAnyMachineAndLeavesNothingBehind) {
   EXPECT_THAT(away.output, HasSubstr("--name arm"));
 }
 
+// The shipped lab file: any machine shows the arm controller's plan (this one lacks its
+// interface, which is a note, not a refusal), with the control path pinned at real-time priority.
+TEST_F(Launch, TheLabsArmControllerPlanShowsOnAnyMachine) {
+  const std::string lab = std::string(MITORI_DEPLOY_DIR) + "/lab.yaml";
+  const auto check = run_command(kMitori + " deploy check " + lab);
+  ASSERT_EQ(check.exit_code, 0) << check.output;
+  EXPECT_THAT(check.output, HasSubstr("arm-controller (enp2s0, 192.168.10.21, multicast on): arm executor"));
+
+  const auto r = run_command(kMitori + " launch --dry-run --host arm-controller " + lab);
+
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* part : {"dry run: nothing written", "mitori-arm --name arm", "mitori-executor --name executor",
+                           "SCHED_FIFO priority 80", "SCHED_FIFO priority 75", "cpu_affinity: 1", "cpu_affinity: 2"})
+    EXPECT_THAT(r.output, HasSubstr(part));
+  EXPECT_THAT(r.output, ::testing::Not(HasSubstr("mitori-perception"))) << "the vision PC's, not this host's";
+}
+
 TEST_F(Launch, UnknownHostNamesTheFilesHosts) {
   const auto file = write_deployment(kCameraAndMonitor);
   const auto r = run_command(kMitori + " launch " + file.string() + " --host nosuch");

@@ -209,8 +209,8 @@ TEST(DeployProblem, ToStringOmitsAMissingLineAndPath) {
 }
 
 TEST(DeployPrograms, MapsProgramsToTheirExecutables) {
-  EXPECT_EQ(known_programs().at("frame_source"), "mitori-frame-source");
-  EXPECT_EQ(known_programs().at("frame_monitor"), "mitori-frame-monitor");
+  EXPECT_EQ(programs().at("frame_source").executable, "mitori-frame-source");
+  EXPECT_EQ(programs().at("frame_monitor").executable, "mitori-frame-monitor");
   EXPECT_STREQ(to_string(RestartPolicy::on_failure), "on-failure");
   EXPECT_STREQ(to_string(RestartPolicy::never), "never");
   EXPECT_STREQ(to_string(RestartPolicy::always), "always");
@@ -259,33 +259,6 @@ TEST(DeployShipped, EveryShippedDeploymentLoads) {
   if (checked == 0) GTEST_SKIP() << "no deployment files in deploy/ yet";
 }
 
-TEST_F(DeployParse, TheShippedDeploymentsHaveAWriterForEveryTopicTheirServicesNeed) {
-  for (const char* name : {"local.yaml", "lab.yaml", "observation.yaml", "execution.yaml"}) {
-    const Deployment d = load(fs::path(MITORI_DEPLOY_DIR) / name);
-    EXPECT_THAT(topic_graph_problems(d), ::testing::IsEmpty()) << name;
-  }
-}
-
-TEST_F(DeployParse, ATopicAServiceNeedsWithoutAWriterIsNamedWithTheService) {
-  const std::string head = "mitori_deployment: 1\nname: t\nhosts:\n  - name: vision\n    services:\n";
-  const auto problems = topic_graph_problems(files_.parse(head + "      - {name: eyes, program: perception}\n"));
-  ASSERT_EQ(problems.size(), 1u);
-  EXPECT_THAT(problems[0], HasSubstr("service eyes (host vision, perception) needs depth_frames, which no service"));
-  EXPECT_THAT(problems[0], HasSubstr("external_topics"));
-  // A camera rendering the world needs one; playing a folder it does not.
-  EXPECT_THAT(topic_graph_problems(files_.parse(head + "      - {name: cam, program: depth_camera}\n")),
-              ElementsAre(HasSubstr("needs world_truth")));
-  files_.write("folder.yaml", "source: folder\nfolder: /data/rec\n");
-  EXPECT_THAT(
-      topic_graph_problems(files_.parse(head + "      - {name: cam, program: depth_camera, config: folder.yaml}\n")),
-      ::testing::IsEmpty());
-  // Declared as written outside the file.
-  EXPECT_THAT(topic_graph_problems(files_.parse("mitori_deployment: 1\nname: t\nexternal_topics: [depth_frames]\n"
-                                                "hosts:\n  - name: v\n    services:\n"
-                                                "      - {name: eyes, program: perception}\n")),
-              ::testing::IsEmpty());
-}
-
 // One pair for the whole deployment: a catalogue name as given, a folder of the lab's own
 // resolved against the file's folder and checked for its two models now.
 TEST_F(DeployParse, PartsNameAPairOfTheCatalogueOrAFolderWithBothModels) {
@@ -300,8 +273,8 @@ TEST_F(DeployParse, PartsNameAPairOfTheCatalogueOrAFolderWithBothModels) {
   test::expect_problem(files_.problems(head + "parts: ./half\n" + tail), "parts", 3, {"no block.off", "half"});
   test::expect_problem(files_.problems(head + "parts: 'a pair'\n" + tail), "parts", 3,
                        {"a pair of the models/ catalogue"});
-  EXPECT_TRUE(program_uses_parts("perception"));
-  EXPECT_FALSE(program_uses_parts("arm"));
+  EXPECT_TRUE(programs().at("perception").files.parts);
+  EXPECT_FALSE(programs().at("arm").files.parts);
 }
 
 }  // namespace

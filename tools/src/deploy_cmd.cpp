@@ -64,8 +64,10 @@ void report_stale_units(const std::vector<deploy::UnitFile>& units, const std::f
 int deploy_check(const DeployOptions& o, std::ostream& out, std::ostream& err) {
   return run_tool(err, [&] {
     const deploy::Deployment d = load_deployment(o.file);
-    if (const auto problems = deploy::topic_graph_problems(d); !problems.empty()) {
-      std::string text = d.file.string() + ": the topic graph is incomplete:";
+    auto problems = deploy::topic_graph_problems(d);
+    for (auto& p : deploy::shared_file_problems(d)) problems.push_back(std::move(p));
+    if (!problems.empty()) {
+      std::string text = d.file.string() + ": the services do not fit together:";
       for (const auto& p : problems) text += "\n  " + p;
       throw ToolError(text);
     }

@@ -59,7 +59,7 @@ class DocumentReader {
   void read(const Value& root, Deployment& deployment) {
     const Fields fields(problems_, root,
                         {"mitori_deployment", "name", "domain", "qos_overrides", "log_dir", "dds", "hosts",
-                         "external_topics", "parts"});
+                         "external_topics", "parts", "clock_sync"});
     if (const auto version = fields.require("mitori_deployment")) check_version(*version);
     if (const auto name = fields.require("name")) set_if(deployment.name, read_name(problems_, *name, kDeploymentName));
     set_if(deployment.domain, fields.integer("domain", 0, kMaxDomain));
@@ -69,6 +69,7 @@ class DocumentReader {
     if (const auto dds = fields.get("dds")) deployment.dds = parse_dds(problems_, *dds);
     if (const auto hosts = fields.require("hosts")) read_hosts(*hosts, deployment);
     if (const auto parts = fields.get("parts")) read_parts(*parts, deployment);
+    set_if(deployment.clock_sync, fields.choice("clock_sync", {"ptp", "chrony"}));
     if (const auto external = fields.get("external_topics"))
       for (const auto& item : read_list(problems_, *external))
         if (const auto topic = read_scalar(problems_, item)) deployment.external_topics.push_back(*topic);

@@ -12,10 +12,9 @@ namespace {
 const std::vector<std::string> kLogLevels = {"trace", "debug", "info", "warn", "error", "critical", "off"};
 
 std::optional<std::string> program_problem(const std::string& program) {
-  const auto& known = known_programs();
-  if (known.contains(program)) return std::nullopt;
+  if (find_program(program) != nullptr) return std::nullopt;
   std::vector<std::string> names;
-  for (const auto& [name, executable] : known) names.push_back(name);
+  for (const auto& [name, spec] : programs()) names.push_back(name);
   return "not a program mitori ships (known: " + join(names) + ")";
 }
 

@@ -7,11 +7,12 @@ namespace mitori::deploy {
 ServiceCommand service_command(const Deployment& d, const HostSpec& host, const ServiceSpec& s,
                                const std::filesystem::path& dds_config) {
   ServiceCommand out;
-  out.executable = known_programs().at(s.program);
+  const Program& program = programs().at(s.program);
+  out.executable = program.executable;
   out.args = {"--name",      s.name,     "--domain", std::to_string(d.domain), "--dds-config", dds_config.string(),
               "--log-level", s.log_level};
   if (!s.config.empty()) out.args.insert(out.args.end(), {"--config", s.config.string()});
-  if (!d.parts.empty() && program_uses_parts(s.program)) out.args.insert(out.args.end(), {"--parts", d.parts});
+  if (!d.parts.empty() && program.files.parts) out.args.insert(out.args.end(), {"--parts", d.parts});
   const std::filesystem::path qos = s.qos_overrides.empty() ? d.qos_overrides : s.qos_overrides;
   if (!qos.empty()) out.args.insert(out.args.end(), {"--qos-overrides", qos.string()});
   out.args.insert(out.args.end(), s.args.begin(), s.args.end());

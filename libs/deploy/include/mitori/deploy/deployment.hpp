@@ -95,6 +95,9 @@ struct Deployment {
   // pair of the models/ catalogue by name, or an absolute folder (the file gives it relative to
   // its own folder). Empty: each service's config says.
   std::string parts;
+  // How the hosts' clocks agree ("ptp", "chrony"): required when a control loop spans hosts
+  // (their setpoints are judged by the age of their stamps). Empty: not named.
+  std::string clock_sync;
 
   const HostSpec* find_host(const std::string& name) const;
   std::vector<std::string> host_names() const;
@@ -104,18 +107,65 @@ struct Deployment {
 // reads them) in bytes; nothing when Cyclone would not read it.
 std::optional<int64_t> memsize_bytes(const std::string& text);
 
-// The service programs mitori ships (program name -> executable name).
-const std::map<std::string, std::string>& known_programs();
+// A config value of a service, as the service reads it: `key` at the top level of its config,
+// or `fallback` when the service has no config or the config does not set it.
+struct ConfigValue {
+  std::string key;
+  std::string fallback;
+};
 
-// Whether a program reads the part pair's models (and so takes --parts).
-bool program_uses_parts(const std::string& program);
+// A topic a program reads or writes, and what it depends on.
+struct TopicUse {
+  std::string topic;
+  // Read only when the config's value of only_when.key is `value` (a depth camera reads the world
+  // only when it renders); an empty key: always.
+  struct Condition {
+    std::string key, value, fallback;
+  } only_when;
+  // The instance of a keyed topic it reads or writes, named by its config (the world_id of
+  // world_truth); an empty key: every instance. A reader whose value is empty reads any.
+  ConfigValue instance;
+};
 
-// A service whose work depends on a topic nobody in the deployment writes: "service perception
-// (host vision-pc) needs depth_frames, which no service of the file writes ...". What a program
-// needs can depend on its config (a depth camera rendering the world, not playing a folder; a
-// hand on its simulated driver). Empty when every such topic has a writer in the file or is
-// listed under external_topics.
+// The files a program reads that every service of a deployment must share.
+struct SharedFiles {
+  bool parts = false;        // the part pair's models (--parts)
+  bool calibration = false;  // the camera calibration (config key `calibration`)
+  bool cell = false;         // the cell geometry (config key `cell`)
+};
+
+struct Program {
+  std::string executable;  // in the install's bin/ ("mitori-frame-source")
+  std::vector<TopicUse> reads;
+  std::vector<TopicUse> writes;
+  SharedFiles files;
+};
+
+// The programs mitori ships, by the name a deployment's `program:` gives (the one table of what
+// each runs, reads, writes and shares).
+const std::map<std::string, Program>& programs();
+const Program* find_program(const std::string& program);  // nullptr if unknown
+
+// The topics of the control path (arm and hand setpoints and states, the simulated fingertip
+// contact): stamped every cycle and judged by their age at the other end. Services linked by
+// them form a control loop, which must share a host's clock or name the clock synchronisation.
+const std::vector<std::string>& control_topics();
+
+// Where the topic graph of a deployment is broken, one sentence each:
+//  - a topic a service reads that no service of the file writes (nor external_topics lists):
+//    "service perception (host vision-pc, perception) reads depth_frames, which no service ...";
+//    for a keyed topic, the instance it reads must be written (a camera rendering world 'sim'
+//    is not served by the robot cell's world 'cell');
+//  - a control loop whose services run on more than one host while the file names no
+//    clock_sync.
+// What a service reads can depend on its config (a depth camera rendering, not playing a folder;
+// a hand on its simulated driver). Empty when the graph is whole.
 std::vector<std::string> topic_graph_problems(const Deployment& d);
+
+// Where the services of a deployment do not share one camera calibration or one cell geometry
+// (each config's `calibration:` / `cell:`, relative to the config's folder; the shipped file when
+// it names none), or such a file does not load (named with its file, line, field and value).
+std::vector<std::string> shared_file_problems(const Deployment& d);
 
 // Reads and validates a file; relative paths in it are relative to the file's folder. Throws
 // DeploymentError listing every problem (unknown key, unknown program, duplicate host or
