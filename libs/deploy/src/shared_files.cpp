@@ -11,6 +11,7 @@
 #include "mitori/cell/geometry.hpp"
 #include "mitori/deploy/deployment.hpp"
 #include "service_configs.hpp"
+#include "yaml_fields.hpp"
 
 namespace mitori::deploy {
 
@@ -32,19 +33,15 @@ void check(const std::vector<detail::ServiceNode>& nodes, const SharedFile& f, s
     const auto file = cell::configured_file(n.value(f.key, ""), n.service->config, f.shipped_name);
     readers[file].push_back(n.service->name + " (" + n.host->name + ")");
   }
-  const auto names = [](const std::vector<std::string>& services) {
-    std::string text;
-    for (const auto& s : services) text += (text.empty() ? "" : ", ") + s;
-    return text;
-  };
   for (const auto& [file, services] : readers) try {
       f.load(file);
     } catch (const cell::FileError& e) {
-      problems.push_back("the " + std::string(f.what) + " of " + names(services) + " does not load: " + e.what());
+      problems.push_back("the " + std::string(f.what) + " of " + detail::join(services) +
+                         " does not load: " + e.what());
     }
   if (readers.size() < 2) return;
   std::string which;
-  for (const auto& [file, services] : readers) which += "\n    " + file.string() + ": " + names(services);
+  for (const auto& [file, services] : readers) which += "\n    " + file.string() + ": " + detail::join(services);
   problems.push_back("the services read different " + std::string(f.what) + " files; a lab has one, which every " +
                      "service that reads it shares (name the same file under `" + f.key +
                      ":` in their configs):" + which);

@@ -11,6 +11,7 @@
 
 #include "mitori/deploy/deployment.hpp"
 #include "service_configs.hpp"
+#include "yaml_fields.hpp"
 
 namespace mitori::deploy {
 
@@ -38,12 +39,6 @@ struct Writer {
   std::string instance;  // empty: every instance
 };
 
-std::string quoted_list(const std::vector<std::string>& items) {
-  std::string out;
-  for (const auto& item : items) out += (out.empty() ? "" : ", ") + item;
-  return out;
-}
-
 // Every topic a service reads has a writer of the instance it reads.
 void check_readers(const Deployment& d, const std::vector<Node>& nodes,
                    const std::map<std::string, std::vector<Writer>>& writers, std::vector<std::string>& problems) {
@@ -68,7 +63,7 @@ void check_readers(const Deployment& d, const std::vector<Node>& nodes,
       std::vector<std::string> written;
       for (const auto& w : it->second) written.push_back("'" + w.instance + "' by " + nodes[w.node].service->name);
       problems.push_back("service " + n.label() + " reads " + use.topic + " of " + use.instance.key + " '" + wanted +
-                         "', which no service of the file writes (it has " + quoted_list(written) + ")" + remedy);
+                         "', which no service of the file writes (it has " + detail::join(written) + ")" + remedy);
     }
 }
 
@@ -107,8 +102,8 @@ void check_control_loops(const Deployment& d, const std::vector<Node>& nodes,
       labels.push_back(nodes[i].service->name + " (" + nodes[i].host->name + ")");
     }
     if (hosts.size() < 2) continue;
-    problems.push_back("the control loop of " + quoted_list(labels) + " spans hosts " +
-                       quoted_list({hosts.begin(), hosts.end()}) +
+    problems.push_back("the control loop of " + detail::join(labels) + " spans hosts " +
+                       detail::join({hosts.begin(), hosts.end()}) +
                        ": its setpoints and states are judged by the age of their stamps, taken on different "
                        "clocks; put the loop on one host, or name how the clocks are kept together under "
                        "clock_sync (ptp or chrony)");
