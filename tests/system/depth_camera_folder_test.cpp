@@ -166,6 +166,14 @@ TEST_F(DepthCameraFolder, SetupErrorsExitWithTwoAndNameTheFieldAndValue) {
   expect_setup_error("source: folder\nfolder: " + folder.string() +
                          "\nintrinsics_file: " + (scratch_.path() / "bad_intrinsics.yaml").string() + "\n",
                      "bad_intrinsics.yaml:3: field 'fx', value '0'");
+  // The calibration it renders with comes from the shared file its config names; the keys that
+  // copied it into this config are gone.
+  std::ofstream(scratch_.path() / "calibration.yaml")
+      << "intrinsics: {width: 16, height: 12, fx: 20, fy: 20, cx: 7.5, cy: 5.5}\n"
+         "world_T_camera:\n  position_m: [0, 0, 1]\n  orientation_xyzw: [0, 0, 0.5, 0.5]\n";
+  expect_setup_error("calibration: calibration.yaml\n",
+                     "calibration.yaml:4: field 'world_T_camera.orientation_xyzw', value '[0, 0, 0.5, 0.5]'");
+  expect_setup_error("eye_x: 0.3\n", "camera.yaml:1: field 'eye_x': unknown field");
 }
 
 }  // namespace

@@ -44,8 +44,8 @@ pids=()
 lab="$prefix/share/mitori/deploy/lab.yaml"
 "$prefix/bin/mitori" deploy systemd "$lab" --host arm-controller --output-dir "$tmp/units" > "$tmp/units.log" 2>&1 \
   || fail "mitori deploy systemd"
-unit="$tmp/units/mitori-lab-arm_monitor.service"
-grep -q "^ExecStart=$prefix/bin/mitori-frame-monitor --name arm_monitor " "$unit" \
+unit="$tmp/units/mitori-lab-arm.service"
+grep -q "^ExecStart=$prefix/bin/mitori-arm --name arm " "$unit" \
   || fail "the systemd unit does not run the installed service: $(grep ExecStart "$unit")"
 grep -q "^ExecStartPre=$prefix/bin/mitori deploy config $lab --host arm-controller " "$unit" \
   || fail "the systemd unit does not make the DDS config with the installed mitori: $(grep ExecStartPre "$unit")"
