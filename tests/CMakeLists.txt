@@ -176,16 +176,17 @@ set_tests_properties(mcap_js_interop_test PROPERTIES LABELS "system;interop" TIM
   ENVIRONMENT "CYCLONEDDS_URI=file://${MITORI_TEST_CYCLONE_CONFIG};MITORI_QOS_DIR=${PROJECT_SOURCE_DIR}/qos")
 
 mitori_add_test(deploy_unit_test LABEL unit
-  SOURCES unit/deploy_test.cpp unit/deploy_errors_test.cpp unit/deploy_generate_test.cpp
-  LIBS mitori::deploy)
+  SOURCES unit/deploy_test.cpp unit/deploy_errors_test.cpp unit/deploy_generate_test.cpp unit/deploy_graph_test.cpp
+  LIBS mitori::deploy mitori::qos)
 target_compile_definitions(deploy_unit_test PRIVATE
   MITORI_DEPLOY_README="${PROJECT_SOURCE_DIR}/deploy/README.md" MITORI_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy")
 
 mitori_add_test(launch_system_test LABEL system TIMEOUT 180
   SOURCES system/launch_test.cpp
   LIBS mitori::mesh)
-target_compile_definitions(launch_system_test PRIVATE MITORI_CLI_BIN="$<TARGET_FILE:mitori>")
-add_dependencies(launch_system_test mitori mitori-frame-source mitori-frame-monitor)
+target_compile_definitions(launch_system_test PRIVATE MITORI_CLI_BIN="$<TARGET_FILE:mitori>"
+  MITORI_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy")
+add_dependencies(launch_system_test mitori mitori-frame-source mitori-frame-monitor mitori-arm mitori-executor)
 
 # Hosts in network namespaces (needs root; reported as skipped where namespaces cannot be made).
 mitori_add_test(multihost_system_test LABEL system TIMEOUT 240
@@ -203,6 +204,10 @@ mitori_add_test(depth_camera_unit_test LABEL unit
   SOURCES unit/depth_camera_test.cpp unit/depth_camera_noise_test.cpp
   LIBS mitori::depth_camera_core)
 target_compile_definitions(depth_camera_unit_test PRIVATE MITORI_MODELS_DIR="${PROJECT_SOURCE_DIR}/models/square_peg")
+# The lab cell's shared files: the camera calibration and the cell geometry.
+mitori_add_test(cell_unit_test LABEL unit
+  SOURCES unit/cell_test.cpp
+  LIBS mitori::cell)
 # Playback of recorded images: OpenCV writes the test's PNGs (a target of its own, so the
 # renderer's tests do not pay for OpenCV).
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs)
