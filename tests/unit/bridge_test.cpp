@@ -97,6 +97,11 @@ TEST(BridgeSkillCommand, EveryConditionKindComesBack) {
   to_idl(in, wire);
   ASSERT_EQ(from_idl(wire, out), std::nullopt);
   EXPECT_EQ(out.failures, in.failures);
+  // Appended to the data model's kinds later, still an end (the ends come before the failures).
+  in.ends = {skill::CounterTorque{0.03}};
+  to_idl(in, wire);
+  ASSERT_EQ(from_idl(wire, out), std::nullopt);
+  EXPECT_EQ(out.ends, in.ends);
 }
 
 TEST(BridgeSkillCommand, EveryKindHasADataModelValueAndComesBack) {

@@ -118,6 +118,31 @@ TEST(PlanTask, TheDropFromTheRimPressesOnTheTopFaceAndRunsToTheMouth) {
   EXPECT_DOUBLE_EQ(c.axes.desired.force_n.z(), PlannerOptions{}.drop_press_force_n);
 }
 
+// The tilted way: the peg on the edge of its bottom, turned flat about it. The command turns about
+// the demonstrated axis at the planner's rate, by position about that axis, pressing the edge,
+// and ends at the counter-torque the press gives on the face's lever.
+TEST(PlanTask, TheTurnOntoTheFaceIsARotationMakeContact) {
+  const std::vector<contact::ContactRelation> states = {scene().at(V(0.032, 0, 0.0618)), scene().at(V(0.032, 0, 0.06))};
+  TaskTransition turn = transition(0, 1, contact::SubSkill::kMakeContactRotation, V::Zero());
+  turn.rotation_axis = V::UnitY();
+  turn.axis_point_m = V(0.017, 0, 0.06);
+  turn.demonstrated_distance_m = 0.15;
+  const PlannerOptions o;
+  const Plan plan = plan_task(states, {turn}, o);
+  ASSERT_EQ(plan.steps.size(), 1u);
+  const skill::SkillCommand& c = plan.steps[0];
+  EXPECT_TRUE(c.turns());
+  EXPECT_DOUBLE_EQ(c.speed_m_s, o.turn_speed_rad_s);
+  EXPECT_TRUE(c.axis_point_m.isApprox(V(0.017, 0, 0.06)));
+  EXPECT_FALSE(c.axes.force_controlled.rotation[1]);  // the turn itself, by position
+  ASSERT_EQ(c.ends.size(), 1u);
+  const auto* end = std::get_if<skill::CounterTorque>(&c.ends[0]);
+  ASSERT_NE(end, nullptr);
+  // The flat face's corners lie 0 and 30 mm from the hinge: half the press on a 15 mm lever.
+  EXPECT_NEAR(end->torque_nm, o.end_torque_fraction * o.press_force_n * 0.015, 1e-3);
+  EXPECT_EQ(c.problem(), "");
+}
+
 // Recognised from a live demonstration: the peg seen free for a frame as it dropped into the
 // hole's mouth (no sub-skill into the in-hole state), then pushed down the hole.
 TEST(PlanTask, AMoveStraightOnIntoAMakeContactIsPartOfIt) {

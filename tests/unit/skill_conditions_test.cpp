@@ -144,6 +144,12 @@ TEST(SubSkillKinds, EachKindGivesItsCommandItsConditions) {
   EXPECT_EQ(slide.failures, std::vector<FailCondition>{AgainstMotion{t.against_motion_n}});
   EXPECT_FALSE(slide.presses_into_contact());
 
+  SkillCommand turn = pressing(contact::SubSkill::kMakeContactRotation);
+  definition(turn.kind).conditions(t, turn);
+  EXPECT_EQ(turn.ends, std::vector<EndCondition>{CounterTorque{t.end_torque_nm}});
+  EXPECT_EQ(turn.failures, std::vector<FailCondition>{PressLost{t.press_lost_fraction}});
+  EXPECT_TRUE(turn.turns());
+
   SkillCommand detach = pressing(contact::SubSkill::kDetach);
   definition(detach.kind).conditions(t, detach);
   EXPECT_EQ(detach.ends, std::vector<EndCondition>{ContactLeft{t.contact_left_n}});
@@ -158,6 +164,25 @@ TEST(SubSkillKinds, EachKindGivesItsCommandItsConditions) {
 TEST(SubSkillKinds, EveryKindHasOneDefinition) {
   for (const auto& k : kinds()) EXPECT_EQ(definition(k.kind).kind, k.kind);
   EXPECT_EQ(definition(contact::SubSkill::kSlideRotation).motion, Motion::kRotation);
+  EXPECT_FALSE(definition(contact::SubSkill::kSlideRotation).executed);
+  EXPECT_TRUE(definition(contact::SubSkill::kMakeContactRotation).executed);
+}
+
+TEST(ConditionMonitor, ACounterTorqueEndsATurnPastHalfOfIt) {
+  ConditionMonitor m({CounterTorque{0.02}}, {}, kConfirm);
+  std::string why;
+  Reading r;
+  r.counter_torque_nm = 0.05;
+  r.early = true;  // not yet half of the demonstrated turn
+  for (int i = 0; i < 2 * kConfirm; ++i) EXPECT_EQ(m.check(r, why), Verdict::kRunning);
+  r.early = false;
+  r.counter_torque_nm = 0.0;  // let go of what it started in, then meets the face
+  EXPECT_EQ(m.check(r, why), Verdict::kRunning);
+  r.counter_torque_nm = 0.03;
+  Verdict v = Verdict::kRunning;
+  for (int i = 0; i < kConfirm && v == Verdict::kRunning; ++i) v = m.check(r, why);
+  EXPECT_EQ(v, Verdict::kSucceeded);
+  EXPECT_THAT(why, HasSubstr("counter-torque"));
 }
 
 }  // namespace

@@ -235,5 +235,45 @@ TEST(SkillRunner, ADropWithoutAMouthFailsByItsTimeout) {
   EXPECT_THAT(r.reason(), HasSubstr("timeout"));
 }
 
+// A peg on its edge: the hinge along y through `hinge`, the edge pressed with 5 N; turned past
+// flat (about +y), its face meets the top face, which pushes back 3 N m per radian about the hinge.
+struct EdgeOnAFace {
+  V hinge = V(0.015, 0, 0);
+  Measurement at(const Eigen::Isometry3d& tcp) const {
+    Measurement m;
+    m.task_T_tcp = tcp;
+    const double turned = std::atan2(tcp.linear()(0, 2), tcp.linear()(2, 2));
+    m.contact_wrench.force_n = V(0, 0, 5.0);
+    const V about_hinge(0, turned > 0 ? -3.0 * turned : 0.0, 0);
+    m.contact_wrench.torque_nm = about_hinge - (tcp.translation() - hinge).cross(m.contact_wrench.force_n);
+    return m;
+  }
+};
+
+// Make-contact in rotation (the tilted way): turned about the hinge until the face pushes back.
+TEST(SkillRunner, AMakeContactInRotationTurnsAboutItsAxisUntilTheFacePushesBack) {
+  auto c = command(contact::SubSkill::kMakeContactRotation, V::Zero());
+  c.rotation_axis = V::UnitY();
+  c.axis_point_m = V(0.015, 0, 0);
+  c.speed_m_s = 0.1;  // rad/s
+  c.expected_distance_m = 0.15;
+  c.axes.force_controlled.translation[2] = true;
+  c.axes.desired.force_n.z() = 5.0;
+  c.ends = {skill::CounterTorque{0.02}};
+  SkillRunner r(c, {});
+  const EdgeOnAFace edge;
+  Eigen::Isometry3d tcp = Eigen::Isometry3d::Identity();
+  tcp.linear() = Eigen::AngleAxisd(-0.15, V::UnitY()).toRotationMatrix();
+  tcp.translation() = edge.hinge + tcp.linear() * V(-0.015, 0, 0);  // the peg's centre, its edge on the hinge
+  const RunResult result = run(r, edge, tcp);
+  ASSERT_EQ(result.outcome, Outcome::kSucceeded) << r.reason();
+  EXPECT_THAT(r.reason(), HasSubstr("counter-torque"));
+  const double turned = std::atan2(result.last.linear()(0, 2), result.last.linear()(2, 2));
+  EXPECT_GT(turned, 0.0);
+  EXPECT_LT(turned, 0.015);
+  // Turned about the hinge, not about the peg's centre: the edge stayed where it was.
+  EXPECT_LT((result.last * V(0.015, 0, 0) - edge.hinge).norm(), 1e-6);
+}
+
 }  // namespace
 }  // namespace mitori::executor

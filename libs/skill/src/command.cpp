@@ -31,6 +31,8 @@ bool SkillCommand::presses_into_contact() const {
   return false;
 }
 
+bool SkillCommand::turns() const { return definition(kind).motion == Motion::kRotation; }
+
 std::string SkillCommand::problem() const {
   if (target_orientation &&
       (!target_orientation->coeffs().allFinite() || std::abs(target_orientation->norm() - 1.0) > 1e-3))
@@ -39,10 +41,19 @@ std::string SkillCommand::problem() const {
   for (double v : {speed_m_s, timeout_s, expected_distance_m})
     if (!std::isfinite(v) || v < 0) return "a speed, distance or timeout that is negative or not finite";
   if (!axes.desired.all_finite()) return "a desired wrench that is not finite";
-  if (!direction.allFinite() || std::abs(direction.norm() - 1.0) > 1e-3) return "a direction that is not a unit vector";
-  if (!(speed_m_s > 0 && speed_m_s <= 0.1)) return "a speed outside (0, 0.1] m/s";
+  const KindDefinition& k = definition(kind);
+  if (!k.executed) return std::string("a ") + contact::to_string(kind) + " (not executed yet)";
+  if (k.motion == Motion::kRotation) {
+    if (!rotation_axis.allFinite() || std::abs(rotation_axis.norm() - 1.0) > 1e-3)
+      return "a rotation axis that is not a unit vector";
+    if (!axis_point_m.allFinite()) return "an axis point that is not finite";
+    if (!(speed_m_s > 0 && speed_m_s <= 1.0)) return "a turning speed outside (0, 1] rad/s";
+  } else {
+    if (!direction.allFinite() || std::abs(direction.norm() - 1.0) > 1e-3)
+      return "a direction that is not a unit vector";
+    if (!(speed_m_s > 0 && speed_m_s <= 0.1)) return "a speed outside (0, 0.1] m/s";
+  }
   if (!(timeout_s > 0)) return "no timeout";
-  if (definition(kind).motion == Motion::kRotation) return "a rotation sub-skill (not executed yet)";
   for (const auto& e : ends)
     if (auto p = skill::problem(e); !p.empty()) return p;
   for (const auto& f : failures)
@@ -58,8 +69,13 @@ std::string describe(const SkillCommand& c) {
   std::string s = c.kind == contact::SubSkill::kNone ? std::string(c.starts_free ? "move" : "move as demonstrated")
                                                      : std::string(contact::to_string(c.kind));
   char buf[128];
-  std::snprintf(buf, sizeof buf, " along (%.2f, %.2f, %.2f) at %.1f mm/s: T", c.direction.x(), c.direction.y(),
-                c.direction.z(), c.speed_m_s * 1e3);
+  if (c.turns())
+    std::snprintf(buf, sizeof buf, " about (%.2f, %.2f, %.2f) through (%.1f, %.1f, %.1f) mm at %.1f deg/s: T",
+                  c.rotation_axis.x(), c.rotation_axis.y(), c.rotation_axis.z(), c.axis_point_m.x() * 1e3,
+                  c.axis_point_m.y() * 1e3, c.axis_point_m.z() * 1e3, c.speed_m_s * 180.0 / M_PI);
+  else
+    std::snprintf(buf, sizeof buf, " along (%.2f, %.2f, %.2f) at %.1f mm/s: T", c.direction.x(), c.direction.y(),
+                  c.direction.z(), c.speed_m_s * 1e3);
   s += buf;
   for (int part = 1; part >= 0; --part) {
     if (part == 0) s += " | R";

@@ -33,6 +33,7 @@ std::string describe(const EndCondition& c) {
           [](const AtTarget&) { return std::string("the demonstrated end"); },
           [](const Travelled& x) { return format("%.1f mm, as demonstrated", x.distance_m * 1e3); },
           [](const ContactLeft& x) { return format("the contact gone (below %.1f N)", x.force_n); },
+          [](const CounterTorque& x) { return format("%.3f N m counter-torque", x.torque_nm); },
       },
       c);
 }
@@ -54,6 +55,7 @@ std::string problem(const EndCondition& c) {
                                  [](const AtTarget& x) { return positive(x.tolerance_m); },
                                  [](const Travelled& x) { return positive(x.distance_m); },
                                  [](const ContactLeft& x) { return positive(x.force_n); },
+                                 [](const CounterTorque& x) { return positive(x.torque_nm); },
                              },
                              c);
   return ok ? std::string() : "end condition " + describe(c) + ": its value must be positive and finite";
@@ -92,6 +94,10 @@ bool ConditionMonitor::holds(EndWatch& w, const Reading& r) {
                         [&](const AtTarget&) { return r.at_target; },
                         [&](const Travelled& x) { return r.travelled_m >= x.distance_m; },
                         [&](const ContactLeft& x) { return confirmed(r.force_n < x.force_n, w.count, need); },
+                        [&](const CounterTorque& x) {
+                          if (r.counter_torque_nm < 0.5 * x.torque_nm) w.armed = true;
+                          return confirmed(w.armed && !r.early && r.counter_torque_nm >= x.torque_nm, w.count, need);
+                        },
                     },
                     w.condition);
 }
@@ -130,6 +136,10 @@ Verdict ConditionMonitor::check(const Reading& r, std::string& reason) {
             [&](const AtTarget&) { return format("at the demonstrated end, %.1f mm along", mm); },
             [&](const Travelled&) { return format("at the demonstrated end, %.1f mm", mm); },
             [&](const ContactLeft&) { return format("contact left after %.1f mm", mm); },
+            [&](const CounterTorque&) {
+              return format("counter-torque %.3f N m after %.1f degrees", r.counter_torque_nm,
+                            r.travelled_m * 180.0 / M_PI);
+            },
         },
         ended->condition);
     return Verdict::kSucceeded;

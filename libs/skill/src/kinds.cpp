@@ -28,6 +28,12 @@ void make_contact(const Thresholds& t, SkillCommand& c) {
   fail_if_press_lost(t, c);
 }
 
+// Turned about the axis until the face it turns onto pushes back; its edge stays pressed.
+void make_contact_in_rotation(const Thresholds& t, SkillCommand& c) {
+  c.ends.push_back(CounterTorque{t.end_torque_nm});
+  fail_if_press_lost(t, c);
+}
+
 void slide(const Thresholds& t, SkillCommand& c) {
   // At a known target the slide ends there; otherwise by 5.6's drag, by the pressed face giving
   // way, or where the demonstrated one ended: with a hole a few millimetres from where it is
@@ -61,18 +67,18 @@ void as_demonstrated(const Thresholds& t, SkillCommand& c) {
 void not_executed(const Thresholds&, SkillCommand&) {}
 
 constexpr KindDefinition kKinds[] = {
-    {SubSkill::kNone, Motion::kAsDemonstrated, true, false, as_demonstrated},
-    {SubSkill::kMakeContactTranslation, Motion::kTranslation, false, false, make_contact},
-    {SubSkill::kMakeContactRotation, Motion::kRotation, false, false, not_executed},
-    {SubSkill::kSlideTranslation, Motion::kTranslation, true, false, slide},
-    {SubSkill::kSlideRotation, Motion::kRotation, false, false, not_executed},
-    {SubSkill::kSingularMaintainingToConstraining, Motion::kTranslation, true, true, drop},
+    {SubSkill::kNone, Motion::kAsDemonstrated, true, true, false, as_demonstrated},
+    {SubSkill::kMakeContactTranslation, Motion::kTranslation, true, false, false, make_contact},
+    {SubSkill::kMakeContactRotation, Motion::kRotation, true, false, false, make_contact_in_rotation},
+    {SubSkill::kSlideTranslation, Motion::kTranslation, true, true, false, slide},
+    {SubSkill::kSlideRotation, Motion::kRotation, false, false, false, not_executed},
+    {SubSkill::kSingularMaintainingToConstraining, Motion::kTranslation, true, true, true, drop},
     // The other singular transitions make their contact as a make-contact does: along the
     // direction until the counter-force of the state they reach (pushed into the mouth from
     // a singular detaching state, Figure 2.20, the peg is already over the hole).
-    {SubSkill::kSingularDetachingToConstraining, Motion::kTranslation, false, false, make_contact},
-    {SubSkill::kSingularMaintainingToDetaching, Motion::kTranslation, false, false, make_contact},
-    {SubSkill::kDetach, Motion::kTranslation, false, false, detach},
+    {SubSkill::kSingularDetachingToConstraining, Motion::kTranslation, true, false, false, make_contact},
+    {SubSkill::kSingularMaintainingToDetaching, Motion::kTranslation, true, false, false, make_contact},
+    {SubSkill::kDetach, Motion::kTranslation, true, false, false, detach},
 };
 
 }  // namespace

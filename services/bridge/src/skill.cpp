@@ -53,6 +53,8 @@ mitori_skill_Condition to_idl(const skill::EndCondition& c) {
           return {mitori_skill_END_AT_TARGET, x.tolerance_m};
         else if constexpr (std::is_same_v<T, skill::Travelled>)
           return {mitori_skill_END_TRAVELLED, x.distance_m};
+        else if constexpr (std::is_same_v<T, skill::CounterTorque>)
+          return {mitori_skill_END_COUNTER_TORQUE, x.torque_nm};
         else
           return {mitori_skill_END_CONTACT_LEFT, x.force_n};
       },
@@ -82,6 +84,7 @@ bool from_idl(const mitori_skill_Condition& c, skill::SkillCommand& out) {
     case mitori_skill_END_AT_TARGET: out.ends.push_back(skill::AtTarget{c.value}); return true;
     case mitori_skill_END_TRAVELLED: out.ends.push_back(skill::Travelled{c.value}); return true;
     case mitori_skill_END_CONTACT_LEFT: out.ends.push_back(skill::ContactLeft{c.value}); return true;
+    case mitori_skill_END_COUNTER_TORQUE: out.ends.push_back(skill::CounterTorque{c.value}); return true;
     case mitori_skill_FAIL_EARLY_CONTACT: out.failures.push_back(skill::EarlyContact{c.value}); return true;
     case mitori_skill_FAIL_PRESS_LOST: out.failures.push_back(skill::PressLost{c.value}); return true;
     case mitori_skill_FAIL_AGAINST_MOTION: out.failures.push_back(skill::AgainstMotion{c.value}); return true;
@@ -89,7 +92,9 @@ bool from_idl(const mitori_skill_Condition& c, skill::SkillCommand& out) {
   return false;
 }
 
-bool is_end(mitori_skill_ConditionKind k) { return k <= mitori_skill_END_CONTACT_LEFT; }
+bool is_end(mitori_skill_ConditionKind k) {
+  return k <= mitori_skill_END_CONTACT_LEFT || k == mitori_skill_END_COUNTER_TORQUE;
+}
 
 }  // namespace
 

@@ -29,6 +29,7 @@ SkillRunner::SkillRunner(skill::SkillCommand command, RunnerOptions options, con
   for (const auto& e : command_.ends)
     if (const auto* at = std::get_if<skill::AtTarget>(&e)) target_tolerance_m_ = at->tolerance_m;
   drops_at_target_ = skill::definition(command_.kind).drops_at_target && command_.target_position_m;
+  turns_ = command_.turns();
   for (int k = 0; k < 3; ++k) {
     const double d = command_.axes.desired.force_n[k];
     if (command_.axes.force_controlled.translation[static_cast<size_t>(k)] && d != 0.0)
@@ -89,6 +90,14 @@ CycleOutput SkillRunner::cycle(const Measurement& m) {
   // ---- the executor's safety, then the command's end and failure conditions ----
   const bool over = skill::confirmed(force > options_.max_force_n, over_count_, options_.confirm_cycles);
   const double counter_force = -f.force_n.dot(command_.direction);
+  // A turn's counter-torque: about its axis, against the turn (the torque shifted from the
+  // compliance centre to the axis point).
+  double counter_torque = 0;
+  if (turns_) {
+    const Eigen::Vector3d centre = m.task_T_tcp * tcp_p_control_;
+    const Eigen::Vector3d about_axis = f.torque_nm + (centre - command_.axis_point_m).cross(f.force_n);
+    counter_torque = -about_axis.dot(command_.rotation_axis);
+  }
   // Early: not yet half of the demonstrated travel, so a counter-force is not the contact aimed at.
   const bool early = travelled_m_ < 0.5 * command_.expected_distance_m;
   const double pressed = axes.pressed_n(f), wanted = axes.wanted_n();
@@ -98,8 +107,17 @@ CycleOutput SkillRunner::cycle(const Measurement& m) {
       skill::confirmed(std::abs(pressed - wanted) <= 0.3 * wanted, settle_count_, options_.confirm_cycles) &&
       settle_count_ >= 4 * options_.confirm_cycles)
     pressed_established_ = true;
-  const skill::Reading reading{force, counter_force, pressed,      wanted,        pressed_established_,
-                               early, at_target_,    travelled_m_, pressed_in_m_, command_.expected_distance_m};
+  const skill::Reading reading{.force_n = force,
+                               .counter_force_n = counter_force,
+                               .counter_torque_nm = counter_torque,
+                               .pressed_n = pressed,
+                               .wanted_n = wanted,
+                               .pressed_established = pressed_established_,
+                               .early = early,
+                               .at_target = at_target_,
+                               .travelled_m = travelled_m_,
+                               .pressed_in_m = pressed_in_m_,
+                               .expected_distance_m = command_.expected_distance_m};
   std::string why;
   const skill::Verdict verdict = monitor_.check(reading, why);
   if (over) {
@@ -168,6 +186,14 @@ CycleOutput SkillRunner::cycle(const Measurement& m) {
   if (dp.norm() > options_.max_step_m) dp *= options_.max_step_m / dp.norm();
   if (compliance.norm() > options_.max_compliance_rad) compliance *= options_.max_compliance_rad / compliance.norm();
   travelled_m_ += ideal;
+  if (turns_) {
+    // The ideal trajectory of a turn: the whole setpoint about the axis through its point, at the
+    // command's rate (`ideal` is in radians); the force-controlled axes add their term after.
+    const Eigen::Matrix3d turn = Eigen::AngleAxisd(ideal, command_.rotation_axis).toRotationMatrix();
+    const Eigen::Vector3d& p = command_.axis_point_m;
+    setpoint_.translation() = p + turn * (setpoint_.translation() - p);
+    setpoint_.linear() = turn * setpoint_.linear();
+  }
   setpoint_.translation() += dp;
   // Into the contact is against the free direction: the way the desired force is not.
   if (pressed_established_)
@@ -176,7 +202,7 @@ CycleOutput SkillRunner::cycle(const Measurement& m) {
       if (force_axis[static_cast<size_t>(k)] && d != 0.0) pressed_in_m_ -= dp[k] * (d > 0 ? 1.0 : -1.0);
     }
   // The ideal orientation turns toward the target on the position-controlled rotation axes.
-  if (target_tcp_rotation_) {
+  if (target_tcp_rotation_ && !turns_) {
     const Eigen::AngleAxisd to_target(*target_tcp_rotation_ * setpoint_.linear().transpose());
     const Eigen::Vector3d e = to_target.axis() * to_target.angle();
     const double most = options_.turn_rate_rad_s * options_.period_s;

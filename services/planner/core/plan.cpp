@@ -37,6 +37,19 @@ contact::ContactRelation regular_part(const contact::ContactRelation& state) {
   return r;
 }
 
+// How far the contacts of `state` lie from the axis, on average: the lever the press acts on
+// once a turn has made them (its counter-torque is the press times this).
+double mean_distance_from_axis(const contact::ContactRelation& state, const Eigen::Vector3d& axis,
+                               const Eigen::Vector3d& point) {
+  if (state.contacts.empty()) return 0;
+  double sum = 0;
+  for (const auto& c : state.contacts) {
+    const Eigen::Vector3d r = c.element.point - point;
+    sum += (r - r.dot(axis) * axis).norm();
+  }
+  return sum / static_cast<double>(state.contacts.size());
+}
+
 // Directions within this of each other are one way.
 constexpr double kSameWayRad = 20.0 * M_PI / 180.0;
 
@@ -75,6 +88,8 @@ skill::AxisSelection select_axes(const contact::ContactRelation& state, double p
 std::string PlannerOptions::problem() const {
   if (!(press_force_n > 0 && press_force_n < 100)) return "press_force_n must be in (0, 100)";
   if (!(drop_press_force_n > 0 && drop_press_force_n < 100)) return "drop_press_force_n must be in (0, 100)";
+  if (!(turn_speed_rad_s > 0 && turn_speed_rad_s <= 1)) return "turn_speed_rad_s must be in (0, 1]";
+  if (!(end_torque_fraction > 0 && end_torque_fraction < 1)) return "end_torque_fraction must be in (0, 1)";
   if (!(speed_m_s > 0 && speed_m_s <= 0.1)) return "speed_m_s must be in (0, 0.1]";
   if (!(end_force_n > 0 && end_force_n < 100)) return "end_force_n must be in (0, 100)";
   if (!(end_drag_fraction > 0 && end_drag_fraction < 1)) return "end_drag_fraction must be in (0, 1)";
@@ -112,9 +127,12 @@ Plan plan_task(const std::vector<contact::ContactRelation>& states, const std::v
       continue;
     }
     const skill::KindDefinition& kind = skill::definition(t.kind);
-    if (kind.motion == skill::Motion::kRotation)
-      throw std::invalid_argument(where + ": rotation sub-skills are not executed yet");
-    if (!(std::abs(t.direction.norm() - 1.0) < 1e-6)) throw std::invalid_argument(where + ": no translation direction");
+    if (!kind.executed) throw std::invalid_argument(where + ": not executed yet");
+    const bool turns = kind.motion == skill::Motion::kRotation;
+    if (turns && !(std::abs(t.rotation_axis.norm() - 1.0) < 1e-6))
+      throw std::invalid_argument(where + ": no rotation axis");
+    if (!turns && !(std::abs(t.direction.norm() - 1.0) < 1e-6))
+      throw std::invalid_argument(where + ": no translation direction");
     skill::SkillCommand c;
     c.transition_index = i;
     c.from_state = t.from_state;
@@ -129,19 +147,30 @@ Plan plan_task(const std::vector<contact::ContactRelation>& states, const std::v
       c.axes = select_axes(regular_part(start), o.drop_press_force_n);
     } else {
       c.axes = select_axes(start.singular() ? states[t.to_state] : start, o.press_force_n);
-      // The commanded direction moves by position: it is the motion the sub-skill makes.
-      for (int k = 0; k < 3; ++k)
+      // The commanded direction (or the axis turned about) moves by position: it is the motion
+      // the sub-skill makes.
+      for (int k = 0; k < 3; ++k) {
+        const auto axis = static_cast<size_t>(k);
         if (std::abs(t.direction[k]) > 0.5) {
-          c.axes.force_controlled.translation[static_cast<size_t>(k)] = false;
+          c.axes.force_controlled.translation[axis] = false;
           c.axes.desired.force_n[k] = 0.0;
         }
+        if (turns && std::abs(t.rotation_axis[k]) > 0.5) {
+          c.axes.force_controlled.rotation[axis] = false;
+          c.axes.desired.torque_nm[k] = 0.0;
+        }
+      }
     }
-    c.speed_m_s = o.speed_m_s;
+    c.speed_m_s = turns ? o.turn_speed_rad_s : o.speed_m_s;
     c.timeout_s = o.timeout_s;
     c.starts_free = start.contacts.empty();
     if (kind.runs_to_target) c.target_position_m = t.target_position_m;
     c.expected_distance_m = t.demonstrated_distance_m + carried_m;
-    kind.conditions(thresholds, c);
+    skill::Thresholds command_thresholds = thresholds;
+    if (turns)
+      command_thresholds.end_torque_nm = o.end_torque_fraction * o.press_force_n *
+                                         mean_distance_from_axis(states[t.to_state], t.rotation_axis, t.axis_point_m);
+    kind.conditions(command_thresholds, c);
     plan.steps.push_back(c);
     carried_m = 0;
   }

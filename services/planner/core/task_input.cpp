@@ -33,6 +33,11 @@ TaskInput task_input(const std::vector<DemonstratedState>& states,
       // Transitions without a sub-skill have no direction of their own: the demonstration's.
       if (p.kind == contact::SubSkill::kNone && moved.norm() > 1e-9) p.direction = moved.normalized();
       p.demonstrated_distance_m = std::max(0.0, moved.dot(p.direction));
+      // A turn's is its angle about the axis.
+      if (p.direction.isZero() && p.rotation_axis.norm() > 0.5) {
+        const Eigen::AngleAxisd turned(to->linear() * from->linear().transpose());
+        p.demonstrated_distance_m = std::max(0.0, turned.angle() * turned.axis().dot(p.rotation_axis));
+      }
     }
     in.transitions.push_back(p);
   }

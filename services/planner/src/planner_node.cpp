@@ -19,6 +19,8 @@ PlannerConfig PlannerConfig::from(runtime::ConfigMap& m) {
   o.press_force_n = m.number("press_force_n", o.press_force_n, 0.1, 99.0);
   o.drop_press_force_n = m.number("drop_press_force_n", o.drop_press_force_n, 0.1, 99.0);
   o.speed_m_s = m.number("speed_m_s", o.speed_m_s, 0.0001, 0.1);
+  o.turn_speed_rad_s = m.number("turn_speed_rad_s", o.turn_speed_rad_s, 0.001, 1.0);
+  o.end_torque_fraction = m.number("end_torque_fraction", o.end_torque_fraction, 0.01, 0.99);
   o.end_force_n = m.number("end_force_n", o.end_force_n, 0.1, 99.0);
   o.end_drag_fraction = m.number("end_drag_fraction", o.end_drag_fraction, 0.01, 0.99);
   o.timeout_s = m.number("timeout_s", o.timeout_s, 0.1, 3600.0);

@@ -50,6 +50,7 @@ struct SkillCommand {
   AxisSelection axes;
   double speed_m_s = 0;
   // How far the demonstration moved in this sub-skill (0: unknown): "early" is before half of it.
+  // For a turn, speed and distance are about the axis, in rad/s and rad.
   double expected_distance_m = 0;
   double timeout_s = 0;
   // The grasped object touches nothing at the start: what the fingertips feel then is its
@@ -60,6 +61,8 @@ struct SkillCommand {
 
   // A make-contact's motion: it slows as the counter-force grows, and centres on a hole's rim.
   bool presses_into_contact() const;
+  // Its motion is a turn about `rotation_axis` through `axis_point_m` at `speed_m_s` rad/s.
+  bool turns() const;
   // Why the executor must not run this command (the field and what is wrong), or empty.
   std::string problem() const;
 };

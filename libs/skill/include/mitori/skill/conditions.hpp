@@ -14,6 +14,7 @@ namespace mitori::skill {
 struct Reading {
   double force_n = 0;                // magnitude of the contact force on the grasped object
   double counter_force_n = 0;        // against the commanded direction
+  double counter_torque_nm = 0;      // against the commanded turn, about its axis
   double pressed_n = 0;              // on the pressed axes, toward their desired force
   double wanted_n = 0;               // what the pressed axes want in all
   bool pressed_established = false;  // the press has held near its force for a while
@@ -30,6 +31,12 @@ struct Reading {
 struct CounterForce {
   double force_n = 4.0;
   bool operator==(const CounterForce&) const = default;
+};
+// 5.5 in rotation: the contact turned into pushes back about the axis this hard, past half of
+// the demonstrated turn.
+struct CounterTorque {
+  double torque_nm = 0.02;
+  bool operator==(const CounterTorque&) const = default;
 };
 // 5.6: the pressed face's reaction falls below this (the slide ran off its face).
 struct NormalDrag {
@@ -58,7 +65,8 @@ struct ContactLeft {
   bool operator==(const ContactLeft&) const = default;
 };
 
-using EndCondition = std::variant<CounterForce, NormalDrag, PressGaveWay, AtTarget, Travelled, ContactLeft>;
+using EndCondition =
+    std::variant<CounterForce, NormalDrag, PressGaveWay, AtTarget, Travelled, ContactLeft, CounterTorque>;
 
 // ---- how it fails (5.7: unexpected contact transitions, lost contacts) ----
 

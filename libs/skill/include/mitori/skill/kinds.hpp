@@ -24,17 +24,19 @@ struct Thresholds {
   double contact_left_n = ContactLeft{}.force_n;
   double press_gave_way_m = PressGaveWay{}.distance_m;
   double press_lost_fraction = PressLost{}.fraction;
+  double end_torque_nm = CounterTorque{}.torque_nm;
 };
 
 enum class Motion {
   kTranslation,     // along `direction`
-  kRotation,        // about `rotation_axis`: recognised, not executed yet
+  kRotation,        // about `rotation_axis` through `axis_point_m`
   kAsDemonstrated,  // no sub-skill of its own: move as the demonstration did
 };
 
 struct KindDefinition {
   contact::SubSkill kind;
   Motion motion;
+  bool executed;  // false: recognised and planned, refused by the executor (slide in rotation)
   // Its ideal trajectory runs to where the demonstration's grasped object was when the state it
   // makes began (slides and moves); a make-contact runs on until it meets the contact instead.
   bool runs_to_target;
@@ -45,7 +47,7 @@ struct KindDefinition {
   // the target, and there follows the rim's support across the press until it gives way.
   bool drops_at_target;
   // Fills `c.ends` and `c.failures` for a command whose motion, selection and demonstrated
-  // target are set.
+  // target are set (for a rotation, `t.end_torque_nm` the counter-torque of its contact).
   void (*conditions)(const Thresholds& t, SkillCommand& c);
 };
 

@@ -109,6 +109,7 @@ class SkillRunner {
   // A sub-skill that drops at its target (skill::KindDefinition): where the press pushes back
   // from (unit, task frame), and how far the rim's support has moved the target.
   bool drops_at_target_ = false;
+  bool turns_ = false;  // the command's motion is a turn about its axis (travelled_m_ in rad)
   Eigen::Vector3d press_reaction_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d search_offset_m_ = Eigen::Vector3d::Zero();
   bool dropped_short_ = false;

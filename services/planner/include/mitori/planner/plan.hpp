@@ -46,8 +46,9 @@ struct TaskTransition {
   // known: the ideal trajectory turns to it on the position-controlled rotation axes (the
   // person turned the peg to the hole's orientation while sliding it).
   std::optional<Eigen::Quaterniond> target_orientation;
-  // How far the demonstration moved along `direction` in the state the transition leaves, or 0
-  // when unknown: the length of the ideal trajectory.
+  // How far the demonstration moved along `direction` in the state the transition leaves (for
+  // a rotation sub-skill, the angle in radians it turned about `rotation_axis`), or 0 when
+  // unknown: the length of the ideal trajectory.
   double demonstrated_distance_m = 0;
   // Where the grasped object's origin was when the state the transition makes began, task frame,
   // when known: the end of the ideal trajectory.
@@ -61,7 +62,11 @@ struct PlannerOptions {
   // slides over the mouth, and a peg tilted a few degrees tips in edge first and wedges (at
   // 5 N, 16 of 20 tuning runs reached the bottom; at 2 N, 20).
   double drop_press_force_n = 2.0;
-  double speed_m_s = 0.01;         // along the direction, position-controlled
+  double speed_m_s = 0.01;        // along the direction, position-controlled
+  double turn_speed_rad_s = 0.1;  // about the axis of a rotation sub-skill, position-controlled
+  // A make-contact in rotation ends when the face it turns onto pushes back this share of the
+  // press times the face's mean distance from the axis (what it pushes back once it is on it).
+  double end_torque_fraction = 0.5;
   double end_force_n = 4.0;        // make-contact ends at this counter-force (5.5)
   double end_drag_fraction = 0.4;  // a slide ends when the normal drag falls below this share of the press force (5.6)
   // The other conditions' thresholds (end_force_n and the drag above set theirs).
