@@ -6,6 +6,8 @@
 // forces, in most.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "mitori/execution/execution_run.hpp"
 #include "mitori/observation/offline_run.hpp"
 
@@ -59,6 +61,33 @@ TEST(ExecutionOffline, ThePositionOnlyReplayJamsWithLargeForces) {
   }
   EXPECT_LE(successes, 2);
   EXPECT_GE(large, 8);
+}
+
+// The blind and the tilted way: their plans hold the class-2 drop and the rotation make-contact,
+// each run by its own hybrid control, and most runs under the same errors reach the bottom
+// (on tuning seeds; the held-out figures are in the README).
+int bottom_reached(world::Way way, contact::SubSkill must_hold, int runs) {
+  const auto& s = setup();
+  const PlannedTask task =
+      planned_task(observation::true_task_model(1, s.models, kFps, way), kFps, s.options.approach_m);
+  const planner::Plan plan = planner::plan_task(task.states, task.transitions, s.options.planner);
+  EXPECT_TRUE(std::any_of(plan.steps.begin(), plan.steps.end(),
+                          [&](const skill::SkillCommand& c) { return c.kind == must_hold; }));
+  int successes = 0;
+  for (uint64_t seed = 1; seed <= static_cast<uint64_t>(runs); ++seed) {
+    const auto r = execute_plan(s.models, plan, task, draw_scenario(seed, ErrorBounds{}), s.options);
+    successes += r.success ? 1 : 0;
+    if (!r.success) std::printf("seed %llu failed: %s\n", static_cast<unsigned long long>(seed), r.verdict.c_str());
+  }
+  return successes;
+}
+
+TEST(ExecutionOffline, TheBlindWayDropsFromTheRimIntoTheHole) {
+  EXPECT_GE(bottom_reached(world::Way::kBlind, contact::SubSkill::kSingularMaintainingToConstraining, 10), 9);
+}
+
+TEST(ExecutionOffline, TheTiltedWayTurnsThePegFlatAndDropsItIn) {
+  EXPECT_GE(bottom_reached(world::Way::kTilted, contact::SubSkill::kMakeContactRotation, 10), 6);
 }
 
 }  // namespace
