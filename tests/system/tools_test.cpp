@@ -148,7 +148,16 @@ class Tools : public ::testing::Test {
     // As a user would: start publishing once the recorder says it has matched the writer.
     wait_recorder_matched("record", "object_poses");
     EXPECT_TRUE(writer.wait_for_readers(2, 10s)) << processes_.log_of("record");
-    for (uint32_t i = 0; i < n; ++i) EXPECT_TRUE(writer.write(pose(i)));
+    // In bursts the topic's history holds (keep_last 64 per instance, two instances), each
+    // recorded before the next: beyond it a reliable writer drops what a reader has not yet
+    // acknowledged, which is the QoS's promise, not the recorder's to keep.
+    constexpr uint32_t kBurst = 60;
+    for (uint32_t i = 0; i < n; ++i) {
+      EXPECT_TRUE(writer.write(pose(i)));
+      if ((i + 1) % kBurst == 0) {
+        EXPECT_TRUE(wait_recorded("record", i + 1)) << processes_.log_of("record");
+      }
+    }
     EXPECT_TRUE(original.wait_for(n, 10s));
     EXPECT_TRUE(wait_recorded("record", n)) << processes_.log_of("record");
     processes_.signal(rec, SIGINT);
