@@ -241,17 +241,11 @@ class Recorder {
         t->topic = topic;
         t->from_catalogue = true;
         t->gaps_are_loss = qos::sequence_gaps_are_loss(&entry);
-        t->type = mesh::DynamicType::of_descriptor(session_.participant(), *descriptor);
-        t->blobs = t->type->blobs();
-        t->schema = dyn::to_omgidl(*t->type->type());
-        t->seq_path = sequence_path(*t->type->type());
+        take_type(*t, mesh::DynamicType::of_descriptor(session_.participant(), *descriptor));
         t->catalogue_policies = session_.qos_config().profiles.resolve(entry.profile, qos::Role::kWriter);
         mesh::EndpointInfo writer;
         writer.policies = t->catalogue_policies;
-        const auto matching = mesh::reader_qos_matching({writer}, true);
-        t->reader = std::make_unique<mesh::RawReader>(session_.participant(), t->blobs.type_name, t->blobs.keyed, topic,
-                                                      matching.qos, t->type->type());
-        wait_.add(*t->reader);
+        open_reader(*t, {writer});
         std::lock_guard lock(tracks_mutex_);
         tracks_.push_back(std::move(t));
       } catch (const std::exception& e) {
@@ -302,22 +296,33 @@ class Recorder {
     t->blobs.type_name = writers.front().type_name;
     t->blobs.keyed = true;
     try {
-      t->type = session_.resolve_type(writers);
-      t->blobs = t->type->blobs();
-      t->schema = dyn::to_omgidl(*t->type->type());
-      t->seq_path = sequence_path(*t->type->type());
+      take_type(*t, session_.resolve_type(writers));
     } catch (const ToolError& e) {
       // Still worth keeping: the bytes replay by type name; only decoding needs the schema.
       err_ << "\nnote: " << topic << ": recording without a schema: " << e.what() << "\n";
     }
-    const auto matching = mesh::reader_qos_matching(writers, t->type != nullptr);
-    for (const auto& d : matching.downgrades) err_ << "\nnote: " << topic << ": " << d << "\n";
-    t->reader = std::make_unique<mesh::RawReader>(session_.participant(), t->blobs.type_name, t->blobs.keyed, topic,
-                                                  matching.qos, t->type ? t->type->type() : nullptr);
-    wait_.add(*t->reader);
+    open_reader(*t, writers);
     open_channel(*t);
     std::lock_guard lock(tracks_mutex_);
     tracks_.push_back(std::move(t));
+  }
+
+  // The track's type, what its channel records, and where its writers number their samples.
+  static void take_type(Track& t, std::shared_ptr<const mesh::DynamicType> type) {
+    t.type = std::move(type);
+    t.blobs = t.type->blobs();
+    t.schema = dyn::to_omgidl(*t.type->type());
+    t.seq_path = sequence_path(*t.type->type());
+  }
+
+  // Its reader, with a QoS that matches `writers` (keyed by the type's key members when the
+  // type is known), waited on with the others.
+  void open_reader(Track& t, const std::vector<mesh::EndpointInfo>& writers) {
+    const auto matching = mesh::reader_qos_matching(writers, t.type != nullptr);
+    for (const auto& d : matching.downgrades) err_ << "\nnote: " << t.topic << ": " << d << "\n";
+    t.reader = std::make_unique<mesh::RawReader>(session_.participant(), t.blobs.type_name, t.blobs.keyed, t.topic,
+                                                 matching.qos, t.type ? t.type->type() : nullptr);
+    wait_.add(*t.reader);
   }
 
   // The channel keeps the QoS of the writers as discovered (what `play` recreates), or the

@@ -8,14 +8,23 @@
 
 namespace mitori::skill {
 
-double AxisSelection::pressed_n(const spatial::Wrench& f) const {
-  double pressed = 0;
+Eigen::Vector3d AxisSelection::pressed_signs() const {
+  Eigen::Vector3d signs = Eigen::Vector3d::Zero();
   for (int k = 0; k < 3; ++k) {
     const double d = desired.force_n[k];
-    if (force_controlled.translation[static_cast<size_t>(k)] && d != 0.0)
-      pressed += f.force_n[k] * (d > 0 ? 1.0 : -1.0);
+    if (force_controlled.translation[static_cast<size_t>(k)] && d != 0.0) signs[k] = d > 0 ? 1.0 : -1.0;
   }
-  return pressed;
+  return signs;
+}
+
+double AxisSelection::pressed_n(const spatial::Wrench& f) const { return along_pressed(f.force_n); }
+
+double AxisSelection::along_pressed(const Eigen::Vector3d& v) const {
+  const Eigen::Vector3d signs = pressed_signs();
+  double sum = 0;
+  for (int k = 0; k < 3; ++k)
+    if (signs[k] != 0.0) sum += v[k] * signs[k];
+  return sum;
 }
 
 double AxisSelection::wanted_n() const {

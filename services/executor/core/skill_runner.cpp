@@ -30,11 +30,7 @@ SkillRunner::SkillRunner(skill::SkillCommand command, RunnerOptions options, con
     if (const auto* at = std::get_if<skill::AtTarget>(&e)) target_tolerance_m_ = at->tolerance_m;
   drops_at_target_ = skill::definition(command_.kind).drops_at_target && command_.target_position_m;
   turns_ = command_.turns();
-  for (int k = 0; k < 3; ++k) {
-    const double d = command_.axes.desired.force_n[k];
-    if (command_.axes.force_controlled.translation[static_cast<size_t>(k)] && d != 0.0)
-      press_reaction_[k] = d > 0 ? 1.0 : -1.0;
-  }
+  press_reaction_ = command_.axes.pressed_signs();
   if (press_reaction_.norm() > 0) press_reaction_.normalize();
 }
 
@@ -196,11 +192,7 @@ CycleOutput SkillRunner::cycle(const Measurement& m) {
   }
   setpoint_.translation() += dp;
   // Into the contact is against the free direction: the way the desired force is not.
-  if (pressed_established_)
-    for (int k = 0; k < 3; ++k) {
-      const double d = axes.desired.force_n[k];
-      if (force_axis[static_cast<size_t>(k)] && d != 0.0) pressed_in_m_ -= dp[k] * (d > 0 ? 1.0 : -1.0);
-    }
+  if (pressed_established_) pressed_in_m_ -= axes.along_pressed(dp);
   // The ideal orientation turns toward the target on the position-controlled rotation axes.
   if (target_tcp_rotation_ && !turns_) {
     const Eigen::AngleAxisd to_target(*target_tcp_rotation_ * setpoint_.linear().transpose());

@@ -33,6 +33,11 @@ struct AxisSelection {
   // the desired force in all.
   double pressed_n(const spatial::Wrench& f) const;
   double wanted_n() const;
+  // Per translation axis, the way the contact pushes back on a pressed axis (+1 or -1, the
+  // desired force's sign), 0 on the others.
+  Eigen::Vector3d pressed_signs() const;
+  // `v` summed over the pressed axes, each the way its contact pushes back.
+  double along_pressed(const Eigen::Vector3d& v) const;
 };
 
 struct SkillCommand {
