@@ -96,10 +96,13 @@ void detection(const std::string& models_dir) {
 }
 
 int main(int argc, char** argv) {
-  CLI::App app{"The motion-DOF analysis (thesis ch. 2) of the relations the peg-in-hole passes through, timed"};
+  CLI::App app{"The motion-DOF analysis (thesis ch. 2) of the relations the peg-in-hole passes through, timed",
+               "mitori-bench-contact"};
   app.set_version_flag("--version", std::string("mitori-bench-contact ") + mitori::kVersionText);
   std::string models_dir = MITORI_MODELS_DIR;
-  app.add_option("models_dir", models_dir, "the CAD models' folder")->capture_default_str();
+  app.add_option("models_dir", models_dir, "the CAD models' folder (a pair: peg.off and block.off)")
+      ->capture_default_str();
+  app.footer("Prints, per relation, its contacts and the median and p99 time of one analysis (us) over 20000 runs.");
   CLI11_PARSE(app, argc, argv);
   std::printf("%-36s %9s %10s %10s %8s\n", "relation", "contacts", "p50 (us)", "p99 (us)", "runs");
   for (const auto& c : cases()) {

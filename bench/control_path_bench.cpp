@@ -557,19 +557,27 @@ int main(int argc, char** argv) {
   Options o;
   CLI::App app{
       "The control path hand -> executor -> arm over DDS, one role per process "
-      "(bench/control_path_vs_ddsperf.sh runs them)"};
+      "(bench/control_path_vs_ddsperf.sh runs them)",
+      "mitori-bench-control-path"};
   app.set_version_flag("--version", std::string("mitori-bench-control-path ") + mitori::kVersionText);
-  app.add_option("--role", o.role, "hand, executor, arm, or cdr-size")
+  app.add_option("--role", o.role,
+                 "hand (the fixed-rate source), executor, arm, or cdr-size (print a HandState's size and exit)")
       ->required()
       ->check(CLI::IsMember({"hand", "executor", "arm", "cdr-size"}));
-  app.add_option("--rate-hz", o.rate_hz, "hand cycles per second")
+  app.add_option("--rate-hz", o.rate_hz, "hand cycles per second, Hz")
       ->check(CLI::Range(1.0, 10000.0))
       ->capture_default_str();
-  app.add_option("--duration", o.duration_s, "measured seconds")->check(CLI::PositiveNumber)->capture_default_str();
-  app.add_option("--warmup", o.warmup_s, "seconds of cycles before measuring")
+  app.add_option("--duration", o.duration_s, "measured time, s")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--warmup", o.warmup_s, "time of cycles before measuring, s")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  app.add_option("--domain", o.domain, "DDS domain id")->check(CLI::Range(0, 232))->capture_default_str();
+  app.add_option("--domain", o.domain, "DDS domain id ($MITORI_DOMAIN is not read)")
+      ->check(CLI::Range(0, 232))
+      ->capture_default_str();
+  app.footer(
+      "Examples (bench/README.md):\n"
+      "  bench/control_path_vs_ddsperf.sh --build build-bench --duration 60 --realtime 80 --cpus 1\n"
+      "  mitori-bench-control-path --role cdr-size");
   CLI11_PARSE(app, argc, argv);
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);

@@ -19,13 +19,17 @@ int main(int argc, char** argv) {
   using namespace mitori;
   observation::RunOptions options;
   bool no_fingers = false;
-  CLI::App app{"Perception accuracy and time per frame against the world's truth (no DDS)"};
+  CLI::App app{"Perception accuracy and time per frame against the world's truth (no DDS)", "mitori-bench-observation"};
   app.set_version_flag("--version", std::string("mitori-bench-observation ") + mitori::kVersionText);
-  app.add_option("--width", options.width, "depth image width (pixels)")->capture_default_str();
-  app.add_option("--height", options.height, "depth image height (pixels)")->capture_default_str();
-  app.add_option("--fps", options.fps, "depth frames per second of the demonstration")->capture_default_str();
+  app.add_option("--width", options.width, "depth image width, pixels")->capture_default_str();
+  app.add_option("--height", options.height, "depth image height, pixels")->capture_default_str();
+  app.add_option("--fps", options.fps, "depth frames per second of the demonstration, Hz")->capture_default_str();
   app.add_option("--seed", options.seed, "the demonstration's seed")->capture_default_str();
   app.add_flag("--no-fingers", no_fingers, "without the demonstrator's fingers");
+  app.footer(
+      "Examples:\n"
+      "  mitori-bench-observation\n"
+      "  mitori-bench-observation --no-fingers --width 640 --height 480");
   CLI11_PARSE(app, argc, argv);
   options.fingers = !no_fingers;
 

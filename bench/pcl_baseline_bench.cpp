@@ -248,17 +248,18 @@ int main(int argc, char** argv) {
   IcpSettings icp;
   bool no_fingers = false, trace = false;
   double grid_mm = icp.grid_m * 1e3, max_correspondence_mm = icp.max_correspondence_m * 1e3;
-  CLI::App app{"PCL's stock ICP next to mitori's weighted matcher, on the same frames and points (no DDS)"};
+  CLI::App app{"PCL's stock ICP next to mitori's weighted matcher, on the same frames and points (no DDS)",
+               "mitori-bench-pcl-baseline"};
   app.set_version_flag("--version", std::string("mitori-bench-pcl-baseline ") + mitori::kVersionText);
-  app.add_option("--width", options.width, "depth image width (pixels)")->capture_default_str();
-  app.add_option("--height", options.height, "depth image height (pixels)")->capture_default_str();
-  app.add_option("--fps", options.fps, "depth frames per second of the demonstration")->capture_default_str();
+  app.add_option("--width", options.width, "depth image width, pixels")->capture_default_str();
+  app.add_option("--height", options.height, "depth image height, pixels")->capture_default_str();
+  app.add_option("--fps", options.fps, "depth frames per second of the demonstration, Hz")->capture_default_str();
   app.add_option("--seed", options.seed, "the demonstration's seed")->capture_default_str();
   app.add_flag("--no-fingers", no_fingers, "without the demonstrator's fingers");
   app.add_flag("--all-faces", icp.all_faces, "sample every face, not only those turned toward the camera");
-  app.add_option("--grid-mm", grid_mm, "the model samples' grid on each face")->capture_default_str();
+  app.add_option("--grid-mm", grid_mm, "the model samples' grid on each face, mm")->capture_default_str();
   app.add_option("--max-iterations", icp.max_iterations, "PCL ICP iterations at most")->capture_default_str();
-  app.add_option("--max-correspondence-mm", max_correspondence_mm, "PCL ICP's largest point pair distance")
+  app.add_option("--max-correspondence-mm", max_correspondence_mm, "PCL ICP's largest point pair distance, mm")
       ->capture_default_str();
   app.add_flag("--trace", trace, "the peg's figures frame by frame, on stderr");
   CLI11_PARSE(app, argc, argv);

@@ -179,16 +179,22 @@ int run_sub(const mesh::Participant& pp, const Options& o) {
 int main(int argc, char** argv) {
   Options o;
   std::string role;
-  CLI::App app{"Round-trip latency and throughput through libs/mesh (one role per process)"};
+  CLI::App app{"Round-trip latency and throughput through libs/mesh (one role per process)", "mitori-bench-transport"};
   app.set_version_flag("--version", std::string("mitori-bench-transport ") + mitori::kVersionText);
-  app.add_option("role", role, "ping, pong, pub or sub")
+  app.add_option("role", role, "ping and pong: round-trip latency; pub and sub: throughput (one role per process)")
       ->required()
       ->check(CLI::IsMember({"ping", "pong", "pub", "sub"}));
-  app.add_option("--domain", o.domain, "DDS domain id")->check(CLI::Range(0, 232));
-  app.add_option("--size", o.size, "sample size in bytes (as ddsperf's size)")->capture_default_str();
-  app.add_option("--duration", o.duration_s, "measured seconds")->capture_default_str();
-  app.add_option("--warmup", o.warmup_s, "seconds before measuring")->capture_default_str();
+  app.add_option("--domain", o.domain, "DDS domain id ($MITORI_DOMAIN is not read)")
+      ->check(CLI::Range(0, 232))
+      ->capture_default_str();
+  app.add_option("--size", o.size, "sample size on the wire, as ddsperf's size, bytes")->capture_default_str();
+  app.add_option("--duration", o.duration_s, "measured time, s")->capture_default_str();
+  app.add_option("--warmup", o.warmup_s, "time before measuring, s")->capture_default_str();
   app.add_option("--batch", o.batch, "samples per take (sub)")->check(CLI::Range(1, 64))->capture_default_str();
+  app.footer(
+      "Examples (bench/transport_vs_ddsperf.sh runs them next to ddsperf):\n"
+      "  mitori-bench-transport pong & mitori-bench-transport ping --size 1024 --duration 10\n"
+      "  mitori-bench-transport sub & mitori-bench-transport pub --size 65536");
   CLI11_PARSE(app, argc, argv);
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);

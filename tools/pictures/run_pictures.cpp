@@ -134,21 +134,30 @@ std::string path_svg(const std::string& world_id, const Path& path, const world:
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Pictures of a live run: depth frames as PNG, each world's peg path as SVG"};
+  CLI::App app{"Pictures of a live run: depth frames as PNG, each world's peg path as SVG", "mitori-run-pictures"};
   app.set_version_flag("--version", std::string("mitori-run-pictures ") + mitori::kVersionText);
   std::string out;
   int domain = -1;
   double every_s = 2.0, duration_s = 0;
   size_t max_frames = 60;
   app.add_option("-o,--out", out, "the folder to write into (made if missing)")->required();
-  app.add_option("--domain", domain, "DDS domain id (default $MITORI_DOMAIN or 0)")->check(CLI::Range(0, 232));
-  app.add_option("--every", every_s, "seconds between saved depth frames")
+  app.add_option("--domain", domain, "DDS domain id (default: $MITORI_DOMAIN, else 0)")->check(CLI::Range(0, 232));
+  app.add_option("--every", every_s, "time between saved depth frames, s")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   app.add_option("--max-frames", max_frames, "depth frames saved at most")->capture_default_str();
-  app.add_option("--duration", duration_s, "stop after S seconds (0: at Ctrl-C or SIGTERM)")->capture_default_str();
+  app.add_option("--duration", duration_s, "stop after this long (0: at Ctrl-C or SIGTERM), s")->capture_default_str();
   std::string parts = mitori::runtime::kDefaultParts;
-  app.add_option("--parts", parts, "The part pair the run used: a pair of models/ or a folder")->capture_default_str();
+  app.add_option("--parts", parts, "the part pair the run used: a pair of the models/ catalogue or a folder")
+      ->capture_default_str();
+  app.footer(
+      "Joins the domain beside a running mesh, saves a depth frame from depth_frames every --every seconds\n"
+      "as PNG into --out, and when stopped writes each world's peg path (world_truth), in the block's\n"
+      "frame from above and from the side, as SVG.\n"
+      "\n"
+      "Examples:\n"
+      "  mitori-run-pictures -o pictures/ --duration 120\n"
+      "  mitori-run-pictures -o pictures/ --every 0.5 --max-frames 200 --parts hex_peg");
   CLI11_PARSE(app, argc, argv);
   try {
     std::filesystem::create_directories(out);

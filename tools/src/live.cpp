@@ -37,10 +37,13 @@ std::string read_file(const std::string& path) {
 
 void add_live_options(CLI::App& app, LiveOptions& options) {
   options.domain = mesh::default_domain();
-  app.add_option("--domain", options.domain, "DDS domain id (default $MITORI_DOMAIN or 0)")->check(CLI::Range(0, 232));
+  app.add_option("--domain", options.domain, "DDS domain id (default: $MITORI_DOMAIN, else 0)")
+      ->check(CLI::Range(0, 232));
   app.add_option("--dds-config", options.dds_config, "Cyclone DDS XML config file (default: $CYCLONEDDS_URI)")
       ->check(CLI::ExistingFile);
-  app.add_option("--wait", options.wait_s, "seconds to wait for the topic's writers to appear")->capture_default_str();
+  // Each command says what it waits for (main.cpp).
+  app.add_option("--wait", options.wait_s, "how long to wait for the topic's writers to appear, s")
+      ->capture_default_str();
 }
 
 void restore_terminal_on_exit(const ::termios& saved) {

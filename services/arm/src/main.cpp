@@ -5,6 +5,9 @@
 int main(int argc, char** argv) {
   using namespace mitori;
   return runtime::run(
-      argc, argv, {"arm", "Arm service: PA10-7C kinematics, limits and setpoint safety, fixed-rate loop"},
+      argc, argv,
+      {"arm",
+       "Arm service: PA10-7C kinematics, limits and setpoint safety, fixed-rate loop (reads arm_setpoint, "
+       "writes arm_state)"},
       [](runtime::ConfigMap& config) { return std::make_unique<arm::ArmNode>(arm::ArmConfig::from(config)); });
 }

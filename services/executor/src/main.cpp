@@ -4,8 +4,12 @@
 
 int main(int argc, char** argv) {
   using namespace mitori;
-  return runtime::run(argc, argv, {"executor", "Skill executor: sub-skills as the hybrid loop of eq. 5.2 over DDS"},
-                      [](runtime::ConfigMap& config) {
-                        return std::make_unique<executor::ExecutorNode>(executor::ExecutorConfig::from(config));
-                      });
+  return runtime::run(
+      argc, argv,
+      {"executor",
+       "Skill executor: sub-skills as the hybrid loop of eq. 5.2 over DDS (reads skill_command, arm_state, "
+       "hand_state; writes arm_setpoint, skill_status)"},
+      [](runtime::ConfigMap& config) {
+        return std::make_unique<executor::ExecutorNode>(executor::ExecutorConfig::from(config));
+      });
 }

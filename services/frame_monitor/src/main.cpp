@@ -5,7 +5,10 @@
 int main(int argc, char** argv) {
   using namespace mitori;
   return runtime::run(
-      argc, argv, {"frame_monitor", "Reports rate, loss and latency of depth frames"}, [](runtime::ConfigMap& config) {
+      argc, argv,
+      {"frame_monitor",
+       "Frame monitor: reports the rate, loss and latency of depth frames (reads depth_frames, writes stream_stats)"},
+      [](runtime::ConfigMap& config) {
         return std::make_unique<frame_monitor::FrameMonitorNode>(frame_monitor::FrameMonitorConfig::from(config));
       });
 }

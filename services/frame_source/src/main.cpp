@@ -5,7 +5,8 @@
 int main(int argc, char** argv) {
   using namespace mitori;
   return runtime::run(
-      argc, argv, {"frame_source", "Publishes synthetic depth frames on depth_frames"}, [](runtime::ConfigMap& config) {
+      argc, argv, {"frame_source", "Frame source: publishes synthetic depth frames (writes depth_frames)"},
+      [](runtime::ConfigMap& config) {
         return std::make_unique<frame_source::FrameSourceNode>(frame_source::FrameSourceConfig::from(config));
       });
 }

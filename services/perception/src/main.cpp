@@ -6,7 +6,10 @@ int main(int argc, char** argv) {
   using namespace mitori;
   return runtime::run(
       argc, argv,
-      {"perception", "Object poses from depth frames (background subtraction, segmentation, weighted ICP)", true},
+      {"perception",
+       "Perception: object poses from depth frames by background subtraction, segmentation and weighted ICP "
+       "(reads depth_frames, writes object_poses)",
+       true},
       [](runtime::ConfigMap& config) {
         return std::make_unique<perception::PerceptionNode>(perception::PerceptionConfig::from(config));
       });

@@ -4,8 +4,12 @@
 
 int main(int argc, char** argv) {
   using namespace mitori;
-  return runtime::run(argc, argv, {"planner", "Planner: the task model as sub-skill commands, sent one at a time"},
-                      [](runtime::ConfigMap& config) {
-                        return std::make_unique<planner::PlannerNode>(planner::PlannerConfig::from(config));
-                      });
+  return runtime::run(
+      argc, argv,
+      {"planner",
+       "Planner: the task model as sub-skill commands, sent one at a time (reads task_model, skill_status; "
+       "writes skill_plan, skill_command, plan_outcome)"},
+      [](runtime::ConfigMap& config) {
+        return std::make_unique<planner::PlannerNode>(planner::PlannerConfig::from(config));
+      });
 }

@@ -204,23 +204,43 @@ int run(int argc, char** argv, const ServiceInfo& info, const ServiceFactory& ma
   CommonOptions opt;
   opt.domain = mesh::default_domain();
   opt.name = info.default_name;
-  CLI::App app{info.description, info.default_name};
-  app.set_version_flag("--version", std::filesystem::path(argv[0]).filename().string() + " " + kVersionText +
-                                        ", Cyclone DDS " + DDS_VERSION);
-  app.add_option("--config", opt.config, "Service config file (YAML)")->check(CLI::ExistingFile);
-  app.add_option("--domain", opt.domain, "DDS domain id (default: $MITORI_DOMAIN or 0)")->check(CLI::Range(0, 232));
-  app.add_option("--log-level", opt.log_level, "trace, debug, info, warn, error, critical or off")
-      ->capture_default_str();
-  app.add_option("--log-file", opt.log_file, "Also write the log to this file");
-  app.add_option("--name", opt.name, "Service name on the health topic (unique in a mesh)")->capture_default_str();
-  app.add_option("--qos-overrides", opt.qos_overrides, "A QoS profile file layered over the shipped profiles")
+  // The program's own name in the usage line (mitori-arm, not arm): it is what is typed.
+  const std::string program = std::filesystem::path(argv[0]).filename().string();
+  CLI::App app{info.description, program};
+  app.set_version_flag("--version", program + " " + kVersionText + ", Cyclone DDS " + DDS_VERSION);
+  app.add_option("--config", opt.config,
+                 "Service config file (YAML; deploy/config/" + info.default_name +
+                     ".yaml lists every field with its default; without it: the defaults)")
       ->check(CLI::ExistingFile);
-  app.add_option("--dds-config", opt.dds_config, "Cyclone DDS XML config (default: $CYCLONEDDS_URI)")
+  app.add_option("--domain", opt.domain, "DDS domain id (default: $MITORI_DOMAIN, else 0)")->check(CLI::Range(0, 232));
+  app.add_option("--log-level", opt.log_level, "Log level: trace, debug, info, warn, error, critical or off")
+      ->capture_default_str();
+  app.add_option("--log-file", opt.log_file, "Also write the log to this file (it always goes to stderr)");
+  app.add_option("--name", opt.name,
+                 "Service name on the health topic and in the log (1 to 48 characters, unique in a mesh)")
+      ->capture_default_str();
+  app.add_option("--qos-overrides", opt.qos_overrides,
+                 "A QoS profile file layered over the shipped profiles (qos/profiles.yaml)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--dds-config", opt.dds_config, "Cyclone DDS XML config file (default: $CYCLONEDDS_URI)")
       ->check(CLI::ExistingFile);
   if (info.uses_parts)
     app.add_option("--parts", opt.parts,
                    "The part pair: a pair of the models/ catalogue or a folder with peg.off and block.off (wins over "
                    "the config's parts)");
+  const std::string examples = "  " + program + " --config deploy/config/" + info.default_name + ".yaml\n  " + program +
+                               " --domain 7 --log-level debug --name " + info.default_name + "_2\n";
+  app.footer(
+      "A mitori service: it joins the domain, reports its state on the health topic (starting, running,\n"
+      "degraded, stopping, failed) and, under systemd, to the service manager, and runs until SIGINT or\n"
+      "SIGTERM. mitori launch, and the units of mitori deploy systemd, start it with the options a\n"
+      "deployment file gives.\n"
+      "\n"
+      "Examples:\n" +
+      examples +
+      "\n"
+      "Exit status: 0 stopped by SIGINT/SIGTERM; 1 a failure while running; 2 a usage or setup error\n"
+      "(options, the config or QoS files, the Cyclone config, the service's start-up).");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -5,7 +5,11 @@
 
 int main(int argc, char** argv) {
   using namespace mitori;
-  return runtime::run(argc, argv, {"world", "Simulated world: a person's demonstration of the peg-in-hole", true},
+  return runtime::run(argc, argv,
+                      {"world",
+                       "Simulated world: a person's demonstration of the peg-in-hole (writes world_truth of world sim, "
+                       "demonstration_events)",
+                       true},
                       [](runtime::ConfigMap& config) -> std::unique_ptr<runtime::Service> {
                         // `mode` chose between the two programs this binary once held.
                         const std::string mode = config.text("mode", "demonstration", 16);

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <vector>
 
@@ -63,12 +64,15 @@ int main(int argc, char** argv) {
   app.add_flag("--recognised", recognised,
                "Learn the task model through the observation pipeline (perception, recognition) instead of the truth");
   app.add_flag("!--no-baseline", baseline, "Skip the position-only replay");
-  app.add_option("--hole-error-m", bounds.hole_m, "Largest hole position error")->capture_default_str();
-  app.add_option("--grasp-offset-m", bounds.grasp_offset_m, "Largest peg-in-grasp offset")->capture_default_str();
-  app.add_option("--grasp-angle-deg", bounds.grasp_angle_rad, "Largest peg-in-grasp rotation")
+  app.add_option("--hole-error-m", bounds.hole_m, "Largest hole position error, m")->capture_default_str();
+  app.add_option("--grasp-offset-m", bounds.grasp_offset_m, "Largest peg-in-grasp offset, m")->capture_default_str();
+  // Its default is held in rad: said in the text, since the captured value would be rad.
+  app.add_option("--grasp-angle-deg", bounds.grasp_angle_rad,
+                 "Largest peg-in-grasp rotation, degrees (default: " +
+                     std::to_string(static_cast<int>(std::lround(bounds.grasp_angle_rad * 180.0 / M_PI))) + ")")
       ->transform([](std::string s) { return std::to_string(std::stod(s) * M_PI / 180.0); });
   app.add_option("--force-limit-n", force_limit_n,
-                 "The documented peak contact force limit the runs are counted against")
+                 "The documented peak contact force limit the runs are counted against, N")
       ->capture_default_str();
   app.add_option("--parts", parts,
                  "The part pair: a pair of the models/ catalogue or a folder with peg.off and block.off")
@@ -82,15 +86,32 @@ int main(int argc, char** argv) {
   executor::RunnerOptions runner;
   app.add_option("--force-gain", runner.force_gain_m_per_n, "The executor's K of eq. 5.2, m per N per cycle")
       ->capture_default_str();
-  app.add_option("--torque-compliance", runner.torque_compliance_rad_per_nm, "rad per N m on torque-controlled axes")
+  app.add_option("--torque-compliance", runner.torque_compliance_rad_per_nm,
+                 "The executor's compliance on torque-controlled axes, rad per N m")
       ->capture_default_str();
-  app.add_option("--centring-gain", runner.centring_gain_m_per_nm, "m per N m per cycle while held up on a rim")
+  app.add_option("--centring-gain", runner.centring_gain_m_per_nm,
+                 "The executor's centring gain while held up on a rim, m per N m per cycle")
       ->capture_default_str();
   app.add_option("--press-limit", runner.press_limit_n, "A make-contact stops advancing at this counter-force, N")
       ->capture_default_str();
-  app.add_flag("-v,--verbose", verbose, "Every sub-skill of every run");
+  app.add_flag("-v,--verbose", verbose, "Print every sub-skill of every run");
   app.add_option("--trace", trace_seed,
-                 "Print every 20th cycle of the run with this seed: true peg pose, measured wrench, setpoint");
+                 "Print every 20th cycle of the run with this seed: true peg pose, measured wrench, setpoint "
+                 "(default: none)");
+  app.footer(
+      "Learns a task model from one simulated demonstration (its truth, or with --recognised what the\n"
+      "observation pipeline recognises), then for each run draws initial errors (hole position, peg in\n"
+      "the grasp) and plans and executes the peg-in-hole in the offline simulated cell with the executor's\n"
+      "hybrid loop, and replays the demonstration's positions alone beside it. Prints per run and in sum:\n"
+      "at the bottom or not, peak contact force (N) against --force-limit-n, time per insertion (s). No DDS.\n"
+      "\n"
+      "Examples:\n"
+      "  mitori-execution-report --runs 100\n"
+      "  mitori-execution-report --runs 20 --recognised --parts hex_peg --way tilted -v\n"
+      "  mitori-execution-report --runs 5 --trace 3 --no-baseline\n"
+      "\n"
+      "Exit status: 0 the report was printed (whatever the runs' success); 1 an error (a part pair or way\n"
+      "that does not load); another non-zero code: a usage error.");
   CLI11_PARSE(app, argc, argv);
 
   try {

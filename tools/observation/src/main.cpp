@@ -175,7 +175,8 @@ int main(int argc, char** argv) {
   std::string pairs = runtime::kDefaultParts, ways = "aligned", resolutions;
   CLI::App app{
       "Score the observation pipeline against the world's truth on randomised demonstrations, for each part "
-      "pair x way of demonstrating x depth image size"};
+      "pair x way of demonstrating x depth image size",
+      "mitori-observation-report"};
   app.set_version_flag("--version", std::string("mitori-observation-report ") + mitori::kVersionText);
   app.add_option("--seeds", seeds, "demonstrations per cell")->capture_default_str()->check(CLI::Range(1, 10000));
   app.add_option("--first-seed", first_seed, "seed of the first; the others follow")->capture_default_str();
@@ -187,9 +188,15 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--resolutions", resolutions,
                  "depth image sizes, comma-separated WIDTHxHEIGHT (default: --width x --height)");
-  app.add_option("--width", options.width, "depth image width")->capture_default_str()->check(CLI::Range(32, 4096));
-  app.add_option("--height", options.height, "depth image height")->capture_default_str()->check(CLI::Range(32, 4096));
-  app.add_option("--fps", options.fps, "frame rate")->capture_default_str()->check(CLI::Range(1.0, 120.0));
+  app.add_option("--width", options.width, "depth image width, pixels")
+      ->capture_default_str()
+      ->check(CLI::Range(32, 4096));
+  app.add_option("--height", options.height, "depth image height, pixels")
+      ->capture_default_str()
+      ->check(CLI::Range(32, 4096));
+  app.add_option("--fps", options.fps, "depth frames per second of the demonstration, Hz")
+      ->capture_default_str()
+      ->check(CLI::Range(1.0, 120.0));
   app.add_flag("--no-fingers", no_fingers, "without the demonstrator's fingers in view");
   app.add_option("--point-stride", options.perception.point_stride,
                  "every n-th pixel becomes a point (0: about 140 columns whatever the resolution)")
@@ -205,12 +212,27 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 100000));
   app.add_option("--execution-seed", execution_seed, "seed of the first execution's initial errors; the others follow")
       ->capture_default_str();
-  app.add_option("--force-limit-n", force_limit_n, "peak contact force the executions are counted against")
+  app.add_option("--force-limit-n", force_limit_n, "peak contact force the executions are counted against, N")
       ->capture_default_str();
   bool trace = false;
   app.add_flag("--trace", trace, "print every frame: errors and the true, measured and filtered relations");
   app.add_option("--require-matches", require,
-                 "exit 1 unless at least this many demonstrations of every cell are recognised as the truth");
+                 "exit 1 unless at least this many demonstrations of every cell are recognised as the truth "
+                 "(default: no requirement)");
+  app.footer(
+      "Each cell (a part pair x a way of demonstrating x a depth image size) runs --seeds simulated\n"
+      "demonstrations through perception and task recognition, offline (no DDS), and scores them against\n"
+      "the world's truth: recognised as the truth or not, the peg's pose error (mm, degrees), perception\n"
+      "and recognition time per frame (ms). With more than one cell, or --execute, it ends in a matrix.\n"
+      "Trajectory pictures (SVG) go to --out.\n"
+      "\n"
+      "Examples:\n"
+      "  mitori-observation-report --seeds 20 --out report/\n"
+      "  mitori-observation-report --seeds 5 --first-seed 1001 --pairs all\n"
+      "  mitori-observation-report --pairs all --resolutions 280x200,640x480 --seeds 5 --execute 10\n"
+      "\n"
+      "Exit status: 0 the report was printed; 1 --require-matches was not met; 2 an error (a pair, way or\n"
+      "size that does not load); another non-zero code: a usage error.");
   CLI11_PARSE(app, argc, argv);
   options.fingers = !no_fingers;
 

@@ -34,6 +34,19 @@ int main(int argc, char** argv) {
                "mitori-parts"};
   app.set_version_flag("--version", std::string("mitori-parts ") + mitori::kVersionText);
   app.require_subcommand(1);
+  app.footer(
+      "A pair is a folder with peg.off and block.off (OFF meshes in m, the frames of models/README.md),\n"
+      "what every program's --parts takes. Each subcommand prints its own help.\n"
+      "\n"
+      "Examples:\n"
+      "  mitori-parts catalogue --out models --check\n"
+      "  mitori-parts make --section rect:40x25 --length 90 --block 110x100x60 --clearance 0.1 --out "
+      "our_parts/bracket\n"
+      "  mitori-parts info our_parts/bracket\n"
+      "  mitori-parts random --seed 1001 --count 10 --out /tmp/heldout\n"
+      "\n"
+      "Exit status: 0 done; 1 files differ (catalogue --check) or a problem the message names; 2 a usage\n"
+      "error.");
 
   auto* cat = app.add_subcommand("catalogue", "Write or check the catalogue's pairs (DIR/<pair>/peg.off, block.off)");
   std::string cat_out;
@@ -53,7 +66,7 @@ int main(int argc, char** argv) {
                    "l:WXxWYxT (legs along +x and +y, T thick)")
       ->required();
   make->add_option("--length", length_mm, "the peg's length, mm")->capture_default_str();
-  make->add_option("--block", block_text, "the block's size x, y, height, mm")->capture_default_str();
+  make->add_option("--block", block_text, "the block's size XxYxHEIGHT, mm")->capture_default_str();
   make->add_option("--clearance", clearance_mm, "gap between peg and hole wall, mm")->capture_default_str();
   make->add_option("--hole-centre", centre_text, "where the section's origin sits on the top face, X,Y mm")
       ->capture_default_str();
@@ -64,9 +77,9 @@ int main(int argc, char** argv) {
   make->add_flag("--through", through, "a through hole (runs the block's height)")->excludes(depth);
   make->add_option("--chamfer", chamfer_mm, "45-degree chamfer at the hole's mouth, its depth in mm")
       ->capture_default_str();
-  make->add_option("--out", make_out, "the pair's folder (created)")->required();
+  make->add_option("--out", make_out, "the pair's folder, DIR (created)")->required();
   make->add_option("--name", name, "the pair's name in the files (default: the folder's name)");
-  make->add_flag("--overwrite", make_overwrite, "replace files that differ");
+  make->add_flag("--overwrite", make_overwrite, "replace files that differ (refused without it)");
 
   auto* random = app.add_subcommand(
       "random", "Pairs drawn at random (parts nobody tuned on, for held-out figures): DIR/random-<seed>/");
@@ -75,7 +88,7 @@ int main(int argc, char** argv) {
   std::string random_out;
   random->add_option("--seed", random_seed, "seed of the first pair; the others follow")->capture_default_str();
   random->add_option("--count", random_count, "how many pairs")->capture_default_str()->check(CLI::Range(1, 10000));
-  random->add_option("--out", random_out, "folder to write the pairs' folders into (created)")->required();
+  random->add_option("--out", random_out, "DIR: the folder to write the pairs' folders into (created)")->required();
 
   auto* info = app.add_subcommand("info", "Describe a pair: sizes, the hole's depth, volumes, symmetries");
   std::string info_dir;
