@@ -11,6 +11,18 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
 endif()
 
+# How much debug information RelWithDebInfo carries. Line tables (1) give backtraces and profiles
+# with file:line and cut about a quarter of the build's time against full information (2), which
+# only a debugger's look at variables needs: -DMITORI_DEBUG_INFO=2 for that.
+set(MITORI_DEBUG_INFO 1 CACHE STRING "Debug information level of RelWithDebInfo builds: 1 line tables, 2 full")
+if(NOT MITORI_DEBUG_INFO MATCHES "^[12]$")
+  message(FATAL_ERROR "MITORI_DEBUG_INFO = '${MITORI_DEBUG_INFO}': 1 (line tables) or 2 (full)")
+endif()
+foreach(lang C CXX)
+  string(REGEX REPLACE "(^| )-g[0-9]?( |$)" "\\1-g${MITORI_DEBUG_INFO}\\2" CMAKE_${lang}_FLAGS_RELWITHDEBINFO
+         "${CMAKE_${lang}_FLAGS_RELWITHDEBINFO}")
+endforeach()
+
 option(MITORI_BUILD_TESTS "Build the test suite" ON)
 option(MITORI_BUILD_BENCH "Build the benchmarks" ON)
 option(MITORI_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)

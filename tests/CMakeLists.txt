@@ -17,6 +17,8 @@ add_library(mitori_test_support STATIC support/process_group.cpp)
 target_include_directories(mitori_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mitori_test_support PUBLIC GTest::gtest GTest::gmock mitori::mesh)
 mitori_target_defaults(mitori_test_support)
+# GoogleTest and GoogleMock parsed once for every test's files, not once per file.
+target_precompile_headers(mitori_test_support PRIVATE <gtest/gtest.h> <gmock/gmock.h>)
 
 # mitori_add_test(<name> LABEL <unit|integration|system> SOURCES ... LIBS ...)
 function(mitori_add_test name)
@@ -24,6 +26,11 @@ function(mitori_add_test name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE mitori_test_support GTest::gtest_main ${ARG_LIBS})
   mitori_target_defaults(${name})
+  target_precompile_headers(${name} REUSE_FROM mitori_test_support)
+  # With the header precompiled, GCC 12 reports its known false -Warray-bounds and
+  # -Wstringop-overflow on std::string concatenation inlined into test bodies (GCC bugs 105329
+  # and 105651); the libraries and programs under test keep both.
+  target_compile_options(${name} PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-array-bounds -Wno-stringop-overflow>)
   add_test(NAME ${name} COMMAND ${name} --gtest_color=no)
   set(domain ${MITORI_NEXT_TEST_DOMAIN})
   math(EXPR next "${domain} + 1")

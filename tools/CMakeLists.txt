@@ -12,6 +12,9 @@ target_include_directories(mitori_cli PUBLIC src)
 target_link_libraries(mitori_cli PUBLIC mitori::contact mitori::mesh mitori::mcap mitori::dyntype mitori::deploy
                       CLI11::CLI11 PRIVATE mitori::bridge nlohmann_json::nlohmann_json)
 mitori_target_defaults(mitori_cli)
+# CLI11 (header-only in Debian) and nlohmann/json cost every command's file about ten seconds of
+# compiling each: parsed once here instead.
+target_precompile_headers(mitori_cli PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp>)
 # Where `mitori deploy systemd` points units when it runs from a build tree.
 target_compile_definitions(mitori_cli PRIVATE MITORI_INSTALL_PREFIX="${CMAKE_INSTALL_PREFIX}")
 
