@@ -31,6 +31,7 @@ WorldConfig WorldConfig::from(runtime::ConfigMap& m) {
   c.parts_dir = runtime::read_parts(m);
   c.seed = static_cast<uint64_t>(m.integer("seed", 1, 0, INT64_MAX));
   c.rate_hz = m.number("rate_hz", c.rate_hz, 1.0, 1000.0);
+  c.wait_for_observers_s = m.number("wait_for_observers_s", c.wait_for_observers_s, 0.0, 600.0);
   c.empty_scene_s = m.number("empty_scene_s", c.empty_scene_s, 0.0, 60.0);
   c.lead_in_s = m.number("lead_in_s", c.lead_in_s, 0.0, 60.0);
   c.time_scale = m.number("time_scale", c.time_scale, 0.01, 100.0);
@@ -70,6 +71,7 @@ void WorldNode::configure(runtime::Context& ctx) {
   log_ = &ctx.log;
   truth_writer_.emplace(ctx.participant, "world_truth");
   event_writer_.emplace(ctx.participant, "demonstration_events");
+  if (config_.wait_for_observers_s > 0) discovery_.emplace(ctx.participant);
   ctx.log.info(
       "demonstration seed {} ({} way): {:.1f} s after {:.1f} s of empty table and {:.1f} s of the block alone, "
       "truth at {} Hz (time x{})",
@@ -77,7 +79,33 @@ void WorldNode::configure(runtime::Context& ctx) {
       config_.lead_in_s, config_.rate_hz, config_.time_scale);
 }
 
-void WorldNode::activate() { started_ = std::chrono::steady_clock::now(); }
+void WorldNode::activate() { activated_ = std::chrono::steady_clock::now(); }
+
+// Perception learns the empty table from the first frames it gets: a timeline that ran before
+// the camera rendered it and perception read it (services come up slowly under load) would put
+// the block into that background, and nothing would ever be recognised.
+bool WorldNode::observed(std::chrono::steady_clock::time_point now) {
+  if (started_) return true;
+  bool watched = event_writer_->matched_readers() > 0;
+  if (watched && discovery_) {
+    discovery_->update();
+    bool camera = false, perception = false;
+    for (const auto& e : discovery_->endpoints("depth_frames"))
+      (e.side == mesh::Side::kWriter ? camera : perception) = true;
+    watched = camera && perception;
+  }
+  const double waited = std::chrono::duration<double>(now - activated_).count();
+  if (!watched && waited < config_.wait_for_observers_s) return false;
+  started_ = now;
+  discovery_.reset();
+  if (watched)
+    log_->info(
+        "observed after {:.1f} s (a depth camera, its reader and task recognition): the empty table for {:.1f} s",
+        waited, config_.empty_scene_s);
+  else
+    log_->warn("no depth camera, perception or task recognition after {:.1f} s: starting unobserved", waited);
+  return true;
+}
 
 std::chrono::nanoseconds WorldNode::tick_period() const {
   return std::chrono::nanoseconds(static_cast<int64_t>(std::llround(1e9 / config_.rate_hz)));
@@ -97,7 +125,8 @@ void WorldNode::publish_event(mitori_sim_DemonstrationEventKind kind) {
 }
 
 void WorldNode::tick(std::chrono::steady_clock::time_point now) {
-  const double since_start = std::chrono::duration<double>(now - started_).count() * config_.time_scale;
+  const double since_start =
+      observed(now) ? std::chrono::duration<double>(now - *started_).count() * config_.time_scale : 0.0;
   const bool empty_table = since_start < config_.empty_scene_s;
   const double t = since_start - config_.empty_scene_s - config_.lead_in_s;
   const Sample s = demonstration_.at(std::max(0.0, t));

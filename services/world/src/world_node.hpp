@@ -12,6 +12,7 @@
 #include <string>
 
 #include "mitori/mesh/writer.hpp"
+#include "mitori/mesh/discovery.hpp"
 #include "mitori/runtime/config.hpp"
 #include "mitori/runtime/service.hpp"
 #include "mitori/world/demonstration.hpp"
@@ -22,7 +23,11 @@ struct WorldConfig {
   std::string world_id = "sim";
   std::filesystem::path parts_dir;  // the part pair (runtime::parts_dir)
   uint64_t seed = 1;
-  double rate_hz = 60.0;       // truth samples per second
+  double rate_hz = 60.0;  // truth samples per second
+  // The timeline starts once the scene is watched (depth_frames has a writer, the camera, and a
+  // reader, perception; demonstration_events a reader, task recognition), or after this long
+  // without them (0: at once).
+  double wait_for_observers_s = 10.0;
   double empty_scene_s = 1.0;  // nothing on the table
   double lead_in_s = 2.5;      // then only the block in view
   double time_scale = 1.0;     // 2: the demonstration runs twice as fast as real time
@@ -50,10 +55,14 @@ class WorldNode final : public runtime::Service {
   Demonstration demonstration_;
   std::optional<mesh::Writer<mitori_sim_WorldTruth>> truth_writer_;
   std::optional<mesh::Writer<mitori_sim_DemonstrationEvent>> event_writer_;
+  std::optional<mesh::Discovery> discovery_;  // until the timeline starts
   mitori_sim_WorldTruth truth_{};
   mitori_sim_ObjectTruth objects_[2]{};
   spdlog::logger* log_ = nullptr;
-  std::chrono::steady_clock::time_point started_{};
+  bool observed(std::chrono::steady_clock::time_point now);
+
+  std::chrono::steady_clock::time_point activated_{};
+  std::optional<std::chrono::steady_clock::time_point> started_;
   bool announced_start_ = false;
   bool announced_end_ = false;
   uint64_t written_ = 0;

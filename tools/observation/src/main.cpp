@@ -202,6 +202,11 @@ int main(int argc, char** argv) {
                  "every n-th pixel becomes a point (0: about 140 columns whatever the resolution)")
       ->capture_default_str();
   app.add_option("--out", out_dir, "folder for the trajectory pictures (created)")->capture_default_str();
+  double restart_perception_at_s = -1;
+  app.add_option("--restart-perception-at", restart_perception_at_s,
+                 "restart perception this many seconds into each demonstration, as the launcher restarts a crashed "
+                 "service (it keeps only the learnt background)")
+      ->check(CLI::NonNegativeNumber);
   int execute = 0;
   uint64_t execution_seed = 1001;
   double force_limit_n = 40.0;
@@ -235,6 +240,7 @@ int main(int argc, char** argv) {
       "size that does not load); another non-zero code: a usage error.");
   CLI11_PARSE(app, argc, argv);
   options.fingers = !no_fingers;
+  if (restart_perception_at_s >= 0) options.restart_perception_at_s = restart_perception_at_s;
 
   try {
     std::vector<std::string> pair_list = pairs == "all" ? runtime::catalogue_parts() : split(pairs);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <memory>
 
 #include "mitori/contact/detection.hpp"
 #include "mitori/camera/pinhole.hpp"
@@ -62,7 +63,9 @@ RunResult run_observation(const world::PegInHoleModels& models, const RunOptions
   const auto hand_size = demo.at(0).hand.size_m;
   const int hand = renderer.add_object(depth_camera::make_box(hand_size.x(), hand_size.y(), hand_size.z(), "hand"));
   depth_camera::StereoNoise noise(k, o.noise, o.seed);
-  perception::FramePerception perception(models.peg, models.block, world_T_camera, o.perception);
+  auto perception =
+      std::make_unique<perception::FramePerception>(models.peg, models.block, world_T_camera, o.perception);
+  std::optional<std::vector<uint16_t>> kept_background;
   task_recognition::Recognizer recognizer(models.peg, models.block, o.recognition);
 
   std::vector<float> true_m(k.pixel_count());
@@ -93,13 +96,20 @@ RunResult run_observation(const world::PegInHoleModels& models, const RunOptions
       r.true_relation = contact::detect_contacts(models.peg, s.block_T_peg, models.block, Eigen::Isometry3d::Identity(),
                                                  world::truth_tolerance_m(models.geometry));
     r.true_contact = !r.true_relation.contacts.empty();
+    if (o.restart_perception_at_s && !kept_background && t >= *o.restart_perception_at_s &&
+        perception->segmenter() != nullptr && perception->segmenter()->has_background()) {
+      kept_background = perception->segmenter()->background();
+      perception =
+          std::make_unique<perception::FramePerception>(models.peg, models.block, world_T_camera, o.perception);
+    }
     auto start = Clock::now();
-    const auto out = perception.process(mm, k, 0.001);
+    const auto out = perception->process(mm, k, 0.001);
+    if (out.restarted && kept_background) perception->segmenter()->set_background(*kept_background);
     r.perception_ms = ms_since(start);
     r.peg = out.grasped;
     r.block = out.environment;
     if (!out.background_frame) {
-      const auto& classes = perception.classes();
+      const auto& classes = perception->classes();
       for (size_t p = 0; p < classes.size(); ++p) {
         if (classes[p] == perception::PixelClass::kGrasped) {
           ++r.grasped_pixels;
@@ -121,7 +131,7 @@ RunResult run_observation(const world::PegInHoleModels& models, const RunOptions
       }
       r.recognition_ms = ms_since(start);
     }
-    if (on_frame) on_frame(r, perception);
+    if (on_frame) on_frame(r, *perception);
     result.frames.push_back(std::move(r));
     if (progress && i % 16 == 0) progress(static_cast<double>(i + 1) / static_cast<double>(frames));
   }

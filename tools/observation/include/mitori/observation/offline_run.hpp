@@ -32,6 +32,9 @@ struct RunOptions {
   bool fingers = true;   // the demonstrator's fingers occlude the peg
   double empty_s = 1.0;  // the world service's: the empty table, then the block alone
   double lead_in_s = 2.5;
+  // Perception restarted at this demonstration time (s), as the launcher restarts a crashed
+  // service: a new FramePerception that gets the kept background back, nothing else.
+  std::optional<double> restart_perception_at_s;
   depth_camera::StereoNoiseConfig noise;
   perception::PerceptionOptions perception;
   task_recognition::RecognizerOptions recognition;
