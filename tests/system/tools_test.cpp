@@ -140,6 +140,20 @@ class Tools : public ::testing::Test {
     return mesh::wait_until([&] { return recorded_so_far(process) >= n; }, timeout);
   }
 
+  // Poses first..last-1, in bursts the topic's history holds (keep_last 64 per instance), each
+  // recorded by `process` before the next: beyond it a reliable writer drops what a reader has
+  // not yet acknowledged, which is the QoS's promise, not the recorder's to keep.
+  void write_recorded(mesh::Writer<mitori_perception_ObjectPose>& writer, uint32_t first, uint32_t last,
+                      const std::string& process) {
+    constexpr uint32_t kBurst = 60;
+    for (uint32_t i = first; i < last; ++i) {
+      EXPECT_TRUE(writer.write(pose(i)));
+      if ((i + 1 - first) % kBurst == 0) {
+        EXPECT_TRUE(wait_recorded(process, i + 1)) << processes_.log_of(process);
+      }
+    }
+  }
+
   // Records `n` poses published by this process; returns the bytes the recorder was sent.
   std::vector<Bytes> record_poses(const std::string& out, uint32_t n) {
     RawCollector original(participant_, "object_poses");
@@ -148,16 +162,7 @@ class Tools : public ::testing::Test {
     // As a user would: start publishing once the recorder says it has matched the writer.
     wait_recorder_matched("record", "object_poses");
     EXPECT_TRUE(writer.wait_for_readers(2, 10s)) << processes_.log_of("record");
-    // In bursts the topic's history holds (keep_last 64 per instance, two instances), each
-    // recorded before the next: beyond it a reliable writer drops what a reader has not yet
-    // acknowledged, which is the QoS's promise, not the recorder's to keep.
-    constexpr uint32_t kBurst = 60;
-    for (uint32_t i = 0; i < n; ++i) {
-      EXPECT_TRUE(writer.write(pose(i)));
-      if ((i + 1) % kBurst == 0) {
-        EXPECT_TRUE(wait_recorded("record", i + 1)) << processes_.log_of("record");
-      }
-    }
+    write_recorded(writer, 0, n, "record");
     EXPECT_TRUE(original.wait_for(n, 10s));
     EXPECT_TRUE(wait_recorded("record", n)) << processes_.log_of("record");
     processes_.signal(rec, SIGINT);
@@ -512,10 +517,10 @@ TEST_F(Tools, RecordingsSplitBySizeIntoFilesThatAreEachComplete) {
   ASSERT_TRUE(writer.wait_for_readers(1, 10s)) << "the writer's side of the match";
   // About 60 KB of samples in two halves; the second is written once the first has made the
   // recorder start a new file, so the split is seen whatever the batching.
-  for (uint32_t i = 0; i < 200; ++i) ASSERT_TRUE(writer.write(pose(i)));
+  write_recorded(writer, 0, 200, "record");
   ASSERT_TRUE(mesh::wait_until([&] { return std::filesystem::exists(file("split_0001.mcap")); }, 10s))
       << processes_.log_of("record");
-  for (uint32_t i = 200; i < 400; ++i) ASSERT_TRUE(writer.write(pose(i)));
+  write_recorded(writer, 200, 400, "record");
   ASSERT_TRUE(wait_recorded("record", 400)) << processes_.log_of("record");
   processes_.signal(rec, SIGINT);
   ASSERT_EQ(processes_.wait_exit(rec, 10s), 0) << processes_.log_of("record");
