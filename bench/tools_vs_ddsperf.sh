@@ -9,6 +9,7 @@
 #      subscriber reading the same ddsperf stream.
 # Everything runs on loopback (deploy/cyclone/loopback.xml), on domains of its own.
 #   bench/tools_vs_ddsperf.sh [--build DIR] [--duration S] [--mixed S] [--domain N] [--tmp DIR]
+#                             [--sections 1,2,3,4]   (which of the four to run; all by default)
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 build="$here/build"
@@ -16,6 +17,7 @@ duration=10
 mixed=60
 domain=150
 tmpbase=/dev/shm
+sections=1,2,3,4
 while [ $# -gt 0 ]; do
   case "$1" in
     --build) build=$2; shift 2 ;;
@@ -23,7 +25,8 @@ while [ $# -gt 0 ]; do
     --mixed) mixed=$2; shift 2 ;;
     --domain) domain=$2; shift 2 ;;
     --tmp) tmpbase=$2; shift 2 ;;
-    -h|--help) sed -n '2,13p' "$0"; exit 0 ;;
+    --sections) sections=$2; shift 2 ;;
+    -h|--help) sed -n '2,14p' "$0"; exit 0 ;;
     *) echo "unknown argument: $1" >&2; exit 2 ;;
   esac
 done
@@ -39,6 +42,7 @@ pids=()
 cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; wait 2>/dev/null || true; rm -rf "$tmp"; }
 trap cleanup EXIT
 next_domain() { domain=$((domain + 1)); }
+wants() { [[ ",$sections," == *",$1,"* ]]; }
 
 # Median of ddsperf's per-second subscriber rates (kS/s -> S/s), first and last second dropped.
 ddsperf_rate() {
@@ -53,6 +57,7 @@ bag_json() { "$mitori" bag info "$1" --json; }
 echo "mitori tools vs ddsperf on $(hostname), $(nproc) cores, Cyclone $(dpkg-query -W -f='${Version}' cyclonedds-tools 2>/dev/null || echo '?'), files in $tmpbase"
 
 # --- 1. record throughput ---------------------------------------------------------------------
+if wants 1; then
 echo
 echo "1. record throughput, 600 KiB samples, ${duration}s, reliable keep-all publisher (ddsperf pub)"
 size=614400
@@ -83,7 +88,10 @@ print(ch["rate_hz"], ch["count"], ch.get("lost", 0))')
 done
 printf "   median ratio record/ddsperf: %s\n" "$(printf '%s\n' "${ratios[@]}" | sort -g | sed -n 2p)"
 
+fi
+
 # --- 2. mixed load ----------------------------------------------------------------------------
+if wants 2; then
 echo
 echo "2. mixed load for ${mixed}s, recorded with zstd: depth 640x480@30Hz, arm_state@1kHz, object_poses@30Hz"
 next_domain
@@ -124,7 +132,10 @@ print("   file %.1f MB for %.1f s, compression %s" % (j["size_bytes"] / 1e6, j["
 EOF2
 rm -f "$tmp/mixed.mcap"
 
+fi
+
 # --- 3. replay timing -------------------------------------------------------------------------
+if wants 3; then
 echo
 echo "3. replay timing at 1x: a 10 s recording of arm_state at 1 kHz and depth frames at 30 Hz"
 next_domain
@@ -175,7 +186,10 @@ print(f"   drift from the schedule (ms): p50 {q(errors, .5):.3f}  p99 {q(errors,
 EOF
 echo "   (ddsperf has no replay; there is nothing of it to set beside this figure)"
 
+fi
+
 # --- 4. hz accuracy ---------------------------------------------------------------------------
+if wants 4; then
 echo
 echo "4. mitori hz against the true rate, and ddsperf's subscriber on the same ddsperf stream"
 # 600 KiB frames at 30 Hz: the frame source's own count over its run is the true rate.
@@ -211,3 +225,4 @@ t, h, d, h2 = $true_rate, $hz_rate, $dds_sub, $hz2_rate
 print(f'   {$rate:>5} Hz: mitori pub true rate {t:.2f}, mitori hz {h:.2f} (error {abs(h - t) / t * 100:.3f}%)')
 print(f'            ddsperf pub {$rate} Hz: ddsperf sub {d:.0f}/s, mitori hz {h2:.2f}')"
 done
+fi
