@@ -4,9 +4,14 @@
 
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
+#include "mitori/mcap/crc.hpp"
 #include "mitori/mcap/mcap.hpp"
 #include "support/scratch_dir.hpp"
 
@@ -292,6 +297,81 @@ TEST_F(McapRoundTrip, FiftyMegabytesOf600KiBSamples) {
     EXPECT_EQ(i, count);
     fs::remove(path);
   }
+}
+
+// The DataEnd record's CRC against the bytes before it, from the magic on, as the reference
+// writers compute it (the reader does not check this one).
+bool data_section_crc_matches(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  const std::string f((std::istreambuf_iterator<char>(in)), {});
+  const auto bytes = std::as_bytes(std::span(f));
+  std::uint64_t summary_start = 0;
+  std::memcpy(&summary_start, f.data() + f.size() - 8 - 20, 8);  // Footer: start, offsets, crc; magic
+  const std::size_t data_end = summary_start - 13;               // DataEnd: prefix + crc
+  std::uint32_t stored = 0;
+  std::memcpy(&stored, f.data() + data_end + 9, 4);
+  return f[data_end] == 0x0F && crc32(bytes.first(data_end)) == stored;
+}
+
+// The recorder's way of writing (large messages referenced, not copied, each closing its
+// chunk; CRCs computed by the caller) gives back the same messages, passes every CRC check,
+// and lets each buffer go as soon as it is written.
+TEST_F(McapRoundTrip, BorrowedMessagesRoundTripAndAreReleasedOnceWritten) {
+  for (const Compression c : {Compression::None, Compression::Zstd}) {
+    std::vector<std::vector<std::byte>> samples;
+    for (std::uint32_t k = 0; k < 12; ++k) samples.push_back(payload(k % 3 == 0 ? 600 * 1024 : 100 + 7 * k, k));
+    WriterOptions o;
+    o.compression = c;
+    o.chunk_size = 1024 * 1024;  // several chunks, some mixing borrowed and copied bytes
+    auto write = [&](const fs::path& path, bool borrow) {
+      Writer w(path, o);
+      const auto ch = w.add_channel(w.add_schema("S", "omgidl", "struct S { long x; };"), "/t", "cdr", {});
+      for (std::uint32_t i = 0; i < samples.size(); ++i) {
+        const Message m{ch, i, 1000u + i, 1000u + i, samples[i]};
+        if (!borrow) {
+          EXPECT_TRUE(w.write(m));
+          continue;
+        }
+        std::weak_ptr<const void> weak;
+        {
+          auto owner = std::make_shared<int>(static_cast<int>(i));
+          weak = owner;
+          EXPECT_TRUE(w.write(m, std::move(owner), crc32(samples[i])));
+        }
+        EXPECT_TRUE(weak.expired()) << "message " << i << ": its buffer is still held";
+      }
+      EXPECT_TRUE(w.close());
+    };
+    write(file("copied.mcap"), false);
+    write(file("borrowed.mcap"), true);
+    const Reader copied(file("copied.mcap")), borrowed(file("borrowed.mcap"));
+    const auto want = read_all(copied), got = read_all(borrowed);  // CRCs validated on the way
+    ASSERT_EQ(got.size(), samples.size());
+    for (std::size_t i = 0; i < got.size(); ++i) {
+      EXPECT_EQ(got[i].data, samples[i]);
+      EXPECT_EQ(got[i].data, want[i].data);
+      EXPECT_EQ(got[i].sequence, want[i].sequence);
+    }
+    EXPECT_EQ(borrowed.statistics()->message_count, samples.size());
+    EXPECT_TRUE(data_section_crc_matches(file("copied.mcap")));
+    EXPECT_TRUE(data_section_crc_matches(file("borrowed.mcap")));
+    if (c == Compression::None) {  // one chunk per lent message (4 of the 12), small ones between
+      EXPECT_EQ(borrowed.statistics()->chunk_count, 5u);
+    }
+  }
+}
+
+// The CRC every MCAP field holds: zlib's (CRC-32/ISO-HDLC), continued and combined.
+TEST(McapCrc, IsTheZlibCrcContinuedAndCombined) {
+  const std::string check = "123456789";
+  const auto bytes = std::as_bytes(std::span(check));
+  EXPECT_EQ(crc32(bytes), 0xCBF43926u);
+  EXPECT_EQ(crc32(bytes.subspan(4), crc32(bytes.first(4))), 0xCBF43926u);
+  EXPECT_EQ(crc32_combine(crc32(bytes.first(4)), crc32(bytes.subspan(4)), 5), 0xCBF43926u);
+  EXPECT_EQ(crc32({}), 0u);
+  const auto big = payload(600 * 1024 + 13, 5);
+  const std::span<const std::byte> all(big);
+  EXPECT_EQ(crc32(all), crc32_combine(crc32(all.first(1000)), crc32(all.subspan(1000)), all.size() - 1000));
 }
 
 }  // namespace

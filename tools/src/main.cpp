@@ -217,7 +217,9 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::IsMember({"none", "zstd", "lz4"}));
   rec->add_option("--compression-level", rec_o.compression_level, "the codec's level")->capture_default_str();
-  rec->add_option("--chunk-size", rec_o.chunk_size, "chunk size, bytes")->capture_default_str();
+  rec->add_option("--chunk-size", rec_o.chunk_size,
+                  "chunk size, bytes (uncompressed, a sample of 64 KiB or more is written at once and ends its chunk)")
+      ->capture_default_str();
   rec->add_option("--split-size", rec_o.split_size,
                   "start a new file (FILE_0000.mcap, FILE_0001.mcap, ...) after this size (0: never), bytes")
       ->capture_default_str();

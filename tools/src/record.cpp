@@ -462,9 +462,10 @@ class Recorder {
 
 int record(const RecordOptions& options, std::ostream& out, std::ostream& err) {
   // Samples of hundreds of KB would each be a fresh mmap (and its page faults) under glibc's
-  // default threshold; keeping them in the heap lets their memory be reused warm.
-  mallopt(M_MMAP_THRESHOLD, 64 * 1024 * 1024);
-  mallopt(M_TRIM_THRESHOLD, 256 * 1024 * 1024);
+  // default threshold; keeping them in the heap lets their memory be reused warm. glibc
+  // refuses a threshold above 32 MiB (and then keeps mapping every large sample).
+  if (mallopt(M_MMAP_THRESHOLD, 16 * 1024 * 1024) != 1 || mallopt(M_TRIM_THRESHOLD, 256 * 1024 * 1024) != 1)
+    err << "mitori record: note: glibc refused the malloc thresholds; large samples will be slower\n";
   return run_tool(err, [&] {
     if (options.topics.empty() && options.regex.empty() && !options.all)
       throw ToolError("say what to record: topic names, --regex RE or --all");

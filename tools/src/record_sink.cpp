@@ -1,10 +1,15 @@
 #include "record_sink.hpp"
 #include "units.hpp"
 
+#include <pthread.h>
+#include <sys/resource.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 
+#include "mitori/mcap/crc.hpp"
 #include "mitori/mcap/writer.hpp"
 
 namespace mitori::tools {
@@ -95,6 +100,8 @@ bool RecordSink::push(std::size_t channel, std::uint64_t log_time, std::uint64_t
   item.log_time = log_time;
   item.publish_time = publish_time;
   item.sample = std::move(sample);
+  // The CRC here, on the taking thread, so the file thread only copies bytes to the kernel.
+  item.crc = mcap::crc32(item.sample.bytes());
   const auto size = item.sample.bytes().size();
   {
     std::unique_lock lock(mutex_);
@@ -130,8 +137,16 @@ bool RecordSink::write_item(Item& item) {
     w.ids[item.channel] = w.file->add_channel(schema, spec->topic, "cdr", spec->metadata);
   }
   if (item.is_channel) return true;
-  const mcap::Message m{w.ids[item.channel], spec->sequence++, item.log_time, item.publish_time, item.sample.bytes()};
-  const auto s = w.file->write(m);
+  mcap::Message m{w.ids[item.channel], spec->sequence++, item.log_time, item.publish_time, item.sample.bytes()};
+  std::shared_ptr<const mesh::RawSample> owner;
+  // A large sample is lent to the writer, which keeps the received bytes alive until they are
+  // on disk: no copy on the way. A small one is copied into the chunk; lending it would only
+  // cost an allocation per sample.
+  if (m.data.size() >= mcap::Writer::kLendMinBytes) {
+    owner = std::make_shared<const mesh::RawSample>(std::move(item.sample));
+    m.data = owner->bytes();
+  }
+  const auto s = w.file->write(m, std::move(owner), item.crc);
   if (!s) fail(s.error);
   return s.ok;
 }
@@ -154,6 +169,11 @@ bool RecordSink::close_file() {
 }
 
 void RecordSink::run() {
+  pthread_setname_np(pthread_self(), "record-file");
+  // The file thread yields the CPU to Cyclone's receive threads: on a busy host a late write
+  // only lengthens the queue, while a late receive delays the acknowledgements every reliable
+  // writer of the topic waits for. (Raising one's own nice value needs no privilege.)
+  static_cast<void>(setpriority(PRIO_PROCESS, static_cast<id_t>(gettid()), 10));
   for (;;) {
     std::deque<Item> batch;
     {

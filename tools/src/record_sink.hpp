@@ -64,7 +64,8 @@ class RecordSink {
     bool is_channel = false;
     std::size_t channel = 0;
     std::uint64_t log_time = 0, publish_time = 0;
-    mesh::RawSample sample;  // the received bytes themselves: no copy until the chunk
+    mesh::RawSample sample;  // the received bytes themselves: never copied in user space
+    std::uint32_t crc = 0;   // of sample.bytes()
   };
   struct ChannelSpec {
     std::string schema_name, schema_text, topic;

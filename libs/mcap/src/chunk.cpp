@@ -1,8 +1,8 @@
 #include "mitori/mcap/chunk.hpp"
 
-#include <zlib.h>
-
 #include <cstdio>
+
+#include "mitori/mcap/crc.hpp"
 
 namespace mitori::mcap::chunk {
 
@@ -22,7 +22,7 @@ wire::ChunkHeader open(std::span<const std::byte> file, std::uint64_t offset, co
   const std::string problem = d.decompress(h.compression, h.records, h.uncompressed_size, out);
   if (!problem.empty()) fail(path, offset, problem);
   if (validate_crc && h.uncompressed_crc != 0) {
-    const auto crc = static_cast<std::uint32_t>(crc32_z(0, reinterpret_cast<const Bytef*>(out.data()), out.size()));
+    const std::uint32_t crc = crc32(out);
     if (crc != h.uncompressed_crc) {
       char buf[80];
       std::snprintf(buf, sizeof buf, "CRC mismatch (stored 0x%08x, computed 0x%08x)", h.uncompressed_crc, crc);

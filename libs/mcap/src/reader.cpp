@@ -1,13 +1,12 @@
 #include "mitori/mcap/reader.hpp"
 
-#include <zlib.h>
-
 #include <algorithm>
 #include <cstring>
 #include <queue>
 
 #include "mitori/mcap/chunk.hpp"
 #include "mitori/mcap/codec.hpp"
+#include "mitori/mcap/crc.hpp"
 #include "mitori/mcap/mapped_file.hpp"
 #include "mitori/mcap/wire.hpp"
 
@@ -100,8 +99,7 @@ bool Reader::Impl::read_summary() {
   }
   if (summary_crc != 0) {
     const std::uint64_t end = footer + wire::kRecordPrefix + 16;
-    const auto crc = static_cast<std::uint32_t>(
-        crc32_z(0, reinterpret_cast<const Bytef*>(data.data() + summary_start), end - summary_start));
+    const std::uint32_t crc = crc32(data.subspan(summary_start, end - summary_start));
     if (crc != summary_crc) {
       throw FormatError(at(path, summary_start) + ": summary CRC mismatch", summary_start);
     }

@@ -3,10 +3,10 @@
 #include <fcntl.h>
 #include <sys/uio.h>
 #include <unistd.h>
-#include <zlib.h>
 
 #include <algorithm>
 #include <cerrno>
+#include <climits>
 #include <cstring>
 #include <iostream>
 #include <optional>
@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "mitori/mcap/codec.hpp"
+#include "mitori/mcap/crc.hpp"
 #include "mitori/mcap/wire.hpp"
 
 namespace mitori::mcap {
@@ -23,15 +24,20 @@ namespace {
 
 using wire::Buffer;
 
-std::uint32_t crc_of(std::uint32_t crc, std::span<const std::byte> b) {
-  return static_cast<std::uint32_t>(crc32_z(crc, reinterpret_cast<const Bytef*>(b.data()), b.size()));
-}
-
 // A part of one write: its bytes and, when the caller already knows it, their CRC (so the
 // data-section CRC of an uncompressed chunk costs a crc32_combine, not a second pass).
 struct Part {
   std::span<const std::byte> bytes;
   std::optional<std::uint32_t> crc;
+};
+
+// A message's bytes the writer refers to instead of copying (uncompressed chunks only): they
+// go to writev() straight from the caller's buffer, which `owner` keeps alive until then.
+struct Borrowed {
+  std::size_t at;  // offset in Impl::chunk the bytes follow
+  std::span<const std::byte> bytes;
+  std::uint32_t crc;
+  std::shared_ptr<const void> owner;
 };
 
 struct ChannelState {
@@ -56,7 +62,9 @@ struct Writer::Impl {
   std::optional<codec::Compressor> compressor;
 
   Buffer pending;  // bytes not yet on disk (the magic and header), sent with the next write
-  Buffer chunk;    // uncompressed records of the open chunk
+  Buffer chunk;    // uncompressed records of the open chunk, except the borrowed bytes
+  std::vector<Borrowed> borrowed;
+  std::uint64_t borrowed_bytes = 0;
   Buffer compressed;
   Buffer scratch;  // chunk header
   Buffer index;    // MessageIndex records of the chunk being written
@@ -79,13 +87,29 @@ struct Writer::Impl {
   IoStatus error;
   IoStatus close_status;
 
-  bool write_out(std::initializer_list<Part> parts);
+  std::vector<Part> chunk_parts;  // write_chunk()'s, kept for its capacity
+  std::vector<Part> all;
+  std::vector<iovec> iov;
+
+  bool write_out(std::span<const Part> parts);
+  bool write_out(std::initializer_list<Part> parts) { return write_out(std::span(parts.begin(), parts.size())); }
   void fail(int err);
   IoStatus write_chunk();
   IoStatus finish();
-  void append_to_chunk(std::span<const std::byte> b) {
+  std::uint64_t chunk_size() const { return chunk.size() + borrowed_bytes; }
+  void append_to_chunk(std::span<const std::byte> b, std::optional<std::uint32_t> crc = std::nullopt) {
     chunk.insert(chunk.end(), b.begin(), b.end());
-    chunk_crc = crc_of(chunk_crc, b);
+    chunk_crc = crc ? crc32_combine(chunk_crc, *crc, b.size()) : crc32(b, chunk_crc);
+  }
+  void borrow_into_chunk(std::span<const std::byte> b, std::uint32_t crc, std::shared_ptr<const void> owner) {
+    borrowed.push_back({chunk.size(), b, crc, std::move(owner)});
+    borrowed_bytes += b.size();
+    chunk_crc = crc32_combine(chunk_crc, crc, b.size());
+  }
+  void release_chunk() {
+    chunk.clear();
+    borrowed.clear();  // the owners go: the caller's buffers are free
+    borrowed_bytes = 0;
   }
 };
 
@@ -100,14 +124,14 @@ void Writer::Impl::fail(int err) {
   static_cast<void>(seek);
 }
 
-bool Writer::Impl::write_out(std::initializer_list<Part> parts) {
-  Part all[8];
-  iovec iov[8];
-  std::size_t n = 0;
-  if (!pending.empty()) all[n++] = {pending, std::nullopt};
+bool Writer::Impl::write_out(std::span<const Part> parts) {
+  all.clear();
+  if (!pending.empty()) all.push_back({pending, std::nullopt});
   for (const Part& p : parts) {
-    if (!p.bytes.empty()) all[n++] = p;
+    if (!p.bytes.empty()) all.push_back(p);
   }
+  const std::size_t n = all.size();
+  iov.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     iov[i].iov_base = const_cast<std::byte*>(all[i].bytes.data());
     iov[i].iov_len = all[i].bytes.size();
@@ -115,7 +139,8 @@ bool Writer::Impl::write_out(std::initializer_list<Part> parts) {
   std::size_t first = 0;
   std::uint64_t done = 0;
   while (first < n) {
-    const ssize_t w = ::writev(fd, iov + first, static_cast<int>(n - first));
+    const int count = static_cast<int>(std::min<std::size_t>(n - first, IOV_MAX));
+    const ssize_t w = ::writev(fd, iov.data() + first, count);
     if (w < 0) {
       if (errno == EINTR) continue;
       fail(errno);
@@ -137,9 +162,7 @@ bool Writer::Impl::write_out(std::initializer_list<Part> parts) {
     }
   }
   for (std::size_t i = 0; i < n; ++i) {
-    data_crc = all[i].crc ? static_cast<std::uint32_t>(
-                                crc32_combine(data_crc, *all[i].crc, static_cast<z_off_t>(all[i].bytes.size())))
-                          : crc_of(data_crc, all[i].bytes);
+    data_crc = all[i].crc ? crc32_combine(data_crc, *all[i].crc, all[i].bytes.size()) : crc32(all[i].bytes, data_crc);
   }
   offset += done;
   pending.clear();
@@ -150,9 +173,12 @@ IoStatus Writer::Impl::write_chunk() {
   if (chunk_messages == 0) return {};
   std::span<const std::byte> records = chunk;
   std::optional<std::uint32_t> records_crc = chunk_crc;
+  const std::uint64_t uncompressed = chunk_size();
+  std::uint64_t records_size = uncompressed;
   if (compressor) {
     const std::size_t n = compressor->compress(chunk, compressed);  // may grow `compressed`
     records = std::span<const std::byte>(compressed).first(n);
+    records_size = n;
     records_crc.reset();
   }
   const std::string_view codec_name = compression_name(options.compression);
@@ -160,23 +186,23 @@ IoStatus Writer::Impl::write_chunk() {
   const auto at = wire::begin_record(scratch, wire::kChunk);
   wire::put(scratch, chunk_start);
   wire::put(scratch, chunk_end);
-  wire::put(scratch, static_cast<std::uint64_t>(chunk.size()));
+  wire::put(scratch, uncompressed);
   wire::put(scratch, chunk_crc);
   wire::put_string(scratch, codec_name);
-  wire::put(scratch, static_cast<std::uint64_t>(records.size()));
+  wire::put(scratch, records_size);
   wire::finish_record(scratch, at);
   // finish_record measured the header only; the length covers the records too.
-  const std::uint64_t body = scratch.size() - wire::kRecordPrefix + records.size();
+  const std::uint64_t body = scratch.size() - wire::kRecordPrefix + records_size;
   std::memcpy(scratch.data() + 1, &body, sizeof body);
 
   ChunkInfo info;
   info.message_start_time = chunk_start;
   info.message_end_time = chunk_end;
   info.chunk_start_offset = offset + pending.size();
-  info.chunk_length = scratch.size() + records.size();
+  info.chunk_length = scratch.size() + records_size;
   info.compression = std::string(codec_name);
-  info.compressed_size = records.size();
-  info.uncompressed_size = chunk.size();
+  info.compressed_size = records_size;
+  info.uncompressed_size = uncompressed;
 
   std::sort(chunk_channels.begin(), chunk_channels.end());
   index.clear();
@@ -193,9 +219,26 @@ IoStatus Writer::Impl::write_chunk() {
   }
   info.message_index_length = index.size();
 
-  if (!write_out({{scratch, std::nullopt}, {records, records_crc}, {index, std::nullopt}})) {
-    return error;
+  auto& parts = chunk_parts;
+  parts.clear();
+  parts.push_back({scratch, std::nullopt});
+  if (borrowed.empty()) {
+    parts.push_back({records, records_crc});
+  } else {
+    // Copied bytes and borrowed ones in the order they were written; only the copied parts
+    // (record headers, small messages) are read again for the data section's CRC.
+    std::size_t from = 0;
+    for (const Borrowed& b : borrowed) {
+      parts.push_back({records.subspan(from, b.at - from), std::nullopt});
+      parts.push_back({b.bytes, b.crc});
+      from = b.at;
+    }
+    parts.push_back({records.subspan(from), std::nullopt});
   }
+  parts.push_back({index, std::nullopt});
+  const bool written = write_out(parts);
+  release_chunk();
+  if (!written) return error;
   for (const std::uint16_t id : chunk_channels) {
     auto& entries = channels[id - 1u].index;
     stats.channel_message_counts[id] += entries.size();
@@ -209,7 +252,6 @@ IoStatus Writer::Impl::write_chunk() {
   ++stats.chunk_count;
   chunk_index.push_back(std::move(info));
 
-  chunk.clear();
   chunk_channels.clear();
   chunk_crc = 0;
   chunk_start = UINT64_MAX;
@@ -219,7 +261,7 @@ IoStatus Writer::Impl::write_chunk() {
 }
 
 IoStatus Writer::Impl::finish() {
-  const std::uint32_t section_crc = crc_of(data_crc, pending);
+  const std::uint32_t section_crc = crc32(pending, data_crc);
   Buffer tail;
   const auto de = wire::begin_record(tail, wire::kDataEnd);
   wire::put(tail, section_crc);
@@ -295,7 +337,7 @@ IoStatus Writer::Impl::finish() {
   wire::put(tail, static_cast<std::uint64_t>(wire::kFooterBody));
   wire::put(tail, summary_start);
   wire::put(tail, summary_offset_start);
-  const std::uint32_t summary_crc = crc_of(0, std::span<const std::byte>(tail).subspan(summary_at));
+  const std::uint32_t summary_crc = crc32(std::span<const std::byte>(tail).subspan(summary_at));
   wire::put(tail, summary_crc);
   wire::put_raw(tail, wire::kMagic, wire::kMagicSize);
 
@@ -360,7 +402,9 @@ std::uint16_t Writer::add_channel(std::uint16_t schema_id, std::string topic, st
   return id;
 }
 
-IoStatus Writer::write(const Message& m) {
+IoStatus Writer::write(const Message& m) { return write(m, nullptr, std::nullopt); }
+
+IoStatus Writer::write(const Message& m, std::shared_ptr<const void> owner, std::optional<std::uint32_t> data_crc) {
   auto& im = *impl_;
   if (im.failed) return im.error;
   if (im.closed) return {false, "write to " + im.path + " after close"};
@@ -381,7 +425,7 @@ IoStatus Writer::write(const Message& m) {
     im.append_to_chunk(rec);
     cs.emitted = true;
   }
-  const std::uint64_t record_offset = im.chunk.size();
+  const std::uint64_t record_offset = im.chunk_size();
   std::byte head[wire::kRecordPrefix + wire::kMessageHeaderSize];
   head[0] = std::byte{wire::kMessage};
   const std::uint64_t length = wire::kMessageHeaderSize + m.data.size();
@@ -391,13 +435,20 @@ IoStatus Writer::write(const Message& m) {
   std::memcpy(head + 15, &m.log_time, 8);
   std::memcpy(head + 23, &m.publish_time, 8);
   im.append_to_chunk(head);
-  im.append_to_chunk(m.data);
+  const bool borrow = owner && !im.compressor && m.data.size() >= kLendMinBytes;
+  if (borrow) {
+    im.borrow_into_chunk(m.data, data_crc ? *data_crc : crc32(m.data), std::move(owner));
+  } else {
+    im.append_to_chunk(m.data, data_crc);
+  }
   if (cs.index.empty()) im.chunk_channels.push_back(m.channel_id);
   cs.index.emplace_back(m.log_time, record_offset);
   im.chunk_start = std::min(im.chunk_start, m.log_time);
   im.chunk_end = std::max(im.chunk_end, m.log_time);
   ++im.chunk_messages;
-  if (im.chunk.size() >= im.options.chunk_size) return im.write_chunk();
+  // A lent buffer is written at once: held for a whole chunk, a recorder's frames would cycle
+  // through several MB of cold memory instead of a few warm buffers (measured ~10 % slower).
+  if (borrow || im.chunk_size() >= im.options.chunk_size) return im.write_chunk();
   return {};
 }
 
@@ -427,6 +478,7 @@ IoStatus Writer::close() {
   auto& im = *impl_;
   if (im.closed) return im.close_status;
   IoStatus s = im.failed ? im.error : im.write_chunk();
+  im.release_chunk();
   // Even after a failed chunk the summary is worth a try: the cut freed that chunk's space.
   const IoStatus f = im.finish();
   if (s && !f) s = f;
