@@ -89,10 +89,12 @@ bool WorldNode::observed(std::chrono::steady_clock::time_point now) {
   bool watched = event_writer_->matched_readers() > 0;
   if (watched && discovery_) {
     discovery_->update();
-    bool camera = false, perception = false;
+    // Perception is the reader of depth_frames that also writes object_poses: a recorder or an
+    // `echo` reading the frames first is no one learning the empty table.
+    bool camera = false, frame_reader = false;
     for (const auto& e : discovery_->endpoints("depth_frames"))
-      (e.side == mesh::Side::kWriter ? camera : perception) = true;
-    watched = camera && perception;
+      (e.side == mesh::Side::kWriter ? camera : frame_reader) = true;
+    watched = camera && frame_reader && !discovery_->writers("object_poses").empty();
   }
   const double waited = std::chrono::duration<double>(now - activated_).count();
   if (!watched && waited < config_.wait_for_observers_s) return false;
@@ -100,7 +102,7 @@ bool WorldNode::observed(std::chrono::steady_clock::time_point now) {
   discovery_.reset();
   if (watched)
     log_->info(
-        "observed after {:.1f} s (a depth camera, its reader and task recognition): the empty table for {:.1f} s",
+        "observed after {:.1f} s (a depth camera, perception and task recognition): the empty table for {:.1f} s",
         waited, config_.empty_scene_s);
   else
     log_->warn("no depth camera, perception or task recognition after {:.1f} s: starting unobserved", waited);

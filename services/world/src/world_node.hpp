@@ -25,8 +25,8 @@ struct WorldConfig {
   uint64_t seed = 1;
   double rate_hz = 60.0;  // truth samples per second
   // The timeline starts once the scene is watched (depth_frames has a writer, the camera, and a
-  // reader, perception; demonstration_events a reader, task recognition), or after this long
-  // without them (0: at once).
+  // reader while object_poses has a writer, perception; demonstration_events a reader, task
+  // recognition), or after this long without them (0: at once).
   double wait_for_observers_s = 10.0;
   double empty_scene_s = 1.0;  // nothing on the table
   double lead_in_s = 2.5;      // then only the block in view
