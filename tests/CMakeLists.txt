@@ -231,6 +231,7 @@ add_dependencies(depth_camera_folder_system_test mitori-depth-camera)
 
 mitori_add_test(perception_unit_test LABEL unit
   SOURCES unit/surface_matcher_test.cpp unit/segmentation_test.cpp unit/point_clusters_test.cpp
+    unit/worker_pool_test.cpp
   LIBS mitori::perception_core)
 target_compile_definitions(perception_unit_test PRIVATE MITORI_MODELS_DIR="${PROJECT_SOURCE_DIR}/models/square_peg")
 

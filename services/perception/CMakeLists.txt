@@ -3,9 +3,9 @@
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc)
 mitori_library(mitori_perception_core ALIAS mitori::perception_core
   SOURCES core/surface_matcher.cpp core/free_space.cpp core/segmentation.cpp core/object_tracker.cpp
-    core/frame_perception.cpp core/separation.cpp core/point_clusters.cpp
+    core/frame_perception.cpp core/separation.cpp core/point_clusters.cpp core/worker_pool.cpp
   PUBLIC mitori::contact mitori::camera
-  PRIVATE opencv_core opencv_imgproc)
+  PRIVATE opencv_core opencv_imgproc Threads::Threads)
 
 # The service: depth_frames in, object_poses out.
 add_executable(mitori-perception src/main.cpp src/perception_node.cpp)

@@ -63,6 +63,33 @@ TEST_P(ObservationScoring, DemonstrationsAgainstTheirTruth) {
                                         << " of the " << cell.demonstrations << " demonstrations";
 }
 
+// A frame that searches spreads its candidates over threads; the poses must not depend on how
+// many. The hexagonal peg searches often (its corners confuse the tracker), on both objects.
+TEST(ObservationThreads, ThePosesDoNotDependOnTheThreads) {
+  const auto models = world::PegInHoleModels::load(std::string(MITORI_MODELS_DIR) + "/../hex_peg");
+  RunOptions options;
+  options.seed = 3;
+  options.perception.threads = 1;
+  const auto one = run_observation(models, options);
+  options.perception.threads = 3;
+  const auto three = run_observation(models, options);
+  ASSERT_EQ(one.frames.size(), three.frames.size());
+  size_t compared = 0;
+  for (size_t i = 0; i < one.frames.size(); ++i) {
+    const auto &a = one.frames[i], &b = three.frames[i];
+    ASSERT_EQ(a.peg.has_value(), b.peg.has_value()) << "frame " << i;
+    ASSERT_EQ(a.block.has_value(), b.block.has_value()) << "frame " << i;
+    if (a.peg) {
+      EXPECT_TRUE(a.peg->fit.world_T_model.matrix() == b.peg->fit.world_T_model.matrix()) << "frame " << i;
+      ++compared;
+    }
+    if (a.block) {
+      EXPECT_TRUE(a.block->fit.world_T_model.matrix() == b.block->fit.world_T_model.matrix()) << "frame " << i;
+    }
+  }
+  EXPECT_GT(compared, 50u);
+}
+
 INSTANTIATE_TEST_SUITE_P(Pairs, ObservationScoring,
                          ::testing::Values(Cell{"square_peg", world::Way::kAligned, 8, 7},
                                            Cell{"square_peg", world::Way::kBlind, 2, 2},

@@ -20,9 +20,12 @@ FramePerception::FramePerception(contact::Polyhedron grasped, contact::Polyhedro
       environment_model_(environment),
       world_T_camera_(world_T_camera),
       options_(std::move(options)),
+      workers_(std::make_unique<WorkerPool>(options_.threads)),
       grasped_(std::move(grasped), options_.grasped),
       environment_(std::move(environment), options_.environment) {
   grasped_.keep_out_of(environment_model_);
+  grasped_.use_workers(workers_.get());
+  environment_.use_workers(workers_.get());
 }
 
 FrameOutcome FramePerception::process(std::span<const uint16_t> depth, const camera::Intrinsics& k,

@@ -1,6 +1,7 @@
 #include "mitori/perception/object_tracker.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -58,21 +59,27 @@ ObjectTracker::Candidate ObjectTracker::shifted(const std::vector<Eigen::Vector3
   for (size_t i = 0; i < scene_.size(); i += every) some_scene.push_back(scene_[i]);
   const Eigen::Isometry3d& pose = best.fit.world_T_model;
   const Eigen::Vector3d camera_in_model = pose.inverse() * camera;
-  Eigen::Isometry3d forward = pose;
-  double forward_score = -std::numeric_limits<double>::infinity();
+  std::vector<Eigen::Isometry3d> moves;
   for (const auto& face : model_.faces) {
     if (face.normal.dot(camera_in_model) <= face.offset) continue;
     for (const double step : {-0.009, -0.006, -0.0045, -0.003, -0.0015, 0.0015, 0.003, 0.0045, 0.006, 0.009, 0.012}) {
       Eigen::Isometry3d moved = pose;
       moved.translation() += pose.linear() * face.normal * step;
-      const double score =
-          free_space_evidence(faces_, moved, camera, some_points, some_scene, options_.ray_tolerance_m).score();
-      if (score > forward_score) {
-        forward_score = score;
-        forward = moved;
-      }
+      moves.push_back(moved);
     }
   }
+  std::vector<double> scores(moves.size());
+  for_each(moves.size(), [&](size_t i) {
+    scores[i] =
+        free_space_evidence(faces_, moves[i], camera, some_points, some_scene, options_.ray_tolerance_m).score();
+  });
+  Eigen::Isometry3d forward = pose;
+  double forward_score = -std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < moves.size(); ++i)
+    if (scores[i] > forward_score) {
+      forward_score = scores[i];
+      forward = moves[i];
+    }
   Candidate other = judged(fine(points, camera, forward), points, camera);
   return other.evidence.score() > best.evidence.score() ? other : best;
 }
@@ -130,13 +137,12 @@ ObjectTracker::Candidate ObjectTracker::search(const std::vector<Eigen::Vector3d
   for (size_t i = 0; i < points.size(); i += every) sparse.push_back(points[i]);
   const Eigen::Vector3d model_centre = (model_box_.low + model_box_.high) / 2;
   const double reach = (model_box_.high - model_box_.low).norm() / 2 + options_.search_margin_m;
-  std::vector<Eigen::Vector3d> within;
   MatchOptions coarse = options_.match;
   coarse.max_distance_m = std::max(coarse.max_distance_m, 0.05);  // the start may be off by centimetres
   coarse.max_iterations = options_.coarse_iterations;
   MatchOptions closer = options_.match;
   closer.max_iterations = options_.coarse_iterations;
-  std::optional<Candidate> best;
+  std::vector<Eigen::Isometry3d> starts;
   for (const double start_z : start_heights)
     for (double yaw = 0.0; yaw < yaw_period_rad_ - 1e-9; yaw += options_.yaw_step_rad)  // turns alike are one
       for (const double tilt_x : options_.tilts_rad)
@@ -150,30 +156,38 @@ ObjectTracker::Candidate ObjectTracker::search(const std::vector<Eigen::Vector3d
                Eigen::AngleAxisd(tilt_y, Eigen::Vector3d::UnitY()))
                   .toRotationMatrix();
           initial.translation() = start;
-          // Each start matched on the sparse points it could cover (the blob may hold the part
-          // and, a hand's width away, the hand that let go of it) and judged on all; the best
-          // start alone is then refined on all of them (below), shifts along the normals included.
-          const Eigen::Vector3d centre = initial * model_centre;
-          within.clear();
-          for (const auto& p : sparse)
-            if ((p - centre).squaredNorm() <= reach * reach) within.push_back(p);
-          if (within.size() < 6) continue;
-          const auto rough = match_surface(faces_, within, initial, camera, coarse);
-          Candidate c =
-              judged(match_surface(faces_, within, rough.world_T_model, camera, closer, obstacle()), points, camera);
-          // A pose that passes the checks beats one that does not, however many points that has.
-          // Of the rest, one with the part's surface under it beats one that explains no point:
-          // a start that drifted off the blob has every point far, so its support is nought,
-          // and would otherwise beat the right pose of a part narrower than the hand around it,
-          // whose support the fingers' points beside it ('outside') make negative.
-          const auto on_part = [&](const Candidate& x) { return x.evidence.on_surface >= options_.min_inliers; };
-          const bool better =
-              !best || good(c) > good(*best) || (good(c) == good(*best) && on_part(c) > on_part(*best)) ||
-              (good(c) == good(*best) && on_part(c) == on_part(*best) &&
-               (c.evidence.score() > best->evidence.score() ||
-                (c.evidence.score() == best->evidence.score() && c.fit.fit_error_m < best->fit.fit_error_m)));
-          if (better) best = std::move(c);
+          starts.push_back(initial);
         }
+  // Each start matched on the sparse points it could cover (the blob may hold the part and, a
+  // hand's width away, the hand that let go of it) and judged on all, the starts side by side;
+  // the best start alone is then refined on all of them (below), shifts along the normals included.
+  std::vector<std::optional<Candidate>> matched_starts(starts.size());
+  for_each(starts.size(), [&](size_t i) {
+    const Eigen::Vector3d centre = starts[i] * model_centre;
+    std::vector<Eigen::Vector3d> within;
+    for (const auto& p : sparse)
+      if ((p - centre).squaredNorm() <= reach * reach) within.push_back(p);
+    if (within.size() < 6) return;
+    const auto rough = match_surface(faces_, within, starts[i], camera, coarse);
+    matched_starts[i] =
+        judged(match_surface(faces_, within, rough.world_T_model, camera, closer, obstacle()), points, camera);
+  });
+  std::optional<Candidate> best;
+  for (auto& matched_start : matched_starts) {
+    if (!matched_start) continue;
+    Candidate& c = *matched_start;
+    // A pose that passes the checks beats one that does not, however many points that has.
+    // Of the rest, one with the part's surface under it beats one that explains no point:
+    // a start that drifted off the blob has every point far, so its support is nought,
+    // and would otherwise beat the right pose of a part narrower than the hand around it,
+    // whose support the fingers' points beside it ('outside') make negative.
+    const auto on_part = [&](const Candidate& x) { return x.evidence.on_surface >= options_.min_inliers; };
+    const bool better = !best || good(c) > good(*best) || (good(c) == good(*best) && on_part(c) > on_part(*best)) ||
+                        (good(c) == good(*best) && on_part(c) == on_part(*best) &&
+                         (c.evidence.score() > best->evidence.score() ||
+                          (c.evidence.score() == best->evidence.score() && c.fit.fit_error_m < best->fit.fit_error_m)));
+    if (better) best = std::move(c);
+  }
   if (!best) return {};  // no start had points around it: nothing found (good() is false)
   Candidate refined = refine(points, camera, best->fit.world_T_model, options_.match);
   return good(refined) >= good(*best) ? refined : *best;
@@ -272,8 +286,12 @@ std::optional<MatchResult> ObjectTracker::update(const std::vector<Eigen::Vector
     MatchOptions medium = options_.match;
     medium.max_scale_m = options_.tracking_max_scale_m;
     medium.occluder_margin_m = options_.tracking_occluder_margin_m;
-    for (Candidate c :
-         {refine(points, camera, predicted, medium), judged(fine(points, camera, *last_), points, camera)})
+    std::array<Candidate, 2> fallbacks;
+    for_each(2, [&](size_t i) {
+      fallbacks[i] =
+          i == 0 ? refine(points, camera, predicted, medium) : judged(fine(points, camera, *last_), points, camera);
+    });
+    for (Candidate& c : fallbacks)
       if (good(c) && within(c) && (!good(tracked) || !within(tracked) || prior(c) > prior(tracked)))
         tracked = std::move(c);
     if (steady(tracked)) return keep(tracked);

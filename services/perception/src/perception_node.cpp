@@ -22,6 +22,7 @@ PerceptionConfig PerceptionConfig::from(runtime::ConfigMap& m) {
           .world_T_camera;
   c.options.background_frames = static_cast<int>(m.integer("background_frames", c.options.background_frames, 1, 1000));
   c.options.point_stride = static_cast<int>(m.integer("point_stride", c.options.point_stride, 0, 16));
+  c.options.threads = static_cast<unsigned>(m.integer("threads", c.options.threads, 0, 64));
   c.background_file = m.text("background_file", "-", 4096);
   if (c.background_file == "-") c.background_file.clear();
   return c;

@@ -16,6 +16,7 @@
 #include "mitori/camera/pinhole.hpp"
 #include "mitori/perception/object_tracker.hpp"
 #include "mitori/perception/segmentation.hpp"
+#include "mitori/perception/worker_pool.hpp"
 
 namespace mitori::perception {
 
@@ -31,6 +32,9 @@ struct PerceptionOptions {
   int grasped_point_stride = 0;  // ... of the grasped part; 0: grasped_point_stride_for(width)
   TrackerOptions grasped = grasped_tracker_options();
   TrackerOptions environment = environment_tracker_options();
+  // Threads a frame that has to search spreads its candidates over (the same answer with any
+  // number): 0 one per core the process may run on, at most four; 1 none but the caller's.
+  unsigned threads = 0;
 };
 
 struct Sighting {
@@ -75,6 +79,7 @@ class FramePerception {
   contact::Polyhedron grasped_model_, environment_model_;
   Eigen::Isometry3d world_T_camera_;
   PerceptionOptions options_;
+  std::unique_ptr<WorkerPool> workers_;  // before the trackers, which point at it
   ObjectTracker grasped_, environment_;
   std::unique_ptr<Segmenter> segmenter_;
   std::vector<PixelClass> classes_;

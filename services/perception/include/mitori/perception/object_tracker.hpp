@@ -10,6 +10,7 @@
 // numbered as before is kept. Pure: Eigen and libs/contact.
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -17,6 +18,7 @@
 #include "mitori/contact/solid.hpp"
 #include "mitori/perception/free_space.hpp"
 #include "mitori/perception/surface_matcher.hpp"
+#include "mitori/perception/worker_pool.hpp"
 
 namespace mitori::perception {
 
@@ -104,6 +106,8 @@ class ObjectTracker {
     before_score_ = 0.0;
   }
   uint64_t searches() const { return searches_; }
+  // Candidates spread over these threads from now on (nothing: on the caller's alone).
+  void use_workers(WorkerPool* pool) { pool_ = pool; }
 
  private:
   struct Candidate {
@@ -138,6 +142,10 @@ class ObjectTracker {
                    const Eigen::Isometry3d& start) const;
 
   const Obstacle* obstacle() const { return obstacle_ ? &*obstacle_ : nullptr; }
+  void for_each(size_t n, const std::function<void(size_t)>& fn) const {
+    if (pool_ != nullptr) return pool_->for_each(n, fn);
+    for (size_t i = 0; i < n; ++i) fn(i);
+  }
 
   contact::Polyhedron model_;
   ModelFaces faces_;                           // model_'s, prepared for the matcher and the rays
@@ -157,6 +165,7 @@ class ObjectTracker {
   std::vector<Eigen::Vector3d> own_;                    // this frame's points near the part (own_points)
   double sample_angle_rad_ = 0.0;
   uint64_t searches_ = 0;
+  WorkerPool* pool_ = nullptr;
 };
 
 }  // namespace mitori::perception
