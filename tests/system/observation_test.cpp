@@ -87,7 +87,9 @@ TEST(ObservationPipeline, ProducesPosesAndATaskModelAndSurvivesAPerceptionCrash)
   testing::ScratchDir scratch("observation");
   testing::ProcessGroup processes(scratch.path() / "processes");
   const auto dir = scratch.path();
-  std::ofstream(dir / "world.yaml") << "seed: 3\n";
+  // Under a loaded CI machine the services have been seen to take 17 s to start; the world's
+  // default 10 s wait then ran the timeline before the camera, and nothing was recognised.
+  std::ofstream(dir / "world.yaml") << "seed: 3\nwait_for_observers_s: 60\n";
   std::ofstream(dir / "perception.yaml") << "background_file: " << (dir / "background.bin").string() << "\n";
   const auto file = write_deployment(dir, "obstest",
                                      "      - {name: depth_camera, program: depth_camera}\n"
@@ -184,7 +186,7 @@ TEST(ObservationPipeline, AnUndisturbedDemonstrationGivesTheTruthsTaskModel) {
   testing::ProcessGroup processes(scratch.path() / "processes");
   const auto dir = scratch.path();
   constexpr uint64_t kSeed = 3;
-  std::ofstream(dir / "world.yaml") << "seed: " << kSeed << "\n";
+  std::ofstream(dir / "world.yaml") << "seed: " << kSeed << "\nwait_for_observers_s: 60\n";
   std::ofstream(dir / "camera.yaml") << "seed: " << kSeed << "\n";
   const auto file = write_deployment(dir, "obsclean",
                                      "      - {name: depth_camera, program: depth_camera, config: camera.yaml}\n"
