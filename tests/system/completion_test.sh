@@ -21,10 +21,14 @@ complete_line() {
 }
 expect() {  # expect WORD WHAT LINE...
   local word=$1 what=$2; shift 2
-  if complete_line "$@" | grep -qx -- "$word"; then
+  # The offers are taken whole before they are searched: `complete_line | grep -q` under
+  # pipefail fails when grep, done at the first match, closes the pipe on a later line.
+  local offered
+  offered=$(complete_line "$@")
+  if grep -qx -- "$word" <<< "$offered"; then
     echo "ok: $what"
   else
-    echo "FAIL: $what: '$word' not offered for '$*' (offered: $(complete_line "$@" | tr '\n' ' '))"; status=1
+    echo "FAIL: $what: '$word' not offered for '$*' (offered: $(tr '\n' ' ' <<< "$offered"))"; status=1
   fi
 }
 expect record "a verb" re
