@@ -10,6 +10,7 @@
 # Everything runs on loopback (deploy/cyclone/loopback.xml), on domains of its own.
 #   bench/tools_vs_ddsperf.sh [--build DIR] [--duration S] [--mixed S] [--domain N] [--tmp DIR]
 #                             [--sections 1,2,3,4]   (which of the four to run; all by default)
+#                             [--rounds N]           (of the record throughput, 5 by default)
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 build="$here/build"
@@ -18,6 +19,7 @@ mixed=60
 domain=150
 tmpbase=/dev/shm
 sections=1,2,3,4
+rounds=5
 while [ $# -gt 0 ]; do
   case "$1" in
     --build) build=$2; shift 2 ;;
@@ -26,7 +28,8 @@ while [ $# -gt 0 ]; do
     --domain) domain=$2; shift 2 ;;
     --tmp) tmpbase=$2; shift 2 ;;
     --sections) sections=$2; shift 2 ;;
-    -h|--help) sed -n '2,14p' "$0"; exit 0 ;;
+    --rounds) rounds=$2; shift 2 ;;
+    -h|--help) sed -n '2,13p' "$0"; exit 0 ;;
     *) echo "unknown argument: $1" >&2; exit 2 ;;
   esac
 done
@@ -61,8 +64,8 @@ if wants 1; then
 echo
 echo "1. record throughput, 600 KiB samples, ${duration}s, reliable keep-all publisher (ddsperf pub)"
 size=614400
-ratios=()
-for round in 1 2 3; do
+ratios=() dds_rates=() rec_rates=()
+for round in $(seq 1 "$rounds"); do
   next_domain
   ddsperf -i "$domain" -D $((duration + 2)) sub waitset > "$tmp/dsub.txt" 2>&1 & sub=$!; pids+=("$sub")
   ddsperf -i "$domain" -D "$duration" -k all pub size $size > "$tmp/dpub.txt" 2>&1 || true
@@ -80,13 +83,19 @@ j = json.load(sys.stdin)
 ch = [c for c in j["channels"] if c["topic"] == "DDSPerfRDataKS"][0]
 print(ch["rate_hz"], ch["count"], ch.get("lost", 0))')
   ratio=$(python3 -c "print(f'{$rec_rate/$dds_rate:.2f}' if $dds_rate > 0 else '0')")
-  ratios+=("$ratio")
+  ratios+=("$ratio") dds_rates+=("$dds_rate") rec_rates+=("$rec_rate")
   printf "   round %d: ddsperf sub %.0f samples/s (%.2f GB/s) | mitori record %.0f samples/s (%.2f GB/s), %s samples, lost %s | ratio %s\n" \
     "$round" "$dds_rate" "$(python3 -c "print($dds_rate*$size/1e9)")" "$rec_rate" \
     "$(python3 -c "print($rec_rate*$size/1e9)")" "$rec_count" "$rec_lost" "$ratio"
   rm -f "$tmp/rec.mcap"
 done
-printf "   median ratio record/ddsperf: %s\n" "$(printf '%s\n' "${ratios[@]}" | sort -g | sed -n 2p)"
+median() { printf '%s\n' "$@" | sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
+printf "   median ratio record/ddsperf: %s\n" "$(median "${ratios[@]}")"
+# ddsperf's own rate varies by a third from round to round here (its per-second rates do too),
+# which each round's ratio inherits; the medians of the two rates are steadier.
+dds_median=$(median "${dds_rates[@]}") rec_median=$(median "${rec_rates[@]}")
+printf "   median rates: ddsperf sub %.0f, mitori record %.0f samples/s | ratio of the medians %s\n" \
+  "$dds_median" "$rec_median" "$(python3 -c "print(f'{$rec_median/$dds_median:.2f}' if $dds_median > 0 else '0')")"
 
 fi
 

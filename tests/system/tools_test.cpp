@@ -34,8 +34,9 @@ using Bytes = std::vector<std::byte>;
 // Collects the raw bytes of every sample on a topic, in arrival order.
 class RawCollector {
  public:
-  RawCollector(const mesh::Participant& p, const std::string& topic)
-      : reader_(p, "mitori::perception::ObjectPose", true, topic, reliable_keep_all()) {}
+  RawCollector(const mesh::Participant& p, const std::string& topic,
+               const std::string& type_name = "mitori::perception::ObjectPose")
+      : reader_(p, type_name, true, topic, reliable_keep_all()) {}
   static mesh::Qos reliable_keep_all() {
     qos::Policies policies = qos::default_policies(qos::Role::kReader);
     policies.reliability = qos::Reliability::kReliable;
@@ -43,11 +44,16 @@ class RawCollector {
     return mesh::make_qos(policies, qos::Role::kReader);
   }
   size_t poll() {
-    while (reader_.take([&](std::span<const std::byte> b, const mesh::RawSampleInfo& info) {
-      if (info.valid_data) samples_.emplace_back(b.begin(), b.end());
+    while (reader_.take_samples([&](mesh::RawSample&& sample, const mesh::RawSampleInfo& info) {
+      if (!info.valid_data) return;
+      Bytes& b = samples_.emplace_back();
+      for (const auto& piece : sample.pieces()) b.insert(b.end(), piece.begin(), piece.end());
+      if (sample.pieces().size() > 1) ++in_pieces_;
     }) > 0) {}
     return samples_.size();
   }
+  // How many arrived in several pieces (large samples from another process).
+  size_t in_pieces() const { return in_pieces_; }
   bool wait_for(size_t n, std::chrono::milliseconds timeout) {
     return mesh::wait_until([&] { return poll() >= n; }, timeout);
   }
@@ -56,6 +62,7 @@ class RawCollector {
  private:
   mesh::RawReader reader_;
   std::vector<Bytes> samples_;
+  size_t in_pieces_ = 0;
 };
 
 mitori_perception_ObjectPose pose(uint32_t i) {
@@ -310,6 +317,59 @@ TEST_F(Tools, ARecordingReplaysByteIdenticalSamplesInOrder) {
     EXPECT_TRUE(std::is_sorted(seqs.begin(), seqs.end())) << object;
     EXPECT_EQ(seqs.back(), object == "peg" ? 298u : 299u) << object;
   }
+}
+
+// Depth frames of 640x480 (600 KiB) arrive in ~460 fragments: the recorder writes them as they
+// arrived, without gathering them, and a replay gives back the same bytes (received in pieces by
+// this process, as the recorder received them).
+TEST_F(Tools, LargeSamplesKeptInTheirFragmentsAreRecordedAndReplayedByteIdentical) {
+  constexpr uint32_t kFrames = 12, kWidth = 640, kHeight = 480;
+  const std::string bag = file("frames.mcap");
+  RawCollector original(participant_, "big_frames", "mitori::sensing::DepthFrame");
+  // Not a catalogue topic (a typed writer would take depth_frames' best-effort QoS): raw CDR,
+  // reliable keep-all, so nothing of the burst is dropped on the way.
+  const auto type =
+      mesh::DynamicType::of_descriptor(participant_, idl::TopicType<mitori_sensing_DepthFrame>::descriptor());
+  qos::Policies policies = qos::default_policies(qos::Role::kWriter);
+  policies.reliability = qos::Reliability::kReliable;
+  policies.history = {qos::HistoryKind::kKeepAll, 1};
+  mesh::RawWriter writer(participant_, type->blobs(), "big_frames", mesh::make_qos(policies, qos::Role::kWriter),
+                         type->type());
+  const pid_t rec = start("record", {"record", "-o", bag, "big_frames", "--compression", "none"});
+  wait_recorder_matched("record", "big_frames");
+  ASSERT_TRUE(mesh::wait_until([&] { return writer.matched_readers() >= 2; }, 10s)) << processes_.log_of("record");
+  for (uint32_t i = 0; i < kFrames; ++i) {
+    nlohmann::ordered_json depth = nlohmann::ordered_json::array();
+    for (uint32_t k = 0; k < kWidth * kHeight; ++k) depth.push_back(static_cast<uint16_t>(k * 7 + i * 131));
+    const nlohmann::ordered_json frame = {{"camera_id", i % 2 == 0 ? "left" : "right"},
+                                          {"header", {{"seq", i}}},
+                                          {"width", kWidth},
+                                          {"height", kHeight},
+                                          {"depth", std::move(depth)}};
+    const auto cdr = dyn::encode(*type->type(), frame, dyn::default_encoding(*type->type()));
+    ASSERT_TRUE(cdr.ok()) << cdr.error;
+    ASSERT_TRUE(writer.write(cdr.bytes));
+  }
+  ASSERT_TRUE(original.wait_for(kFrames, 10s));
+  ASSERT_TRUE(wait_recorded("record", kFrames)) << processes_.log_of("record");
+  processes_.signal(rec, SIGINT);
+  ASSERT_EQ(processes_.wait_exit(rec, 10s), 0) << processes_.log_of("record");
+
+  mcap::Reader reader(bag);
+  std::vector<Bytes> recorded;
+  reader.read_messages({}, [&](const mcap::MessageView& m) {  // every CRC checked on the way
+    recorded.emplace_back(m.data.begin(), m.data.end());
+    return true;
+  });
+  EXPECT_TRUE(recorded == original.samples()) << "recorded bytes differ from the written ones";
+
+  RawCollector replayed(participant_, "frames_replay", "mitori::sensing::DepthFrame");
+  auto [play_rc, play] =
+      run("play", {"play", bag, "--remap", "big_frames:=frames_replay", "--wait-subscribers", "1", "--no-keyboard"});
+  ASSERT_EQ(play_rc, 0) << play;
+  ASSERT_TRUE(replayed.wait_for(kFrames, 10s));
+  EXPECT_TRUE(replayed.samples() == original.samples()) << "replayed bytes or order differ";
+  EXPECT_EQ(replayed.in_pieces(), kFrames) << "frames from another process arrive in fragments";
 }
 
 TEST_F(Tools, PlaybackIsDrivenFromTheControlTopicAndLockstepWaitsForEveryAck) {

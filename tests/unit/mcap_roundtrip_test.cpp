@@ -315,7 +315,8 @@ bool data_section_crc_matches(const fs::path& path) {
 
 // The recorder's way of writing (large messages referenced, not copied, each closing its
 // chunk; CRCs computed by the caller) gives back the same messages, passes every CRC check,
-// and lets each buffer go as soon as it is written.
+// and lets each buffer go as soon as it is written; so does data lent in pieces (the fragments
+// a sample arrived in, 1344 bytes each as Cyclone's), with or without the caller's CRC.
 TEST_F(McapRoundTrip, BorrowedMessagesRoundTripAndAreReleasedOnceWritten) {
   for (const Compression c : {Compression::None, Compression::Zstd}) {
     std::vector<std::vector<std::byte>> samples;
@@ -323,12 +324,13 @@ TEST_F(McapRoundTrip, BorrowedMessagesRoundTripAndAreReleasedOnceWritten) {
     WriterOptions o;
     o.compression = c;
     o.chunk_size = 1024 * 1024;  // several chunks, some mixing borrowed and copied bytes
-    auto write = [&](const fs::path& path, bool borrow) {
+    enum class Way { kCopied, kLent, kLentInPieces };
+    auto write = [&](const fs::path& path, Way way) {
       Writer w(path, o);
       const auto ch = w.add_channel(w.add_schema("S", "omgidl", "struct S { long x; };"), "/t", "cdr", {});
       for (std::uint32_t i = 0; i < samples.size(); ++i) {
         const Message m{ch, i, 1000u + i, 1000u + i, samples[i]};
-        if (!borrow) {
+        if (way == Way::kCopied) {
           EXPECT_TRUE(w.write(m));
           continue;
         }
@@ -336,27 +338,40 @@ TEST_F(McapRoundTrip, BorrowedMessagesRoundTripAndAreReleasedOnceWritten) {
         {
           auto owner = std::make_shared<int>(static_cast<int>(i));
           weak = owner;
-          EXPECT_TRUE(w.write(m, std::move(owner), crc32(samples[i])));
+          if (way == Way::kLent) {
+            EXPECT_TRUE(w.write(m, std::move(owner), crc32(samples[i])));
+          } else {
+            std::vector<std::span<const std::byte>> pieces;
+            for (std::size_t at = 0; at < samples[i].size(); at += 1344)
+              pieces.push_back(std::span(samples[i]).subspan(at, std::min<std::size_t>(1344, samples[i].size() - at)));
+            const auto crc = i % 2 == 0 ? std::optional(crc32(samples[i])) : std::nullopt;
+            EXPECT_TRUE(w.write(Message{ch, i, 1000u + i, 1000u + i, {}}, pieces, std::move(owner), crc));
+          }
         }
         EXPECT_TRUE(weak.expired()) << "message " << i << ": its buffer is still held";
       }
       EXPECT_TRUE(w.close());
     };
-    write(file("copied.mcap"), false);
-    write(file("borrowed.mcap"), true);
-    const Reader copied(file("copied.mcap")), borrowed(file("borrowed.mcap"));
-    const auto want = read_all(copied), got = read_all(borrowed);  // CRCs validated on the way
-    ASSERT_EQ(got.size(), samples.size());
-    for (std::size_t i = 0; i < got.size(); ++i) {
-      EXPECT_EQ(got[i].data, samples[i]);
-      EXPECT_EQ(got[i].data, want[i].data);
-      EXPECT_EQ(got[i].sequence, want[i].sequence);
-    }
-    EXPECT_EQ(borrowed.statistics()->message_count, samples.size());
+    write(file("copied.mcap"), Way::kCopied);
+    const Reader copied(file("copied.mcap"));
+    const auto want = read_all(copied);
     EXPECT_TRUE(data_section_crc_matches(file("copied.mcap")));
-    EXPECT_TRUE(data_section_crc_matches(file("borrowed.mcap")));
-    if (c == Compression::None) {  // one chunk per lent message (4 of the 12), small ones between
-      EXPECT_EQ(borrowed.statistics()->chunk_count, 5u);
+    for (const Way way : {Way::kLent, Way::kLentInPieces}) {
+      SCOPED_TRACE(way == Way::kLent ? "lent" : "lent in pieces");
+      write(file("lent.mcap"), way);
+      const Reader lent(file("lent.mcap"));
+      const auto got = read_all(lent);  // CRCs validated on the way
+      ASSERT_EQ(got.size(), samples.size());
+      for (std::size_t i = 0; i < got.size(); ++i) {
+        EXPECT_EQ(got[i].data, samples[i]);
+        EXPECT_EQ(got[i].data, want[i].data);
+        EXPECT_EQ(got[i].sequence, want[i].sequence);
+      }
+      EXPECT_EQ(lent.statistics()->message_count, samples.size());
+      EXPECT_TRUE(data_section_crc_matches(file("lent.mcap")));
+      if (c == Compression::None) {  // one chunk per lent message (4 of the 12), small ones between
+        EXPECT_EQ(lent.statistics()->chunk_count, 5u);
+      }
     }
   }
 }

@@ -44,7 +44,10 @@ struct Track {
   // Read by the sink thread when it closes a file, so atomics.
   std::atomic<uint64_t> received{0};
   std::atomic<uint64_t> bytes{0};
-  std::atomic<uint64_t> lost_status{0};              // SAMPLE_LOST + SAMPLE_REJECTED
+  std::atomic<uint64_t> lost_status{0};  // SAMPLE_LOST + SAMPLE_REJECTED (best effort)
+  // A reliable reader's rejected sample is stored again once there is room (Cyclone retries the
+  // delivery), so only a best-effort reader's rejections are samples gone.
+  bool rejected_are_lost = true;
   std::atomic<uint64_t> seq_gaps{0};                 // samples missing between sequence numbers
   std::atomic<uint64_t> duplicates{0};               // dropped: a writer's number and source time seen before
   std::atomic<uint64_t> missed_before_match{0};      // a writer's numbers before the first one received
@@ -53,6 +56,7 @@ struct Track {
   std::optional<dyn::FieldPath> seq_path;            // into `type`: the writers' own sequence number
   bool gaps_are_loss = true;                         // not for a state topic (qos::TopicKind)
   std::vector<std::pair<mesh::RawSample, mesh::RawSampleInfo>> batch;  // drain()'s, kept for its capacity
+  std::vector<std::byte> head;  // the start of a sample kept in pieces, where seq_path reads
   uint64_t lost() const { return lost_status + (gaps_are_loss ? seq_gaps.load() : 0); }
   void update_gaps() {
     uint64_t gaps = 0, dups = 0, before = 0;
@@ -319,6 +323,7 @@ class Recorder {
   // type is known), waited on with the others.
   void open_reader(Track& t, const std::vector<mesh::EndpointInfo>& writers) {
     const auto matching = mesh::reader_qos_matching(writers, t.type != nullptr);
+    t.rejected_are_lost = matching.policies.reliability != qos::Reliability::kReliable;
     for (const auto& d : matching.downgrades) err_ << "\nnote: " << t.topic << ": " << d << "\n";
     t.reader = std::make_unique<mesh::RawReader>(session_.participant(), t.blobs.type_name, t.blobs.keyed, t.topic,
                                                  matching.qos, t.type ? t.type->type() : nullptr);
@@ -357,10 +362,11 @@ class Recorder {
                        [](const auto& a, const auto& b) { return a.second.arrival < b.second.arrival; });
       for (auto& [sample, info] : batch) {
         if (!ok) break;
-        const auto cdr = sample.bytes();
         const auto log_time = static_cast<uint64_t>(dds_time());
         if (track.seq_path) {
-          if (auto seq = track.seq_path->read(cdr)) {
+          const auto seq = mesh::read_from_head(sample.pieces(), track.head,
+                                                [&](std::span<const std::byte> b) { return track.seq_path->read(b); });
+          if (seq) {
             const auto verdict = track.seqs[info.publication_handle].add(*seq, info.source_timestamp_ns);
             track.update_gaps();
             // A sample the recording already has would replay twice: drop it, and count it.
@@ -369,7 +375,7 @@ class Recorder {
         }
         if (!track.channel) open_channel(track);
         ++track.received;
-        track.bytes += cdr.size();
+        track.bytes += sample.size();
         ok = sink_->push(*track.channel, log_time, static_cast<uint64_t>(info.source_timestamp_ns), std::move(sample));
       }
       batch.clear();
@@ -377,7 +383,7 @@ class Recorder {
       mesh::take_status_events(track.reader->handle(), mesh::Side::kReader, [&](const mesh::StatusEvent& e) {
         if (const auto* l = std::get_if<mesh::SampleLostEvent>(&e))
           track.lost_status += static_cast<uint64_t>(l->change);
-        if (const auto* r = std::get_if<mesh::SampleRejectedEvent>(&e))
+        if (const auto* r = std::get_if<mesh::SampleRejectedEvent>(&e); r != nullptr && track.rejected_are_lost)
           track.lost_status += static_cast<uint64_t>(r->change);
         if (std::holds_alternative<mesh::IncompatibleQosEvent>(e)) {
           std::lock_guard lock(print_mutex_);

@@ -101,8 +101,10 @@ bool RecordSink::push(std::size_t channel, std::uint64_t log_time, std::uint64_t
   item.publish_time = publish_time;
   item.sample = std::move(sample);
   // The CRC here, on the taking thread, so the file thread only copies bytes to the kernel.
-  item.crc = mcap::crc32(item.sample.bytes());
-  const auto size = item.sample.bytes().size();
+  std::uint32_t crc = 0;
+  for (const auto& piece : item.sample.pieces()) crc = mcap::crc32(piece, crc);
+  item.crc = crc;
+  const auto size = item.sample.size();
   {
     std::unique_lock lock(mutex_);
     has_room_.wait(lock, [&] { return failed_ || queued_bytes_ < options_.queue_bytes; });
@@ -137,16 +139,16 @@ bool RecordSink::write_item(Item& item) {
     w.ids[item.channel] = w.file->add_channel(schema, spec->topic, "cdr", spec->metadata);
   }
   if (item.is_channel) return true;
-  mcap::Message m{w.ids[item.channel], spec->sequence++, item.log_time, item.publish_time, item.sample.bytes()};
+  const mcap::Message m{w.ids[item.channel], spec->sequence++, item.log_time, item.publish_time, {}};
   std::shared_ptr<const mesh::RawSample> owner;
   // A large sample is lent to the writer, which keeps the received bytes alive until they are
   // on disk: no copy on the way. A small one is copied into the chunk; lending it would only
   // cost an allocation per sample.
-  if (m.data.size() >= mcap::Writer::kLendMinBytes) {
+  if (item.sample.size() >= mcap::Writer::kLendMinBytes) {
     owner = std::make_shared<const mesh::RawSample>(std::move(item.sample));
-    m.data = owner->bytes();
   }
-  const auto s = w.file->write(m, std::move(owner), item.crc);
+  const auto pieces = owner ? owner->pieces() : item.sample.pieces();
+  const auto s = w.file->write(m, pieces, std::move(owner), item.crc);
   if (!s) fail(s.error);
   return s.ok;
 }
@@ -185,7 +187,7 @@ void RecordSink::run() {
     std::uint64_t bytes = 0;
     bool ok = !failed();
     for (auto& item : batch) {
-      bytes += item.sample.bytes().size();
+      bytes += item.sample.size();
       // A codec or allocation failure must end the recording cleanly, not the process.
       try {
         if (ok) ok = write_item(item);

@@ -24,18 +24,29 @@ namespace {
 
 using wire::Buffer;
 
-// A part of one write: its bytes and, when the caller already knows it, their CRC (so the
-// data-section CRC of an uncompressed chunk costs a crc32_combine, not a second pass).
+using Pieces = std::span<const std::span<const std::byte>>;
+
+// A part of one write: its bytes (one span, or the pieces of a lent message) and, when the
+// caller already knows it, their CRC (so the data-section CRC of an uncompressed chunk costs a
+// crc32_combine, not a second pass).
 struct Part {
   std::span<const std::byte> bytes;
   std::optional<std::uint32_t> crc;
+  Pieces pieces = {};  // instead of `bytes` when not empty
+  std::size_t size() const {
+    if (pieces.empty()) return bytes.size();
+    std::size_t n = 0;
+    for (const auto& p : pieces) n += p.size();
+    return n;
+  }
 };
 
 // A message's bytes the writer refers to instead of copying (uncompressed chunks only): they
-// go to writev() straight from the caller's buffer, which `owner` keeps alive until then.
+// go to writev() straight from the caller's buffers, which `owner` keeps alive until then.
 struct Borrowed {
   std::size_t at;  // offset in Impl::chunk the bytes follow
-  std::span<const std::byte> bytes;
+  Pieces pieces;
+  std::size_t size;
   std::uint32_t crc;
   std::shared_ptr<const void> owner;
 };
@@ -101,10 +112,10 @@ struct Writer::Impl {
     chunk.insert(chunk.end(), b.begin(), b.end());
     chunk_crc = crc ? crc32_combine(chunk_crc, *crc, b.size()) : crc32(b, chunk_crc);
   }
-  void borrow_into_chunk(std::span<const std::byte> b, std::uint32_t crc, std::shared_ptr<const void> owner) {
-    borrowed.push_back({chunk.size(), b, crc, std::move(owner)});
-    borrowed_bytes += b.size();
-    chunk_crc = crc32_combine(chunk_crc, crc, b.size());
+  void borrow_into_chunk(Pieces pieces, std::size_t size, std::uint32_t crc, std::shared_ptr<const void> owner) {
+    borrowed.push_back({chunk.size(), pieces, size, crc, std::move(owner)});
+    borrowed_bytes += size;
+    chunk_crc = crc32_combine(chunk_crc, crc, size);
   }
   void release_chunk() {
     chunk.clear();
@@ -128,14 +139,19 @@ bool Writer::Impl::write_out(std::span<const Part> parts) {
   all.clear();
   if (!pending.empty()) all.push_back({pending, std::nullopt});
   for (const Part& p : parts) {
-    if (!p.bytes.empty()) all.push_back(p);
+    if (!p.bytes.empty() || !p.pieces.empty()) all.push_back(p);
   }
-  const std::size_t n = all.size();
-  iov.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    iov[i].iov_base = const_cast<std::byte*>(all[i].bytes.data());
-    iov[i].iov_len = all[i].bytes.size();
+  iov.clear();
+  for (const Part& p : all) {
+    if (p.pieces.empty()) {
+      iov.push_back({const_cast<std::byte*>(p.bytes.data()), p.bytes.size()});
+      continue;
+    }
+    for (const auto& piece : p.pieces) {
+      if (!piece.empty()) iov.push_back({const_cast<std::byte*>(piece.data()), piece.size()});
+    }
   }
+  const std::size_t n = iov.size();
   std::size_t first = 0;
   std::uint64_t done = 0;
   while (first < n) {
@@ -161,8 +177,14 @@ bool Writer::Impl::write_out(std::span<const Part> parts) {
       iov[first].iov_len -= left;
     }
   }
-  for (std::size_t i = 0; i < n; ++i) {
-    data_crc = all[i].crc ? crc32_combine(data_crc, *all[i].crc, all[i].bytes.size()) : crc32(all[i].bytes, data_crc);
+  for (const Part& p : all) {
+    if (p.crc) {
+      data_crc = crc32_combine(data_crc, *p.crc, p.size());
+    } else if (p.pieces.empty()) {
+      data_crc = crc32(p.bytes, data_crc);
+    } else {
+      for (const auto& piece : p.pieces) data_crc = crc32(piece, data_crc);
+    }
   }
   offset += done;
   pending.clear();
@@ -230,7 +252,7 @@ IoStatus Writer::Impl::write_chunk() {
     std::size_t from = 0;
     for (const Borrowed& b : borrowed) {
       parts.push_back({records.subspan(from, b.at - from), std::nullopt});
-      parts.push_back({b.bytes, b.crc});
+      parts.push_back({{}, b.crc, b.pieces});
       from = b.at;
     }
     parts.push_back({records.subspan(from), std::nullopt});
@@ -405,6 +427,11 @@ std::uint16_t Writer::add_channel(std::uint16_t schema_id, std::string topic, st
 IoStatus Writer::write(const Message& m) { return write(m, nullptr, std::nullopt); }
 
 IoStatus Writer::write(const Message& m, std::shared_ptr<const void> owner, std::optional<std::uint32_t> data_crc) {
+  return write(m, Pieces(&m.data, 1), std::move(owner), data_crc);
+}
+
+IoStatus Writer::write(const Message& m, std::span<const std::span<const std::byte>> pieces,
+                       std::shared_ptr<const void> owner, std::optional<std::uint32_t> data_crc) {
   auto& im = *impl_;
   if (im.failed) return im.error;
   if (im.closed) return {false, "write to " + im.path + " after close"};
@@ -428,18 +455,28 @@ IoStatus Writer::write(const Message& m, std::shared_ptr<const void> owner, std:
   const std::uint64_t record_offset = im.chunk_size();
   std::byte head[wire::kRecordPrefix + wire::kMessageHeaderSize];
   head[0] = std::byte{wire::kMessage};
-  const std::uint64_t length = wire::kMessageHeaderSize + m.data.size();
+  std::size_t data_size = 0;
+  for (const auto& p : pieces) data_size += p.size();
+  const std::uint64_t length = wire::kMessageHeaderSize + data_size;
   std::memcpy(head + 1, &length, 8);
   std::memcpy(head + 9, &m.channel_id, 2);
   std::memcpy(head + 11, &m.sequence, 4);
   std::memcpy(head + 15, &m.log_time, 8);
   std::memcpy(head + 23, &m.publish_time, 8);
   im.append_to_chunk(head);
-  const bool borrow = owner && !im.compressor && m.data.size() >= kLendMinBytes;
+  const bool borrow = owner && !im.compressor && data_size >= kLendMinBytes;
   if (borrow) {
-    im.borrow_into_chunk(m.data, data_crc ? *data_crc : crc32(m.data), std::move(owner));
+    std::uint32_t crc = 0;
+    if (data_crc) {
+      crc = *data_crc;
+    } else {
+      for (const auto& p : pieces) crc = crc32(p, crc);
+    }
+    im.borrow_into_chunk(pieces, data_size, crc, std::move(owner));
+  } else if (pieces.size() == 1) {
+    im.append_to_chunk(pieces[0], data_crc);
   } else {
-    im.append_to_chunk(m.data, data_crc);
+    for (const auto& p : pieces) im.append_to_chunk(p);
   }
   if (cs.index.empty()) im.chunk_channels.push_back(m.channel_id);
   cs.index.emplace_back(m.log_time, record_offset);

@@ -213,11 +213,62 @@ struct RawBytes {
   const std::byte* begin() const { return data.get(); }
 };
 
+// A large received sample left where Cyclone received it: the fragments, and a reference to
+// each receive message (nn_rmsg) they lie in, which keeps that memory from being reused. Any
+// thread may drop the last reference (Cyclone's delivery threads do the same).
+struct ReceivedPieces {
+  std::vector<std::span<const std::byte>> pieces;
+  std::vector<nn_rmsg*> messages;
+
+  ReceivedPieces() = default;
+  ReceivedPieces(const ReceivedPieces&) = delete;
+  ReceivedPieces& operator=(const ReceivedPieces&) = delete;
+  ~ReceivedPieces() { release(); }
+  void hold(nn_rmsg* m) {
+    if (!messages.empty() && messages.back() == m) return;
+    // The delivery calling from_ser holds a reference, so the count cannot reach 0 meanwhile.
+    ddsrt_atomic_inc32(&m->refcount);
+    messages.push_back(m);
+  }
+  void release() {
+    for (nn_rmsg* m : messages) {
+      if (ddsrt_atomic_dec32_ov(&m->refcount) == 1) nn_rmsg_free(m);
+    }
+    messages.clear();
+    pieces.clear();
+  }
+};
+
 struct RawSerdata {
   ddsi_serdata c;
-  RawBytes bytes;
+  RawBytes bytes;           // the sample, unless it is kept in `received`
+  ReceivedPieces received;  // a large received sample (kKeptInPiecesMinBytes)
+  size_t size = 0;
   std::string key;       // dyn::InstanceKey's text; empty without a known type
   uint64_t arrival = 0;  // RawSampleInfo::arrival
+
+  bool in_pieces() const { return !received.pieces.empty(); }
+  // Copies bytes [off, off + n) out, wherever they are.
+  void copy_out(size_t off, size_t n, void* to) const {
+    auto* out = static_cast<std::byte*>(to);
+    if (!in_pieces()) {
+      std::memcpy(out, bytes.begin() + off, n);
+      return;
+    }
+    size_t at = 0;
+    for (const auto& p : received.pieces) {
+      if (n == 0) break;
+      if (off < at + p.size()) {
+        const size_t from = off > at ? off - at : 0;
+        const size_t k = std::min(p.size() - from, n);
+        std::memcpy(out, p.data() + from, k);
+        out += k;
+        off += k;
+        n -= k;
+      }
+      at += p.size();
+    }
+  }
 };
 
 // What dds_write/dds_take would see for this sertype; mitori never uses them that way, but
@@ -254,7 +305,13 @@ ddsi_serdata* with_key(RawSerdata* d) {
   d->arrival = ++arrivals;
   const auto& key = raw_type(d->c.type)->key;
   if (!key || d->c.kind == SDK_EMPTY) return &d->c;
-  auto text = key->read(std::span<const std::byte>(d->bytes.begin(), d->bytes.size()), d->c.kind == SDK_KEY);
+  std::optional<std::string> text;
+  if (d->in_pieces()) {
+    thread_local std::vector<std::byte> head;
+    text = read_from_head(d->received.pieces, head, [&](std::span<const std::byte> b) { return key->read(b); });
+  } else {
+    text = key->read(std::span<const std::byte>(d->bytes.begin(), d->bytes.size()), d->c.kind == SDK_KEY);
+  }
   if (text) d->key = std::move(*text);
   d->c.hash = key_hash(d->key) ^ d->c.type->serdata_basehash;
   return &d->c;
@@ -263,21 +320,32 @@ ddsi_serdata* with_key(RawSerdata* d) {
 extern const ddsi_serdata_ops kRawSerdataOps;
 
 bool raw_eqkey(const ddsi_serdata* a, const ddsi_serdata* b) { return raw_data(a)->key == raw_data(b)->key; }
-uint32_t raw_get_size(const ddsi_serdata* d) { return static_cast<uint32_t>(raw_data(d)->bytes.size()); }
-// Received data arrives as a chain of fragments that may overlap; each byte is copied once.
+uint32_t raw_get_size(const ddsi_serdata* d) { return static_cast<uint32_t>(raw_data(d)->size); }
+// Received data arrives as a chain of fragments that may overlap; each byte is taken once,
+// copied for a small sample, referred to in place for a large one.
 ddsi_serdata* raw_from_ser(const ddsi_sertype* type, ddsi_serdata_kind kind, const struct nn_rdata* fragchain,
                            size_t size) {
   auto* d = new_serdata(type, kind);
-  d->bytes.resize(size);
+  const bool in_pieces = kind == SDK_DATA && size >= kKeptInPiecesMinBytes;
+  if (!in_pieces) d->bytes.resize(size);
   uint32_t off = 0;
   for (; fragchain != nullptr; fragchain = fragchain->nextfrag) {
     if (fragchain->maxp1 <= off) continue;
     const unsigned char* payload = NN_RMSG_PAYLOADOFF(fragchain->rmsg, NN_RDATA_PAYLOAD_OFF(fragchain));
     const uint32_t end = std::min<uint32_t>(fragchain->maxp1, static_cast<uint32_t>(size));
-    if (end > off) std::memcpy(d->bytes.begin() + off, payload + (off - fragchain->min), end - off);
+    if (end > off) {
+      const unsigned char* from = payload + (off - fragchain->min);
+      if (in_pieces) {
+        d->received.hold(fragchain->rmsg);
+        d->received.pieces.emplace_back(reinterpret_cast<const std::byte*>(from), end - off);
+      } else {
+        std::memcpy(d->bytes.begin() + off, from, end - off);
+      }
+    }
     off = std::max(off, end);
   }
-  d->bytes.resize(off);
+  if (!in_pieces) d->bytes.resize(off);
+  d->size = off;
   return with_key(d);
 }
 ddsi_serdata* raw_from_ser_iov(const ddsi_sertype* type, ddsi_serdata_kind kind, ddsrt_msg_iovlen_t niov,
@@ -290,6 +358,7 @@ ddsi_serdata* raw_from_ser_iov(const ddsi_sertype* type, ddsi_serdata_kind kind,
     std::memcpy(d->bytes.begin() + at, iov[i].iov_base, n);
     at += n;
   }
+  d->size = size;
   return with_key(d);
 }
 ddsi_serdata* raw_from_keyhash(const ddsi_sertype* type, const ddsi_keyhash*) { return &new_serdata(type, SDK_KEY)->c; }
@@ -298,24 +367,34 @@ ddsi_serdata* raw_from_sample(const ddsi_sertype* type, ddsi_serdata_kind kind, 
   auto* d = new_serdata(type, kind);
   d->bytes.resize(s->size);
   if (s->size > 0) std::memcpy(d->bytes.begin(), s->data, s->size);
+  d->size = s->size;
   return with_key(d);
 }
-void raw_to_ser(const ddsi_serdata* d, size_t off, size_t sz, void* buf) {
-  std::memcpy(buf, raw_data(d)->bytes.begin() + off, sz);
-}
+void raw_to_ser(const ddsi_serdata* d, size_t off, size_t sz, void* buf) { raw_data(d)->copy_out(off, sz, buf); }
+// A sample kept in pieces lends a copy of the range, in a serdata of its own that the unref
+// frees (Cyclone asks this only of samples it sends, which are never received ones).
 ddsi_serdata* raw_to_ser_ref(const ddsi_serdata* d, size_t off, size_t sz, ddsrt_iovec_t* ref) {
-  ref->iov_base = const_cast<std::byte*>(raw_data(d)->bytes.begin() + off);
   ref->iov_len = static_cast<ddsrt_iov_len_t>(sz);
-  return ddsi_serdata_ref(d);
+  const auto* r = raw_data(d);
+  if (!r->in_pieces()) {
+    ref->iov_base = const_cast<std::byte*>(r->bytes.begin() + off);
+    return ddsi_serdata_ref(d);
+  }
+  auto* copy = new_serdata(d->type, d->kind);
+  copy->bytes.resize(sz);
+  copy->size = sz;
+  r->copy_out(off, sz, copy->bytes.begin());
+  ref->iov_base = copy->bytes.begin();
+  return &copy->c;
 }
 void raw_to_ser_unref(ddsi_serdata* d, const ddsrt_iovec_t*) { ddsi_serdata_unref(d); }
 bool raw_to_sample(const ddsi_serdata* d, void* sample, void**, void*) {
   auto* s = static_cast<RawCdrSample*>(sample);
-  const auto& b = raw_data(d)->bytes;
-  void* copy = dds_realloc(s->data, std::max<size_t>(b.size(), 1));
-  std::memcpy(copy, b.begin(), b.size());
+  const auto* r = raw_data(d);
+  void* copy = dds_realloc(s->data, std::max<size_t>(r->size, 1));
+  r->copy_out(0, r->size, copy);
   s->data = copy;
-  s->size = static_cast<uint32_t>(b.size());
+  s->size = static_cast<uint32_t>(r->size);
   return true;
 }
 // The instance map keeps untyped serdatas and compares them with typed ones: the key and its
@@ -334,7 +413,7 @@ bool raw_untyped_to_sample(const ddsi_sertype*, const ddsi_serdata*, void* sampl
 }
 void raw_free(ddsi_serdata* d) { delete raw_data(d); }
 size_t raw_print(const ddsi_sertype*, const ddsi_serdata* d, char* buf, size_t size) {
-  const int n = std::snprintf(buf, size, "(%zu bytes of CDR)", raw_data(d)->bytes.size());
+  const int n = std::snprintf(buf, size, "(%zu bytes of CDR)", raw_data(d)->size);
   return n < 0 ? 0 : static_cast<size_t>(n);
 }
 // Not the XTypes keyhash (that needs the key's big-endian XCDR2 form): a digest of the key text,
@@ -579,29 +658,40 @@ RawReader::RawReader(const Participant& participant, const std::string& type_nam
 }
 
 size_t RawReader::take(const std::function<void(std::span<const std::byte>, const RawSampleInfo&)>& fn, size_t max) {
-  return take_samples([&](RawSample&& s, const RawSampleInfo& info) { fn(s.bytes(), info); }, max);
+  return take_samples(
+      [&](RawSample&& s, const RawSampleInfo& info) {
+        const Pieces pieces = s.pieces();
+        if (pieces.size() <= 1) return fn(pieces.empty() ? std::span<const std::byte>{} : pieces[0], info);
+        gathered_.resize(s.size());
+        size_t at = 0;
+        for (const auto& p : pieces) {
+          std::memcpy(gathered_.data() + at, p.data(), p.size());
+          at += p.size();
+        }
+        fn(gathered_, info);
+      },
+      max);
 }
 
 RawSample::RawSample(RawSample&& o) noexcept
-    : held_(std::exchange(o.held_, nullptr)), bytes_(o.bytes_), iov_base_(o.iov_base_), iov_len_(o.iov_len_) {}
+    : held_(std::exchange(o.held_, nullptr)),
+      pieces_(std::exchange(o.pieces_, nullptr)),
+      whole_(std::exchange(o.whole_, {})),
+      size_(std::exchange(o.size_, 0)) {}
 
 RawSample& RawSample::operator=(RawSample&& o) noexcept {
   if (this != &o) {
-    this->~RawSample();
+    if (held_ != nullptr) ddsi_serdata_unref(held_);
     held_ = std::exchange(o.held_, nullptr);
-    bytes_ = o.bytes_;
-    iov_base_ = o.iov_base_;
-    iov_len_ = o.iov_len_;
+    pieces_ = std::exchange(o.pieces_, nullptr);
+    whole_ = std::exchange(o.whole_, {});
+    size_ = std::exchange(o.size_, 0);
   }
   return *this;
 }
 
 RawSample::~RawSample() {
-  if (held_ == nullptr) return;
-  ddsrt_iovec_t ref;
-  ref.iov_base = iov_base_;
-  ref.iov_len = static_cast<ddsrt_iov_len_t>(iov_len_);
-  ddsi_serdata_to_ser_unref(held_, &ref);
+  if (held_ != nullptr) ddsi_serdata_unref(held_);
   held_ = nullptr;
 }
 
@@ -616,17 +706,22 @@ size_t RawReader::take_samples(const std::function<void(RawSample&&, const RawSa
   size_t i = 0;
   try {
     for (; i < count; ++i) {
+      const RawSerdata* d = raw_data(sd[i]);
       RawSampleInfo info{si[i].source_timestamp, si[i].publication_handle, si[i].instance_handle, si[i].valid_data,
-                         raw_data(sd[i])->arrival};
+                         d->arrival};
       RawSample sample;
       if (si[i].valid_data) {
-        ddsrt_iovec_t ref;
-        sample.held_ = ddsi_serdata_to_ser_ref(sd[i], 0, ddsi_serdata_size(sd[i]), &ref);
-        sample.iov_base_ = ref.iov_base;
-        sample.iov_len_ = ref.iov_len;
-        sample.bytes_ = std::span(static_cast<const std::byte*>(ref.iov_base), ref.iov_len);
+        sample.held_ = sd[i];  // the take's reference, now the sample's
+        sd[i] = nullptr;
+        sample.size_ = d->size;
+        if (d->in_pieces()) {
+          sample.pieces_ = &d->received.pieces;
+        } else {
+          sample.whole_ = std::span<const std::byte>(d->bytes.begin(), d->size);
+        }
+      } else {
+        ddsi_serdata_unref(sd[i]);
       }
-      ddsi_serdata_unref(sd[i]);  // the sample keeps its own reference
       fn(std::move(sample), info);
     }
   } catch (...) {

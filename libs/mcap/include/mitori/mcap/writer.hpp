@@ -35,14 +35,19 @@ class Writer {  // move-only, not thread-safe (one writer thread owns it)
   // Buffers into the open chunk; closes and writes the chunk when it reaches chunk_size.
   // Throws std::invalid_argument for an unknown channel id (a programming error).
   IoStatus write(const Message& m);
-  // Below this a copy into the chunk costs less than the extra iovec and the owner's lifetime.
+  // Below this a copy into the chunk costs less than the extra iovecs and the owner's lifetime.
   static constexpr std::size_t kLendMinBytes = 64 * 1024;
-  // The same without the copy: in an uncompressed file a message of kLendMinBytes or more is
-  // written from m.data itself, at once, closing its chunk (with the small messages before it);
-  // `owner` keeps m.data valid until then and is let go before this returns. `data_crc`, the
-  // CRC-32 of m.data when the caller computed it already (on another thread), saves the
-  // writer that pass.
+  // The same without holding the message in the chunk: in an uncompressed file a message of
+  // kLendMinBytes or more is written from m.data itself, at once, closing its chunk (with the
+  // small messages before it); `owner` keeps m.data valid until then and is let go before this
+  // returns. `data_crc`, the CRC-32 of m.data when the caller computed it already (on another
+  // thread), saves the writer that pass.
   IoStatus write(const Message& m, std::shared_ptr<const void> owner, std::optional<std::uint32_t> data_crc);
+  // The same for data held in several pieces (the fragments a sample arrived in): the message's
+  // data are `pieces` in order and m.data is not read. `owner` keeps the pieces and the span of
+  // them valid.
+  IoStatus write(const Message& m, std::span<const std::span<const std::byte>> pieces,
+                 std::shared_ptr<const void> owner, std::optional<std::uint32_t> data_crc);
   // A Metadata record in the data section now, and a MetadataIndex in the summary.
   IoStatus add_metadata(std::string name, std::map<std::string, std::string> values);
   // Closes the open chunk now (so a kill -9 loses at most what came after).

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
+#include <algorithm>
 #include <functional>
 #include <memory>
 #include <span>
@@ -71,6 +72,39 @@ struct RawSampleInfo {
   uint64_t arrival = 0;
 };
 
+// The bytes of a taken sample, in order. A small sample is one piece; a large one (see
+// kKeptInPiecesMinBytes) is the fragments it arrived in, still in Cyclone's receive buffers.
+using Pieces = std::span<const std::span<const std::byte>>;
+
+// From this size a received sample is not copied out of the receive buffers: a recorder writes
+// the fragments to its file as they are (a 600 KiB depth frame would otherwise cost one more
+// 600 KiB copy on the receive path). Below it one copy costs less than the bookkeeping.
+inline constexpr std::size_t kKeptInPiecesMinBytes = 64 * 1024;
+
+// `read` applied to the shortest head of the bytes it succeeds on: the first piece (or the first
+// kHeadBytes, gathered into `scratch`), then all of them. A key or a header field near the start
+// of a large sample is read without gathering it; one anywhere else still is.
+inline constexpr std::size_t kHeadBytes = 4096;
+template <class Read>
+auto read_from_head(Pieces pieces, std::vector<std::byte>& scratch, Read&& read) -> decltype(read(pieces[0])) {
+  if (pieces.empty()) return read(std::span<const std::byte>{});
+  if (pieces.size() == 1) return read(pieces[0]);
+  std::size_t total = 0;
+  for (const auto& p : pieces) total += p.size();
+  auto gather = [&](std::size_t n) {
+    scratch.clear();
+    for (const auto& p : pieces) {
+      if (scratch.size() >= n) break;
+      const std::size_t take = std::min(p.size(), n - scratch.size());
+      scratch.insert(scratch.end(), p.begin(), p.begin() + static_cast<std::ptrdiff_t>(take));
+    }
+    return std::span<const std::byte>(scratch);
+  };
+  const auto head = pieces[0].size() >= kHeadBytes ? pieces[0] : gather(std::min(kHeadBytes, total));
+  if (auto r = read(head); r || head.size() == total) return r;
+  return read(gather(total));
+}
+
 // A taken serialized sample kept without copying: it holds Cyclone's reference to the received
 // bytes until destroyed (a recorder hands it to its writer thread as is).
 class RawSample {
@@ -81,14 +115,16 @@ class RawSample {
   RawSample(const RawSample&) = delete;
   RawSample& operator=(const RawSample&) = delete;
   ~RawSample();
-  std::span<const std::byte> bytes() const { return bytes_; }
+  // The CDR with its 4-byte encapsulation header, in one piece or several.
+  Pieces pieces() const { return pieces_ != nullptr ? *pieces_ : Pieces(&whole_, whole_.empty() ? 0 : 1); }
+  std::size_t size() const { return size_; }
 
  private:
   friend class RawReader;
   struct ddsi_serdata* held_ = nullptr;
-  std::span<const std::byte> bytes_;
-  void* iov_base_ = nullptr;
-  size_t iov_len_ = 0;
+  const std::vector<std::span<const std::byte>>* pieces_ = nullptr;  // the serdata's, when in pieces
+  std::span<const std::byte> whole_;
+  std::size_t size_ = 0;
 };
 
 // Takes serialized samples (dds_takecdr): the bytes handed to the callback are the sample's
@@ -115,6 +151,7 @@ class RawReader {
   std::string topic_name_;
   Entity topic_;
   Entity reader_;
+  std::vector<std::byte> gathered_;  // take()'s copy of a sample kept in pieces
 };
 
 // Writes serialized samples of a type known only by its blobs: the topic advertises the
