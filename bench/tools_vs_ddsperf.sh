@@ -64,16 +64,20 @@ if wants 1; then
 echo
 echo "1. record throughput, 600 KiB samples, ${duration}s, reliable keep-all publisher (ddsperf pub)"
 size=614400
-ratios=() dds_rates=() rec_rates=()
+ratios=() dds_rates=() rec_rates=() dds_cpu=() rec_cpu=()
 for round in $(seq 1 "$rounds"); do
   next_domain
-  ddsperf -i "$domain" -D $((duration + 2)) sub waitset > "$tmp/dsub.txt" 2>&1 & sub=$!; pids+=("$sub")
+  # Each subscriber's CPU time (user + system, bash's `time`) over the samples it got: what
+  # the rates leave out, and steadier than they are on a shared machine.
+  ( TIMEFORMAT='%U %S'; time ddsperf -i "$domain" -D $((duration + 2)) sub waitset > "$tmp/dsub.txt" 2>&1 ) \
+    2> "$tmp/dsub.cpu" & sub=$!; pids+=("$sub")
   ddsperf -i "$domain" -D "$duration" -k all pub size $size > "$tmp/dpub.txt" 2>&1 || true
   wait "$sub" || true
   dds_rate=$(ddsperf_rate "$tmp/dsub.txt")
   next_domain
-  "$mitori" record --domain "$domain" -o "$tmp/rec.mcap" --overwrite DDSPerfRDataKS --compression none --wait 0 \
-    --duration $((duration + 4)) -q > "$tmp/rec.txt" 2>&1 & rec=$!; pids+=("$rec")
+  ( TIMEFORMAT='%U %S'; time "$mitori" record --domain "$domain" -o "$tmp/rec.mcap" --overwrite DDSPerfRDataKS \
+    --compression none --wait 0 --duration $((duration + 4)) -q > "$tmp/rec.txt" 2>&1 ) 2> "$tmp/rec.cpu" & rec=$!
+  pids+=("$rec")
   sleep 1
   ddsperf -i "$domain" -D "$duration" -k all pub size $size > "$tmp/dpub2.txt" 2>&1 || true
   wait "$rec" || true
@@ -84,9 +88,13 @@ ch = [c for c in j["channels"] if c["topic"] == "DDSPerfRDataKS"][0]
 print(ch["rate_hz"], ch["count"], ch.get("lost", 0))')
   ratio=$(python3 -c "print(f'{$rec_rate/$dds_rate:.2f}' if $dds_rate > 0 else '0')")
   ratios+=("$ratio") dds_rates+=("$dds_rate") rec_rates+=("$rec_rate")
-  printf "   round %d: ddsperf sub %.0f samples/s (%.2f GB/s) | mitori record %.0f samples/s (%.2f GB/s), %s samples, lost %s | ratio %s\n" \
+  dds_total=$(awk '/size [0-9]+ total/ { for (i = 1; i <= NF; i++) if ($i == "total") t = $(i+1) } END { print t + 0 }' "$tmp/dsub.txt")
+  dds_us=$(awk -v n="$dds_total" '{ if (n > 0) printf "%.0f", ($1 + $2) * 1e6 / n; else print 0 }' "$tmp/dsub.cpu")
+  rec_us=$(awk -v n="$rec_count" '{ if (n > 0) printf "%.0f", ($1 + $2) * 1e6 / n; else print 0 }' "$tmp/rec.cpu")
+  dds_cpu+=("$dds_us") rec_cpu+=("$rec_us")
+  printf "   round %d: ddsperf sub %.0f samples/s (%.2f GB/s) | mitori record %.0f samples/s (%.2f GB/s), %s samples, lost %s | ratio %s | CPU per sample %s us vs %s us\n" \
     "$round" "$dds_rate" "$(python3 -c "print($dds_rate*$size/1e9)")" "$rec_rate" \
-    "$(python3 -c "print($rec_rate*$size/1e9)")" "$rec_count" "$rec_lost" "$ratio"
+    "$(python3 -c "print($rec_rate*$size/1e9)")" "$rec_count" "$rec_lost" "$ratio" "$dds_us" "$rec_us"
   rm -f "$tmp/rec.mcap"
 done
 median() { printf '%s\n' "$@" | sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
@@ -96,6 +104,8 @@ printf "   median ratio record/ddsperf: %s\n" "$(median "${ratios[@]}")"
 dds_median=$(median "${dds_rates[@]}") rec_median=$(median "${rec_rates[@]}")
 printf "   median rates: ddsperf sub %.0f, mitori record %.0f samples/s | ratio of the medians %s\n" \
   "$dds_median" "$rec_median" "$(python3 -c "print(f'{$rec_median/$dds_median:.2f}' if $dds_median > 0 else '0')")"
+printf "   median CPU per sample (user + system, whole process): ddsperf sub %s us, mitori record %s us\n" \
+  "$(median "${dds_cpu[@]}")" "$(median "${rec_cpu[@]}")"
 
 fi
 
