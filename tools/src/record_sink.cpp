@@ -101,9 +101,7 @@ bool RecordSink::push(std::size_t channel, std::uint64_t log_time, std::uint64_t
   item.publish_time = publish_time;
   item.sample = std::move(sample);
   // The CRC here, on the taking thread, so the file thread only copies bytes to the kernel.
-  std::uint32_t crc = 0;
-  for (const auto& piece : item.sample.pieces()) crc = mcap::crc32(piece, crc);
-  item.crc = crc;
+  item.crc = mcap::crc32_pieces(item.sample.pieces());
   const auto size = item.sample.size();
   {
     std::unique_lock lock(mutex_);

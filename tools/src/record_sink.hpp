@@ -48,7 +48,7 @@ class RecordSink {
   // A channel for every file of the recording; returns the index push() takes.
   std::size_t add_channel(std::string schema_name, std::string schema_text, std::string topic,
                           std::map<std::string, std::string> metadata);
-  // Copies the sample into the queue (waiting while the queue is full). False once the sink
+  // Moves the sample into the queue, its bytes uncopied (waiting while the queue is full). False once the sink
   // has failed: the caller stops recording and reports error().
   bool push(std::size_t channel, std::uint64_t log_time, std::uint64_t publish_time, mesh::RawSample sample);
   // Writes everything queued, closes the file; true if every write succeeded.
@@ -65,7 +65,7 @@ class RecordSink {
     std::size_t channel = 0;
     std::uint64_t log_time = 0, publish_time = 0;
     mesh::RawSample sample;  // the received bytes themselves: never copied in user space
-    std::uint32_t crc = 0;   // of sample.bytes()
+    std::uint32_t crc = 0;   // of the sample's bytes
   };
   struct ChannelSpec {
     std::string schema_name, schema_text, topic;

@@ -17,6 +17,11 @@ std::uint32_t crc32(std::span<const std::byte> bytes, std::uint32_t crc) {
 #endif
 }
 
+std::uint32_t crc32_pieces(std::span<const std::span<const std::byte>> pieces, std::uint32_t crc) {
+  for (const auto& piece : pieces) crc = crc32(piece, crc);
+  return crc;
+}
+
 std::uint32_t crc32_combine(std::uint32_t crc_a, std::uint32_t crc_b, std::uint64_t length_b) {
   return static_cast<std::uint32_t>(::crc32_combine(crc_a, crc_b, static_cast<z_off_t>(length_b)));
 }

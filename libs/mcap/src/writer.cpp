@@ -180,10 +180,8 @@ bool Writer::Impl::write_out(std::span<const Part> parts) {
   for (const Part& p : all) {
     if (p.crc) {
       data_crc = crc32_combine(data_crc, *p.crc, p.size());
-    } else if (p.pieces.empty()) {
-      data_crc = crc32(p.bytes, data_crc);
     } else {
-      for (const auto& piece : p.pieces) data_crc = crc32(piece, data_crc);
+      data_crc = p.pieces.empty() ? crc32(p.bytes, data_crc) : crc32_pieces(p.pieces, data_crc);
     }
   }
   offset += done;
@@ -466,13 +464,7 @@ IoStatus Writer::write(const Message& m, std::span<const std::span<const std::by
   im.append_to_chunk(head);
   const bool borrow = owner && !im.compressor && data_size >= kLendMinBytes;
   if (borrow) {
-    std::uint32_t crc = 0;
-    if (data_crc) {
-      crc = *data_crc;
-    } else {
-      for (const auto& p : pieces) crc = crc32(p, crc);
-    }
-    im.borrow_into_chunk(pieces, data_size, crc, std::move(owner));
+    im.borrow_into_chunk(pieces, data_size, data_crc ? *data_crc : crc32_pieces(pieces), std::move(owner));
   } else if (pieces.size() == 1) {
     im.append_to_chunk(pieces[0], data_crc);
   } else {

@@ -663,11 +663,7 @@ size_t RawReader::take(const std::function<void(std::span<const std::byte>, cons
         const Pieces pieces = s.pieces();
         if (pieces.size() <= 1) return fn(pieces.empty() ? std::span<const std::byte>{} : pieces[0], info);
         gathered_.resize(s.size());
-        size_t at = 0;
-        for (const auto& p : pieces) {
-          std::memcpy(gathered_.data() + at, p.data(), p.size());
-          at += p.size();
-        }
+        raw_data(s.held_)->copy_out(0, s.size(), gathered_.data());
         fn(gathered_, info);
       },
       max);

@@ -4,10 +4,10 @@
 // build on; services use the typed Reader/Writer.
 #pragma once
 
+#include <algorithm>
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
-#include <algorithm>
 #include <functional>
 #include <memory>
 #include <span>
