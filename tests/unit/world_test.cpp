@@ -9,6 +9,9 @@
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <tuple>
+#include <utility>
+#include <vector>
 
 #include "mitori/contact/transitions.hpp"
 #include "mitori/world/demonstration.hpp"
@@ -771,6 +774,14 @@ PrismPair through_square() {
   return p;
 }
 
+// A triangular peg (side 30 mm) in a hole with 0.2 mm clearance.
+PrismPair triangular() {
+  PrismPair p;
+  p.peg_section = testing::regular_polygon(3, 0.03 / std::sqrt(3.0));
+  p.clearance_m = 0.2e-3;
+  return p;
+}
+
 // The hexagonal pair with a 1 mm chamfer at the hole's mouth.
 PrismPair chamfered_hexagon() {
   PrismPair p = hexagonal();
@@ -790,6 +801,7 @@ TEST(PrismPairTest, AHexagonalPegsHoleIsReadWithItsClearanceAndTurn) {
   const auto g = prism::load(prism::hexagonal(), "hexagon").geometry;
   EXPECT_EQ(g.peg_section_m.size(), 6u);
   EXPECT_NEAR(g.clearance_m, 0.2e-3, 1e-9);
+  EXPECT_NEAR(g.play_m, 0.4e-3, 1e-9);  // against one flat, two clearances from the one opposite
   // The hexagon looks the same every 60 degrees: 10 is the smallest turn that matches.
   EXPECT_NEAR(g.hole_yaw_rad, 10 * prism::kDeg, 1e-9);
   EXPECT_NEAR(g.hole_centre_m.norm(), 0.0, 1e-9);
@@ -803,6 +815,7 @@ TEST(PrismPairTest, AHexagonalPegsHoleIsReadWithItsClearanceAndTurn) {
 TEST(PrismPairTest, ATurnedOffCentreRectangularHoleIsFoundWhereItIs) {
   const auto g = prism::load(prism::turned_rectangle(), "turned_rectangle").geometry;
   EXPECT_NEAR(g.clearance_m, 0.1e-3, 1e-9);
+  EXPECT_NEAR(g.play_m, 0.2e-3, 1e-9);
   EXPECT_NEAR(g.hole_yaw_rad, 25 * prism::kDeg, 1e-9);  // not 205: the smallest turn
   EXPECT_TRUE(g.hole_centre_m.isApprox(Eigen::Vector2d(-0.012, 0.008), 1e-9));
   EXPECT_NEAR(g.block_T_hole.translation().z(), 0.06, 1e-12);  // at the mouth
@@ -812,6 +825,47 @@ TEST(PrismPairTest, ATurnedOffCentreRectangularHoleIsFoundWhereItIs) {
   EXPECT_EQ(peg_penetration_m(g, bottom), 0.0);
   EXPECT_NEAR(peg_penetration_m(g, bottom * Eigen::Translation3d(0.15e-3, 0, 0)), 0.05e-3, 1e-9);
   EXPECT_NEAR(peg_penetration_m(g, bottom * Eigen::Translation3d(0, -0.3e-3, 0)), 0.2e-3, 1e-9);
+}
+
+TEST(PrismPairTest, ATriangularHolesPlayIsThreeClearancesFromACornerToTheWallOpposite) {
+  const auto g = prism::load(prism::triangular(), "triangle").geometry;
+  EXPECT_NEAR(g.clearance_m, 0.2e-3, 1e-9);
+  // Pushed into a corner (two clearances from the centre along its bisector), the peg stands
+  // one clearance plus those two from the third wall.
+  EXPECT_NEAR(g.play_m, 0.6e-3, 1e-9);
+}
+
+// The truth's relation of a peg at the bottom of a hole with clearance is one state wherever in
+// the play it rests: centred, against one wall (the opposite one two clearances away), or in a
+// corner. Elements by type and features, sorted.
+TEST(PrismPairTest, APegAtTheBottomOfALooseHoleIsInOneStateWhereverItRests) {
+  for (const auto& [pair, name] :
+       {std::pair{prism::turned_rectangle(), "turned_rectangle"}, std::pair{prism::hexagonal(), "hexagon"}}) {
+    const auto models = prism::load(pair, name);
+    const auto& g = models.geometry;
+    const auto elements = [&](double dx, double dy) {
+      const Eigen::Isometry3d block_T_peg = g.block_T_hole * Eigen::Translation3d(dx, dy, -g.hole_depth_m());
+      std::vector<std::tuple<int, int, int>> out;
+      for (const auto& c : contact::detect_contacts(models.peg, block_T_peg, models.block,
+                                                    Eigen::Isometry3d::Identity(), truth_tolerance_m(g))
+                               .contacts)
+        out.emplace_back(static_cast<int>(c.element.type), c.grasped_feature, c.environment_feature);
+      std::sort(out.begin(), out.end());
+      return out;
+    };
+    const auto centred = elements(0, 0);
+    ASSERT_FALSE(centred.empty()) << name;
+    // In the hole frame the first edge's normal is the peg's section's; lean on that wall and
+    // on its neighbour (just inside: the walls hold it).
+    const Eigen::Vector2d n0 = parts::edge_normal(g.peg_section_m, 0), n1 = parts::edge_normal(g.peg_section_m, 1);
+    const double c = g.clearance_m * 0.999;
+    const Eigen::Vector2d against_one = n0 * c;
+    Eigen::Matrix2d walls;
+    walls << n0.transpose(), n1.transpose();
+    const Eigen::Vector2d in_corner = walls.inverse() * Eigen::Vector2d(c, c);
+    EXPECT_EQ(elements(against_one.x(), against_one.y()), centred) << name << ": against one wall";
+    EXPECT_EQ(elements(in_corner.x(), in_corner.y()), centred) << name << ": in a corner";
+  }
 }
 
 TEST(PrismPairTest, AThroughHoleIsReadToTheBlocksBottom) {

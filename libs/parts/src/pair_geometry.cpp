@@ -127,6 +127,34 @@ double polygon_gap(const Polygon2d& a, const Polygon2d& b) {
   return d;
 }
 
+// How far the peg may stand from a wall: the translations t the walls allow are those with
+// n_i . t <= gap_i for every edge i of the peg's section (its outward normal n_i, its wall gap_i
+// away when centred), a polygon; the largest gap_i - n_i . t over it lies at one of its corners,
+// where two of the constraints meet. (For a section that is not convex the half-planes bound
+// the translations a little too generously: the play errs large, never small.)
+double fit_play(const Polygon2d& peg, const Polygon2d& hole) {
+  const size_t n = peg.size();
+  std::vector<V2> normals(n);
+  std::vector<double> gaps(n);
+  for (size_t i = 0; i < n; ++i) {
+    normals[i] = edge_normal(peg, i);
+    gaps[i] = normals[i].dot(hole[i] - peg[i]);
+  }
+  double play = 0;
+  for (size_t i = 0; i < n; ++i)
+    for (size_t j = i + 1; j < n; ++j) {
+      Eigen::Matrix2d a;
+      a << normals[i].transpose(), normals[j].transpose();
+      if (std::abs(a.determinant()) < 1e-9) continue;  // parallel walls meet nowhere
+      const V2 t = a.inverse() * V2(gaps[i], gaps[j]);
+      bool allowed = true;
+      for (size_t k = 0; k < n && allowed; ++k) allowed = normals[k].dot(t) <= gaps[k] + kLengthEps;
+      if (!allowed) continue;
+      for (size_t k = 0; k < n; ++k) play = std::max(play, gaps[k] - normals[k].dot(t));
+    }
+  return play;
+}
+
 // The peg's section matched onto the hole's: a turn, a shift, a clearance.
 struct Match {
   double yaw = 0;
@@ -357,6 +385,7 @@ PairGeometry PairGeometry::from_models(const contact::Polyhedron& peg, const con
     g.hole_section_m[i] = g.hole_yaw_rad == 0 ? d : rotate(-g.hole_yaw_rad, d);
   }
   g.clearance_m = best->clearance == 0 ? 0.0 : polygon_gap(g.peg_section_m, g.hole_section_m);
+  g.play_m = best->clearance == 0 ? 0.0 : fit_play(g.peg_section_m, g.hole_section_m);
   V2 hole_lo = V2::Constant(std::numeric_limits<double>::infinity()), hole_hi = -hole_lo;
   for (const V2& p : g.hole_section_m) {
     hole_lo = hole_lo.cwiseMin(p);
@@ -416,9 +445,9 @@ double PairGeometry::peg_depth_m(const V& p) const {
   return std::min({p.z(), peg_length_m - p.z(), boundary_distance(peg_section_m, p.head<2>())});
 }
 
-double fit_clearance_m(const contact::Polyhedron& peg, const contact::Polyhedron& block) {
+double fit_play_m(const contact::Polyhedron& peg, const contact::Polyhedron& block) {
   try {
-    return PairGeometry::from_models(peg, block).clearance_m;
+    return PairGeometry::from_models(peg, block).play_m;
   } catch (const contact::ModelError&) {
     return 0;
   }

@@ -49,7 +49,7 @@ Recognizer::Recognizer(const contact::Polyhedron& grasped, const contact::Polyhe
     : grasped_(grasped),
       environment_(environment),
       options_(options),
-      clearance_m_(parts::fit_clearance_m(grasped, environment)),
+      play_m_(parts::fit_play_m(grasped, environment)),
       filter_(options.filter),
       grasped_symmetries_(contact::symmetries(grasped)),
       environment_symmetries_(contact::symmetries(environment)) {}
@@ -86,8 +86,8 @@ RecognizedFrame Recognizer::add(const Eigen::Isometry3d& world_T_grasped, const 
                       ? contact::nearest_alike(env_T_grasped, grasped_symmetries_, *grasped_reference_)
                       : contact::upright_alike(env_T_grasped, grasped_symmetries_, Eigen::Vector3d::UnitZ());
   RecognizedFrame out;
-  out.measured = contact::detect_contacts(grasped_, env_T_grasped, environment_, identity,
-                                          options_.contact_tolerance_m + clearance_m_);
+  out.measured =
+      contact::detect_contacts(grasped_, env_T_grasped, environment_, identity, options_.contact_tolerance_m + play_m_);
   // Detection within a tolerance also pairs edges that are parallel or nearly so (the peg's
   // bottom edge lying along the rim's, a fraction of a millimetre above it): such an element
   // has no well-defined contact normal, and the vertices at the edge's ends, which detection
@@ -119,7 +119,7 @@ RecognizedFrame Recognizer::add(const Eigen::Isometry3d& world_T_grasped, const 
     used = std::move(grown);
   }
   out.exact = contact::detect_contacts(grasped_, out.correction.world_T_grasped, environment_, identity,
-                                       kExactToleranceM + clearance_m_);
+                                       kExactToleranceM + play_m_);
   std::erase_if(out.exact.contacts, degenerate);
   // A correction that lost an element of the measured relation did not converge onto it: the
   // measured relation is the better guess.

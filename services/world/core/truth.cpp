@@ -67,7 +67,7 @@ std::string dof_signature(const contact::StateDofs& dofs, bool singular) {
   return out;
 }
 
-double truth_tolerance_m(const PairGeometry& geometry) { return kContactToleranceM + geometry.clearance_m; }
+double truth_tolerance_m(const PairGeometry& geometry) { return kContactToleranceM + geometry.play_m; }
 
 std::vector<ContactRun> truth_contact_sequence(const Demonstration& demonstration, const PegInHoleModels& models,
                                                double frame_rate_hz, double tolerance_m, double min_dwell_s) {

@@ -54,6 +54,10 @@ struct PairGeometry {
   // The smallest distance from the centred peg to the walls (0: a zero-clearance fit, as the
   // shipped square pair; the contact physics then adds ContactMaterial::clearance_m).
   double clearance_m = 0;
+  // The fit's play: the largest gap to a wall while the peg stands anywhere the walls let it
+  // (2 clearances across a square hole, 3 from a triangular hole's corner to the wall
+  // opposite). Where in it the peg floats is no part of the task's contact state.
+  double play_m = 0;
   bool hole_through = false;   // a through hole: its "bottom" is the block's, on the table
   double hole_bottom_z_m = 0;  // block frame; block_min_m.z() for a through hole
   // A 45-degree chamfer at the mouth (0: none): at the top face the outline is hole_section_m
@@ -93,9 +97,10 @@ struct PairGeometry {
   double peg_depth_m(const Eigen::Vector3d& p_peg) const;
 };
 
-// The clearance of the fit when the two models are a pair PairGeometry reads (a prism peg, a box
-// with its hole); 0 for any other two models, which are then taken as they are. Contact states
-// are detected this much more loosely (a peg in a loose hole is held by its walls all the same).
-double fit_clearance_m(const contact::Polyhedron& peg, const contact::Polyhedron& block);
+// The fit's play (PairGeometry::play_m) when the two models are a pair PairGeometry reads (a
+// prism peg, a box with its hole); 0 for any other two models, which are then taken as they are.
+// Contact states are detected this much more loosely (a peg in a loose hole is held by its walls
+// all the same).
+double fit_play_m(const contact::Polyhedron& peg, const contact::Polyhedron& block);
 
 }  // namespace mitori::parts

@@ -21,7 +21,7 @@
 
 namespace mitori::task_recognition {
 
-// The relation at a corrected pose is detected within this beyond the fit's clearance:
+// The relation at a corrected pose is detected within this beyond the fit's play:
 // rounding, not vision.
 inline constexpr double kExactToleranceM = 1e-4;
 
@@ -81,8 +81,8 @@ class Recognizer {
   const contact::Polyhedron& grasped_;
   const contact::Polyhedron& environment_;
   RecognizerOptions options_;
-  // The fit's clearance (parts::fit_clearance_m): both tolerances are beyond it, as the truth's.
-  double clearance_m_;
+  // The fit's play (parts::fit_play_m): both tolerances are beyond it, as the truth's.
+  double play_m_;
   TransitionFilter filter_;
   // The models' motions onto themselves, and the poses (environment in the world, grasped in
   // the environment's frame) of the last frame whose relation was the current state's.

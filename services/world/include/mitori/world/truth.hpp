@@ -18,11 +18,12 @@ namespace mitori::world {
 // The contact tolerance of libs/contact's tests and analysis, 0.1 mm.
 inline constexpr double kContactToleranceM = 1e-4;
 
-// The truth's contact tolerance for a pair: kContactToleranceM beyond the fit's clearance. The
-// walls of a hole with clearance c hold the peg within c of them wherever it is: the task's
+// The truth's contact tolerance for a pair: kContactToleranceM beyond the fit's play
+// (PairGeometry::play_m). A hole with clearance holds the peg wherever in it the peg floats,
+// against one wall and the play away from the one opposite or centred between them: the task's
 // contact state (what the thesis's zero-clearance analysis calls "in the hole, the walls on
-// four sides") is the same whether the peg touches a wall or floats c away from it. A tighter
-// tolerance would make the state of a peg in a loose hole flicker with every micron of tremor.
+// every side") is the same in each. A tighter tolerance would make it depend on where within the
+// play the demonstrator's tremor put the peg, which no camera sees to a tenth of a millimetre.
 double truth_tolerance_m(const PairGeometry& geometry);
 
 // How long the demonstration must hold a relation for it to be one of the task's states:
