@@ -90,6 +90,43 @@ TEST(Segmentation, TheMovingPegIsGraspedAndTheBlockIsEnvironment) {
   EXPECT_GT(score(out, block, nullptr).environment_recall, 0.9);
 }
 
+// The hand and the peg hover over the same part of the block for longer than the block was seen
+// alone there (aligning over the hole, going down into it): each of those pixels shows the peg
+// in most frames, but it moves, so it never holds one at one depth for long. It stays the
+// grasped object; left still on the block, it becomes environment after as many frames as the
+// block had been seen there.
+TEST(Segmentation, APegHoveringOverTheBlockStaysGraspedUntilItRestsThere) {
+  std::mt19937_64 rng(2);
+  Segmenter s(kW, kH);
+  for (int i = 0; i < 5; ++i) s.add_background_frame(frame(nullptr, nullptr, rng));
+  s.finish_background();
+  const Rect block{50, 40, 110, 90};
+  std::vector<PixelClass> out(static_cast<size_t>(kW * kH));
+  for (int i = 0; i < 30; ++i) s.classify(frame(&block, nullptr, rng), out);
+  // 90 frames (three times the warm-up) swaying 4 pixels either way over u = 70..85 and bobbing
+  // 2 cm up and down: the middle of it is the peg's in every frame, never long at one depth.
+  for (int i = 0; i < 90; ++i) {
+    const int u = 70 + (i % 9) - 4;
+    const Rect peg{u, 50, u + 15, 65};
+    auto f = frame(&block, &peg, rng);
+    for (int v = peg.v0; v < peg.v1; ++v)
+      for (int x = peg.u0; x < peg.u1; ++x) {
+        auto& d = f[static_cast<size_t>(v * kW + x)];
+        if (d != 0) d = static_cast<uint16_t>(d - 4 * (i % 6));
+      }
+    s.classify(f, out);
+    SCOPED_TRACE("frame " + std::to_string(i));
+    ASSERT_GT(score(out, block, &peg).grasped_recall, 0.9);
+  }
+  // Set down at u = 70 and left: the block was seen there for about 30 frames.
+  const Rect resting{70, 50, 85, 65};
+  int frames_to_environment = 0;
+  for (int i = 0; i < 200 && score(out, block, &resting).grasped_recall > 0.5; ++i, ++frames_to_environment)
+    s.classify(frame(&block, &resting, rng), out);
+  EXPECT_GT(frames_to_environment, 10);
+  EXPECT_LT(frames_to_environment, 200) << "a part at rest becomes environment";
+}
+
 TEST(Segmentation, RejectsWrongSizesAndOrder) {
   Segmenter s(kW, kH);
   std::vector<uint16_t> small(10);

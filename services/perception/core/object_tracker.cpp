@@ -207,6 +207,7 @@ std::optional<MatchResult> ObjectTracker::keep(Candidate c) {
     if (velocity_.norm() > options_.max_motion_per_frame_m) velocity_ = Eigen::Vector3d::Zero();
   }
   before_score_ = last_ ? evidence_.score() : 0.0;
+  held_frames_ = 0;
   last_ = c.fit.world_T_model;
   evidence_ = c.evidence;
   held_ = c.fit;
@@ -214,6 +215,7 @@ std::optional<MatchResult> ObjectTracker::keep(Candidate c) {
 }
 
 std::optional<MatchResult> ObjectTracker::hold() {
+  ++held_frames_;
   velocity_ = Eigen::Vector3d::Zero();
   return held_;
 }
@@ -308,7 +310,9 @@ std::optional<MatchResult> ObjectTracker::update(const std::vector<Eigen::Vector
     ++searches_;
     const Candidate fresh = search(points, camera);
     const bool tracked_ok = good(tracked) && within(tracked);
-    if (good(fresh) && within(fresh) && (!tracked_ok || (reachable(fresh) && prior(fresh) > prior(tracked))))
+    const bool held_too_long = held_frames_ >= options_.max_held_frames;
+    if (good(fresh) && (within(fresh) || held_too_long) &&
+        (!tracked_ok || ((reachable(fresh) || held_too_long) && prior(fresh) > prior(tracked))))
       return keep(fresh);
     if (tracked_ok) return keep(tracked);
     // Something of the part's size is seen, but only out of the part's reach: hold.

@@ -25,6 +25,8 @@ Segmenter::Segmenter(int width, int height, SegmentationConfig config)
   const auto n = static_cast<size_t>(width) * static_cast<size_t>(height);
   mode_depth_.assign(n, 0);
   mode_votes_.assign(n, 0);
+  nearer_depth_.assign(n, 0);
+  nearer_run_.assign(n, 0);
 }
 
 void Segmenter::check_size(size_t n, const char* what) const {
@@ -126,16 +128,36 @@ SegmentationCounts Segmenter::classify(std::span<const uint16_t> depth_mm, std::
       const uint16_t bg = background_[i];
       const bool part = bg == 0 || d + config_.foreground_threshold_mm < bg;
       if (!part) continue;
-      // The mode vote: agreeing depths strengthen the pixel's surface, others wear it down.
+      // The mode vote: agreeing depths strengthen the pixel's surface, farther ones wear it
+      // down (what stood there has gone), a nearer one replaces it only after holding the pixel
+      // as long (see the header).
       uint16_t& mode = mode_depth_[i];
       int16_t& votes = mode_votes_[i];
-      if (votes > 0 && std::abs(static_cast<int>(d) - static_cast<int>(mode)) <= config_.stable_tolerance_mm) {
+      int16_t& nearer_run = nearer_run_[i];
+      const int tolerance = config_.stable_tolerance_mm;
+      if (votes > 0 && std::abs(static_cast<int>(d) - static_cast<int>(mode)) <= tolerance) {
         if (votes < config_.max_votes) ++votes;
+        nearer_run = 0;
+      } else if (votes > 0 && d < mode) {
+        uint16_t& nearer = nearer_depth_[i];
+        if (nearer_run > 0 && std::abs(static_cast<int>(d) - static_cast<int>(nearer)) <= tolerance) {
+          if (nearer_run < config_.max_votes) ++nearer_run;
+        } else {
+          nearer = d;
+          nearer_run = 1;
+        }
+        if (nearer_run >= votes) {
+          mode = nearer;
+          votes = nearer_run;
+          nearer_run = 0;
+        }
       } else if (votes > 0) {
         --votes;
+        nearer_run = 0;
       } else {
         mode = d;
         votes = 1;
+        nearer_run = 0;
       }
       const bool trusted = votes >= config_.min_votes;
       const bool at_mode = std::abs(static_cast<int>(d) - static_cast<int>(mode)) <= config_.stable_tolerance_mm;

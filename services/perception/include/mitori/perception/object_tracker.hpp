@@ -59,6 +59,10 @@ struct TrackerOptions {
   // the hand, while the part itself moves a small fraction of its size in a frame. The last pose
   // kept is held instead. A fraction of the model, so that a larger part may move as much more.
   double collapsed_reach_of_radius = 0.1;
+  // A pose held (a search found the part only out of its reach) for this many frames in a row
+  // was the wrong one to hold: the part moved on while the tracker stood still. The search's
+  // answer is then taken wherever it lies.
+  int max_held_frames = 5;
   // A part lost is first looked for within this of where it was last seen, then everywhere.
   double reacquire_reach_m = 0.03;
   // With the sensor's sample spacing known (set_sample_angle): points this many spacings apart
@@ -104,6 +108,7 @@ class ObjectTracker {
     last_.reset();
     velocity_ = Eigen::Vector3d::Zero();
     before_score_ = 0.0;
+    held_frames_ = 0;
   }
   uint64_t searches() const { return searches_; }
   // Candidates spread over these threads from now on (nothing: on the caller's alone).
@@ -165,6 +170,7 @@ class ObjectTracker {
   std::vector<Eigen::Vector3d> own_;                    // this frame's points near the part (own_points)
   double sample_angle_rad_ = 0.0;
   uint64_t searches_ = 0;
+  int held_frames_ = 0;  // hold() in a row
   WorkerPool* pool_ = nullptr;
 };
 

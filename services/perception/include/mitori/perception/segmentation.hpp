@@ -5,11 +5,17 @@
 //    has shown most often (the mode of its depth histogram through the sequence, estimated by
 //    a majority vote in constant memory per pixel), and a pixel at that depth is the
 //    environment object, a pixel nearer than it the grasped object (which moves, so it never
-//    holds a pixel long enough to become its mode);
+//    holds a pixel long enough to become its mode). A nearer depth does not wear the mode down:
+//    the grasped part and the hand pass over the block again and again, hover over the hole
+//    and go down into it, and a vote they could wear down turns the block under them into the
+//    part (the peg then vanishes from the grasped pixels as it enters the hole). It replaces
+//    the mode only when it has held the pixel, at one depth, for as many frames in a row as
+//    the mode has votes;
 //  - the first warm_up_frames frames are the warm-up: the scene must show the environment object
 //    alone (the demonstrator's hand still out of view), and every part pixel counts as
 //    environment while the modes form. After that, a grasped object that stays still for
-//    max_votes frames becomes environment too, as an assembled part should;
+//    as long as the environment was seen there (at most max_votes frames) becomes environment
+//    too, as an assembled part should;
 //  - small specks in either mask (noise, edge pixels) are removed by an opening and a minimum
 //    blob size.
 // Frames are row-major millimetres, 0 = no return. OpenCV is used inside, not in this header.
@@ -82,6 +88,9 @@ class Segmenter {
   std::vector<uint16_t> background_;
   std::vector<uint16_t> mode_depth_;  // per pixel: the depth voted for
   std::vector<int16_t> mode_votes_;
+  // Per pixel: a nearer surface seen there frame after frame, and for how many frames.
+  std::vector<uint16_t> nearer_depth_;
+  std::vector<int16_t> nearer_run_;
   std::vector<uint8_t> environment_mask_, grasped_mask_;  // this frame's, kept to reuse
   uint64_t frames_ = 0;
 };
