@@ -56,12 +56,20 @@ Score score(const std::vector<PixelClass>& out, const Rect& block, const Rect* p
           other ? static_cast<double>(other_grasped) / other : 0.0};
 }
 
-TEST(Segmentation, TheMovingPegIsGraspedAndTheBlockIsEnvironment) {
-  std::mt19937_64 rng(1);
+const Rect kBlock{50, 40, 110, 90};
+
+// A segmenter that has learnt the empty table.
+Segmenter with_background(std::mt19937_64& rng) {
   Segmenter s(kW, kH);
   for (int i = 0; i < 5; ++i) s.add_background_frame(frame(nullptr, nullptr, rng));
   s.finish_background();
-  const Rect block{50, 40, 110, 90};
+  return s;
+}
+
+TEST(Segmentation, TheMovingPegIsGraspedAndTheBlockIsEnvironment) {
+  std::mt19937_64 rng(1);
+  Segmenter s = with_background(rng);
+  const Rect& block = kBlock;
   std::vector<PixelClass> out(static_cast<size_t>(kW * kH));
   // Warm-up: the block alone.
   for (int i = 0; i < 30; ++i) {
@@ -97,10 +105,8 @@ TEST(Segmentation, TheMovingPegIsGraspedAndTheBlockIsEnvironment) {
 // block had been seen there.
 TEST(Segmentation, APegHoveringOverTheBlockStaysGraspedUntilItRestsThere) {
   std::mt19937_64 rng(2);
-  Segmenter s(kW, kH);
-  for (int i = 0; i < 5; ++i) s.add_background_frame(frame(nullptr, nullptr, rng));
-  s.finish_background();
-  const Rect block{50, 40, 110, 90};
+  Segmenter s = with_background(rng);
+  const Rect& block = kBlock;
   std::vector<PixelClass> out(static_cast<size_t>(kW * kH));
   for (int i = 0; i < 30; ++i) s.classify(frame(&block, nullptr, rng), out);
   // 90 frames (three times the warm-up) swaying 4 pixels either way over u = 70..85 and bobbing
