@@ -450,6 +450,7 @@ TEST(PartsCli, WritesChecksAndRefusesToOverwrite) {
   const std::string info = parts_cli::pair_info(dir / "tri_peg");
   EXPECT_NE(info.find("symmetries 6"), std::string::npos) << info;
   EXPECT_NE(info.find("blind hole 40 mm deep"), std::string::npos) << info;
+  EXPECT_NE(info.find("clearance 0.2 mm, play 0.6 mm"), std::string::npos) << info;  // a triangle's: 3 clearances
   EXPECT_THROW(parts_cli::catalogue_files(dir, {"no_such_pair"}), parts_cli::UsageError);
   std::filesystem::remove_all(dir);
 }

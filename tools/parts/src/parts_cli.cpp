@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "mitori/contact/solid.hpp"
+#include "mitori/parts/pair_geometry.hpp"
 
 namespace mitori::parts_cli {
 
@@ -207,6 +208,21 @@ std::string pair_info(const fs::path& dir) {
     std::snprintf(buf, sizeof buf, "; volume %.6g mm^3; symmetries %zu (proper motions onto itself)\n",
                   m.volume() / (kMm * kMm * kMm), symmetries);
     os << buf;
+  }
+  // How the services read the two together: the fit's clearance and the play within which
+  // contacts are detected (parts::PairGeometry), or why they are taken as two plain models.
+  try {
+    const auto g = parts::PairGeometry::from_models(contact::Polyhedron::load(dir / "peg.off"),
+                                                    contact::Polyhedron::load(dir / "block.off"));
+    char buf[300];
+    std::snprintf(buf, sizeof buf,
+                  "fit    clearance %s mm, play %s mm (contacts are detected within the play beyond each "
+                  "tolerance); hole at (%.2f, %.2f) mm, turned %.2f deg\n",
+                  mm(g.clearance_m).c_str(), mm(g.play_m).c_str(), g.hole_centre_m.x() / kMm + 0.0,
+                  g.hole_centre_m.y() / kMm + 0.0, g.hole_yaw_rad * 180 / M_PI);
+    os << buf;
+  } catch (const contact::ModelError& e) {
+    os << "fit    not read as a peg and its hole (" << e.what() << "): contacts at the models' own tolerance\n";
   }
   return os.str();
 }
