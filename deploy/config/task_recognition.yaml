@@ -5,7 +5,7 @@ parts: square_peg             # the part pair: models/<pair>/ or a folder (a dep
 contact_tolerance_m: 0.001     # features this close at the measured poses are in contact
 min_frames: 3                  # frames of the last `window` a new contact state must show (flicker)
 window: 5
-override_frames: 5             # ... of the last `override_window` for an impossible direct
+override_frames: 4             # ... of the last `override_window` for an impossible direct
 override_window: 8             # transition, taken through the implied state between (0: never)
 excursion_frames: 8            # the task model leaves out states that return to the one before within this many frames (0: keep all)
 task_id: peg_in_hole           # key of the task model

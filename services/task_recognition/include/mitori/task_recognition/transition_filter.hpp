@@ -26,10 +26,12 @@ namespace mitori::task_recognition {
 
 struct TransitionFilterOptions {
   int min_frames = 3;  // frames of the last `window` showing a relation before a possible transition is taken
-  // ... of the last `override_window` before an impossible one is (0: never). Of the order of
-  // the shortest real states (a hexagonal peg's corner crossing the rim: 5-7 frames at 15 fps),
-  // longer than the vote for a possible one.
-  int override_frames = 5;
+  // ... of the last `override_window` before an impossible one is (0: never). Fewer than the
+  // shortest real states have frames: a hexagonal peg's corner crossing the rim lasts 3-7
+  // frames at 15 fps and is reached "impossibly" (its corner leaves the top face as two of its
+  // edges start crossing the rim's, at one instant), and a frame of it often reads otherwise;
+  // more than the vote for a possible one.
+  int override_frames = 4;
   int window = 5;
   int override_window = 8;
   // The task model leaves out excursions shorter than this many frames (0: none left out); see
