@@ -160,7 +160,7 @@ SegmentationCounts Segmenter::classify(std::span<const uint16_t> depth_mm, std::
         nearer_run = 0;
       }
       const bool trusted = votes >= config_.min_votes;
-      const bool at_mode = std::abs(static_cast<int>(d) - static_cast<int>(mode)) <= config_.stable_tolerance_mm;
+      const bool at_mode = std::abs(static_cast<int>(d) - static_cast<int>(mode)) <= tolerance;
       if (warm_up || (trusted && at_mode)) {
         environment[u] = 255;
         environment_bounds.add(u, v);

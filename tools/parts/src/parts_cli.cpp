@@ -170,16 +170,17 @@ int write_files(const std::vector<PlannedFile>& files, bool overwrite, bool chec
 std::string pair_info(const fs::path& dir) {
   if (!fs::is_directory(dir)) throw UsageError(dir.string() + ": no such folder");
   std::ostringstream os;
+  std::vector<contact::Polyhedron> models;  // peg, block: read once, described, then read as a pair
   for (const char* which : {"peg", "block"}) {
     const fs::path file = dir / (std::string(which) + ".off");
     if (!fs::exists(file))
       throw UsageError(file.string() + " is missing (a pair's folder holds peg.off and block.off)");
-    contact::Polyhedron m;
     try {
-      m = contact::Polyhedron::load(file);
+      models.push_back(contact::Polyhedron::load(file));
     } catch (const contact::ModelError& e) {
       throw UsageError(e.what());
     }
+    const contact::Polyhedron& m = models.back();
     const auto box = contact::bounding_box(m);
     const Eigen::Vector3d size = box.high - box.low;
     const size_t symmetries = contact::symmetries(m).size();
@@ -212,8 +213,7 @@ std::string pair_info(const fs::path& dir) {
   // How the services read the two together: the fit's clearance and the play within which
   // contacts are detected (parts::PairGeometry), or why they are taken as two plain models.
   try {
-    const auto g = parts::PairGeometry::from_models(contact::Polyhedron::load(dir / "peg.off"),
-                                                    contact::Polyhedron::load(dir / "block.off"));
+    const auto g = parts::PairGeometry::from_models(models[0], models[1]);
     char buf[300];
     std::snprintf(buf, sizeof buf,
                   "fit    clearance %s mm, play %s mm (contacts are detected within the play beyond each "
