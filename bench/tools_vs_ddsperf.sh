@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The live tools and the recorder measured, each beside ddsperf in the same run:
 #   1. record throughput of 600 KiB samples (ddsperf's publisher, reliable keep-all) into an
-#      MCAP file on tmpfs, as a ratio of ddsperf's own subscriber on the same publisher;
+#      MCAP file on tmpfs and into /dev/null, as a ratio of ddsperf's own subscriber on the same
+#      publisher, with the rate the file's directory takes the same bytes at (dd, no network);
 #   2. a mixed load held for --mixed seconds, recorded with zstd: depth 640x480 at 30 Hz,
 #      arm_state at 1 kHz, object_poses at 30 Hz; loss per topic;
 #   3. replay timing: published vs recorded inter-sample time at 1x, p50/p99/max;
@@ -57,6 +58,13 @@ ddsperf_rate() {
 ddsperf_lost() { awk '/size [0-9]+ total/ { for (i = 1; i <= NF; i++) if ($i == "lost") l = $(i+1) } END { print l + 0 }' "$1"; }
 bag_json() { "$mitori" bag info "$1" --json; }
 
+# The depth frames of sections 2-4.
+cat > "$tmp/source.yaml" <<EOF
+rate_hz: 30
+width: 640
+height: 480
+EOF
+
 echo "mitori tools vs ddsperf on $(hostname), $(nproc) cores, Cyclone $(dpkg-query -W -f='${Version}' cyclonedds-tools 2>/dev/null || echo '?'), files in $tmpbase"
 
 # --- 1. record throughput ---------------------------------------------------------------------
@@ -64,7 +72,10 @@ if wants 1; then
 echo
 echo "1. record throughput, 600 KiB samples, ${duration}s, reliable keep-all publisher (ddsperf pub)"
 size=614400
-ratios=() dds_rates=() rec_rates=() dds_cpu=() rec_cpu=()
+ratios=() dds_rates=() rec_rates=() dds_cpu=() rec_cpu=() null_ratios=() null_rates=() null_cpu=() dd_rates=() dd_cpu=()
+# The recorder's summary line for a topic: "  TOPIC: N sample(s), SIZE, R Hz over S s, lost L".
+summary_rate() { awk -v t="$2:" '$1 == t { for (i = 1; i <= NF; i++) if ($i == "Hz") print $(i-1) }' "$1"; }
+summary_count() { awk -v t="$2:" '$1 == t { print $2 }' "$1"; }
 for round in $(seq 1 "$rounds"); do
   next_domain
   # Each subscriber's CPU time (user + system, bash's `time`) over the samples it got: what
@@ -96,6 +107,28 @@ print(ch["rate_hz"], ch["count"], ch.get("lost", 0))')
     "$round" "$dds_rate" "$(python3 -c "print($dds_rate*$size/1e9)")" "$rec_rate" \
     "$(python3 -c "print($rec_rate*$size/1e9)")" "$rec_count" "$rec_lost" "$ratio" "$dds_us" "$rec_us"
   rm -f "$tmp/rec.mcap"
+  # The same recorder with nothing to store: the file's own copy into tmpfs left out.
+  next_domain
+  ( TIMEFORMAT='%U %S'; time "$mitori" record --domain "$domain" -o /dev/null DDSPerfRDataKS \
+    --compression none --wait 0 --duration $((duration + 4)) -q > "$tmp/null.txt" 2>&1 ) 2> "$tmp/null.cpu" & rec=$!
+  pids+=("$rec")
+  sleep 1
+  ddsperf -i "$domain" -D "$duration" -k all pub size $size > "$tmp/dpub3.txt" 2>&1 || true
+  wait "$rec" || true
+  null_rate=$(summary_rate "$tmp/null.txt" DDSPerfRDataKS) null_count=$(summary_count "$tmp/null.txt" DDSPerfRDataKS)
+  null_rate=${null_rate:-0} null_count=${null_count:-0}
+  null_us=$(awk -v n="$null_count" '{ if (n > 0) printf "%.0f", ($1 + $2) * 1e6 / n; else print 0 }' "$tmp/null.cpu")
+  null_ratio=$(python3 -c "print(f'{$null_rate/$dds_rate:.2f}' if $dds_rate > 0 else '0')")
+  null_ratios+=("$null_ratio") null_rates+=("$null_rate") null_cpu+=("$null_us")
+  # The directory itself, for the bytes the tmpfs recording wrote: what bounds it, network aside.
+  # Its CPU time is what the kernel's copy into the file costs, which ddsperf's subscriber never pays.
+  read -r dd_s dd_user dd_sys < <( { TIMEFORMAT='%R %U %S'; time dd if=/dev/zero of="$tmp/dd.bin" bs=$size count="$rec_count" 2>/dev/null; } 2>&1 | tail -1)
+  rm -f "$tmp/dd.bin"
+  dd_rate=$(python3 -c "print(f'{$rec_count/$dd_s:.0f}' if $dd_s > 0 else '0')")
+  dd_us=$(python3 -c "print(f'{($dd_user + $dd_sys) * 1e6 / $rec_count:.0f}' if $rec_count > 0 else '0')")
+  dd_rates+=("$dd_rate") dd_cpu+=("$dd_us")
+  printf "            mitori record -o /dev/null %.0f samples/s, %s samples, ratio %s, CPU per sample %s us | dd of %s samples into %s: %s samples/s, CPU per sample %s us\n" \
+    "$null_rate" "$null_count" "$null_ratio" "$null_us" "$rec_count" "$tmpbase" "$dd_rate" "$dd_us"
 done
 median() { printf '%s\n' "$@" | sort -g | awk '{ v[NR] = $1 } END { print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
 printf "   median ratio record/ddsperf: %s\n" "$(median "${ratios[@]}")"
@@ -106,6 +139,12 @@ printf "   median rates: ddsperf sub %.0f, mitori record %.0f samples/s | ratio 
   "$dds_median" "$rec_median" "$(python3 -c "print(f'{$rec_median/$dds_median:.2f}' if $dds_median > 0 else '0')")"
 printf "   median CPU per sample (user + system, whole process): ddsperf sub %s us, mitori record %s us\n" \
   "$(median "${dds_cpu[@]}")" "$(median "${rec_cpu[@]}")"
+null_median=$(median "${null_rates[@]}") dd_median=$(median "${dd_rates[@]}")
+printf "   into /dev/null: median ratio %s, ratio of the medians %s, CPU per sample %s us\n" \
+  "$(median "${null_ratios[@]}")" "$(python3 -c "print(f'{$null_median/$dds_median:.2f}' if $dds_median > 0 else '0')")" \
+  "$(median "${null_cpu[@]}")"
+printf "   %s alone (dd, same bytes): median %s samples/s, %s of ddsperf's median, CPU per sample %s us\n" "$tmpbase" \
+  "$dd_median" "$(python3 -c "print(f'{$dd_median/$dds_median:.2f}' if $dds_median > 0 else '0')")" "$(median "${dd_cpu[@]}")"
 
 fi
 
@@ -114,11 +153,6 @@ if wants 2; then
 echo
 echo "2. mixed load for ${mixed}s, recorded with zstd: depth 640x480@30Hz, arm_state@1kHz, object_poses@30Hz"
 next_domain
-cat > "$tmp/source.yaml" <<EOF
-rate_hz: 30
-width: 640
-height: 480
-EOF
 "$mitori" record --domain "$domain" -o "$tmp/mixed.mcap" depth_frames arm_state object_poses \
   --compression zstd --wait 0 -q > "$tmp/mixed-rec.txt" 2>&1 & rec=$!; pids+=("$rec")
 sleep 1

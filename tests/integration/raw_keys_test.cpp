@@ -4,6 +4,7 @@
 
 #include <map>
 #include <string>
+#include <thread>
 
 #include "mitori/dyntype/cdr.hpp"
 #include "mitori/mesh/dynamic.hpp"
@@ -90,6 +91,26 @@ TEST_F(RawKeys, ExclusiveOwnershipIsDecidedPerInstance) {
   ASSERT_TRUE(weak.write(pose("holed_block", 3)));
   ASSERT_EQ(dds_wait_for_acks(weak.handle(), DDS_SECS(5)), DDS_RETCODE_OK);
   EXPECT_EQ(taken(reader), (std::map<std::string, std::vector<uint64_t>>{{"holed_block", {3}}, {"peg", {1}}}));
+}
+
+// A recorder takes in batches; the time it logs must still be when each sample came in.
+TEST_F(RawKeys, ASampleKeepsTheTimeItWasReceivedAtNotWhenItIsTaken) {
+  RawWriter writer(participant_, type_->blobs(), "raw_keys_d", keep_last_1(qos::Role::kWriter), type_->type());
+  RawReader reader(participant_, type_->name(), true, "raw_keys_d", keep_last_1(qos::Role::kReader), type_->type());
+  ASSERT_TRUE(wait_until([&] { return writer.matched_readers() > 0; }, 10s));
+  const int64_t before = dds_time();
+  ASSERT_TRUE(writer.write(pose("peg", 1)));
+  ASSERT_EQ(dds_wait_for_acks(writer.handle(), DDS_SECS(5)), DDS_RETCODE_OK);
+  const int64_t acked = dds_time();
+  std::this_thread::sleep_for(50ms);
+  const int64_t taking = dds_time();
+  int64_t received = 0;
+  ASSERT_EQ(reader.take(
+                [&](std::span<const std::byte>, const RawSampleInfo& info) { received = info.reception_timestamp_ns; }),
+            1u);
+  EXPECT_GE(received, before);
+  EXPECT_LE(received, acked);
+  EXPECT_LT(received, taking);
 }
 
 }  // namespace

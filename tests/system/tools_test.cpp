@@ -462,6 +462,28 @@ TEST_F(Tools, LossIsCountedFromSequenceGapsAndFailsTheRecordingWhenAsked) {
   EXPECT_EQ(j["channels"][0]["lost"], 3);
 }
 
+// The recorder takes in batches, but a control stream's sample leaves the reader's history 4 ms
+// after it was written (its lifespan), taken or not: batches of 5 ms lost one sample in five.
+TEST_F(Tools, AControlStreamWhoseSamplesExpireIn4msIsRecordedWhole) {
+  const std::string bag = file("arm.mcap");
+  const pid_t rec = start("record", {"record", "-o", bag, "arm_state", "--wait", "0"});
+  auto [pub_rc, pub] =
+      run("pub", {"pub", "arm_state", R"({"arm_id": 0})", "-c", "2000", "-r", "1000", "--wait-matched", "10"});
+  ASSERT_EQ(pub_rc, 0) << pub;
+  wait_recorded("record", 2000, 3s);
+  processes_.signal(rec, SIGINT);
+  EXPECT_EQ(processes_.wait_exit(rec, 10s), 0) << processes_.log_of("record");
+  auto [info_rc, info] = run("bag_info", {"bag", "info", bag, "--json"});
+  ASSERT_EQ(info_rc, 0) << info;
+  const auto j = nlohmann::json::parse(info);
+  ASSERT_EQ(j["channels"].size(), 1u) << info;
+  const int count = j["channels"][0]["count"], lost = j["channels"][0]["lost"];
+  EXPECT_EQ(count + lost, 2000) << info;
+  // A sample kept from the recorder for 4 ms by a busy test machine expires too (the writer's
+  // promise: stale is worse than none), so a few may go; batching past the lifespan lost 400.
+  EXPECT_LT(lost, 100) << info;
+}
+
 TEST_F(Tools, ACatalogueTopicIsRecordedFromAWritersFirstSample) {
   const std::string bag = file("first.mcap");
   const pid_t rec = start("record", {"record", "-o", bag, "skill_command", "--wait", "0"});

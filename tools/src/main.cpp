@@ -147,7 +147,7 @@ int main(int argc, char** argv) {
     c->add_option("-w,--window", o.window, "the statistics are over the last N samples")->capture_default_str();
     c->add_option("--report", o.report_s, "time between reports, s")->capture_default_str();
     c->add_option("--duration", o.duration_s, "stop after this long (0: at Ctrl-C), s")->capture_default_str();
-    c->add_flag("--reception-time", o.reception_time, "time samples when taken, not by their source timestamp");
+    c->add_flag("--reception-time", o.reception_time, "time samples when received, not by their source timestamp");
     c->add_flag("--json", o.json, "one JSON object per report instead of text");
     return c;
   };
@@ -204,7 +204,7 @@ int main(int argc, char** argv) {
   std::string rec_compression = "zstd";
   auto* rec = app.add_subcommand("record",
                                  "Record live topics (raw CDR) into MCAP; catalogue topics from their writers' first "
-                                 "sample, others from discovery");
+                                 "sample, others from discovery; a message's log time is when it was received");
   tools::add_live_options(*rec, rec_o.live);
   rec->get_option("--wait")->description(
       "how long each named topic's writers may take to appear before giving up (0: wait for ever), s");

@@ -78,7 +78,7 @@ int rate(RateMode mode, const RateOptions& options, std::ostream& out, std::ostr
         if (const auto seq = seq_path->read(cdr);
             seq && seqs[info.publication_handle].add(*seq, info.source_timestamp_ns) == SeqTracker::Verdict::kDuplicate)
           return;  // delivered twice (seq_tracker.hpp)
-      const int64_t t = options.reception_time ? dds_time() : info.source_timestamp_ns;
+      const int64_t t = options.reception_time ? mesh::reception_time_ns(info) : info.source_timestamp_ns;
       window.add(t, cdr.size());
     };
     auto report = [&] {

@@ -17,7 +17,7 @@ struct RateOptions {
   std::size_t window = 10000;   // samples
   double report_s = 1.0;        // a line every this many seconds
   double duration_s = 0;        // 0 = until Ctrl-C
-  bool reception_time = false;  // time samples by when they are taken, not their source stamp
+  bool reception_time = false;  // time samples by when they were received, not their source stamp
   bool json = false;            // one JSON object per report
 };
 enum class RateMode { kHz, kBw };

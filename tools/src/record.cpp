@@ -11,6 +11,7 @@
 #include <mutex>
 #include <optional>
 #include <regex>
+#include <thread>
 #include <unistd.h>
 
 #include "mitori/dyntype/cdr.hpp"
@@ -26,6 +27,7 @@ namespace mitori::tools {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+constexpr auto kTakeBatch = std::chrono::milliseconds(5);  // see Recorder::run
 
 // One recorded topic: its reader, its channel in the sink and what it has seen. A catalogue
 // topic's track exists from the recorder's start, before any writer; its channel is opened by
@@ -44,6 +46,7 @@ struct Track {
   // Read by the sink thread when it closes a file, so atomics.
   std::atomic<uint64_t> received{0};
   std::atomic<uint64_t> bytes{0};
+  int64_t first_ns = 0, last_ns = 0;     // reception times of the first and the last sample recorded
   std::atomic<uint64_t> lost_status{0};  // SAMPLE_LOST + SAMPLE_REJECTED (best effort)
   // A reliable reader's rejected sample is stored again once there is room (Cyclone retries the
   // delivery), so only a best-effort reader's rejections are samples gone.
@@ -153,6 +156,11 @@ class Recorder {
         rc = 1;
         break;
       }
+      // Taken in batches: waking for each sample (and waking the file thread for it) cost this
+      // recorder about as much CPU as receiving a 600 KiB frame. A sample keeps the time it was
+      // received at, and the readers keep all (up to kMatchingReaderMaxSamples) meanwhile,
+      // for as long as their writers' lifespan lets them (take_batch).
+      if (taken_ > 0) std::this_thread::sleep_for(take_batch());
       if (Clock::now() >= next_status) {
         status_line(false);
         next_status += std::chrono::seconds(1);
@@ -174,6 +182,8 @@ class Recorder {
     uint64_t total = 0;
     for (const auto& t : tracks_) total += t->received;
     out_ << "recorded " << total << " sample(s) of " << recorded_topics() << " topic(s)\n";
+    for (const auto& t : tracks_)
+      if (t->received > 0) out_ << "  " << topic_summary(*t) << "\n";
     if (recorded_topics() == 0 && rc == 0) {
       err_ << "mitori record: nothing recorded: no topic " << (options_.all ? "was found" : "matched") << " on domain "
            << options_.live.domain << "; " << options_.output.string() << " holds no samples\n";
@@ -247,6 +257,7 @@ class Recorder {
         t->gaps_are_loss = qos::sequence_gaps_are_loss(&entry);
         take_type(*t, mesh::DynamicType::of_descriptor(session_.participant(), *descriptor));
         t->catalogue_policies = session_.qos_config().profiles.resolve(entry.profile, qos::Role::kWriter);
+        shortest_lifespan_ = std::min(shortest_lifespan_, t->catalogue_policies.lifespan);
         mesh::EndpointInfo writer;
         writer.policies = t->catalogue_policies;
         open_reader(*t, {writer});
@@ -264,6 +275,7 @@ class Recorder {
       if (!selected(topic) || failed_.count(topic) != 0) continue;
       const auto writers = session_.discovery().writers(topic);
       if (writers.empty()) continue;
+      for (const auto& w : writers) shortest_lifespan_ = std::min(shortest_lifespan_, w.policies.lifespan);
       if (Track* t = track_of(topic)) {
         warn_other_type(*t, writers);
         continue;
@@ -347,6 +359,7 @@ class Recorder {
   }
 
   bool drain() {
+    taken_ = 0;
     for (auto& t : tracks_) {
       bool ok = true;
       Track& track = *t;
@@ -362,7 +375,7 @@ class Recorder {
                        [](const auto& a, const auto& b) { return a.second.arrival < b.second.arrival; });
       for (auto& [sample, info] : batch) {
         if (!ok) break;
-        const auto log_time = static_cast<uint64_t>(dds_time());
+        const auto log_time = static_cast<uint64_t>(mesh::reception_time_ns(info));
         if (track.seq_path) {
           const auto seq = mesh::read_from_head(sample.pieces(), track.head,
                                                 [&](std::span<const std::byte> b) { return track.seq_path->read(b); });
@@ -375,6 +388,9 @@ class Recorder {
         }
         if (!track.channel) open_channel(track);
         ++track.received;
+        ++taken_;
+        if (track.first_ns == 0) track.first_ns = static_cast<int64_t>(log_time);
+        track.last_ns = static_cast<int64_t>(log_time);
         track.bytes += sample.size();
         ok = sink_->push(*track.channel, log_time, static_cast<uint64_t>(info.source_timestamp_ns), std::move(sample));
       }
@@ -427,6 +443,23 @@ class Recorder {
     return n;
   }
 
+  // A sample leaves a reader's history once its writer's lifespan is over (the control
+  // streams': 4 ms), taken or not: the batch is a quarter of the shortest lifespan seen.
+  std::chrono::nanoseconds take_batch() const {
+    return std::min<std::chrono::nanoseconds>(kTakeBatch, shortest_lifespan_ / 4);
+  }
+
+  // Its rate over its own span, first to last sample, as `bag info` gives a channel's.
+  static std::string topic_summary(const Track& t) {
+    const double span_s = static_cast<double>(t.last_ns - t.first_ns) / 1e9;
+    const auto n = static_cast<double>(t.received);
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "%s: %llu sample(s), %s, %.1f Hz over %.1f s, lost %llu", t.topic.c_str(),
+                  static_cast<unsigned long long>(t.received), human_bytes(static_cast<double>(t.bytes)).c_str(),
+                  span_s > 0 ? n / span_s : 0.0, span_s, static_cast<unsigned long long>(t.lost()));
+    return buf;
+  }
+
   void status_line(bool final_line) {
     if (options_.quiet && !final_line) return;
     uint64_t msgs = 0, bytes = 0;
@@ -460,8 +493,10 @@ class Recorder {
   std::vector<std::unique_ptr<Track>> tracks_;
   std::set<std::string> failed_;
   std::mutex print_mutex_;
-  bool warned_nothing_ = false;       // that no topic was found yet
-  std::unique_ptr<RecordSink> sink_;  // last: its thread stops before the tracks go
+  bool warned_nothing_ = false;                       // that no topic was found yet
+  std::size_t taken_ = 0;                             // by the last drain()
+  qos::Duration shortest_lifespan_ = qos::kInfinite;  // of the writers of the recorded topics
+  std::unique_ptr<RecordSink> sink_;                  // last: its thread stops before the tracks go
 };
 
 }  // namespace

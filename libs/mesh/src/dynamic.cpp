@@ -244,8 +244,9 @@ struct RawSerdata {
   RawBytes bytes;           // the sample, unless it is kept in `received`
   ReceivedPieces received;  // a large received sample (kKeptInPiecesMinBytes)
   size_t size = 0;
-  std::string key;       // dyn::InstanceKey's text; empty without a known type
-  uint64_t arrival = 0;  // RawSampleInfo::arrival
+  std::string key;           // dyn::InstanceKey's text; empty without a known type
+  uint64_t arrival = 0;      // RawSampleInfo::arrival
+  int64_t reception_ns = 0;  // RawSampleInfo::reception_timestamp_ns
 
   bool in_pieces() const { return !received.pieces.empty(); }
   // Copies bytes [off, off + n) out, wherever they are.
@@ -303,6 +304,7 @@ uint32_t key_hash(const std::string& key) { return ddsrt_mh3(key.data(), key.siz
 ddsi_serdata* with_key(RawSerdata* d) {
   static std::atomic<uint64_t> arrivals{0};
   d->arrival = ++arrivals;
+  d->reception_ns = dds_time();
   const auto& key = raw_type(d->c.type)->key;
   if (!key || d->c.kind == SDK_EMPTY) return &d->c;
   std::optional<std::string> text;
@@ -703,8 +705,9 @@ size_t RawReader::take_samples(const std::function<void(RawSample&&, const RawSa
   try {
     for (; i < count; ++i) {
       const RawSerdata* d = raw_data(sd[i]);
-      RawSampleInfo info{si[i].source_timestamp, si[i].publication_handle, si[i].instance_handle, si[i].valid_data,
-                         d->arrival};
+      RawSampleInfo info{
+          si[i].source_timestamp, si[i].publication_handle, si[i].instance_handle, si[i].valid_data, d->arrival,
+          d->reception_ns};
       RawSample sample;
       if (si[i].valid_data) {
         sample.held_ = sd[i];  // the take's reference, now the sample's

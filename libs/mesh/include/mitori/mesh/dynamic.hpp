@@ -70,7 +70,14 @@ struct RawSampleInfo {
   // The order this process's raw readers were handed samples in: a take returns a keyed
   // reader's samples instance by instance, so a recorder sorts by it to keep the mesh's order.
   uint64_t arrival = 0;
+  // When this process had the whole sample (dds_time, stamped as the receive path completes it),
+  // not when it was taken: a reader that takes in batches still knows each sample's time.
+  int64_t reception_timestamp_ns = 0;
 };
+// The reception time, or now for a sample that came without one (a local write).
+inline int64_t reception_time_ns(const RawSampleInfo& info) {
+  return info.reception_timestamp_ns > 0 ? info.reception_timestamp_ns : dds_time();
+}
 
 // The bytes of a taken sample, in order. A small sample is one piece; a large one (see
 // kKeptInPiecesMinBytes) is the fragments it arrived in, still in Cyclone's receive buffers.
