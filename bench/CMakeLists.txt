@@ -16,9 +16,8 @@ mitori_target_defaults(mitori-bench-contact)
 target_compile_definitions(mitori-bench-contact PRIVATE MITORI_MODELS_DIR="${PROJECT_SOURCE_DIR}/models/square_peg")
 
 add_executable(mitori-bench-observation observation_bench.cpp)
-target_link_libraries(mitori-bench-observation PRIVATE mitori::observation CLI11::CLI11)
+target_link_libraries(mitori-bench-observation PRIVATE mitori::observation mitori::runtime CLI11::CLI11)
 mitori_target_defaults(mitori-bench-observation)
-target_compile_definitions(mitori-bench-observation PRIVATE MITORI_MODELS_DIR="${PROJECT_SOURCE_DIR}/models/square_peg")
 
 # PCL's stock ICP as a baseline next to perception's matcher. PCL's headers only in this file.
 find_package(PCL 1.13 REQUIRED COMPONENTS common kdtree search registration)

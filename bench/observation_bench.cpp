@@ -3,7 +3,8 @@
 // camera's renderer and noise model, perceived and recognised by the services' cores), with
 // each object's pose error, the segmentation's precision and recall and the time per frame,
 // by phase of the demonstration.
-//   mitori-bench-observation [--width 280 --height 200 --fps 15 --seed 1 --no-fingers]
+//   mitori-bench-observation [--pair square_peg --way aligned --width 280 --height 200 --fps 15
+//                             --seed 1 --no-fingers]
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -12,15 +13,20 @@
 
 #include "mitori/contact/solid.hpp"
 #include "mitori/observation/score.hpp"
-#include "mitori/world/demonstration.hpp"
+#include "mitori/runtime/data_files.hpp"
 #include "mitori/version.hpp"
+#include "mitori/world/demonstration.hpp"
 
 int main(int argc, char** argv) {
   using namespace mitori;
   observation::RunOptions options;
   bool no_fingers = false;
+  std::string pair = runtime::kDefaultParts, way = "aligned";
   CLI::App app{"Perception accuracy and time per frame against the world's truth (no DDS)", "mitori-bench-observation"};
   app.set_version_flag("--version", std::string("mitori-bench-observation ") + mitori::kVersionText);
+  app.add_option("--pair,--parts", pair, "part pair: of the models/ catalogue, or a folder with peg.off and block.off")
+      ->capture_default_str();
+  app.add_option("--way", way, "way of demonstrating: aligned, blind or tilted")->capture_default_str();
   app.add_option("--width", options.width, "depth image width, pixels")->capture_default_str();
   app.add_option("--height", options.height, "depth image height, pixels")->capture_default_str();
   app.add_option("--fps", options.fps, "depth frames per second of the demonstration, Hz")->capture_default_str();
@@ -29,12 +35,21 @@ int main(int argc, char** argv) {
   app.footer(
       "Examples:\n"
       "  mitori-bench-observation\n"
-      "  mitori-bench-observation --no-fingers --width 640 --height 480");
+      "  mitori-bench-observation --no-fingers --width 640 --height 480\n"
+      "  mitori-bench-observation --pair l_peg --way blind --width 640 --height 480");
   CLI11_PARSE(app, argc, argv);
   options.fingers = !no_fingers;
 
-  const auto models = world::PegInHoleModels::load(MITORI_MODELS_DIR);
-  const auto run = observation::run_observation(models, options);
+  world::PegInHoleModels models;
+  observation::RunResult run;
+  try {
+    options.way = world::parse_way(way);
+    models = world::PegInHoleModels::load(runtime::parts_dir(pair));
+    run = observation::run_observation(models, options);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "mitori-bench-observation: %s\n", e.what());
+    return 2;
+  }
   const auto peg_same = contact::symmetries(models.peg);  // a turned peg is not an error
 
   struct Stats {
@@ -61,10 +76,11 @@ int main(int argc, char** argv) {
   const auto time = observation::percentiles(frame_ms);
   const auto recognition = observation::percentiles(recognition_ms);
   std::printf(
-      "perception at %ux%u, %.0f fps, seed %llu, fingers %s: %zu frames, time per frame p50 %.2f ms p99 %.2f ms; "
-      "task recognition p50 %.3f ms p99 %.3f ms\n",
-      options.width, options.height, options.fps, static_cast<unsigned long long>(options.seed),
-      options.fingers ? "on" : "off", time.count, time.p50, time.p99, recognition.p50, recognition.p99);
+      "perception of %s, %s way, at %ux%u, %.0f fps, seed %llu, fingers %s: %zu frames, time per frame p50 %.2f ms "
+      "p99 %.2f ms; task recognition p50 %.3f ms p99 %.3f ms\n",
+      pair.c_str(), way.c_str(), options.width, options.height, options.fps,
+      static_cast<unsigned long long>(options.seed), options.fingers ? "on" : "off", time.count, time.p50, time.p99,
+      recognition.p50, recognition.p99);
   // Segmentation: of the pixels labelled grasped, how many are the peg's (precision), and of
   // the peg's valid pixels, how many are labelled grasped (recall), medians per phase.
   std::printf("%-10s %7s %10s %12s %12s %12s %10s %10s %9s\n", "phase", "frames", "peg seen", "peg mm p50",

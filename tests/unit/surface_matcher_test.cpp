@@ -4,6 +4,8 @@
 
 #include <random>
 
+#include "mitori/contact/solid.hpp"
+#include "mitori/perception/model_faces.hpp"
 #include "mitori/perception/surface_matcher.hpp"
 #include "support/peg_in_hole.hpp"
 
@@ -122,6 +124,29 @@ TEST(Separation, FindsATiltedPegInTheWallsAndNoneUpright) {
   for (const auto& o : tilted) {
     EXPECT_GT(o.depth, 0.0);
     EXPECT_NEAR(o.direction.norm(), 1.0, 1e-9);
+  }
+}
+
+// The precomputed faces answer as libs/contact does (up to rounding): inside or not, and the
+// nearest surface point, on the non-convex block and on the peg, over points around both.
+TEST(ModelFaces, ContainsAndTheClosestSurfacePointAreLibsContacts) {
+  std::mt19937_64 rng(7);
+  for (const Polyhedron* model : {&peg(), &testing::block_model()}) {
+    const ModelFaces faces(*model);
+    const auto box = contact::bounding_box(*model);
+    std::uniform_real_distribution<double> u(-0.1, 1.1);
+    int inside = 0;
+    for (int i = 0; i < 5000; ++i) {
+      const V p = box.low + (box.high - box.low).cwiseProduct(V(u(rng), u(rng), u(rng)));
+      const bool in = contact::contains(*model, p);
+      EXPECT_EQ(faces.contains(p), in) << p.transpose();
+      inside += in ? 1 : 0;
+      const auto expected = contact::closest_surface_point(*model, p);
+      const auto got = faces.closest_surface_point(p);
+      EXPECT_NEAR(got.distance, expected.distance, 1e-12) << p.transpose();
+      EXPECT_LT((got.point - expected.point).norm(), 1e-9) << p.transpose();
+    }
+    EXPECT_GT(inside, 100);  // the points were not all outside
   }
 }
 

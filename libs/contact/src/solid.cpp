@@ -99,10 +99,13 @@ SurfacePoint closest_surface_point(const Polyhedron& model, const V& p) {
   return best;
 }
 
-bool contains(const Polyhedron& model, const V& p) {
-  // A direction no model face or edge of these axis-aligned parts lies along, so that the ray
-  // meets faces inside their polygons, not on their borders.
+const V& contains_ray_direction() {
   static const V direction = V(0.5773, 0.5821, 0.5726).normalized();
+  return direction;
+}
+
+bool contains(const Polyhedron& model, const V& p) {
+  const V& direction = contains_ray_direction();
   int crossings = 0;
   for (const auto& face : model.faces) {
     const double rate = face.normal.dot(direction);

@@ -18,11 +18,9 @@ bool within(const V& p, const contact::Box& box) {
 
 Separation::Separation(const contact::Polyhedron& moving, contact::Polyhedron fixed, double spacing)
     : moving_(moving),
-      fixed_(std::move(fixed)),
-      moving_samples_(contact::edge_samples(moving_, spacing)),
-      fixed_samples_(contact::edge_samples(fixed_, spacing)),
-      moving_box_(contact::bounding_box(moving_)),
-      fixed_box_(contact::bounding_box(fixed_)) {}
+      fixed_(fixed),
+      moving_samples_(contact::edge_samples(moving, spacing)),
+      fixed_samples_(contact::edge_samples(fixed, spacing)) {}
 
 std::vector<Overlap> Separation::overlaps(const Eigen::Isometry3d& world_T_moving,
                                           const Eigen::Isometry3d& world_T_fixed, double allowed_m) const {
@@ -30,18 +28,18 @@ std::vector<Overlap> Separation::overlaps(const Eigen::Isometry3d& world_T_movin
   const Eigen::Isometry3d fixed_T_moving = world_T_fixed.inverse() * world_T_moving;
   for (const V& s : moving_samples_) {
     const V p = fixed_T_moving * s;
-    if (!within(p, fixed_box_) || !contact::contains(fixed_, p)) continue;
-    const auto surface = contact::closest_surface_point(fixed_, p);
+    if (!within(p, fixed_.box()) || !fixed_.contains(p)) continue;
+    const auto surface = fixed_.closest_surface_point(p);
     if (surface.distance > allowed_m)
       out.push_back({world_T_moving * s, world_T_fixed.linear() * surface.normal, surface.distance - allowed_m});
   }
   const Eigen::Isometry3d moving_T_fixed = fixed_T_moving.inverse();
   for (const V& s : fixed_samples_) {
     const V p = moving_T_fixed * s;
-    if (!within(p, moving_box_) || !contact::contains(moving_, p)) continue;
+    if (!within(p, moving_.box()) || !moving_.contains(p)) continue;
     // The moving part's surface point nearest the intruding point has to pass it: pushed
     // inward, against its own normal.
-    const auto surface = contact::closest_surface_point(moving_, p);
+    const auto surface = moving_.closest_surface_point(p);
     if (surface.distance > allowed_m)
       out.push_back(
           {world_T_moving * surface.point, -(world_T_moving.linear() * surface.normal), surface.distance - allowed_m});

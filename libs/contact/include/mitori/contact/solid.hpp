@@ -45,6 +45,9 @@ SurfacePoint closest_surface_point(const Polyhedron& model, const Eigen::Vector3
 // Whether `p` lies inside the closed surface (by the parity of a ray's crossings, so it holds
 // for non-convex models such as the holed block). Points on the surface may go either way.
 bool contains(const Polyhedron& model, const Eigen::Vector3d& p);
+// The direction of that ray: one no face or edge of the catalogue's parts lies along, so that
+// it meets faces inside their polygons, not on their borders.
+const Eigen::Vector3d& contains_ray_direction();
 
 // Points along the model's convex and concave edges (flat edges lie inside a face), at most
 // `spacing` apart, ends included: where one solid first enters another.

@@ -1,13 +1,15 @@
 // A model's faces as the matcher and the ray caster query them, thousands of times per frame:
-// each edge's start, direction and length and each face's plane computed once per model, not
-// per query. The answers are those of contact::inside_face and contact::closest_point_on_face
-// to the last bit (the same arithmetic on the same values, only not recomputed). Pure: Eigen
-// and libs/contact.
+// each edge's start, direction, length and inward direction and each face's plane computed
+// once per model, not per query. The answers are those of contact::inside_face and
+// contact::closest_point_on_face up to rounding (the inside test is one dot product against
+// the edge's precomputed inward direction, not a cross product per query). Pure: Eigen and
+// libs/contact.
 #pragma once
 
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <limits>
 #include <vector>
@@ -24,6 +26,8 @@ class ModelFaces {
     Eigen::Vector3d ab;  // end - start
     double length = 0.0;
     double length2 = 0.0;
+    Eigen::Vector3d inward;    // face normal x ab: into the polygon, |ab| long
+    double inward_at_a = 0.0;  // inward . a
   };
   struct Face {
     Eigen::Vector3d normal;  // outward, unit
@@ -40,7 +44,8 @@ class ModelFaces {
         const Eigen::Vector3d& a = model.vertices[static_cast<size_t>(f.vertices[i])];
         const Eigen::Vector3d& b = model.vertices[static_cast<size_t>(f.vertices[(i + 1) % f.vertices.size()])];
         const Eigen::Vector3d ab = b - a;
-        edges_.push_back({a, ab, ab.norm(), ab.squaredNorm()});
+        const Eigen::Vector3d inward = f.normal.cross(ab);
+        edges_.push_back({a, ab, ab.norm(), ab.squaredNorm(), inward, inward.dot(a)});
       }
       faces_.push_back(face);
     }
@@ -59,7 +64,8 @@ class ModelFaces {
     const Face& face = faces_[f];
     for (size_t i = face.first_edge; i < face.first_edge + face.edge_count; ++i) {
       const Edge& e = edges_[i];
-      if (!(face.normal.dot(e.ab.cross(x - e.a)) >= inset * e.length)) return false;
+      // normal . (ab x (x - a)) = (normal x ab) . (x - a)
+      if (!(e.inward.dot(x) - e.inward_at_a >= inset * e.length)) return false;
     }
     return true;
   }
@@ -83,6 +89,33 @@ class ModelFaces {
       }
     }
     return best_point;
+  }
+
+  // contact::closest_surface_point.
+  contact::SurfacePoint closest_surface_point(const Eigen::Vector3d& p) const {
+    contact::SurfacePoint best;
+    best.distance = std::numeric_limits<double>::infinity();
+    for (size_t f = 0; f < faces_.size(); ++f) {
+      const Face& face = faces_[f];
+      const Eigen::Vector3d c = closest_point_from_plane(f, p - face.normal * face.normal.dot(p - face.origin));
+      const double d = (c - p).norm();
+      if (d < best.distance) best = {c, face.normal, d};
+    }
+    return best;
+  }
+
+  // contact::contains: the parity of the crossings of a ray from `p`.
+  bool contains(const Eigen::Vector3d& p) const {
+    const Eigen::Vector3d& direction = contact::contains_ray_direction();
+    int crossings = 0;
+    for (size_t f = 0; f < faces_.size(); ++f) {
+      const Face& face = faces_[f];
+      const double rate = face.normal.dot(direction);
+      if (std::abs(rate) < 1e-12) continue;
+      const double t = (face.offset - face.normal.dot(p)) / rate;
+      if (t > 0.0 && inside(f, p + t * direction)) ++crossings;
+    }
+    return crossings % 2 == 1;
   }
 
  private:

@@ -13,6 +13,7 @@
 
 #include "mitori/contact/polyhedron.hpp"
 #include "mitori/contact/solid.hpp"
+#include "mitori/perception/model_faces.hpp"
 
 namespace mitori::perception {
 
@@ -39,9 +40,8 @@ class Separation {
   double deepest(const Eigen::Isometry3d& world_T_moving, const Eigen::Isometry3d& world_T_fixed) const;
 
  private:
-  contact::Polyhedron moving_, fixed_;
+  ModelFaces moving_, fixed_;
   std::vector<Eigen::Vector3d> moving_samples_, fixed_samples_;  // each in its model's coordinates
-  contact::Box moving_box_, fixed_box_;
 };
 
 }  // namespace mitori::perception
