@@ -65,6 +65,9 @@ void correspond(const ModelFaces& model, const std::vector<V>& points, const Eig
   out.clear();
   out.reserve(points.size());
   if (visible.empty()) return;
+  // The face nearest the previous point first: neighbouring points mostly lie on one face, and
+  // once it has given the best distance the other faces' planes rule them out.
+  size_t hint = visible.front();
   for (const V& p_world : points) {
     if (occluder_margin > 0.0) {
       const auto t = rays.entry(p_world);
@@ -73,22 +76,28 @@ void correspond(const ModelFaces& model, const std::vector<V>& points, const Eig
     const V p = model_T_world * p_world;
     double best = std::numeric_limits<double>::infinity();
     V best_point = V::Zero();
-    size_t best_face = 0;
-    for (const size_t f : visible) {
+    size_t best_face = std::numeric_limits<size_t>::max();
+    // Of the nearest faces, the lowest numbered wins, whatever the order they are looked at in.
+    const auto consider = [&](size_t f) {
       // No point of a face is nearer than its plane: a face whose plane is farther than the
       // best so far cannot win, and its polygon need not be looked at.
       const auto& face = model.face(f);
       const double height = face.normal.dot(p - face.origin);
-      if (height * height >= best) continue;
+      const double height2 = height * height;
+      if (height2 > best || (height2 == best && f > best_face)) return;
       const V c = model.closest_point_from_plane(f, p - face.normal * height);
       const double d = (c - p).squaredNorm();
-      if (d < best) {
+      if (d < best || (d == best && f < best_face)) {
         best = d;
         best_point = c;
         best_face = f;
       }
-    }
-    if (std::sqrt(best) > max_distance) continue;
+    };
+    consider(hint);
+    for (const size_t f : visible)
+      if (f != hint) consider(f);
+    if (!(std::sqrt(best) <= max_distance)) continue;
+    hint = best_face;
     const V n = world_T_model.linear() * model.face(best_face).normal;
     const V target = world_T_model * best_point;
     out.push_back({p_world, n, target, n.dot(p_world - target)});
