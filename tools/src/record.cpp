@@ -46,7 +46,6 @@ struct Track {
   // Read by the sink thread when it closes a file, so atomics.
   std::atomic<uint64_t> received{0};
   std::atomic<uint64_t> bytes{0};
-  int64_t first_ns = 0, last_ns = 0;     // reception times of the first and the last sample recorded
   std::atomic<uint64_t> lost_status{0};  // SAMPLE_LOST + SAMPLE_REJECTED (best effort)
   // A reliable reader's rejected sample is stored again once there is room (Cyclone retries the
   // delivery), so only a best-effort reader's rejections are samples gone.
@@ -59,7 +58,8 @@ struct Track {
   std::optional<dyn::FieldPath> seq_path;            // into `type`: the writers' own sequence number
   bool gaps_are_loss = true;                         // not for a state topic (qos::TopicKind)
   std::vector<std::pair<mesh::RawSample, mesh::RawSampleInfo>> batch;  // drain()'s, kept for its capacity
-  std::vector<std::byte> head;  // the start of a sample kept in pieces, where seq_path reads
+  std::vector<std::byte> head;        // the start of a sample kept in pieces, where seq_path reads
+  int64_t first_ns = 0, last_ns = 0;  // reception times of the first and the last sample recorded (taking thread)
   uint64_t lost() const { return lost_status + (gaps_are_loss ? seq_gaps.load() : 0); }
   void update_gaps() {
     uint64_t gaps = 0, dups = 0, before = 0;

@@ -117,6 +117,9 @@ SegmentationCounts Segmenter::classify(std::span<const uint16_t> depth_mm, std::
   const bool warm_up = !ready();
   ++frames_;
   Bounds environment_bounds, grasped_bounds;
+  const auto agree = [tolerance = config_.stable_tolerance_mm](uint16_t a, uint16_t b) {
+    return std::abs(static_cast<int>(a) - static_cast<int>(b)) <= tolerance;
+  };
   for (int v = 0; v < height_; ++v) {
     const size_t row = static_cast<size_t>(v) * static_cast<size_t>(width_);
     uint8_t* environment = environment_mask.ptr<uint8_t>(v);
@@ -134,13 +137,14 @@ SegmentationCounts Segmenter::classify(std::span<const uint16_t> depth_mm, std::
       uint16_t& mode = mode_depth_[i];
       int16_t& votes = mode_votes_[i];
       int16_t& nearer_run = nearer_run_[i];
-      const int tolerance = config_.stable_tolerance_mm;
-      if (votes > 0 && std::abs(static_cast<int>(d) - static_cast<int>(mode)) <= tolerance) {
+      const bool at_mode_before = votes > 0 && agree(d, mode);
+      const bool nearer_than_mode = votes > 0 && !at_mode_before && d < mode;
+      if (!nearer_than_mode) nearer_run = 0;  // a run of the nearer depth is broken by anything else
+      if (at_mode_before) {
         if (votes < config_.max_votes) ++votes;
-        nearer_run = 0;
-      } else if (votes > 0 && d < mode) {
+      } else if (nearer_than_mode) {
         uint16_t& nearer = nearer_depth_[i];
-        if (nearer_run > 0 && std::abs(static_cast<int>(d) - static_cast<int>(nearer)) <= tolerance) {
+        if (nearer_run > 0 && agree(d, nearer)) {
           if (nearer_run < config_.max_votes) ++nearer_run;
         } else {
           nearer = d;
@@ -153,14 +157,12 @@ SegmentationCounts Segmenter::classify(std::span<const uint16_t> depth_mm, std::
         }
       } else if (votes > 0) {
         --votes;
-        nearer_run = 0;
       } else {
         mode = d;
         votes = 1;
-        nearer_run = 0;
       }
       const bool trusted = votes >= config_.min_votes;
-      const bool at_mode = std::abs(static_cast<int>(d) - static_cast<int>(mode)) <= tolerance;
+      const bool at_mode = agree(d, mode);
       if (warm_up || (trusted && at_mode)) {
         environment[u] = 255;
         environment_bounds.add(u, v);

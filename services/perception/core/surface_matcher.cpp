@@ -96,7 +96,7 @@ void correspond(const ModelFaces& model, const std::vector<V>& points, const Eig
     consider(hint);
     for (const size_t f : visible)
       if (f != hint) consider(f);
-    if (!(std::sqrt(best) <= max_distance)) continue;
+    if (std::sqrt(best) > max_distance) continue;
     hint = best_face;
     const V n = world_T_model.linear() * model.face(best_face).normal;
     const V target = world_T_model * best_point;
