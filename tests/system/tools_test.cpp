@@ -478,7 +478,11 @@ TEST_F(Tools, AControlStreamWhoseSamplesExpireIn4msIsRecordedWhole) {
   const auto j = nlohmann::json::parse(info);
   ASSERT_EQ(j["channels"].size(), 1u) << info;
   const int count = j["channels"][0]["count"], lost = j["channels"][0]["lost"];
-  EXPECT_EQ(count + lost, 2000) << info;
+  // `pub` starts once its writer has matched the recorder, which may not yet have matched it
+  // back: a first best-effort sample or two can go before that, and the recorder counts them.
+  const int before_match = j["channels"][0]["missed_before_match"];
+  EXPECT_EQ(count + lost + before_match, 2000) << info;
+  EXPECT_LE(before_match, 5) << info;
   // A sample kept from the recorder for 4 ms by a busy test machine expires too (the writer's
   // promise: stale is worse than none), so a few may go; batching past the lifespan lost 400.
   EXPECT_LT(lost, 100) << info;
