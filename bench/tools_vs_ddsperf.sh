@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The live tools and the recorder measured, each beside ddsperf in the same run:
-#   1. record throughput of 600 KiB samples (ddsperf's publisher, reliable keep-all) into an
-#      MCAP file on tmpfs and into /dev/null, as a ratio of ddsperf's own subscriber on the same
-#      publisher, with the rate the file's directory takes the same bytes at (dd, no network);
+#   1. record throughput of 600 KiB samples (ddsperf's publisher, reliable keep-all) into MCAP
+#      on tmpfs (split into --part-mib parts, the older ones removed as they close) and into
+#      /dev/null, as a ratio of ddsperf's own subscriber on the same publisher, with the rate the
+#      file's directory takes the same bytes at (dd, no network: in parts and as one file);
 #   2. a mixed load held for --mixed seconds, recorded with zstd: depth 640x480 at 30 Hz,
 #      arm_state at 1 kHz, object_poses at 30 Hz; loss per topic;
 #   3. replay timing: published vs recorded inter-sample time at 1x, p50/p99/max;
@@ -12,6 +13,8 @@
 #   bench/tools_vs_ddsperf.sh [--build DIR] [--duration S] [--mixed S] [--domain N] [--tmp DIR]
 #                             [--sections 1,2,3,4]   (which of the four to run; all by default)
 #                             [--rounds N]           (of the record throughput, 5 by default)
+#                             [--part-mib N]         (size of the recording's parts on tmpfs, 512 by
+#                                                     default; 0: one file, as large as the run makes it)
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 build="$here/build"
@@ -21,6 +24,7 @@ domain=150
 tmpbase=/dev/shm
 sections=1,2,3,4
 rounds=5
+part_mib=512
 while [ $# -gt 0 ]; do
   case "$1" in
     --build) build=$2; shift 2 ;;
@@ -30,7 +34,8 @@ while [ $# -gt 0 ]; do
     --tmp) tmpbase=$2; shift 2 ;;
     --sections) sections=$2; shift 2 ;;
     --rounds) rounds=$2; shift 2 ;;
-    -h|--help) sed -n '2,13p' "$0"; exit 0 ;;
+    --part-mib) part_mib=$2; shift 2 ;;
+    -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
     *) echo "unknown argument: $1" >&2; exit 2 ;;
   esac
 done
@@ -72,10 +77,12 @@ if wants 1; then
 echo
 echo "1. record throughput, 600 KiB samples, ${duration}s, reliable keep-all publisher (ddsperf pub)"
 size=614400
-ratios=() dds_rates=() rec_rates=() dds_cpu=() rec_cpu=() null_ratios=() null_rates=() null_cpu=() dd_rates=() dd_cpu=()
+ratios=() dds_rates=() rec_rates=() dds_cpu=() rec_cpu=() null_ratios=() null_rates=() null_cpu=() dd_rates=() dd_cpu=() counts=()
 # The recorder's summary line for a topic: "  TOPIC: N sample(s), SIZE, R Hz over S s, lost L".
 summary_rate() { awk -v t="$2:" '$1 == t { for (i = 1; i <= NF; i++) if ($i == "Hz") print $(i-1) }' "$1"; }
 summary_count() { awk -v t="$2:" '$1 == t { print $2 }' "$1"; }
+dd_time() { { TIMEFORMAT='%R %U %S'; time "$@"; } 2>&1 | tail -1; }
+summary_lost() { awk -v t="$2:" '$1 == t { print $NF }' "$1"; }
 for round in $(seq 1 "$rounds"); do
   next_domain
   # Each subscriber's CPU time (user + system, bash's `time`) over the samples it got: what
@@ -86,17 +93,31 @@ for round in $(seq 1 "$rounds"); do
   wait "$sub" || true
   dds_rate=$(ddsperf_rate "$tmp/dsub.txt")
   next_domain
-  ( TIMEFORMAT='%U %S'; time "$mitori" record --domain "$domain" -o "$tmp/rec.mcap" --overwrite DDSPerfRDataKS \
+  # tmpfs is RAM, and a round writes several GB into it. On the development VM, a tmpfs file
+  # past about 6.5 GB of newly written memory costs ten times as much per byte (the hypervisor
+  # backs guest memory when it is first touched; the one-file dd figure shows it), which is the
+  # VM, not the recorder. So the recording is split, as a long one would be, and the parts
+  # before the last two are removed as they close: the directory never holds more than three.
+  rm -rf "$tmp/rec" && mkdir "$tmp/rec"
+  split=()
+  [ "$part_mib" -gt 0 ] && split=(--split-size $((part_mib << 20)))
+  ( TIMEFORMAT='%U %S'; time "$mitori" record --domain "$domain" -o "$tmp/rec/rec.mcap" "${split[@]}" DDSPerfRDataKS \
     --compression none --wait 0 --duration $((duration + 4)) -q > "$tmp/rec.txt" 2>&1 ) 2> "$tmp/rec.cpu" & rec=$!
   pids+=("$rec")
+  reaper=
+  if [ "$part_mib" -gt 0 ]; then
+    ( while kill -0 "$rec" 2>/dev/null; do
+        find "$tmp/rec" -name 'rec_*.mcap' | sort | head -n -2 | xargs -r rm -f
+        sleep 0.2
+      done ) & reaper=$!; pids+=("$reaper")
+  fi
   sleep 1
   ddsperf -i "$domain" -D "$duration" -k all pub size $size > "$tmp/dpub2.txt" 2>&1 || true
   wait "$rec" || true
-  read -r rec_rate rec_count rec_lost < <(bag_json "$tmp/rec.mcap" | python3 -c '
-import json, sys
-j = json.load(sys.stdin)
-ch = [c for c in j["channels"] if c["topic"] == "DDSPerfRDataKS"][0]
-print(ch["rate_hz"], ch["count"], ch.get("lost", 0))')
+  [ -n "$reaper" ] && { wait "$reaper" || true; }
+  rec_rate=$(summary_rate "$tmp/rec.txt" DDSPerfRDataKS) rec_count=$(summary_count "$tmp/rec.txt" DDSPerfRDataKS)
+  rec_lost=$(summary_lost "$tmp/rec.txt" DDSPerfRDataKS)
+  rec_rate=${rec_rate:-0} rec_count=${rec_count:-0} rec_lost=${rec_lost:-?}
   ratio=$(python3 -c "print(f'{$rec_rate/$dds_rate:.2f}' if $dds_rate > 0 else '0')")
   ratios+=("$ratio") dds_rates+=("$dds_rate") rec_rates+=("$rec_rate")
   dds_total=$(awk '/size [0-9]+ total/ { for (i = 1; i <= NF; i++) if ($i == "total") t = $(i+1) } END { print t + 0 }' "$tmp/dsub.txt")
@@ -106,7 +127,7 @@ print(ch["rate_hz"], ch["count"], ch.get("lost", 0))')
   printf "   round %d: ddsperf sub %.0f samples/s (%.2f GB/s) | mitori record %.0f samples/s (%.2f GB/s), %s samples, lost %s | ratio %s | CPU per sample %s us vs %s us\n" \
     "$round" "$dds_rate" "$(python3 -c "print($dds_rate*$size/1e9)")" "$rec_rate" \
     "$(python3 -c "print($rec_rate*$size/1e9)")" "$rec_count" "$rec_lost" "$ratio" "$dds_us" "$rec_us"
-  rm -f "$tmp/rec.mcap"
+  rm -rf "$tmp/rec"
   # The same recorder with nothing to store: the file's own copy into tmpfs left out.
   next_domain
   ( TIMEFORMAT='%U %S'; time "$mitori" record --domain "$domain" -o /dev/null DDSPerfRDataKS \
@@ -121,12 +142,24 @@ print(ch["rate_hz"], ch["count"], ch.get("lost", 0))')
   null_ratio=$(python3 -c "print(f'{$null_rate/$dds_rate:.2f}' if $dds_rate > 0 else '0')")
   null_ratios+=("$null_ratio") null_rates+=("$null_rate") null_cpu+=("$null_us")
   # The directory itself, for the bytes the tmpfs recording wrote: what bounds it, network aside.
-  # Its CPU time is what the kernel's copy into the file costs, which ddsperf's subscriber never pays.
-  read -r dd_s dd_user dd_sys < <( { TIMEFORMAT='%R %U %S'; time dd if=/dev/zero of="$tmp/dd.bin" bs=$size count="$rec_count" 2>/dev/null; } 2>&1 | tail -1)
-  rm -f "$tmp/dd.bin"
+  # Its CPU time is what the kernel's copy into the file costs, which ddsperf's subscriber never
+  # pays. In parts as the recording was written (at most three on tmpfs).
+  per_part=$(( part_mib > 0 ? (part_mib << 20) / size : rec_count ))
+  per_part=$(( per_part > 0 ? per_part : 1 ))
+  dd_parts() {
+    local left=$rec_count i=0
+    while [ "$left" -gt 0 ]; do
+      local n=$(( left < per_part ? left : per_part ))
+      dd if=/dev/zero of="$tmp/dd_$i.bin" bs=$size count="$n" 2>/dev/null
+      rm -f "$tmp/dd_$((i - 2)).bin"
+      left=$((left - n)) i=$((i + 1))
+    done
+    rm -f "$tmp"/dd_*.bin
+  }
+  read -r dd_s dd_user dd_sys < <(dd_time dd_parts)
   dd_rate=$(python3 -c "print(f'{$rec_count/$dd_s:.0f}' if $dd_s > 0 else '0')")
   dd_us=$(python3 -c "print(f'{($dd_user + $dd_sys) * 1e6 / $rec_count:.0f}' if $rec_count > 0 else '0')")
-  dd_rates+=("$dd_rate") dd_cpu+=("$dd_us")
+  dd_rates+=("$dd_rate") dd_cpu+=("$dd_us") counts+=("$rec_count")
   printf "            mitori record -o /dev/null %.0f samples/s, %s samples, ratio %s, CPU per sample %s us | dd of %s samples into %s: %s samples/s, CPU per sample %s us\n" \
     "$null_rate" "$null_count" "$null_ratio" "$null_us" "$rec_count" "$tmpbase" "$dd_rate" "$dd_us"
 done
@@ -143,9 +176,17 @@ null_median=$(median "${null_rates[@]}") dd_median=$(median "${dd_rates[@]}")
 printf "   into /dev/null: median ratio %s, ratio of the medians %s, CPU per sample %s us\n" \
   "$(median "${null_ratios[@]}")" "$(python3 -c "print(f'{$null_median/$dds_median:.2f}' if $dds_median > 0 else '0')")" \
   "$(median "${null_cpu[@]}")"
-printf "   %s alone (dd, same bytes): median %s samples/s, %s of ddsperf's median, CPU per sample %s us\n" "$tmpbase" \
+printf "   %s alone (dd, same bytes, in parts): median %s samples/s, %s of ddsperf's median, CPU per sample %s us\n" "$tmpbase" \
   "$dd_median" "$(python3 -c "print(f'{$dd_median/$dds_median:.2f}' if $dds_median > 0 else '0')")" "$(median "${dd_cpu[@]}")"
-
+# Once, after the rounds (the RAM it frees goes back to the hypervisor, which later rounds
+# would pay for): the most samples a round recorded, as one file, as unsplit recording writes it.
+most=$(printf '%s\n' "${counts[@]}" | sort -g | tail -1)
+read -r one_s one_user one_sys < <(dd_time dd if=/dev/zero of="$tmp/dd.bin" bs=$size count="$most")
+rm -f "$tmp/dd.bin"
+printf "   %s alone (dd, %s samples as one file): %s samples/s, %s of ddsperf's median, CPU per sample %s us\n" \
+  "$tmpbase" "$most" "$(python3 -c "print(f'{$most/$one_s:.0f}')")" \
+  "$(python3 -c "print(f'{$most/$one_s/$dds_median:.2f}' if $dds_median > 0 else '0')")" \
+  "$(python3 -c "print(f'{($one_user + $one_sys) * 1e6 / $most:.0f}')")"
 fi
 
 # --- 2. mixed load ----------------------------------------------------------------------------

@@ -2,6 +2,7 @@
 #include "units.hpp"
 
 #include <pthread.h>
+#include <sched.h>
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -30,7 +31,8 @@ RecordSink::RecordSink(Options options, LossSnapshot loss, FileClosed closed)
       closed_(std::move(closed)),
       writer_(std::make_unique<WriterState>()) {
   open_file();
-  thread_ = std::thread([this] { run(); });
+  file_thread_ = std::thread([this] { run(Role::kFile); });
+  standby_thread_ = std::thread([this] { run(Role::kStandby); });
 }
 
 RecordSink::~RecordSink() { finish(); }
@@ -109,6 +111,7 @@ bool RecordSink::push(std::size_t channel, std::uint64_t log_time, std::uint64_t
     if (failed_) return false;
     queued_bytes_ += size;
     queue_.push_back(std::move(item));
+    if (queued_bytes_ >= standby_backlog()) has_backlog_.notify_one();
   }
   has_items_.notify_one();
   return true;
@@ -168,49 +171,72 @@ bool RecordSink::close_file() {
   return ok;
 }
 
-void RecordSink::run() {
-  pthread_setname_np(pthread_self(), "record-file");
-  // The file thread yields the CPU to Cyclone's receive threads: on a busy host a late write
-  // only lengthens the queue, while a late receive delays the acknowledgements every reliable
-  // writer of the topic waits for. (Raising one's own nice value needs no privilege.)
-  static_cast<void>(setpriority(PRIO_PROCESS, static_cast<id_t>(gettid()), 10));
+void RecordSink::run(Role role) {
+  const pid_t tid = gettid();
+  if (role == Role::kFile) {
+    pthread_setname_np(pthread_self(), "record-file");
+    // Idle priority: any other thread that wakes takes the core at once. Cyclone's receive
+    // thread must answer each heartbeat of a reliable writer promptly (a 600 KiB sample is
+    // past the writer's high watermark, so it waits for the acknowledgement), and at nice 10
+    // it still waited out part of the file thread's time slice: ddsperf's 600 KiB stream was
+    // recorded into tmpfs at 1450-1580 samples/s then, 1790 at idle priority.
+    const sched_param idle{};
+    if (pthread_setschedparam(pthread_self(), SCHED_IDLE, &idle) != 0)
+      static_cast<void>(setpriority(PRIO_PROCESS, static_cast<id_t>(tid), 19));
+  } else {
+    pthread_setname_np(pthread_self(), "record-standby");
+    // Raising one's own nice value needs no privilege; an idle thread could not come back from
+    // idle priority without it, hence a second thread for a host with no idle time.
+    static_cast<void>(setpriority(PRIO_PROCESS, static_cast<id_t>(tid), 10));
+  }
   for (;;) {
-    std::deque<Item> batch;
     {
       std::unique_lock lock(mutex_);
-      has_items_.wait_for(lock, std::chrono::milliseconds(100), [&] { return !queue_.empty() || finishing_; });
-      if (queue_.empty() && finishing_) break;
-      batch.swap(queue_);
-    }
-    std::uint64_t bytes = 0;
-    bool ok = !failed();
-    for (auto& item : batch) {
-      bytes += item.sample.size();
-      // A codec or allocation failure must end the recording cleanly, not the process.
-      try {
-        if (ok) ok = write_item(item);
-      } catch (const std::exception& e) {
-        fail(e.what());
-        ok = false;
+      if (role == Role::kFile) {
+        // Woken at least every 100 ms for a flush or split that is due with nothing queued.
+        has_items_.wait_for(lock, std::chrono::milliseconds(100), [&] { return !queue_.empty() || finishing_; });
+      } else {
+        has_backlog_.wait(lock, [&] { return queued_bytes_ >= standby_backlog() || finishing_; });
       }
+      if (finishing_ && queue_.empty()) break;
+      if (role == Role::kStandby && queued_bytes_ < standby_backlog() && !finishing_) continue;
     }
-    {
-      std::lock_guard lock(mutex_);
-      queued_bytes_ -= bytes;
-    }
-    has_room_.notify_all();
-    if (!ok) continue;  // keep draining so producers never wait on a dead sink
+    // One sample per turn: the idle thread, preempted while it writes, keeps the standby thread
+    // out for one sample at most.
+    std::lock_guard writer(writer_mutex_);
+    write_next();
     try {
-      rotate_or_flush();
+      if (!failed()) rotate_or_flush();
     } catch (const std::exception& e) {
       fail(e.what());
     }
   }
-  try {
-    close_file();
-  } catch (const std::exception& e) {
-    fail(e.what());
+}
+
+void RecordSink::write_next() {
+  Item item;
+  {
+    std::lock_guard lock(mutex_);
+    if (queue_.empty()) return;
+    item = std::move(queue_.front());
+    queue_.pop_front();
   }
+  const auto bytes = item.sample.size();
+  // A codec or allocation failure must end the recording cleanly, not the process; after one,
+  // the queue is still drained so producers never wait on a dead sink.
+  if (!failed()) {
+    try {
+      write_item(item);
+    } catch (const std::exception& e) {
+      fail(e.what());
+    }
+  }
+  item = Item{};  // the received bytes go back to Cyclone before the producers hear of the room
+  {
+    std::lock_guard lock(mutex_);
+    queued_bytes_ -= bytes;
+  }
+  has_room_.notify_all();
 }
 
 void RecordSink::rotate_or_flush() {
@@ -243,7 +269,15 @@ bool RecordSink::finish() {
     finishing_ = true;
   }
   has_items_.notify_all();
-  if (thread_.joinable()) thread_.join();
+  has_backlog_.notify_all();
+  if (file_thread_.joinable()) file_thread_.join();
+  if (standby_thread_.joinable()) standby_thread_.join();
+  std::lock_guard writer(writer_mutex_);
+  try {
+    close_file();
+  } catch (const std::exception& e) {
+    fail(e.what());
+  }
   return !failed();
 }
 

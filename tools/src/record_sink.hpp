@@ -1,8 +1,9 @@
 // The file side of `mitori record`: MCAP writing (chunk CRCs, compression, the write calls) on
-// a thread of its own behind a bounded queue, so taking samples from DDS never waits for the
+// threads of its own behind a bounded queue, so taking samples from DDS never waits for the
 // disk, and a full disk stops the recording without losing what is already written.
 #pragma once
 
+#include <algorithm>
 #include <condition_variable>
 #include <cstddef>
 #include <cstdint>
@@ -73,7 +74,12 @@ class RecordSink {
     std::uint32_t sequence = 0;
   };
 
-  void run();
+  // The file thread writes at idle priority; the standby thread, at nice 10, writes only while
+  // the backlog is past `standby_backlog()`, so a host busy with other work cannot starve the file.
+  enum class Role { kFile, kStandby };
+  void run(Role role);
+  std::uint64_t standby_backlog() const { return std::max<std::uint64_t>(options_.queue_bytes / 16, 1); }
+  void write_next();
   void rotate_or_flush();
   void open_file();
   bool close_file();
@@ -87,7 +93,7 @@ class RecordSink {
   FileClosed closed_;
 
   mutable std::mutex mutex_;
-  std::condition_variable has_items_, has_room_;
+  std::condition_variable has_items_, has_backlog_, has_room_;
   std::deque<Item> queue_;
   std::uint64_t queued_bytes_ = 0;
   bool finishing_ = false;
@@ -95,11 +101,12 @@ class RecordSink {
   std::string error_;
   std::filesystem::path current_;
 
-  // Writer thread only.
+  // Whichever file thread holds writer_mutex_ (taken before mutex_, never after).
+  std::mutex writer_mutex_;
   struct WriterState;
   std::unique_ptr<WriterState> writer_;
   std::deque<ChannelSpec> channels_;  // additions guarded by mutex_; a deque keeps references stable
-  std::thread thread_;
+  std::thread file_thread_, standby_thread_;
 };
 
 }  // namespace mitori::tools
