@@ -90,6 +90,7 @@ std::size_t RecordSink::add_channel(std::string schema_name, std::string schema_
     Item item;
     item.is_channel = true;
     item.channel = index;
+    item.queued_at = Clock::now();
     queue_.push_back(std::move(item));
   }
   has_items_.notify_one();
@@ -110,6 +111,7 @@ bool RecordSink::push(std::size_t channel, std::uint64_t log_time, std::uint64_t
     has_room_.wait(lock, [&] { return failed_ || queued_bytes_ < options_.queue_bytes; });
     if (failed_) return false;
     queued_bytes_ += size;
+    item.queued_at = Clock::now();
     queue_.push_back(std::move(item));
     if (queued_bytes_ >= standby_backlog()) has_backlog_.notify_one();
   }
@@ -190,27 +192,34 @@ void RecordSink::run(Role role) {
     static_cast<void>(setpriority(PRIO_PROCESS, static_cast<id_t>(tid), 10));
   }
   for (;;) {
+    bool write = true;
     {
       std::unique_lock lock(mutex_);
       if (role == Role::kFile) {
         // Woken at least every 100 ms for a flush or split that is due with nothing queued.
         has_items_.wait_for(lock, std::chrono::milliseconds(100), [&] { return !queue_.empty() || finishing_; });
       } else {
-        has_backlog_.wait(lock, [&] { return queued_bytes_ >= standby_backlog() || finishing_; });
+        // A look every kStandbyAfter, for a sample that has waited that long or a flush due.
+        has_backlog_.wait_for(lock, kStandbyAfter, [&] { return standby_wanted() || finishing_; });
+        write = standby_wanted() || finishing_;
       }
       if (finishing_ && queue_.empty()) break;
-      if (role == Role::kStandby && queued_bytes_ < standby_backlog() && !finishing_) continue;
     }
     // One sample per turn: the idle thread, preempted while it writes, keeps the standby thread
     // out for one sample at most.
     std::lock_guard writer(writer_mutex_);
-    write_next();
+    if (write) write_next();
     try {
       if (!failed()) rotate_or_flush();
     } catch (const std::exception& e) {
       fail(e.what());
     }
   }
+}
+
+bool RecordSink::standby_wanted() const {
+  return queued_bytes_ >= standby_backlog() ||
+         (!queue_.empty() && Clock::now() - queue_.front().queued_at >= kStandbyAfter);
 }
 
 void RecordSink::write_next() {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <algorithm>
+#include <chrono>
 #include <condition_variable>
 #include <cstddef>
 #include <cstdint>
@@ -67,6 +68,7 @@ class RecordSink {
     std::uint64_t log_time = 0, publish_time = 0;
     mesh::RawSample sample;  // the received bytes themselves: never copied in user space
     std::uint32_t crc = 0;   // of the sample's bytes
+    std::chrono::steady_clock::time_point queued_at{};
   };
   struct ChannelSpec {
     std::string schema_name, schema_text, topic;
@@ -75,10 +77,13 @@ class RecordSink {
   };
 
   // The file thread writes at idle priority; the standby thread, at nice 10, writes only while
-  // the backlog is past `standby_backlog()`, so a host busy with other work cannot starve the file.
+  // the backlog is past `standby_backlog()` or its oldest sample has waited `kStandbyAfter`, so
+  // a host busy with other work can neither starve the file nor hold a sample past its flush.
   enum class Role { kFile, kStandby };
+  static constexpr std::chrono::milliseconds kStandbyAfter{100};
   void run(Role role);
   std::uint64_t standby_backlog() const { return std::max<std::uint64_t>(options_.queue_bytes / 16, 1); }
+  bool standby_wanted() const;  // under mutex_
   void write_next();
   void rotate_or_flush();
   void open_file();
