@@ -35,7 +35,7 @@ while [ $# -gt 0 ]; do
     --sections) sections=$2; shift 2 ;;
     --rounds) rounds=$2; shift 2 ;;
     --part-mib) part_mib=$2; shift 2 ;;
-    -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,17p' "$0"; exit 0 ;;
     *) echo "unknown argument: $1" >&2; exit 2 ;;
   esac
 done
@@ -176,7 +176,8 @@ null_median=$(median "${null_rates[@]}") dd_median=$(median "${dd_rates[@]}")
 printf "   into /dev/null: median ratio %s, ratio of the medians %s, CPU per sample %s us\n" \
   "$(median "${null_ratios[@]}")" "$(python3 -c "print(f'{$null_median/$dds_median:.2f}' if $dds_median > 0 else '0')")" \
   "$(median "${null_cpu[@]}")"
-printf "   %s alone (dd, same bytes, in parts): median %s samples/s, %s of ddsperf's median, CPU per sample %s us\n" "$tmpbase" \
+layout=$([ "$part_mib" -gt 0 ] && echo "in $part_mib MiB parts" || echo "one file")
+printf "   %s alone (dd, same bytes, $layout): median %s samples/s, %s of ddsperf's median, CPU per sample %s us\n" "$tmpbase" \
   "$dd_median" "$(python3 -c "print(f'{$dd_median/$dds_median:.2f}' if $dds_median > 0 else '0')")" "$(median "${dd_cpu[@]}")"
 # Once, after the rounds (the RAM it frees goes back to the hypervisor, which later rounds
 # would pay for): the most samples a round recorded, as one file, as unsplit recording writes it.
