@@ -184,6 +184,19 @@ class Recorder {
     out_ << "recorded " << total << " sample(s) of " << recorded_topics() << " topic(s)\n";
     for (const auto& t : tracks_)
       if (t->received > 0) out_ << "  " << topic_summary(*t) << "\n";
+    const bool behind = sink_->peak_queued_bytes() >= sink_->standby_backlog();
+    const uint64_t by_standby = sink_->standby_written();
+    if (behind || by_standby > 0) {
+      out_ << "  ";
+      if (behind)
+        out_ << "the file fell behind: its queue peaked at "
+             << human_bytes(static_cast<double>(sink_->peak_queued_bytes())) << " of "
+             << human_bytes(static_cast<double>(sink_->queue_limit())) << (by_standby > 0 ? "; " : "");
+      if (by_standby > 0)
+        out_ << "the host left the idle-priority file thread no CPU for " << by_standby
+             << " sample(s), written at nice 10";
+      out_ << "\n";
+    }
     if (recorded_topics() == 0 && rc == 0) {
       err_ << "mitori record: nothing recorded: no topic " << (options_.all ? "was found" : "matched") << " on domain "
            << options_.live.domain << "; " << options_.output.string() << " holds no samples\n";
@@ -468,12 +481,17 @@ class Recorder {
       bytes += t->bytes;
     }
     const double elapsed = std::chrono::duration<double>(Clock::now() - started_).count();
-    char buf[256];
-    std::snprintf(buf, sizeof buf, "[record] %.1f s  %zu topic(s)  %llu msgs  %s  (%s/s)  lost %llu  file %s", elapsed,
-                  recorded_topics(), static_cast<unsigned long long>(msgs),
+    // The backlog only when it is worth a look: a disk or a host that does not keep up.
+    const uint64_t queued = sink_->queued_bytes();
+    const std::string backlog =
+        queued >= sink_->standby_backlog() ? "  queued " + human_bytes(static_cast<double>(queued)) : std::string();
+    char buf[320];
+    std::snprintf(buf, sizeof buf, "[record] %.1f s  %zu topic(s)  %llu msgs  %s  (%s/s)  lost %llu  file %s%s",
+                  elapsed, recorded_topics(), static_cast<unsigned long long>(msgs),
                   human_bytes(static_cast<double>(bytes)).c_str(),
                   human_bytes(elapsed > 0 ? static_cast<double>(bytes) / elapsed : 0).c_str(),
-                  static_cast<unsigned long long>(total_lost()), sink_->current_file().filename().string().c_str());
+                  static_cast<unsigned long long>(total_lost()), sink_->current_file().filename().string().c_str(),
+                  backlog.c_str());
     std::lock_guard lock(print_mutex_);
     // On a terminal the line rewrites itself; in a log each status is a line of its own.
     if (isatty(STDERR_FILENO) && !final_line)

@@ -111,6 +111,7 @@ bool RecordSink::push(std::size_t channel, std::uint64_t log_time, std::uint64_t
     has_room_.wait(lock, [&] { return failed_ || queued_bytes_ < options_.queue_bytes; });
     if (failed_) return false;
     queued_bytes_ += size;
+    peak_queued_bytes_ = std::max(peak_queued_bytes_, queued_bytes_);
     item.queued_at = Clock::now();
     queue_.push_back(std::move(item));
     if (queued_bytes_ >= standby_backlog()) has_backlog_.notify_one();
@@ -208,7 +209,7 @@ void RecordSink::run(Role role) {
     // One sample per turn: the idle thread, preempted while it writes, keeps the standby thread
     // out for one sample at most.
     std::lock_guard writer(writer_mutex_);
-    if (write) write_next();
+    if (write) write_next(role);
     try {
       if (!failed()) rotate_or_flush();
     } catch (const std::exception& e) {
@@ -222,13 +223,14 @@ bool RecordSink::standby_wanted() const {
          (!queue_.empty() && Clock::now() - queue_.front().queued_at >= kStandbyAfter);
 }
 
-void RecordSink::write_next() {
+void RecordSink::write_next(Role role) {
   Item item;
   {
     std::lock_guard lock(mutex_);
     if (queue_.empty()) return;
     item = std::move(queue_.front());
     queue_.pop_front();
+    if (role == Role::kStandby && !item.is_channel) ++standby_written_;
   }
   const auto bytes = item.sample.size();
   // A codec or allocation failure must end the recording cleanly, not the process; after one,
@@ -305,6 +307,14 @@ std::filesystem::path RecordSink::current_file() const {
 std::uint64_t RecordSink::queued_bytes() const {
   std::lock_guard lock(mutex_);
   return queued_bytes_;
+}
+std::uint64_t RecordSink::peak_queued_bytes() const {
+  std::lock_guard lock(mutex_);
+  return peak_queued_bytes_;
+}
+std::uint64_t RecordSink::standby_written() const {
+  std::lock_guard lock(mutex_);
+  return standby_written_;
 }
 
 }  // namespace mitori::tools

@@ -60,6 +60,14 @@ class RecordSink {
   std::string error() const;
   std::filesystem::path current_file() const;
   std::uint64_t queued_bytes() const;
+  // How far the file fell behind: the most bytes queued at once, and the samples the standby
+  // thread wrote because the idle-priority file thread got no CPU.
+  std::uint64_t peak_queued_bytes() const;
+  std::uint64_t standby_written() const;
+  std::uint64_t queue_limit() const { return options_.queue_bytes; }
+  // A queue this full means the file is behind: the standby thread writes too, and `mitori
+  // record` shows the backlog.
+  std::uint64_t standby_backlog() const { return std::max<std::uint64_t>(options_.queue_bytes / 16, 1); }
 
  private:
   struct Item {
@@ -82,9 +90,8 @@ class RecordSink {
   enum class Role { kFile, kStandby };
   static constexpr std::chrono::milliseconds kStandbyAfter{100};
   void run(Role role);
-  std::uint64_t standby_backlog() const { return std::max<std::uint64_t>(options_.queue_bytes / 16, 1); }
   bool standby_wanted() const;  // under mutex_
-  void write_next();
+  void write_next(Role role);
   void rotate_or_flush();
   void open_file();
   bool close_file();
@@ -100,7 +107,7 @@ class RecordSink {
   mutable std::mutex mutex_;
   std::condition_variable has_items_, has_backlog_, has_room_;
   std::deque<Item> queue_;
-  std::uint64_t queued_bytes_ = 0;
+  std::uint64_t queued_bytes_ = 0, peak_queued_bytes_ = 0, standby_written_ = 0;
   bool finishing_ = false;
   bool failed_ = false;
   std::string error_;
