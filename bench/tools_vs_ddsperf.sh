@@ -81,8 +81,44 @@ ratios=() dds_rates=() rec_rates=() dds_cpu=() rec_cpu=() null_ratios=() null_ra
 # The recorder's summary line for a topic: "  TOPIC: N sample(s), SIZE, R Hz over S s, lost L".
 summary_rate() { awk -v t="$2:" '$1 == t { for (i = 1; i <= NF; i++) if ($i == "Hz") print $(i-1) }' "$1"; }
 summary_count() { awk -v t="$2:" '$1 == t { print $2 }' "$1"; }
-dd_time() { { TIMEFORMAT='%R %U %S'; time "$@"; } 2>&1 | tail -1; }
 summary_lost() { awk -v t="$2:" '$1 == t { print $NF }' "$1"; }
+# A over B to two places (0 when B is 0).
+ratio_of() { python3 -c "print(f'{$1/$2:.2f}' if $2 > 0 else '0')"; }
+# CPU microseconds per sample from a `time` file ("user system" or "real user system") and a count.
+cpu_per_sample() { awk -v n="$2" '{ if (n > 0) printf "%.0f", ($(NF-1) + $NF) * 1e6 / n; else print 0 }' "$1"; }
+dd_time() { { TIMEFORMAT='%R %U %S'; time "$@"; } 2>&1 | tail -1; }
+# One recorder run against a ddsperf publisher: record_round LOG CPU_FILE RECORD_ARGS...
+record_round() {
+  local log=$1 cpu=$2; shift 2
+  next_domain
+  ( TIMEFORMAT='%U %S'; time "$mitori" record --domain "$domain" "$@" DDSPerfRDataKS \
+    --compression none --wait 0 --duration $((duration + 4)) -q > "$log" 2>&1 ) 2> "$cpu" & rec=$!
+  pids+=("$rec")
+  reaper=
+  if [ -n "$parts_dir" ]; then
+    ( while kill -0 "$rec" 2>/dev/null; do
+        find "$parts_dir" -name 'rec_*.mcap' | sort | head -n -2 | xargs -r rm -f
+        sleep 0.2
+      done ) & reaper=$!; pids+=("$reaper")
+  fi
+  sleep 1
+  ddsperf -i "$domain" -D "$duration" -k all pub size $size > "$tmp/dpub.txt" 2>&1 || true
+  wait "$rec" || true
+  if [ -n "$reaper" ]; then wait "$reaper" || true; fi
+}
+# The same bytes into the directory (no network), in parts as the recording was written (at
+# most three on tmpfs); uses rec_count and per_part.
+dd_parts() {
+  local left=$rec_count i=0
+  while [ "$left" -gt 0 ]; do
+    local n=$(( left < per_part ? left : per_part ))
+    dd if=/dev/zero of="$tmp/dd_$i.bin" bs=$size count="$n" 2>/dev/null
+    rm -f "$tmp/dd_$((i - 2)).bin"
+    left=$((left - n)) i=$((i + 1))
+  done
+  rm -f "$tmp"/dd_*.bin
+}
+per_part=$(( part_mib > 0 ? (part_mib << 20) / size : 0 ))
 for round in $(seq 1 "$rounds"); do
   next_domain
   # Each subscriber's CPU time (user + system, bash's `time`) over the samples it got: what
@@ -92,73 +128,44 @@ for round in $(seq 1 "$rounds"); do
   ddsperf -i "$domain" -D "$duration" -k all pub size $size > "$tmp/dpub.txt" 2>&1 || true
   wait "$sub" || true
   dds_rate=$(ddsperf_rate "$tmp/dsub.txt")
-  next_domain
   # tmpfs is RAM, and a round writes several GB into it. On the development VM, a tmpfs file
   # past about 6.5 GB of newly written memory costs ten times as much per byte (the hypervisor
   # backs guest memory when it is first touched; the one-file dd figure shows it), which is the
   # VM, not the recorder. So the recording is split, as a long one would be, and the parts
   # before the last two are removed as they close: the directory never holds more than three.
   rm -rf "$tmp/rec" && mkdir "$tmp/rec"
-  split=()
-  [ "$part_mib" -gt 0 ] && split=(--split-size $((part_mib << 20)))
-  ( TIMEFORMAT='%U %S'; time "$mitori" record --domain "$domain" -o "$tmp/rec/rec.mcap" "${split[@]}" DDSPerfRDataKS \
-    --compression none --wait 0 --duration $((duration + 4)) -q > "$tmp/rec.txt" 2>&1 ) 2> "$tmp/rec.cpu" & rec=$!
-  pids+=("$rec")
-  reaper=
   if [ "$part_mib" -gt 0 ]; then
-    ( while kill -0 "$rec" 2>/dev/null; do
-        find "$tmp/rec" -name 'rec_*.mcap' | sort | head -n -2 | xargs -r rm -f
-        sleep 0.2
-      done ) & reaper=$!; pids+=("$reaper")
+    parts_dir="$tmp/rec" record_round "$tmp/rec.txt" "$tmp/rec.cpu" -o "$tmp/rec/rec.mcap" --split-size $((part_mib << 20))
+  else
+    parts_dir= record_round "$tmp/rec.txt" "$tmp/rec.cpu" -o "$tmp/rec/rec.mcap"
   fi
-  sleep 1
-  ddsperf -i "$domain" -D "$duration" -k all pub size $size > "$tmp/dpub2.txt" 2>&1 || true
-  wait "$rec" || true
-  [ -n "$reaper" ] && { wait "$reaper" || true; }
   rec_rate=$(summary_rate "$tmp/rec.txt" DDSPerfRDataKS) rec_count=$(summary_count "$tmp/rec.txt" DDSPerfRDataKS)
   rec_lost=$(summary_lost "$tmp/rec.txt" DDSPerfRDataKS)
   rec_rate=${rec_rate:-0} rec_count=${rec_count:-0} rec_lost=${rec_lost:-?}
-  ratio=$(python3 -c "print(f'{$rec_rate/$dds_rate:.2f}' if $dds_rate > 0 else '0')")
+  ratio=$(ratio_of "$rec_rate" "$dds_rate")
   ratios+=("$ratio") dds_rates+=("$dds_rate") rec_rates+=("$rec_rate")
   dds_total=$(awk '/size [0-9]+ total/ { for (i = 1; i <= NF; i++) if ($i == "total") t = $(i+1) } END { print t + 0 }' "$tmp/dsub.txt")
-  dds_us=$(awk -v n="$dds_total" '{ if (n > 0) printf "%.0f", ($1 + $2) * 1e6 / n; else print 0 }' "$tmp/dsub.cpu")
-  rec_us=$(awk -v n="$rec_count" '{ if (n > 0) printf "%.0f", ($1 + $2) * 1e6 / n; else print 0 }' "$tmp/rec.cpu")
+  dds_us=$(cpu_per_sample "$tmp/dsub.cpu" "$dds_total")
+  rec_us=$(cpu_per_sample "$tmp/rec.cpu" "$rec_count")
   dds_cpu+=("$dds_us") rec_cpu+=("$rec_us")
   printf "   round %d: ddsperf sub %.0f samples/s (%.2f GB/s) | mitori record %.0f samples/s (%.2f GB/s), %s samples, lost %s | ratio %s | CPU per sample %s us vs %s us\n" \
     "$round" "$dds_rate" "$(python3 -c "print($dds_rate*$size/1e9)")" "$rec_rate" \
     "$(python3 -c "print($rec_rate*$size/1e9)")" "$rec_count" "$rec_lost" "$ratio" "$dds_us" "$rec_us"
   rm -rf "$tmp/rec"
   # The same recorder with nothing to store: the file's own copy into tmpfs left out.
-  next_domain
-  ( TIMEFORMAT='%U %S'; time "$mitori" record --domain "$domain" -o /dev/null DDSPerfRDataKS \
-    --compression none --wait 0 --duration $((duration + 4)) -q > "$tmp/null.txt" 2>&1 ) 2> "$tmp/null.cpu" & rec=$!
-  pids+=("$rec")
-  sleep 1
-  ddsperf -i "$domain" -D "$duration" -k all pub size $size > "$tmp/dpub3.txt" 2>&1 || true
-  wait "$rec" || true
+  parts_dir= record_round "$tmp/null.txt" "$tmp/null.cpu" -o /dev/null
   null_rate=$(summary_rate "$tmp/null.txt" DDSPerfRDataKS) null_count=$(summary_count "$tmp/null.txt" DDSPerfRDataKS)
   null_rate=${null_rate:-0} null_count=${null_count:-0}
-  null_us=$(awk -v n="$null_count" '{ if (n > 0) printf "%.0f", ($1 + $2) * 1e6 / n; else print 0 }' "$tmp/null.cpu")
-  null_ratio=$(python3 -c "print(f'{$null_rate/$dds_rate:.2f}' if $dds_rate > 0 else '0')")
+  null_us=$(cpu_per_sample "$tmp/null.cpu" "$null_count")
+  null_ratio=$(ratio_of "$null_rate" "$dds_rate")
   null_ratios+=("$null_ratio") null_rates+=("$null_rate") null_cpu+=("$null_us")
   # The directory itself, for the bytes the tmpfs recording wrote: what bounds it, network aside.
   # Its CPU time is what the kernel's copy into the file costs, which ddsperf's subscriber never
-  # pays. In parts as the recording was written (at most three on tmpfs).
-  per_part=$(( part_mib > 0 ? (part_mib << 20) / size : rec_count ))
-  per_part=$(( per_part > 0 ? per_part : 1 ))
-  dd_parts() {
-    local left=$rec_count i=0
-    while [ "$left" -gt 0 ]; do
-      local n=$(( left < per_part ? left : per_part ))
-      dd if=/dev/zero of="$tmp/dd_$i.bin" bs=$size count="$n" 2>/dev/null
-      rm -f "$tmp/dd_$((i - 2)).bin"
-      left=$((left - n)) i=$((i + 1))
-    done
-    rm -f "$tmp"/dd_*.bin
-  }
+  # pays.
+  [ "$part_mib" -gt 0 ] || per_part=$rec_count
   read -r dd_s dd_user dd_sys < <(dd_time dd_parts)
   dd_rate=$(python3 -c "print(f'{$rec_count/$dd_s:.0f}' if $dd_s > 0 else '0')")
-  dd_us=$(python3 -c "print(f'{($dd_user + $dd_sys) * 1e6 / $rec_count:.0f}' if $rec_count > 0 else '0')")
+  dd_us=$(echo "$dd_user $dd_sys" | cpu_per_sample /dev/stdin "$rec_count")
   dd_rates+=("$dd_rate") dd_cpu+=("$dd_us") counts+=("$rec_count")
   printf "            mitori record -o /dev/null %.0f samples/s, %s samples, ratio %s, CPU per sample %s us | dd of %s samples into %s: %s samples/s, CPU per sample %s us\n" \
     "$null_rate" "$null_count" "$null_ratio" "$null_us" "$rec_count" "$tmpbase" "$dd_rate" "$dd_us"
@@ -169,25 +176,25 @@ printf "   median ratio record/ddsperf: %s\n" "$(median "${ratios[@]}")"
 # which each round's ratio inherits; the medians of the two rates are steadier.
 dds_median=$(median "${dds_rates[@]}") rec_median=$(median "${rec_rates[@]}")
 printf "   median rates: ddsperf sub %.0f, mitori record %.0f samples/s | ratio of the medians %s\n" \
-  "$dds_median" "$rec_median" "$(python3 -c "print(f'{$rec_median/$dds_median:.2f}' if $dds_median > 0 else '0')")"
+  "$dds_median" "$rec_median" "$(ratio_of "$rec_median" "$dds_median")"
 printf "   median CPU per sample (user + system, whole process): ddsperf sub %s us, mitori record %s us\n" \
   "$(median "${dds_cpu[@]}")" "$(median "${rec_cpu[@]}")"
 null_median=$(median "${null_rates[@]}") dd_median=$(median "${dd_rates[@]}")
 printf "   into /dev/null: median ratio %s, ratio of the medians %s, CPU per sample %s us\n" \
-  "$(median "${null_ratios[@]}")" "$(python3 -c "print(f'{$null_median/$dds_median:.2f}' if $dds_median > 0 else '0')")" \
+  "$(median "${null_ratios[@]}")" "$(ratio_of "$null_median" "$dds_median")" \
   "$(median "${null_cpu[@]}")"
 layout=$([ "$part_mib" -gt 0 ] && echo "in $part_mib MiB parts" || echo "one file")
 printf "   %s alone (dd, same bytes, $layout): median %s samples/s, %s of ddsperf's median, CPU per sample %s us\n" "$tmpbase" \
-  "$dd_median" "$(python3 -c "print(f'{$dd_median/$dds_median:.2f}' if $dds_median > 0 else '0')")" "$(median "${dd_cpu[@]}")"
+  "$dd_median" "$(ratio_of "$dd_median" "$dds_median")" "$(median "${dd_cpu[@]}")"
 # Once, after the rounds (the RAM it frees goes back to the hypervisor, which later rounds
 # would pay for): the most samples a round recorded, as one file, as unsplit recording writes it.
 most=$(printf '%s\n' "${counts[@]}" | sort -g | tail -1)
 read -r one_s one_user one_sys < <(dd_time dd if=/dev/zero of="$tmp/dd.bin" bs=$size count="$most")
 rm -f "$tmp/dd.bin"
+one_rate=$(python3 -c "print(f'{$most/$one_s:.0f}' if $one_s > 0 else '0')")
 printf "   %s alone (dd, %s samples as one file): %s samples/s, %s of ddsperf's median, CPU per sample %s us\n" \
-  "$tmpbase" "$most" "$(python3 -c "print(f'{$most/$one_s:.0f}')")" \
-  "$(python3 -c "print(f'{$most/$one_s/$dds_median:.2f}' if $dds_median > 0 else '0')")" \
-  "$(python3 -c "print(f'{($one_user + $one_sys) * 1e6 / $most:.0f}')")"
+  "$tmpbase" "$most" "$one_rate" "$(ratio_of "$one_rate" "$dds_median")" \
+  "$(echo "$one_user $one_sys" | cpu_per_sample /dev/stdin "$most")"
 fi
 
 # --- 2. mixed load ----------------------------------------------------------------------------

@@ -184,13 +184,12 @@ class Recorder {
     out_ << "recorded " << total << " sample(s) of " << recorded_topics() << " topic(s)\n";
     for (const auto& t : tracks_)
       if (t->received > 0) out_ << "  " << topic_summary(*t) << "\n";
-    const bool behind = sink_->peak_queued_bytes() >= sink_->standby_backlog();
-    const uint64_t by_standby = sink_->standby_written();
+    const uint64_t peak = sink_->peak_queued_bytes(), by_standby = sink_->standby_written();
+    const bool behind = peak >= sink_->standby_backlog();
     if (behind || by_standby > 0) {
       out_ << "  ";
       if (behind)
-        out_ << "the file fell behind: its queue peaked at "
-             << human_bytes(static_cast<double>(sink_->peak_queued_bytes())) << " of "
+        out_ << "the file fell behind: its queue peaked at " << human_bytes(static_cast<double>(peak)) << " of "
              << human_bytes(static_cast<double>(sink_->queue_limit())) << (by_standby > 0 ? "; " : "");
       if (by_standby > 0)
         out_ << "the host left the idle-priority file thread no CPU for " << by_standby

@@ -84,7 +84,7 @@ ObjectTracker::Candidate ObjectTracker::shifted(const std::vector<Eigen::Vector3
   return other.evidence.score() > best.evidence.score() ? other : best;
 }
 
-void ObjectTracker::keep_out_of(contact::Polyhedron obstacle) { separation_.emplace(model_, std::move(obstacle)); }
+void ObjectTracker::keep_out_of(const contact::Polyhedron& obstacle) { separation_.emplace(model_, obstacle); }
 
 ObjectTracker::Candidate ObjectTracker::judged(MatchResult fit, const std::vector<Eigen::Vector3d>& points,
                                                const Eigen::Vector3d& camera) const {

@@ -16,7 +16,7 @@ bool within(const V& p, const contact::Box& box) {
 
 }  // namespace
 
-Separation::Separation(const contact::Polyhedron& moving, contact::Polyhedron fixed, double spacing)
+Separation::Separation(const contact::Polyhedron& moving, const contact::Polyhedron& fixed, double spacing)
     : moving_(moving),
       fixed_(fixed),
       moving_samples_(contact::edge_samples(moving, spacing)),

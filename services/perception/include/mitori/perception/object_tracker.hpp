@@ -94,7 +94,7 @@ class ObjectTracker {
                                     const std::vector<Eigen::Vector3d>& scene = {},
                                     const std::optional<Eigen::Isometry3d>& obstacle_pose = std::nullopt);
   // The part cannot overlap this solid (the object it touches): every match pushes it out.
-  void keep_out_of(contact::Polyhedron obstacle);
+  void keep_out_of(const contact::Polyhedron& obstacle);
   // The angle between neighbouring sampled rays (the sample stride over the focal length, in
   // pixels): once known, only the clusters of points near where the part was are taken as the
   // part's (point_clusters.hpp), the rest (the hand that let go of it) as another thing.

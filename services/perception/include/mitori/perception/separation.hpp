@@ -29,7 +29,7 @@ class Separation {
  public:
   // `spacing`: how far apart the points along both models' edges are, where overlaps are
   // looked for (an edge enters a solid before any face does).
-  Separation(const contact::Polyhedron& moving, contact::Polyhedron fixed, double spacing = 0.004);
+  Separation(const contact::Polyhedron& moving, const contact::Polyhedron& fixed, double spacing = 0.004);
 
   // The overlaps deeper than `allowed_m` with the moving part at `world_T_moving` and the
   // fixed solid at `world_T_fixed`: the moving part's edge points inside the fixed solid, and
